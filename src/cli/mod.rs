@@ -1,0 +1,3 @@
+//! The command-line front end: only this layer prints, times and plots.
+
+pub mod theory;

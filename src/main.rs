@@ -1,0 +1,33 @@
+//! `isojam` command-line interface.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+
+/// isojam: reproduce and audit "Stress Isotropization in Weakly Jammed Granular Packings".
+#[derive(Debug, Parser)]
+#[command(name = "isojam", version, about)]
+struct Cli {
+    /// Print the command's summary as one JSON object on stdout.
+    #[arg(long, global = true)]
+    json: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Theory: continuum α (Eq. 4, Appendix B) and the Hébraud–Lequeux model (Eq. 6).
+    Theory(cli::theory::TheoryArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Theory(args) => cli::theory::run(args, cli.json),
+    };
+    if let Err(err) = result {
+        eprintln!("error: {err:#}");
+        std::process::exit(2);
+    }
+}

@@ -1,0 +1,1 @@
+//! minimise layer.
