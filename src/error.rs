@@ -22,6 +22,15 @@ pub enum IsojamError {
     /// A relaxation or solver that did not reach its criterion.
     #[error("{what} did not converge: {detail}")]
     NotConverged { what: String, detail: String },
+    /// A relaxation that ended without meeting its criterion.
+    #[error("{method} relaxation failed ({reason}) after {iterations} iterations: max|F| = {max_force:e}, threshold {threshold:e}")]
+    NotRelaxed {
+        method: &'static str,
+        reason: &'static str,
+        iterations: usize,
+        max_force: f64,
+        threshold: f64,
+    },
     /// I/O failure.
     #[error("I/O error on {path}: {source}")]
     Io {

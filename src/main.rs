@@ -17,6 +17,10 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Generate a jammed packing (writes disks.csv and packing.json).
+    Pack(cli::pack::PackArgs),
+    /// Write the contact table of a packing.
+    Contacts(cli::contacts::ContactsArgs),
     /// Theory: continuum α (Eq. 4, Appendix B) and the Hébraud–Lequeux model (Eq. 6).
     Theory(cli::theory::TheoryArgs),
 }
@@ -24,6 +28,8 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Pack(args) => cli::pack::run(args, cli.json),
+        Command::Contacts(args) => cli::contacts::run(args, cli.json),
         Command::Theory(args) => cli::theory::run(args, cli.json),
     };
     if let Err(err) = result {

@@ -1,3 +1,7 @@
 //! The command-line front end: only this layer prints, times and plots.
 
+pub mod args;
+pub mod contacts;
+pub mod pack;
+pub mod progress;
 pub mod theory;

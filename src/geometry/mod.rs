@@ -1,1 +1,9 @@
-//! geometry layer.
+//! Geometry: disks, the circular arena and the neighbour search.
+
+pub mod arena;
+pub mod disks;
+pub mod neighbours;
+
+pub use arena::{Arena, WallCurvature};
+pub use disks::{Disks, Vec2};
+pub use neighbours::{brute_force_pairs, VerletList};

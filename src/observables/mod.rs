@@ -1,1 +1,7 @@
-//! observables layer.
+//! Observables: pure functions of a state (contacts, stresses, network statistics).
+
+pub mod network;
+pub mod stress;
+
+pub use network::{conserved_contacts, NetworkStats};
+pub use stress::{per_disk_stress, pressure, wall_pressure, WallTerm};

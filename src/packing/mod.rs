@@ -1,1 +1,13 @@
-//! packing layer.
+//! Packings: seeded initial states, the jamming-point search, the two generation protocols
+//! (quench and thermal annealing), rattlers and the Δφ estimators.
+
+pub mod anneal;
+pub mod dphi;
+pub mod generate;
+pub mod initial;
+pub mod jamming;
+pub mod rattlers;
+
+pub use generate::{generate, Packing, PackingMeta, PackingSpec, Protocol, Target};
+pub use jamming::{find_jamming_point, packing_fraction, set_packing_fraction, JammingSearch};
+pub use rattlers::rattlers;

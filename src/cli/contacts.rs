@@ -1,0 +1,51 @@
+//! `isojam contacts`: the contact table of a packing.
+
+use clap::Args;
+use isojam::contact::ForceField;
+use isojam::geometry::VerletList;
+use std::path::PathBuf;
+
+/// Write one row per contact (header i,j,nx,ny,overlap,force; j = -1 for the wall).
+#[derive(Debug, Args)]
+pub struct ContactsArgs {
+    /// Packing folder (disks.csv + packing.json).
+    #[arg(long)]
+    pub packing: PathBuf,
+    /// Output CSV file.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `isojam contacts`.
+pub fn run(a: &ContactsArgs, json: bool) -> anyhow::Result<()> {
+    let p = isojam::io::read_packing(&a.packing)?;
+    let field = ForceField {
+        law: p.meta.law,
+        arena: p.arena,
+    };
+    let mut nl = VerletList::new(0.0);
+    nl.build(&p.disks);
+    let contacts = field.contacts(&p.disks, &nl.pairs);
+    isojam::io::write_atomic(&a.out, isojam::io::contacts_csv(&contacts).as_bytes())?;
+    let n_wall = contacts.iter().filter(|c| c.j == isojam::contact::WALL).count();
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "n_contacts": contacts.len() - n_wall,
+                "n_wall_contacts": n_wall,
+                "law": p.meta.law.name(),
+                "wall": p.meta.wall.name(),
+                "out": a.out.display().to_string(),
+            })
+        );
+    } else {
+        println!(
+            "{} disk-disk and {} wall contacts -> {}",
+            contacts.len() - n_wall,
+            n_wall,
+            a.out.display()
+        );
+    }
+    Ok(())
+}

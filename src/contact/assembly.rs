@@ -1,0 +1,176 @@
+//! Sums a contact law over neighbour pairs and the wall: forces, energy, virial.
+//!
+//! Conventions: the normal `n` of a disk–disk contact (i, j) points from i to j, and the force
+//! on j is `+F n` (on i, `−F n`). For a wall contact `j = `[`WALL`], `n = x_i/|x_i|` points
+//! outwards and the force on the disk is `−F n`.
+
+use super::law::{ContactLaw, Harmonic, Hertz, Law};
+use crate::geometry::{Arena, Disks, Vec2};
+
+/// The `j` of a disk–wall contact.
+pub const WALL: i64 = -1;
+
+/// One contact of the current state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// First disk.
+    pub i: usize,
+    /// Second disk, or [`WALL`].
+    pub j: i64,
+    /// Unit normal from i to j (outwards for the wall).
+    pub normal: Vec2,
+    /// Overlap δ > 0.
+    pub overlap: f64,
+    /// Force magnitude `F(δ)`.
+    pub force: f64,
+}
+
+/// Totals of one force evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ForceSummary {
+    /// Elastic energy `Σ U(δ)` (disk–disk and wall).
+    pub energy: f64,
+    /// Number of disk–disk contacts.
+    pub n_contacts: usize,
+    /// Number of disk–wall contacts.
+    pub n_wall: usize,
+    /// `Σ F` over disk–disk contacts.
+    pub sum_contact_force: f64,
+    /// `Σ F` over wall contacts.
+    pub sum_wall_force: f64,
+    /// Pair virial `Σ_{disk pairs} r_ij · f_ij` (enters the pressure).
+    pub pair_virial: f64,
+}
+
+impl ForceSummary {
+    /// Mean contact force: over disk–disk contacts, or over wall contacts when there are none,
+    /// or zero for a contact-free state. The scale of relative force tolerances.
+    pub fn mean_contact_force(&self) -> f64 {
+        if self.n_contacts > 0 {
+            self.sum_contact_force / self.n_contacts as f64
+        } else if self.n_wall > 0 {
+            self.sum_wall_force / self.n_wall as f64
+        } else {
+            0.0
+        }
+    }
+}
+
+/// A contact law in a circular arena.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceField {
+    /// The contact law (disk–disk and disk–wall).
+    pub law: Law,
+    /// The arena.
+    pub arena: Arena,
+}
+
+impl ForceField {
+    /// Overwrites `forces` with the contact and wall forces of the current positions, using the
+    /// candidate `pairs` (every touching pair must be among them).
+    pub fn compute(&self, disks: &Disks, pairs: &[(u32, u32)], forces: &mut [Vec2]) -> ForceSummary {
+        match self.law {
+            Law::Hertz => self.compute_with(&Hertz, disks, pairs, forces),
+            Law::Harmonic => self.compute_with(&Harmonic, disks, pairs, forces),
+        }
+    }
+
+    fn compute_with<L: ContactLaw>(
+        &self,
+        law: &L,
+        disks: &Disks,
+        pairs: &[(u32, u32)],
+        forces: &mut [Vec2],
+    ) -> ForceSummary {
+        let mut s = ForceSummary::default();
+        forces.iter_mut().for_each(|f| *f = Vec2::zeros());
+        let (pos, rad) = (&disks.pos, &disks.radius);
+        for &(i, j) in pairs {
+            let (i, j) = (i as usize, j as usize);
+            let d = pos[j] - pos[i];
+            let sum_r = rad[i] + rad[j];
+            let dist2 = d.norm_squared();
+            if dist2 >= sum_r * sum_r {
+                continue;
+            }
+            let dist = dist2.sqrt();
+            let delta = sum_r - dist;
+            let reff = rad[i] * rad[j] / sum_r;
+            let f = law.force(delta, reff);
+            let fv = d * (f / dist);
+            forces[j] += fv;
+            forces[i] -= fv;
+            s.energy += law.energy(delta, reff);
+            s.n_contacts += 1;
+            s.sum_contact_force += f;
+            s.pair_virial += f * dist;
+        }
+        for (i, f_i) in forces.iter_mut().enumerate() {
+            if let Some((delta, n)) = self.arena.wall_overlap(pos[i], rad[i]) {
+                let reff = self.arena.wall_reff(rad[i]);
+                let f = law.force(delta, reff);
+                *f_i -= n * f;
+                s.energy += law.energy(delta, reff);
+                s.n_wall += 1;
+                s.sum_wall_force += f;
+            }
+        }
+        s
+    }
+
+    /// Total elastic energy of the current positions (brute force over `pairs`).
+    pub fn energy(&self, disks: &Disks, pairs: &[(u32, u32)]) -> f64 {
+        self.contacts(disks, pairs)
+            .iter()
+            .map(|c| {
+                let reff = self.contact_reff(disks, c);
+                self.law.energy(c.overlap, reff)
+            })
+            .sum()
+    }
+
+    /// `R_eff` of a contact: `r_i r_j/(r_i + r_j)`, or the wall convention.
+    pub fn contact_reff(&self, disks: &Disks, c: &Contact) -> f64 {
+        if c.j == WALL {
+            self.arena.wall_reff(disks.radius[c.i])
+        } else {
+            let (a, b) = (disks.radius[c.i], disks.radius[c.j as usize]);
+            a * b / (a + b)
+        }
+    }
+
+    /// Every contact of the current state: disk–disk pairs in `pairs` order, then the wall
+    /// contacts in disk order.
+    pub fn contacts(&self, disks: &Disks, pairs: &[(u32, u32)]) -> Vec<Contact> {
+        let mut out = Vec::new();
+        for &(i, j) in pairs {
+            let (i, j) = (i as usize, j as usize);
+            let d = disks.pos[j] - disks.pos[i];
+            let sum_r = disks.radius[i] + disks.radius[j];
+            let dist = d.norm();
+            if dist < sum_r {
+                let delta = sum_r - dist;
+                let reff = disks.radius[i] * disks.radius[j] / sum_r;
+                out.push(Contact {
+                    i,
+                    j: j as i64,
+                    normal: d / dist,
+                    overlap: delta,
+                    force: self.law.force(delta, reff),
+                });
+            }
+        }
+        for i in 0..disks.len() {
+            if let Some((delta, n)) = self.arena.wall_overlap(disks.pos[i], disks.radius[i]) {
+                out.push(Contact {
+                    i,
+                    j: WALL,
+                    normal: n,
+                    overlap: delta,
+                    force: self.law.force(delta, self.arena.wall_reff(disks.radius[i])),
+                });
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,160 @@
+//! Neighbour search in O(N): a cell grid builds a Verlet pair list with a skin.
+//!
+//! A pair (i, j), i < j, is listed when `|x_i − x_j| < r_i + r_j + skin`. The list stays valid
+//! (contains every touching pair) while no disk has moved more than `skin/2` since the build, so
+//! [`VerletList::ensure`] rebuilds only then. Cells have side ≥ `2 r_max + skin`, so both radii
+//! are handled by one grid. Pair order is deterministic (cells in row-major order).
+
+use super::{Disks, Vec2};
+
+/// Verlet neighbour list built on a uniform cell grid.
+#[derive(Debug, Clone)]
+pub struct VerletList {
+    /// Candidate pairs `(i, j)` with `i < j`.
+    pub pairs: Vec<(u32, u32)>,
+    skin: f64,
+    reference: Vec<Vec2>,
+    builds: usize,
+    // scratch buffers of the cell grid, kept to avoid reallocation
+    cell_of: Vec<u32>,
+    cell_start: Vec<u32>,
+    sorted: Vec<u32>,
+}
+
+impl VerletList {
+    /// A list with the given skin (units of D); built on first [`VerletList::ensure`].
+    pub fn new(skin: f64) -> Self {
+        VerletList {
+            pairs: Vec::new(),
+            skin,
+            reference: Vec::new(),
+            builds: 0,
+            cell_of: Vec::new(),
+            cell_start: Vec::new(),
+            sorted: Vec::new(),
+        }
+    }
+
+    /// Default skin of 0.3 D: rebuilds are rare in a relaxation, lists stay short.
+    pub fn with_default_skin() -> Self {
+        Self::new(0.3)
+    }
+
+    /// Number of builds so far.
+    pub fn builds(&self) -> usize {
+        self.builds
+    }
+
+    /// Rebuilds the list if any disk moved more than `skin/2` since the last build (or the disk
+    /// count changed). Returns true when it rebuilt.
+    pub fn ensure(&mut self, disks: &Disks) -> bool {
+        if self.reference.len() == disks.len() {
+            let lim2 = 0.25 * self.skin * self.skin;
+            let moved = disks
+                .pos
+                .iter()
+                .zip(&self.reference)
+                .any(|(p, q)| (p - q).norm_squared() > lim2);
+            if !moved {
+                return false;
+            }
+        }
+        self.build(disks);
+        true
+    }
+
+    /// Forces a rebuild from the current positions.
+    pub fn build(&mut self, disks: &Disks) {
+        self.builds += 1;
+        self.reference.clear();
+        self.reference.extend_from_slice(&disks.pos);
+        self.pairs.clear();
+        let n = disks.len();
+        if n < 2 {
+            return;
+        }
+        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for p in &disks.pos {
+            xmin = xmin.min(p.x);
+            xmax = xmax.max(p.x);
+            ymin = ymin.min(p.y);
+            ymax = ymax.max(p.y);
+        }
+        let rmax = disks.max_radius();
+        let cell = 2.0 * rmax + self.skin;
+        let nx = (((xmax - xmin) / cell).floor() as usize + 1).max(1);
+        let ny = (((ymax - ymin) / cell).floor() as usize + 1).max(1);
+        // counting sort of disks into cells
+        self.cell_of.clear();
+        self.cell_start.clear();
+        self.cell_start.resize(nx * ny + 1, 0);
+        for p in &disks.pos {
+            let cx = (((p.x - xmin) / cell) as usize).min(nx - 1);
+            let cy = (((p.y - ymin) / cell) as usize).min(ny - 1);
+            let c = (cy * nx + cx) as u32;
+            self.cell_of.push(c);
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.sorted.clear();
+        self.sorted.resize(n, 0);
+        let mut fill = self.cell_start.clone();
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            self.sorted[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
+        let skin = self.skin;
+        let near = |i: usize, j: usize| {
+            let cut = disks.radius[i] + disks.radius[j] + skin;
+            (disks.pos[i] - disks.pos[j]).norm_squared() < cut * cut
+        };
+        // half stencil: same cell, then E, NW, N, NE
+        const STENCIL: [(isize, isize); 4] = [(1, 0), (-1, 1), (0, 1), (1, 1)];
+        for cy in 0..ny {
+            for cx in 0..nx {
+                let c = cy * nx + cx;
+                let here = &self.sorted[self.cell_start[c] as usize..self.cell_start[c + 1] as usize];
+                for (a, &i) in here.iter().enumerate() {
+                    for &j in &here[a + 1..] {
+                        if near(i as usize, j as usize) {
+                            self.pairs.push((i.min(j), i.max(j)));
+                        }
+                    }
+                }
+                for (dx, dy) in STENCIL {
+                    let (ox, oy) = (cx as isize + dx, cy as isize + dy);
+                    if ox < 0 || oy < 0 || ox >= nx as isize || oy >= ny as isize {
+                        continue;
+                    }
+                    let o = oy as usize * nx + ox as usize;
+                    let there =
+                        &self.sorted[self.cell_start[o] as usize..self.cell_start[o + 1] as usize];
+                    for &i in here {
+                        for &j in there {
+                            if near(i as usize, j as usize) {
+                                self.pairs.push((i.min(j), i.max(j)));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// All pairs `(i, j)`, `i < j`, closer than `r_i + r_j + skin`, by the O(N²) double loop.
+/// The reference the cell grid is tested against.
+pub fn brute_force_pairs(disks: &Disks, skin: f64) -> Vec<(u32, u32)> {
+    let mut out = Vec::new();
+    for i in 0..disks.len() {
+        for j in i + 1..disks.len() {
+            let cut = disks.radius[i] + disks.radius[j] + skin;
+            if (disks.pos[i] - disks.pos[j]).norm_squared() < cut * cut {
+                out.push((i as u32, j as u32));
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,118 @@
+//! Damped molecular dynamics: velocity Verlet with a viscous drag `−γ v` (LAMMPS
+//! `fix nve` + `fix viscous γ`, the drag evaluated with the half-step velocity as LAMMPS does),
+//! stopped by the same criteria as FIRE on the conservative plus external force (not the drag).
+
+use super::convergence::{Criteria, Monitor, Observer, Relaxation};
+use super::system::{Evaluation, ExternalForce, System};
+use crate::geometry::Vec2;
+use crate::{IsojamError, Result};
+use rand::Rng;
+use rand_distr::StandardNormal;
+use serde::Serialize;
+
+/// Damped-dynamics parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DampedParams {
+    /// Time step (units of `sqrt(m/k)`); 0.1, well inside the stability limit `2/ω_max`
+    /// of weakly compressed Hertz contacts.
+    pub dt: f64,
+    /// Drag coefficient γ (force per velocity); 0.2 is near critical damping `2 m ω` of a
+    /// typical contact at Δφ ≈ 0.01–0.03.
+    pub gamma: f64,
+}
+
+impl Default for DampedParams {
+    fn default() -> Self {
+        DampedParams {
+            dt: 0.1,
+            gamma: 0.2,
+        }
+    }
+}
+
+impl DampedParams {
+    /// Checks ranges.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(IsojamError::invalid("dt", self.dt, "finite and > 0"));
+        }
+        if !(self.gamma.is_finite() && self.gamma >= 0.0) {
+            return Err(IsojamError::invalid("gamma", self.gamma, "finite and >= 0"));
+        }
+        Ok(())
+    }
+}
+
+/// Thermal noise of a Langevin step: temperature and the random source.
+pub(crate) struct Noise<'a, R: Rng> {
+    pub temperature: f64,
+    pub rng: &'a mut R,
+}
+
+/// One velocity-Verlet step with drag (and optional Langevin noise of variance
+/// `2 γ T / dt` per component). `sys.forces` must hold the forces of the current positions;
+/// returns the evaluation at the new positions.
+pub(crate) fn verlet_step<R: Rng>(
+    sys: &mut System,
+    external: &mut dyn ExternalForce,
+    v: &mut [Vec2],
+    p: &DampedParams,
+    noise: Option<Noise<'_, R>>,
+) -> Evaluation {
+    let dt = p.dt;
+    for i in 0..v.len() {
+        v[i] += sys.forces[i] * (0.5 * dt / sys.disks.mass[i]);
+        sys.disks.pos[i] += v[i] * dt;
+    }
+    let e = sys.evaluate(external);
+    let mut noise = noise.map(|n| ((2.0 * p.gamma * n.temperature / dt).sqrt(), n.rng));
+    for i in 0..v.len() {
+        let mut f = sys.forces[i] - v[i] * p.gamma;
+        if let Some((amp, rng)) = noise.as_mut() {
+            let xi = Vec2::new(rng.sample(StandardNormal), rng.sample(StandardNormal));
+            f += xi * *amp;
+        }
+        v[i] += f * (0.5 * dt / sys.disks.mass[i]);
+    }
+    e
+}
+
+/// A validated damped-dynamics relaxer.
+#[derive(Debug, Clone, Copy)]
+pub struct DampedDynamics {
+    params: DampedParams,
+    criteria: Criteria,
+}
+
+impl DampedDynamics {
+    /// Builds the relaxer, validating parameters and criteria.
+    pub fn new(params: DampedParams, criteria: Criteria) -> Result<Self> {
+        params.validate()?;
+        criteria.validate()?;
+        Ok(DampedDynamics { params, criteria })
+    }
+
+    /// Relaxes `sys` from rest under `external` forces.
+    pub fn relax(
+        &self,
+        sys: &mut System,
+        external: &mut dyn ExternalForce,
+        observer: &mut dyn Observer,
+    ) -> Relaxation {
+        let n = sys.disks.len();
+        let mut v = vec![Vec2::zeros(); n];
+        let mut e = sys.evaluate(external);
+        let mut monitor = Monitor::new(self.criteria, n, &e);
+        if let Some(t) = monitor.check(0, &e) {
+            return monitor.finish("damped", t, 0, &e);
+        }
+        for iter in 1.. {
+            e = verlet_step::<rand_chacha::ChaCha8Rng>(sys, external, &mut v, &self.params, None);
+            observer.observe(iter, &e, self.params.dt);
+            if let Some(t) = monitor.check(iter, &e) {
+                return monitor.finish("damped", t, iter, &e);
+            }
+        }
+        unreachable!("the iteration limit ends the loop")
+    }
+}

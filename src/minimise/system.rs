@@ -1,0 +1,83 @@
+//! The system the integrators move: disks in a force field, their neighbour list, the force
+//! buffer, and a hook for external per-disk forces.
+
+use crate::contact::{ForceField, ForceSummary};
+use crate::geometry::{Disks, Vec2, VerletList};
+
+/// External per-disk forces evaluated from the current positions at every step (the ring
+/// forcing of Eq. A1 is one). May keep state (e.g. frozen membership).
+pub trait ExternalForce {
+    /// Adds the external forces at positions `pos` to `forces`.
+    fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]);
+}
+
+/// No external force.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoExternal;
+
+impl ExternalForce for NoExternal {
+    fn add_forces(&mut self, _pos: &[Vec2], _forces: &mut [Vec2]) {}
+}
+
+/// The result of one force evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Evaluation {
+    /// Contact totals (energy, contact counts, virial).
+    pub summary: ForceSummary,
+    /// `max_i |F_i|` of the total force (contacts, wall, external).
+    pub max_force: f64,
+    /// `sqrt(Σ|F_i|²/N)`.
+    pub rms_force: f64,
+}
+
+/// Disks in a force field with their neighbour list and force buffer.
+#[derive(Debug, Clone)]
+pub struct System {
+    /// Contact law and arena.
+    pub field: ForceField,
+    /// The disks (moved in place by the integrators).
+    pub disks: Disks,
+    /// Verlet list, rebuilt on demand.
+    pub neighbours: VerletList,
+    /// Total forces of the last evaluation.
+    pub forces: Vec<Vec2>,
+}
+
+impl System {
+    /// A system with the default neighbour skin.
+    pub fn new(field: ForceField, disks: Disks) -> Self {
+        let n = disks.len();
+        System {
+            field,
+            disks,
+            neighbours: VerletList::with_default_skin(),
+            forces: vec![Vec2::zeros(); n],
+        }
+    }
+
+    /// Evaluates contact, wall and external forces at the current positions.
+    pub fn evaluate(&mut self, external: &mut dyn ExternalForce) -> Evaluation {
+        self.neighbours.ensure(&self.disks);
+        let summary = self
+            .field
+            .compute(&self.disks, &self.neighbours.pairs, &mut self.forces);
+        external.add_forces(&self.disks.pos, &mut self.forces);
+        let (mut max2, mut sum2) = (0.0f64, 0.0);
+        for f in &self.forces {
+            let f2 = f.norm_squared();
+            max2 = max2.max(f2);
+            sum2 += f2;
+        }
+        Evaluation {
+            summary,
+            max_force: max2.sqrt(),
+            rms_force: (sum2 / self.forces.len().max(1) as f64).sqrt(),
+        }
+    }
+
+    /// Contacts of the current state (rebuilding the neighbour list if needed).
+    pub fn contacts(&mut self) -> Vec<crate::contact::Contact> {
+        self.neighbours.ensure(&self.disks);
+        self.field.contacts(&self.disks, &self.neighbours.pairs)
+    }
+}

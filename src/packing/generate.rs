@@ -1,0 +1,289 @@
+//! Generation of a jammed packing at a requested distance above its own jamming point, or at a
+//! requested pressure, by one of two protocols.
+
+use super::anneal::{anneal, AnnealParams};
+use super::dphi;
+use super::initial::random_state;
+use super::jamming::{find_jamming_point, packing_fraction, set_packing_fraction, JammingSearch};
+use crate::contact::{ForceField, Law};
+use crate::geometry::{Arena, Disks, WallCurvature};
+use crate::minimise::{Criteria, Fire, FireParams, NoExternal, Observer, Relaxation, System, Tolerance};
+use crate::observables::{pressure, NetworkStats};
+use crate::{IsojamError, Result};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// What the packing is compressed to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Target {
+    /// `φ = φ_J + Δφ`, `0 < Δφ < 0.5`.
+    Dphi(f64),
+    /// Pressure `P > 0` (units of k), reached within relative 1e-3.
+    Pressure(f64),
+}
+
+/// Generation protocol.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Protocol {
+    /// Random start, FIRE, bisection to φ_J, affine compression to the target, FIRE.
+    #[default]
+    Quench,
+    /// The quench followed by thermal-annealing cycles (Appendix A), see [`super::anneal`].
+    Anneal,
+}
+
+impl Protocol {
+    /// Name in outputs and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Protocol::Quench => "quench",
+            Protocol::Anneal => "anneal",
+        }
+    }
+
+    /// Parses `quench` or `anneal`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "quench" => Ok(Protocol::Quench),
+            "anneal" => Ok(Protocol::Anneal),
+            _ => Err(IsojamError::invalid("protocol", s, "quench or anneal")),
+        }
+    }
+}
+
+/// Everything that defines a packing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PackingSpec {
+    /// Number of disks, ≥ 2.
+    pub n: usize,
+    /// Contact law.
+    pub law: Law,
+    /// Wall `R_eff` convention.
+    pub wall: WallCurvature,
+    /// Target Δφ or pressure.
+    pub target: Target,
+    /// Seed of the initial state and of the annealing noise.
+    pub seed: u64,
+    /// Generation protocol.
+    pub protocol: Protocol,
+    /// Force tolerance of the final relaxation.
+    pub ftol: Tolerance,
+    /// FIRE parameters.
+    pub fire: FireParams,
+    /// Jamming-point search.
+    pub search: JammingSearch,
+    /// Annealing (used by [`Protocol::Anneal`]).
+    pub anneal: AnnealParams,
+}
+
+impl PackingSpec {
+    /// Defaults for `n` disks at `target`.
+    pub fn new(n: usize, target: Target) -> Self {
+        PackingSpec {
+            n,
+            law: Law::Hertz,
+            wall: WallCurvature::default(),
+            target,
+            seed: 1,
+            protocol: Protocol::Quench,
+            ftol: Tolerance::default(),
+            fire: FireParams::default(),
+            search: JammingSearch::default(),
+            anneal: AnnealParams::default(),
+        }
+    }
+
+    /// Checks every user-facing range.
+    pub fn validate(&self) -> Result<()> {
+        if self.n < 2 {
+            return Err(IsojamError::invalid("n", self.n, "an integer >= 2"));
+        }
+        match self.target {
+            Target::Dphi(d) if !(d > 0.0 && d < 0.5) => {
+                return Err(IsojamError::invalid("dphi", d, "0 < dphi < 0.5"))
+            }
+            Target::Pressure(p) if !(p > 0.0 && p.is_finite()) => {
+                return Err(IsojamError::invalid("pressure", p, "finite and > 0"))
+            }
+            _ => {}
+        }
+        self.fire.validate()?;
+        if self.protocol == Protocol::Anneal {
+            self.anneal.validate()?;
+        }
+        Ok(())
+    }
+}
+
+/// The record of a generated (or loaded) packing: the `packing.json` of the CLI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PackingMeta {
+    pub n: usize,
+    pub law: Law,
+    /// Stiffness k (always 1: internal units).
+    pub stiffness: f64,
+    /// Wall `R_eff` convention.
+    pub wall: WallCurvature,
+    pub protocol: Protocol,
+    pub seed: u64,
+    pub arena_radius: f64,
+    pub r_out: f64,
+    pub phi: f64,
+    pub phi_j: f64,
+    /// Measured `φ − φ_J`.
+    pub dphi: f64,
+    /// `(P/0.27)^{2/3}` (Hertz only).
+    pub dphi_from_pressure: Option<f64>,
+    /// `((Z_nr − 4)/3.3)²`.
+    pub dphi_from_z: Option<f64>,
+    /// Disk–disk virial pressure over the arena area.
+    pub pressure: f64,
+    /// Elastic energy.
+    pub energy: f64,
+    pub z: f64,
+    pub z_nonrattler: f64,
+    pub n_rattlers: usize,
+    pub n_contacts: usize,
+    pub n_wall_contacts: usize,
+    /// How Z counts contacts.
+    pub z_convention: String,
+    pub max_force: f64,
+    pub mean_contact_force: f64,
+    /// Final force threshold.
+    pub force_threshold: f64,
+    /// FIRE iterations over the whole generation.
+    pub iterations: usize,
+    /// Jamming-search probes.
+    pub jamming_probes: usize,
+    /// Wall-clock seconds of the generation (filled by the caller that timed it).
+    pub seconds: f64,
+    /// isojam version.
+    pub version: String,
+}
+
+/// A relaxed packing with its record.
+#[derive(Debug, Clone)]
+pub struct Packing {
+    pub disks: Disks,
+    pub arena: Arena,
+    pub meta: PackingMeta,
+}
+
+/// Z convention written into every record.
+pub const Z_CONVENTION: &str =
+    "Z = (2 N_disk_disk + N_wall)/N; a wall contact counts once; rattlers: < 3 contacts, removed iteratively";
+
+/// Generates a packing from `spec`.
+pub fn generate(spec: &PackingSpec, observer: &mut dyn Observer) -> Result<Packing> {
+    spec.validate()?;
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let (disks, arena) = random_state(spec.n, spec.search.phi_start, spec.wall, &mut rng)?;
+    let mut sys = System::new(ForceField { law: spec.law, arena }, disks);
+    let mut jp = find_jamming_point(&mut sys, spec.fire, &spec.search, observer)?;
+    let dphi_scale = match spec.target {
+        Target::Dphi(d) => d,
+        Target::Pressure(_) => 0.01,
+    };
+    if spec.protocol == Protocol::Anneal {
+        jp = anneal(&mut sys, jp, dphi_scale, &spec.anneal, spec.fire, &spec.search, &mut rng, observer)?;
+    }
+    let fire = Fire::new(
+        spec.fire,
+        Criteria {
+            tolerance: spec.ftol,
+            max_iterations: spec.search.max_iterations,
+            ..Criteria::default()
+        },
+    )?;
+    let mut iterations = jp.iterations;
+    let mut relax_at = |sys: &mut System, phi: f64| -> Result<Relaxation> {
+        set_packing_fraction(sys, phi)?;
+        let r = fire.relax(sys, &mut NoExternal, observer).into_result()?;
+        iterations += r.iterations;
+        Ok(r)
+    };
+    let relaxation = match spec.target {
+        Target::Dphi(d) => relax_at(&mut sys, jp.phi_j + d)?,
+        Target::Pressure(p_target) => {
+            let measure = |sys: &mut System| {
+                let c = sys.contacts();
+                pressure(&sys.disks, &c, &sys.field.arena)
+            };
+            let (mut d0, mut r) = (dphi_scale, relax_at(&mut sys, jp.phi_j + dphi_scale)?);
+            let mut p0 = measure(&mut sys);
+            // secant iteration on ln P(ln Δφ); the law's exponent only seeds the first step
+            let mut slope = spec.law.force_exponent();
+            let mut done = false;
+            for _ in 0..30 {
+                if (p0 / p_target - 1.0).abs() < 1e-3 {
+                    done = true;
+                    break;
+                }
+                let d1 = (d0 * (p_target / p0).powf(1.0 / slope)).clamp(1e-7, 0.45);
+                r = relax_at(&mut sys, jp.phi_j + d1)?;
+                let p1 = measure(&mut sys);
+                if p1 > 0.0 && p0 > 0.0 && (d1 / d0).ln().abs() > 1e-12 {
+                    slope = ((p1 / p0).ln() / (d1 / d0).ln()).clamp(0.3, 5.0);
+                }
+                d0 = d1;
+                p0 = p1;
+            }
+            if !done {
+                return Err(IsojamError::NotConverged {
+                    what: "pressure target".into(),
+                    detail: format!("reached P = {p0:e} for target {p_target:e}"),
+                });
+            }
+            r
+        }
+    };
+    let contacts = sys.contacts();
+    let stats = NetworkStats::of(sys.disks.len(), &contacts);
+    if relaxation.energy / (sys.disks.len() as f64) < spec.search.energy_floor {
+        return Err(IsojamError::NotConverged {
+            what: "packing".into(),
+            detail: "the final state is unjammed (energy per disk below the floor)".into(),
+        });
+    }
+    let p = pressure(&sys.disks, &contacts, &sys.field.arena);
+    let phi = packing_fraction(&sys);
+    let arena = sys.field.arena;
+    let meta = PackingMeta {
+        n: spec.n,
+        law: spec.law,
+        stiffness: crate::units::STIFFNESS,
+        wall: spec.wall,
+        protocol: spec.protocol,
+        seed: spec.seed,
+        arena_radius: arena.radius,
+        r_out: arena.r_out(),
+        phi,
+        phi_j: jp.phi_j,
+        dphi: phi - jp.phi_j,
+        dphi_from_pressure: dphi::from_pressure(spec.law, p),
+        dphi_from_z: dphi::from_contacts(stats.z_nonrattler),
+        pressure: p,
+        energy: relaxation.energy,
+        z: stats.z,
+        z_nonrattler: stats.z_nonrattler,
+        n_rattlers: stats.n_rattlers,
+        n_contacts: stats.n_contacts,
+        n_wall_contacts: stats.n_wall,
+        z_convention: Z_CONVENTION.into(),
+        max_force: relaxation.max_force,
+        mean_contact_force: relaxation.mean_contact_force,
+        force_threshold: relaxation.threshold,
+        iterations,
+        jamming_probes: jp.probes,
+        seconds: 0.0,
+        version: crate::VERSION.into(),
+    };
+    Ok(Packing {
+        disks: sys.disks,
+        arena,
+        meta,
+    })
+}

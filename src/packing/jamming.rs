@@ -1,0 +1,131 @@
+//! The jamming point of one packing, by compression/decompression bisection
+//! (O'Hern et al., PRE 68, 011306 (2003); Gao, Blawzdziewicz & O'Hern, PRE 74, 061304 (2006)).
+//!
+//! The area fraction is changed by an affine rescaling of positions and arena about the
+//! centre, radii fixed (so the mean diameter stays exactly 1). At each probe φ the state is
+//! relaxed by FIRE; it is *jammed* if it converges with an energy per disk above the floor,
+//! *unjammed* if the energy per disk falls below it. Starting from `phi_start`, φ moves by
+//! `step` until the two kinds bracket φ_J, then the bracket is halved until it is narrower
+//! than `resolution`; each probe starts from the previous probe's state.
+
+use crate::minimise::{Criteria, Fire, FireParams, NoExternal, Observer, System, Termination, Tolerance};
+use crate::{IsojamError, Result};
+use serde::Serialize;
+
+/// Settings of the jamming-point search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct JammingSearch {
+    /// First probe; 0.80 lies below φ_J ≈ 0.82–0.84 of bidisperse disks in an arena.
+    pub phi_start: f64,
+    /// Initial step in φ.
+    pub step: f64,
+    /// Width of the final bracket; 1e-5 keeps φ_J well inside 1 % of the smallest Δφ (3e-3)
+    /// the scenes use.
+    pub resolution: f64,
+    /// Energy per disk below which a state is unjammed (O'Hern et al. use 1e-16).
+    pub energy_floor: f64,
+    /// Force tolerance of a probe, relative to the mean contact force.
+    pub probe_tolerance: f64,
+    /// Iteration limit of a probe.
+    pub max_iterations: usize,
+}
+
+impl Default for JammingSearch {
+    fn default() -> Self {
+        JammingSearch {
+            phi_start: 0.80,
+            step: 0.01,
+            resolution: 1e-5,
+            energy_floor: 1e-16,
+            probe_tolerance: 1e-6,
+            max_iterations: 2_000_000,
+        }
+    }
+}
+
+/// The result of a jamming-point search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct JammingPoint {
+    /// Midpoint of the final bracket.
+    pub phi_j: f64,
+    /// Lowest jammed probe.
+    pub phi_jammed: f64,
+    /// Highest unjammed probe.
+    pub phi_unjammed: f64,
+    /// Number of probes.
+    pub probes: usize,
+    /// FIRE iterations over all probes.
+    pub iterations: usize,
+}
+
+/// `φ = Σ π r²/(π r_a²)`.
+pub fn packing_fraction(sys: &System) -> f64 {
+    sys.disks.total_area() / sys.field.arena.area()
+}
+
+/// Rescales positions and arena about the centre so that the area fraction is `phi`.
+pub fn set_packing_fraction(sys: &mut System, phi: f64) -> Result<()> {
+    if !(phi > 0.0 && phi < 1.0) {
+        return Err(IsojamError::invalid("phi", phi, "in (0, 1)"));
+    }
+    let r_new = (sys.disks.total_area() / (std::f64::consts::PI * phi)).sqrt();
+    let scale = r_new / sys.field.arena.radius;
+    sys.disks.pos.iter_mut().for_each(|p| *p *= scale);
+    sys.field.arena.radius = r_new;
+    Ok(())
+}
+
+/// Finds φ_J of the state in `sys` (which is left at the last probe).
+pub fn find_jamming_point(
+    sys: &mut System,
+    fire: FireParams,
+    search: &JammingSearch,
+    observer: &mut dyn Observer,
+) -> Result<JammingPoint> {
+    let criteria = Criteria {
+        tolerance: Tolerance::Relative(search.probe_tolerance),
+        max_iterations: search.max_iterations,
+        energy_floor: Some(search.energy_floor),
+        ..Criteria::default()
+    };
+    let fire = Fire::new(fire, criteria)?;
+    let (mut lo, mut hi): (Option<f64>, Option<f64>) = (None, None);
+    let mut phi = search.phi_start;
+    let (mut probes, mut iterations) = (0, 0);
+    loop {
+        set_packing_fraction(sys, phi)?;
+        let r = fire.relax(sys, &mut NoExternal, observer);
+        probes += 1;
+        iterations += r.iterations;
+        match r.termination {
+            Termination::Converged if r.energy / sys.disks.len() as f64 >= search.energy_floor => {
+                hi = Some(phi)
+            }
+            Termination::Converged | Termination::EnergyFloor => lo = Some(phi),
+            _ => {
+                r.into_result()?;
+            }
+        }
+        phi = match (lo, hi) {
+            (Some(l), Some(h)) if h - l < search.resolution => {
+                return Ok(JammingPoint {
+                    phi_j: 0.5 * (l + h),
+                    phi_jammed: h,
+                    phi_unjammed: l,
+                    probes,
+                    iterations,
+                })
+            }
+            (Some(l), Some(h)) => 0.5 * (l + h),
+            (None, Some(h)) => h - search.step,
+            (Some(l), None) => l + search.step,
+            (None, None) => unreachable!("every probe sets a bound"),
+        };
+        if !(phi > 0.0 && phi < 1.0) {
+            return Err(IsojamError::NotConverged {
+                what: "jamming-point search".into(),
+                detail: format!("probe φ = {phi} left (0, 1)"),
+            });
+        }
+    }
+}
