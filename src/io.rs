@@ -80,7 +80,11 @@ pub fn read_disks_csv(path: &Path) -> Result<Disks> {
         headers
             .iter()
             .position(|h| h.trim() == name)
-            .ok_or_else(|| bad(format!("missing column `{name}` (header must be id,x,y,radius)")))
+            .ok_or_else(|| {
+                bad(format!(
+                    "missing column `{name}` (header must be id,x,y,radius)"
+                ))
+            })
     };
     let (ci, cx, cy, cr) = (col("id")?, col("x")?, col("y")?, col("radius")?);
     let mut rows: Vec<(usize, Vec2, f64)> = Vec::new();
@@ -89,7 +93,9 @@ pub fn read_disks_csv(path: &Path) -> Result<Disks> {
         let rec = rec.map_err(|e| bad(e.to_string()))?;
         let row = line + 2;
         let field = |c: usize, name: &str| -> Result<f64> {
-            let txt = rec.get(c).ok_or_else(|| bad(format!("row {row}: missing `{name}`")))?;
+            let txt = rec
+                .get(c)
+                .ok_or_else(|| bad(format!("row {row}: missing `{name}`")))?;
             let v: f64 = txt
                 .trim()
                 .parse()
@@ -100,9 +106,11 @@ pub fn read_disks_csv(path: &Path) -> Result<Disks> {
             Ok(v)
         };
         let id_txt = rec.get(ci).unwrap_or("").trim();
-        let id: usize = id_txt
-            .parse()
-            .map_err(|_| bad(format!("row {row}: `id` = {id_txt:?} is not a non-negative integer")))?;
+        let id: usize = id_txt.parse().map_err(|_| {
+            bad(format!(
+                "row {row}: `id` = {id_txt:?} is not a non-negative integer"
+            ))
+        })?;
         if !seen.insert(id) {
             return Err(bad(format!("row {row}: duplicate id {id}")));
         }
@@ -117,7 +125,10 @@ pub fn read_disks_csv(path: &Path) -> Result<Disks> {
         return Err(bad(format!("ids must be 0..{n}; id {missing} is missing")));
     }
     rows.sort_by_key(|r| r.0);
-    Disks::new(rows.iter().map(|r| r.1).collect(), rows.iter().map(|r| r.2).collect())
+    Disks::new(
+        rows.iter().map(|r| r.1).collect(),
+        rows.iter().map(|r| r.2).collect(),
+    )
 }
 
 /// Reads `DIR/disks.csv` and `DIR/packing.json`, checking that every disk lies inside the

@@ -27,7 +27,10 @@ pub fn run(a: &ContactsArgs, json: bool) -> anyhow::Result<()> {
     nl.build(&p.disks);
     let contacts = field.contacts(&p.disks, &nl.pairs);
     isojam::io::write_atomic(&a.out, isojam::io::contacts_csv(&contacts).as_bytes())?;
-    let n_wall = contacts.iter().filter(|c| c.j == isojam::contact::WALL).count();
+    let n_wall = contacts
+        .iter()
+        .filter(|c| c.j == isojam::contact::WALL)
+        .count();
     if json {
         println!(
             "{}",

@@ -5,7 +5,7 @@ use anyhow::Context;
 use clap::Args;
 use isojam::contact::Law;
 use isojam::geometry::WallCurvature;
-use isojam::minimise::Tolerance;
+use isojam::minimise::{FireParams, Tolerance};
 use isojam::packing::{generate, PackingSpec, Protocol, Target};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -41,6 +41,9 @@ pub struct PackArgs {
     /// Absolute force tolerance instead of --ftol.
     #[arg(long)]
     pub ftol_abs: Option<f64>,
+    /// FIRE initial time step (dt_max = 10 dt); default per law: 0.1 Hertz, 0.04 harmonic.
+    #[arg(long)]
+    pub dt: Option<f64>,
     /// Output folder.
     #[arg(long, default_value = "out/pack")]
     pub out: PathBuf,
@@ -53,11 +56,13 @@ pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
         (Some(d), None) => Target::Dphi(d),
         (None, None) => Target::Dphi(0.03),
     };
-    let mut spec = PackingSpec::new(a.n, target);
-    spec.law = a.law;
+    let mut spec = PackingSpec::new(a.n, a.law, target);
     spec.wall = a.wall;
     spec.protocol = a.protocol;
     spec.seed = a.seed;
+    if let Some(dt) = a.dt {
+        spec.fire = FireParams::with_dt(dt);
+    }
     spec.ftol = match a.ftol_abs {
         Some(f) => Tolerance::Absolute(f),
         None => Tolerance::Relative(a.ftol),

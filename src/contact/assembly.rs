@@ -68,7 +68,12 @@ pub struct ForceField {
 impl ForceField {
     /// Overwrites `forces` with the contact and wall forces of the current positions, using the
     /// candidate `pairs` (every touching pair must be among them).
-    pub fn compute(&self, disks: &Disks, pairs: &[(u32, u32)], forces: &mut [Vec2]) -> ForceSummary {
+    pub fn compute(
+        &self,
+        disks: &Disks,
+        pairs: &[(u32, u32)],
+        forces: &mut [Vec2],
+    ) -> ForceSummary {
         match self.law {
             Law::Hertz => self.compute_with(&Hertz, disks, pairs, forces),
             Law::Harmonic => self.compute_with(&Harmonic, disks, pairs, forces),

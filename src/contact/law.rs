@@ -148,6 +148,9 @@ mod tests {
     #[test]
     fn unknown_law_is_an_error_naming_law() {
         let e = Law::parse("lj").unwrap_err().to_string();
-        assert!(e.contains("`law`") && e.contains("hertz or harmonic"), "{e}");
+        assert!(
+            e.contains("`law`") && e.contains("hertz or harmonic"),
+            "{e}"
+        );
     }
 }

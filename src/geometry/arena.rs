@@ -58,7 +58,11 @@ impl Arena {
     /// An arena of radius `r_a > 0`.
     pub fn new(radius: f64, wall: WallCurvature) -> Result<Self> {
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(IsojamError::invalid("arena_radius", radius, "finite and > 0"));
+            return Err(IsojamError::invalid(
+                "arena_radius",
+                radius,
+                "finite and > 0",
+            ));
         }
         Ok(Arena { radius, wall })
     }
@@ -108,8 +112,16 @@ mod tests {
     fn wall_reff_conventions_order() {
         let a = Arena::new(10.0, WallCurvature::Lammps).unwrap();
         let lam = a.wall_reff(0.5);
-        let con = Arena { wall: WallCurvature::Concave, ..a }.wall_reff(0.5);
-        let flat = Arena { wall: WallCurvature::Flat, ..a }.wall_reff(0.5);
+        let con = Arena {
+            wall: WallCurvature::Concave,
+            ..a
+        }
+        .wall_reff(0.5);
+        let flat = Arena {
+            wall: WallCurvature::Flat,
+            ..a
+        }
+        .wall_reff(0.5);
         // A concave wall hugs the disk: R_eff above r_i; LAMMPS's −2r_a sphere lies between.
         assert!(flat < lam && lam < con);
         assert!((lam - 0.5 * 20.0 / 19.5).abs() < 1e-15);

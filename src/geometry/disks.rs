@@ -29,7 +29,10 @@ impl Disks {
                 "one radius per disk",
             ));
         }
-        if let Some(i) = pos.iter().position(|p| !p.x.is_finite() || !p.y.is_finite()) {
+        if let Some(i) = pos
+            .iter()
+            .position(|p| !p.x.is_finite() || !p.y.is_finite())
+        {
             return Err(IsojamError::NonFinite {
                 what: format!("position of disk {i}"),
             });

@@ -81,7 +81,14 @@ impl VerletList {
             ymax = ymax.max(p.y);
         }
         let rmax = disks.max_radius();
-        let cell = 2.0 * rmax + self.skin;
+        // cells of at least 2 r_max + skin; at most ~2 sqrt(N) per side, so that a diverging
+        // state (disks flung far away) cannot make the grid allocate without bound
+        let max_side = 2 * ((n as f64).sqrt() as usize) + 1;
+        let extent = (xmax - xmin).max(ymax - ymin);
+        let mut cell = (2.0 * rmax + self.skin).max(extent / max_side as f64);
+        if !cell.is_finite() || cell <= 0.0 {
+            cell = f64::MAX;
+        }
         let nx = (((xmax - xmin) / cell).floor() as usize + 1).max(1);
         let ny = (((ymax - ymin) / cell).floor() as usize + 1).max(1);
         // counting sort of disks into cells
@@ -115,7 +122,8 @@ impl VerletList {
         for cy in 0..ny {
             for cx in 0..nx {
                 let c = cy * nx + cx;
-                let here = &self.sorted[self.cell_start[c] as usize..self.cell_start[c + 1] as usize];
+                let here =
+                    &self.sorted[self.cell_start[c] as usize..self.cell_start[c + 1] as usize];
                 for (a, &i) in here.iter().enumerate() {
                     for &j in &here[a + 1..] {
                         if near(i as usize, j as usize) {

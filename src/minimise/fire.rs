@@ -50,6 +50,16 @@ impl Default for FireParams {
 }
 
 impl FireParams {
+    /// Default initial step of a law. Hertz: 0.1 (contact stiffness `1.5 sqrt(R δ)` ≈ 0.1–0.3
+    /// keeps `dt_max = 1` inside the stability limit). Harmonic: 0.04, since `k = 1` with the
+    /// small disks' mass 0.55 puts the limit `2/ω_max` near 0.5, below the Hertz `dt_max`.
+    pub fn default_dt(law: crate::contact::Law) -> f64 {
+        match law {
+            crate::contact::Law::Hertz => 0.1,
+            crate::contact::Law::Harmonic => 0.04,
+        }
+    }
+
     /// LAMMPS defaults around an initial step `dt`.
     pub fn with_dt(dt: f64) -> Self {
         FireParams {
@@ -84,7 +94,10 @@ impl FireParams {
             return Err(IsojamError::invalid(
                 "dt",
                 self.dt,
-                format!("within [dt_min, dt_max] = [{}, {}]", self.dt_min, self.dt_max),
+                format!(
+                    "within [dt_min, dt_max] = [{}, {}]",
+                    self.dt_min, self.dt_max
+                ),
             ));
         }
         if !(self.f_inc > 1.0) {
@@ -149,7 +162,11 @@ impl Fire {
                 uphill_run = 0;
                 let vv: f64 = v.iter().map(|v| v.norm_squared()).sum();
                 let ff: f64 = sys.forces.iter().map(|f| f.norm_squared()).sum();
-                let s2 = if ff <= 1e-40 { 0.0 } else { alpha * (vv / ff).sqrt() };
+                let s2 = if ff <= 1e-40 {
+                    0.0
+                } else {
+                    alpha * (vv / ff).sqrt()
+                };
                 mix = Some((1.0 - alpha, s2));
                 if iter - last_uphill > p.n_delay {
                     dt = (dt * p.f_inc).min(p.dt_max);

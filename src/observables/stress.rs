@@ -57,6 +57,10 @@ pub fn pressure(disks: &Disks, contacts: &[Contact], arena: &Arena) -> f64 {
 
 /// Pressure on the wall: total wall force over the circumference `2π r_a`.
 pub fn wall_pressure(contacts: &[Contact], arena: &Arena) -> f64 {
-    let total: f64 = contacts.iter().filter(|c| c.j == WALL).map(|c| c.force).sum();
+    let total: f64 = contacts
+        .iter()
+        .filter(|c| c.j == WALL)
+        .map(|c| c.force)
+        .sum();
     total / (std::f64::consts::TAU * arena.radius)
 }

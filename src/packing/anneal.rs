@@ -6,7 +6,9 @@
 //! `T = temperature_fraction × (mean energy per contact)` with Langevin dynamics, cool linearly
 //! to zero, relax with FIRE; search φ_J of the annealed state by decompression bisection.
 
-use super::jamming::{find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint, JammingSearch};
+use super::jamming::{
+    find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint, JammingSearch,
+};
 use crate::minimise::{
     Criteria, DampedParams, Fire, FireParams, Langevin, LangevinParams, NoExternal, Observer,
     System, Tolerance,
@@ -40,7 +42,10 @@ impl Default for AnnealParams {
             temperature_fraction: 0.3,
             hold_steps: 2000,
             cool_steps: 4000,
-            dynamics: DampedParams { dt: 0.1, gamma: 0.05 },
+            dynamics: DampedParams {
+                dt: 0.1,
+                gamma: 0.05,
+            },
         }
     }
 }
@@ -52,7 +57,11 @@ impl AnnealParams {
             return Err(IsojamError::invalid("anneal.cycles", 0, ">= 1"));
         }
         if !(self.overcompression >= 1.0 && self.overcompression.is_finite()) {
-            return Err(IsojamError::invalid("anneal.overcompression", self.overcompression, ">= 1"));
+            return Err(IsojamError::invalid(
+                "anneal.overcompression",
+                self.overcompression,
+                ">= 1",
+            ));
         }
         if !(self.temperature_fraction > 0.0 && self.temperature_fraction.is_finite()) {
             return Err(IsojamError::invalid(
@@ -99,8 +108,14 @@ pub fn anneal(
         set_packing_fraction(sys, jp.phi_j + params.overcompression * dphi)?;
         relax.relax(sys, &mut NoExternal, observer).into_result()?;
         let e = sys.evaluate(&mut NoExternal);
-        let per_contact = e.summary.energy / (e.summary.n_contacts + e.summary.n_wall).max(1) as f64;
-        langevin.anneal(sys, &mut NoExternal, params.temperature_fraction * per_contact, rng);
+        let per_contact =
+            e.summary.energy / (e.summary.n_contacts + e.summary.n_wall).max(1) as f64;
+        langevin.anneal(
+            sys,
+            &mut NoExternal,
+            params.temperature_fraction * per_contact,
+            rng,
+        );
         relax.relax(sys, &mut NoExternal, observer).into_result()?;
         let restart = JammingSearch {
             phi_start: packing_fraction(sys),

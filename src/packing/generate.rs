@@ -4,10 +4,14 @@
 use super::anneal::{anneal, AnnealParams};
 use super::dphi;
 use super::initial::random_state;
-use super::jamming::{find_jamming_point, packing_fraction, set_packing_fraction, JammingSearch};
+use super::jamming::{
+    find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint, JammingSearch,
+};
 use crate::contact::{ForceField, Law};
 use crate::geometry::{Arena, Disks, WallCurvature};
-use crate::minimise::{Criteria, Fire, FireParams, NoExternal, Observer, Relaxation, System, Tolerance};
+use crate::minimise::{
+    Criteria, Fire, FireParams, NoExternal, Observer, Relaxation, System, Tolerance,
+};
 use crate::observables::{pressure, NetworkStats};
 use crate::{IsojamError, Result};
 use rand::SeedableRng;
@@ -80,17 +84,17 @@ pub struct PackingSpec {
 }
 
 impl PackingSpec {
-    /// Defaults for `n` disks at `target`.
-    pub fn new(n: usize, target: Target) -> Self {
+    /// Defaults for `n` disks of `law` at `target`; FIRE's step is the law's default.
+    pub fn new(n: usize, law: Law, target: Target) -> Self {
         PackingSpec {
             n,
-            law: Law::Hertz,
+            law,
             wall: WallCurvature::default(),
             target,
             seed: 1,
             protocol: Protocol::Quench,
             ftol: Tolerance::default(),
-            fire: FireParams::default(),
+            fire: FireParams::with_dt(FireParams::default_dt(law)),
             search: JammingSearch::default(),
             anneal: AnnealParams::default(),
         }
@@ -176,20 +180,95 @@ pub struct Packing {
 pub const Z_CONVENTION: &str =
     "Z = (2 N_disk_disk + N_wall)/N; a wall contact counts once; rattlers: < 3 contacts, removed iteratively";
 
-/// Generates a packing from `spec`.
-pub fn generate(spec: &PackingSpec, observer: &mut dyn Observer) -> Result<Packing> {
+/// A jammed state at its own jamming point, produced by the spec's protocol.
+pub struct JammedState {
+    /// The system at φ_J (last probe of the search).
+    pub system: System,
+    /// The jamming point.
+    pub jamming: JammingPoint,
+}
+
+/// Runs the spec's protocol up to the jamming point (random start, search, annealing).
+pub fn jammed_state(spec: &PackingSpec, observer: &mut dyn Observer) -> Result<JammedState> {
     spec.validate()?;
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let (disks, arena) = random_state(spec.n, spec.search.phi_start, spec.wall, &mut rng)?;
-    let mut sys = System::new(ForceField { law: spec.law, arena }, disks);
-    let mut jp = find_jamming_point(&mut sys, spec.fire, &spec.search, observer)?;
-    let dphi_scale = match spec.target {
+    let mut system = System::new(
+        ForceField {
+            law: spec.law,
+            arena,
+        },
+        disks,
+    );
+    let mut jamming = find_jamming_point(&mut system, spec.fire, &spec.search, observer)?;
+    if spec.protocol == Protocol::Anneal {
+        jamming = anneal(
+            &mut system,
+            jamming,
+            anneal_dphi(spec.target),
+            &spec.anneal,
+            spec.fire,
+            &spec.search,
+            &mut rng,
+            observer,
+        )?;
+    }
+    Ok(JammedState { system, jamming })
+}
+
+/// Δφ scale of the annealing cycles: the target Δφ, or 0.01 for a pressure target.
+fn anneal_dphi(target: Target) -> f64 {
+    match target {
         Target::Dphi(d) => d,
         Target::Pressure(_) => 0.01,
-    };
-    if spec.protocol == Protocol::Anneal {
-        jp = anneal(&mut sys, jp, dphi_scale, &spec.anneal, spec.fire, &spec.search, &mut rng, observer)?;
     }
+}
+
+/// Generates a packing from `spec`.
+pub fn generate(spec: &PackingSpec, observer: &mut dyn Observer) -> Result<Packing> {
+    let state = jammed_state(spec, observer)?;
+    compress(state, spec, spec.target, observer)
+}
+
+/// Packings of one jammed state at several Δφ: the protocol runs once, then each Δφ is reached
+/// from the state at φ_J (so the series differs only in compression).
+pub fn generate_series(
+    spec: &PackingSpec,
+    dphis: &[f64],
+    observer: &mut dyn Observer,
+) -> Result<Vec<Packing>> {
+    for &d in dphis {
+        PackingSpec {
+            target: Target::Dphi(d),
+            ..*spec
+        }
+        .validate()?;
+    }
+    let state = jammed_state(spec, observer)?;
+    dphis
+        .iter()
+        .map(|&d| {
+            let copy = JammedState {
+                system: state.system.clone(),
+                jamming: state.jamming,
+            };
+            compress(copy, spec, Target::Dphi(d), observer)
+        })
+        .collect()
+}
+
+/// Compresses a jammed state to `target`, relaxes it and records it.
+pub fn compress(
+    state: JammedState,
+    spec: &PackingSpec,
+    target: Target,
+    observer: &mut dyn Observer,
+) -> Result<Packing> {
+    let JammedState {
+        system: mut sys,
+        jamming: jp,
+    } = state;
+    let dphi_scale = anneal_dphi(target);
     let fire = Fire::new(
         spec.fire,
         Criteria {
@@ -205,7 +284,7 @@ pub fn generate(spec: &PackingSpec, observer: &mut dyn Observer) -> Result<Packi
         iterations += r.iterations;
         Ok(r)
     };
-    let relaxation = match spec.target {
+    let relaxation = match target {
         Target::Dphi(d) => relax_at(&mut sys, jp.phi_j + d)?,
         Target::Pressure(p_target) => {
             let measure = |sys: &mut System| {

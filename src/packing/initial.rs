@@ -12,7 +12,13 @@ use rand_chacha::ChaCha8Rng;
 pub fn bidisperse_radii(n: usize) -> Vec<f64> {
     let n_small = n / 2;
     let mut r: Vec<f64> = (0..n)
-        .map(|i| if i < n_small { small_radius() } else { large_radius() })
+        .map(|i| {
+            if i < n_small {
+                small_radius()
+            } else {
+                large_radius()
+            }
+        })
         .collect();
     let mean_d = 2.0 * r.iter().sum::<f64>() / n as f64;
     r.iter_mut().for_each(|x| *x /= mean_d);

@@ -8,7 +8,9 @@
 //! `step` until the two kinds bracket φ_J, then the bracket is halved until it is narrower
 //! than `resolution`; each probe starts from the previous probe's state.
 
-use crate::minimise::{Criteria, Fire, FireParams, NoExternal, Observer, System, Termination, Tolerance};
+use crate::minimise::{
+    Criteria, Fire, FireParams, NoExternal, Observer, System, Termination, Tolerance,
+};
 use crate::{IsojamError, Result};
 use serde::Serialize;
 

@@ -8,6 +8,9 @@ pub mod initial;
 pub mod jamming;
 pub mod rattlers;
 
-pub use generate::{generate, Packing, PackingMeta, PackingSpec, Protocol, Target};
+pub use generate::{
+    compress, generate, generate_series, jammed_state, JammedState, Packing, PackingMeta,
+    PackingSpec, Protocol, Target,
+};
 pub use jamming::{find_jamming_point, packing_fraction, set_packing_fraction, JammingSearch};
 pub use rattlers::rattlers;

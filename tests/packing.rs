@@ -1,0 +1,163 @@
+//! Packings: determinism to the bit, force balance at the tolerance, wall balance of an external
+//! force, the record's consistency, and the typed errors of bad specs and files.
+
+use isojam::contact::{ForceField, Law, WALL};
+use isojam::geometry::Vec2;
+use isojam::minimise::{Criteria, ExternalForce, Fire, FireParams, System, Tolerance};
+use isojam::packing::{generate, PackingSpec, Protocol, Target};
+
+fn spec(n: usize, law: Law, dphi: f64, seed: u64) -> PackingSpec {
+    let mut s = PackingSpec::new(n, law, Target::Dphi(dphi));
+    s.seed = seed;
+    s
+}
+
+#[test]
+fn same_seed_gives_bit_identical_disks_csv() {
+    let a = generate(&spec(150, Law::Hertz, 0.02, 42), &mut ()).unwrap();
+    let b = generate(&spec(150, Law::Hertz, 0.02, 42), &mut ()).unwrap();
+    assert_eq!(
+        isojam::io::disks_csv(&a.disks),
+        isojam::io::disks_csv(&b.disks)
+    );
+    for (p, q) in a.disks.pos.iter().zip(&b.disks.pos) {
+        assert_eq!(p.x.to_bits(), q.x.to_bits());
+        assert_eq!(p.y.to_bits(), q.y.to_bits());
+    }
+    let c = generate(&spec(150, Law::Hertz, 0.02, 43), &mut ()).unwrap();
+    assert_ne!(
+        isojam::io::disks_csv(&a.disks),
+        isojam::io::disks_csv(&c.disks)
+    );
+}
+
+#[test]
+fn disks_csv_round_trips_exactly() {
+    let p = generate(&spec(60, Law::Harmonic, 0.05, 7), &mut ()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    isojam::io::write_packing(dir.path(), &p).unwrap();
+    let q = isojam::io::read_packing(dir.path()).unwrap();
+    assert_eq!(p.disks, q.disks);
+    assert_eq!(p.meta, q.meta);
+}
+
+#[test]
+fn relaxed_packing_meets_its_tolerance_and_record() {
+    for (law, protocol) in [
+        (Law::Hertz, Protocol::Quench),
+        (Law::Harmonic, Protocol::Quench),
+        (Law::Hertz, Protocol::Anneal),
+    ] {
+        let mut s = spec(200, law, 0.03, 3);
+        s.protocol = protocol;
+        let p = generate(&s, &mut ()).unwrap();
+        let m = &p.meta;
+        assert!(m.max_force < 1e-9 * m.mean_contact_force, "{law:?}: {m:?}");
+        assert!((m.dphi - 0.03).abs() < 1e-12);
+        assert!((m.phi - (m.phi_j + 0.03)).abs() < 1e-12);
+        assert!((p.disks.mean_diameter() - 1.0).abs() < 1e-14);
+        assert!(
+            m.z_nonrattler > 4.0,
+            "jammed packings are hyperstatic: {m:?}"
+        );
+        assert!(m.pressure > 0.0);
+        // a fresh evaluation of the written state reproduces the recorded residual
+        let mut sys = System::new(
+            ForceField {
+                law,
+                arena: p.arena,
+            },
+            p.disks.clone(),
+        );
+        let e = sys.evaluate(&mut isojam::minimise::NoExternal);
+        assert!((e.max_force - m.max_force).abs() <= 1e-15 + 1e-9 * m.max_force);
+        // without forcing, the wall forces balance
+        let wall: Vec2 = sys
+            .contacts()
+            .iter()
+            .filter(|c| c.j == WALL)
+            .map(|c| -c.normal * c.force)
+            .sum();
+        assert!(
+            wall.norm() <= m.n as f64 * m.max_force,
+            "net wall force {wall}"
+        );
+    }
+}
+
+/// A uniform force on every disk.
+struct Uniform(Vec2);
+
+impl ExternalForce for Uniform {
+    fn add_forces(&mut self, _pos: &[Vec2], forces: &mut [Vec2]) {
+        forces.iter_mut().for_each(|f| *f += self.0);
+    }
+}
+
+#[test]
+fn wall_balances_the_external_force() {
+    let p = generate(&spec(200, Law::Hertz, 0.03, 11), &mut ()).unwrap();
+    let mut sys = System::new(
+        ForceField {
+            law: Law::Hertz,
+            arena: p.arena,
+        },
+        p.disks,
+    );
+    let g = Vec2::new(2e-5, -1e-5);
+    let tol = 1e-12;
+    let fire = Fire::new(
+        FireParams::default(),
+        Criteria {
+            tolerance: Tolerance::Absolute(tol),
+            ..Criteria::default()
+        },
+    )
+    .unwrap();
+    fire.relax(&mut sys, &mut Uniform(g), &mut ())
+        .into_result()
+        .unwrap();
+    let wall: Vec2 = sys
+        .contacts()
+        .iter()
+        .filter(|c| c.j == WALL)
+        .map(|c| -c.normal * c.force)
+        .sum();
+    let n = sys.disks.len() as f64;
+    // Σ_i F_i = Σ wall + N g, and each |F_i| < tol
+    assert!(
+        (wall + g * n).norm() <= n * tol,
+        "wall {wall} vs external {}",
+        g * n
+    );
+}
+
+#[test]
+fn bad_specs_are_errors_naming_the_parameter() {
+    let cases: Vec<(PackingSpec, &str)> = vec![
+        (spec(1, Law::Hertz, 0.01, 1), "`n`"),
+        (spec(10, Law::Hertz, 0.0, 1), "`dphi`"),
+        (spec(10, Law::Hertz, -0.1, 1), "`dphi`"),
+        (spec(10, Law::Hertz, 0.5, 1), "`dphi`"),
+        (
+            PackingSpec::new(10, Law::Hertz, Target::Pressure(-1e-3)),
+            "`pressure`",
+        ),
+        (
+            PackingSpec::new(10, Law::Hertz, Target::Pressure(f64::NAN)),
+            "`pressure`",
+        ),
+    ];
+    for (s, name) in cases {
+        let e = generate(&s, &mut ()).unwrap_err().to_string();
+        assert!(e.contains(name), "{e} should name {name}");
+    }
+}
+
+#[test]
+fn pressure_target_is_met() {
+    let mut s = PackingSpec::new(200, Law::Hertz, Target::Pressure(1e-4));
+    s.seed = 2;
+    let p = generate(&s, &mut ()).unwrap();
+    assert!((p.meta.pressure / 1e-4 - 1.0).abs() < 1e-3, "{:?}", p.meta);
+}
