@@ -7,6 +7,7 @@
 
 pub mod contact;
 pub mod error;
+pub mod experiments;
 pub mod geometry;
 pub mod io;
 pub mod minimise;

@@ -18,10 +18,10 @@ pub struct PackArgs {
     #[arg(long, default_value_t = 700)]
     pub n: usize,
     /// Distance above the jamming point, 0 < dphi < 0.5 (default 0.03 when no --pressure).
-    #[arg(long, conflicts_with = "pressure")]
+    #[arg(long, conflicts_with = "pressure", allow_hyphen_values = true)]
     pub dphi: Option<f64>,
     /// Target pressure in units of k (> 0), instead of --dphi.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub pressure: Option<f64>,
     /// Contact law: hertz or harmonic.
     #[arg(long, default_value = "hertz", value_parser = super::args::law)]
@@ -36,13 +36,13 @@ pub struct PackArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Force tolerance on max|F_i|, relative to the mean contact force.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
     pub ftol: f64,
     /// Absolute force tolerance instead of --ftol.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub ftol_abs: Option<f64>,
     /// FIRE initial time step (dt_max = 10 dt); default per law: 0.1 Hertz, 0.04 harmonic.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Output folder.
     #[arg(long, default_value = "out/pack")]

@@ -55,7 +55,9 @@ pub struct Criteria {
     /// Stop as "unjammed" once the energy per disk falls below this (O'Hern et al. 2003 use
     /// 1e-16): the state has no load-bearing network and relaxing further is pointless.
     pub energy_floor: Option<f64>,
-    /// Stagnated when the best `max|F|` has not dropped by 0.1 % over this many iterations.
+    /// Stagnated when neither the best `max|F|` nor the lowest energy has dropped by 0.1 % over
+    /// this many iterations (a state that slowly unjams lowers its energy at a steady
+    /// `max|F|`; a chattering one lowers neither).
     pub stagnation_window: usize,
     /// Diverged when `max|F|` exceeds this factor times its initial value (an unstable step
     /// grows exponentially and passes any such factor within a few dozen steps).
@@ -185,6 +187,7 @@ pub(crate) struct Monitor {
     n: usize,
     initial: f64,
     best: f64,
+    best_energy: f64,
     best_iter: usize,
 }
 
@@ -195,6 +198,7 @@ impl Monitor {
             n: n.max(1),
             initial: first.max_force.max(f64::MIN_POSITIVE),
             best: first.max_force,
+            best_energy: first.summary.energy,
             best_iter: 0,
         }
     }
@@ -216,8 +220,11 @@ impl Monitor {
         if e.max_force > self.criteria.divergence_factor * self.initial {
             return Some(Termination::Diverged);
         }
-        if e.max_force < 0.999 * self.best {
-            self.best = e.max_force;
+        let better_force = e.max_force < 0.999 * self.best;
+        let better_energy = e.summary.energy < self.best_energy - 1e-3 * self.best_energy.abs();
+        if better_force || better_energy {
+            self.best = self.best.min(e.max_force);
+            self.best_energy = self.best_energy.min(e.summary.energy);
             self.best_iter = iter;
         } else if iter - self.best_iter > self.criteria.stagnation_window {
             return Some(Termination::Stagnated);

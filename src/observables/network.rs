@@ -1,8 +1,11 @@
 //! Contact-network statistics: coordination numbers, rattlers, conserved contacts.
 //!
-//! Coordination counts a wall contact once for its disk, as the rattler rule does:
-//! `Z = (2 N_dd + N_w)/N`; over non-rattlers, contacts between non-rattlers and their wall
-//! contacts over the number of non-rattlers.
+//! Coordination counts constraints: `Z = 2 (N_dd + N_w)/N`, a disk–wall contact being one
+//! constraint like a disk–disk one (the wall is a fixed partner). Isostaticity, one constraint
+//! per degree of freedom, then gives `Z_c = 2d = 4` whatever the share of wall contacts;
+//! counting a wall contact once in the sum would put `Z_c ≈ 4 − N_w/N` instead (≈ 3.9 at
+//! N = 700). Over non-rattlers: contacts among non-rattlers and their wall contacts, over the
+//! number of non-rattlers. (The rattler rule counts a wall contact as one contact of its disk.)
 
 use crate::contact::{Contact, WALL};
 use crate::packing::rattlers;
@@ -43,9 +46,9 @@ impl NetworkStats {
         NetworkStats {
             n_contacts: dd,
             n_wall: w,
-            z: (2 * dd + w) as f64 / n as f64,
+            z: (2 * (dd + w)) as f64 / n as f64,
             z_nonrattler: if n_nr > 0 {
-                (2 * dd_nr + w_nr) as f64 / n_nr as f64
+                (2 * (dd_nr + w_nr)) as f64 / n_nr as f64
             } else {
                 0.0
             },
@@ -55,7 +58,7 @@ impl NetworkStats {
 }
 
 /// Number of contacts (disk–disk or wall) present in both `a` and `b`, identified by `(i, j)`.
-/// `Z_cons = (2 N_dd + N_w)/N` of these measures how much of the network survives a forcing.
+/// `Z_cons = 2 (N_dd + N_w)/N` of these measures how much of the network survives a forcing.
 pub fn conserved_contacts(a: &[Contact], b: &[Contact]) -> (usize, usize) {
     let key = |c: &Contact| {
         if c.j == WALL {

@@ -178,7 +178,7 @@ pub struct Packing {
 
 /// Z convention written into every record.
 pub const Z_CONVENTION: &str =
-    "Z = (2 N_disk_disk + N_wall)/N; a wall contact counts once; rattlers: < 3 contacts, removed iteratively";
+    "Z = 2 (N_disk_disk + N_wall)/N: a wall contact is one constraint like a disk-disk one, so Z_c = 4; rattlers: < 3 contacts (a wall contact counts), removed iteratively";
 
 /// A jammed state at its own jamming point, produced by the spec's protocol.
 pub struct JammedState {
