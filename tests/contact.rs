@@ -2,7 +2,7 @@
 //! Newton's third law, and the summed pair force equal to the law evaluated directly.
 
 use isojam::contact::{ForceField, Law, WALL};
-use isojam::geometry::{brute_force_pairs, Arena, Disks, Vec2, WallCurvature};
+use isojam::geometry::{brute_force_candidates, Arena, Disks, Vec2, WallCurvature};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rstest::rstest;
@@ -32,7 +32,7 @@ fn scene(n: usize, seed: u64) -> (Disks, Arena) {
 }
 
 fn energy(field: &ForceField, d: &Disks) -> f64 {
-    field.energy(d, &brute_force_pairs(d, 0.5))
+    field.energy(d, &brute_force_candidates(d, 0.5))
 }
 
 #[rstest]
@@ -45,13 +45,13 @@ fn force_is_minus_energy_gradient(#[case] law: Law, #[case] wall: WallCurvature)
     arena.wall = wall;
     let field = ForceField { law, arena };
     let mut forces = vec![Vec2::zeros(); disks.len()];
-    let s = field.compute(&disks, &brute_force_pairs(&disks, 0.5), &mut forces);
+    let s = field.compute(&disks, &brute_force_candidates(&disks, 0.5), &mut forces);
     assert!(
         s.n_wall > 0 && s.n_contacts > 0,
         "scene must test both kinds: {s:?}"
     );
     let h = 1e-6;
-    for i in 0..disks.len() {
+    for (i, force) in forces.iter().enumerate() {
         for axis in 0..2 {
             let mut plus = disks.clone();
             plus.pos[i][axis] += h;
@@ -61,9 +61,9 @@ fn force_is_minus_energy_gradient(#[case] law: Law, #[case] wall: WallCurvature)
             // central differences err by O(h² U''') ≈ 1e-12 here; 1e-7 absolute leaves room
             // for the round-off of energies of order 1e-3 divided by 2h.
             assert!(
-                (fd - forces[i][axis]).abs() < 1e-7,
+                (fd - force[axis]).abs() < 1e-7,
                 "disk {i} axis {axis}: fd {fd} vs {}",
-                forces[i][axis]
+                force[axis]
             );
         }
     }
@@ -75,7 +75,7 @@ fn force_is_minus_energy_gradient(#[case] law: Law, #[case] wall: WallCurvature)
 fn newton_third_law_and_wall_balance(#[case] law: Law) {
     let (disks, arena) = scene(20, 9);
     let field = ForceField { law, arena };
-    let pairs = brute_force_pairs(&disks, 0.5);
+    let pairs = brute_force_candidates(&disks, 0.5);
     let mut forces = vec![Vec2::zeros(); disks.len()];
     field.compute(&disks, &pairs, &mut forces);
     // internal forces cancel: the net force equals the sum of the wall forces alone
@@ -100,7 +100,14 @@ fn summed_pair_force_equals_the_law() {
     for law in [Law::Hertz, Law::Harmonic] {
         let field = ForceField { law, arena };
         let mut f = vec![Vec2::zeros(); 2];
-        field.compute(&d, &[(0, 1)], &mut f);
+        field.compute(
+            &d,
+            &isojam::geometry::Candidates {
+                pairs: vec![(0, 1)],
+                wall: vec![],
+            },
+            &mut f,
+        );
         let expect = law.force(0.05, 0.24);
         assert!((f[1].x - expect).abs() < 1e-16 && f[1].y == 0.0);
         assert_eq!(f[0], -f[1]);

@@ -53,8 +53,13 @@ fn relaxed_packing_meets_its_tolerance_and_record() {
         let p = generate(&s, &mut ()).unwrap();
         let m = &p.meta;
         assert!(m.max_force < 1e-9 * m.mean_contact_force, "{law:?}: {m:?}");
-        assert!((m.dphi - 0.03).abs() < 1e-12);
-        assert!((m.phi - (m.phi_j + 0.03)).abs() < 1e-12);
+        // the final φ_J re-search accepts a shift of at most 2 % of Δφ (unless it ran out of
+        // checks, which the record says)
+        assert!((m.phi - m.phi_j - m.dphi).abs() < 1e-15);
+        assert!(
+            (m.dphi - 0.03).abs() <= 0.02 * 0.03 || m.phi_j_checks == s.search.final_checks,
+            "{m:?}"
+        );
         assert!((p.disks.mean_diameter() - 1.0).abs() < 1e-14);
         assert!(
             m.z_nonrattler > 4.0,

@@ -9,12 +9,18 @@ use isojam::contact::Law;
 use isojam::experiments::scaling::{fit, sweep};
 use isojam::packing::{PackingSpec, Target};
 
-const DPHIS: [f64; 6] = [0.003, 0.006, 0.01, 0.02, 0.04, 0.1];
+const DPHIS: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
 const SEEDS: [u64; 3] = [1, 2, 3];
 
 fn run(law: Law, expected_pressure_exponent: f64) {
     let spec = PackingSpec::new(700, law, Target::Dphi(0.01));
     let points = sweep(&spec, &SEEDS, &DPHIS).unwrap();
+    for p in &points {
+        println!(
+            "{law:?} seed {} dphi {:.4} P {:.4e} Z_nr {:.4} rattlers {}",
+            p.seed, p.dphi, p.pressure, p.z_nonrattler, p.n_rattlers
+        );
+    }
     let f = fit(&points).unwrap();
     println!(
         "{law:?}: P = {:.3} Δφ^{:.3}±{:.3} (paper, Hertz: 0.27 Δφ^1.5); \

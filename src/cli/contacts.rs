@@ -24,8 +24,8 @@ pub fn run(a: &ContactsArgs, json: bool) -> anyhow::Result<()> {
         arena: p.arena,
     };
     let mut nl = VerletList::new(0.0);
-    nl.build(&p.disks);
-    let contacts = field.contacts(&p.disks, &nl.pairs);
+    nl.build(&p.disks, p.arena.radius);
+    let contacts = field.contacts(&p.disks, &nl.candidates);
     isojam::io::write_atomic(&a.out, isojam::io::contacts_csv(&contacts).as_bytes())?;
     let n_wall = contacts
         .iter()

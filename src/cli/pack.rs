@@ -44,6 +44,9 @@ pub struct PackArgs {
     /// FIRE initial time step (dt_max = 10 dt); default per law: 0.1 Hertz, 0.04 harmonic.
     #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
+    /// Force tolerance of the jamming-search probes, relative to the mean contact force.
+    #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
+    pub probe_ftol: f64,
     /// Output folder.
     #[arg(long, default_value = "out/pack")]
     pub out: PathBuf,
@@ -60,6 +63,7 @@ pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
     spec.wall = a.wall;
     spec.protocol = a.protocol;
     spec.seed = a.seed;
+    spec.search.probe_tolerance = a.probe_ftol;
     if let Some(dt) = a.dt {
         spec.fire = FireParams::with_dt(dt);
     }

@@ -30,7 +30,7 @@ impl Spinner {
 impl Observer for Spinner {
     fn observe(&mut self, _iter: usize, eval: &Evaluation, _dt: f64) {
         self.total += 1;
-        if self.total % 2000 == 0 {
+        if self.total.is_multiple_of(2000) {
             self.bar.set_message(format!(
                 "{} iterations, max|F| = {:.3e}",
                 self.total, eval.max_force

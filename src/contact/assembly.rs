@@ -5,7 +5,7 @@
 //! outwards and the force on the disk is `−F n`.
 
 use super::law::{ContactLaw, Harmonic, Hertz, Law};
-use crate::geometry::{Arena, Disks, Vec2};
+use crate::geometry::{Arena, Candidates, Disks, Vec2};
 
 /// The `j` of a disk–wall contact.
 pub const WALL: i64 = -1;
@@ -67,16 +67,11 @@ pub struct ForceField {
 
 impl ForceField {
     /// Overwrites `forces` with the contact and wall forces of the current positions, using the
-    /// candidate `pairs` (every touching pair must be among them).
-    pub fn compute(
-        &self,
-        disks: &Disks,
-        pairs: &[(u32, u32)],
-        forces: &mut [Vec2],
-    ) -> ForceSummary {
+    /// candidates `near` (every touching pair and wall contact must be among them).
+    pub fn compute(&self, disks: &Disks, near: &Candidates, forces: &mut [Vec2]) -> ForceSummary {
         match self.law {
-            Law::Hertz => self.compute_with(&Hertz, disks, pairs, forces),
-            Law::Harmonic => self.compute_with(&Harmonic, disks, pairs, forces),
+            Law::Hertz => self.compute_with(&Hertz, disks, near, forces),
+            Law::Harmonic => self.compute_with(&Harmonic, disks, near, forces),
         }
     }
 
@@ -84,13 +79,13 @@ impl ForceField {
         &self,
         law: &L,
         disks: &Disks,
-        pairs: &[(u32, u32)],
+        near: &Candidates,
         forces: &mut [Vec2],
     ) -> ForceSummary {
         let mut s = ForceSummary::default();
         forces.iter_mut().for_each(|f| *f = Vec2::zeros());
         let (pos, rad) = (&disks.pos, &disks.radius);
-        for &(i, j) in pairs {
+        for &(i, j) in &near.pairs {
             let (i, j) = (i as usize, j as usize);
             let d = pos[j] - pos[i];
             let sum_r = rad[i] + rad[j];
@@ -110,11 +105,12 @@ impl ForceField {
             s.sum_contact_force += f;
             s.pair_virial += f * dist;
         }
-        for (i, f_i) in forces.iter_mut().enumerate() {
+        for &i in &near.wall {
+            let i = i as usize;
             if let Some((delta, n)) = self.arena.wall_overlap(pos[i], rad[i]) {
                 let reff = self.arena.wall_reff(rad[i]);
                 let f = law.force(delta, reff);
-                *f_i -= n * f;
+                forces[i] -= n * f;
                 s.energy += law.energy(delta, reff);
                 s.n_wall += 1;
                 s.sum_wall_force += f;
@@ -123,9 +119,9 @@ impl ForceField {
         s
     }
 
-    /// Total elastic energy of the current positions (brute force over `pairs`).
-    pub fn energy(&self, disks: &Disks, pairs: &[(u32, u32)]) -> f64 {
-        self.contacts(disks, pairs)
+    /// Total elastic energy of the current positions over the candidates `near`.
+    pub fn energy(&self, disks: &Disks, near: &Candidates) -> f64 {
+        self.contacts(disks, near)
             .iter()
             .map(|c| {
                 let reff = self.contact_reff(disks, c);
@@ -144,11 +140,11 @@ impl ForceField {
         }
     }
 
-    /// Every contact of the current state: disk–disk pairs in `pairs` order, then the wall
-    /// contacts in disk order.
-    pub fn contacts(&self, disks: &Disks, pairs: &[(u32, u32)]) -> Vec<Contact> {
+    /// Every contact of the current state: disk–disk pairs in candidate order, then the wall
+    /// contacts in candidate order.
+    pub fn contacts(&self, disks: &Disks, near: &Candidates) -> Vec<Contact> {
         let mut out = Vec::new();
-        for &(i, j) in pairs {
+        for &(i, j) in &near.pairs {
             let (i, j) = (i as usize, j as usize);
             let d = disks.pos[j] - disks.pos[i];
             let sum_r = disks.radius[i] + disks.radius[j];
@@ -165,7 +161,8 @@ impl ForceField {
                 });
             }
         }
-        for i in 0..disks.len() {
+        for &i in &near.wall {
+            let i = i as usize;
             if let Some((delta, n)) = self.arena.wall_overlap(disks.pos[i], disks.radius[i]) {
                 out.push(Contact {
                     i,

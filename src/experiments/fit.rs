@@ -70,7 +70,7 @@ pub struct PowerLawFit {
 
 /// Fits `y = A x^a` on positive data.
 pub fn fit_power_law(x: &[f64], y: &[f64]) -> Result<PowerLawFit> {
-    if x.iter().chain(y).any(|v| !(*v > 0.0)) {
+    if x.iter().chain(y).any(|v| v.is_nan() || *v <= 0.0) {
         return Err(IsojamError::invalid(
             "data",
             "a non-positive value",

@@ -6,4 +6,4 @@ pub mod neighbours;
 
 pub use arena::{Arena, WallCurvature};
 pub use disks::{Disks, Vec2};
-pub use neighbours::{brute_force_pairs, VerletList};
+pub use neighbours::{brute_force_candidates, brute_force_pairs, Candidates, VerletList};

@@ -86,7 +86,7 @@ impl Criteria {
         if self.stagnation_window == 0 {
             return Err(IsojamError::invalid("stagnation_window", 0, ">= 1"));
         }
-        if !(self.divergence_factor > 1.0) {
+        if self.divergence_factor.is_nan() || self.divergence_factor <= 1.0 {
             return Err(IsojamError::invalid(
                 "divergence_factor",
                 self.divergence_factor,

@@ -52,6 +52,7 @@ pub(crate) struct Noise<'a, R: Rng> {
 /// One velocity-Verlet step with drag (and optional Langevin noise of variance
 /// `2 γ T / dt` per component). `sys.forces` must hold the forces of the current positions;
 /// returns the evaluation at the new positions.
+#[allow(clippy::needless_range_loop)] // parallel arrays: v, positions, forces, masses
 pub(crate) fn verlet_step<R: Rng>(
     sys: &mut System,
     external: &mut dyn ExternalForce,

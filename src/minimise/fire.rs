@@ -100,7 +100,7 @@ impl FireParams {
                 ),
             ));
         }
-        if !(self.f_inc > 1.0) {
+        if self.f_inc.is_nan() || self.f_inc <= 1.0 {
             return Err(IsojamError::invalid("f_inc", self.f_inc, "> 1"));
         }
         if !(self.f_dec > 0.0 && self.f_dec < 1.0) {
@@ -147,6 +147,7 @@ impl Fire {
         let p = &self.params;
         let n = sys.disks.len();
         let mut v = vec![Vec2::zeros(); n];
+        let inv_mass: Vec<f64> = sys.disks.mass.iter().map(|m| 1.0 / m).collect();
         let mut e = sys.evaluate(external);
         let mut monitor = Monitor::new(self.criteria, n, &e);
         if let Some(t) = monitor.check(0, &e) {
@@ -155,13 +156,16 @@ impl Fire {
         let (mut dt, mut alpha) = (p.dt, p.alpha0);
         let (mut last_uphill, mut uphill_run) = (0usize, 0usize);
         for iter in 1.. {
-            let power: f64 = v.iter().zip(&sys.forces).map(|(v, f)| v.dot(f)).sum();
+            let (mut power, mut vv, mut ff) = (0.0, 0.0, 0.0);
+            for (v, f) in v.iter().zip(&sys.forces) {
+                power += v.dot(f);
+                vv += v.norm_squared();
+                ff += f.norm_squared();
+            }
             let mut mix = None;
             let mut from_rest = false;
             if power > 0.0 {
                 uphill_run = 0;
-                let vv: f64 = v.iter().map(|v| v.norm_squared()).sum();
-                let ff: f64 = sys.forces.iter().map(|f| f.norm_squared()).sum();
                 let s2 = if ff <= 1e-40 {
                     0.0
                 } else {
@@ -197,7 +201,7 @@ impl Fire {
             let mut dtv = dt;
             for (i, vi) in v.iter().enumerate() {
                 let probe = if from_rest {
-                    sys.forces[i] * (dt / sys.disks.mass[i])
+                    sys.forces[i] * (dt * inv_mass[i])
                 } else {
                     *vi
                 };
@@ -207,7 +211,7 @@ impl Fire {
                 }
             }
             for i in 0..n {
-                v[i] += sys.forces[i] * (dtv / sys.disks.mass[i]);
+                v[i] += sys.forces[i] * (dtv * inv_mass[i]);
                 if let Some((s1, s2)) = mix {
                     v[i] = v[i] * s1 + sys.forces[i] * s2;
                 }

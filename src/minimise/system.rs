@@ -57,10 +57,10 @@ impl System {
 
     /// Evaluates contact, wall and external forces at the current positions.
     pub fn evaluate(&mut self, external: &mut dyn ExternalForce) -> Evaluation {
-        self.neighbours.ensure(&self.disks);
-        let summary = self
-            .field
-            .compute(&self.disks, &self.neighbours.pairs, &mut self.forces);
+        self.neighbours.ensure(&self.disks, self.field.arena.radius);
+        let summary =
+            self.field
+                .compute(&self.disks, &self.neighbours.candidates, &mut self.forces);
         external.add_forces(&self.disks.pos, &mut self.forces);
         let (mut max2, mut sum2) = (0.0f64, 0.0);
         for f in &self.forces {
@@ -77,7 +77,8 @@ impl System {
 
     /// Contacts of the current state (rebuilding the neighbour list if needed).
     pub fn contacts(&mut self) -> Vec<crate::contact::Contact> {
-        self.neighbours.ensure(&self.disks);
-        self.field.contacts(&self.disks, &self.neighbours.pairs)
+        self.neighbours.ensure(&self.disks, self.field.arena.radius);
+        self.field
+            .contacts(&self.disks, &self.neighbours.candidates)
     }
 }

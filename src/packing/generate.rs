@@ -137,6 +137,10 @@ pub struct PackingMeta {
     pub r_out: f64,
     pub phi: f64,
     pub phi_j: f64,
+    /// Re-searches of φ_J on the compressed configuration.
+    pub phi_j_checks: usize,
+    /// How far those moved φ_J from the first search's value.
+    pub phi_j_shift: f64,
     /// Measured `φ − φ_J`.
     pub dphi: f64,
     /// `(P/0.27)^{2/3}` (Hertz only).
@@ -257,6 +261,36 @@ pub fn generate_series(
         .collect()
 }
 
+/// Sets φ and relaxes with `fire`, adding its iterations to `iterations`.
+fn relax_at(
+    fire: &Fire,
+    sys: &mut System,
+    phi: f64,
+    observer: &mut dyn Observer,
+    iterations: &mut usize,
+) -> Result<Relaxation> {
+    set_packing_fraction(sys, phi)?;
+    let r = fire.relax(sys, &mut NoExternal, observer).into_result()?;
+    *iterations += r.iterations;
+    Ok(r)
+}
+
+/// The jamming point of a copy of `sys`, searched downwards from its φ in steps of `dphi/2`.
+fn own_jamming_point(
+    sys: &System,
+    spec: &PackingSpec,
+    dphi: f64,
+    observer: &mut dyn Observer,
+) -> Result<JammingPoint> {
+    let mut copy = sys.clone();
+    let search = JammingSearch {
+        phi_start: packing_fraction(sys),
+        step: 0.5 * dphi,
+        ..spec.search
+    };
+    find_jamming_point(&mut copy, spec.fire, &search, observer)
+}
+
 /// Compresses a jammed state to `target`, relaxes it and records it.
 pub fn compress(
     state: JammedState,
@@ -266,7 +300,7 @@ pub fn compress(
 ) -> Result<Packing> {
     let JammedState {
         system: mut sys,
-        jamming: jp,
+        jamming: mut jp,
     } = state;
     let dphi_scale = anneal_dphi(target);
     let fire = Fire::new(
@@ -278,20 +312,49 @@ pub fn compress(
         },
     )?;
     let mut iterations = jp.iterations;
-    let mut relax_at = |sys: &mut System, phi: f64| -> Result<Relaxation> {
-        set_packing_fraction(sys, phi)?;
-        let r = fire.relax(sys, &mut NoExternal, observer).into_result()?;
-        iterations += r.iterations;
-        Ok(r)
-    };
+    let mut checks = 0;
+    let first_phi_j = jp.phi_j;
     let relaxation = match target {
-        Target::Dphi(d) => relax_at(&mut sys, jp.phi_j + d)?,
+        Target::Dphi(d) => {
+            let mut r = relax_at(&fire, &mut sys, jp.phi_j + d, observer, &mut iterations)?;
+            // Compression can rearrange a marginal packing and move its jamming point; re-find
+            // the jamming point of the compressed configuration until it stays within 2 % of
+            // Δφ (or two bracket widths).
+            while checks < spec.search.final_checks {
+                checks += 1;
+                let own = own_jamming_point(&sys, spec, d, observer)?;
+                iterations += own.iterations;
+                jp.probes += own.probes;
+                let shift = own.phi_j - jp.phi_j;
+                jp = JammingPoint {
+                    probes: jp.probes,
+                    iterations: jp.iterations,
+                    ..own
+                };
+                if shift.abs() <= (0.02 * d).max(2.0 * spec.search.resolution)
+                    || checks == spec.search.final_checks
+                {
+                    break;
+                }
+                r = relax_at(&fire, &mut sys, jp.phi_j + d, observer, &mut iterations)?;
+            }
+            r
+        }
         Target::Pressure(p_target) => {
             let measure = |sys: &mut System| {
                 let c = sys.contacts();
                 pressure(&sys.disks, &c, &sys.field.arena)
             };
-            let (mut d0, mut r) = (dphi_scale, relax_at(&mut sys, jp.phi_j + dphi_scale)?);
+            let (mut d0, mut r) = (
+                dphi_scale,
+                relax_at(
+                    &fire,
+                    &mut sys,
+                    jp.phi_j + dphi_scale,
+                    observer,
+                    &mut iterations,
+                )?,
+            );
             let mut p0 = measure(&mut sys);
             // secant iteration on ln P(ln Δφ); the law's exponent only seeds the first step
             let mut slope = spec.law.force_exponent();
@@ -302,7 +365,7 @@ pub fn compress(
                     break;
                 }
                 let d1 = (d0 * (p_target / p0).powf(1.0 / slope)).clamp(1e-7, 0.45);
-                r = relax_at(&mut sys, jp.phi_j + d1)?;
+                r = relax_at(&fire, &mut sys, jp.phi_j + d1, observer, &mut iterations)?;
                 let p1 = measure(&mut sys);
                 if p1 > 0.0 && p0 > 0.0 && (d1 / d0).ln().abs() > 1e-12 {
                     slope = ((p1 / p0).ln() / (d1 / d0).ln()).clamp(0.3, 5.0);
@@ -342,6 +405,8 @@ pub fn compress(
         phi,
         phi_j: jp.phi_j,
         dphi: phi - jp.phi_j,
+        phi_j_checks: checks,
+        phi_j_shift: jp.phi_j - first_phi_j,
         dphi_from_pressure: dphi::from_pressure(spec.law, p),
         dphi_from_z: dphi::from_contacts(stats.z_nonrattler),
         pressure: p,

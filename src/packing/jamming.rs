@@ -6,7 +6,12 @@
 //! relaxed by FIRE; it is *jammed* if it converges with an energy per disk above the floor,
 //! *unjammed* if the energy per disk falls below it. Starting from `phi_start`, φ moves by
 //! `step` until the two kinds bracket φ_J, then the bracket is halved until it is narrower
-//! than `resolution`; each probe starts from the previous probe's state.
+//! than `resolution`. Once a jammed state exists, every probe starts from the lowest jammed
+//! state found so far (an unjammed probe's state is discarded): the bracket then belongs to one
+//! configuration — jammed at `phi_jammed`, unjammed once decompressed to `phi_unjammed` — and
+//! that configuration is returned. (Continuing from unjammed probes instead let long unjamming
+//! relaxations move the packing to another jamming point: at N = 700, Δφ = 0.003, pressures
+//! then scattered by a factor 3 between seeds.)
 
 use crate::minimise::{
     Criteria, Fire, FireParams, NoExternal, Observer, System, Termination, Tolerance,
@@ -30,6 +35,9 @@ pub struct JammingSearch {
     pub probe_tolerance: f64,
     /// Iteration limit of a probe.
     pub max_iterations: usize,
+    /// Times the jamming point is searched again on the compressed packing (0: never); see
+    /// [`crate::packing::compress`].
+    pub final_checks: usize,
 }
 
 impl Default for JammingSearch {
@@ -41,7 +49,32 @@ impl Default for JammingSearch {
             energy_floor: 1e-16,
             probe_tolerance: 1e-6,
             max_iterations: 2_000_000,
+            final_checks: 3,
         }
+    }
+}
+
+impl JammingSearch {
+    /// Checks ranges.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.phi_start > 0.0 && self.phi_start < 1.0) {
+            return Err(IsojamError::invalid(
+                "phi_start",
+                self.phi_start,
+                "in (0, 1)",
+            ));
+        }
+        for (name, v) in [
+            ("step", self.step),
+            ("resolution", self.resolution),
+            ("energy_floor", self.energy_floor),
+            ("probe_ftol", self.probe_tolerance),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(IsojamError::invalid(name, v, "finite and > 0"));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -77,13 +110,15 @@ pub fn set_packing_fraction(sys: &mut System, phi: f64) -> Result<()> {
     Ok(())
 }
 
-/// Finds φ_J of the state in `sys` (which is left at the last probe).
+/// Finds φ_J of the state in `sys`, which is left in the lowest jammed configuration, at
+/// `phi_jammed`.
 pub fn find_jamming_point(
     sys: &mut System,
     fire: FireParams,
     search: &JammingSearch,
     observer: &mut dyn Observer,
 ) -> Result<JammingPoint> {
+    search.validate()?;
     let criteria = Criteria {
         tolerance: Tolerance::Relative(search.probe_tolerance),
         max_iterations: search.max_iterations,
@@ -94,6 +129,8 @@ pub fn find_jamming_point(
     let (mut lo, mut hi): (Option<f64>, Option<f64>) = (None, None);
     let mut phi = search.phi_start;
     let (mut probes, mut iterations) = (0, 0);
+    // lowest jammed configuration so far, with its arena radius
+    let mut jammed: Option<(Vec<crate::geometry::Vec2>, f64)> = None;
     loop {
         set_packing_fraction(sys, phi)?;
         let r = fire.relax(sys, &mut NoExternal, observer);
@@ -101,22 +138,33 @@ pub fn find_jamming_point(
         iterations += r.iterations;
         match r.termination {
             Termination::Converged if r.energy / sys.disks.len() as f64 >= search.energy_floor => {
-                hi = Some(phi)
+                hi = Some(phi);
+                jammed = Some((sys.disks.pos.clone(), sys.field.arena.radius));
             }
-            Termination::Converged | Termination::EnergyFloor => lo = Some(phi),
+            Termination::Converged | Termination::EnergyFloor => {
+                lo = Some(phi);
+                if let Some((pos, radius)) = &jammed {
+                    sys.disks.pos.clone_from(pos);
+                    sys.field.arena.radius = *radius;
+                }
+            }
             _ => {
                 r.into_result()?;
             }
         }
         phi = match (lo, hi) {
             (Some(l), Some(h)) if h - l < search.resolution => {
+                if let Some((pos, radius)) = jammed {
+                    sys.disks.pos = pos;
+                    sys.field.arena.radius = radius;
+                }
                 return Ok(JammingPoint {
                     phi_j: 0.5 * (l + h),
                     phi_jammed: h,
                     phi_unjammed: l,
                     probes,
                     iterations,
-                })
+                });
             }
             (Some(l), Some(h)) => 0.5 * (l + h),
             (None, Some(h)) => h - search.step,

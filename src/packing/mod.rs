@@ -12,5 +12,7 @@ pub use generate::{
     compress, generate, generate_series, jammed_state, JammedState, Packing, PackingMeta,
     PackingSpec, Protocol, Target,
 };
-pub use jamming::{find_jamming_point, packing_fraction, set_packing_fraction, JammingSearch};
+pub use jamming::{
+    find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint, JammingSearch,
+};
 pub use rattlers::rattlers;

@@ -59,7 +59,7 @@ mod tests {
     #[test]
     fn removal_cascades() {
         // 0,1,2 form a triangle each also touching the wall: 3 contacts each, stable.
-        // 3 touches 0 and 1 only: rattler. 4 touches 3, 0, 1: loses 3, becomes a rattler.
+        // 3 touches 0 and 4 only: rattler. 4 touches 3, 0, 1: loses 3, becomes a rattler.
         let cs = vec![
             c(0, 1),
             c(1, 2),
@@ -68,7 +68,6 @@ mod tests {
             c(1, WALL),
             c(2, WALL),
             c(3, 0),
-            c(3, 1),
             c(4, 3),
             c(4, 0),
             c(4, 1),
