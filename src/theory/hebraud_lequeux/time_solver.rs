@@ -1,0 +1,1 @@
+//! Time-dependent finite-volume solver of Eq. 6.
