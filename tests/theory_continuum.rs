@@ -11,7 +11,9 @@ fn sig4(x: f64) -> f64 {
 const RATIOS: [f64; 5] = [1.3, 2.0, 4.0, 8.0, 10.0];
 
 fn rel_diff(law: &PowerLaw, dphi: f64, rho: f64) -> f64 {
-    let exact = continuum::alpha(law, dphi, rho, PoissonMode::Exact).unwrap().alpha;
+    let exact = continuum::alpha(law, dphi, rho, PoissonMode::Exact)
+        .unwrap()
+        .alpha;
     let asym = continuum::alpha_asymptotic(law, dphi, rho).unwrap();
     (asym / exact - 1.0).abs()
 }
@@ -30,7 +32,11 @@ fn asymptotic_form_converges_like_dphi(
     #[values(1.3, 2.0, 4.0, 8.0, 10.0)] ratio: f64,
     #[values("hertz", "harmonic")] law: &str,
 ) {
-    let law = if law == "hertz" { PowerLaw::HERTZ } else { PowerLaw::HARMONIC };
+    let law = if law == "hertz" {
+        PowerLaw::HERTZ
+    } else {
+        PowerLaw::HARMONIC
+    };
     let rho = ratio * ratio;
     let (d1, d2) = (1e-8, 1e-7);
     let p = (rel_diff(&law, d2, rho) / rel_diff(&law, d1, rho)).ln() / (d2 / d1).ln();
@@ -48,9 +54,17 @@ fn asymptotic_convergence_orders_snapshot() {
             let rho = ratio * ratio;
             let orders: Vec<f64> = [1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2]
                 .windows(2)
-                .map(|w| sig4((rel_diff(&law, w[1], rho) / rel_diff(&law, w[0], rho)).ln() / (w[1] / w[0]).ln()))
+                .map(|w| {
+                    sig4(
+                        (rel_diff(&law, w[1], rho) / rel_diff(&law, w[0], rho)).ln()
+                            / (w[1] / w[0]).ln(),
+                    )
+                })
                 .collect();
-            let rd: Vec<f64> = [1e-5, 1e-3, 1e-1].iter().map(|&d| sig4(rel_diff(&law, d, rho))).collect();
+            let rd: Vec<f64> = [1e-5, 1e-3, 1e-1]
+                .iter()
+                .map(|&d| sig4(rel_diff(&law, d, rho)))
+                .collect();
             out.push(serde_json::json!({"law": name, "ratio": ratio,
                 "orders_1e-8_to_1e-2": orders, "rel_diff_at_1e-5_1e-3_1e-1": rd}));
         }
@@ -74,8 +88,10 @@ fn local_slopes_snapshot() {
             .collect();
         let window = continuum::window_slope(&law, 1e-3, 1e-1, rho, PoissonMode::Exact).unwrap();
         let lin = continuum::window_slope(&law, 1e-3, 1e-1, rho, PoissonMode::Linearised).unwrap();
-        out.push(serde_json::json!({"ratio": ratio, "window_slope": sig4(window),
-            "window_slope_linearised_nu": sig4(lin), "local_slopes_at_9_log_points": slopes}));
+        out.push(
+            serde_json::json!({"ratio": ratio, "window_slope": sig4(window),
+            "window_slope_linearised_nu": sig4(lin), "local_slopes_at_9_log_points": slopes}),
+        );
     }
     insta::assert_json_snapshot!("local_slopes_hertz", out);
 }
@@ -90,8 +106,12 @@ fn local_slope_matches_table_differences() {
         let rho = ratio * ratio;
         for d in [2e-3, 2e-2, 8e-2] {
             let h = 1.01f64;
-            let a = continuum::alpha(&law, d * h, rho, PoissonMode::Exact).unwrap().alpha;
-            let b = continuum::alpha(&law, d / h, rho, PoissonMode::Exact).unwrap().alpha;
+            let a = continuum::alpha(&law, d * h, rho, PoissonMode::Exact)
+                .unwrap()
+                .alpha;
+            let b = continuum::alpha(&law, d / h, rho, PoissonMode::Exact)
+                .unwrap()
+                .alpha;
             let fd = (a / b).ln() / (h * h).ln();
             let s = continuum::local_slope(&law, d, rho, PoissonMode::Exact).unwrap();
             assert!((fd - s).abs() < 1e-3, "{ratio} {d}: {fd} vs {s}");
@@ -102,18 +122,42 @@ fn local_slope_matches_table_differences() {
 /// Rounded α table (what `alpha-table` writes), snapshotted so any change is reviewed.
 #[test]
 fn alpha_table_snapshot() {
-    let rows = continuum::alpha_table(&PowerLaw::HERTZ, &RATIOS, 1e-3, 1e-1, 9, PoissonMode::Exact).unwrap();
+    let rows = continuum::alpha_table(&PowerLaw::HERTZ, &RATIOS, 1e-3, 1e-1, 9, PoissonMode::Exact)
+        .unwrap();
     let rounded: Vec<_> = rows
         .iter()
         .map(|r| {
-            serde_json::json!([r.ratio, sig4(r.dphi), sig4(r.alpha), sig4(r.alpha_asymptotic), sig4(r.local_slope), sig4(r.nu)])
+            serde_json::json!([
+                r.ratio,
+                sig4(r.dphi),
+                sig4(r.alpha),
+                sig4(r.alpha_asymptotic),
+                sig4(r.local_slope),
+                sig4(r.nu)
+            ])
         })
         .collect();
     insta::assert_json_snapshot!("alpha_table_hertz", rounded);
-    let rows = continuum::alpha_table(&PowerLaw::HARMONIC, &RATIOS, 1e-3, 1e-1, 5, PoissonMode::Exact).unwrap();
+    let rows = continuum::alpha_table(
+        &PowerLaw::HARMONIC,
+        &RATIOS,
+        1e-3,
+        1e-1,
+        5,
+        PoissonMode::Exact,
+    )
+    .unwrap();
     let rounded: Vec<_> = rows
         .iter()
-        .map(|r| serde_json::json!([r.ratio, sig4(r.dphi), sig4(r.alpha), sig4(r.alpha_asymptotic), sig4(r.local_slope)]))
+        .map(|r| {
+            serde_json::json!([
+                r.ratio,
+                sig4(r.dphi),
+                sig4(r.alpha),
+                sig4(r.alpha_asymptotic),
+                sig4(r.local_slope)
+            ])
+        })
         .collect();
     insta::assert_json_snapshot!("alpha_table_harmonic", rounded);
 }
@@ -121,9 +165,19 @@ fn alpha_table_snapshot() {
 /// α > 0 across the table, and α grows as Δφ decreases (local slope < 0).
 #[test]
 fn alpha_positive_and_divergent() {
-    let rows = continuum::alpha_table(&PowerLaw::HERTZ, &RATIOS, 1e-3, 1e-1, 25, PoissonMode::Exact).unwrap();
+    let rows = continuum::alpha_table(
+        &PowerLaw::HERTZ,
+        &RATIOS,
+        1e-3,
+        1e-1,
+        25,
+        PoissonMode::Exact,
+    )
+    .unwrap();
     assert_eq!(rows.len(), 125);
-    assert!(rows.iter().all(|r| r.alpha > 0.0 && r.local_slope < 0.0 && r.alpha_asymptotic > 0.0));
+    assert!(rows
+        .iter()
+        .all(|r| r.alpha > 0.0 && r.local_slope < 0.0 && r.alpha_asymptotic > 0.0));
 }
 
 /// Measured moduli go through the same Eq. 4.

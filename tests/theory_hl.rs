@@ -24,7 +24,11 @@ fn nearest_root(a: f64, b: f64, g: f64, gamma: f64) -> cf::HlState {
         .copied()
         .min_by(|x, y| (x - gamma).abs().total_cmp(&(y - gamma).abs()))
         .unwrap();
-    let br = if Some(&r) == roots.first() { cf::Branch::Jammed } else { cf::Branch::Fluid };
+    let br = if Some(&r) == roots.first() {
+        cf::Branch::Jammed
+    } else {
+        cf::Branch::Fluid
+    };
     let s = cf::solve(a, b, g, br).unwrap_or_else(|_| cf::solve_physical(a, b, g).unwrap());
     assert!((s.gamma - r).abs() <= 1e-12 * r, "root bookkeeping");
     s
@@ -48,7 +52,10 @@ fn closed_form_matches_time_solver(#[case] a: f64, #[case] b: f64, #[case] g: f6
     let c = nearest_root(a, b, g, gamma);
     let eg = (gamma / c.gamma - 1.0).abs();
     let es = ((mean - c.mean_stress) / c.mean_stress.abs()).abs();
-    assert!(eg < 1e-6 && es < 1e-6, "a={a} b={b} g={g}: rel err Gamma {eg:e}, <sigma> {es:e}");
+    assert!(
+        eg < 1e-6 && es < 1e-6,
+        "a={a} b={b} g={g}: rel err Gamma {eg:e}, <sigma> {es:e}"
+    );
     assert!(run.mass_error < 1e-12);
 }
 
@@ -61,7 +68,10 @@ fn time_solver_is_second_order(#[case] a: f64, #[case] b: f64, #[case] g: f64) {
     let c = cf::solve_physical(a, b, g).unwrap();
     let e = |n: usize| {
         let s = ts::solve_steady(a, b, g, &opts(n), false).unwrap();
-        ((s.gamma - c.gamma) / c.gamma, (s.mean_stress - c.mean_stress) / c.mean_stress)
+        (
+            (s.gamma - c.gamma) / c.gamma,
+            (s.mean_stress - c.mean_stress) / c.mean_stress,
+        )
     };
     let (g1, s1) = e(200);
     let (g2, s2) = e(400);
@@ -95,7 +105,10 @@ fn time_solver_picks_stable_roots_in_coexistence_window() {
     let (a, b, g) = (0.47, 1.0, 1e-3);
     let roots = cf::all_roots(a, b, g).unwrap();
     for init in [ts::Initial::Uniform(0.5), ts::Initial::Fluidised] {
-        let o = ts::Options { initial: init, ..opts(250) };
+        let o = ts::Options {
+            initial: init,
+            ..opts(250)
+        };
         let s = ts::solve_steady(a, b, g, &o, false).unwrap();
         let i = roots
             .iter()
@@ -103,7 +116,11 @@ fn time_solver_picks_stable_roots_in_coexistence_window() {
             .min_by(|x, y| (x.1 - s.gamma).abs().total_cmp(&(y.1 - s.gamma).abs()))
             .unwrap()
             .0;
-        assert!((s.gamma / roots[i] - 1.0).abs() < 1e-3, "{init:?}: {} vs {roots:?}", s.gamma);
+        assert!(
+            (s.gamma / roots[i] - 1.0).abs() < 1e-3,
+            "{init:?}: {} vs {roots:?}",
+            s.gamma
+        );
         if roots.len() == 3 {
             assert_ne!(i, 1, "settled on the unstable middle root");
         }
@@ -118,10 +135,22 @@ fn typed_errors_not_numbers() {
         initial: ts::Initial::Fluidised,
         ..opts(100)
     };
-    assert!(matches!(ts::solve_steady(1.0, 0.0, 0.1, &o, false), Err(TheoryError::UnstableStep { .. })));
-    let o = ts::Options { max_steps: 5, ..opts(100) };
-    assert!(matches!(ts::solve_steady(1.0, 0.0, 0.1, &o, false), Err(TheoryError::NotConverged { .. })));
-    assert!(matches!(ts::solve_steady(f64::NAN, 0.0, 0.1, &opts(100), false), Err(TheoryError::InvalidParameter { .. })));
+    assert!(matches!(
+        ts::solve_steady(1.0, 0.0, 0.1, &o, false),
+        Err(TheoryError::UnstableStep { .. })
+    ));
+    let o = ts::Options {
+        max_steps: 5,
+        ..opts(100)
+    };
+    assert!(matches!(
+        ts::solve_steady(1.0, 0.0, 0.1, &o, false),
+        Err(TheoryError::NotConverged { .. })
+    ));
+    assert!(matches!(
+        ts::solve_steady(f64::NAN, 0.0, 0.1, &opts(100), false),
+        Err(TheoryError::InvalidParameter { .. })
+    ));
 }
 
 /// A small explicit run under the CFL limit converges to the same state (slow, so coarse).
@@ -134,12 +163,34 @@ fn explicit_scheme_below_cfl_agrees() {
         tol: 1e-8,
         max_steps: 2_000_000,
         initial: ts::Initial::Fluidised,
-        grid: ts::Grid { n_per_unit: 40, tail_lengths: 15.0, ..ts::Grid::default() },
+        grid: ts::Grid {
+            n_per_unit: 40,
+            tail_lengths: 15.0,
+            ..ts::Grid::default()
+        },
         ..ts::Options::default()
     };
     let ex = ts::solve_steady(a, b, g, &o, false).unwrap();
-    let im = ts::solve_steady(a, b, g, &ts::Options { scheme: ts::Scheme::Implicit, dt0: 1e-3, tol: 1e-10, max_steps: 5000, ..o }, false).unwrap();
-    assert!((ex.gamma / im.gamma - 1.0).abs() < 1e-5, "{} vs {}", ex.gamma, im.gamma);
+    let im = ts::solve_steady(
+        a,
+        b,
+        g,
+        &ts::Options {
+            scheme: ts::Scheme::Implicit,
+            dt0: 1e-3,
+            tol: 1e-10,
+            max_steps: 5000,
+            ..o
+        },
+        false,
+    )
+    .unwrap();
+    assert!(
+        (ex.gamma / im.gamma - 1.0).abs() < 1e-5,
+        "{} vs {}",
+        ex.gamma,
+        im.gamma
+    );
 }
 
 /// Local Herschel–Bulkley exponents d ln(⟨σ⟩ − σ_Y)/d ln γ̇ at γ̇ = 10⁻ᵏ for the two cases of
@@ -163,7 +214,10 @@ fn hb_exponent_convergence_snapshot() {
 #[test]
 fn hl_b0_critical_exponent() {
     let dev: Vec<f64> = (4..=12)
-        .map(|k| (flow::local_exponent_at(0.5, 0.0, 10f64.powi(-k), cf::Branch::Jammed).unwrap() - 0.2).abs())
+        .map(|k| {
+            (flow::local_exponent_at(0.5, 0.0, 10f64.powi(-k), cf::Branch::Jammed).unwrap() - 0.2)
+                .abs()
+        })
         .collect();
     assert!(dev.windows(2).all(|w| w[1] < w[0]), "{dev:?}");
     assert!(dev[dev.len() - 1] < 1e-4, "{dev:?}");
@@ -190,7 +244,10 @@ fn hl_bpos_critical_exponent(#[values(1.0, 4.0)] b: f64) {
     let (d1, d2) = (d(1e-9), d(1e-11));
     assert!(d1.abs() < 2e-3 && d2.abs() < 2e-4, "{d1} {d2}");
     let r = d1 / d2;
-    assert!((7.0..14.0).contains(&r), "deviation ratio over two decades {r}");
+    assert!(
+        (7.0..14.0).contains(&r),
+        "deviation ratio over two decades {r}"
+    );
 }
 
 /// The closed-form amplitude at a_c matches the supplement's χ̃(b): (⟨σ⟩ − σ_Y(b))/√γ̇ → χ̃(b).
@@ -212,17 +269,37 @@ fn flow_curve_snapshot() {
     let rows: Vec<_> = c
         .points
         .iter()
-        .map(|p| serde_json::json!([sig4(p.gdot), sig4(p.gamma), sig4(p.mean_stress), sig4(p.excess_stress), sig4(p.local_exponent)]))
+        .map(|p| {
+            serde_json::json!([
+                sig4(p.gdot),
+                sig4(p.gamma),
+                sig4(p.mean_stress),
+                sig4(p.excess_stress),
+                sig4(p.local_exponent)
+            ])
+        })
         .collect();
-    insta::assert_json_snapshot!("flow_curve_a0.3_b1", serde_json::json!({
-        "sigma_ref": sig4(c.sigma_ref), "fit_exponent": sig4(c.fit.exponent), "rows": rows}));
+    insta::assert_json_snapshot!(
+        "flow_curve_a0.3_b1",
+        serde_json::json!({
+        "sigma_ref": sig4(c.sigma_ref), "fit_exponent": sig4(c.fit.exponent), "rows": rows})
+    );
 }
 
 /// Slow: the default resolution (n = 1000) without and with Richardson on the same grid.
 #[test]
 #[ignore]
 fn default_resolution_agreement() {
-    for (a, b, g) in [(1.0, 0.0, 0.1), (0.3, 1.0, 0.01), (0.8, 0.5, 0.05), (0.3, 0.0, 1e-3), (0.5, 0.0, 1e-2), (2.0, 2.0, 1.0), (0.1, 3.0, 0.1), (0.6, 4.0, 0.02)] {
+    for (a, b, g) in [
+        (1.0, 0.0, 0.1),
+        (0.3, 1.0, 0.01),
+        (0.8, 0.5, 0.05),
+        (0.3, 0.0, 1e-3),
+        (0.5, 0.0, 1e-2),
+        (2.0, 2.0, 1.0),
+        (0.1, 3.0, 0.1),
+        (0.6, 4.0, 0.02),
+    ] {
         let c = cf::solve_physical(a, b, g).unwrap();
         let s = ts::solve_steady(a, b, g, &ts::Options::default(), false).unwrap();
         let mut half = ts::Options::default();
@@ -235,7 +312,10 @@ fn default_resolution_agreement() {
             (rg / c.gamma - 1.0).abs(),
             ((rs - c.mean_stress) / c.mean_stress).abs()
         );
-        assert!((rg / c.gamma - 1.0).abs() < 1e-7 && ((rs - c.mean_stress) / c.mean_stress).abs() < 1e-7);
+        assert!(
+            (rg / c.gamma - 1.0).abs() < 1e-7
+                && ((rs - c.mean_stress) / c.mean_stress).abs() < 1e-7
+        );
         assert!((s.gamma / c.gamma - 1.0).abs() < 5e-6);
     }
 }

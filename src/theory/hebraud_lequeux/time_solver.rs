@@ -192,9 +192,8 @@ fn build_mesh(g: &Grid, tail: f64) -> Mesh {
             0.5 * (sigma[i] + sigma[i + 1])
         };
         vol[i] = hi - lo;
-        let beyond =
-            |l: f64, u: f64| -> f64 { (u.min(-1.0) - l).max(0.0) + (u - l.max(1.0)).max(0.0) };
-        sink[i] = beyond(lo, hi);
+        // Length of [lo, hi] with |σ| > 1.
+        sink[i] = (hi.min(-1.0) - lo).max(0.0) + (hi - lo.max(1.0)).max(0.0);
     }
     Mesh {
         sigma,
@@ -270,11 +269,11 @@ impl Model {
 fn implicit_solve(mesh: &Mesh, model: &Model, p_old: &[f64], dt: f64, gamma: f64, w: &mut Work) {
     let m = mesh.sigma.len();
     let (d, v) = model.dv(gamma);
-    for i in 0..m {
+    for (i, &po) in p_old.iter().enumerate().take(m) {
         w.diag[i] = mesh.vol[i] / dt + mesh.sink[i];
         w.lower[i] = 0.0;
         w.upper[i] = 0.0;
-        w.rhs[i] = mesh.vol[i] / dt * p_old[i];
+        w.rhs[i] = mesh.vol[i] / dt * po;
     }
     w.rhs[mesh.i0] += gamma;
     for i in 0..m - 1 {
@@ -427,7 +426,7 @@ fn rel_change(new: f64, old: f64) -> f64 {
 fn run_implicit(
     mesh: &Mesh,
     model: &Model,
-    p: &mut Vec<f64>,
+    p: &mut [f64],
     opts: &Options,
 ) -> Result<(f64, usize, usize)> {
     let m = mesh.sigma.len();
@@ -439,7 +438,7 @@ fn run_implicit(
     let mut rejected = 0;
     for step in 1..=opts.max_steps {
         let m_old = mass(mesh, p);
-        let p_old = p.clone();
+        let p_old = p.to_vec();
         // Γ such that the step conserves mass: r(Γ) = m(Γ) − m_old with r(0) ≤ 0 (no source).
         // This form is well conditioned for large dt. When r(0) rounds to ≥ 0 (Γ ≈ 0, no mass
         // in the yield region yet) the equivalent form R(Γ) = ΣwP(Γ) − Γ, exactly ≥ 0 at Γ = 0,
