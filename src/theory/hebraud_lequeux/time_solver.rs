@@ -1,7 +1,7 @@
 //! Independent time-dependent solver of Eq. 6 by finite volumes (no use of the closed form).
 //!
 //! Vertex-centred finite volumes on σ ∈ [−L, L]: nodes at σ = 0, ±1 exactly, uniform spacing
-//! h = 1/n on [−1, 1], spacing growing geometrically (ratio r, from h·c₀ up to h_max) in the
+//! h = 1/n on [−1, 1], spacing growing geometrically (ratio 1 + g/n, from c₀h up to h_max ∝ 1/n) in the
 //! yield regions |σ| > 1. Each node i carries the density P_i; its control volume V_i is
 //! bounded by the mid-points between nodes. The balance of node i reads
 //!
