@@ -21,6 +21,8 @@ enum Command {
     Pack(cli::pack::PackArgs),
     /// Write the contact table of a packing.
     Contacts(cli::contacts::ContactsArgs),
+    /// Measure a packing's stability: its response to a small random test force.
+    Probe(cli::probe::ProbeArgs),
     /// Theory: continuum α (Eq. 4, Appendix B) and the Hébraud–Lequeux model (Eq. 6).
     Theory(cli::theory::TheoryArgs),
 }
@@ -30,6 +32,7 @@ fn main() {
     let result = match &cli.command {
         Command::Pack(args) => cli::pack::run(args, cli.json),
         Command::Contacts(args) => cli::contacts::run(args, cli.json),
+        Command::Probe(args) => cli::probe::run(args, cli.json),
         Command::Theory(args) => cli::theory::run(args, cli.json),
     };
     if let Err(err) = result {

@@ -27,10 +27,10 @@ fn run(law: Law, expected_pressure_exponent: f64) {
          Z_nr − 4 = {:.3} Δφ^{:.3}±{:.3} (paper: 3.3 Δφ^0.5)",
         f.pressure.prefactor,
         f.pressure.exponent,
-        f.pressure.exponent_se,
+        f.pressure.exponent_stderr,
         f.contacts.prefactor,
         f.contacts.exponent,
-        f.contacts.exponent_se
+        f.contacts.exponent_stderr
     );
     assert!(
         (f.pressure.exponent - expected_pressure_exponent).abs() < 0.1,

@@ -3,5 +3,6 @@
 pub mod args;
 pub mod contacts;
 pub mod pack;
+pub mod probe;
 pub mod progress;
 pub mod theory;

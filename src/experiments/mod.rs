@@ -1,4 +1,4 @@
 //! Experiments: sweeps over scenes and the fits that summarise them.
 
-pub mod fit;
 pub mod scaling;
+pub mod stability;

@@ -1,8 +1,8 @@
 //! Pressure and contact scaling with Δφ over independent packings (Appendix A's
 //! `P/k ≈ 0.27 Δφ^{3/2}` and `Z − 4 ≈ 3.3 √Δφ`, O'Hern et al. 2003).
 
-use super::fit::{fit_power_law, PowerLawFit};
 use crate::packing::{dphi::Z_ISOSTATIC, generate_series, PackingSpec};
+use crate::theory::fit::{fit_power_law, PowerFit};
 use crate::Result;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -20,8 +20,8 @@ pub struct ScalingPoint {
 /// Fits of a sweep: `P = A Δφ^a` and `Z_nr − 4 = C Δφ^b`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ScalingFit {
-    pub pressure: PowerLawFit,
-    pub contacts: PowerLawFit,
+    pub pressure: PowerFit,
+    pub contacts: PowerFit,
 }
 
 /// Packings of `spec` for every seed (in parallel) at every Δφ; one jamming search per seed.
