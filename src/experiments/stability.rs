@@ -14,7 +14,7 @@ use crate::geometry::Vec2;
 use crate::minimise::{Criteria, ExternalForce, Fire, FireParams, NoExternal, System, Tolerance};
 use crate::observables::conserved_contacts;
 use crate::observables::rotation::{best_fit_angle, rotate};
-use crate::packing::Packing;
+use crate::packing::{rattlers, Packing};
 use crate::{IsojamError, Result};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -51,16 +51,16 @@ pub struct StabilityReport {
     pub contacts_gained: usize,
     /// Fraction of initial contacts kept.
     pub kept_fraction: f64,
-    /// Largest disk displacement (units of D).
+    /// Largest displacement of a non-rattler (units of D).
     pub max_displacement: f64,
-    /// RMS disk displacement (units of D).
+    /// RMS displacement of the non-rattlers (units of D).
     pub rms_displacement: f64,
     /// FIRE iterations of the forced relaxation.
     pub iterations: usize,
 }
 
 /// Applies the test force of relative `amplitude` with `seed` and relaxes to `ftol` (relative).
-/// Displacements are measured modulo the best-fit rigid rotation.
+/// Displacements are those of the initial non-rattlers, modulo the best-fit rigid rotation.
 pub fn stability_probe(
     packing: &Packing,
     amplitude: f64,
@@ -101,12 +101,11 @@ pub fn stability_probe(
     let (dd, w) = conserved_contacts(&before, &after);
     let kept = dd + w;
     let theta = best_fit_angle(&start, &sys.disks.pos);
-    let d2: Vec<f64> = sys
-        .disks
-        .pos
-        .iter()
-        .zip(&start)
-        .map(|(a, b)| (a - rotate(*b, theta)).norm_squared())
+    // rattlers carry no load and drift freely under any force: displacements of the network
+    let is_rattler = rattlers(sys.disks.len(), &before);
+    let d2: Vec<f64> = (0..sys.disks.len())
+        .filter(|&i| !is_rattler[i])
+        .map(|i| (sys.disks.pos[i] - rotate(start[i], theta)).norm_squared())
         .collect();
     Ok(StabilityReport {
         energy_per_disk: e0.summary.energy / sys.disks.len() as f64,
@@ -117,7 +116,7 @@ pub fn stability_probe(
         contacts_gained: after.len() - kept,
         kept_fraction: kept as f64 / before.len().max(1) as f64,
         max_displacement: d2.iter().cloned().fold(0.0, f64::max).sqrt(),
-        rms_displacement: (d2.iter().sum::<f64>() / d2.len() as f64).sqrt(),
+        rms_displacement: (d2.iter().sum::<f64>() / d2.len().max(1) as f64).sqrt(),
         iterations: r.iterations,
     })
 }
