@@ -8,6 +8,7 @@
 pub mod contact;
 pub mod error;
 pub mod experiments;
+pub mod forcing;
 pub mod geometry;
 pub mod io;
 pub mod minimise;

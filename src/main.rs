@@ -23,6 +23,8 @@ enum Command {
     Contacts(cli::contacts::ContactsArgs),
     /// Measure a packing's stability: its response to a small random test force.
     Probe(cli::probe::ProbeArgs),
+    /// Ring forcing (Eq. A1) and the boundary stress response (Eqs. A2, A3).
+    Respond(cli::respond::RespondArgs),
     /// Theory: continuum α (Eq. 4, Appendix B) and the Hébraud–Lequeux model (Eq. 6).
     Theory(cli::theory::TheoryArgs),
 }
@@ -33,6 +35,7 @@ fn main() {
         Command::Pack(args) => cli::pack::run(args, cli.json),
         Command::Contacts(args) => cli::contacts::run(args, cli.json),
         Command::Probe(args) => cli::probe::run(args, cli.json),
+        Command::Respond(args) => cli::respond::run(args, cli.json),
         Command::Theory(args) => cli::theory::run(args, cli.json),
     };
     if let Err(err) = result {

@@ -5,4 +5,5 @@ pub mod contacts;
 pub mod pack;
 pub mod probe;
 pub mod progress;
+pub mod respond;
 pub mod theory;

@@ -1,6 +1,7 @@
 //! Observables: pure functions of a state (contacts, stresses, network statistics).
 
 pub mod network;
+pub mod ring_stress;
 pub mod rotation;
 pub mod stress;
 

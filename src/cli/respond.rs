@@ -1,0 +1,108 @@
+//! `isojam respond`: one relaxation of the ring experiment (Eq. A1) and its stresses.
+
+use clap::Args;
+use isojam::experiments::response::{respond, ResponseSpec};
+use isojam::forcing::EdgeRule;
+use isojam::minimise::{FireParams, Tolerance};
+use std::path::PathBuf;
+
+/// Apply the ring forcing f = (f0 + 2 f2 cos 2θ) r̂ to disks with centres in
+/// [r_in − 1/2, r_in + 1/2], relax with FIRE, and measure P_l, S_l (Eq. A2) and P_b, S_b
+/// (Eq. A3) in the eigenbasis of σ^l (Eq. 1).
+#[derive(Debug, Args)]
+pub struct RespondArgs {
+    /// Packing folder (disks.csv + packing.json).
+    #[arg(long)]
+    pub packing: PathBuf,
+    /// Ring radius r_in (1 < r_in < r_out − 1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub r_in: f64,
+    /// Intermediate measurement radius r_res instead of r_out (Fig. S12).
+    #[arg(long, allow_hyphen_values = true)]
+    pub r_res: Option<f64>,
+    /// Isotropic forcing amplitude f0 (units of k).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub f0: f64,
+    /// Dipolar forcing amplitude f2 (units of k).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub f2: f64,
+    /// Ring-edge rule: dynamic, frozen or dynamic-then-frozen[:N] (default N = 20000).
+    #[arg(long, default_value = "dynamic-then-frozen", value_parser = parse_edge)]
+    pub forcing: EdgeRule,
+    /// Force tolerance relative to the mean contact force.
+    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
+    pub ftol: f64,
+    /// Absolute force tolerance instead of --ftol.
+    #[arg(long, allow_hyphen_values = true)]
+    pub ftol_abs: Option<f64>,
+    /// Output folder for the relaxed packing and the applied forces (forces.csv).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+fn parse_edge(s: &str) -> Result<EdgeRule, String> {
+    EdgeRule::parse(s).map_err(|e| e.to_string())
+}
+
+/// Runs `isojam respond`.
+pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
+    let packing = isojam::io::read_packing(&a.packing)?;
+    let mut spec = ResponseSpec::new(a.r_in, a.f0, a.f2);
+    spec.r_res = a.r_res;
+    spec.edge = a.forcing;
+    spec.fire = FireParams::with_dt(FireParams::default_dt(packing.meta.law));
+    spec.ftol = match a.ftol_abs {
+        Some(f) => Tolerance::Absolute(f),
+        None => Tolerance::Relative(a.ftol),
+    };
+    let start = std::time::Instant::now();
+    let (r, state) = respond(&packing, &spec)?;
+    let seconds = start.elapsed().as_secs_f64();
+    if let Some(dir) = &a.out {
+        let mut relaxed = packing.clone();
+        relaxed.disks = state.system.disks.clone();
+        relaxed.meta.max_force = r.max_force;
+        relaxed.meta.seconds = seconds;
+        isojam::io::write_packing(dir, &relaxed)?;
+        let mut csv = String::from("id,fx,fy\n");
+        for (i, f) in &state.applied {
+            csv.push_str(&format!("{i},{:?},{:?}\n", f.x, f.y));
+        }
+        isojam::io::write_atomic(&dir.join("forces.csv"), csv.as_bytes())?;
+    }
+    if r.termination != "converged" {
+        eprintln!(
+            "warning: relaxation {} after {} iterations at max|F| = {:.3e} (threshold {:.3e}); \
+             the state reported is the last one reached; {} disks chattered across the ring edge",
+            r.termination,
+            r.iterations,
+            r.max_force,
+            r.threshold,
+            r.chattering.len()
+        );
+    }
+    if json {
+        let mut v = serde_json::to_value(&r)?;
+        v["seconds"] = seconds.into();
+        println!("{v}");
+    } else {
+        println!(
+            "P_l = {:.4e}, S_l = {:.4e}, P_b = {:.4e}, S_b = {:.4e}, offdiag = {:.3}\n\
+             N_l = {}, D N_l/A_l = {:.4}, Z_cons = {:.3}, rotation = {:.2e} rad, \
+             {} iterations ({}), {:.2} s",
+            r.p_l,
+            r.s_l,
+            r.p_b,
+            r.s_b,
+            r.offdiag_ratio,
+            r.n_l,
+            r.dn_over_a,
+            r.z_cons,
+            r.rotation,
+            r.iterations,
+            r.termination,
+            seconds
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,309 @@
+//! One relaxation of the ring experiment: a packing, the forcing of Eq. A1 switched on at once,
+//! FIRE on forces, and the stresses of Eqs. A2–A3 decomposed as in Eq. 1.
+//!
+//! Conventions of the measurement:
+//! * σ^μ from disk–disk contacts only ([`WallTerm::Exclude`]), σ^{μ,init} from the packing as
+//!   given.
+//! * The arena's rigid-rotation zero mode is removed: the final state is turned back by the
+//!   best-fit angle to the initial one (reported as `rotation`) before σ^b is measured, the
+//!   applied forces and σ^l with it, so a rotated copy of a state gives the same σ^b.
+//! * P and S of both tensors in the eigenbasis of σ^l ([`eigenbasis`]).
+//! * If FIRE stagnates (typically a disk chattering across the ring's edge under dynamic
+//!   membership), the final state is the last one reached; the response says so
+//!   (`termination`, `chattering`) rather than looping to the iteration limit.
+
+use crate::contact::Contact;
+use crate::contact::ForceField;
+use crate::forcing::{EdgeRule, RingForcing};
+use crate::geometry::Vec2;
+use crate::minimise::{Criteria, Fire, FireParams, Relaxation, System, Termination, Tolerance};
+use crate::observables::ring_stress::{
+    boundary_stress, decompose, eigenbasis, local_stress, PressureShear,
+};
+use crate::observables::rotation::{best_fit_angle, rotate};
+use crate::observables::{conserved_contacts, per_disk_stress, WallTerm};
+use crate::packing::Packing;
+use crate::units::MEAN_DIAMETER;
+use crate::{IsojamError, Result};
+use nalgebra::Matrix2;
+use serde::Serialize;
+
+/// What to apply and how to relax.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResponseSpec {
+    /// Ring radius `r_in`.
+    pub r_in: f64,
+    /// Measurement shell (`r_out` when `None`).
+    pub r_res: Option<f64>,
+    /// Isotropic amplitude.
+    pub f0: f64,
+    /// Dipolar amplitude.
+    pub f2: f64,
+    /// Ring-edge rule.
+    pub edge: EdgeRule,
+    /// Force tolerance (relative to the mean contact force by default).
+    pub ftol: Tolerance,
+    /// FIRE parameters.
+    pub fire: FireParams,
+    /// Iteration limit.
+    pub max_iterations: usize,
+    /// Stagnation window (chattering detection).
+    pub stagnation_window: usize,
+}
+
+impl ResponseSpec {
+    /// Defaults: dynamic-then-frozen membership, relative tolerance 1e-9, FIRE dt 0.1.
+    pub fn new(r_in: f64, f0: f64, f2: f64) -> Self {
+        ResponseSpec {
+            r_in,
+            r_res: None,
+            f0,
+            f2,
+            edge: EdgeRule::default(),
+            ftol: Tolerance::default(),
+            fire: FireParams::default(),
+            max_iterations: 1_000_000,
+            stagnation_window: 50_000,
+        }
+    }
+
+    /// Checks the spec against a packing's geometry.
+    pub fn validate(&self, r_out: f64) -> Result<()> {
+        if !(self.r_in.is_finite() && self.r_in > MEAN_DIAMETER) {
+            return Err(IsojamError::invalid(
+                "r_in",
+                self.r_in,
+                "finite and > D = 1",
+            ));
+        }
+        if self.r_in >= r_out - MEAN_DIAMETER {
+            return Err(IsojamError::invalid(
+                "r_in",
+                self.r_in,
+                format!(
+                    "< r_out − D = {:.4} (the ring must lie inside the packing)",
+                    r_out - 1.0
+                ),
+            ));
+        }
+        if let Some(r) = self.r_res {
+            if !(r > self.r_in + MEAN_DIAMETER && r <= r_out) {
+                return Err(IsojamError::invalid(
+                    "r_res",
+                    r,
+                    format!("in (r_in + D, r_out] = ({}, {r_out:.4}]", self.r_in + 1.0),
+                ));
+            }
+        }
+        for (name, v) in [("f0", self.f0), ("f2", self.f2)] {
+            if !v.is_finite() {
+                return Err(IsojamError::invalid(name, v, "finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A disk that kept crossing the ring's edge.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ChatteringDisk {
+    pub id: usize,
+    /// Times it entered or left the ring.
+    pub flips: u32,
+    /// `|ρ − r_in| − D/2` at the end: its distance from the ring's edge.
+    pub edge_distance: f64,
+    /// Its residual force.
+    pub force: f64,
+}
+
+/// The measured response (CLI `respond --json` keys first).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Response {
+    pub p_l: f64,
+    pub s_l: f64,
+    pub p_b: f64,
+    pub s_b: f64,
+    /// Off-diagonal weight of σ^b in the eigenbasis of σ^l.
+    pub offdiag_ratio: f64,
+    /// Disks in the ring at the end.
+    pub n_l: usize,
+    /// `Z_cons = 2 (conserved contacts)/N`, contacts present initially and finally.
+    pub z_cons: f64,
+    /// Fraction of the initial contacts still present.
+    pub kept_fraction: f64,
+    pub iterations: usize,
+    pub max_force: f64,
+    /// Force threshold of the relaxation.
+    pub threshold: f64,
+    /// How the relaxation ended.
+    pub termination: &'static str,
+    /// Disks in the measurement shell.
+    pub n_b: usize,
+    /// `D N_l/A_l`: the supplement's `S_l ≈ (k D N_l/A_l) f2`.
+    pub dn_over_a: f64,
+    /// Best-fit rigid rotation removed (rad).
+    pub rotation: f64,
+    /// Largest displacement of a disk (rotation removed).
+    pub max_displacement: f64,
+    /// Disks that flipped membership at least twice, most flips first (at most 20).
+    pub chattering: Vec<ChatteringDisk>,
+    /// Edge rule used.
+    pub edge: EdgeRule,
+}
+
+/// The relaxed state of a response, for output.
+pub struct ResponseState {
+    /// Relaxed system (lab frame).
+    pub system: System,
+    /// Applied forces at the end, by disk (lab frame).
+    pub applied: Vec<(usize, Vec2)>,
+    /// Per-disk displacement (rotation removed).
+    pub displacement: Vec<Vec2>,
+    /// The relaxation record.
+    pub relaxation: Relaxation,
+}
+
+/// Applies `spec` to `packing`, relaxes and measures.
+pub fn respond(packing: &Packing, spec: &ResponseSpec) -> Result<(Response, ResponseState)> {
+    spec.validate(packing.arena.r_out())?;
+    let field = ForceField {
+        law: packing.meta.law,
+        arena: packing.arena,
+    };
+    let mut sys = System::new(field, packing.disks.clone());
+    let init_contacts = sys.contacts();
+    let sigma_init = per_disk_stress(&sys.disks, &init_contacts, WallTerm::Exclude);
+    let start = sys.disks.pos.clone();
+    let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, &start)?;
+    let fire = Fire::new(
+        spec.fire,
+        Criteria {
+            tolerance: spec.ftol,
+            max_iterations: spec.max_iterations,
+            stagnation_window: spec.stagnation_window,
+            ..Criteria::default()
+        },
+    )?;
+    let relaxation = fire.relax(&mut sys, &mut ring, &mut ());
+    // a diverged or non-finite state has no meaningful stress; a stagnated or unfinished one is
+    // reported as such with the last state reached
+    if matches!(
+        relaxation.termination,
+        Termination::NonFinite | Termination::Diverged
+    ) {
+        relaxation.into_result()?;
+    }
+    let applied = ring.applied(&sys.disks.pos);
+    let final_contacts = sys.contacts();
+    let m = measure(
+        &packing.disks.pos,
+        &sigma_init,
+        &init_contacts,
+        &sys,
+        &final_contacts,
+        &applied,
+        spec.r_in,
+        spec.r_res.unwrap_or(packing.arena.r_out()),
+    );
+    let mut chattering: Vec<ChatteringDisk> = ring
+        .flips()
+        .iter()
+        .enumerate()
+        .filter(|(_, &f)| f >= 2)
+        .map(|(id, &flips)| ChatteringDisk {
+            id,
+            flips,
+            edge_distance: (sys.disks.pos[id].norm() - spec.r_in).abs() - 0.5 * MEAN_DIAMETER,
+            force: sys.forces[id].norm(),
+        })
+        .collect();
+    chattering.sort_by(|a, b| b.flips.cmp(&a.flips).then(a.id.cmp(&b.id)));
+    chattering.truncate(20);
+    let response = Response {
+        p_l: m.local.p,
+        s_l: m.local.s,
+        p_b: m.boundary.p,
+        s_b: m.boundary.s,
+        offdiag_ratio: m.boundary.offdiag_ratio,
+        n_l: applied.len(),
+        z_cons: m.z_cons,
+        kept_fraction: m.kept_fraction,
+        iterations: relaxation.iterations,
+        max_force: relaxation.max_force,
+        threshold: relaxation.threshold,
+        termination: relaxation.termination.name(),
+        n_b: m.n_b,
+        dn_over_a: MEAN_DIAMETER * applied.len() as f64
+            / (std::f64::consts::TAU * spec.r_in * MEAN_DIAMETER),
+        rotation: m.rotation,
+        max_displacement: m.displacement.iter().map(|d| d.norm()).fold(0.0, f64::max),
+        chattering,
+        edge: spec.edge,
+    };
+    Ok((
+        response,
+        ResponseState {
+            system: sys,
+            applied,
+            displacement: m.displacement,
+            relaxation,
+        },
+    ))
+}
+
+/// The stresses of one final state, measured against its initial state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// P, S of σ^l.
+    pub local: PressureShear,
+    /// P, S of σ^b in the eigenbasis of σ^l.
+    pub boundary: PressureShear,
+    /// Disks in the measurement shell.
+    pub n_b: usize,
+    /// Best-fit rotation removed (rad).
+    pub rotation: f64,
+    /// `2 (conserved contacts)/N`.
+    pub z_cons: f64,
+    /// Fraction of initial contacts kept.
+    pub kept_fraction: f64,
+    /// Per-disk displacement with the rotation removed.
+    pub displacement: Vec<Vec2>,
+}
+
+/// Measures Eqs. A2, A3 and Eq. 1 for the final state `fin` (with its contacts and the forces
+/// `applied` at its positions) against the initial positions, stresses and contacts, in the
+/// frame of the final state turned back by the best-fit rotation.
+#[allow(clippy::too_many_arguments)]
+pub fn measure(
+    init_pos: &[Vec2],
+    sigma_init: &[Matrix2<f64>],
+    init_contacts: &[Contact],
+    fin: &System,
+    final_contacts: &[Contact],
+    applied: &[(usize, Vec2)],
+    r_in: f64,
+    r_shell: f64,
+) -> Measurement {
+    let sigma = per_disk_stress(&fin.disks, final_contacts, WallTerm::Exclude);
+    let theta = best_fit_angle(init_pos, &fin.disks.pos);
+    let back = |x: Vec2| rotate(x, -theta);
+    let pos_back: Vec<Vec2> = fin.disks.pos.iter().map(|&x| back(x)).collect();
+    let applied_back: Vec<(usize, Vec2)> = applied.iter().map(|&(i, f)| (i, back(f))).collect();
+    let (s, c) = (-theta).sin_cos();
+    let r = Matrix2::new(c, -s, s, c);
+    let sigma_back: Vec<Matrix2<f64>> = sigma.iter().map(|m| r * m * r.transpose()).collect();
+    let sigma_l = local_stress(&applied_back, &pos_back, r_in);
+    let (sigma_b, n_b) = boundary_stress(&sigma_back, sigma_init, &pos_back, r_shell, r_in);
+    let basis = eigenbasis(&sigma_l);
+    let (dd, w) = conserved_contacts(init_contacts, final_contacts);
+    let n = fin.disks.len();
+    Measurement {
+        local: decompose(&sigma_l, &basis),
+        boundary: decompose(&sigma_b, &basis),
+        n_b,
+        rotation: theta,
+        z_cons: 2.0 * (dd + w) as f64 / n as f64,
+        kept_fraction: (dd + w) as f64 / init_contacts.len().max(1) as f64,
+        displacement: pos_back.iter().zip(init_pos).map(|(a, b)| a - b).collect(),
+    }
+}

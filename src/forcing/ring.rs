@@ -1,0 +1,206 @@
+//! The inner-ring forcing of Eq. A1: every disk whose centre lies in
+//! `I_l = [r_in − D/2, r_in + D/2]` receives the constant radial force
+//! `f^μ/k = (f0 + 2 f2 cos 2θ^μ) r̂^μ`, with `θ^μ` and `r̂^μ` evaluated at the current position.
+//! `f2 = 0` is isotropic forcing, `f0 = 0` dipolar (Fig. 2b, c).
+//!
+//! This force has no potential and jumps where a disk crosses the ring's edge, so a disk can
+//! chatter across the edge and no strict force tolerance is met. The ring-edge rule decides
+//! membership ([`EdgeRule`]); directions are always radial at the current positions (frozen
+//! force *vectors* would exert a torque once disks move, and a frictionless circular arena has
+//! no restoring torque: the packing would turn as a whole).
+
+use crate::geometry::Vec2;
+use crate::minimise::ExternalForce;
+use crate::units::MEAN_DIAMETER;
+use crate::{IsojamError, Result};
+use serde::Serialize;
+
+/// How ring membership is decided during a relaxation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "kind", content = "evaluations")]
+pub enum EdgeRule {
+    /// Membership at the current positions at every evaluation (Fig. 2b: disks enter and leave
+    /// the ring). Can chatter.
+    Dynamic,
+    /// Membership fixed from the initial state. Continuous, but forced disks may flow far.
+    Frozen,
+    /// Dynamic for the first `n` force evaluations, then frozen at the membership of that
+    /// moment: disks settle into or out of the ring, then no edge is left to chatter on. The
+    /// default, with `n = 20000` (dynamic membership for ~2e4 iterations followed by freezing
+    /// converged where dynamic membership alone stalled, LAMMPS, 6700 disks).
+    DynamicThenFrozen(usize),
+}
+
+impl Default for EdgeRule {
+    fn default() -> Self {
+        EdgeRule::DynamicThenFrozen(20_000)
+    }
+}
+
+impl EdgeRule {
+    /// Parses `dynamic`, `frozen` or `dynamic-then-frozen[:N]`.
+    pub fn parse(s: &str) -> Result<Self> {
+        let bad = || {
+            IsojamError::invalid(
+                "forcing",
+                s,
+                "dynamic, frozen or dynamic-then-frozen[:N] with N >= 1",
+            )
+        };
+        match s {
+            "dynamic" => Ok(EdgeRule::Dynamic),
+            "frozen" => Ok(EdgeRule::Frozen),
+            "dynamic-then-frozen" => Ok(EdgeRule::default()),
+            _ => {
+                let n = s.strip_prefix("dynamic-then-frozen:").ok_or_else(bad)?;
+                let n: usize = n.parse().map_err(|_| bad())?;
+                if n == 0 {
+                    return Err(bad());
+                }
+                Ok(EdgeRule::DynamicThenFrozen(n))
+            }
+        }
+    }
+}
+
+/// The ring forcing of Eq. A1 as an external force.
+#[derive(Debug, Clone)]
+pub struct RingForcing {
+    /// Ring radius `r_in`.
+    pub r_in: f64,
+    /// Isotropic amplitude `f0` (units of k; > 0 pushes outwards).
+    pub f0: f64,
+    /// Dipolar amplitude `f2`.
+    pub f2: f64,
+    rule: EdgeRule,
+    evaluations: usize,
+    members: Vec<bool>,
+    flips: Vec<u32>,
+}
+
+/// `r ∈ [r_in − D/2, r_in + D/2]`.
+#[inline]
+pub fn in_ring(rho: f64, r_in: f64) -> bool {
+    (rho - r_in).abs() <= 0.5 * MEAN_DIAMETER
+}
+
+impl RingForcing {
+    /// A ring forcing on a packing whose initial positions are `initial`.
+    pub fn new(r_in: f64, f0: f64, f2: f64, rule: EdgeRule, initial: &[Vec2]) -> Result<Self> {
+        if !(r_in.is_finite() && r_in > 0.5 * MEAN_DIAMETER) {
+            return Err(IsojamError::invalid("r_in", r_in, "finite and > D/2 = 0.5"));
+        }
+        for (name, v) in [("f0", f0), ("f2", f2)] {
+            if !v.is_finite() {
+                return Err(IsojamError::invalid(name, v, "finite"));
+            }
+        }
+        Ok(RingForcing {
+            r_in,
+            f0,
+            f2,
+            rule,
+            evaluations: 0,
+            members: initial.iter().map(|x| in_ring(x.norm(), r_in)).collect(),
+            flips: vec![0; initial.len()],
+        })
+    }
+
+    /// The force of Eq. A1 on a disk at `x` (whatever its membership).
+    #[inline]
+    pub fn force_at(&self, x: Vec2) -> Vec2 {
+        let rho = x.norm();
+        if rho == 0.0 {
+            return Vec2::zeros();
+        }
+        // cos 2θ = (x² − y²)/ρ²
+        let cos2 = (x.x * x.x - x.y * x.y) / (rho * rho);
+        x * ((self.f0 + 2.0 * self.f2 * cos2) / rho)
+    }
+
+    /// Current membership of every disk.
+    pub fn members(&self) -> &[bool] {
+        &self.members
+    }
+
+    /// How often each disk entered or left the ring.
+    pub fn flips(&self) -> &[u32] {
+        &self.flips
+    }
+
+    /// Whether membership is still re-evaluated.
+    fn is_dynamic(&self) -> bool {
+        match self.rule {
+            EdgeRule::Dynamic => true,
+            EdgeRule::Frozen => false,
+            EdgeRule::DynamicThenFrozen(n) => self.evaluations < n,
+        }
+    }
+
+    /// The forces applied at positions `pos` under the current membership, by disk.
+    pub fn applied(&self, pos: &[Vec2]) -> Vec<(usize, Vec2)> {
+        (0..pos.len())
+            .filter(|&i| self.members[i])
+            .map(|i| (i, self.force_at(pos[i])))
+            .collect()
+    }
+}
+
+impl ExternalForce for RingForcing {
+    fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
+        if self.is_dynamic() {
+            for (i, x) in pos.iter().enumerate() {
+                let now = in_ring(x.norm(), self.r_in);
+                if now != self.members[i] {
+                    self.members[i] = now;
+                    self.flips[i] += 1;
+                }
+            }
+        }
+        self.evaluations += 1;
+        for (i, x) in pos.iter().enumerate() {
+            if self.members[i] {
+                forces[i] += self.force_at(*x);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_is_eq_a1() {
+        let r = RingForcing::new(5.0, 1e-4, 2e-4, EdgeRule::Dynamic, &[]).unwrap();
+        let th: f64 = 0.7;
+        let x = Vec2::new(5.0 * th.cos(), 5.0 * th.sin());
+        let f = r.force_at(x);
+        let expect = (1e-4 + 2.0 * 2e-4 * (2.0 * th).cos()) * x / 5.0;
+        assert!((f - expect).norm() < 1e-18);
+    }
+
+    #[test]
+    fn membership_rules() {
+        let inside = Vec2::new(5.2, 0.0);
+        let outside = Vec2::new(5.7, 0.0);
+        let mut f = vec![Vec2::zeros(); 1];
+        for (rule, moved_in) in [
+            (EdgeRule::Dynamic, true),
+            (EdgeRule::Frozen, false),
+            (EdgeRule::DynamicThenFrozen(1), false),
+        ] {
+            let mut r = RingForcing::new(5.0, 1e-3, 0.0, rule, &[outside]).unwrap();
+            r.add_forces(&[outside], &mut f);
+            r.add_forces(&[inside], &mut f);
+            assert_eq!(r.members()[0], moved_in, "{rule:?}");
+        }
+        assert!(EdgeRule::parse("dynamic-then-frozen:0").is_err());
+        assert_eq!(
+            EdgeRule::parse("dynamic-then-frozen:7").unwrap(),
+            EdgeRule::DynamicThenFrozen(7)
+        );
+        let e = EdgeRule::parse("sticky").unwrap_err().to_string();
+        assert!(e.contains("`forcing`"), "{e}");
+    }
+}

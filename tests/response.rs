@@ -1,0 +1,162 @@
+//! The ring experiment: σ^l from the applied forces equals the analytic sum of Eq. A1,
+//! P_l ∝ f0 and S_l ∝ f2, the linear regime propagates stress unchanged (Eq. A3's
+//! normalisation), the measurement is blind to the arena's rotation mode, and bad specs are
+//! errors naming the key.
+
+use isojam::contact::Law;
+use isojam::experiments::response::{measure, respond, ResponseSpec};
+use isojam::observables::rotation::rotate;
+use isojam::observables::{per_disk_stress, WallTerm};
+use isojam::packing::{generate, Packing, PackingSpec, Target};
+use std::sync::OnceLock;
+
+/// One 1000-disk Hertz packing at Δφ = 0.03 shared by the tests.
+fn packing() -> &'static Packing {
+    static P: OnceLock<Packing> = OnceLock::new();
+    P.get_or_init(|| {
+        let mut s = PackingSpec::new(1000, Law::Hertz, Target::Dphi(0.03));
+        s.seed = 21;
+        generate(&s, &mut ()).unwrap()
+    })
+}
+
+fn ratio2(f0: f64, f2: f64) -> ResponseSpec {
+    ResponseSpec::new(packing().arena.r_out() / 2.0, f0, f2)
+}
+
+#[test]
+fn local_stress_is_the_analytic_sum_and_linear_in_the_amplitudes() {
+    let p = packing();
+    let (a, sa) = respond(p, &ratio2(2e-6, 1e-6)).unwrap();
+    // recompute Eq. A2 directly from Eq. A1 at the final positions (lab frame)
+    let pos = &sa.system.disks.pos;
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for &(i, f) in &sa.applied {
+        let x = pos[i];
+        let rho = x.norm();
+        let c2 = (x.x * x.x - x.y * x.y) / (rho * rho);
+        let mag = 2e-6 + 2.0 * 1e-6 * c2;
+        assert!((f.norm() - mag.abs()).abs() < 1e-18);
+        sxx -= mag * (x.x / rho) * (x.x / rho);
+        syy -= mag * (x.y / rho) * (x.y / rho);
+        sxy -= mag * (x.x / rho) * (x.y / rho);
+    }
+    let k = 2.0 / (std::f64::consts::TAU * ratio2(0.0, 0.0).r_in);
+    // in the eigenbasis of σ^l, S is half the eigenvalue difference
+    let p_direct = -(sxx + syy) * k / 2.0;
+    let s_direct = k * (((sxx - syy) / 2.0).powi(2) + sxy * sxy).sqrt();
+    // the response rotates the frame by ~1e-7 rad at most: agreement to 1e-6 relative
+    assert!(
+        (a.p_l - p_direct).abs() < 1e-6 * p_direct.abs(),
+        "{} {}",
+        a.p_l,
+        p_direct
+    );
+    assert!(
+        (a.s_l - s_direct).abs() < 1e-6 * s_direct.abs(),
+        "{} {}",
+        a.s_l,
+        s_direct
+    );
+    // doubling both amplitudes at this tiny forcing keeps the ring's membership: exact doubling
+    let (b, _) = respond(p, &ratio2(4e-6, 2e-6)).unwrap();
+    assert_eq!(a.n_l, b.n_l);
+    assert!((b.p_l / a.p_l - 2.0).abs() < 1e-3, "{} {}", b.p_l, a.p_l);
+    assert!((b.s_l / a.s_l - 2.0).abs() < 1e-3, "{} {}", b.s_l, a.s_l);
+    // the supplement's S_l ≈ (D N_l/A_l) f2 up to the angular discreteness of the ring
+    let (c, _) = respond(p, &ratio2(0.0, 1e-6)).unwrap();
+    assert!((c.s_l / (c.dn_over_a * 1e-6) - 1.0).abs() < 0.2, "{c:?}");
+}
+
+#[test]
+fn linear_regime_propagates_stress_unchanged() {
+    // Linear elasticity predicts σ^b = σ^l (Eq. A3's (r_out/r_in)² factor). A single disordered
+    // packing deviates: at N = 1000, ratio 2, f = 1e-5, three quenched packings gave
+    // P_b/P_l = 0.76–0.89 and S_b/S_l = 1.0–1.85 (LAMMPS runs of this project: B = 0.42 ± 0.04
+    // at N = 6700). The bands below catch wrong normalisations (a missing (r_out/r_in)² is a
+    // factor 4, a missing 2 a factor 2, a sign flip), not disorder; the values are the audit's.
+    let p = packing();
+    let (iso, _) = respond(p, &ratio2(1e-5, 0.0)).unwrap();
+    assert_eq!(iso.termination, "converged");
+    assert!((iso.p_b / iso.p_l - 1.0).abs() < 0.5, "{iso:?}");
+    let (dip, _) = respond(p, &ratio2(0.0, 1e-5)).unwrap();
+    let ratio = dip.s_b / dip.s_l;
+    assert!(ratio > 0.5 && ratio < 2.2, "{dip:?}");
+    // P_b stays below S_l under small dipolar forcing (the single-packing term γ S_l was at
+    // most 0.47 S_l in the runs above)
+    assert!(dip.p_b.abs() < dip.s_l.abs(), "{dip:?}");
+    println!(
+        "ratio 2: P_b/P_l = {:.3}, S_b/S_l = {:.3}, offdiag {:.3}",
+        iso.p_b / iso.p_l,
+        dip.s_b / dip.s_l,
+        dip.offdiag_ratio
+    );
+}
+
+#[test]
+fn rotated_final_state_gives_the_same_boundary_stress() {
+    let p = packing();
+    let spec = ratio2(0.0, 2e-5);
+    let (r, state) = respond(p, &spec).unwrap();
+    let mut sys0 = isojam::minimise::System::new(
+        isojam::contact::ForceField {
+            law: p.meta.law,
+            arena: p.arena,
+        },
+        p.disks.clone(),
+    );
+    let c0 = sys0.contacts();
+    let sigma0 = per_disk_stress(&p.disks, &c0, WallTerm::Exclude);
+    // turn the relaxed state and its applied forces by 0.035 rad (the example)
+    let mut turned = state.system.clone();
+    turned
+        .disks
+        .pos
+        .iter_mut()
+        .for_each(|x| *x = rotate(*x, 0.035));
+    let applied: Vec<_> = state
+        .applied
+        .iter()
+        .map(|&(i, f)| (i, rotate(f, 0.035)))
+        .collect();
+    let c1 = turned.contacts();
+    let m = measure(
+        &p.disks.pos,
+        &sigma0,
+        &c0,
+        &turned,
+        &c1,
+        &applied,
+        spec.r_in,
+        p.arena.r_out(),
+    );
+    assert!((m.rotation - r.rotation - 0.035).abs() < 1e-9);
+    for (a, b) in [
+        (m.boundary.p, r.p_b),
+        (m.boundary.s, r.s_b),
+        (m.local.s, r.s_l),
+    ] {
+        assert!((a - b).abs() < 1e-9 * b.abs().max(1e-12), "{a} vs {b}");
+    }
+}
+
+#[test]
+fn bad_specs_name_the_key() {
+    let p = packing();
+    let r_out = p.arena.r_out();
+    for (spec, key) in [
+        (ResponseSpec::new(r_out, 0.0, 1e-5), "`r_in`"),
+        (ResponseSpec::new(0.3, 0.0, 1e-5), "`r_in`"),
+        (ResponseSpec::new(r_out / 2.0, f64::NAN, 1e-5), "`f0`"),
+        (
+            ResponseSpec {
+                r_res: Some(r_out + 3.0),
+                ..ResponseSpec::new(r_out / 2.0, 0.0, 1e-5)
+            },
+            "`r_res`",
+        ),
+    ] {
+        let e = respond(p, &spec).err().expect("must fail").to_string();
+        assert!(e.contains(key), "{e}");
+    }
+}
