@@ -25,6 +25,10 @@ enum Command {
     Probe(cli::probe::ProbeArgs),
     /// Ring forcing (Eq. A1) and the boundary stress response (Eqs. A2, A3).
     Respond(cli::respond::RespondArgs),
+    /// Run a scene (embedded name or TOML file): sweeps, fits, relaxations.csv, summary.json.
+    Run(cli::run::RunArgs),
+    /// List the embedded scenes.
+    Scenes,
     /// Theory: continuum α (Eq. 4, Appendix B) and the Hébraud–Lequeux model (Eq. 6).
     Theory(cli::theory::TheoryArgs),
 }
@@ -36,6 +40,8 @@ fn main() {
         Command::Contacts(args) => cli::contacts::run(args, cli.json),
         Command::Probe(args) => cli::probe::run(args, cli.json),
         Command::Respond(args) => cli::respond::run(args, cli.json),
+        Command::Run(args) => cli::run::run(args, cli.json),
+        Command::Scenes => cli::run::list(cli.json),
         Command::Theory(args) => cli::theory::run(args, cli.json),
     };
     if let Err(err) = result {

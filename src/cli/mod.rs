@@ -6,4 +6,5 @@ pub mod pack;
 pub mod probe;
 pub mod progress;
 pub mod respond;
+pub mod run;
 pub mod theory;

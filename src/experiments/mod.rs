@@ -1,5 +1,8 @@
 //! Experiments: sweeps over scenes and the fits that summarise them.
 
+pub mod fit;
 pub mod response;
+pub mod run;
 pub mod scaling;
+pub mod scene;
 pub mod stability;

@@ -165,6 +165,16 @@ pub struct ResponseState {
 
 /// Applies `spec` to `packing`, relaxes and measures.
 pub fn respond(packing: &Packing, spec: &ResponseSpec) -> Result<(Response, ResponseState)> {
+    respond_from(packing, &packing.disks.pos, spec)
+}
+
+/// Applies `spec` starting from positions `start` (a quasistatic ramp's previous state) and
+/// measures against `packing`, the unforced initial state.
+pub fn respond_from(
+    packing: &Packing,
+    start: &[Vec2],
+    spec: &ResponseSpec,
+) -> Result<(Response, ResponseState)> {
     spec.validate(packing.arena.r_out())?;
     let field = ForceField {
         law: packing.meta.law,
@@ -173,8 +183,8 @@ pub fn respond(packing: &Packing, spec: &ResponseSpec) -> Result<(Response, Resp
     let mut sys = System::new(field, packing.disks.clone());
     let init_contacts = sys.contacts();
     let sigma_init = per_disk_stress(&sys.disks, &init_contacts, WallTerm::Exclude);
-    let start = sys.disks.pos.clone();
-    let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, &start)?;
+    sys.disks.pos = start.to_vec();
+    let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?;
     let fire = Fire::new(
         spec.fire,
         Criteria {

@@ -275,17 +275,26 @@ fn relax_at(
     Ok(r)
 }
 
-/// The jamming point of a copy of `sys`, searched downwards from its φ in steps of `dphi/2`.
+/// How far the re-searched φ_J may move and still count as unchanged: 2 % of Δφ or two
+/// bracket widths.
+fn check_band(spec: &PackingSpec, dphi: f64) -> f64 {
+    (0.02 * dphi).max(2.0 * spec.search.resolution)
+}
+
+/// The jamming point of a copy of `sys` (compressed to `φ_J + Δφ`), searched from
+/// `previous + band` in steps of the band, so that an unchanged φ_J costs a few probes.
 fn own_jamming_point(
     sys: &System,
     spec: &PackingSpec,
+    previous: f64,
     dphi: f64,
     observer: &mut dyn Observer,
 ) -> Result<JammingPoint> {
     let mut copy = sys.clone();
+    let band = check_band(spec, dphi);
     let search = JammingSearch {
-        phi_start: packing_fraction(sys),
-        step: 0.5 * dphi,
+        phi_start: previous + band,
+        step: band,
         ..spec.search
     };
     find_jamming_point(&mut copy, spec.fire, &search, observer)
@@ -322,7 +331,7 @@ pub fn compress(
             // Δφ (or two bracket widths).
             while checks < spec.search.final_checks {
                 checks += 1;
-                let own = own_jamming_point(&sys, spec, d, observer)?;
+                let own = own_jamming_point(&sys, spec, jp.phi_j, d, observer)?;
                 iterations += own.iterations;
                 jp.probes += own.probes;
                 let shift = own.phi_j - jp.phi_j;
@@ -331,9 +340,7 @@ pub fn compress(
                     iterations: jp.iterations,
                     ..own
                 };
-                if shift.abs() <= (0.02 * d).max(2.0 * spec.search.resolution)
-                    || checks == spec.search.final_checks
-                {
+                if shift.abs() <= check_band(spec, d) || checks == spec.search.final_checks {
                     break;
                 }
                 r = relax_at(&fire, &mut sys, jp.phi_j + d, observer, &mut iterations)?;

@@ -1,0 +1,445 @@
+//! Running a scene: packings (generated or reused), every relaxation (in parallel across
+//! independent relaxations), the fits of Eq. 2 per group, written as `relaxations.csv` and
+//! `summary.json`.
+
+use super::fit::least_squares;
+use super::response::{respond, respond_from, Response, ResponseSpec};
+use super::scene::Scene;
+use crate::geometry::Vec2;
+use crate::minimise::{FireParams, Tolerance};
+use crate::packing::{generate, Packing, PackingSpec, Target};
+use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
+use crate::{IsojamError, Result};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::Path;
+
+/// Kind of forcing of one relaxation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    Dipolar,
+    Isotropic,
+    Combined,
+}
+
+impl Kind {
+    fn name(self) -> &'static str {
+        match self {
+            Kind::Dipolar => "dipolar",
+            Kind::Isotropic => "isotropic",
+            Kind::Combined => "combined",
+        }
+    }
+}
+
+/// One relaxation of a scene (a row of `relaxations.csv`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    pub seed: u64,
+    pub f0: f64,
+    pub f2: f64,
+    pub p_l: f64,
+    pub s_l: f64,
+    pub p_b: f64,
+    pub s_b: f64,
+    pub offdiag_ratio: f64,
+    pub n_l: usize,
+    pub z_cons: f64,
+    pub iterations: usize,
+    pub max_force: f64,
+    pub seconds: f64,
+    pub n: usize,
+    pub dphi: f64,
+    pub r_in: f64,
+    pub ratio: f64,
+    pub kind: Kind,
+    pub kept_fraction: f64,
+    pub termination: &'static str,
+    pub rotation: f64,
+    /// Converged and kept at least `relax.elastic_min_kept` of the contacts.
+    pub elastic: bool,
+}
+
+/// A fitted coefficient with its standard error.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Estimate {
+    pub value: f64,
+    pub stderr: f64,
+}
+
+/// Fits of one group (same N, Δφ and ring).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GroupFit {
+    pub n: usize,
+    pub dphi_target: f64,
+    /// Mean measured Δφ of the group's packings.
+    pub dphi: f64,
+    pub r_in: f64,
+    pub ratio: f64,
+    pub packings: usize,
+    pub relaxations: usize,
+    pub elastic: usize,
+    /// Dipolar: `P_b − P_l = γ S_l + α S_l²`.
+    pub alpha: Option<Estimate>,
+    pub gamma: Option<Estimate>,
+    /// Dipolar: `S_b = (1 + B) S_l`.
+    pub b: Option<Estimate>,
+    /// Isotropic: `P_b − P_l = c P_l + β P_l²`.
+    pub beta: Option<Estimate>,
+    pub c_iso: Option<Estimate>,
+    /// Combined (f0 = f2): `P_b − P_l = γ' S_l + α' S_l²`.
+    pub alpha_combined: Option<Estimate>,
+    /// Where the anisotropy `|S_b|/(|S_b| + |P_b|)` of the fitted response falls to 1/2:
+    /// `S_l = (1 + B)/α` (absent unless α > 0).
+    pub s_l_half: Option<f64>,
+    /// Eq. 4 with O'Hern's prefactors (Appendix B) at the group's Δφ and ratio.
+    pub alpha_theory: Option<f64>,
+}
+
+/// The result of a scene.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SceneResult {
+    pub scene: String,
+    pub full: bool,
+    pub rows: Vec<Row>,
+    pub fits: Vec<GroupFit>,
+    pub seconds: f64,
+}
+
+/// One relaxation to run.
+#[derive(Debug, Clone, Copy)]
+struct Job {
+    packing: usize,
+    r_in: f64,
+    ratio: f64,
+    kind: Kind,
+    f0: f64,
+    f2: f64,
+}
+
+/// Runs `scene` (its `[full]` variant when `full`), caching packings under
+/// `out/packings/`; `progress(done, total)` is called as relaxations finish.
+pub fn run_scene(
+    scene: &Scene,
+    full: bool,
+    out: &Path,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<SceneResult> {
+    let start = std::time::Instant::now();
+    let sc = if full { scene.full() } else { scene.clone() };
+    sc.validate()?;
+    let edge = sc.edge()?;
+    // packings
+    let mut keys = Vec::new();
+    for &n in &sc.packing.n {
+        for &d in &sc.packing.dphi {
+            for &seed in &sc.packing.seeds {
+                keys.push((n, d, seed));
+            }
+        }
+    }
+    let packings: Vec<Packing> = keys
+        .par_iter()
+        .map(|&(n, d, seed)| packing_for(&sc, n, d, seed, out))
+        .collect::<Result<_>>()?;
+    // jobs
+    let mut jobs = Vec::new();
+    let signs: &[f64] = if sc.forcing.positive_only {
+        &[1.0]
+    } else {
+        &[1.0, -1.0]
+    };
+    for (k, p) in packings.iter().enumerate() {
+        let r_out = p.arena.r_out();
+        let rings: Vec<(f64, f64)> = if sc.ring.ratio.is_empty() {
+            sc.ring.r_in.iter().map(|&r| (r, r_out / r)).collect()
+        } else {
+            sc.ring.ratio.iter().map(|&q| (r_out / q, q)).collect()
+        };
+        for (r_in, ratio) in rings {
+            for &s in signs {
+                for &a in &sc.forcing.dipolar {
+                    jobs.push(Job {
+                        packing: k,
+                        r_in,
+                        ratio,
+                        kind: Kind::Dipolar,
+                        f0: 0.0,
+                        f2: s * a,
+                    });
+                }
+                for &a in &sc.forcing.isotropic {
+                    jobs.push(Job {
+                        packing: k,
+                        r_in,
+                        ratio,
+                        kind: Kind::Isotropic,
+                        f0: s * a,
+                        f2: 0.0,
+                    });
+                }
+                for &a in &sc.forcing.combined {
+                    jobs.push(Job {
+                        packing: k,
+                        r_in,
+                        ratio,
+                        kind: Kind::Combined,
+                        f0: s * a,
+                        f2: s * a,
+                    });
+                }
+            }
+        }
+    }
+    let total = jobs.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let spec_of = |j: &Job| {
+        let p = &packings[j.packing];
+        let mut s = ResponseSpec::new(j.r_in, j.f0, j.f2);
+        s.r_res = sc.ring.r_res_over_r_in.map(|q| q * j.r_in);
+        s.edge = edge;
+        s.ftol = Tolerance::Relative(sc.relax.ftol);
+        s.fire = FireParams::with_dt(FireParams::default_dt(p.meta.law));
+        s
+    };
+    let tick = || {
+        progress(
+            done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+            total,
+        )
+    };
+    let rows: Vec<Row> = if sc.forcing.ramp {
+        // quasistatic: per packing and ring, dipolar amplitudes in order from the last state
+        let mut chains: Vec<Vec<Job>> = Vec::new();
+        for j in &jobs {
+            match chains.last_mut() {
+                Some(c) if c[0].packing == j.packing && c[0].r_in == j.r_in => c.push(*j),
+                _ => chains.push(vec![*j]),
+            }
+        }
+        let per_chain: Vec<Result<Vec<Row>>> = chains
+            .par_iter()
+            .map(|chain| {
+                let p = &packings[chain[0].packing];
+                let mut state: Vec<Vec2> = p.disks.pos.clone();
+                let mut out = Vec::new();
+                for j in chain {
+                    let t0 = std::time::Instant::now();
+                    let (r, st) = respond_from(p, &state, &spec_of(j))?;
+                    state = st.system.disks.pos.clone();
+                    out.push(row(&sc, p, j, &r, t0.elapsed().as_secs_f64()));
+                    tick();
+                }
+                Ok(out)
+            })
+            .collect();
+        let mut rows = Vec::new();
+        for c in per_chain {
+            rows.extend(c?);
+        }
+        rows
+    } else {
+        jobs.par_iter()
+            .map(|j| {
+                let p = &packings[j.packing];
+                let t0 = std::time::Instant::now();
+                let (r, _) = respond(p, &spec_of(j))?;
+                tick();
+                Ok(row(&sc, p, j, &r, t0.elapsed().as_secs_f64()))
+            })
+            .collect::<Result<_>>()?
+    };
+    let fits = group_fits(&sc, &rows)?;
+    Ok(SceneResult {
+        scene: sc.name.clone(),
+        full,
+        rows,
+        fits,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+fn row(sc: &Scene, p: &Packing, j: &Job, r: &Response, seconds: f64) -> Row {
+    Row {
+        seed: p.meta.seed,
+        f0: j.f0,
+        f2: j.f2,
+        p_l: r.p_l,
+        s_l: r.s_l,
+        p_b: r.p_b,
+        s_b: r.s_b,
+        offdiag_ratio: r.offdiag_ratio,
+        n_l: r.n_l,
+        z_cons: r.z_cons,
+        iterations: r.iterations,
+        max_force: r.max_force,
+        seconds,
+        n: p.meta.n,
+        dphi: p.meta.dphi,
+        r_in: j.r_in,
+        ratio: j.ratio,
+        kind: j.kind,
+        kept_fraction: r.kept_fraction,
+        termination: r.termination,
+        rotation: r.rotation,
+        elastic: r.termination == "converged" && r.kept_fraction >= sc.relax.elastic_min_kept,
+    }
+}
+
+/// The packing of `(n, dphi, seed)`: read from `out/packings/…` when it is there and matches,
+/// else generated and written there.
+fn packing_for(sc: &Scene, n: usize, dphi: f64, seed: u64, out: &Path) -> Result<Packing> {
+    let dir = out.join("packings").join(format!(
+        "{}_{}_n{n}_dphi{dphi}_seed{seed}",
+        sc.packing.law.name(),
+        sc.packing.protocol.name()
+    ));
+    if let Ok(p) = crate::io::read_packing(&dir) {
+        let m = &p.meta;
+        if m.n == n
+            && m.seed == seed
+            && m.law == sc.packing.law
+            && m.protocol == sc.packing.protocol
+        {
+            return Ok(p);
+        }
+    }
+    let mut spec = PackingSpec::new(n, sc.packing.law, Target::Dphi(dphi));
+    spec.seed = seed;
+    spec.protocol = sc.packing.protocol;
+    spec.wall = sc.packing.wall;
+    let t0 = std::time::Instant::now();
+    let mut p = generate(&spec, &mut ())?;
+    p.meta.seconds = t0.elapsed().as_secs_f64();
+    crate::io::write_packing(&dir, &p)?;
+    Ok(p)
+}
+
+fn estimate(v: f64, se: f64) -> Estimate {
+    Estimate {
+        value: v,
+        stderr: se,
+    }
+}
+
+/// Fits of Eq. 2 per group on the elastic relaxations.
+fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
+    let mut groups: Vec<(usize, f64, f64)> = Vec::new();
+    for r in rows {
+        let dphi_t = sc
+            .packing
+            .dphi
+            .iter()
+            .cloned()
+            .min_by(|a, b| (a - r.dphi).abs().total_cmp(&(b - r.dphi).abs()))
+            .unwrap_or(r.dphi);
+        let key = (r.n, dphi_t, r.ratio);
+        if !groups
+            .iter()
+            .any(|g| g.0 == key.0 && g.1 == key.1 && (g.2 - key.2).abs() < 1e-9 * key.2)
+        {
+            groups.push(key);
+        }
+    }
+    let mut out = Vec::new();
+    for (n, dphi_t, ratio) in groups {
+        let target_of = |r: &Row| {
+            sc.packing
+                .dphi
+                .iter()
+                .cloned()
+                .min_by(|a, b| (a - r.dphi).abs().total_cmp(&(b - r.dphi).abs()))
+                .unwrap_or(r.dphi)
+        };
+        let g: Vec<&Row> = rows
+            .iter()
+            .filter(|r| {
+                r.n == n && target_of(r) == dphi_t && (r.ratio - ratio).abs() < 1e-9 * ratio
+            })
+            .collect();
+        let el: Vec<&Row> = g.iter().copied().filter(|r| r.elastic).collect();
+        let of = |k: Kind| -> Vec<&Row> { el.iter().copied().filter(|r| r.kind == k).collect() };
+        let dip = of(Kind::Dipolar);
+        let iso = of(Kind::Isotropic);
+        let com = of(Kind::Combined);
+        let quad = |rs: &[&Row], x: fn(&Row) -> f64| -> Option<(Estimate, Estimate)> {
+            let xs: Vec<f64> = rs.iter().map(|r| x(r)).collect();
+            let y: Vec<f64> = rs.iter().map(|r| r.p_b - r.p_l).collect();
+            let f = least_squares(&[xs.clone(), xs.iter().map(|v| v * v).collect()], &y).ok()?;
+            Some((
+                estimate(f.coef[0], f.stderr[0]),
+                estimate(f.coef[1], f.stderr[1]),
+            ))
+        };
+        let (gamma, alpha_fit) = quad(&dip, |r| r.s_l).unzip();
+        let (c_iso, beta) = quad(&iso, |r| r.p_l).unzip();
+        let alpha_combined = quad(&com, |r| r.s_l).map(|x| x.1);
+        let b = if dip.len() >= 2 {
+            least_squares(
+                &[dip.iter().map(|r| r.s_l).collect()],
+                &dip.iter().map(|r| r.s_b).collect::<Vec<_>>(),
+            )
+            .ok()
+            .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]))
+        } else {
+            None
+        };
+        let s_l_half = match (alpha_fit, b) {
+            (Some(a), Some(b)) if a.value > 0.0 => Some((1.0 + b.value) / a.value),
+            _ => None,
+        };
+        let packings: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
+        let dphi = g.iter().map(|r| r.dphi).sum::<f64>() / g.len() as f64;
+        let law = match sc.packing.law {
+            crate::contact::Law::Hertz => PowerLaw::HERTZ,
+            crate::contact::Law::Harmonic => PowerLaw::HARMONIC,
+        };
+        let alpha_theory = alpha(&law, dphi, ratio * ratio, PoissonMode::Exact)
+            .ok()
+            .map(|a| a.alpha);
+        out.push(GroupFit {
+            n,
+            dphi_target: dphi_t,
+            dphi,
+            r_in: g.iter().map(|r| r.r_in).sum::<f64>() / g.len() as f64,
+            ratio,
+            packings: packings.len(),
+            relaxations: g.len(),
+            elastic: el.len(),
+            alpha: alpha_fit,
+            gamma,
+            b,
+            beta,
+            c_iso,
+            alpha_combined,
+            s_l_half,
+            alpha_theory,
+        });
+    }
+    if out.is_empty() {
+        return Err(IsojamError::invalid(
+            "forcing",
+            "no relaxations",
+            "at least one",
+        ));
+    }
+    Ok(out)
+}
+
+/// `relaxations.csv`: the issue's columns first, then the scene's context.
+pub fn rows_csv(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "seed,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,z_cons,iterations,max_force,seconds,\
+         n,dphi,r_in,ratio,kind,kept_fraction,termination,rotation,elastic\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{}\n",
+            r.seed, r.f0, r.f2, r.p_l, r.s_l, r.p_b, r.s_b, r.offdiag_ratio, r.n_l, r.z_cons,
+            r.iterations, r.max_force, r.seconds, r.n, r.dphi, r.r_in, r.ratio, r.kind.name(),
+            r.kept_fraction, r.termination, r.rotation, r.elastic
+        ));
+    }
+    s
+}

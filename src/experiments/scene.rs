@@ -1,0 +1,294 @@
+//! Scenes: experiments as data. A scene is a small versioned TOML file naming the packings
+//! (N, Δφ, law, protocol, seeds), the ring geometry (r_out/r_in or r_in, optional r_res), the
+//! forcing sweeps and the relaxation settings, with an optional `[full]` table of paper-size
+//! overrides. Unknown keys are errors that name the key.
+
+use crate::contact::Law;
+use crate::forcing::EdgeRule;
+use crate::geometry::WallCurvature;
+use crate::packing::Protocol;
+use crate::{IsojamError, Result};
+use serde::{Deserialize, Serialize};
+
+/// The scenes shipped in the binary, by name.
+pub const EMBEDDED: &[(&str, &str)] = &[
+    ("fig3b", include_str!("../scenes/fig3b.toml")),
+    ("fig4a", include_str!("../scenes/fig4a.toml")),
+    ("fig4b", include_str!("../scenes/fig4b.toml")),
+    ("s7-s9", include_str!("../scenes/s7-s9.toml")),
+    ("s11", include_str!("../scenes/s11.toml")),
+    ("s12", include_str!("../scenes/s12.toml")),
+    ("s13", include_str!("../scenes/s13.toml")),
+];
+
+/// Packings of a scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PackingTable {
+    /// Disk counts (one packing set per N).
+    pub n: Vec<usize>,
+    /// Distances above jamming.
+    pub dphi: Vec<f64>,
+    #[serde(default)]
+    pub law: Law,
+    #[serde(default)]
+    pub protocol: Protocol,
+    #[serde(default)]
+    pub wall: WallCurvature,
+    /// Seeds of independent packings.
+    pub seeds: Vec<u64>,
+}
+
+/// Ring geometry: either ratios r_out/r_in or radii r_in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RingTable {
+    #[serde(default)]
+    pub ratio: Vec<f64>,
+    #[serde(default)]
+    pub r_in: Vec<f64>,
+    /// Measurement radius in units of r_in (Fig. S12: 4), `r_out` when absent.
+    #[serde(default)]
+    pub r_res_over_r_in: Option<f64>,
+}
+
+/// Forcing sweeps; every amplitude is applied with both signs unless `positive_only`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcingTable {
+    /// Ring-edge rule (`dynamic`, `frozen`, `dynamic-then-frozen[:N]`).
+    #[serde(default = "default_edge")]
+    pub edge: String,
+    /// Dipolar amplitudes f2 (f0 = 0).
+    #[serde(default)]
+    pub dipolar: Vec<f64>,
+    /// Isotropic amplitudes f0 (f2 = 0).
+    #[serde(default)]
+    pub isotropic: Vec<f64>,
+    /// Combined amplitudes f0 = f2.
+    #[serde(default)]
+    pub combined: Vec<f64>,
+    #[serde(default)]
+    pub positive_only: bool,
+    /// Quasistatic: the dipolar amplitudes are applied in order, each relaxation starting from
+    /// the previous relaxed state.
+    #[serde(default)]
+    pub ramp: bool,
+}
+
+fn default_edge() -> String {
+    "dynamic-then-frozen".into()
+}
+
+/// Relaxation settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RelaxTable {
+    /// Relative force tolerance.
+    #[serde(default = "default_ftol")]
+    pub ftol: f64,
+    /// A relaxation counts as elastic when it converged and kept at least this fraction of the
+    /// initial contacts (decided before any fit is looked at).
+    #[serde(default = "default_kept")]
+    pub elastic_min_kept: f64,
+}
+
+fn default_ftol() -> f64 {
+    1e-9
+}
+
+fn default_kept() -> f64 {
+    0.95
+}
+
+impl Default for RelaxTable {
+    fn default() -> Self {
+        RelaxTable {
+            ftol: default_ftol(),
+            elastic_min_kept: default_kept(),
+        }
+    }
+}
+
+/// Paper-size overrides (`--full`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct FullTable {
+    pub n: Option<Vec<usize>>,
+    pub seeds: Option<Vec<u64>>,
+    pub dphi: Option<Vec<f64>>,
+    pub ratio: Option<Vec<f64>>,
+    pub r_in: Option<Vec<f64>>,
+}
+
+/// A scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Schema version (1).
+    pub version: u32,
+    pub name: String,
+    /// The paper figure or claim it reproduces.
+    pub paper: String,
+    pub description: String,
+    pub packing: PackingTable,
+    pub ring: RingTable,
+    pub forcing: ForcingTable,
+    #[serde(default)]
+    pub relax: RelaxTable,
+    #[serde(default)]
+    pub full: FullTable,
+}
+
+impl Scene {
+    /// Parses and validates a scene; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<Scene> {
+        let scene: Scene = toml::from_str(text).map_err(|e| IsojamError::BadInput {
+            path: origin.into(),
+            message: e.to_string(),
+        })?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// An embedded scene by name, or a file by path.
+    pub fn load(name_or_path: &str) -> Result<Scene> {
+        if let Some((_, text)) = EMBEDDED.iter().find(|(n, _)| *n == name_or_path) {
+            return Scene::parse(text, name_or_path);
+        }
+        let path = std::path::Path::new(name_or_path);
+        let text = std::fs::read_to_string(path).map_err(|source| IsojamError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Scene::parse(&text, name_or_path)
+    }
+
+    /// The scene with its `[full]` overrides applied.
+    pub fn full(&self) -> Scene {
+        let mut s = self.clone();
+        let f = &self.full;
+        if let Some(v) = &f.n {
+            s.packing.n = v.clone();
+        }
+        if let Some(v) = &f.seeds {
+            s.packing.seeds = v.clone();
+        }
+        if let Some(v) = &f.dphi {
+            s.packing.dphi = v.clone();
+        }
+        if let Some(v) = &f.ratio {
+            s.ring.ratio = v.clone();
+            s.ring.r_in.clear();
+        }
+        if let Some(v) = &f.r_in {
+            s.ring.r_in = v.clone();
+            s.ring.ratio.clear();
+        }
+        s
+    }
+
+    /// The ring-edge rule.
+    pub fn edge(&self) -> Result<EdgeRule> {
+        EdgeRule::parse(&self.forcing.edge).map_err(|_| {
+            IsojamError::invalid(
+                "forcing.edge",
+                &self.forcing.edge,
+                "dynamic, frozen or dynamic-then-frozen[:N]",
+            )
+        })
+    }
+
+    /// Checks every key's range.
+    pub fn validate(&self) -> Result<()> {
+        if self.version != 1 {
+            return Err(IsojamError::invalid("version", self.version, "1"));
+        }
+        let p = &self.packing;
+        if p.n.is_empty() || p.n.iter().any(|&n| n < 2) {
+            return Err(IsojamError::invalid(
+                "packing.n",
+                format!("{:?}", p.n),
+                "a non-empty list of integers >= 2",
+            ));
+        }
+        if p.dphi.is_empty() || p.dphi.iter().any(|&d| !(d > 0.0 && d < 0.5)) {
+            return Err(IsojamError::invalid(
+                "packing.dphi",
+                format!("{:?}", p.dphi),
+                "a non-empty list in (0, 0.5)",
+            ));
+        }
+        if p.seeds.is_empty() {
+            return Err(IsojamError::invalid(
+                "packing.seeds",
+                "[]",
+                "at least one seed",
+            ));
+        }
+        let r = &self.ring;
+        if r.ratio.is_empty() == r.r_in.is_empty() {
+            return Err(IsojamError::invalid(
+                "ring",
+                "ratio and r_in",
+                "exactly one of ring.ratio or ring.r_in",
+            ));
+        }
+        if r.ratio.iter().any(|&x| !(x > 1.0 && x.is_finite())) {
+            return Err(IsojamError::invalid(
+                "ring.ratio",
+                format!("{:?}", r.ratio),
+                "r_out/r_in > 1 (r_in < r_out)",
+            ));
+        }
+        if r.r_in.iter().any(|&x| !(x > 1.0 && x.is_finite())) {
+            return Err(IsojamError::invalid(
+                "ring.r_in",
+                format!("{:?}", r.r_in),
+                "> D = 1",
+            ));
+        }
+        if let Some(q) = r.r_res_over_r_in {
+            if !(q > 1.0 && q.is_finite()) {
+                return Err(IsojamError::invalid("ring.r_res_over_r_in", q, "> 1"));
+            }
+        }
+        let f = &self.forcing;
+        if f.dipolar.is_empty() && f.isotropic.is_empty() && f.combined.is_empty() {
+            return Err(IsojamError::invalid(
+                "forcing",
+                "no amplitudes",
+                "at least one of forcing.dipolar, forcing.isotropic, forcing.combined",
+            ));
+        }
+        for (key, v) in [
+            ("forcing.dipolar", &f.dipolar),
+            ("forcing.isotropic", &f.isotropic),
+            ("forcing.combined", &f.combined),
+        ] {
+            if v.iter().any(|x| !(x.is_finite() && *x != 0.0)) {
+                return Err(IsojamError::invalid(
+                    key,
+                    format!("{v:?}"),
+                    "finite, non-zero amplitudes",
+                ));
+            }
+        }
+        self.edge()?;
+        if !(self.relax.ftol > 0.0 && self.relax.ftol.is_finite()) {
+            return Err(IsojamError::invalid(
+                "relax.ftol",
+                self.relax.ftol,
+                "finite and > 0",
+            ));
+        }
+        if !(self.relax.elastic_min_kept > 0.0 && self.relax.elastic_min_kept <= 1.0) {
+            return Err(IsojamError::invalid(
+                "relax.elastic_min_kept",
+                self.relax.elastic_min_kept,
+                "in (0, 1]",
+            ));
+        }
+        Ok(())
+    }
+}

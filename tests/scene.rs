@@ -1,0 +1,109 @@
+//! Scenes: every embedded scene parses; bad scenes are errors naming the key; a tiny scene
+//! runs end to end through the CLI and writes the contract files.
+
+use isojam::experiments::scene::{Scene, EMBEDDED};
+use std::process::Command;
+
+const MINI: &str = r#"
+version = 1
+name = "mini"
+paper = "test"
+description = "tiny"
+[packing]
+n = [300]
+dphi = [0.04]
+protocol = "quench"
+seeds = [1]
+[ring]
+ratio = [2.0]
+[forcing]
+dipolar = [1e-5, 2e-5]
+isotropic = [1e-5, 2e-5]
+"#;
+
+#[test]
+fn embedded_scenes_parse_and_have_full_variants() {
+    assert!(EMBEDDED.len() >= 7);
+    for (name, text) in EMBEDDED {
+        let s = Scene::parse(text, name).unwrap();
+        assert_eq!(&s.name, name);
+        s.full().validate().unwrap();
+    }
+}
+
+#[test]
+fn bad_scenes_name_the_key() {
+    let cases = [
+        (
+            MINI.replace("seeds = [1]", "seeds = [1]\ncolour = 3"),
+            "colour",
+        ),
+        (MINI.replace("ratio = [2.0]", "ratio = [1.0]"), "ring.ratio"),
+        (MINI.replace("ratio = [2.0]", "ratio = [0.5]"), "ring.ratio"),
+        (MINI.replace("n = [300]", "n = [-5]"), "n"),
+        (MINI.replace("n = [300]", "n = [1]"), "packing.n"),
+        (
+            MINI.replace(
+                "dipolar = [1e-5, 2e-5]\nisotropic = [1e-5, 2e-5]",
+                "dipolar = []",
+            ),
+            "forcing",
+        ),
+        (
+            MINI.replace("dphi = [0.04]", "dphi = [0.7]"),
+            "packing.dphi",
+        ),
+        (
+            MINI.replace("[forcing]", "[forcing]\nedge = \"sticky\""),
+            "forcing.edge",
+        ),
+    ];
+    for (text, key) in cases {
+        let e = Scene::parse(&text, "case").unwrap_err().to_string();
+        assert!(e.contains(key), "{e} should name {key}");
+    }
+}
+
+#[test]
+fn a_tiny_scene_runs_and_writes_its_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mini.toml");
+    std::fs::write(&path, MINI).unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_isojam"))
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("relaxations.csv")).unwrap();
+    assert!(csv.starts_with(
+        "seed,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,z_cons,iterations,max_force,seconds"
+    ));
+    assert_eq!(
+        csv.lines().count(),
+        1 + 8,
+        "2 kinds × 2 amplitudes × 2 signs"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let fit = &v["fits"][0];
+    for key in [
+        "alpha",
+        "gamma",
+        "b",
+        "beta",
+        "alpha_theory",
+        "elastic",
+        "relaxations",
+    ] {
+        assert!(fit.get(key).is_some(), "summary lacks {key}");
+    }
+    // the packing is cached and reused on a second run
+    assert!(out.join("packings").read_dir().unwrap().count() == 1);
+}
