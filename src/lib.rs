@@ -6,6 +6,7 @@
 //! beside them [`theory`] (continuum α, Hébraud–Lequeux). Units: see [`units`].
 
 pub mod contact;
+pub mod decks;
 pub mod error;
 pub mod experiments;
 pub mod forcing;

@@ -29,6 +29,10 @@ enum Command {
     Run(cli::run::RunArgs),
     /// List the embedded scenes.
     Scenes,
+    /// Write a LAMMPS deck of a packing.
+    Decks(cli::decks::DecksArgs),
+    /// Reference data: regenerate reference/ with LAMMPS.
+    Reference(cli::decks::ReferenceArgs),
     /// Theory: continuum α (Eq. 4, Appendix B) and the Hébraud–Lequeux model (Eq. 6).
     Theory(cli::theory::TheoryArgs),
 }
@@ -42,6 +46,8 @@ fn main() {
         Command::Respond(args) => cli::respond::run(args, cli.json),
         Command::Run(args) => cli::run::run(args, cli.json),
         Command::Scenes => cli::run::list(cli.json),
+        Command::Decks(args) => cli::decks::run(args, cli.json),
+        Command::Reference(args) => cli::decks::reference(args, cli.json),
         Command::Theory(args) => cli::theory::run(args, cli.json),
     };
     if let Err(err) = result {

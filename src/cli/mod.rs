@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod contacts;
+pub mod decks;
 pub mod pack;
 pub mod probe;
 pub mod progress;

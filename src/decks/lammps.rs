@@ -1,0 +1,103 @@
+//! LAMMPS decks (tested with Debian's LAMMPS 29 Sep 2021).
+//!
+//! Mapping of isojam's model (one place, see also [`crate::contact::law`]):
+//! * `units lj`, `dimension 2`, `atom_style sphere`, `boundary f f p`, one atom type per disk
+//!   size (atom-style variables cannot read `radius` in this build), masses from
+//!   `set density/disc 1` (m = π r²).
+//! * Hertz: `pair_style gran/hertz/history k NULL 0 NULL 0 0` — LAMMPS's Hertz force is
+//!   `k sqrt(R_eff) δ^{3/2}`, frictionless (`xmu = 0`) and undamped (`γ_n = 0`); harmonic:
+//!   `gran/hooke/history k NULL 0 NULL 0 0` (`F = k δ`).
+//! * `comm_modify vel yes` (granular pairs need ghost velocities).
+//! * Contacts: `compute pair/local dist force … cutoff radius` (without `cutoff radius` it lists
+//!   non-touching neighbour pairs) with `compute property/local patom1 patom2 cutoff radius`.
+//! * Per-atom stress: `compute stress/atom NULL pair`; LAMMPS's `−(1/2) Σ r_a F_b` per atom,
+//!   so the paper's σ^μ (Appendix A) is 2 × this (pair part), up to LAMMPS's sign convention
+//!   (its stress/atom is minus the per-atom virial: σ^μ = 2 × stress/atom here, tested).
+//! * The arena wall is not part of the static contact scene: it adds no disk–disk contact.
+
+use super::{header, Deck};
+use crate::contact::Law;
+use crate::packing::Packing;
+
+/// Distinct radii of a packing, ascending: atom type `t` has radius `radii[t − 1]`.
+pub fn radius_types(p: &Packing) -> Vec<f64> {
+    let mut r: Vec<f64> = p.disks.radius.clone();
+    r.sort_by(|a, b| a.total_cmp(b));
+    r.dedup();
+    r
+}
+
+/// The LAMMPS data file of a packing (ids are isojam ids + 1).
+pub fn data_file(p: &Packing, command: &str) -> String {
+    let radii = radius_types(p);
+    let l = p.arena.radius + 1.0;
+    let mut s = header("#", command);
+    s.push_str(&format!(
+        "\n{} atoms\n{} atom types\n\n{:?} {l:?} xlo xhi\n{:?} {l:?} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n",
+        p.disks.len(),
+        radii.len(),
+        -l,
+        -l
+    ));
+    for i in 0..p.disks.len() {
+        let r = p.disks.radius[i];
+        let t = radii.iter().position(|&x| x == r).expect("radius listed") + 1;
+        let x = p.disks.pos[i];
+        s.push_str(&format!(
+            "{} {t} {:?} 1.0 {:?} {:?} 0.0\n",
+            i + 1,
+            2.0 * r,
+            x.x,
+            x.y
+        ));
+    }
+    s
+}
+
+/// `pair_style` line of a law with stiffness 1, frictionless and undamped.
+pub fn pair_style(law: Law) -> &'static str {
+    match law {
+        Law::Hertz => "pair_style gran/hertz/history 1.0 NULL 0.0 NULL 0.0 0",
+        Law::Harmonic => "pair_style gran/hooke/history 1.0 NULL 0.0 NULL 0.0 0",
+    }
+}
+
+/// The static contact scene: read the packing, `run 0`, dump per-contact forces, per-atom
+/// forces and per-atom stresses at full precision.
+pub fn static_contacts(p: &Packing, command: &str) -> Deck {
+    let mut input = header("#", command);
+    input.push_str(&format!(
+        "# static contact forces and per-atom stresses of a {n}-disk {law} packing (seed {seed}, wall {wall})\n\
+units lj\n\
+dimension 2\n\
+atom_style sphere\n\
+boundary f f p\n\
+comm_modify vel yes\n\
+read_data data.packing\n\
+set group all density/disc 1.0\n\
+{pair}\n\
+pair_coeff * *\n\
+neighbor 0.2 bin\n\
+compute pl all pair/local dist force cutoff radius\n\
+compute pp all property/local patom1 patom2 cutoff radius\n\
+compute st all stress/atom NULL pair\n\
+dump contacts all local 1 contacts.dump c_pp[1] c_pp[2] c_pl[1] c_pl[2]\n\
+dump_modify contacts format float %.17g\n\
+dump atoms all custom 1 atoms.dump id fx fy c_st[1] c_st[2] c_st[4]\n\
+dump_modify atoms format float %.17g sort id\n\
+thermo_style custom step pe press\n\
+thermo_modify format float %.17g\n\
+run 0\n",
+        n = p.disks.len(),
+        law = p.meta.law.name(),
+        seed = p.meta.seed,
+        wall = p.meta.wall.name(),
+        pair = pair_style(p.meta.law),
+    ));
+    Deck {
+        files: vec![
+            ("in.static".into(), input),
+            ("data.packing".into(), data_file(p, command)),
+        ],
+    }
+}

@@ -1,0 +1,141 @@
+//! Regenerating `reference/` with LAMMPS, and reading it back.
+//!
+//! Set (a): a fixed 700-disk Hertz packing (quench, Δφ = 0.03, seed 7), its LAMMPS `run 0`
+//! per-contact forces and per-atom stresses. Written: `reference/packing_700/` (disks.csv,
+//! packing.json), `reference/lammps_contacts_700.csv` (`i,j,dist,force`, 0-based ids),
+//! `reference/lammps_atoms_700.csv` (`id,fx,fy,sxx,syy,sxy`, LAMMPS stress/atom pair part),
+//! `reference/PROVENANCE.json`; the deck in `lammps_inputs/static_700/`.
+
+use super::compare::EngineContact;
+use super::lammps::static_contacts;
+use super::parse::{lammps_version, read_dump};
+use super::runner::run_lammps;
+use crate::contact::Law;
+use crate::io::write_atomic;
+use crate::packing::{generate, PackingSpec, Target};
+use crate::{IsojamError, Result};
+use sha2::{Digest, Sha256};
+use std::path::Path;
+
+/// Seed of the reference packing.
+pub const REFERENCE_SEED: u64 = 7;
+/// Size of the reference packing.
+pub const REFERENCE_N: usize = 700;
+
+fn sha256(text: &str) -> String {
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Regenerates set (a) under `root` (the repository: `reference/`, `lammps_inputs/`).
+pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
+    let mut spec = PackingSpec::new(REFERENCE_N, Law::Hertz, Target::Dphi(0.03));
+    spec.seed = REFERENCE_SEED;
+    let packing = generate(&spec, &mut ())?;
+    let pdir = root.join("reference/packing_700");
+    crate::io::write_packing(&pdir, &packing)?;
+    let deck = static_contacts(&packing, command);
+    let ddir = root.join("lammps_inputs/static_700");
+    deck.write(&ddir)?;
+    let log = run_lammps(&ddir, deck.input())?;
+    let contacts = read_dump(&ddir.join("contacts.dump"))?;
+    let atoms = read_dump(&ddir.join("atoms.dump"))?;
+    let (ci, cj, cd, cf) = (
+        contacts.column("c_pp[1]")?,
+        contacts.column("c_pp[2]")?,
+        contacts.column("c_pl[1]")?,
+        contacts.column("c_pl[2]")?,
+    );
+    let mut csv = String::from("i,j,dist,force\n");
+    for r in &contacts.rows {
+        csv.push_str(&format!(
+            "{},{},{:?},{:?}\n",
+            r[ci] as usize - 1,
+            r[cj] as usize - 1,
+            r[cd],
+            r[cf]
+        ));
+    }
+    write_atomic(
+        &root.join("reference/lammps_contacts_700.csv"),
+        csv.as_bytes(),
+    )?;
+    let cols: Vec<usize> = ["id", "fx", "fy", "c_st[1]", "c_st[2]", "c_st[4]"]
+        .iter()
+        .map(|c| atoms.column(c))
+        .collect::<Result<_>>()?;
+    let mut acsv = String::from("id,fx,fy,sxx,syy,sxy\n");
+    for r in &atoms.rows {
+        acsv.push_str(&format!(
+            "{},{:?},{:?},{:?},{:?},{:?}\n",
+            r[cols[0]] as usize - 1,
+            r[cols[1]],
+            r[cols[2]],
+            r[cols[3]],
+            r[cols[4]],
+            r[cols[5]]
+        ));
+    }
+    write_atomic(
+        &root.join("reference/lammps_atoms_700.csv"),
+        acsv.as_bytes(),
+    )?;
+    // the dumps are outputs, not deck files: keep the committed deck to the inputs
+    for f in ["contacts.dump", "atoms.dump", "log.lammps"] {
+        let _ = std::fs::remove_file(ddir.join(f));
+    }
+    let provenance = serde_json::json!({
+        "sets": {
+            "a": {
+                "what": "per-contact forces and per-atom stresses of a fixed 700-disk Hertz packing, LAMMPS run 0",
+                "files": ["reference/lammps_contacts_700.csv", "reference/lammps_atoms_700.csv", "reference/packing_700/"],
+                "deck": "lammps_inputs/static_700/",
+                "tolerance": "forces within 1e-10 relative of isojam's (same contact set): both evaluate the same closed form in f64",
+            }
+        },
+        "engine": lammps_version(&log).unwrap_or_else(|| "unknown".into()),
+        "isojam_version": crate::VERSION,
+        "command": command,
+        "date": chrono::Utc::now().format("%Y-%m-%dT%H:%M:%SZ").to_string(),
+        "seed": REFERENCE_SEED,
+        "packing_sha256": sha256(&crate::io::disks_csv(&packing.disks)),
+        "deck_sha256": sha256(&deck.files[0].1),
+        "data_sha256": sha256(&deck.files[1].1),
+    });
+    write_atomic(
+        &root.join("reference/PROVENANCE.json"),
+        serde_json::to_string_pretty(&provenance)
+            .map_err(|e| IsojamError::NonFinite {
+                what: e.to_string(),
+            })?
+            .as_bytes(),
+    )?;
+    Ok(provenance)
+}
+
+/// Reads `reference/lammps_contacts_700.csv`.
+pub fn read_reference_contacts(path: &Path) -> Result<Vec<EngineContact>> {
+    let bad = |m: String| IsojamError::BadInput {
+        path: path.to_path_buf(),
+        message: m,
+    };
+    let mut rdr = csv::Reader::from_path(path).map_err(|e| bad(e.to_string()))?;
+    let mut out = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| bad(e.to_string()))?;
+        let num = |k: usize| -> Result<f64> {
+            rec.get(k)
+                .and_then(|v| v.parse::<f64>().ok())
+                .ok_or_else(|| bad(format!("bad value in column {k}")))
+        };
+        out.push(EngineContact {
+            i: num(0)? as usize,
+            j: num(1)? as usize,
+            dist: num(2)?,
+            force: num(3)?,
+        });
+    }
+    Ok(out)
+}
