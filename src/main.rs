@@ -23,6 +23,8 @@ enum Command {
     Contacts(cli::contacts::ContactsArgs),
     /// Measure a packing's stability: its response to a small random test force.
     Probe(cli::probe::ProbeArgs),
+    /// This engine's elastic constants κ0, μ0, κ1, μ1 and the α of Eq. 4 they predict.
+    Moduli(cli::moduli::ModuliArgs),
     /// Ring forcing (Eq. A1) and the boundary stress response (Eqs. A2, A3).
     Respond(cli::respond::RespondArgs),
     /// Run a scene (embedded name or TOML file): sweeps, fits, relaxations.csv, summary.json.
@@ -43,6 +45,7 @@ fn main() {
         Command::Pack(args) => cli::pack::run(args, cli.json),
         Command::Contacts(args) => cli::contacts::run(args, cli.json),
         Command::Probe(args) => cli::probe::run(args, cli.json),
+        Command::Moduli(args) => cli::moduli::run(args, cli.json),
         Command::Respond(args) => cli::respond::run(args, cli.json),
         Command::Run(args) => cli::run::run(args, cli.json),
         Command::Scenes => cli::run::list(cli.json),

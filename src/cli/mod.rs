@@ -3,6 +3,7 @@
 pub mod args;
 pub mod contacts;
 pub mod decks;
+pub mod moduli;
 pub mod pack;
 pub mod probe;
 pub mod progress;

@@ -1,6 +1,7 @@
 //! Experiments: sweeps over scenes and the fits that summarise them.
 
 pub mod fit;
+pub mod moduli;
 pub mod response;
 pub mod run;
 pub mod scaling;

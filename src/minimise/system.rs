@@ -41,6 +41,9 @@ pub struct System {
     pub neighbours: VerletList,
     /// Total forces of the last evaluation.
     pub forces: Vec<Vec2>,
+    /// Disks held in place (their force is zeroed, so no integrator moves them from rest);
+    /// `None` when every disk is free.
+    pub pinned: Option<Vec<bool>>,
 }
 
 impl System {
@@ -52,6 +55,7 @@ impl System {
             disks,
             neighbours: VerletList::with_default_skin(),
             forces: vec![Vec2::zeros(); n],
+            pinned: None,
         }
     }
 
@@ -62,6 +66,13 @@ impl System {
             self.field
                 .compute(&self.disks, &self.neighbours.candidates, &mut self.forces);
         external.add_forces(&self.disks.pos, &mut self.forces);
+        if let Some(pinned) = &self.pinned {
+            for (f, &p) in self.forces.iter_mut().zip(pinned) {
+                if p {
+                    *f = Vec2::zeros();
+                }
+            }
+        }
         let (mut max2, mut sum2) = (0.0f64, 0.0);
         for f in &self.forces {
             let f2 = f.norm_squared();
