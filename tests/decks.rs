@@ -29,6 +29,7 @@ fn reference_contact_forces_match_lammps() {
     let lammps =
         read_reference_contacts(&root().join("reference/lammps_contacts_700.csv")).unwrap();
     let c = compare_contacts(&p, &lammps);
+    println!("reference parity: {c:?}");
     assert_eq!(c.isojam, c.engine, "{c:?}");
     assert_eq!(c.common, c.engine, "same contact set: {c:?}");
     assert!(c.max_relative_error < FORCE_TOL, "{c:?}");
