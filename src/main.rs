@@ -31,6 +31,8 @@ enum Command {
     Run(cli::run::RunArgs),
     /// List the embedded scenes.
     Scenes,
+    /// The same relaxation with isojam and LAMMPS, timed in one run.
+    Bench(cli::bench::BenchArgs),
     /// Write a LAMMPS deck of a packing.
     Decks(cli::decks::DecksArgs),
     /// Reference data: regenerate reference/ with LAMMPS.
@@ -49,6 +51,7 @@ fn main() {
         Command::Respond(args) => cli::respond::run(args, cli.json),
         Command::Run(args) => cli::run::run(args, cli.json),
         Command::Scenes => cli::run::list(cli.json),
+        Command::Bench(args) => cli::bench::run(args, cli.json),
         Command::Decks(args) => cli::decks::run(args, cli.json),
         Command::Reference(args) => cli::decks::reference(args, cli.json),
         Command::Theory(args) => cli::theory::run(args, cli.json),

@@ -101,3 +101,85 @@ run 0\n",
         ],
     }
 }
+
+/// Atom-style variables and `fix addforce` implementing the circular wall with isojam's
+/// `R_eff` convention: `fix wall/gran/region` does not act during `minimize` in LAMMPS, and
+/// `fix addforce` under `minimize` needs an `energy` variable.
+fn wall_fix(p: &Packing) -> String {
+    let radii = radius_types(p);
+    let r_expr: Vec<String> = radii
+        .iter()
+        .enumerate()
+        .map(|(t, r)| format!("(type=={})*{r:?}", t + 1))
+        .collect();
+    let reff_expr: Vec<String> = radii
+        .iter()
+        .enumerate()
+        .map(|(t, r)| format!("(type=={})*{:?}", t + 1, p.arena.wall_reff(*r)))
+        .collect();
+    let (k_force, k_energy) = match p.meta.law {
+        Law::Hertz => ("sqrt(v_reff)*v_dp^1.5", "0.4*sqrt(v_reff)*v_dp^2.5"),
+        Law::Harmonic => ("v_dp", "0.5*v_dp^2"),
+    };
+    format!(
+        "# circular wall of radius r_a = {ra:?} ({wall} R_eff), as atom-style forces\n\
+variable ra equal {ra:?}\n\
+variable r atom {r}\n\
+variable reff atom {reff}\n\
+variable rho atom sqrt(x*x+y*y)\n\
+variable d atom v_rho+v_r-v_ra\n\
+variable dp atom (v_d>0)*v_d\n\
+variable fw atom -({kf})\n\
+variable fx atom v_fw*x/v_rho\n\
+variable fy atom v_fw*y/v_rho\n\
+variable ew atom {ke}\n\
+fix wall all addforce v_fx v_fy 0.0 energy v_ew\n\
+fix_modify wall energy yes\n",
+        ra = p.arena.radius,
+        wall = p.meta.wall.name(),
+        r = r_expr.join("+"),
+        reff = reff_expr.join("+"),
+        kf = k_force,
+        ke = k_energy,
+    )
+}
+
+/// FIRE relaxation of a packing (its positions as the start state) in the arena to
+/// `max_i |F_i| < ftol` (absolute; `min_modify norm max`; `etol 0` since granular pairs report
+/// no energy), `dt = 0.1`.
+pub fn fire_relax(p: &Packing, ftol: f64, max_iterations: usize, command: &str) -> Deck {
+    let mut input = header("#", command);
+    input.push_str(&format!(
+        "# FIRE relaxation of a {n}-disk {law} packing to max|F| < {ftol:e}\n\
+units lj\n\
+dimension 2\n\
+atom_style sphere\n\
+boundary f f p\n\
+comm_modify vel yes\n\
+atom_modify map array\n\
+read_data data.packing\n\
+set group all density/disc 1.0\n\
+{pair}\n\
+pair_coeff * *\n\
+neighbor 0.1 bin\n\
+neigh_modify every 1 delay 0 check yes\n\
+{wall}\
+fix e2d all enforce2d\n\
+timestep 0.1\n\
+min_style fire\n\
+min_modify norm max\n\
+thermo 1000\n\
+minimize 0.0 {ftol:e} {max_iterations} {max_iterations}\n\
+write_dump all custom relaxed.dump id x y modify format float %.17g sort id\n",
+        n = p.disks.len(),
+        law = p.meta.law.name(),
+        pair = pair_style(p.meta.law),
+        wall = wall_fix(p),
+    ));
+    Deck {
+        files: vec![
+            ("in.relax".into(), input),
+            ("data.packing".into(), data_file(p, command)),
+        ],
+    }
+}

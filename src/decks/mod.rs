@@ -1,6 +1,7 @@
 //! Input decks for other engines, written from the same typed data the native engine uses,
 //! their runners and the parsers of what they write. One writer per engine.
 
+pub mod bench;
 pub mod compare;
 pub mod lammps;
 pub mod parse;

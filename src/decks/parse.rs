@@ -79,3 +79,54 @@ pub fn lammps_version(log: &str) -> Option<String> {
         .find(|l| l.starts_with("LAMMPS ("))
         .map(|l| l.trim().to_string())
 }
+
+/// What a LAMMPS `minimize` reported.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MinimizeLog {
+    /// `Stopping criterion = …`.
+    pub stopping: String,
+    /// Iterations.
+    pub iterations: usize,
+    /// Wall seconds of the minimisation loop (`Loop time of …`).
+    pub loop_seconds: f64,
+    /// MPI ranks (`on N procs`).
+    pub procs: usize,
+    /// Final max force component (`Force max component initial, final`).
+    pub final_max_force: f64,
+}
+
+/// Parses the minimisation summary of a LAMMPS log.
+pub fn minimize_log(log: &str) -> Option<MinimizeLog> {
+    let stopping = log
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("Stopping criterion = "))?
+        .to_string();
+    let iterations = log
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("Iterations, force evaluations = "))?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()?;
+    let loop_line = log.lines().find(|l| l.starts_with("Loop time of "))?;
+    let words: Vec<&str> = loop_line.split_whitespace().collect();
+    let loop_seconds = words.get(3)?.parse().ok()?;
+    let procs = words.get(5)?.parse().ok()?;
+    let final_max_force = log
+        .lines()
+        .find_map(|l| {
+            l.trim()
+                .strip_prefix("Force max component initial, final = ")
+        })?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()?;
+    Some(MinimizeLog {
+        stopping,
+        iterations,
+        loop_seconds,
+        procs,
+        final_max_force,
+    })
+}

@@ -12,14 +12,33 @@ pub fn on_path(exe: &str) -> bool {
 
 /// Runs `lmp -in INPUT -log log.lammps` in `dir` (serial); returns the log text.
 pub fn run_lammps(dir: &Path, input: &str) -> Result<String> {
+    run_lammps_ranks(dir, input, 1)
+}
+
+/// Runs LAMMPS on `ranks` MPI ranks (`mpirun -np K lmp …` when K > 1).
+pub fn run_lammps_ranks(dir: &Path, input: &str, ranks: usize) -> Result<String> {
     if !on_path("lmp") {
         return Err(IsojamError::NotConverged {
             what: "LAMMPS run".into(),
             detail: "`lmp` is not on PATH (Debian: apt-get install lammps)".into(),
         });
     }
-    let out = Command::new("lmp")
-        .args(["-in", input, "-log", "log.lammps", "-screen", "none"])
+    let lmp_args = ["-in", input, "-log", "log.lammps", "-screen", "none"];
+    let mut cmd = if ranks > 1 {
+        let mut c = Command::new("mpirun");
+        c.args([
+            "--allow-run-as-root",
+            "--oversubscribe",
+            "-np",
+            &ranks.to_string(),
+            "lmp",
+        ]);
+        c
+    } else {
+        Command::new("lmp")
+    };
+    let out = cmd
+        .args(lmp_args)
         .current_dir(dir)
         .output()
         .map_err(|source| IsojamError::Io {

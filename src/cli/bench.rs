@@ -1,0 +1,61 @@
+//! `isojam bench --vs lammps`: the same relaxation with isojam and LAMMPS, as a ratio.
+
+use clap::{Args, ValueEnum};
+use isojam::decks::bench::versus_lammps;
+use std::path::PathBuf;
+
+/// Engines to compare against.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Versus {
+    Lammps,
+}
+
+/// Relax the same perturbed start state to the same max|F| tolerance with isojam's FIRE and
+/// LAMMPS `min_style fire` (serial and on more ranks), timing both in one run.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Engine to compare against.
+    #[arg(long = "vs", value_enum, default_value = "lammps")]
+    pub versus: Versus,
+    /// Packing folder.
+    #[arg(long)]
+    pub packing: PathBuf,
+    /// Displacement of every disk in the start state (units of D).
+    #[arg(long, default_value_t = 0.002, allow_hyphen_values = true)]
+    pub perturb: f64,
+    /// Absolute tolerance on max|F|.
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
+    pub ftol: f64,
+    /// MPI rank counts for LAMMPS.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    pub ranks: Vec<usize>,
+    /// Folder for the LAMMPS deck and logs.
+    #[arg(long, default_value = "out/bench")]
+    pub out: PathBuf,
+}
+
+/// Runs `isojam bench`.
+pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
+    let p = isojam::io::read_packing(&a.packing)?;
+    let r = match a.versus {
+        Versus::Lammps => versus_lammps(&p, a.perturb, a.ftol, &a.ranks, &a.out)?,
+    };
+    if json {
+        println!("{}", serde_json::to_string(&r)?);
+    } else {
+        println!(
+            "N = {}, perturbation {} D, max|F| < {:e}",
+            r.n, r.perturbation, r.ftol
+        );
+        for e in &r.runs {
+            println!(
+                "  {:34} ranks {}  {:7} iterations  {:8.3} s  max|F| {:.2e}  ({})",
+                e.engine, e.ranks, e.iterations, e.seconds, e.final_max_force, e.stopping
+            );
+        }
+        if let Some(s) = r.speedup_vs_serial {
+            println!("  isojam is {s:.1}x faster than serial LAMMPS");
+        }
+    }
+    Ok(())
+}
