@@ -5,6 +5,7 @@
 //! [`geometry`] → [`contact`] → [`minimise`] → [`packing`] → [`observables`];
 //! beside them [`theory`] (continuum α, Hébraud–Lequeux). Units: see [`units`].
 
+pub mod audit;
 pub mod contact;
 pub mod decks;
 pub mod error;

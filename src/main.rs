@@ -17,6 +17,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The paper-claim audit: verdicts, report.md, report.html, claims.csv (the main job).
+    Audit(cli::audit::AuditArgs),
     /// Generate a jammed packing (writes disks.csv and packing.json).
     Pack(cli::pack::PackArgs),
     /// Write the contact table of a packing.
@@ -44,6 +46,7 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Audit(args) => cli::audit::run(args, cli.json),
         Command::Pack(args) => cli::pack::run(args, cli.json),
         Command::Contacts(args) => cli::contacts::run(args, cli.json),
         Command::Probe(args) => cli::probe::run(args, cli.json),

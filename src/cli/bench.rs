@@ -49,12 +49,24 @@ pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
         );
         for e in &r.runs {
             println!(
-                "  {:34} ranks {}  {:7} iterations  {:8.3} s  max|F| {:.2e}  ({})",
-                e.engine, e.ranks, e.iterations, e.seconds, e.final_max_force, e.stopping
+                "  {:34} ranks {}  {:7} iterations  {:8.3} s  max|F| {:.2e}  ({}){}",
+                e.engine,
+                e.ranks,
+                e.iterations,
+                e.seconds,
+                e.final_max_force,
+                e.stopping,
+                e.modify_seconds
+                    .map_or(String::new(), |m| format!(", {m:.3} s in fixes"))
             );
         }
         if let Some(s) = r.speedup_vs_serial {
             println!("  isojam is {s:.1}x faster than serial LAMMPS");
+        }
+        if let Some(s) = r.speedup_vs_serial_without_fixes {
+            println!(
+                "  ({s:.1}x against serial LAMMPS less its time in fixes, the atom-style wall)"
+            );
         }
     }
     Ok(())

@@ -1,6 +1,7 @@
 //! The command-line front end: only this layer prints, times and plots.
 
 pub mod args;
+pub mod audit;
 pub mod bench;
 pub mod contacts;
 pub mod decks;

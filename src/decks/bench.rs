@@ -20,6 +20,8 @@ pub struct EngineRun {
     pub seconds: f64,
     pub final_max_force: f64,
     pub stopping: String,
+    /// LAMMPS only: seconds spent in fixes (the variable-based wall).
+    pub modify_seconds: Option<f64>,
 }
 
 /// The comparison.
@@ -31,6 +33,9 @@ pub struct VersusLammps {
     pub runs: Vec<EngineRun>,
     /// LAMMPS serial wall time over isojam's.
     pub speedup_vs_serial: Option<f64>,
+    /// The same without LAMMPS's time in fixes (a lower bound on the speed-up: the wall costs
+    /// LAMMPS most of its time through atom-style variables).
+    pub speedup_vs_serial_without_fixes: Option<f64>,
 }
 
 /// Displaces every disk by `amplitude` in a deterministic direction (golden-angle sequence).
@@ -77,6 +82,7 @@ pub fn versus_lammps(
         seconds,
         final_max_force: r.max_force,
         stopping: r.termination.name().into(),
+        modify_seconds: None,
     }];
     let deck = fire_relax(&start, ftol, 1_000_000, "isojam bench --vs lammps");
     deck.write(dir)?;
@@ -96,6 +102,7 @@ pub fn versus_lammps(
             seconds: m.loop_seconds,
             final_max_force: m.final_max_force,
             stopping: m.stopping,
+            modify_seconds: m.modify_seconds,
         });
     }
     let speedup_vs_serial = runs
@@ -103,7 +110,13 @@ pub fn versus_lammps(
         .skip(1)
         .find(|r| r.ranks == 1)
         .map(|l| l.seconds / runs[0].seconds);
+    let speedup_vs_serial_without_fixes = runs
+        .iter()
+        .skip(1)
+        .find(|r| r.ranks == 1)
+        .and_then(|l| l.modify_seconds.map(|m| (l.seconds - m) / runs[0].seconds));
     Ok(VersusLammps {
+        speedup_vs_serial_without_fixes,
         n: p.disks.len(),
         ftol,
         perturbation: amplitude,

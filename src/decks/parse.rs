@@ -93,6 +93,9 @@ pub struct MinimizeLog {
     pub procs: usize,
     /// Final max force component (`Force max component initial, final`).
     pub final_max_force: f64,
+    /// Average seconds in fixes (`Modify` of the timing breakdown): here the atom-style
+    /// variable wall, which LAMMPS evaluates through its variable parser every step.
+    pub modify_seconds: Option<f64>,
 }
 
 /// Parses the minimisation summary of a LAMMPS log.
@@ -122,11 +125,17 @@ pub fn minimize_log(log: &str) -> Option<MinimizeLog> {
         .nth(1)?
         .parse()
         .ok()?;
+    let modify_seconds = log
+        .lines()
+        .find(|l| l.starts_with("Modify "))
+        .and_then(|l| l.split('|').nth(2))
+        .and_then(|v| v.trim().parse().ok());
     Some(MinimizeLog {
         stopping,
         iterations,
         loop_seconds,
         procs,
         final_max_force,
+        modify_seconds,
     })
 }

@@ -95,7 +95,13 @@ impl PackingSpec {
             protocol: Protocol::Quench,
             ftol: Tolerance::default(),
             fire: FireParams::with_dt(FireParams::default_dt(law)),
-            search: JammingSearch::default(),
+            search: JammingSearch {
+                resolution: match target {
+                    Target::Dphi(d) if d.is_finite() => (d / 300.0).clamp(1e-5, 1e-4),
+                    _ => 1e-5,
+                },
+                ..JammingSearch::default()
+            },
             anneal: AnnealParams::default(),
         }
     }

@@ -26,8 +26,9 @@ pub struct JammingSearch {
     pub phi_start: f64,
     /// Initial step in φ.
     pub step: f64,
-    /// Width of the final bracket; 1e-5 keeps φ_J well inside 1 % of the smallest Δφ (3e-3)
-    /// the scenes use.
+    /// Width of the final bracket. [`PackingSpec::new`](crate::packing::PackingSpec::new)
+    /// sets `Δφ/300` within [1e-5, 1e-4]: φ_J to 0.3 % of Δφ, without the slowest probes
+    /// closest to φ_J where a coarser bracket suffices.
     pub resolution: f64,
     /// Energy per disk below which a state is unjammed (O'Hern et al. use 1e-16).
     pub energy_floor: f64,
@@ -35,6 +36,8 @@ pub struct JammingSearch {
     pub probe_tolerance: f64,
     /// Iteration limit of a probe.
     pub max_iterations: usize,
+    /// Stagnation window of a probe (see [`Criteria::stagnation_window`]).
+    pub stagnation_window: usize,
     /// Times the jamming point is searched again on the compressed packing (0: never); see
     /// [`crate::packing::compress`].
     pub final_checks: usize,
@@ -49,6 +52,7 @@ impl Default for JammingSearch {
             energy_floor: 1e-16,
             probe_tolerance: 1e-6,
             max_iterations: 2_000_000,
+            stagnation_window: 50_000,
             final_checks: 3,
         }
     }
@@ -91,6 +95,8 @@ pub struct JammingPoint {
     pub probes: usize,
     /// FIRE iterations over all probes.
     pub iterations: usize,
+    /// Probes that stagnated or ran out of iterations (counted as unjammed).
+    pub marginal_probes: usize,
 }
 
 /// `φ = Σ π r²/(π r_a²)`.
@@ -123,12 +129,13 @@ pub fn find_jamming_point(
         tolerance: Tolerance::Relative(search.probe_tolerance),
         max_iterations: search.max_iterations,
         energy_floor: Some(search.energy_floor),
+        stagnation_window: search.stagnation_window,
         ..Criteria::default()
     };
     let fire = Fire::new(fire, criteria)?;
     let (mut lo, mut hi): (Option<f64>, Option<f64>) = (None, None);
     let mut phi = search.phi_start;
-    let (mut probes, mut iterations) = (0, 0);
+    let (mut probes, mut iterations, mut marginal) = (0, 0, 0);
     // lowest jammed configuration so far, with its arena radius
     let mut jammed: Option<(Vec<crate::geometry::Vec2>, f64)> = None;
     loop {
@@ -141,7 +148,17 @@ pub fn find_jamming_point(
                 hi = Some(phi);
                 jammed = Some((sys.disks.pos.clone(), sys.field.arena.radius));
             }
-            Termination::Converged | Termination::EnergyFloor => {
+            // A probe that neither balances its forces nor unjams within its budget is marginal:
+            // not a mechanically stable jammed state, so it counts as unjammed (seen at
+            // N = 6700 a few 1e-6 above φ_J: max|F| stuck at 2.6e-11 for 4e5 iterations).
+            Termination::Converged
+            | Termination::EnergyFloor
+            | Termination::Stagnated
+            | Termination::MaxIterations => {
+                marginal += usize::from(matches!(
+                    r.termination,
+                    Termination::Stagnated | Termination::MaxIterations
+                ));
                 lo = Some(phi);
                 if let Some((pos, radius)) = &jammed {
                     sys.disks.pos.clone_from(pos);
@@ -159,6 +176,7 @@ pub fn find_jamming_point(
                     sys.field.arena.radius = radius;
                 }
                 return Ok(JammingPoint {
+                    marginal_probes: marginal,
                     phi_j: 0.5 * (l + h),
                     phi_jammed: h,
                     phi_unjammed: l,

@@ -1,0 +1,282 @@
+//! Measurements behind the claims: theory claims exactly, packing claims from a scaling sweep,
+//! response claims from the Fig. 3b scene (small by default, paper size with `full`).
+
+use super::claims::Measured;
+use crate::contact::Law;
+use crate::experiments::run::{run_scene, SceneResult};
+use crate::experiments::scaling::{sweep, ScalingPoint};
+use crate::experiments::scene::Scene;
+use crate::packing::{PackingSpec, Target};
+use crate::theory::continuum::{alpha, moduli, window_slope, PoissonMode, PowerLaw};
+use crate::theory::hebraud_lequeux::closed_form::{a_c, Branch};
+use crate::theory::hebraud_lequeux::flow::local_exponent_at;
+use crate::Result;
+use std::path::Path;
+
+/// What an audit run measured (inputs of the claims, the plots and the findings).
+pub struct AuditData {
+    /// Hertz packings over Δφ (several seeds).
+    pub scaling: Vec<ScalingPoint>,
+    /// N of the scaling sweep.
+    pub scaling_n: usize,
+    /// The Fig. 3b scene.
+    pub fig3b: SceneResult,
+    /// Whether paper sizes were used.
+    pub full: bool,
+}
+
+/// Δφ of the scaling sweep.
+pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
+
+/// Runs the simulations the claims need; `step(label)` reports progress.
+pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<AuditData> {
+    let n = if full { 1700 } else { 700 };
+    step(&format!(
+        "scaling sweep: N = {n}, 3 seeds × {} Δφ",
+        SCALING_DPHI.len()
+    ));
+    let spec = PackingSpec::new(n, Law::Hertz, Target::Dphi(0.01));
+    let scaling = sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?;
+    step("Fig. 3b scene");
+    let scene = Scene::load("fig3b")?;
+    let fig3b = run_scene(&scene, full, &out.join("fig3b"), &|_, _| {})?;
+    Ok(AuditData {
+        scaling,
+        scaling_n: n,
+        fig3b,
+        full,
+    })
+}
+
+/// An error as the text of an inconclusive verdict.
+fn err_text<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// Mean and standard error of the mean.
+fn mean_se(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (m, (var / n).sqrt())
+}
+
+/// Prefactor `A` of `y = A x^e` with the exponent fixed: mean of `ln y − e ln x`.
+fn prefactor(points: &[(f64, f64)], e: f64) -> (f64, f64) {
+    let logs: Vec<f64> = points.iter().map(|(x, y)| y.ln() - e * x.ln()).collect();
+    let (m, se) = mean_se(&logs);
+    (m.exp(), m.exp() * se)
+}
+
+/// The measurement of claim `id`, or the reason there is none.
+pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String> {
+    let hertz = PowerLaw::HERTZ;
+    let pz: Vec<(f64, f64)> = d.scaling.iter().map(|p| (p.dphi, p.pressure)).collect();
+    let zz: Vec<(f64, f64)> = d
+        .scaling
+        .iter()
+        .filter(|p| p.z_nonrattler > 4.0)
+        .map(|p| (p.dphi, p.z_nonrattler - 4.0))
+        .collect();
+    let sweep_note = format!(
+        "{} Hertz packings, N = {}, seeds 1–3, Δφ ∈ {:?} (quench, φ_J re-searched after compression)",
+        d.scaling.len(),
+        d.scaling_n,
+        SCALING_DPHI
+    );
+    let fit = || crate::experiments::scaling::fit(&d.scaling).map_err(err_text);
+    let f3 = d.fig3b.fits.first();
+    let small = |what: &str| -> std::result::Result<(), String> {
+        if d.full {
+            Ok(())
+        } else {
+            let r_in = f3.map_or(0.0, |f| f.r_in);
+            Err(format!(
+                "{what} measured on the small default scene (N = 1700, r_in = {r_in:.2}) differs from the paper's condition (N ≈ 6700, r_in ≈ 5.5); run `isojam audit --full`"
+            ))
+        }
+    };
+    Ok(match id {
+        "packing.pressure_prefactor" => {
+            let (a, se) = prefactor(&pz, 1.5);
+            Measured {
+                value: a,
+                uncertainty: se,
+                evidence: format!("mean of ln P − 1.5 ln Δφ over {sweep_note}"),
+            }
+        }
+        "packing.pressure_exponent" => {
+            let f = fit()?;
+            Measured {
+                value: f.pressure.exponent,
+                uncertainty: f.pressure.exponent_stderr,
+                evidence: format!("log–log fit over {sweep_note}"),
+            }
+        }
+        "packing.contact_prefactor" => {
+            let (a, se) = prefactor(&zz, 0.5);
+            Measured { value: a, uncertainty: se, evidence: format!("mean of ln(Z_nr − 4) − 0.5 ln Δφ over {sweep_note}; Z = 2(N_dd + N_wall)/N over non-rattlers") }
+        }
+        "packing.contact_exponent" => {
+            let f = fit()?;
+            Measured {
+                value: f.contacts.exponent,
+                uncertainty: f.contacts.exponent_stderr,
+                evidence: format!("log–log fit of Z_nr − 4 over {sweep_note}"),
+            }
+        }
+        "theory.kappa1_0.1" | "theory.kappa1_0.001" | "theory.mu1_0.1" | "theory.mu1_0.001" => {
+            let dphi = if id.ends_with("0.1") { 0.1 } else { 0.001 };
+            let m = moduli(&hertz, dphi).map_err(err_text)?;
+            let v = if id.contains("kappa") {
+                m.kappa1
+            } else {
+                m.mu1
+            };
+            Measured {
+                value: v,
+                uncertainty: 0.0,
+                evidence: format!("Eq. B4 with s = 0.5, t = 1, φ_c = 0.84 at Δφ = {dphi}"),
+            }
+        }
+        "theory.fig5_slope_ratio10" | "theory.fig5_slope_ratio1.3" => {
+            let ratio: f64 = if id.ends_with("10") { 10.0 } else { 1.3 };
+            let s = window_slope(&hertz, 1e-3, 1e-1, ratio * ratio, PoissonMode::Exact)
+                .map_err(err_text)?;
+            Measured {
+                value: s,
+                uncertainty: 0.0,
+                evidence: format!(
+                    "ln α(0.1)/α(0.001) / ln 100 from Eq. 4 with exact ν, r_out/r_in = {ratio}"
+                ),
+            }
+        }
+        "theory.harmonic_weaker" => {
+            let h = alpha(&hertz, 0.01, 64.0, PoissonMode::Exact)
+                .map_err(err_text)?
+                .alpha;
+            let g = alpha(&PowerLaw::HARMONIC, 0.01, 64.0, PoissonMode::Exact)
+                .map_err(err_text)?
+                .alpha;
+            Measured {
+                value: g / h,
+                uncertainty: 0.0,
+                evidence: format!(
+                    "α_harmonic = {g:.4e}, α_Hertz = {h:.4e} at Δφ = 0.01, r_out/r_in = 8"
+                ),
+            }
+        }
+        "hl.exponent_b0" => {
+            let e = local_exponent_at(
+                0.5,
+                0.0,
+                1e-12,
+                Branch::physical(0.5, 0.0).map_err(err_text)?,
+            )
+            .map_err(err_text)?;
+            Measured {
+                value: e,
+                uncertainty: 0.0,
+                evidence:
+                    "local exponent d ln⟨σ⟩/d ln γ̇ of the closed form at a = 1/2, b = 0, γ̇ = 1e-12"
+                        .into(),
+            }
+        }
+        "hl.exponent_b1" => {
+            let a = a_c(1.0).map_err(err_text)?;
+            let e = local_exponent_at(a, 1.0, 1e-12, Branch::physical(a, 1.0).map_err(err_text)?)
+                .map_err(err_text)?;
+            Measured {
+                value: e,
+                uncertainty: 0.0,
+                evidence: "local exponent of ⟨σ⟩ − σ_Y at a = a_c(1), γ̇ = 1e-12 (closed form)"
+                    .into(),
+            }
+        }
+        "response.alpha_fig3b" => {
+            small("α")?;
+            let a = f3
+                .and_then(|f| f.alpha)
+                .ok_or("no elastic dipolar relaxations to fit")?;
+            Measured {
+                value: a.value,
+                uncertainty: a.stderr,
+                evidence: fig3b_note(d),
+            }
+        }
+        "response.b_fig3b" => {
+            small("B")?;
+            let b = f3
+                .and_then(|f| f.b)
+                .ok_or("no elastic dipolar relaxations to fit")?;
+            Measured {
+                value: b.value,
+                uncertainty: b.stderr,
+                evidence: fig3b_note(d),
+            }
+        }
+        "response.offdiag_below_10pct" => {
+            let el: Vec<f64> = d
+                .fig3b
+                .rows
+                .iter()
+                .filter(|r| r.elastic)
+                .map(|r| r.offdiag_ratio)
+                .collect();
+            if el.is_empty() {
+                return Err("no elastic relaxations".into());
+            }
+            let max = el.iter().cloned().fold(0.0, f64::max);
+            let (m, _) = mean_se(&el);
+            Measured {
+                value: max,
+                uncertainty: 0.0,
+                evidence: format!(
+                    "largest of {} elastic relaxations (mean {m:.3}); {}",
+                    el.len(),
+                    fig3b_note(d)
+                ),
+            }
+        }
+        "response.s_l_over_f2" => {
+            let v: Vec<f64> = d
+                .fig3b
+                .rows
+                .iter()
+                .filter(|r| r.f2 != 0.0 && r.n_l > 0)
+                .map(|r| r.s_l / (r.n_l as f64 / (std::f64::consts::TAU * r.r_in) * r.f2))
+                .collect();
+            if v.len() < 2 {
+                return Err("no dipolar relaxations".into());
+            }
+            let (m, se) = mean_se(&v);
+            Measured {
+                value: m,
+                uncertainty: se,
+                evidence: format!(
+                    "mean over {} dipolar relaxations of S_l/((D N_l/A_l) f2); {}",
+                    v.len(),
+                    fig3b_note(d)
+                ),
+            }
+        }
+        other => return Err(format!("no measurement is implemented for `{other}` yet")),
+    })
+}
+
+fn fig3b_note(d: &AuditData) -> String {
+    match d.fig3b.fits.first() {
+        Some(f) => format!(
+            "Fig. 3b scene: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, r_in = {:.2}, {} packings, {} of {} relaxations elastic, α(theory, O'Hern) = {}",
+            f.n,
+            f.dphi,
+            f.ratio,
+            f.r_in,
+            f.packings,
+            f.elastic,
+            f.relaxations,
+            f.alpha_theory.map_or("n/a".into(), |a| format!("{a:.0}"))
+        ),
+        None => "Fig. 3b scene: no fit".into(),
+    }
+}

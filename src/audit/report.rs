@@ -1,0 +1,222 @@
+//! The audit report: `report.md`, a self-contained `report.html` (plots inline as SVG) and
+//! `claims.csv` (id, source, paper_value, measured, uncertainty, tolerance, verdict, evidence).
+
+use super::claims::{Claim, Measured, Verdict};
+use super::measure::{measure, AuditData};
+use super::plots;
+use crate::io::write_atomic;
+use crate::Result;
+use serde::Serialize;
+use std::path::Path;
+
+/// One judged claim.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AuditRow {
+    pub claim: Claim,
+    pub measured: Option<Measured>,
+    pub verdict: Verdict,
+}
+
+/// Judges every claim on the collected data.
+pub fn audit_rows(claims: &[Claim], d: &AuditData) -> Vec<AuditRow> {
+    claims
+        .iter()
+        .map(|c| match measure(&c.id, d) {
+            Ok(m) => AuditRow {
+                verdict: c.judge(&m),
+                measured: Some(m),
+                claim: c.clone(),
+            },
+            Err(why) => AuditRow {
+                verdict: Verdict::Inconclusive(why),
+                measured: None,
+                claim: c.clone(),
+            },
+        })
+        .collect()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn fmt(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e-3 && v.abs() < 1e5 {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+fn evidence(r: &AuditRow) -> String {
+    match (&r.measured, &r.verdict) {
+        (_, Verdict::Inconclusive(why)) => why.clone(),
+        (Some(m), _) => m.evidence.clone(),
+        (None, _) => String::new(),
+    }
+}
+
+/// Findings the paper does not state, from the same data.
+fn findings(d: &AuditData) -> Vec<String> {
+    let mut out = Vec::new();
+    if let Some(f) = d.fig3b.fits.first() {
+        if let Some(g) = f.gamma {
+            out.push(format!(
+                "A single packing's P_b has a term odd in S_l: γ = {:.3} ± {:.3} in P_b − P_l = γ S_l + α S_l² (Fig. 3b scene, {} packings). It averages to zero over disorder but is as large as α S_l² at small forcing, so α needs both signs of f2 and several packings.",
+                g.value, g.stderr, f.packings
+            ));
+        }
+    }
+    let rot = d
+        .fig3b
+        .rows
+        .iter()
+        .map(|r| r.rotation.abs())
+        .fold(0.0, f64::max);
+    out.push(format!(
+        "The frictionless circular arena has a rigid-rotation zero mode: relaxations turned the packing by up to {rot:.2e} rad; σ^b is measured after turning the state back by the best-fit angle (Eq. A3 is not rotation invariant)."
+    ));
+    let plastic = d.fig3b.rows.iter().filter(|r| !r.elastic).count();
+    out.push(format!(
+        "{plastic} of {} Fig. 3b relaxations were not elastic (not converged, or lost more than 5 % of the initial contacts) and were left out of the fits, by a rule fixed before fitting.",
+        d.fig3b.rows.len()
+    ));
+    out
+}
+
+/// Writes `report.md`, `report.html` and `claims.csv` into `dir`.
+pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) -> Result<()> {
+    let mut csv =
+        String::from("id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence\n");
+    for r in rows {
+        let (m, u) = r
+            .measured
+            .as_ref()
+            .map_or((String::new(), String::new()), |m| {
+                (format!("{:?}", m.value), format!("{:?}", m.uncertainty))
+            });
+        csv.push_str(&format!(
+            "{},{},{:?},{},{},{:?},{},{}\n",
+            csv_field(&r.claim.id),
+            csv_field(&r.claim.source),
+            r.claim.paper_value,
+            m,
+            u,
+            r.claim.absolute_tolerance(),
+            r.verdict.label(),
+            csv_field(&evidence(r))
+        ));
+    }
+    write_atomic(&dir.join("claims.csv"), csv.as_bytes())?;
+
+    let count = |l: &str| rows.iter().filter(|r| r.verdict.label() == l).count();
+    let mut md = format!(
+        "# isojam audit of \"Stress Isotropization in Weakly Jammed Granular Packings\"\n\n\
+         isojam {} — {} scenes — {:.0} s. {} reproduced, {} not reproduced, {} inconclusive.\n\n\
+         A claim is *reproduced* when |measured − paper| ≤ tolerance + 2 × uncertainty (bounds: on \
+         the claimed side within 2 × uncertainty); tolerances and their reasons are in \
+         `reference/paper_claims.toml`. *Inconclusive* says why no honest measurement was made.\n\n\
+         | claim | source | paper | measured | ± | tolerance | verdict |\n|---|---|---|---|---|---|---|\n",
+        crate::VERSION,
+        if d.full { "paper-size" } else { "small default" },
+        seconds,
+        count("reproduced"),
+        count("not reproduced"),
+        count("inconclusive"),
+    );
+    for r in rows {
+        let (m, u) = r.measured.as_ref().map_or(("—".into(), "—".into()), |m| {
+            (fmt(m.value), fmt(m.uncertainty))
+        });
+        md.push_str(&format!(
+            "| `{}` {} | {} | {} | {} | {} | {} | **{}** |\n",
+            r.claim.id,
+            r.claim.wording,
+            r.claim.source,
+            fmt(r.claim.paper_value),
+            m,
+            u,
+            fmt(r.claim.absolute_tolerance()),
+            r.verdict.label()
+        ));
+    }
+    md.push_str("\n## Evidence\n\n");
+    for r in rows {
+        md.push_str(&format!("- `{}`: {}\n", r.claim.id, evidence(r)));
+    }
+    md.push_str("\n## Findings the paper does not state\n\n");
+    for f in findings(d) {
+        md.push_str(&format!("- {f}\n"));
+    }
+    let figs: Vec<(&str, std::result::Result<String, String>)> = vec![
+        ("pressure_scaling", plots::pressure_scaling(d)),
+        ("contact_scaling", plots::contact_scaling(d)),
+        ("fig3b", plots::fig3b(d)),
+        ("fig5", plots::fig5()),
+    ];
+    md.push_str("\n## Figures\n\n");
+    let mut html_figs = String::new();
+    for (name, svg) in &figs {
+        match svg {
+            Ok(svg) => {
+                write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
+                md.push_str(&format!("![{name}]({name}.svg)\n\n"));
+                html_figs.push_str(&format!("<figure id=\"{name}\">{svg}</figure>\n"));
+            }
+            Err(e) => md.push_str(&format!("- {name}: not drawn ({e})\n")),
+        }
+    }
+    write_atomic(&dir.join("report.md"), md.as_bytes())?;
+    let mut html = String::from(
+        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>isojam audit</title>\
+         <style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}\
+         td,th{border:1px solid #999;padding:3px 6px;font-size:13px}.reproduced{background:#dfd}\
+         .not{background:#fdd}.inconclusive{background:#ffd}</style></head><body>\n",
+    );
+    html.push_str(&format!(
+        "<h1>isojam audit</h1><p>isojam {} — {} scenes — {:.0} s</p><table><tr><th>claim</th><th>source</th><th>paper</th><th>measured</th><th>±</th><th>tolerance</th><th>verdict</th><th>evidence</th></tr>\n",
+        crate::VERSION,
+        if d.full { "paper-size" } else { "small default" },
+        seconds
+    ));
+    for r in rows {
+        let class = match r.verdict {
+            Verdict::Reproduced => "reproduced",
+            Verdict::NotReproduced => "not",
+            Verdict::Inconclusive(_) => "inconclusive",
+        };
+        let (m, u) = r.measured.as_ref().map_or(("—".into(), "—".into()), |m| {
+            (fmt(m.value), fmt(m.uncertainty))
+        });
+        html.push_str(&format!(
+            "<tr class=\"{class}\"><td><code>{}</code><br>{}</td><td>{}</td><td>{}</td><td>{m}</td><td>{u}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&r.claim.id),
+            esc(&r.claim.wording),
+            esc(&r.claim.source),
+            fmt(r.claim.paper_value),
+            fmt(r.claim.absolute_tolerance()),
+            r.verdict.label(),
+            esc(&evidence(r))
+        ));
+    }
+    html.push_str("</table><h2>Findings the paper does not state</h2><ul>");
+    for f in findings(d) {
+        html.push_str(&format!("<li>{}</li>", esc(&f)));
+    }
+    html.push_str("</ul><h2>Figures</h2>\n");
+    html.push_str(&html_figs);
+    html.push_str("</body></html>\n");
+    write_atomic(&dir.join("report.html"), html.as_bytes())
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
