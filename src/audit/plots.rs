@@ -8,13 +8,11 @@ fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
-/// Log–log axes with points and lines: `series` = (label, colour, points, as line).
-fn loglog(
-    title: &str,
-    xlabel: &str,
-    ylabel: &str,
-    series: &[(String, RGBColor, Vec<(f64, f64)>, bool)],
-) -> Result<String, String> {
+/// One plotted series: label, colour, points, drawn as a line (else as dots).
+type Series = (String, RGBColor, Vec<(f64, f64)>, bool);
+
+/// Log–log axes with points and lines.
+fn loglog(title: &str, xlabel: &str, ylabel: &str, series: &[Series]) -> Result<String, String> {
     let all: Vec<(f64, f64)> = series
         .iter()
         .flat_map(|s| s.2.iter().cloned())
