@@ -9,21 +9,8 @@ use isojam::experiments::scaling::sweep;
 use isojam::experiments::scene::Scene;
 use isojam::packing::{PackingSpec, Target};
 
-const MINI: &str = r#"
-version = 1
-name = "fig3b-mini"
-paper = "test"
-description = "tiny"
-[packing]
-n = [300]
-dphi = [0.04]
-protocol = "quench"
-seeds = [1]
-[ring]
-ratio = [3.0]
-[forcing]
-dipolar = [1e-5, 2e-5]
-"#;
+mod common;
+use common::MINI;
 
 #[test]
 fn report_has_every_claim_and_inline_figures() {

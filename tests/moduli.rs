@@ -13,8 +13,9 @@ fn moduli_have_the_jamming_signs_and_the_pressure_derivative_scale() {
     let mut spec = PackingSpec::new(600, Law::Hertz, Target::Dphi(0.04));
     spec.seed = 8;
     let p = generate(&spec, &mut ()).unwrap();
-    let m = measure_moduli(&p, &ModuliSpec::default()).unwrap();
-    println!("{m:?}");
+    let measured = measure_moduli(&p, &ModuliSpec::default()).unwrap();
+    println!("{measured:?}");
+    let m = measured.moduli;
     assert!(m.kappa0 > 0.0 && m.mu0 > 0.0);
     assert!(m.kappa0 > 3.0 * m.mu0, "near jamming κ0 ≫ μ0: {m:?}");
     assert!(m.kappa1 < 0.0, "packings stiffen under compression: {m:?}");

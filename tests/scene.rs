@@ -4,22 +4,8 @@
 use isojam::experiments::scene::{Scene, EMBEDDED};
 use std::process::Command;
 
-const MINI: &str = r#"
-version = 1
-name = "mini"
-paper = "test"
-description = "tiny"
-[packing]
-n = [300]
-dphi = [0.04]
-protocol = "quench"
-seeds = [1]
-[ring]
-ratio = [2.0]
-[forcing]
-dipolar = [1e-5, 2e-5]
-isotropic = [1e-5, 2e-5]
-"#;
+mod common;
+use common::MINI;
 
 #[test]
 fn embedded_scenes_parse_and_have_full_variants() {

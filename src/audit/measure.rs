@@ -193,25 +193,15 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                     .into(),
             }
         }
-        "response.alpha_fig3b" => {
-            small("α")?;
-            let a = f3
-                .and_then(|f| f.alpha)
+        "response.alpha_fig3b" | "response.b_fig3b" => {
+            let is_alpha = id == "response.alpha_fig3b";
+            small(if is_alpha { "α" } else { "B" })?;
+            let e = f3
+                .and_then(|f| if is_alpha { f.alpha } else { f.b })
                 .ok_or("no elastic dipolar relaxations to fit")?;
             Measured {
-                value: a.value,
-                uncertainty: a.stderr,
-                evidence: fig3b_note(d),
-            }
-        }
-        "response.b_fig3b" => {
-            small("B")?;
-            let b = f3
-                .and_then(|f| f.b)
-                .ok_or("no elastic dipolar relaxations to fit")?;
-            Measured {
-                value: b.value,
-                uncertainty: b.stderr,
+                value: e.value,
+                uncertainty: e.stderr,
                 evidence: fig3b_note(d),
             }
         }
@@ -221,7 +211,7 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 .rows
                 .iter()
                 .filter(|r| r.elastic)
-                .map(|r| r.offdiag_ratio)
+                .map(|r| r.response.offdiag_ratio)
                 .collect();
             if el.is_empty() {
                 return Err("no elastic relaxations".into());
@@ -243,8 +233,11 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 .fig3b
                 .rows
                 .iter()
-                .filter(|r| r.f2 != 0.0 && r.n_l > 0)
-                .map(|r| r.s_l / (r.n_l as f64 / (std::f64::consts::TAU * r.r_in) * r.f2))
+                .filter(|r| r.f2 != 0.0 && r.response.n_l > 0)
+                .map(|r| {
+                    r.response.s_l
+                        / (r.response.n_l as f64 / (std::f64::consts::TAU * r.r_in) * r.f2)
+                })
                 .collect();
             if v.len() < 2 {
                 return Err("no dipolar relaxations".into());

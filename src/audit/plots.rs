@@ -154,19 +154,25 @@ pub fn fig5() -> Result<String, String> {
 /// Fig. 3b: P_b and S_b against S_l (absolute values, log–log), with the fits.
 pub fn fig3b(d: &AuditData) -> Result<String, String> {
     let rows: Vec<_> = d.fig3b.rows.iter().filter(|r| r.f2 != 0.0).collect();
-    let pb: Vec<(f64, f64)> = rows.iter().map(|r| (r.s_l.abs(), r.p_b.abs())).collect();
-    let sb: Vec<(f64, f64)> = rows.iter().map(|r| (r.s_l.abs(), r.s_b.abs())).collect();
+    let pb: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.response.s_l.abs(), r.response.p_b.abs()))
+        .collect();
+    let sb: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.response.s_l.abs(), r.response.s_b.abs()))
+        .collect();
     let mut series = vec![
         ("|P_b|".to_string(), RED, pb, false),
         ("|S_b|".to_string(), BLUE, sb, false),
     ];
     let xs = logspace(
         rows.iter()
-            .map(|r| r.s_l.abs())
+            .map(|r| r.response.s_l.abs())
             .fold(f64::MAX, f64::min)
             .max(1e-9),
         rows.iter()
-            .map(|r| r.s_l.abs())
+            .map(|r| r.response.s_l.abs())
             .fold(0.0, f64::max)
             .max(2e-9),
         20,

@@ -77,7 +77,7 @@ fn findings(d: &AuditData) -> Vec<String> {
         .fig3b
         .rows
         .iter()
-        .map(|r| r.rotation.abs())
+        .map(|r| r.response.rotation.abs())
         .fold(0.0, f64::max);
     out.push(format!(
         "The frictionless circular arena has a rigid-rotation zero mode: relaxations turned the packing by up to {rot:.2e} rad; σ^b is measured after turning the state back by the best-fit angle (Eq. A3 is not rotation invariant)."

@@ -31,10 +31,11 @@ pub fn run(a: &ModuliArgs, json: bool) -> anyhow::Result<()> {
         dphi_step: a.dphi_step,
         ..ModuliSpec::default()
     };
-    let m = measure_moduli(&p, &spec)?;
+    let measured = measure_moduli(&p, &spec)?;
+    let m = measured.moduli;
     let alpha = alpha_from_moduli(m.kappa0, m.mu0, m.kappa1, m.mu1, a.ratio * a.ratio)?;
     if json {
-        let mut v = serde_json::to_value(m)?;
+        let mut v = serde_json::to_value(measured)?;
         v["alpha"] = alpha.alpha.into();
         v["ratio"] = a.ratio.into();
         v["dphi"] = p.meta.dphi.into();
@@ -42,7 +43,7 @@ pub fn run(a: &ModuliArgs, json: bool) -> anyhow::Result<()> {
     } else {
         println!(
             "Δφ = {:.4}: κ0 = {:.4e}, μ0 = {:.4e}, κ1 = {:.3} ± {:.2}, μ1 = {:.3} ± {:.2}, ν = {:.4}; α(r_out/r_in = {}) = {:.4e}",
-            p.meta.dphi, m.kappa0, m.mu0, m.kappa1, m.kappa1_stderr, m.mu1, m.mu1_stderr, m.nu, a.ratio, alpha.alpha
+            p.meta.dphi, m.kappa0, m.mu0, m.kappa1, measured.kappa1_stderr, m.mu1, measured.mu1_stderr, measured.nu, a.ratio, alpha.alpha
         );
     }
     Ok(())

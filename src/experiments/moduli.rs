@@ -22,6 +22,7 @@ use crate::geometry::Vec2;
 use crate::minimise::{Criteria, Fire, FireParams, NoExternal, System, Tolerance};
 use crate::observables::{per_disk_stress, WallTerm};
 use crate::packing::{packing_fraction, set_packing_fraction, Packing};
+use crate::theory::continuum::Moduli;
 use crate::{IsojamError, Result};
 use nalgebra::Matrix2;
 use serde::Serialize;
@@ -50,13 +51,12 @@ impl Default for ModuliSpec {
     }
 }
 
-/// Measured constants.
+/// Measured constants: the theory's parameters of Eq. B4 with their standard errors.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Moduli {
-    pub kappa0: f64,
-    pub mu0: f64,
-    pub kappa1: f64,
-    pub mu1: f64,
+pub struct MeasuredModuli {
+    /// κ0, μ0, κ1, μ1 as the theory module takes them.
+    #[serde(flatten)]
+    pub moduli: Moduli,
     /// Standard errors of κ1 and μ1 from the line fits.
     pub kappa1_stderr: f64,
     pub mu1_stderr: f64,
@@ -128,7 +128,7 @@ fn moduli_at(sys: &System, spec: &ModuliSpec) -> Result<(f64, f64)> {
 }
 
 /// κ0, μ0 of `packing`, and κ1, μ1 from compressed and decompressed copies.
-pub fn measure_moduli(packing: &Packing, spec: &ModuliSpec) -> Result<Moduli> {
+pub fn measure_moduli(packing: &Packing, spec: &ModuliSpec) -> Result<MeasuredModuli> {
     if !(spec.strain > 0.0 && spec.strain < 1e-2) {
         return Err(IsojamError::invalid("strain", spec.strain, "in (0, 0.01)"));
     }
@@ -169,11 +169,13 @@ pub fn measure_moduli(packing: &Packing, spec: &ModuliSpec) -> Result<Moduli> {
     let fk = least_squares(&[ones.clone(), x.clone()], &k)?;
     let fm = least_squares(&[ones, x], &m)?;
     let phi_c = packing.meta.phi_j;
-    Ok(Moduli {
-        kappa0,
-        mu0,
-        kappa1: -phi_c * fk.coef[1] / kappa0,
-        mu1: -phi_c * fm.coef[1] / mu0,
+    Ok(MeasuredModuli {
+        moduli: Moduli {
+            kappa0,
+            mu0,
+            kappa1: -phi_c * fk.coef[1] / kappa0,
+            mu1: -phi_c * fm.coef[1] / mu0,
+        },
         kappa1_stderr: phi_c * fk.stderr[1] / kappa0,
         mu1_stderr: phi_c * fm.stderr[1] / mu0,
         nu: (kappa0 - mu0) / (kappa0 + mu0),

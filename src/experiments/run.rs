@@ -39,26 +39,16 @@ pub struct Row {
     pub seed: u64,
     pub f0: f64,
     pub f2: f64,
-    pub p_l: f64,
-    pub s_l: f64,
-    pub p_b: f64,
-    pub s_b: f64,
-    pub offdiag_ratio: f64,
-    pub n_l: usize,
-    pub z_cons: f64,
-    pub iterations: usize,
-    pub max_force: f64,
     pub seconds: f64,
     pub n: usize,
     pub dphi: f64,
     pub r_in: f64,
     pub ratio: f64,
     pub kind: Kind,
-    pub kept_fraction: f64,
-    pub termination: &'static str,
-    pub rotation: f64,
     /// Converged and kept at least `relax.elastic_min_kept` of the contacts.
     pub elastic: bool,
+    /// What the relaxation measured.
+    pub response: Response,
 }
 
 /// A fitted coefficient with its standard error.
@@ -228,7 +218,7 @@ pub fn run_scene(
                     let t0 = std::time::Instant::now();
                     let (r, st) = respond_from(p, &state, &spec_of(j))?;
                     state = st.system.disks.pos.clone();
-                    out.push(row(&sc, p, j, &r, t0.elapsed().as_secs_f64()));
+                    out.push(row(&sc, p, j, r, t0.elapsed().as_secs_f64()));
                     tick();
                 }
                 Ok(out)
@@ -246,7 +236,7 @@ pub fn run_scene(
                 let t0 = std::time::Instant::now();
                 let (r, _) = respond(p, &spec_of(j))?;
                 tick();
-                Ok(row(&sc, p, j, &r, t0.elapsed().as_secs_f64()))
+                Ok(row(&sc, p, j, r, t0.elapsed().as_secs_f64()))
             })
             .collect::<Result<_>>()?
     };
@@ -260,30 +250,19 @@ pub fn run_scene(
     })
 }
 
-fn row(sc: &Scene, p: &Packing, j: &Job, r: &Response, seconds: f64) -> Row {
+fn row(sc: &Scene, p: &Packing, j: &Job, r: Response, seconds: f64) -> Row {
     Row {
         seed: p.meta.seed,
         f0: j.f0,
         f2: j.f2,
-        p_l: r.p_l,
-        s_l: r.s_l,
-        p_b: r.p_b,
-        s_b: r.s_b,
-        offdiag_ratio: r.offdiag_ratio,
-        n_l: r.n_l,
-        z_cons: r.z_cons,
-        iterations: r.iterations,
-        max_force: r.max_force,
         seconds,
         n: p.meta.n,
         dphi: p.meta.dphi,
         r_in: j.r_in,
         ratio: j.ratio,
         kind: j.kind,
-        kept_fraction: r.kept_fraction,
-        termination: r.termination,
-        rotation: r.rotation,
         elastic: r.termination == "converged" && r.kept_fraction >= sc.relax.elastic_min_kept,
+        response: r,
     }
 }
 
@@ -365,20 +344,20 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
         let com = of(Kind::Combined);
         let quad = |rs: &[&Row], x: fn(&Row) -> f64| -> Option<(Estimate, Estimate)> {
             let xs: Vec<f64> = rs.iter().map(|r| x(r)).collect();
-            let y: Vec<f64> = rs.iter().map(|r| r.p_b - r.p_l).collect();
+            let y: Vec<f64> = rs.iter().map(|r| r.response.p_b - r.response.p_l).collect();
             let f = least_squares(&[xs.clone(), xs.iter().map(|v| v * v).collect()], &y).ok()?;
             Some((
                 estimate(f.coef[0], f.stderr[0]),
                 estimate(f.coef[1], f.stderr[1]),
             ))
         };
-        let (gamma, alpha_fit) = quad(&dip, |r| r.s_l).unzip();
-        let (c_iso, beta) = quad(&iso, |r| r.p_l).unzip();
-        let alpha_combined = quad(&com, |r| r.s_l).map(|x| x.1);
+        let (gamma, alpha_fit) = quad(&dip, |r| r.response.s_l).unzip();
+        let (c_iso, beta) = quad(&iso, |r| r.response.p_l).unzip();
+        let alpha_combined = quad(&com, |r| r.response.s_l).map(|x| x.1);
         let b = if dip.len() >= 2 {
             least_squares(
-                &[dip.iter().map(|r| r.s_l).collect()],
-                &dip.iter().map(|r| r.s_b).collect::<Vec<_>>(),
+                &[dip.iter().map(|r| r.response.s_l).collect()],
+                &dip.iter().map(|r| r.response.s_b).collect::<Vec<_>>(),
             )
             .ok()
             .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]))
@@ -434,11 +413,12 @@ pub fn rows_csv(rows: &[Row]) -> String {
          n,dphi,r_in,ratio,kind,kept_fraction,termination,rotation,elastic\n",
     );
     for r in rows {
+        let q = &r.response;
         s.push_str(&format!(
             "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{}\n",
-            r.seed, r.f0, r.f2, r.p_l, r.s_l, r.p_b, r.s_b, r.offdiag_ratio, r.n_l, r.z_cons,
-            r.iterations, r.max_force, r.seconds, r.n, r.dphi, r.r_in, r.ratio, r.kind.name(),
-            r.kept_fraction, r.termination, r.rotation, r.elastic
+            r.seed, r.f0, r.f2, q.p_l, q.s_l, q.p_b, q.s_b, q.offdiag_ratio, q.n_l, q.z_cons,
+            q.iterations, q.max_force, r.seconds, r.n, r.dphi, r.r_in, r.ratio, r.kind.name(),
+            q.kept_fraction, q.termination, q.rotation, r.elastic
         ));
     }
     s
