@@ -28,6 +28,7 @@ fn report_has_every_claim_and_inline_figures() {
         scaling_n: 120,
         fig3b,
         full: false,
+        edge_rules: Vec::new(),
     };
     let claims = parse_claims(CLAIMS_TOML).unwrap();
     let rows = audit_rows(&claims, &data);

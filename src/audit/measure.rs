@@ -3,9 +3,11 @@
 
 use super::claims::Measured;
 use crate::contact::Law;
+use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::{run_scene, SceneResult};
 use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
+use crate::forcing::EdgeRule;
 use crate::packing::{PackingSpec, Target};
 use crate::theory::continuum::{alpha, moduli, window_slope, PoissonMode, PowerLaw};
 use crate::theory::hebraud_lequeux::closed_form::{a_c, Branch};
@@ -23,6 +25,9 @@ pub struct AuditData {
     pub fig3b: SceneResult,
     /// Whether paper sizes were used.
     pub full: bool,
+    /// The largest dipolar forcing of the Fig. 3b scene on its first packing under each
+    /// ring-edge rule: (rule, response).
+    pub edge_rules: Vec<(String, Response)>,
 }
 
 /// Δφ of the scaling sweep.
@@ -40,12 +45,46 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
     step("Fig. 3b scene");
     let scene = Scene::load("fig3b")?;
     let fig3b = run_scene(&scene, full, &out.join("fig3b"), &|_, _| {})?;
+    step("ring-edge rules");
+    let edge_rules = edge_rule_comparison(&scene, full, &out.join("fig3b"), &fig3b)?;
     Ok(AuditData {
         scaling,
         scaling_n: n,
         fig3b,
         full,
+        edge_rules,
     })
+}
+
+/// The first packing of the scene under its largest dipolar amplitude with each edge rule.
+fn edge_rule_comparison(
+    scene: &Scene,
+    full: bool,
+    dir: &Path,
+    result: &SceneResult,
+) -> Result<Vec<(String, Response)>> {
+    let sc = if full { scene.full() } else { scene.clone() };
+    let (Some(fit), Some(&f2)) = (
+        result.fits.first(),
+        sc.forcing.dipolar.iter().max_by(|a, b| a.total_cmp(b)),
+    ) else {
+        return Ok(Vec::new());
+    };
+    let Some(first) = std::fs::read_dir(dir.join("packings"))
+        .ok()
+        .and_then(|mut d| d.find_map(|e| e.ok().map(|e| e.path())))
+    else {
+        return Ok(Vec::new());
+    };
+    let packing = crate::io::read_packing(&first)?;
+    let mut out = Vec::new();
+    for rule in [EdgeRule::Dynamic, EdgeRule::Frozen, EdgeRule::default()] {
+        let mut spec = ResponseSpec::new(fit.r_in, 0.0, f2);
+        spec.edge = rule;
+        let (r, _) = respond(&packing, &spec)?;
+        out.push((format!("{rule:?}"), r));
+    }
+    Ok(out)
 }
 
 /// An error as the text of an inconclusive verdict.

@@ -68,7 +68,7 @@ fn findings(d: &AuditData) -> Vec<String> {
     if let Some(f) = d.fig3b.fits.first() {
         if let Some(g) = f.gamma {
             out.push(format!(
-                "A single packing's P_b has a term odd in S_l: γ = {:.3} ± {:.3} in P_b − P_l = γ S_l + α S_l² (Fig. 3b scene, {} packings). It averages to zero over disorder but is as large as α S_l² at small forcing, so α needs both signs of f2 and several packings.",
+                "P_b has a term odd in S_l: γ = {:.3} ± {:.3} in P_b − P_l = γ S_l + α S_l² (Fig. 3b scene, {} packings). Symmetry makes its average over disorder vanish, but in a few packings it is as large as α S_l² at small forcing, so α is fitted on both signs of f2 with γ free.",
                 g.value, g.stderr, f.packings
             ));
         }
@@ -82,6 +82,26 @@ fn findings(d: &AuditData) -> Vec<String> {
     out.push(format!(
         "The frictionless circular arena has a rigid-rotation zero mode: relaxations turned the packing by up to {rot:.2e} rad; σ^b is measured after turning the state back by the best-fit angle (Eq. A3 is not rotation invariant)."
     ));
+    if !d.edge_rules.is_empty() {
+        let parts: Vec<String> = d
+            .edge_rules
+            .iter()
+            .map(|(rule, r)| {
+                format!(
+                    "{rule}: P_b = {:.3e}, S_b = {:.3e}, {} after {} iterations, {} disks chattered",
+                    r.p_b,
+                    r.s_b,
+                    r.termination,
+                    r.iterations,
+                    r.chattering.len()
+                )
+            })
+            .collect();
+        out.push(format!(
+            "Ring-edge rule (first Fig. 3b packing, largest f2): {}.",
+            parts.join("; ")
+        ));
+    }
     let plastic = d.fig3b.rows.iter().filter(|r| !r.elastic).count();
     out.push(format!(
         "{plastic} of {} Fig. 3b relaxations were not elastic (not converged, or lost more than 5 % of the initial contacts) and were left out of the fits, by a rule fixed before fitting.",

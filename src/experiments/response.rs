@@ -22,7 +22,7 @@ use crate::observables::ring_stress::{
 };
 use crate::observables::rotation::{best_fit_angle, rotate};
 use crate::observables::{conserved_contacts, per_disk_stress, WallTerm};
-use crate::packing::Packing;
+use crate::packing::{rattlers, Packing};
 use crate::units::MEAN_DIAMETER;
 use crate::{IsojamError, Result};
 use nalgebra::Matrix2;
@@ -145,6 +145,9 @@ pub struct Response {
     pub rotation: f64,
     /// Largest displacement of a disk (rotation removed).
     pub max_displacement: f64,
+    /// Excess kurtosis of the displacement components of the initial non-rattlers (0 for a
+    /// Gaussian, 3 for exponential tails; Fig. S13).
+    pub displacement_kurtosis: f64,
     /// Disks that flipped membership at least twice, most flips first (at most 20).
     pub chattering: Vec<ChatteringDisk>,
     /// Edge rule used.
@@ -247,6 +250,7 @@ pub fn respond_from(
             / (std::f64::consts::TAU * spec.r_in * MEAN_DIAMETER),
         rotation: m.rotation,
         max_displacement: m.displacement.iter().map(|d| d.norm()).fold(0.0, f64::max),
+        displacement_kurtosis: m.displacement_kurtosis,
         chattering,
         edge: spec.edge,
     };
@@ -278,6 +282,24 @@ pub struct Measurement {
     pub kept_fraction: f64,
     /// Per-disk displacement with the rotation removed.
     pub displacement: Vec<Vec2>,
+    /// Excess kurtosis of the non-rattlers' displacement components.
+    pub displacement_kurtosis: f64,
+}
+
+/// Excess kurtosis `m4/m2² − 3` of a sample (0 when it has no spread).
+pub fn excess_kurtosis(v: &[f64]) -> f64 {
+    let n = v.len() as f64;
+    if n < 4.0 {
+        return 0.0;
+    }
+    let mean = v.iter().sum::<f64>() / n;
+    let m2 = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
+    let m4 = v.iter().map(|x| (x - mean).powi(4)).sum::<f64>() / n;
+    if m2 > 0.0 {
+        m4 / (m2 * m2) - 3.0
+    } else {
+        0.0
+    }
 }
 
 /// Measures Eqs. A2, A3 and Eq. 1 for the final state `fin` (with its contacts and the forces
@@ -307,13 +329,56 @@ pub fn measure(
     let basis = eigenbasis(&sigma_l);
     let (dd, w) = conserved_contacts(init_contacts, final_contacts);
     let n = fin.disks.len();
+    let displacement: Vec<Vec2> = pos_back.iter().zip(init_pos).map(|(a, b)| a - b).collect();
+    let is_rattler = rattlers(n, init_contacts);
+    let components: Vec<f64> = (0..n)
+        .filter(|&i| !is_rattler[i])
+        .flat_map(|i| [displacement[i].x, displacement[i].y])
+        .collect();
     Measurement {
+        displacement_kurtosis: excess_kurtosis(&components),
         local: decompose(&sigma_l, &basis),
         boundary: decompose(&sigma_b, &basis),
         n_b,
         rotation: theta,
         z_cons: 2.0 * (dd + w) as f64 / n as f64,
         kept_fraction: (dd + w) as f64 / init_contacts.len().max(1) as f64,
-        displacement: pos_back.iter().zip(init_pos).map(|(a, b)| a - b).collect(),
+        displacement,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::excess_kurtosis;
+    use statrs::distribution::{ContinuousCDF, Normal};
+
+    /// Quantile samples of a Gaussian and of a Laplace (exponential tails) law: excess
+    /// kurtosis 0 and 3 (the quantile grid truncates the tails slightly: ±0.1).
+    #[test]
+    fn kurtosis_tells_gaussian_from_exponential_tails() {
+        let n = 20_000;
+        let u: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) / n as f64).collect();
+        let g = Normal::new(0.0, 1.0).unwrap();
+        let gauss: Vec<f64> = u.iter().map(|&p| g.inverse_cdf(p)).collect();
+        let laplace: Vec<f64> = u
+            .iter()
+            .map(|&p| {
+                if p < 0.5 {
+                    (2.0 * p).ln()
+                } else {
+                    -(2.0 - 2.0 * p).ln()
+                }
+            })
+            .collect();
+        assert!(
+            excess_kurtosis(&gauss).abs() < 0.1,
+            "{}",
+            excess_kurtosis(&gauss)
+        );
+        assert!(
+            (excess_kurtosis(&laplace) - 3.0).abs() < 0.1,
+            "{}",
+            excess_kurtosis(&laplace)
+        );
     }
 }
