@@ -131,7 +131,7 @@ fn write_packing_dir(dir: &Path, csv: &str) {
     let meta = serde_json::json!({
         "n": 2, "law": "hertz", "stiffness": 1.0, "wall": "lammps", "protocol": "quench", "phi_j_checks": 0, "phi_j_shift": 0.0,
         "seed": 1, "arena_radius": 3.0, "r_out": 2.5, "phi": 0.1, "phi_j": 0.1, "dphi": 0.0,
-        "dphi_from_pressure": null, "dphi_from_z": null, "pressure": 0.0, "energy": 0.0,
+        "dphi_from_pressure": null, "dphi_from_z": null, "pressure": 0.0, "wall_pressure": 0.0, "energy": 0.0,
         "z": 0.0, "z_nonrattler": 0.0, "n_rattlers": 2, "n_contacts": 0,
         "n_wall_contacts": 0, "z_convention": "", "max_force": 0.0,
         "mean_contact_force": 0.0, "force_threshold": 0.0, "iterations": 0,

@@ -26,7 +26,6 @@ pub struct VerletList {
     skin: f64,
     reference: Vec<Vec2>,
     wall_radius: f64,
-    builds: usize,
     // scratch buffers of the cell grid, kept to avoid reallocation
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
@@ -41,7 +40,6 @@ impl VerletList {
             skin,
             reference: Vec::new(),
             wall_radius: f64::NAN,
-            builds: 0,
             cell_of: Vec::new(),
             cell_start: Vec::new(),
             sorted: Vec::new(),
@@ -52,11 +50,6 @@ impl VerletList {
     /// few non-touching pairs are listed (0.1 was 5 % faster per step than 0.3 at N = 700).
     pub fn with_default_skin() -> Self {
         Self::new(0.1)
-    }
-
-    /// Number of builds so far.
-    pub fn builds(&self) -> usize {
-        self.builds
     }
 
     /// Rebuilds the lists if any disk moved more than `skin/2` since the last build, the disk
@@ -79,7 +72,6 @@ impl VerletList {
 
     /// Forces a rebuild from the current positions for a wall of radius `wall_radius`.
     pub fn build(&mut self, disks: &Disks, wall_radius: f64) {
-        self.builds += 1;
         self.reference.clear();
         self.reference.extend_from_slice(&disks.pos);
         self.wall_radius = wall_radius;

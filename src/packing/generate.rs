@@ -12,7 +12,7 @@ use crate::geometry::{Arena, Disks, WallCurvature};
 use crate::minimise::{
     Criteria, Fire, FireParams, NoExternal, Observer, Relaxation, System, Tolerance,
 };
-use crate::observables::{pressure, NetworkStats};
+use crate::observables::{pressure, wall_pressure, NetworkStats};
 use crate::{IsojamError, Result};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -155,6 +155,10 @@ pub struct PackingMeta {
     pub dphi_from_z: Option<f64>,
     /// Disk–disk virial pressure over the arena area.
     pub pressure: f64,
+    /// Total wall force over the circumference `2π r_a` (0 when read from a record written
+    /// before this field existed).
+    #[serde(default)]
+    pub wall_pressure: f64,
     /// Elastic energy.
     pub energy: f64,
     pub z: f64,
@@ -423,6 +427,7 @@ pub fn compress(
         dphi_from_pressure: dphi::from_pressure(spec.law, p),
         dphi_from_z: dphi::from_contacts(stats.z_nonrattler),
         pressure: p,
+        wall_pressure: wall_pressure(&contacts, &arena),
         energy: relaxation.energy,
         z: stats.z,
         z_nonrattler: stats.z_nonrattler,
