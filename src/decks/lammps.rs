@@ -150,7 +150,7 @@ fix_modify wall energy yes\n",
 pub fn fire_relax(p: &Packing, ftol: f64, max_iterations: usize, command: &str) -> Deck {
     let mut input = header("#", command);
     input.push_str(&format!(
-        "# FIRE relaxation of a {n}-disk {law} packing to max|F| < {ftol:e}\n\
+        "# FIRE relaxation of a {n}-disk {law} packing (seed {seed}, wall {wall_name}) to max|F| < {ftol:e}\n\
 units lj\n\
 dimension 2\n\
 atom_style sphere\n\
@@ -175,6 +175,8 @@ write_dump all custom relaxed.dump id x y modify format float %.17g sort id\n",
         law = p.meta.law.name(),
         pair = pair_style(p.meta.law),
         wall = wall_fix(p),
+        seed = p.meta.seed,
+        wall_name = p.meta.wall.name(),
     ));
     Deck {
         files: vec![
