@@ -154,3 +154,44 @@ fn generated_deck_is_reviewed() {
     insta::assert_snapshot!("lammps_static_input", &deck.files[0].1);
     insta::assert_snapshot!("lammps_static_data", &deck.files[1].1);
 }
+
+#[test]
+fn live_liggghts_hertz_forces_match_with_the_youngs_modulus_mapping() {
+    use isojam::decks::liggghts::static_forces;
+    use isojam::decks::runner::run_liggghts;
+    if !on_path("liggghts") {
+        println!("skipped: `liggghts` not on PATH (apt-get install liggghts)");
+        return;
+    }
+    let mut spec = isojam::packing::PackingSpec::new(
+        150,
+        isojam::contact::Law::Hertz,
+        isojam::packing::Target::Dphi(0.05),
+    );
+    spec.seed = 98;
+    let p = isojam::packing::generate(&spec, &mut ()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let deck = static_forces(&p, "test").unwrap();
+    deck.write(dir.path()).unwrap();
+    run_liggghts(dir.path(), deck.input()).unwrap();
+    let t = read_dump(&dir.path().join("forces.dump")).unwrap();
+    let (id, fx, fy) = (
+        t.column("id").unwrap(),
+        t.column("fx").unwrap(),
+        t.column("fy").unwrap(),
+    );
+    let (ours, _) = pair_only(&p);
+    let scale = ours.iter().map(|f| f.norm()).fold(0.0, f64::max);
+    assert_eq!(t.rows.len(), p.disks.len());
+    // Y = 1.5 (1 − ν²) k maps LIGGGHTS's Hertz force onto ours exactly: round-off only
+    for r in &t.rows {
+        let i = r[id] as usize - 1;
+        assert!(
+            (ours[i].x - r[fx]).abs() < 1e-10 * scale,
+            "fx of {i}: {} vs {}",
+            ours[i].x,
+            r[fx]
+        );
+        assert!((ours[i].y - r[fy]).abs() < 1e-10 * scale, "fy of {i}");
+    }
+}

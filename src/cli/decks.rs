@@ -8,6 +8,7 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum Engine {
     Lammps,
+    Liggghts,
 }
 
 /// Write a self-contained deck (data file + input script) that reruns a packing's static
@@ -17,7 +18,8 @@ pub struct DecksArgs {
     /// Packing folder (disks.csv + packing.json).
     #[arg(long)]
     pub packing: PathBuf,
-    /// Engine: lammps (the forcing and LIGGGHTS decks are not written yet).
+    /// Engine: lammps (contacts, forces, stresses) or liggghts (Hertz forces; the forcing
+    /// decks are not written yet).
     #[arg(long, value_enum, default_value = "lammps")]
     pub engine: Engine,
     /// Output folder, e.g. lammps_inputs/NAME/.

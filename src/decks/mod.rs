@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod compare;
 pub mod lammps;
+pub mod liggghts;
 pub mod parse;
 pub mod reference;
 pub mod runner;
