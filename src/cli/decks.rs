@@ -30,24 +30,29 @@ pub struct DecksArgs {
 /// Runs `isojam decks`.
 pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
     let p = isojam::io::read_packing(&a.packing)?;
+    let (name, exe) = match a.engine {
+        Engine::Lammps => ("lammps", "lmp"),
+        Engine::Liggghts => ("liggghts", "liggghts"),
+    };
     let command = format!(
-        "isojam decks --packing {} --engine lammps --out {}",
+        "isojam decks --packing {} --engine {name} --out {}",
         a.packing.display(),
         a.out.display()
     );
     let deck = match a.engine {
         Engine::Lammps => static_contacts(&p, &command),
+        Engine::Liggghts => isojam::decks::liggghts::static_forces(&p, &command)?,
     };
     deck.write(&a.out)?;
     if json {
         let files: Vec<&str> = deck.files.iter().map(|f| f.0.as_str()).collect();
         println!(
             "{}",
-            serde_json::json!({"engine": "lammps", "out": a.out.display().to_string(), "files": files})
+            serde_json::json!({"engine": name, "out": a.out.display().to_string(), "files": files})
         );
     } else {
         println!(
-            "wrote {} (run: cd {} && lmp -in {})",
+            "wrote {} (run: cd {} && {exe} -in {})",
             a.out.display(),
             a.out.display(),
             deck.input()

@@ -110,7 +110,7 @@ mod tests {
         // two identical materials: Y* = Y/(2(1 − ν²)); F = (4/3) Y* sqrt(R δ) δ
         let y_star = y / (2.0 * (1.0 - nu * nu));
         assert!((4.0 / 3.0 * y_star - k).abs() < 1e-15);
-        let r = 0.4166;
+        let r: f64 = 0.4166;
         let m = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * disk_density(r);
         assert!((m - crate::units::disk_mass(r)).abs() < 1e-15);
     }
