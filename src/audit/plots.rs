@@ -45,6 +45,8 @@ fn loglog(title: &str, xlabel: &str, ylabel: &str, series: &[Series]) -> Result<
             .configure_mesh()
             .x_desc(xlabel)
             .y_desc(ylabel)
+            .x_labels(6)
+            .y_labels(6)
             .x_label_formatter(&|v| format!("{v:.0e}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()
