@@ -195,3 +195,37 @@ fn live_liggghts_hertz_forces_match_with_the_youngs_modulus_mapping() {
         assert!((ours[i].y - r[fy]).abs() < 1e-10 * scale, "fy of {i}");
     }
 }
+
+#[test]
+fn reference_pressures_and_contact_counts_match_lammps() {
+    // reference set (b): LAMMPS pressure from its per-atom stresses over the arena's area
+    let mut rdr = csv::Reader::from_path(root().join("reference/lammps_scaling_700.csv")).unwrap();
+    let mut k = 0;
+    for rec in rdr.records() {
+        let r = rec.unwrap();
+        let (dphi, p_lammps, n_lammps): (f64, f64, usize) = (
+            r[0].parse().unwrap(),
+            r[1].parse().unwrap(),
+            r[2].parse().unwrap(),
+        );
+        let p = isojam::io::read_packing(&root().join(format!("reference/scaling_700/dphi_{k}")))
+            .unwrap();
+        assert_eq!(p.meta.dphi, dphi);
+        let field = ForceField {
+            law: p.meta.law,
+            arena: p.arena,
+        };
+        let mut nl = VerletList::new(0.0);
+        nl.build(&p.disks, p.arena.radius);
+        let contacts = field.contacts(&p.disks, &nl.candidates);
+        let n_dd = contacts.iter().filter(|c| c.j != WALL).count();
+        let ours = isojam::observables::pressure(&p.disks, &contacts, &p.arena);
+        assert_eq!(n_dd, n_lammps, "Δφ = {dphi}");
+        assert!(
+            (ours / p_lammps - 1.0).abs() < FORCE_TOL,
+            "Δφ = {dphi}: {ours} vs {p_lammps}"
+        );
+        k += 1;
+    }
+    assert_eq!(k, 4);
+}

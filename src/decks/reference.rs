@@ -86,8 +86,10 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
     for f in ["contacts.dump", "atoms.dump", "log.lammps"] {
         let _ = std::fs::remove_file(ddir.join(f));
     }
+    let set_b = regenerate_scaling(root, command)?;
     let provenance = serde_json::json!({
         "sets": {
+            "b": set_b,
             "a": {
                 "what": "per-contact forces and per-atom stresses of a fixed 700-disk Hertz packing, LAMMPS run 0",
                 "files": ["reference/lammps_contacts_700.csv", "reference/lammps_atoms_700.csv", "reference/packing_700/"],
@@ -113,6 +115,60 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
             .as_bytes(),
     )?;
     Ok(provenance)
+}
+
+/// Δφ of reference set (b).
+pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
+
+/// Set (b): one 700-disk Hertz jammed state (seed 7) compressed to each Δφ of
+/// [`SCALING_DPHI`]; LAMMPS `run 0` pressure (from the per-atom stresses: `P = −Σ_i (S_xx +
+/// S_yy)/(2 π r_a²)`, the arena's area, not LAMMPS's box) and disk–disk contact count, in
+/// `reference/lammps_scaling_700.csv` (`dphi,pressure,n_contacts`, Δφ as measured), packings in
+/// `reference/scaling_700/dphi_<k>/`.
+fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
+    let mut spec = PackingSpec::new(REFERENCE_N, Law::Hertz, Target::Dphi(0.01));
+    spec.seed = REFERENCE_SEED;
+    let packings = crate::packing::generate_series(&spec, &SCALING_DPHI, &mut ())?;
+    let mut csv = String::from("dphi,pressure,n_contacts\n");
+    for (k, p) in packings.iter().enumerate() {
+        crate::io::write_packing(&root.join(format!("reference/scaling_700/dphi_{k}")), p)?;
+        let dir = tempfile_dir(root, k)?;
+        let deck = static_contacts(p, command);
+        deck.write(&dir)?;
+        run_lammps(&dir, deck.input())?;
+        let atoms = read_dump(&dir.join("atoms.dump"))?;
+        let contacts = read_dump(&dir.join("contacts.dump"))?;
+        let (sx, sy) = (atoms.column("c_st[1]")?, atoms.column("c_st[2]")?);
+        let trace: f64 = atoms.rows.iter().map(|r| r[sx] + r[sy]).sum();
+        let pressure = -trace / (2.0 * p.arena.area());
+        csv.push_str(&format!(
+            "{:?},{:?},{}\n",
+            p.meta.dphi,
+            pressure,
+            contacts.rows.len()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    write_atomic(
+        &root.join("reference/lammps_scaling_700.csv"),
+        csv.as_bytes(),
+    )?;
+    Ok(serde_json::json!({
+        "what": "pressure and disk-disk contact count of one 700-disk Hertz jammed state compressed to several Δφ, LAMMPS run 0",
+        "files": ["reference/lammps_scaling_700.csv", "reference/scaling_700/"],
+        "tolerance": "pressure within 1e-10 relative and equal contact counts: the same sums of the same closed form",
+        "dphi": SCALING_DPHI,
+    }))
+}
+
+/// A scratch folder for one LAMMPS run under `root/target/` (removed after use).
+fn tempfile_dir(root: &Path, k: usize) -> Result<std::path::PathBuf> {
+    let dir = root.join(format!("target/reference-scratch/{k}"));
+    std::fs::create_dir_all(&dir).map_err(|source| IsojamError::Io {
+        path: dir.clone(),
+        source,
+    })?;
+    Ok(dir)
 }
 
 /// Reads `reference/lammps_contacts_700.csv`.
