@@ -119,47 +119,39 @@ fn local_slope_matches_table_differences() {
     }
 }
 
+/// The α table of `law` at `points` Δφ, rounded to four significant digits (with ν when
+/// `with_nu`).
+fn rounded_table(law: &PowerLaw, points: usize, with_nu: bool) -> Vec<serde_json::Value> {
+    continuum::alpha_table(law, &RATIOS, 1e-3, 1e-1, points, PoissonMode::Exact)
+        .unwrap()
+        .iter()
+        .map(|r| {
+            let mut row = vec![
+                serde_json::json!(r.ratio),
+                serde_json::json!(sig4(r.dphi)),
+                serde_json::json!(sig4(r.alpha)),
+                serde_json::json!(sig4(r.alpha_asymptotic)),
+                serde_json::json!(sig4(r.local_slope)),
+            ];
+            if with_nu {
+                row.push(serde_json::json!(sig4(r.nu)));
+            }
+            serde_json::Value::Array(row)
+        })
+        .collect()
+}
+
 /// Rounded α table (what `alpha-table` writes), snapshotted so any change is reviewed.
 #[test]
 fn alpha_table_snapshot() {
-    let rows = continuum::alpha_table(&PowerLaw::HERTZ, &RATIOS, 1e-3, 1e-1, 9, PoissonMode::Exact)
-        .unwrap();
-    let rounded: Vec<_> = rows
-        .iter()
-        .map(|r| {
-            serde_json::json!([
-                r.ratio,
-                sig4(r.dphi),
-                sig4(r.alpha),
-                sig4(r.alpha_asymptotic),
-                sig4(r.local_slope),
-                sig4(r.nu)
-            ])
-        })
-        .collect();
-    insta::assert_json_snapshot!("alpha_table_hertz", rounded);
-    let rows = continuum::alpha_table(
-        &PowerLaw::HARMONIC,
-        &RATIOS,
-        1e-3,
-        1e-1,
-        5,
-        PoissonMode::Exact,
-    )
-    .unwrap();
-    let rounded: Vec<_> = rows
-        .iter()
-        .map(|r| {
-            serde_json::json!([
-                r.ratio,
-                sig4(r.dphi),
-                sig4(r.alpha),
-                sig4(r.alpha_asymptotic),
-                sig4(r.local_slope)
-            ])
-        })
-        .collect();
-    insta::assert_json_snapshot!("alpha_table_harmonic", rounded);
+    insta::assert_json_snapshot!(
+        "alpha_table_hertz",
+        rounded_table(&PowerLaw::HERTZ, 9, true)
+    );
+    insta::assert_json_snapshot!(
+        "alpha_table_harmonic",
+        rounded_table(&PowerLaw::HARMONIC, 5, false)
+    );
 }
 
 /// α > 0 across the table, and α grows as Δφ decreases (local slope < 0).
