@@ -3,7 +3,7 @@
 //! under target/bench-fixtures/.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use isojam::contact::{ForceField, Law};
+use isojam::contact::Law;
 use isojam::geometry::Vec2;
 use isojam::minimise::{Criteria, Fire, FireParams, NoExternal, System, Tolerance};
 use isojam::packing::{generate, Packing, PackingSpec, Target};
@@ -25,13 +25,7 @@ fn fixture(n: usize) -> Packing {
 }
 
 fn system(p: &Packing) -> System {
-    System::new(
-        ForceField {
-            law: p.meta.law,
-            arena: p.arena,
-        },
-        p.disks.clone(),
-    )
+    System::new(p.field(), p.disks.clone())
 }
 
 /// Displaces every disk by 0.002 D in a deterministic direction.

@@ -5,7 +5,7 @@
 //! is 2 × LAMMPS's `stress/atom NULL pair`. Live, when `lmp` is on PATH: the same on a fresh
 //! packing. The generated deck is snapshotted.
 
-use isojam::contact::{ForceField, WALL};
+use isojam::contact::WALL;
 use isojam::decks::compare::{compare_contacts, EngineContact};
 use isojam::decks::lammps::static_contacts;
 use isojam::decks::parse::read_dump;
@@ -38,10 +38,7 @@ fn reference_contact_forces_match_lammps() {
 
 /// isojam's disk–disk forces and per-disk stresses (no wall).
 fn pair_only(p: &Packing) -> (Vec<Vec2>, Vec<nalgebra::Matrix2<f64>>) {
-    let field = ForceField {
-        law: p.meta.law,
-        arena: p.arena,
-    };
+    let field = p.field();
     let mut nl = VerletList::new(0.0);
     nl.build(&p.disks, p.arena.radius);
     let near = Candidates {
@@ -211,13 +208,7 @@ fn reference_pressures_and_contact_counts_match_lammps() {
         let p = isojam::io::read_packing(&root().join(format!("reference/scaling_700/dphi_{k}")))
             .unwrap();
         assert_eq!(p.meta.dphi, dphi);
-        let field = ForceField {
-            law: p.meta.law,
-            arena: p.arena,
-        };
-        let mut nl = VerletList::new(0.0);
-        nl.build(&p.disks, p.arena.radius);
-        let contacts = field.contacts(&p.disks, &nl.candidates);
+        let contacts = p.contacts();
         let n_dd = contacts.iter().filter(|c| c.j != WALL).count();
         let ours = isojam::observables::pressure(&p.disks, &contacts, &p.arena);
         assert_eq!(n_dd, n_lammps, "Δφ = {dphi}");

@@ -98,13 +98,7 @@ fn rotated_final_state_gives_the_same_boundary_stress() {
     let p = packing();
     let spec = ratio2(0.0, 2e-5);
     let (r, state) = respond(p, &spec).unwrap();
-    let mut sys0 = isojam::minimise::System::new(
-        isojam::contact::ForceField {
-            law: p.meta.law,
-            arena: p.arena,
-        },
-        p.disks.clone(),
-    );
+    let mut sys0 = isojam::minimise::System::new(p.field(), p.disks.clone());
     let c0 = sys0.contacts();
     let sigma0 = per_disk_stress(&p.disks, &c0, WallTerm::Exclude);
     // turn the relaxed state and its applied forces by 0.035 rad (the example)

@@ -1,8 +1,6 @@
 //! `isojam contacts`: the contact table of a packing.
 
 use clap::Args;
-use isojam::contact::ForceField;
-use isojam::geometry::VerletList;
 use std::path::PathBuf;
 
 /// Write one row per contact (header i,j,nx,ny,overlap,force; j = -1 for the wall).
@@ -19,13 +17,7 @@ pub struct ContactsArgs {
 /// Runs `isojam contacts`.
 pub fn run(a: &ContactsArgs, json: bool) -> anyhow::Result<()> {
     let p = isojam::io::read_packing(&a.packing)?;
-    let field = ForceField {
-        law: p.meta.law,
-        arena: p.arena,
-    };
-    let mut nl = VerletList::new(0.0);
-    nl.build(&p.disks, p.arena.radius);
-    let contacts = field.contacts(&p.disks, &nl.candidates);
+    let contacts = p.contacts();
     isojam::io::write_atomic(&a.out, isojam::io::contacts_csv(&contacts).as_bytes())?;
     let n_wall = contacts
         .iter()

@@ -3,7 +3,6 @@
 use super::lammps::fire_relax;
 use super::parse::{minimize_log, MinimizeLog};
 use super::runner::{on_path, run_lammps_ranks};
-use crate::contact::ForceField;
 use crate::geometry::Vec2;
 use crate::minimise::{Criteria, Fire, FireParams, NoExternal, System, Tolerance};
 use crate::packing::Packing;
@@ -65,13 +64,7 @@ pub fn versus_lammps(
             ..Criteria::default()
         },
     )?;
-    let mut sys = System::new(
-        ForceField {
-            law: p.meta.law,
-            arena: p.arena,
-        },
-        start.disks.clone(),
-    );
+    let mut sys = System::new(p.field(), start.disks.clone());
     let t0 = std::time::Instant::now();
     let r = fire.relax(&mut sys, &mut NoExternal, &mut ());
     let seconds = t0.elapsed().as_secs_f64();

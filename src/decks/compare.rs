@@ -1,7 +1,6 @@
 //! Comparing isojam's contacts with an engine's.
 
-use crate::contact::{ForceField, WALL};
-use crate::geometry::VerletList;
+use crate::contact::WALL;
 use crate::packing::Packing;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -29,14 +28,8 @@ pub struct ContactComparison {
 
 /// Compares the disk–disk contacts of `packing` computed by isojam with `engine`'s.
 pub fn compare_contacts(packing: &Packing, engine: &[EngineContact]) -> ContactComparison {
-    let field = ForceField {
-        law: packing.meta.law,
-        arena: packing.arena,
-    };
-    let mut nl = VerletList::new(0.0);
-    nl.build(&packing.disks, packing.arena.radius);
-    let ours: BTreeMap<(usize, usize), (f64, f64)> = field
-        .contacts(&packing.disks, &nl.candidates)
+    let ours: BTreeMap<(usize, usize), (f64, f64)> = packing
+        .contacts()
         .into_iter()
         .filter(|c| c.j != WALL)
         .map(|c| {

@@ -17,7 +17,6 @@
 //! to −29 as δφ went from 0.002 to 0.01).
 
 use super::fit::least_squares;
-use crate::contact::ForceField;
 use crate::geometry::Vec2;
 use crate::minimise::{Criteria, Fire, FireParams, NoExternal, System, Tolerance};
 use crate::observables::{per_disk_stress, WallTerm};
@@ -139,10 +138,7 @@ pub fn measure_moduli(packing: &Packing, spec: &ModuliSpec) -> Result<MeasuredMo
             format!("in (0, Δφ/2 = {})", packing.meta.dphi / 2.0),
         ));
     }
-    let field = ForceField {
-        law: packing.meta.law,
-        arena: packing.arena,
-    };
+    let field = packing.field();
     let sys = System::new(field, packing.disks.clone());
     let (kappa0, mu0) = moduli_at(&sys, spec)?;
     let fire = Fire::new(

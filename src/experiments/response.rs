@@ -13,7 +13,6 @@
 //!   (`termination`, `chattering`) rather than looping to the iteration limit.
 
 use crate::contact::Contact;
-use crate::contact::ForceField;
 use crate::forcing::{EdgeRule, RingForcing};
 use crate::geometry::Vec2;
 use crate::minimise::{Criteria, Fire, FireParams, Relaxation, System, Termination, Tolerance};
@@ -179,10 +178,7 @@ pub fn respond_from(
     spec: &ResponseSpec,
 ) -> Result<(Response, ResponseState)> {
     spec.validate(packing.arena.r_out())?;
-    let field = ForceField {
-        law: packing.meta.law,
-        arena: packing.arena,
-    };
+    let field = packing.field();
     let mut sys = System::new(field, packing.disks.clone());
     let init_contacts = sys.contacts();
     let sigma_init = per_disk_stress(&sys.disks, &init_contacts, WallTerm::Exclude);

@@ -9,7 +9,6 @@
 //! The packing is relaxed with FIRE and compared with its initial state in the best-matching
 //! rotated frame.
 
-use crate::contact::ForceField;
 use crate::geometry::Vec2;
 use crate::minimise::{Criteria, ExternalForce, Fire, FireParams, NoExternal, System, Tolerance};
 use crate::observables::conserved_contacts;
@@ -74,10 +73,7 @@ pub fn stability_probe(
             "finite and > 0",
         ));
     }
-    let field = ForceField {
-        law: packing.meta.law,
-        arena: packing.arena,
-    };
+    let field = packing.field();
     let mut sys = System::new(field, packing.disks.clone());
     let before = sys.contacts();
     let e0 = sys.evaluate(&mut NoExternal);

@@ -190,6 +190,23 @@ pub struct Packing {
     pub meta: PackingMeta,
 }
 
+impl Packing {
+    /// The force field of this packing (its law in its arena).
+    pub fn field(&self) -> ForceField {
+        ForceField {
+            law: self.meta.law,
+            arena: self.arena,
+        }
+    }
+
+    /// Every contact of the packing as stored (disk–disk from an exact pair list, then wall).
+    pub fn contacts(&self) -> Vec<crate::contact::Contact> {
+        let mut nl = crate::geometry::VerletList::new(0.0);
+        nl.build(&self.disks, self.arena.radius);
+        self.field().contacts(&self.disks, &nl.candidates)
+    }
+}
+
 /// Z convention written into every record.
 pub const Z_CONVENTION: &str =
     "Z = 2 (N_disk_disk + N_wall)/N: a wall contact is one constraint like a disk-disk one, so Z_c = 4; rattlers: < 3 contacts (a wall contact counts), removed iteratively";
