@@ -77,17 +77,21 @@ fn relaxed_packing_meets_its_tolerance_and_record() {
         let e = sys.evaluate(&mut isojam::minimise::NoExternal);
         assert!((e.max_force - m.max_force).abs() <= 1e-15 + 1e-9 * m.max_force);
         // without forcing, the wall forces balance
-        let wall: Vec2 = sys
-            .contacts()
-            .iter()
-            .filter(|c| c.j == WALL)
-            .map(|c| -c.normal * c.force)
-            .sum();
+        let wall = net_wall_force(&mut sys);
         assert!(
             wall.norm() <= m.n as f64 * m.max_force,
             "net wall force {wall}"
         );
     }
+}
+
+/// The total force the wall exerts on the disks.
+fn net_wall_force(sys: &mut System) -> Vec2 {
+    sys.contacts()
+        .iter()
+        .filter(|c| c.j == WALL)
+        .map(|c| -c.normal * c.force)
+        .sum()
 }
 
 /// A uniform force on every disk.
@@ -122,12 +126,7 @@ fn wall_balances_the_external_force() {
     fire.relax(&mut sys, &mut Uniform(g), &mut ())
         .into_result()
         .unwrap();
-    let wall: Vec2 = sys
-        .contacts()
-        .iter()
-        .filter(|c| c.j == WALL)
-        .map(|c| -c.normal * c.force)
-        .sum();
+    let wall = net_wall_force(&mut sys);
     let n = sys.disks.len() as f64;
     // Σ_i F_i = Σ wall + N g, and each |F_i| < tol
     assert!(

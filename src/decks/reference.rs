@@ -132,7 +132,7 @@ fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
     let mut csv = String::from("dphi,pressure,n_contacts\n");
     for (k, p) in packings.iter().enumerate() {
         crate::io::write_packing(&root.join(format!("reference/scaling_700/dphi_{k}")), p)?;
-        let dir = tempfile_dir(root, k)?;
+        let dir = scratch_dir(root, k)?;
         let deck = static_contacts(p, command);
         deck.write(&dir)?;
         run_lammps(&dir, deck.input())?;
@@ -162,7 +162,7 @@ fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
 }
 
 /// A scratch folder for one LAMMPS run under `root/target/` (removed after use).
-fn tempfile_dir(root: &Path, k: usize) -> Result<std::path::PathBuf> {
+fn scratch_dir(root: &Path, k: usize) -> Result<std::path::PathBuf> {
     let dir = root.join(format!("target/reference-scratch/{k}"));
     std::fs::create_dir_all(&dir).map_err(|source| IsojamError::Io {
         path: dir.clone(),

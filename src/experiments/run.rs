@@ -304,38 +304,33 @@ fn estimate(v: f64, se: f64) -> Estimate {
 
 /// Fits of Eq. 2 per group on the elastic relaxations.
 fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
-    let mut groups: Vec<(usize, f64, f64)> = Vec::new();
-    for r in rows {
-        let dphi_t = sc
-            .packing
+    // the scene's Δφ nearest to each row's measured Δφ: rows of one packing set share it
+    let target = |r: &Row| {
+        sc.packing
             .dphi
             .iter()
             .cloned()
             .min_by(|a, b| (a - r.dphi).abs().total_cmp(&(b - r.dphi).abs()))
-            .unwrap_or(r.dphi);
-        let key = (r.n, dphi_t, r.ratio);
-        if !groups
-            .iter()
-            .any(|g| g.0 == key.0 && g.1 == key.1 && (g.2 - key.2).abs() < 1e-9 * key.2)
-        {
-            groups.push(key);
+            .unwrap_or(r.dphi)
+    };
+    let same = |a: &(usize, f64, f64), b: &(usize, f64, f64)| {
+        a.0 == b.0 && a.1 == b.1 && (a.2 - b.2).abs() < 1e-9 * b.2
+    };
+    let keys: Vec<(usize, f64, f64)> = rows.iter().map(|r| (r.n, target(r), r.ratio)).collect();
+    let mut groups: Vec<(usize, f64, f64)> = Vec::new();
+    for k in &keys {
+        if !groups.iter().any(|g| same(g, k)) {
+            groups.push(*k);
         }
     }
     let mut out = Vec::new();
-    for (n, dphi_t, ratio) in groups {
-        let target_of = |r: &Row| {
-            sc.packing
-                .dphi
-                .iter()
-                .cloned()
-                .min_by(|a, b| (a - r.dphi).abs().total_cmp(&(b - r.dphi).abs()))
-                .unwrap_or(r.dphi)
-        };
+    for group in groups {
+        let (n, dphi_t, ratio) = group;
         let g: Vec<&Row> = rows
             .iter()
-            .filter(|r| {
-                r.n == n && target_of(r) == dphi_t && (r.ratio - ratio).abs() < 1e-9 * ratio
-            })
+            .zip(&keys)
+            .filter(|(_, k)| same(k, &group))
+            .map(|(r, _)| r)
             .collect();
         let el: Vec<&Row> = g.iter().copied().filter(|r| r.elastic).collect();
         let of = |k: Kind| -> Vec<&Row> { el.iter().copied().filter(|r| r.kind == k).collect() };

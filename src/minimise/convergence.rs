@@ -192,6 +192,22 @@ pub(crate) struct Monitor {
 }
 
 impl Monitor {
+    /// Evaluates the start state and checks it: the monitor and that evaluation, or the
+    /// finished relaxation when the start state already ends it.
+    pub(crate) fn start(
+        method: &'static str,
+        criteria: Criteria,
+        sys: &mut super::system::System,
+        external: &mut dyn super::system::ExternalForce,
+    ) -> std::result::Result<(Monitor, Evaluation), Relaxation> {
+        let e = sys.evaluate(external);
+        let mut monitor = Monitor::new(criteria, sys.disks.len(), &e);
+        match monitor.check(0, &e) {
+            Some(t) => Err(monitor.finish(method, t, 0, &e)),
+            None => Ok((monitor, e)),
+        }
+    }
+
     pub(crate) fn new(criteria: Criteria, n: usize, first: &Evaluation) -> Self {
         Monitor {
             criteria,

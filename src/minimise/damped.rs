@@ -100,15 +100,14 @@ impl DampedDynamics {
         external: &mut dyn ExternalForce,
         observer: &mut dyn Observer,
     ) -> Relaxation {
-        let n = sys.disks.len();
-        let mut v = vec![Vec2::zeros(); n];
-        let mut e = sys.evaluate(external);
-        let mut monitor = Monitor::new(self.criteria, n, &e);
-        if let Some(t) = monitor.check(0, &e) {
-            return monitor.finish("damped", t, 0, &e);
-        }
+        let mut v = vec![Vec2::zeros(); sys.disks.len()];
+        let (mut monitor, _) = match Monitor::start("damped", self.criteria, sys, external) {
+            Ok(started) => started,
+            Err(done) => return done,
+        };
         for iter in 1.. {
-            e = verlet_step::<rand_chacha::ChaCha8Rng>(sys, external, &mut v, &self.params, None);
+            let e =
+                verlet_step::<rand_chacha::ChaCha8Rng>(sys, external, &mut v, &self.params, None);
             observer.observe(iter, &e, self.params.dt);
             if let Some(t) = monitor.check(iter, &e) {
                 return monitor.finish("damped", t, iter, &e);

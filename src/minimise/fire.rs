@@ -148,11 +148,10 @@ impl Fire {
         let n = sys.disks.len();
         let mut v = vec![Vec2::zeros(); n];
         let inv_mass: Vec<f64> = sys.disks.mass.iter().map(|m| 1.0 / m).collect();
-        let mut e = sys.evaluate(external);
-        let mut monitor = Monitor::new(self.criteria, n, &e);
-        if let Some(t) = monitor.check(0, &e) {
-            return monitor.finish("fire", t, 0, &e);
-        }
+        let (mut monitor, mut e) = match Monitor::start("fire", self.criteria, sys, external) {
+            Ok(started) => started,
+            Err(done) => return done,
+        };
         let (mut dt, mut alpha) = (p.dt, p.alpha0);
         let (mut last_uphill, mut uphill_run) = (0usize, 0usize);
         for iter in 1.. {
