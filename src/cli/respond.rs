@@ -27,7 +27,7 @@ pub struct RespondArgs {
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub f2: f64,
     /// Ring-edge rule: dynamic, frozen or dynamic-then-frozen[:N] (default N = 20000).
-    #[arg(long, default_value = "dynamic-then-frozen", value_parser = parse_edge)]
+    #[arg(long, default_value = "dynamic-then-frozen", value_parser = super::args::edge)]
     pub forcing: EdgeRule,
     /// Force tolerance relative to the mean contact force.
     #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
@@ -38,10 +38,6 @@ pub struct RespondArgs {
     /// Output folder for the relaxed packing and the applied forces (forces.csv).
     #[arg(long)]
     pub out: Option<PathBuf>,
-}
-
-fn parse_edge(s: &str) -> Result<EdgeRule, String> {
-    EdgeRule::parse(s).map_err(|e| e.to_string())
 }
 
 /// Runs `isojam respond`.

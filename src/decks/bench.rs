@@ -1,6 +1,6 @@
 //! isojam against LAMMPS on the same start state, same tolerance, in the same run.
 
-use super::lammps::fire_relax;
+use super::lammps::{fire_relax, RelaxDeck};
 use super::parse::{minimize_log, MinimizeLog};
 use super::runner::{on_path, run_lammps_ranks};
 use crate::geometry::Vec2;
@@ -77,7 +77,13 @@ pub fn versus_lammps(
         stopping: r.termination.name().into(),
         modify_seconds: None,
     }];
-    let deck = fire_relax(&start, ftol, 1_000_000, "isojam bench --vs lammps");
+    let relax = RelaxDeck {
+        ftol,
+        max_iterations: 1_000_000,
+        dt: FireParams::default_dt(p.meta.law),
+        ring: None,
+    };
+    let deck = fire_relax(&start, &relax, "relax", "isojam bench --vs lammps");
     deck.write(dir)?;
     for &k in ranks {
         if k > 1 && !on_path("mpirun") {

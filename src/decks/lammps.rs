@@ -17,6 +17,7 @@
 
 use super::{header, Deck};
 use crate::contact::Law;
+use crate::forcing::EdgeRule;
 use crate::packing::Packing;
 
 /// Distinct radii of a packing, ascending: atom type `t` has radius `radii[t − 1]`.
@@ -102,10 +103,42 @@ run 0\n",
     }
 }
 
+/// The final-state dump of relaxation deck `name`.
+pub fn final_dump(name: &str) -> String {
+    format!("final_{name}.dump")
+}
+
+/// The ring forcing of Eq. A1 in a relaxation deck.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RingDeck {
+    pub r_in: f64,
+    pub f0: f64,
+    pub f2: f64,
+    /// Membership rule: dynamic is an atom-style test on the current positions (dynamic groups
+    /// are not re-evaluated during `minimize`, so the test lives in the force variable);
+    /// frozen evaluates it once into a static group (`group … variable`, read back with `gmask`;
+    /// `fix store/state 0` stores zeros for a variable in this build); dynamic-then-frozen:N runs a
+    /// first `minimize` of N iterations with the dynamic test, stores it, and goes on.
+    pub edge: EdgeRule,
+}
+
+/// What a relaxation deck relaxes: the packing in its arena, optionally forced by a ring, to
+/// `max_i |F_i| < ftol` (absolute).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelaxDeck {
+    pub ftol: f64,
+    pub max_iterations: usize,
+    /// FIRE's initial time step (`timestep`).
+    pub dt: f64,
+    pub ring: Option<RingDeck>,
+}
+
 /// Atom-style variables and `fix addforce` implementing the circular wall with isojam's
-/// `R_eff` convention: `fix wall/gran/region` does not act during `minimize` in LAMMPS, and
-/// `fix addforce` under `minimize` needs an `energy` variable.
-fn wall_fix(p: &Packing) -> String {
+/// `R_eff` convention, plus the ring forcing when given: `fix wall/gran/region` does not act
+/// during `minimize` in LAMMPS, and `fix addforce` under `minimize` needs an `energy`
+/// variable. The ring force has no potential; its `energy` entry `−f_r ρ` is only reported
+/// (`etol 0`: FIRE stops on forces).
+fn external_fix(p: &Packing, ring: Option<&RingDeck>) -> String {
     let radii = radius_types(p);
     let r_expr: Vec<String> = radii
         .iter()
@@ -121,7 +154,7 @@ fn wall_fix(p: &Packing) -> String {
         Law::Hertz => ("sqrt(v_reff)*v_dp^1.5", "0.4*sqrt(v_reff)*v_dp^2.5"),
         Law::Harmonic => ("v_dp", "0.5*v_dp^2"),
     };
-    format!(
+    let mut s = format!(
         "# circular wall of radius r_a = {ra:?} ({wall} R_eff), as atom-style forces\n\
 variable ra equal {ra:?}\n\
 variable r atom {r}\n\
@@ -129,28 +162,78 @@ variable reff atom {reff}\n\
 variable rho atom sqrt(x*x+y*y)\n\
 variable d atom v_rho+v_r-v_ra\n\
 variable dp atom (v_d>0)*v_d\n\
-variable fw atom -({kf})\n\
-variable fx atom v_fw*x/v_rho\n\
-variable fy atom v_fw*y/v_rho\n\
-variable ew atom {ke}\n\
-fix wall all addforce v_fx v_fy 0.0 energy v_ew\n\
-fix_modify wall energy yes\n",
+variable fw atom -({kf})\n",
         ra = p.arena.radius,
         wall = p.meta.wall.name(),
         r = r_expr.join("+"),
         reff = reff_expr.join("+"),
         kf = k_force,
-        ke = k_energy,
-    )
+    );
+    let (radial, energy) = match ring {
+        None => ("v_fw", k_energy.to_string()),
+        Some(g) => {
+            s.push_str(&format!(
+                "# ring forcing (Eq. A1): r_in = {r_in:?}, f0 = {f0:?}, f2 = {f2:?}, edge {edge}\n\
+variable inring atom abs(v_rho-{r_in:?})<=0.5\n",
+                r_in = g.r_in,
+                f0 = g.f0,
+                f2 = g.f2,
+                edge = g.edge,
+            ));
+            if g.edge == EdgeRule::Frozen {
+                s.push_str("group ring0 variable inring\nvariable member atom gmask(ring0)\n");
+            } else {
+                s.push_str("variable member atom v_inring\n");
+            }
+            s.push_str(&format!(
+                "variable fr atom v_member*({f0:?}+2.0*{f2:?}*(x*x-y*y)/(v_rho*v_rho))\n",
+                f0 = g.f0,
+                f2 = g.f2
+            ));
+            ("(v_fw+v_fr)", format!("{k_energy}-v_fr*v_rho"))
+        }
+    };
+    s.push_str(&format!(
+        "variable fx atom {radial}*x/v_rho\n\
+variable fy atom {radial}*y/v_rho\n\
+variable ew atom {energy}\n\
+fix wall all addforce v_fx v_fy 0.0 energy v_ew\n\
+fix_modify wall energy yes\n"
+    ));
+    s
 }
 
-/// FIRE relaxation of a packing (its positions as the start state) in the arena to
-/// `max_i |F_i| < ftol` (absolute; `min_modify norm max`; `etol 0` since granular pairs report
-/// no energy), `dt = 0.1`.
-pub fn fire_relax(p: &Packing, ftol: f64, max_iterations: usize, command: &str) -> Deck {
+/// FIRE relaxation of a packing (its positions as the start state) in the arena, with the
+/// ring forcing when given, to `max|F| < ftol` (`min_modify norm max`; `etol 0` since granular
+/// pairs report no energy). Files: `in.NAME` and `data.packing`; LAMMPS writes the final state
+/// to [`final_dump`]`(NAME)` (`id x y`, plus `v_member` with a ring).
+pub fn fire_relax(p: &Packing, relax: &RelaxDeck, name: &str, command: &str) -> Deck {
+    let ftol = relax.ftol;
+    let max = relax.max_iterations;
+    let minimise = match relax.ring.map(|g| g.edge) {
+        Some(EdgeRule::DynamicThenFrozen(n)) if n < max => format!(
+            "minimize 0.0 {ftol:e} {n} {n}\n\
+# ring edge: freeze membership after {n} iterations\n\
+group ring1 variable inring\n\
+variable member atom gmask(ring1)\n\
+minimize 0.0 {ftol:e} {rest} {rest}\n",
+            rest = max - n
+        ),
+        _ => format!("minimize 0.0 {ftol:e} {max} {max}\n"),
+    };
+    let (what, member) = match &relax.ring {
+        None => (String::new(), ""),
+        Some(g) => (
+            format!(
+                ", ring r_in = {} f0 = {:e} f2 = {:e} ({})",
+                g.r_in, g.f0, g.f2, g.edge
+            ),
+            " v_member",
+        ),
+    };
     let mut input = header("#", command);
     input.push_str(&format!(
-        "# FIRE relaxation of a {n}-disk {law} packing (seed {seed}, wall {wall_name}) to max|F| < {ftol:e}\n\
+        "# FIRE relaxation of a {n}-disk {law} packing (seed {seed}, wall {wall_name}){what} to max|F| < {ftol:e}\n\
 units lj\n\
 dimension 2\n\
 atom_style sphere\n\
@@ -163,24 +246,26 @@ set group all density/disc 1.0\n\
 pair_coeff * *\n\
 neighbor 0.1 bin\n\
 neigh_modify every 1 delay 0 check yes\n\
-{wall}\
+{external}\
 fix e2d all enforce2d\n\
-timestep 0.1\n\
+timestep {dt:?}\n\
 min_style fire\n\
 min_modify norm max\n\
 thermo 1000\n\
-minimize 0.0 {ftol:e} {max_iterations} {max_iterations}\n\
-write_dump all custom relaxed.dump id x y modify format float %.17g sort id\n",
+{minimise}\
+write_dump all custom {dump} id x y{member} modify format float %.17g sort id\n",
+        dump = final_dump(name),
         n = p.disks.len(),
         law = p.meta.law.name(),
         pair = pair_style(p.meta.law),
-        wall = wall_fix(p),
+        external = external_fix(p, relax.ring.as_ref()),
         seed = p.meta.seed,
         wall_name = p.meta.wall.name(),
+        dt = relax.dt,
     ));
     Deck {
         files: vec![
-            ("in.relax".into(), input),
+            (format!("in.{name}"), input),
             ("data.packing".into(), data_file(p, command)),
         ],
     }

@@ -7,6 +7,7 @@ pub mod lammps;
 pub mod liggghts;
 pub mod parse;
 pub mod reference;
+pub mod response;
 pub mod runner;
 
 /// A deck: named files to write into one folder.

@@ -98,8 +98,28 @@ pub struct MinimizeLog {
     pub modify_seconds: Option<f64>,
 }
 
-/// Parses the minimisation summary of a LAMMPS log.
+/// Parses the minimisation summaries of a LAMMPS log: one `minimize` or several in a row
+/// (a ring deck freezing its membership runs two), combined as one relaxation — iterations and
+/// times summed, the last stopping criterion and final force.
 pub fn minimize_log(log: &str) -> Option<MinimizeLog> {
+    let mut runs = log.split("\nminimize ").skip(1).map(single_minimize_log);
+    let mut total = runs.next()??;
+    for run in runs {
+        let run = run?;
+        total.iterations += run.iterations;
+        total.loop_seconds += run.loop_seconds;
+        total.modify_seconds = total
+            .modify_seconds
+            .zip(run.modify_seconds)
+            .map(|(a, b)| a + b);
+        total.stopping = run.stopping;
+        total.final_max_force = run.final_max_force;
+    }
+    Some(total)
+}
+
+/// The summary of one `minimize` (the log from its command on).
+fn single_minimize_log(log: &str) -> Option<MinimizeLog> {
     let stopping = log
         .lines()
         .find_map(|l| l.trim().strip_prefix("Stopping criterion = "))?
@@ -138,4 +158,32 @@ pub fn minimize_log(log: &str) -> Option<MinimizeLog> {
         final_max_force,
         modify_seconds,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::minimize_log;
+
+    /// Two `minimize` runs in one log (a ring deck freezing its membership) combine: iterations
+    /// and times add up, the last criterion and final force win.
+    #[test]
+    fn two_minimisations_combine() {
+        let one = |it: usize, t: f64, f: &str, stop: &str| {
+            format!(
+                "minimize 0.0 1e-12 20000 20000\n  Stopping criterion = {stop}\n  Force max component initial, final = 1e-5 {f}\n  Iterations, force evaluations = {it} {it}\nLoop time of {t} on 1 procs for {it} steps with 700 atoms\nModify  | 0.5 | 0.5 | 0.5 | 0.0 | 40.00\n"
+            )
+        };
+        let log = format!(
+            "LAMMPS (29 Sep 2021)\n{}{}",
+            one(1000, 1.5, "3e-11", "max iterations"),
+            one(200, 0.25, "7e-13", "force tolerance")
+        );
+        let m = minimize_log(&log).unwrap();
+        assert_eq!(m.iterations, 1200);
+        assert!((m.loop_seconds - 1.75).abs() < 1e-12);
+        assert_eq!(m.stopping, "force tolerance");
+        assert_eq!(m.final_max_force, 7e-13);
+        assert_eq!(m.modify_seconds, Some(1.0));
+        assert_eq!(minimize_log(&one(5, 0.1, "1e-13", "force tolerance")), None);
+    }
 }

@@ -5,13 +5,18 @@
 //! packing.json), `reference/lammps_contacts_700.csv` (`i,j,dist,force`, 0-based ids),
 //! `reference/lammps_atoms_700.csv` (`id,fx,fy,sxx,syy,sxy`, LAMMPS stress/atom pair part),
 //! `reference/PROVENANCE.json`; the deck in `lammps_inputs/static_700/`.
+//! Set (b): pressures and contact counts across Δφ ([`SCALING_DPHI`]). Set (c): relaxed ring
+//! responses of the reference packing (`reference/lammps_response_700.csv`).
 
 use super::compare::EngineContact;
 use super::lammps::static_contacts;
 use super::parse::{lammps_version, read_dump};
+use super::response::lammps_response;
 use super::runner::run_lammps;
 use crate::contact::Law;
+use crate::experiments::response::ResponseSpec;
 use crate::io::write_atomic;
+use crate::minimise::FireParams;
 use crate::packing::{generate, PackingSpec, Target};
 use crate::{IsojamError, Result};
 use sha2::{Digest, Sha256};
@@ -87,9 +92,11 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
         let _ = std::fs::remove_file(ddir.join(f));
     }
     let set_b = regenerate_scaling(root, command)?;
+    let set_c = regenerate_response(root, &packing)?;
     let provenance = serde_json::json!({
         "sets": {
             "b": set_b,
+            "c": set_c,
             "a": {
                 "what": "per-contact forces and per-atom stresses of a fixed 700-disk Hertz packing, LAMMPS run 0",
                 "files": ["reference/lammps_contacts_700.csv", "reference/lammps_atoms_700.csv", "reference/packing_700/"],
@@ -158,6 +165,72 @@ fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
         "files": ["reference/lammps_scaling_700.csv", "reference/scaling_700/"],
         "tolerance": "pressure within 1e-10 relative and equal contact counts: the same sums of the same closed form",
         "dphi": SCALING_DPHI,
+    }))
+}
+
+/// Ring radius of set (c): r_out/r_in ≈ 2 on the reference packing (r_out ≈ 13.95).
+pub const RESPONSE_R_IN: f64 = 7.0;
+/// Forcing amplitudes of set (c), each sign: small enough for the linear regime.
+pub const RESPONSE_AMPLITUDES: [f64; 2] = [1e-5, 3e-5];
+/// Relative force tolerance of set (c) (isojam's default, 1e-9 of the mean contact force,
+/// written into the deck as the absolute threshold of the reference packing).
+pub const RESPONSE_FTOL: f64 = 1e-9;
+
+/// The relaxations of set (c): `(kind, f0, f2)`, a dipolar and an isotropic sweep over both
+/// signs of [`RESPONSE_AMPLITUDES`].
+pub fn response_sweep() -> Vec<(&'static str, f64, f64)> {
+    let mut out = Vec::new();
+    for &a in &RESPONSE_AMPLITUDES {
+        for sign in [-1.0, 1.0] {
+            out.push(("dipolar", 0.0, sign * a));
+            out.push(("isotropic", sign * a, 0.0));
+        }
+    }
+    out
+}
+
+/// The response spec of one set-(c) relaxation (default edge rule and FIRE time step).
+pub fn response_spec(f0: f64, f2: f64) -> ResponseSpec {
+    let mut spec = ResponseSpec::new(RESPONSE_R_IN, f0, f2);
+    spec.fire = FireParams::with_dt(FireParams::default_dt(Law::Hertz));
+    spec
+}
+
+/// Set (c): the reference packing under [`response_sweep`], relaxed by LAMMPS FIRE to
+/// `max|F| < RESPONSE_FTOL × mean contact force`, its final states measured with isojam's
+/// observables, in `reference/lammps_response_700.csv`
+/// (`kind,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,iterations,max_force`).
+fn regenerate_response(
+    root: &Path,
+    packing: &crate::packing::Packing,
+) -> Result<serde_json::Value> {
+    let threshold = RESPONSE_FTOL * packing.mean_contact_force();
+    let mut csv = String::from(
+        "kind,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,iterations,max_force
+",
+    );
+    let dir = root.join("lammps_inputs/response_700");
+    for (kind, f0, f2) in response_sweep() {
+        let name = format!("{kind}_{:e}", f0 + f2);
+        let r = lammps_response(packing, &response_spec(f0, f2), threshold, 1, &dir, &name)?;
+        csv.push_str(&format!(
+            "{kind},{f0:?},{f2:?},{:?},{:?},{:?},{:?},{:?},{},{},{:?}\n",
+            r.p_l, r.s_l, r.p_b, r.s_b, r.offdiag_ratio, r.n_l, r.iterations, r.max_force
+        ));
+        let _ = std::fs::remove_file(dir.join(crate::decks::lammps::final_dump(&name)));
+    }
+    let _ = std::fs::remove_file(dir.join("log.lammps"));
+    write_atomic(
+        &root.join("reference/lammps_response_700.csv"),
+        csv.as_bytes(),
+    )?;
+    Ok(serde_json::json!({
+        "what": "relaxed ring responses (Eq. A1, dynamic-then-frozen edge) of the 700-disk reference packing, LAMMPS min_style fire, measured with isojam's Eqs. A2-A3",
+        "files": ["reference/lammps_response_700.csv"],
+        "deck": "lammps_inputs/response_700/ (in.<kind>_<amplitude>)",
+        "r_in": RESPONSE_R_IN,
+        "max_force_threshold": threshold,
+        "tolerance": "S_b within 1 % and P_b within 5 % of isojam's relaxation of the same spec (both stop at max|F| < 1e-9 of the mean contact force; see tests/decks.rs)",
     }))
 }
 

@@ -37,6 +37,17 @@ impl Default for EdgeRule {
     }
 }
 
+impl std::fmt::Display for EdgeRule {
+    /// The form [`EdgeRule::parse`] reads.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EdgeRule::Dynamic => write!(f, "dynamic"),
+            EdgeRule::Frozen => write!(f, "frozen"),
+            EdgeRule::DynamicThenFrozen(n) => write!(f, "dynamic-then-frozen:{n}"),
+        }
+    }
+}
+
 impl EdgeRule {
     /// Parses `dynamic`, `frozen` or `dynamic-then-frozen[:N]`.
     pub fn parse(s: &str) -> Result<Self> {

@@ -205,6 +205,17 @@ impl Packing {
         nl.build(&self.disks, self.arena.radius);
         self.field().contacts(&self.disks, &nl.candidates)
     }
+
+    /// Mean disk–disk contact force (wall contacts when there are none): the scale a relative
+    /// force tolerance multiplies ([`crate::minimise::Tolerance::Relative`]).
+    pub fn mean_contact_force(&self) -> f64 {
+        let mut nl = crate::geometry::VerletList::new(0.0);
+        nl.build(&self.disks, self.arena.radius);
+        let mut forces = vec![crate::geometry::Vec2::zeros(); self.disks.len()];
+        self.field()
+            .compute(&self.disks, &nl.candidates, &mut forces)
+            .mean_contact_force()
+    }
 }
 
 /// Z convention written into every record.

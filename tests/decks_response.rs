@@ -1,0 +1,132 @@
+//! The ring experiment on LAMMPS against isojam (reference set (c), LAMMPS 29 Sep 2021, see
+//! reference/PROVENANCE.json): the 700-disk reference packing, r_in = 7 (r_out/r_in ≈ 2),
+//! dipolar and isotropic forcing of amplitude 1e-5 and 3e-5 of both signs, both engines' FIRE
+//! stopped at max|F| < 1e-9 × the mean contact force, final states measured with the same
+//! observables.
+//!
+//! Tolerances (issue #5): at the smallest forcing, S_b within 1 % and P_b within 5 %. Both
+//! relaxations stop within ~1e-12 of force balance on a response of ~1e-5, so in a shared
+//! minimum the states agree far better than that; what the tolerance admits is the two FIRE
+//! trajectories ending in minima that differ by a small rearrangement. At 3e-5 this quenched
+//! packing rearranges (plastic events, the issue's 2e-5–5e-5 onset): there the engines may
+//! settle in different minima, which the test counts and prints rather than asserting.
+
+use isojam::decks::reference::{response_spec, response_sweep, RESPONSE_AMPLITUDES, RESPONSE_FTOL};
+use isojam::decks::response::{lammps_response, ring_deck};
+use isojam::decks::runner::on_path;
+use isojam::experiments::response::respond;
+use isojam::minimise::Tolerance;
+use isojam::packing::Packing;
+use std::path::Path;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn reference_packing() -> Packing {
+    isojam::io::read_packing(&root().join("reference/packing_700")).unwrap()
+}
+
+/// One row of reference/lammps_response_700.csv: (kind, f0, f2, p_b, s_b, p_l, s_l).
+fn reference_rows() -> Vec<(String, f64, f64, f64, f64, f64, f64)> {
+    let mut rdr = csv::Reader::from_path(root().join("reference/lammps_response_700.csv")).unwrap();
+    let h = rdr.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let (f0, f2, pl, sl, pb, sb) = (
+        col("f0"),
+        col("f2"),
+        col("p_l"),
+        col("s_l"),
+        col("p_b"),
+        col("s_b"),
+    );
+    rdr.records()
+        .map(|r| {
+            let r = r.unwrap();
+            let v = |k: usize| r[k].parse::<f64>().unwrap();
+            (r[0].to_string(), v(f0), v(f2), v(pb), v(sb), v(pl), v(sl))
+        })
+        .collect()
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn reference_ring_responses_match_lammps() {
+    let p = reference_packing();
+    let threshold = RESPONSE_FTOL * p.mean_contact_force();
+    let rows = reference_rows();
+    assert_eq!(rows.len(), response_sweep().len());
+    let mut different_minima = 0;
+    for (kind, f0, f2, pb, sb, pl, sl) in rows {
+        let mut spec = response_spec(f0, f2);
+        spec.ftol = Tolerance::Absolute(threshold);
+        let (r, _) = respond(&p, &spec).unwrap();
+        let (ep, es) = (relative(r.p_b, pb), relative(r.s_b, sb));
+        println!(
+            "{kind} f0 {f0:e} f2 {f2:e}: isojam P_b {:.4e} S_b {:.4e} | LAMMPS P_b {pb:.4e} S_b {sb:.4e} | rel. diff P_b {ep:.1e} S_b {es:.1e}",
+            r.p_b, r.s_b
+        );
+        // the forcing side is the same function of the final positions
+        assert!(relative(r.p_l.max(r.s_l.abs()), pl.max(sl.abs())) < 0.05);
+        let smallest = (f0 + f2).abs() == RESPONSE_AMPLITUDES[0];
+        // the larger of P_b, S_b carries the test where the other is ~0 (S_b of isotropic
+        // forcing, P_b of dipolar forcing is second order)
+        let (main, err) = if kind == "dipolar" {
+            (sb, es)
+        } else {
+            (pb, ep)
+        };
+        if smallest {
+            assert!(
+                err < if kind == "dipolar" { 0.01 } else { 0.05 },
+                "{kind} {main:e}: {err}"
+            );
+            if kind == "dipolar" {
+                assert!(ep < 0.05, "P_b of dipolar {f2:e}: {ep}");
+            }
+        } else if err > 0.05 {
+            different_minima += 1;
+        }
+    }
+    println!("relaxations at 3e-5 ending in different minima: {different_minima} of 4");
+}
+
+#[test]
+fn ring_deck_is_reviewed() {
+    let p = reference_packing();
+    let spec = response_spec(0.0, 1e-5);
+    let deck = ring_deck(&p, &spec, 1e-12, "relax", "isojam decks (snapshot)");
+    insta::assert_snapshot!("lammps_ring_input", &deck.files[0].1);
+}
+
+/// Live: a fresh 300-disk packing, ratio ≈ 2, dipolar 1e-5, through a deck to LAMMPS and back.
+#[test]
+fn live_lammps_ring_response_agrees_on_a_fresh_packing() {
+    if !on_path("lmp") {
+        println!("skipped: `lmp` is not on PATH (apt-get install lammps)");
+        return;
+    }
+    let mut pspec = isojam::packing::PackingSpec::new(
+        300,
+        isojam::contact::Law::Hertz,
+        isojam::packing::Target::Dphi(0.03),
+    );
+    pspec.seed = 11;
+    let p = isojam::packing::generate(&pspec, &mut ()).unwrap();
+    let r_in = (p.arena.r_out() / 2.0).max(2.0);
+    let mut spec = response_spec(0.0, 1e-5);
+    spec.r_in = r_in;
+    let threshold = RESPONSE_FTOL * p.mean_contact_force();
+    spec.ftol = Tolerance::Absolute(threshold);
+    let dir = tempfile::tempdir().unwrap();
+    let l = lammps_response(&p, &spec, threshold, 1, dir.path(), "relax").unwrap();
+    let (r, _) = respond(&p, &spec).unwrap();
+    println!("isojam {r:?}\nLAMMPS {l:?}");
+    assert_eq!(l.stopping, "force tolerance");
+    assert!(l.max_force < threshold * 1.0001);
+    assert!(relative(r.s_b, l.s_b) < 0.01, "{} vs {}", r.s_b, l.s_b);
+    assert!(relative(r.s_l, l.s_l) < 1e-6, "{} vs {}", r.s_l, l.s_l);
+}
