@@ -130,3 +130,60 @@ fn live_lammps_ring_response_agrees_on_a_fresh_packing() {
     assert!(relative(r.s_b, l.s_b) < 0.01, "{} vs {}", r.s_b, l.s_b);
     assert!(relative(r.s_l, l.s_l) < 1e-6, "{} vs {}", r.s_l, l.s_l);
 }
+
+/// Live: LIGGGHTS's damped dynamics (`nve/sphere` + `viscous`, the wall as atom-style
+/// `addforce`) follows isojam's step for step from the same perturbed start state. Named after
+/// the bug it caught: isojam's first half-kick left out the drag of the previous step, which
+/// LAMMPS/LIGGGHTS keep in the force array (4e-5 D apart after 10 steps).
+#[test]
+fn live_liggghts_damped_dynamics_follows_isojam() {
+    use isojam::decks::bench::perturbed;
+    use isojam::decks::lammps::final_dump;
+    use isojam::decks::liggghts::{damped_relax, DampedDeck};
+    use isojam::decks::parse::read_dump;
+    use isojam::decks::runner::run_liggghts;
+    use isojam::minimise::{Criteria, DampedDynamics, DampedParams, NoExternal, System};
+    if !on_path("liggghts") {
+        println!("skipped: `liggghts` is not on PATH (apt-get install liggghts)");
+        return;
+    }
+    let p = perturbed(&reference_packing(), 0.002);
+    let params = DampedParams::default();
+    for steps in [10, 100, 1000] {
+        let crit = Criteria {
+            tolerance: Tolerance::Absolute(1e-300),
+            max_iterations: steps,
+            ..Criteria::default()
+        };
+        let mut sys = System::new(p.field(), p.disks.clone());
+        DampedDynamics::new(params, crit)
+            .unwrap()
+            .relax(&mut sys, &mut NoExternal, &mut ());
+        let dir = tempfile::tempdir().unwrap();
+        let deck = damped_relax(
+            &p,
+            &DampedDeck {
+                params,
+                steps,
+                ring: None,
+            },
+            "damped",
+            "test",
+        )
+        .unwrap();
+        deck.write(dir.path()).unwrap();
+        run_liggghts(dir.path(), deck.input()).unwrap();
+        let t = read_dump(&dir.path().join(final_dump("damped"))).unwrap();
+        let (x, y) = (t.column("x").unwrap(), t.column("y").unwrap());
+        let d = t
+            .rows
+            .iter()
+            .zip(&sys.disks.pos)
+            .map(|(r, q)| ((r[x] - q.x).powi(2) + (r[y] - q.y).powi(2)).sqrt())
+            .fold(0.0, f64::max);
+        println!("{steps} steps: positions differ by at most {d:e}");
+        // the same velocity-Verlet arithmetic in f64 (the wall through LIGGGHTS's variable
+        // parser): round-off, seen ≤ 6e-14 D over 1000 steps; 1e-10 leaves room for its growth
+        assert!(d < 1e-10, "{steps} steps: {d:e}");
+    }
+}

@@ -1,17 +1,22 @@
 //! `isojam bench --vs lammps`: the same relaxation with isojam and LAMMPS, as a ratio.
 
 use clap::{Args, ValueEnum};
-use isojam::decks::bench::versus_lammps;
+use isojam::decks::bench::{versus_lammps, versus_liggghts, EngineRun};
+use isojam::minimise::DampedParams;
 use std::path::PathBuf;
 
 /// Engines to compare against.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum Versus {
+    /// FIRE against LAMMPS `min_style fire` (serial and on more ranks).
     Lammps,
+    /// Damped dynamics against LIGGGHTS `nve/sphere` + `viscous` for the same step count.
+    Liggghts,
 }
 
 /// Relax the same perturbed start state to the same max|F| tolerance with isojam's FIRE and
-/// LAMMPS `min_style fire` (serial and on more ranks), timing both in one run.
+/// LAMMPS `min_style fire` (serial and on more ranks), or with isojam's damped dynamics and
+/// LIGGGHTS's (same steps), timing both in one run.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// Engine to compare against.
@@ -29,7 +34,13 @@ pub struct BenchArgs {
     /// MPI rank counts for LAMMPS.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub ranks: Vec<usize>,
-    /// Folder for the LAMMPS deck and logs.
+    /// Damped dynamics (--vs liggghts): time step.
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// Damped dynamics (--vs liggghts): drag coefficient γ.
+    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+    pub gamma: f64,
+    /// Folder for the engine's deck and logs.
     #[arg(long, default_value = "out/bench")]
     pub out: PathBuf,
 }
@@ -39,6 +50,27 @@ pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
     let p = isojam::io::read_packing(&a.packing)?;
     let r = match a.versus {
         Versus::Lammps => versus_lammps(&p, a.perturb, a.ftol, &a.ranks, &a.out)?,
+        Versus::Liggghts => {
+            let params = DampedParams {
+                dt: a.dt,
+                gamma: a.gamma,
+            };
+            let r = versus_liggghts(&p, a.perturb, a.ftol, params, &a.out)?;
+            if json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                println!(
+                    "N = {}, perturbation {} D, damped dynamics dt {} γ {}, isojam to max|F| < {:e}",
+                    r.n, r.perturbation, params.dt, params.gamma, r.ftol
+                );
+                print_runs(&r.runs);
+                println!(
+                    "  final positions differ by at most {:.2e} D; isojam is {:.1}x faster than LIGGGHTS",
+                    r.max_position_difference, r.speedup
+                );
+            }
+            return Ok(());
+        }
     };
     if json {
         println!("{}", serde_json::to_string(&r)?);
@@ -47,19 +79,7 @@ pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
             "N = {}, perturbation {} D, max|F| < {:e}",
             r.n, r.perturbation, r.ftol
         );
-        for e in &r.runs {
-            println!(
-                "  {:34} ranks {}  {:7} iterations  {:8.3} s  max|F| {:.2e}  ({}){}",
-                e.engine,
-                e.ranks,
-                e.iterations,
-                e.seconds,
-                e.final_max_force,
-                e.stopping,
-                e.modify_seconds
-                    .map_or(String::new(), |m| format!(", {m:.3} s in fixes"))
-            );
-        }
+        print_runs(&r.runs);
         if let Some(s) = r.speedup_vs_serial {
             println!("  isojam is {s:.1}x faster than serial LAMMPS");
         }
@@ -70,4 +90,20 @@ pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+fn print_runs(runs: &[EngineRun]) {
+    for e in runs {
+        println!(
+            "  {:34} ranks {}  {:7} iterations  {:8.3} s  max|F| {:.2e}  ({}){}",
+            e.engine,
+            e.ranks,
+            e.iterations,
+            e.seconds,
+            e.final_max_force,
+            e.stopping,
+            e.modify_seconds
+                .map_or(String::new(), |m| format!(", {m:.3} s in fixes"))
+        );
+    }
 }

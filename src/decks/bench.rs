@@ -1,10 +1,15 @@
-//! isojam against LAMMPS on the same start state, same tolerance, in the same run.
+//! isojam against LAMMPS (FIRE) and LIGGGHTS (damped dynamics) on the same start state, same
+//! tolerance, in the same run.
 
-use super::lammps::{fire_relax, RelaxDeck};
-use super::parse::{minimize_log, MinimizeLog};
-use super::runner::{on_path, run_lammps_ranks};
+use super::lammps::{final_dump, fire_relax, RelaxDeck};
+use super::liggghts::{damped_relax, DampedDeck};
+use super::parse::{loop_time, minimize_log, read_dump, MinimizeLog};
+use super::runner::{on_path, run_lammps_ranks, run_liggghts};
 use crate::geometry::Vec2;
-use crate::minimise::{Criteria, Fire, FireParams, NoExternal, System, Tolerance};
+use crate::minimise::{
+    Criteria, DampedDynamics, DampedParams, Fire, FireParams, NoExternal, Relaxation, System,
+    Tolerance,
+};
 use crate::packing::Packing;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -37,6 +42,113 @@ pub struct VersusLammps {
     pub speedup_vs_serial_without_fixes: Option<f64>,
 }
 
+/// Criteria stopping at `max|F| < ftol`.
+fn absolute(ftol: f64) -> Criteria {
+    Criteria {
+        tolerance: Tolerance::Absolute(ftol),
+        ..Criteria::default()
+    }
+}
+
+/// Runs isojam's `relax` on the start state, timed; returns the run and the final positions.
+fn timed(start: &Packing, relax: impl FnOnce(&mut System) -> Relaxation) -> (EngineRun, Vec<Vec2>) {
+    let mut sys = System::new(start.field(), start.disks.clone());
+    let t0 = std::time::Instant::now();
+    let r = relax(&mut sys);
+    let seconds = t0.elapsed().as_secs_f64();
+    let run = EngineRun {
+        engine: format!("isojam {} ({})", crate::VERSION, r.method),
+        ranks: 1,
+        iterations: r.iterations,
+        seconds,
+        final_max_force: r.max_force,
+        stopping: r.termination.name().into(),
+        modify_seconds: None,
+    };
+    (run, sys.disks.pos)
+}
+
+/// isojam's damped dynamics against LIGGGHTS's on the same start state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VersusLiggghts {
+    pub n: usize,
+    pub ftol: f64,
+    pub perturbation: f64,
+    pub params: DampedParams,
+    /// isojam first, then LIGGGHTS (its final max|F| evaluated by isojam at its positions).
+    pub runs: Vec<EngineRun>,
+    /// Largest distance between the two engines' final positions of a disk.
+    pub max_position_difference: f64,
+    /// LIGGGHTS wall time over isojam's.
+    pub speedup: f64,
+}
+
+/// Relaxes the perturbed packing by damped dynamics with isojam to `max|F| < ftol`, then runs
+/// LIGGGHTS for the same number of steps (it has no force-based stop) from the same start
+/// state, and compares times, final forces and final positions.
+pub fn versus_liggghts(
+    p: &Packing,
+    amplitude: f64,
+    ftol: f64,
+    params: DampedParams,
+    dir: &Path,
+) -> Result<VersusLiggghts> {
+    let start = perturbed(p, amplitude);
+    let damped = DampedDynamics::new(params, absolute(ftol))?;
+    let (isojam, ours) = timed(&start, |sys| damped.relax(sys, &mut NoExternal, &mut ()));
+    let relax = DampedDeck {
+        params,
+        steps: isojam.iterations,
+        ring: None,
+    };
+    let deck = damped_relax(&start, &relax, "damped", "isojam bench --vs liggghts")?;
+    deck.write(dir)?;
+    let log = run_liggghts(dir, deck.input())?;
+    let bad = |message: String| IsojamError::BadInput {
+        path: dir.join("log.liggghts"),
+        message,
+    };
+    let (seconds, steps) = loop_time(&log).ok_or_else(|| bad("no `Loop time` line".into()))?;
+    let dump = read_dump(&dir.join(final_dump("damped")))?;
+    let (cx, cy) = (dump.column("x")?, dump.column("y")?);
+    if dump.rows.len() != ours.len() {
+        return Err(bad(format!("{} atoms in the final dump", dump.rows.len())));
+    }
+    let theirs: Vec<Vec2> = dump.rows.iter().map(|r| Vec2::new(r[cx], r[cy])).collect();
+    let max_position_difference = ours
+        .iter()
+        .zip(&theirs)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    let mut sys = System::new(start.field(), start.disks.clone());
+    sys.disks.pos = theirs;
+    let e = sys.evaluate(&mut NoExternal);
+    let speedup = seconds / isojam.seconds;
+    let liggghts = EngineRun {
+        engine: log
+            .lines()
+            .find(|l| l.starts_with("LIGGGHTS"))
+            .unwrap_or("LIGGGHTS")
+            .trim()
+            .to_string(),
+        ranks: 1,
+        iterations: steps,
+        seconds,
+        final_max_force: e.max_force,
+        stopping: "step count".into(),
+        modify_seconds: None,
+    };
+    Ok(VersusLiggghts {
+        n: p.disks.len(),
+        ftol,
+        perturbation: amplitude,
+        params,
+        runs: vec![isojam, liggghts],
+        max_position_difference,
+        speedup,
+    })
+}
+
 /// Displaces every disk by `amplitude` in a deterministic direction (golden-angle sequence).
 pub fn perturbed(p: &Packing, amplitude: f64) -> Packing {
     let mut q = p.clone();
@@ -59,24 +171,10 @@ pub fn versus_lammps(
     let start = perturbed(p, amplitude);
     let fire = Fire::new(
         FireParams::with_dt(FireParams::default_dt(p.meta.law)),
-        Criteria {
-            tolerance: Tolerance::Absolute(ftol),
-            ..Criteria::default()
-        },
+        absolute(ftol),
     )?;
-    let mut sys = System::new(p.field(), start.disks.clone());
-    let t0 = std::time::Instant::now();
-    let r = fire.relax(&mut sys, &mut NoExternal, &mut ());
-    let seconds = t0.elapsed().as_secs_f64();
-    let mut runs = vec![EngineRun {
-        engine: format!("isojam {}", crate::VERSION),
-        ranks: 1,
-        iterations: r.iterations,
-        seconds,
-        final_max_force: r.max_force,
-        stopping: r.termination.name().into(),
-        modify_seconds: None,
-    }];
+    let (isojam, _) = timed(&start, |sys| fire.relax(sys, &mut NoExternal, &mut ()));
+    let mut runs = vec![isojam];
     let relax = RelaxDeck {
         ftol,
         max_iterations: 1_000_000,

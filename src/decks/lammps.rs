@@ -103,6 +103,12 @@ run 0\n",
     }
 }
 
+/// Freezes ring membership: the dynamic test evaluated once into the static group `group`
+/// (`group … variable`), read back by the force variable through `gmask`.
+pub(crate) fn freeze_ring(group: &str) -> String {
+    format!("group {group} variable inring\nvariable member atom gmask({group})\n")
+}
+
 /// The final-state dump of relaxation deck `name`.
 pub fn final_dump(name: &str) -> String {
     format!("final_{name}.dump")
@@ -138,7 +144,7 @@ pub struct RelaxDeck {
 /// during `minimize` in LAMMPS, and `fix addforce` under `minimize` needs an `energy`
 /// variable. The ring force has no potential; its `energy` entry `−f_r ρ` is only reported
 /// (`etol 0`: FIRE stops on forces).
-fn external_fix(p: &Packing, ring: Option<&RingDeck>) -> String {
+pub(crate) fn external_fix(p: &Packing, ring: Option<&RingDeck>) -> String {
     let radii = radius_types(p);
     let r_expr: Vec<String> = radii
         .iter()
@@ -181,7 +187,7 @@ variable inring atom abs(v_rho-{r_in:?})<=0.5\n",
                 edge = g.edge,
             ));
             if g.edge == EdgeRule::Frozen {
-                s.push_str("group ring0 variable inring\nvariable member atom gmask(ring0)\n");
+                s.push_str(&freeze_ring("ring0"));
             } else {
                 s.push_str("variable member atom v_inring\n");
             }
@@ -214,10 +220,10 @@ pub fn fire_relax(p: &Packing, relax: &RelaxDeck, name: &str, command: &str) -> 
         Some(EdgeRule::DynamicThenFrozen(n)) if n < max => format!(
             "minimize 0.0 {ftol:e} {n} {n}\n\
 # ring edge: freeze membership after {n} iterations\n\
-group ring1 variable inring\n\
-variable member atom gmask(ring1)\n\
+{freeze}\
 minimize 0.0 {ftol:e} {rest} {rest}\n",
-            rest = max - n
+            rest = max - n,
+            freeze = freeze_ring("ring1"),
         ),
         _ => format!("minimize 0.0 {ftol:e} {max} {max}\n"),
     };

@@ -11,8 +11,11 @@
 //! * LIGGGHTS's harmonic model derives its stiffness from Y and the overlap history; only the
 //!   Hertz law is mapped.
 
+use super::lammps::{external_fix, final_dump, freeze_ring, radius_types, RingDeck};
 use super::{header, Deck};
 use crate::contact::Law;
+use crate::forcing::EdgeRule;
+use crate::minimise::DampedParams;
 use crate::packing::Packing;
 use crate::{IsojamError, Result};
 
@@ -29,20 +32,25 @@ pub fn disk_density(r: f64) -> f64 {
     3.0 / (4.0 * r)
 }
 
-/// LIGGGHTS data file (`atom_style granular`: id type diameter density x y z).
+/// LIGGGHTS data file (`atom_style granular`: id type diameter density x y z), one atom type
+/// per disk size as in the LAMMPS decks ([`radius_types`]: atom-style variables cannot read
+/// `radius` in LIGGGHTS either).
 fn data_file(p: &Packing, command: &str) -> String {
+    let radii = radius_types(p);
     let l = p.arena.radius + 1.0;
     let mut s = header("#", command);
     s.push_str(&format!(
-        "\n{} atoms\n1 atom types\n\n{:?} {l:?} xlo xhi\n{:?} {l:?} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms\n\n",
+        "\n{} atoms\n{} atom types\n\n{:?} {l:?} xlo xhi\n{:?} {l:?} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms\n\n",
         p.disks.len(),
+        radii.len(),
         -l,
         -l
     ));
     for i in 0..p.disks.len() {
         let (r, x) = (p.disks.radius[i], p.disks.pos[i]);
+        let t = radii.iter().position(|&q| q == r).expect("radius listed") + 1;
         s.push_str(&format!(
-            "{} 1 {:?} {:?} {:?} {:?} 0.0\n",
+            "{} {t} {:?} {:?} {:?} {:?} 0.0\n",
             i + 1,
             2.0 * r,
             disk_density(r),
@@ -53,8 +61,9 @@ fn data_file(p: &Packing, command: &str) -> String {
     s
 }
 
-/// The static force scene: read the packing, `run 0`, dump per-atom forces (disk–disk only).
-pub fn static_forces(p: &Packing, command: &str) -> Result<Deck> {
+/// The set-up shared by every LIGGGHTS deck: units, the packing, the frictionless Hertz
+/// material of every atom type (Y = 1.5 (1 − ν²) k), the pair style and the integrator.
+fn preamble(p: &Packing) -> Result<String> {
     if p.meta.law != Law::Hertz {
         return Err(IsojamError::invalid(
             "law",
@@ -62,10 +71,11 @@ pub fn static_forces(p: &Packing, command: &str) -> Result<Deck> {
             "hertz (the only law mapped to LIGGGHTS)",
         ));
     }
-    let mut input = header("#", command);
-    input.push_str(&format!(
-        "# static disk-disk forces of a {n}-disk hertz packing (seed {seed}); Y = 1.5 (1 - nu^2) k\n\
-atom_style granular\n\
+    let types = radius_types(p).len();
+    let per_type = |v: f64| vec![format!("{v:?}"); types].join(" ");
+    let per_pair = |v: f64| vec![format!("{v:?}"); types * types].join(" ");
+    Ok(format!(
+        "atom_style granular\n\
 atom_modify map array\n\
 boundary f f p\n\
 newton off\n\
@@ -75,25 +85,101 @@ read_data data.packing\n\
 neighbor 0.2 bin\n\
 neigh_modify delay 0\n\
 soft_particles yes\n\
-fix m1 all property/global youngsModulus peratomtype {y:?}\n\
-fix m2 all property/global poissonsRatio peratomtype {nu:?}\n\
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.9\n\
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.0\n\
+fix m1 all property/global youngsModulus peratomtype {y}\n\
+fix m2 all property/global poissonsRatio peratomtype {nu}\n\
+fix m3 all property/global coefficientRestitution peratomtypepair {types} {e}\n\
+fix m4 all property/global coefficientFriction peratomtypepair {types} {mu}\n\
 pair_style gran model hertz tangential no_history\n\
 pair_coeff * *\n\
+fix integr all nve/sphere\n",
+        y = per_type(youngs_modulus(crate::units::STIFFNESS, POISSON)),
+        nu = per_type(POISSON),
+        e = per_pair(1.0),
+        mu = per_pair(0.0),
+    ))
+}
+
+/// The static force scene: read the packing, `run 0`, dump per-atom forces (disk–disk only).
+pub fn static_forces(p: &Packing, command: &str) -> Result<Deck> {
+    let mut input = header("#", command);
+    input.push_str(&format!(
+        "# static disk-disk forces of a {n}-disk hertz packing (seed {seed}); Y = 1.5 (1 - nu^2) k\n\
+{pre}\
 timestep 0.001\n\
-fix integr all nve/sphere\n\
 dump d all custom 1 forces.dump id fx fy\n\
 dump_modify d format \"%d %.17g %.17g\" sort id\n\
 run 0\n",
         n = p.disks.len(),
         seed = p.meta.seed,
-        y = youngs_modulus(crate::units::STIFFNESS, POISSON),
-        nu = POISSON,
+        pre = preamble(p)?,
     ));
     Ok(Deck {
         files: vec![
             ("in.static".into(), input),
+            ("data.packing".into(), data_file(p, command)),
+        ],
+    })
+}
+
+/// A damped-dynamics relaxation in a LIGGGHTS deck (LIGGGHTS has no FIRE): `fix nve/sphere`
+/// with `fix viscous γ`, the drag on the half-step velocity as in isojam's
+/// [`DampedDynamics`](crate::minimise::DampedDynamics), for a fixed number of steps (LIGGGHTS
+/// 3.8 has no `fix halt`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedDeck {
+    pub params: DampedParams,
+    pub steps: usize,
+    pub ring: Option<RingDeck>,
+}
+
+/// Damped dynamics of a packing (its positions as the start state) in the arena — the wall
+/// and the ring forcing as the same atom-style `fix addforce` as the LAMMPS decks, so
+/// LIGGGHTS's own flat `zcylinder` wall convention does not enter — for `steps` steps. Files
+/// `in.NAME`, `data.packing`; LIGGGHTS writes the final state to
+/// [`final_dump`]`(NAME)` (`id x y` and `v_member` with a ring). Under dynamic-then-frozen:N
+/// the membership freezes after N steps.
+pub fn damped_relax(p: &Packing, relax: &DampedDeck, name: &str, command: &str) -> Result<Deck> {
+    relax.params.validate()?;
+    let steps = relax.steps;
+    let run = match relax.ring.map(|g| g.edge) {
+        Some(EdgeRule::DynamicThenFrozen(n)) if n < steps => format!(
+            "run {n}\n# ring edge: freeze membership after {n} steps\n{}run {}\n",
+            freeze_ring("ring1"),
+            steps - n
+        ),
+        _ => format!("run {steps}\n"),
+    };
+    let member = if relax.ring.is_some() {
+        " v_member"
+    } else {
+        ""
+    };
+    let format = if relax.ring.is_some() {
+        "%d %.17g %.17g %g"
+    } else {
+        "%d %.17g %.17g"
+    };
+    let mut input = header("#", command);
+    input.push_str(&format!(
+        "# damped dynamics (dt {dt:?}, gamma {g:?}, {steps} steps) of a {n}-disk hertz packing (seed {seed}); Y = 1.5 (1 - nu^2) k\n\
+{pre}\
+{external}\
+fix drag all viscous {g:?}\n\
+timestep {dt:?}\n\
+thermo 1000\n\
+{run}\
+write_dump all custom {dump} id x y{member} modify format \"{format}\" sort id\n",
+        dt = relax.params.dt,
+        g = relax.params.gamma,
+        n = p.disks.len(),
+        seed = p.meta.seed,
+        pre = preamble(p)?,
+        external = external_fix(p, relax.ring.as_ref()),
+        dump = final_dump(name),
+    ));
+    Ok(Deck {
+        files: vec![
+            (format!("in.{name}"), input),
             ("data.packing".into(), data_file(p, command)),
         ],
     })

@@ -80,6 +80,21 @@ pub fn lammps_version(log: &str) -> Option<String> {
         .map(|l| l.trim().to_string())
 }
 
+/// `(seconds, steps)` summed over every `Loop time of T on P procs for N steps` line of a
+/// LAMMPS or LIGGGHTS log.
+pub fn loop_time(log: &str) -> Option<(f64, usize)> {
+    let mut total: Option<(f64, usize)> = None;
+    for l in log.lines().filter(|l| l.starts_with("Loop time of ")) {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        let t: f64 = w.get(3)?.parse().ok()?;
+        let n: usize = w.get(8)?.parse().ok()?;
+        let acc = total.get_or_insert((0.0, 0));
+        acc.0 += t;
+        acc.1 += n;
+    }
+    total
+}
+
 /// What a LAMMPS `minimize` reported.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct MinimizeLog {

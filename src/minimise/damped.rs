@@ -49,31 +49,55 @@ pub(crate) struct Noise<'a, R: Rng> {
     pub rng: &'a mut R,
 }
 
+/// Velocities and the last non-conservative force (drag, noise) of a damped or Langevin run.
+///
+/// LAMMPS adds `fix viscous`/`fix langevin` forces to the force array in `post_force`, so
+/// both half-kicks of the next velocity-Verlet step see them; keeping them here reproduces
+/// that (regression: LIGGGHTS's `nve/sphere` + `viscous` drifted from isojam by 4e-5 D in 10
+/// steps while the first half-kick left the drag out).
+pub(crate) struct VerletState {
+    pub v: Vec<Vec2>,
+    extra: Vec<Vec2>,
+}
+
+impl VerletState {
+    /// At rest: no drag yet.
+    pub fn at_rest(n: usize) -> Self {
+        VerletState {
+            v: vec![Vec2::zeros(); n],
+            extra: vec![Vec2::zeros(); n],
+        }
+    }
+}
+
 /// One velocity-Verlet step with drag (and optional Langevin noise of variance
-/// `2 γ T / dt` per component). `sys.forces` must hold the forces of the current positions;
-/// returns the evaluation at the new positions.
-#[allow(clippy::needless_range_loop)] // parallel arrays: v, positions, forces, masses
+/// `2 γ T / dt` per component), as LAMMPS `fix nve` + `fix viscous` (or `fix langevin`):
+/// half-kick with the total force of the last step, drift, new conservative forces, drag and
+/// noise from the half-step velocity, half-kick. `sys.forces` must hold the conservative
+/// forces of the current positions; returns the evaluation at the new positions.
+#[allow(clippy::needless_range_loop)] // parallel arrays: v, extra, positions, forces, masses
 pub(crate) fn verlet_step<R: Rng>(
     sys: &mut System,
     external: &mut dyn ExternalForce,
-    v: &mut [Vec2],
+    state: &mut VerletState,
     p: &DampedParams,
     noise: Option<Noise<'_, R>>,
 ) -> Evaluation {
     let dt = p.dt;
+    let VerletState { v, extra } = state;
     for i in 0..v.len() {
-        v[i] += sys.forces[i] * (0.5 * dt / sys.disks.mass[i]);
+        v[i] += (sys.forces[i] + extra[i]) * (0.5 * dt / sys.disks.mass[i]);
         sys.disks.pos[i] += v[i] * dt;
     }
     let e = sys.evaluate(external);
     let mut noise = noise.map(|n| ((2.0 * p.gamma * n.temperature / dt).sqrt(), n.rng));
     for i in 0..v.len() {
-        let mut f = sys.forces[i] - v[i] * p.gamma;
+        extra[i] = -v[i] * p.gamma;
         if let Some((amp, rng)) = noise.as_mut() {
             let xi = Vec2::new(rng.sample(StandardNormal), rng.sample(StandardNormal));
-            f += xi * *amp;
+            extra[i] += xi * *amp;
         }
-        v[i] += f * (0.5 * dt / sys.disks.mass[i]);
+        v[i] += (sys.forces[i] + extra[i]) * (0.5 * dt / sys.disks.mass[i]);
     }
     e
 }
@@ -100,14 +124,19 @@ impl DampedDynamics {
         external: &mut dyn ExternalForce,
         observer: &mut dyn Observer,
     ) -> Relaxation {
-        let mut v = vec![Vec2::zeros(); sys.disks.len()];
+        let mut state = VerletState::at_rest(sys.disks.len());
         let (mut monitor, _) = match Monitor::start("damped", self.criteria, sys, external) {
             Ok(started) => started,
             Err(done) => return done,
         };
         for iter in 1.. {
-            let e =
-                verlet_step::<rand_chacha::ChaCha8Rng>(sys, external, &mut v, &self.params, None);
+            let e = verlet_step::<rand_chacha::ChaCha8Rng>(
+                sys,
+                external,
+                &mut state,
+                &self.params,
+                None,
+            );
             observer.observe(iter, &e, self.params.dt);
             if let Some(t) = monitor.check(iter, &e) {
                 return monitor.finish("damped", t, iter, &e);

@@ -2,9 +2,8 @@
 //! annealing", after Schreck et al., PRE 2011): velocity Verlet with drag `−γ v` and white
 //! noise of variance `2 γ T/dt` per component, at a temperature that follows a schedule.
 
-use super::damped::{verlet_step, DampedParams, Noise};
+use super::damped::{verlet_step, DampedParams, Noise, VerletState};
 use super::system::{Evaluation, ExternalForce, System};
-use crate::geometry::Vec2;
 use crate::Result;
 use rand_chacha::ChaCha8Rng;
 
@@ -42,7 +41,7 @@ impl Langevin {
         rng: &mut ChaCha8Rng,
     ) -> Evaluation {
         let p = &self.params;
-        let mut v = vec![Vec2::zeros(); sys.disks.len()];
+        let mut state = VerletState::at_rest(sys.disks.len());
         let mut e = sys.evaluate(external);
         let total = p.hold_steps + p.cool_steps;
         for step in 0..total {
@@ -54,7 +53,7 @@ impl Langevin {
             e = verlet_step(
                 sys,
                 external,
-                &mut v,
+                &mut state,
                 &p.dynamics,
                 Some(Noise {
                     temperature: t.max(0.0),
