@@ -113,6 +113,14 @@ impl Law {
             Law::Harmonic => Harmonic.energy(delta, reff),
         }
     }
+
+    /// Contact stiffness `dF/dδ` of this law.
+    pub fn stiffness(self, delta: f64, reff: f64) -> f64 {
+        match self {
+            Law::Hertz => Hertz.stiffness(delta, reff),
+            Law::Harmonic => Harmonic.stiffness(delta, reff),
+        }
+    }
 }
 
 #[cfg(test)]
