@@ -115,6 +115,19 @@ impl PackingSpec {
             Target::Dphi(d) if !(d > 0.0 && d < 0.5) => {
                 return Err(IsojamError::invalid("dphi", d, "0 < dphi < 0.5"))
             }
+            // φ_J is only known to within the final bracket width: a smaller Δφ cannot be told
+            // from an unjammed state (relaxations within one bracket width of φ_J end neither
+            // converged nor unjammed, see `experiments::stability_map`)
+            Target::Dphi(d) if d < self.search.resolution => {
+                return Err(IsojamError::invalid(
+                    "dphi",
+                    d,
+                    format!(
+                        ">= the jamming-point resolution {:e} (φ_J is known only to within it)",
+                        self.search.resolution
+                    ),
+                ))
+            }
             Target::Pressure(p) if !(p > 0.0 && p.is_finite()) => {
                 return Err(IsojamError::invalid("pressure", p, "finite and > 0"))
             }
