@@ -153,6 +153,20 @@ pub struct Response {
     pub edge: EdgeRule,
 }
 
+/// Default of the elastic rule: at least 95 % of the initial contacts kept. A weakly jammed
+/// packing loses a few contacts smoothly under small forcing (0.1–2 % at f2 ≤ 1e-4 on the
+/// N = 500, Δφ = 0.03 packing of the stability map); a plastic avalanche loses 20 % or more at
+/// once (24 % at f2 = 3e-4 there), so 5 % separates the two.
+pub const ELASTIC_MIN_KEPT: f64 = 0.95;
+
+impl Response {
+    /// The elastic rule fixed before any fit: the relaxation converged and kept at least
+    /// `min_kept` of the initial contacts (a lower fraction is a plastic rearrangement).
+    pub fn is_elastic(&self, min_kept: f64) -> bool {
+        self.termination == Termination::Converged.name() && self.kept_fraction >= min_kept
+    }
+}
+
 /// The relaxed state of a response, for output.
 pub struct ResponseState {
     /// Relaxed system (lab frame).

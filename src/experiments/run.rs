@@ -261,7 +261,7 @@ fn row(sc: &Scene, p: &Packing, j: &Job, r: Response, seconds: f64) -> Row {
         r_in: j.r_in,
         ratio: j.ratio,
         kind: j.kind,
-        elastic: r.termination == "converged" && r.kept_fraction >= sc.relax.elastic_min_kept,
+        elastic: r.is_elastic(sc.relax.elastic_min_kept),
         response: r,
     }
 }

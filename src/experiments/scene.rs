@@ -98,7 +98,7 @@ fn default_ftol() -> f64 {
 }
 
 fn default_kept() -> f64 {
-    0.95
+    super::response::ELASTIC_MIN_KEPT
 }
 
 impl Default for RelaxTable {
