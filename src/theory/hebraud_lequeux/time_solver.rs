@@ -374,6 +374,48 @@ fn validate(opts: &Options) -> Result<()> {
     Ok(())
 }
 
+/// The validated mesh, model and normalised initial density of a run.
+fn setup(a: f64, b: f64, gdot: f64, opts: &Options) -> Result<(Mesh, Model, Vec<f64>)> {
+    check_params(a, b, gdot)?;
+    validate(opts)?;
+    let tail = opts.grid.tail_lengths * (a.sqrt() + gdot + b * a);
+    let mesh = build_mesh(&opts.grid, tail);
+    let p = initial_density(&mesh, opts.initial)?;
+    Ok((mesh, Model { a, b, gdot }, p))
+}
+
+/// Forward-Euler positivity bound at yield rate Γ: node i keeps `P_i ≥ 0` whatever its
+/// neighbours when `dt ≤ V_i/(c_out,i + w_i)`, `c_out,i` the coefficients with which `P_i`
+/// leaves through its two faces and `w_i` its sink; the bound is the minimum over nodes. It is
+/// sufficient, not necessary (the checkerboard mode of diffusion first grows at about twice
+/// it on a uniform mesh), and set by the smallest control volume, the first outer one of
+/// length ≈ (1 + outer_first) h/2.
+fn positivity_bound(mesh: &Mesh, model: &Model, gamma: f64) -> f64 {
+    let (d, v) = model.dv(gamma);
+    let mut out = mesh.sink.clone();
+    for (i, &h) in mesh.h.iter().enumerate() {
+        let (cl, cr) = face(d, v, h);
+        out[i] += cl;
+        out[i + 1] += cr;
+    }
+    mesh.vol
+        .iter()
+        .zip(&out)
+        .filter(|(_, &o)| o > 0.0)
+        .map(|(v, o)| v / o)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The forward-Euler positivity bound on the step of [`Scheme::Explicit`] for the mesh and
+/// initial density of `opts` (at their yield rate Γ; Γ changes as the run proceeds, which is
+/// why [`Scheme::Explicit`] also checks every step). With `Initial::Fluidised`, a = 1, b = 0,
+/// μγ̇ = 0.1 and 50 nodes per unit it is 6.35e-5; the run is measured stable at dt = 6e-5 and
+/// reported [`TheoryError::UnstableStep`] at 7e-5 (`experiments::stability_map`).
+pub fn explicit_step_bound(a: f64, b: f64, gdot: f64, opts: &Options) -> Result<f64> {
+    let (mesh, model, p) = setup(a, b, gdot, opts)?;
+    Ok(positivity_bound(&mesh, &model, yield_rate(&mesh, &p)))
+}
+
 /// Integrates Eq. 6 from `opts.initial` to steady state for (a, b, μγ̇) (μ = σc = τ = 1).
 /// `keep_profile` returns the final (σ_i, P_i).
 pub fn solve_steady(
@@ -383,12 +425,7 @@ pub fn solve_steady(
     opts: &Options,
     keep_profile: bool,
 ) -> Result<TimeSolution> {
-    check_params(a, b, gdot)?;
-    validate(opts)?;
-    let tail = opts.grid.tail_lengths * (a.sqrt() + gdot + b * a);
-    let mesh = build_mesh(&opts.grid, tail);
-    let model = Model { a, b, gdot };
-    let mut p = initial_density(&mesh, opts.initial)?;
+    let (mesh, model, mut p) = setup(a, b, gdot, opts)?;
     let res = match opts.scheme {
         Scheme::Implicit => run_implicit(&mesh, &model, &mut p, opts)?,
         Scheme::Explicit => run_explicit(&mesh, &model, &mut p, opts)?,
@@ -596,7 +633,10 @@ fn run_explicit(
             return Err(TheoryError::UnstableStep {
                 t,
                 dt,
-                detail: "explicit step produced a negative or non-finite density (step beyond the stability limit)".into(),
+                detail: format!(
+                    "explicit step produced a negative or non-finite density (step beyond the stability limit; forward-Euler positivity bound at the last Gamma = {gamma:e}: {:e})",
+                    positivity_bound(mesh, model, gamma)
+                ),
             });
         }
         let g_new = yield_rate(mesh, p);
