@@ -288,12 +288,32 @@ pub fn alpha_with_nu(m: Moduli, rho: f64, nu: f64) -> Result<AlphaResult> {
 
 /// α (Eq. 4) for a power law (Eq. B4) at excess packing fraction Δφ ∈ (0, 1) and ρ ∈ (1, 10⁶).
 pub fn alpha(law: &PowerLaw, dphi: f64, rho: f64, mode: PoissonMode) -> Result<AlphaResult> {
+    let (m, nu) = moduli_and_nu(law, dphi, mode)?;
+    alpha_with_nu(m, rho, nu)
+}
+
+/// The moduli of Eq. B4 and ν of `mode` at Δφ.
+fn moduli_and_nu(law: &PowerLaw, dphi: f64, mode: PoissonMode) -> Result<(Moduli, f64)> {
     let m = moduli(law, dphi)?;
     let nu = match mode {
         PoissonMode::Exact => poisson_exact(m.kappa0, m.mu0)?,
         PoissonMode::Linearised => poisson_linearised(law, dphi)?,
     };
-    alpha_with_nu(m, rho, nu)
+    Ok((m, nu))
+}
+
+/// Thin-ring limit `lim_{ρ→1} α/(ρ − 1)` of Eq. 4 with ν of `mode`.
+///
+/// Eq. 4 is defined for ρ > 1 only (ρ = 1 is a typed [`TheoryError::InvalidParameter`] on
+/// `rho`), and α → 0 linearly there: at ρ = 1 the bracket of X equals 12 and the printed
+/// numerators sum to X α1/(1−ν²) = 144 (3−ν)² and X α2 = 144 (3−ν)²(1−ν)², while X carries
+/// 4ρ/(ρ−1), so α1 ≈ (ρ−1)(1−ν²)/4, α2 ≈ (ρ−1)(1−ν)²/4 and
+/// `α/(ρ−1) → −[(κ1 + 3/2)(1−ν²) + (μ1 + 3/2)(1−ν)²]/(4 μ0)`.
+/// The 1/(ρ−1) of X is a factor, not a difference, so Eq. 4 itself stays accurate down to
+/// ρ − 1 ~ 1e-15 (tested against this limit).
+pub fn alpha_thin_ring_slope(law: &PowerLaw, dphi: f64, mode: PoissonMode) -> Result<f64> {
+    let (m, nu) = moduli_and_nu(law, dphi, mode)?;
+    Ok(-((m.kappa1 + 1.5) * (1.0 - nu * nu) + (m.mu1 + 1.5) * (1.0 - nu).powi(2)) / (4.0 * m.mu0))
 }
 
 /// Coefficients (α⁽⁰⁾, α⁽¹⁾) of the small-Δφ expansion (Eqs. B7, B8):
