@@ -7,3 +7,4 @@ pub mod run;
 pub mod scaling;
 pub mod scene;
 pub mod stability;
+pub mod stability_map;
