@@ -29,6 +29,7 @@ fn report_has_every_claim_and_inline_figures() {
         fig3b,
         full: false,
         edge_rules: Vec::new(),
+        stability_map: Default::default(),
     };
     let claims = parse_claims(CLAIMS_TOML).unwrap();
     let rows = audit_rows(&claims, &data);

@@ -7,6 +7,7 @@ use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::{run_scene, SceneResult};
 use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
+use crate::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
 use crate::forcing::EdgeRule;
 use crate::packing::{PackingSpec, Target};
 use crate::theory::continuum::{alpha, moduli, window_slope, PoissonMode, PowerLaw};
@@ -28,6 +29,8 @@ pub struct AuditData {
     /// The largest dipolar forcing of the Fig. 3b scene on its first packing under each
     /// ring-edge rule: (rule, response).
     pub edge_rules: Vec<(String, Response)>,
+    /// Where each method fails and whether the failure is seen.
+    pub stability_map: StabilityMap,
 }
 
 /// Δφ of the scaling sweep.
@@ -47,12 +50,15 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
     let fig3b = run_scene(&scene, full, &out.join("fig3b"), &|_, _| {})?;
     step("ring-edge rules");
     let edge_rules = edge_rule_comparison(&scene, full, &out.join("fig3b"), &fig3b)?;
+    step("stability map");
+    let stability_map = stability_map(&MapSpec::default())?;
     Ok(AuditData {
         scaling,
         scaling_n: n,
         fig3b,
         full,
         edge_rules,
+        stability_map,
     })
 }
 

@@ -174,11 +174,13 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
     for f in findings(d) {
         md.push_str(&format!("- {f}\n"));
     }
+    md.push_str(&super::stability::markdown(&d.stability_map));
     let figs: Vec<(&str, std::result::Result<String, String>)> = vec![
         ("pressure_scaling", plots::pressure_scaling(d)),
         ("contact_scaling", plots::contact_scaling(d)),
         ("fig3b", plots::fig3b(d)),
         ("fig5", plots::fig5()),
+        ("stability_map", super::stability::plot(&d.stability_map)),
     ];
     md.push_str("\n## Figures\n\n");
     let mut html_figs = String::new();
@@ -229,7 +231,9 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
     for f in findings(d) {
         html.push_str(&format!("<li>{}</li>", esc(&f)));
     }
-    html.push_str("</ul><h2>Figures</h2>\n");
+    html.push_str("</ul>");
+    html.push_str(&super::stability::html(&d.stability_map));
+    html.push_str("<h2>Figures</h2>\n");
     html.push_str(&html_figs);
     html.push_str("</body></html>\n");
     write_atomic(&dir.join("report.html"), html.as_bytes())
