@@ -203,7 +203,7 @@ pub struct MapRow {
     pub detail: String,
 }
 
-/// What the scans run on and over (defaults: the measured map, ≈ 12 s on one core).
+/// What the scans run on and over (defaults: the measured map, ≈ 7 s on one core including the packing).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapSpec {
     /// Packing: N, seed and target Δφ (Hertz, quench).
