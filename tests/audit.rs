@@ -1,35 +1,71 @@
 //! The audit report on small synthetic inputs: every claim gets a row and a verdict, the CSV
-//! has the contract header, the HTML is self-contained with its figures inline, and theory
-//! claims are judged exactly (not inconclusive).
+//! has the contract header, the HTML is self-contained with its figures inline, theory claims
+//! are judged exactly (not inconclusive), and (when `chromium` is on PATH) a headless browser
+//! renders every listed figure as an SVG.
 
-use isojam::audit::{audit_rows, parse_claims, write_report, AuditData, CLAIMS_TOML};
+use isojam::audit::{audit_rows, parse_claims, write_report, AuditData, ForceChains, CLAIMS_TOML};
 use isojam::contact::Law;
+use isojam::experiments::response::{respond, ResponseSpec};
 use isojam::experiments::run::run_scene;
 use isojam::experiments::scaling::sweep;
 use isojam::experiments::scene::Scene;
 use isojam::packing::{PackingSpec, Target};
+use std::path::Path;
+use std::process::Command;
 
 mod common;
 use common::MINI;
 
-#[test]
-fn report_has_every_claim_and_inline_figures() {
-    let dir = tempfile::tempdir().unwrap();
+/// The figures `write_report` lists, in order.
+const FIGURES: [&str; 9] = [
+    "pressure_scaling",
+    "contact_scaling",
+    "fig3a",
+    "fig3b",
+    "fig3c",
+    "fig5",
+    "fig_s14a",
+    "fig_s14d",
+    "hl_flow",
+];
+
+/// The MINI scene, a small scaling sweep and the force chains of the scene's packing under its
+/// largest dipolar forcing; `dir` caches the packing.
+fn mini_data(dir: &Path) -> AuditData {
     let scene = Scene::parse(MINI, "mini").unwrap();
-    let fig3b = run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
+    let fig3b = run_scene(&scene, false, dir, &|_, _| {}).unwrap();
     let scaling = sweep(
         &PackingSpec::new(120, Law::Hertz, Target::Dphi(0.02)),
         &[1, 2],
         &[0.01, 0.03, 0.1],
     )
     .unwrap();
-    let data = AuditData {
+    let first = std::fs::read_dir(dir.join("packings"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let packing = isojam::io::read_packing(&first).unwrap();
+    let (r_in, f2) = (fig3b.fits[0].r_in, 2e-5);
+    let (_, mut state) = respond(&packing, &ResponseSpec::new(r_in, 0.0, f2)).unwrap();
+    let chains = ForceChains::new(&packing, &mut state.system, r_in, f2);
+    AuditData {
         scaling,
         scaling_n: 120,
         fig3b,
         full: false,
         edge_rules: Vec::new(),
-    };
+        force_chains: Some(chains),
+    }
+}
+
+#[test]
+fn report_has_every_claim_and_inline_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = mini_data(dir.path());
+    let chains = data.force_chains.as_ref().unwrap();
+    assert!(!chains.before.is_empty() && !chains.after.is_empty());
     let claims = parse_claims(CLAIMS_TOML).unwrap();
     let rows = audit_rows(&claims, &data);
     assert_eq!(rows.len(), claims.len());
@@ -53,8 +89,132 @@ fn report_has_every_claim_and_inline_figures() {
     );
     assert_eq!(csv.lines().count(), 1 + claims.len());
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), 4, "four inline figures");
+    for name in FIGURES {
+        assert!(
+            html.contains(&format!("<figure id=\"{name}\"><svg")),
+            "{name} inline"
+        );
+    }
+    assert_eq!(html.matches("<svg").count(), FIGURES.len(), "one SVG each");
     assert!(!html.contains("NaN") && !html.contains("inf "));
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(md.contains("Findings the paper does not state"));
+    assert!(!md.contains("not drawn"), "{md}");
+}
+
+/// A report whose data cannot be drawn says so instead of panicking.
+#[test]
+fn empty_data_is_not_drawn() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = Scene::parse(MINI, "mini").unwrap();
+    let mut fig3b = run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
+    fig3b.rows.clear();
+    fig3b.fits.clear();
+    let data = AuditData {
+        scaling: Vec::new(),
+        scaling_n: 0,
+        fig3b,
+        full: false,
+        edge_rules: Vec::new(),
+        force_chains: None,
+    };
+    let rows = audit_rows(&parse_claims(CLAIMS_TOML).unwrap(), &data);
+    write_report(dir.path(), &rows, &data, 1.0).unwrap();
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
+    for name in ["fig3a", "fig3b", "fig3c"] {
+        assert!(
+            md.contains(&format!("- {name}: not drawn (")),
+            "{name}: {md}"
+        );
+        assert!(html.contains(&format!("<p>{name}: not drawn (")), "{name}");
+    }
+}
+
+fn on_path(cmd: &str) -> bool {
+    std::env::var_os("PATH")
+        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(cmd).is_file()))
+}
+
+/// Headless Chromium with no network, first-run or sync activity, profile in `profile`.
+fn chromium(profile: &Path) -> Command {
+    let mut c = Command::new("chromium");
+    c.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+    ])
+    .arg(format!("--user-data-dir={}", profile.display()));
+    c
+}
+
+#[test]
+fn chromium_renders_every_figure() {
+    if !on_path("chromium") {
+        println!("skipped: `chromium` not on PATH (apt-get install chromium)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let data = mini_data(dir.path());
+    let rows = audit_rows(&parse_claims(CLAIMS_TOML).unwrap(), &data);
+    write_report(dir.path(), &rows, &data, 1.0).unwrap();
+    let url = format!("file://{}", dir.path().join("report.html").display());
+    let profile = tempfile::tempdir().unwrap();
+    let out = chromium(profile.path())
+        .args(["--dump-dom", &url])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let dom = String::from_utf8_lossy(&out.stdout);
+    assert!(!dom.contains("not drawn"));
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(!md.contains("not drawn"), "{md}");
+    let listed: Vec<&str> = md
+        .lines()
+        .filter_map(|l| l.strip_prefix("![")?.split(']').next())
+        .collect();
+    assert_eq!(listed, FIGURES);
+    for name in listed {
+        let at = dom
+            .find(&format!("<figure id=\"{name}\">"))
+            .unwrap_or_else(|| panic!("{name} missing from the rendered DOM"));
+        let rest = &dom[at..];
+        let end = rest.find("</figure>").expect("figure closed");
+        assert!(
+            rest[..end].contains("<svg"),
+            "{name} has no <svg> in the DOM"
+        );
+    }
+    let png = dir.path().join("report.png");
+    let shot = chromium(profile.path())
+        .arg(format!("--screenshot={}", png.display()))
+        .args(["--window-size=1200,6000", "--hide-scrollbars", &url])
+        .output()
+        .unwrap();
+    assert!(
+        shot.status.success(),
+        "{}",
+        String::from_utf8_lossy(&shot.stderr)
+    );
+    let bytes = std::fs::metadata(&png).unwrap().len();
+    assert!(bytes > 100_000, "screenshot of {bytes} bytes");
+    // ISOJAM_KEEP_RENDER=DIR keeps the report, its SVGs and the screenshot for a look.
+    if let Some(keep) = std::env::var_os("ISOJAM_KEEP_RENDER") {
+        std::fs::create_dir_all(&keep).unwrap();
+        for e in std::fs::read_dir(dir.path()).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_file() {
+                std::fs::copy(&p, Path::new(&keep).join(p.file_name().unwrap())).unwrap();
+            }
+        }
+    }
 }

@@ -8,6 +8,9 @@ use crate::experiments::run::{run_scene, SceneResult};
 use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
 use crate::forcing::EdgeRule;
+use crate::geometry::Vec2;
+use crate::minimise::System;
+use crate::packing::Packing;
 use crate::packing::{PackingSpec, Target};
 use crate::theory::continuum::{alpha, moduli, window_slope, PoissonMode, PowerLaw};
 use crate::theory::hebraud_lequeux::closed_form::{a_c, Branch};
@@ -27,7 +30,65 @@ pub struct AuditData {
     pub full: bool,
     /// The largest dipolar forcing of the Fig. 3b scene on its first packing under each
     /// ring-edge rule: (rule, response).
-    pub edge_rules: Vec<(String, Response)>,
+    pub edge_rules: EdgeRuleResponses,
+    /// Fig. 3a: the force chains of the same packing before and after that forcing under the
+    /// default edge rule (`None` when the scene has no dipolar forcing or no packing).
+    pub force_chains: Option<ForceChains>,
+}
+
+/// (edge rule, response) pairs.
+pub type EdgeRuleResponses = Vec<(String, Response)>;
+
+/// One disk–disk contact drawn as the segment between the two centres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainSegment {
+    pub from: Vec2,
+    pub to: Vec2,
+    /// Contact force magnitude (units of k).
+    pub force: f64,
+}
+
+/// The disk–disk contacts of a packing before and after a dipolar forcing (Fig. 3a).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceChains {
+    /// Wall radius r_a (the arena circle).
+    pub arena_radius: f64,
+    /// Forcing-ring radius.
+    pub r_in: f64,
+    /// Dipolar amplitude of the forced state.
+    pub f2: f64,
+    /// Contacts of the unforced packing.
+    pub before: Vec<ChainSegment>,
+    /// Contacts of the relaxed forced state.
+    pub after: Vec<ChainSegment>,
+}
+
+impl ForceChains {
+    /// The disk–disk contacts of `packing` and of `relaxed` (its state relaxed under the ring
+    /// forcing of radius `r_in`, amplitude `f2`); wall contacts are left out.
+    pub fn new(packing: &Packing, relaxed: &mut System, r_in: f64, f2: f64) -> ForceChains {
+        let segments = |pos: &[Vec2], contacts: Vec<crate::contact::Contact>| {
+            contacts
+                .into_iter()
+                .filter_map(|c| {
+                    let j = usize::try_from(c.j).ok()?;
+                    Some(ChainSegment {
+                        from: pos[c.i],
+                        to: pos[j],
+                        force: c.force,
+                    })
+                })
+                .collect()
+        };
+        let after = relaxed.contacts();
+        ForceChains {
+            arena_radius: packing.arena.radius,
+            r_in,
+            f2,
+            before: segments(&packing.disks.pos, packing.contacts()),
+            after: segments(&relaxed.disks.pos, after),
+        }
+    }
 }
 
 /// Δφ of the scaling sweep.
@@ -45,46 +106,53 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
     step("Fig. 3b scene");
     let scene = Scene::load("fig3b")?;
     let fig3b = run_scene(&scene, full, &out.join("fig3b"), &|_, _| {})?;
-    step("ring-edge rules");
-    let edge_rules = edge_rule_comparison(&scene, full, &out.join("fig3b"), &fig3b)?;
+    step("ring-edge rules and force chains");
+    let (edge_rules, force_chains) =
+        edge_rule_comparison(&scene, full, &out.join("fig3b"), &fig3b)?;
     Ok(AuditData {
         scaling,
         scaling_n: n,
         fig3b,
         full,
         edge_rules,
+        force_chains,
     })
 }
 
-/// The first packing of the scene under its largest dipolar amplitude with each edge rule.
+/// The first packing of the scene under its largest dipolar amplitude with each edge rule,
+/// and its force chains before and after that forcing under the default rule.
 fn edge_rule_comparison(
     scene: &Scene,
     full: bool,
     dir: &Path,
     result: &SceneResult,
-) -> Result<Vec<(String, Response)>> {
+) -> Result<(EdgeRuleResponses, Option<ForceChains>)> {
     let sc = if full { scene.full() } else { scene.clone() };
     let (Some(fit), Some(&f2)) = (
         result.fits.first(),
         sc.forcing.dipolar.iter().max_by(|a, b| a.total_cmp(b)),
     ) else {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), None));
     };
     let Some(first) = std::fs::read_dir(dir.join("packings"))
         .ok()
         .and_then(|mut d| d.find_map(|e| e.ok().map(|e| e.path())))
     else {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), None));
     };
     let packing = crate::io::read_packing(&first)?;
     let mut out = Vec::new();
+    let mut chains = None;
     for rule in [EdgeRule::Dynamic, EdgeRule::Frozen, EdgeRule::default()] {
         let mut spec = ResponseSpec::new(fit.r_in, 0.0, f2);
         spec.edge = rule;
-        let (r, _) = respond(&packing, &spec)?;
+        let (r, mut state) = respond(&packing, &spec)?;
+        if rule == EdgeRule::default() {
+            chains = Some(ForceChains::new(&packing, &mut state.system, fit.r_in, f2));
+        }
         out.push((format!("{rule:?}"), r));
     }
-    Ok(out)
+    Ok((out, chains))
 }
 
 /// An error as the text of an inconclusive verdict.

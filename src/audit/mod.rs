@@ -7,5 +7,5 @@ pub mod plots;
 pub mod report;
 
 pub use claims::{parse_claims, Claim, Measured, Verdict, CLAIMS_TOML};
-pub use measure::{collect, measure, AuditData};
+pub use measure::{collect, measure, AuditData, ChainSegment, ForceChains};
 pub use report::{audit_rows, write_report, AuditRow};

@@ -1,7 +1,13 @@
 //! SVG plots of the audit (plotters), each titled with the figure it reproduces.
 
-use super::measure::AuditData;
+use super::measure::{AuditData, ChainSegment};
+use crate::experiments::run::Kind;
 use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
+use crate::theory::hebraud_lequeux::closed_form::{
+    a_c, chi, chi_tilde, self_consistency_a, sigma_y,
+};
+use crate::theory::hebraud_lequeux::flow::flow_curve;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
 fn err<E: std::fmt::Display>(e: E) -> String {
@@ -11,76 +17,239 @@ fn err<E: std::fmt::Display>(e: E) -> String {
 /// One plotted series: label, colour, points, drawn as a line (else as dots).
 type Series = (String, RGBColor, Vec<(f64, f64)>, bool);
 
-/// Log–log axes with points and lines.
-fn loglog(title: &str, xlabel: &str, ylabel: &str, series: &[Series]) -> Result<String, String> {
-    let all: Vec<(f64, f64)> = series
+/// How an axis maps values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Scale {
+    Linear,
+    Log,
+}
+
+impl Scale {
+    /// Whether `v` can be placed on this axis.
+    fn shows(self, v: f64) -> bool {
+        v.is_finite() && (self == Scale::Linear || v > 0.0)
+    }
+
+    /// `[lo, hi]` widened by `pad` (a factor on log axes, a fraction of the span on linear ones).
+    fn padded(self, lo: f64, hi: f64, pad: f64) -> (f64, f64) {
+        match self {
+            Scale::Log => (lo / (1.0 + pad), hi * (1.0 + pad)),
+            Scale::Linear => {
+                let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
+                (lo - 0.1 * pad * span, hi + 0.1 * pad * span)
+            }
+        }
+    }
+
+    /// Tick-label format.
+    fn label(self, v: &f64) -> String {
+        match self {
+            Scale::Log => format!("{v:.0e}"),
+            Scale::Linear => {
+                let t = format!("{v:.3}");
+                t.trim_end_matches('0').trim_end_matches('.').to_string()
+            }
+        }
+    }
+}
+
+/// One axis: label, scale, and a fixed range (else fitted to the data).
+struct Axis<'a> {
+    label: &'a str,
+    scale: Scale,
+    range: Option<(f64, f64)>,
+}
+
+impl<'a> Axis<'a> {
+    fn log(label: &'a str) -> Self {
+        Axis {
+            label,
+            scale: Scale::Log,
+            range: None,
+        }
+    }
+
+    fn linear(label: &'a str) -> Self {
+        Axis {
+            label,
+            scale: Scale::Linear,
+            range: None,
+        }
+    }
+
+    fn range(self, lo: f64, hi: f64) -> Self {
+        Axis {
+            range: Some((lo, hi)),
+            ..self
+        }
+    }
+}
+
+type Area<'b> = DrawingArea<SVGBackend<'b>, plotters::coord::Shift>;
+
+/// Cartesian axes with coordinates `X`, `Y` on an SVG area.
+type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
+
+/// An SVG of `size` pixels on a white background, painted by `draw`.
+fn svg(
+    size: (u32, u32),
+    draw: impl FnOnce(&Area<'_>) -> Result<(), String>,
+) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    Ok(out)
+}
+
+/// Titled axes with labelled ticks on `area`.
+fn axes<'a, 'b, X, Y>(
+    area: &'a Area<'b>,
+    title: &str,
+    x: (&Axis<'_>, X),
+    y: (&Axis<'_>, Y),
+) -> Result<Chart<'a, 'b, X::CoordDescType, Y::CoordDescType>, String>
+where
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+    X::CoordDescType: ValueFormatter<f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 17))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x.1, y.1)
+        .map_err(err)?;
+    let (xs, ys) = (x.0.scale, y.0.scale);
+    chart
+        .configure_mesh()
+        .x_desc(x.0.label)
+        .y_desc(y.0.label)
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&|v| xs.label(v))
+        .y_label_formatter(&|v| ys.label(v))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
+/// Draws `series` (points off the axes already removed) and the legend at `legend`.
+fn draw_series<'a, 'b: 'a, X, Y>(
+    chart: &mut Chart<'a, 'b, X, Y>,
+    series: &[Series],
+    legend: SeriesLabelPosition,
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (label, colour, pts, line) in series {
+        let c = *colour;
+        if *line {
+            chart
+                .draw_series(LineSeries::new(pts.iter().cloned(), c.stroke_width(2)))
+                .map_err(err)?
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
+        } else {
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                .map_err(err)?
+                .label(label.clone())
+                .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(legend)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)
+}
+
+/// Points and lines on axes `x`, `y`, legend at `legend`; points that cannot be placed
+/// (non-finite, or ≤ 0 on a log axis) are dropped, and nothing left is an error.
+fn plot(
+    title: &str,
+    x: Axis<'_>,
+    y: Axis<'_>,
+    series: &[Series],
+    legend: SeriesLabelPosition,
+) -> Result<String, String> {
+    let series: Vec<Series> = series
         .iter()
-        .flat_map(|s| s.2.iter().cloned())
-        .filter(|(x, y)| *x > 0.0 && *y > 0.0 && x.is_finite() && y.is_finite())
+        .map(|(l, c, pts, line)| {
+            let kept: Vec<(f64, f64)> = pts
+                .iter()
+                .cloned()
+                .filter(|&(a, b)| x.scale.shows(a) && y.scale.shows(b))
+                .collect();
+            (l.clone(), *c, kept, *line)
+        })
+        .filter(|s| !s.2.is_empty())
         .collect();
+    let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.2.iter().cloned()).collect();
     if all.is_empty() {
         return Err("nothing to plot".into());
     }
-    let (x0, x1) = all
-        .iter()
-        .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-    let (y0, y1) = all
-        .iter()
-        .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.1), a.1.max(p.1)));
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (640, 440)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(
-                (x0 / 1.3..x1 * 1.3).log_scale(),
-                (y0 / 1.5..y1 * 1.5).log_scale(),
-            )
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc(xlabel)
-            .y_desc(ylabel)
-            .x_labels(6)
-            .y_labels(6)
-            .x_label_formatter(&|v| format!("{v:.0e}"))
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .draw()
-            .map_err(err)?;
-        for (label, colour, pts, line) in series {
-            let c = *colour;
-            let pts: Vec<(f64, f64)> = pts
-                .iter()
-                .cloned()
-                .filter(|(x, y)| *x > 0.0 && *y > 0.0)
-                .collect();
-            if *line {
-                chart
-                    .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                    .map_err(err)?
-                    .label(label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
-            } else {
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
-                    .map_err(err)?
-                    .label(label.clone())
-                    .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
-            }
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+    let bounds = |f: fn(&(f64, f64)) -> f64| {
+        all.iter()
+            .map(f)
+            .fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v), a.1.max(v)))
+    };
+    let (x0, x1) = x.range.unwrap_or_else(|| {
+        let (lo, hi) = bounds(|p| p.0);
+        x.scale.padded(lo, hi, 0.3)
+    });
+    let (y0, y1) = y.range.unwrap_or_else(|| {
+        let (lo, hi) = bounds(|p| p.1);
+        y.scale.padded(lo, hi, 0.5)
+    });
+    svg((640, 440), |root| match (x.scale, y.scale) {
+        (Scale::Log, Scale::Log) => draw_series(
+            &mut axes(
+                root,
+                title,
+                (&x, (x0..x1).log_scale()),
+                (&y, (y0..y1).log_scale()),
+            )?,
+            &series,
+            legend,
+        ),
+        (Scale::Log, Scale::Linear) => draw_series(
+            &mut axes(root, title, (&x, (x0..x1).log_scale()), (&y, y0..y1))?,
+            &series,
+            legend,
+        ),
+        (Scale::Linear, Scale::Log) => draw_series(
+            &mut axes(root, title, (&x, x0..x1), (&y, (y0..y1).log_scale()))?,
+            &series,
+            legend,
+        ),
+        (Scale::Linear, Scale::Linear) => draw_series(
+            &mut axes(root, title, (&x, x0..x1), (&y, y0..y1))?,
+            &series,
+            legend,
+        ),
+    })
+}
+
+/// Log–log axes with points and lines, legend at `legend`.
+fn loglog(
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    series: &[Series],
+    legend: SeriesLabelPosition,
+) -> Result<String, String> {
+    plot(title, Axis::log(xlabel), Axis::log(ylabel), series, legend)
 }
 
 fn logspace(a: f64, b: f64, n: usize) -> Vec<f64> {
@@ -104,6 +273,7 @@ pub fn pressure_scaling(d: &AuditData) -> Result<String, String> {
             (format!("isojam, N = {}", d.scaling_n), BLUE, pts, false),
             ("paper: 0.27 Δφ^1.5".into(), RED, line, true),
         ],
+        SeriesLabelPosition::UpperLeft,
     )
 }
 
@@ -127,6 +297,7 @@ pub fn contact_scaling(d: &AuditData) -> Result<String, String> {
             (format!("isojam, N = {}", d.scaling_n), BLUE, pts, false),
             ("paper: 3.3 Δφ^0.5".into(), RED, line, true),
         ],
+        SeriesLabelPosition::UpperLeft,
     )
 }
 
@@ -150,6 +321,7 @@ pub fn fig5() -> Result<String, String> {
         "Δφ",
         "α",
         &series,
+        SeriesLabelPosition::UpperRight,
     )
 }
 
@@ -208,5 +380,273 @@ pub fn fig3b(d: &AuditData) -> Result<String, String> {
         "|S_l|",
         "|P_b|, |S_b|",
         &series,
+        SeriesLabelPosition::UpperLeft,
+    )
+}
+
+/// Pixel width of a contact segment carrying the mean force of the unforced packing.
+const MEAN_FORCE_WIDTH: f64 = 2.0;
+
+/// Fig. 3a: force chains of the first Fig. 3b packing before (left) and after (right) its
+/// largest dipolar forcing under the default edge rule. Every disk–disk contact is the segment
+/// between the two centres, its width ∝ the contact force (2 px at the unforced mean force,
+/// rounded to whole pixels, at least 1 px, at most 12 px) and its green darker with the force;
+/// the arena wall and the forcing ring r_in are drawn as circles.
+pub fn fig3a(d: &AuditData) -> Result<String, String> {
+    let fc = d
+        .force_chains
+        .as_ref()
+        .ok_or("no force chains (no Fig. 3b packing or no dipolar forcing)")?;
+    let forces = || fc.before.iter().map(|s| s.force);
+    let mean = forces().sum::<f64>() / fc.before.len() as f64;
+    if !(mean.is_finite() && mean > 0.0) || fc.after.is_empty() {
+        return Err("no contact forces".into());
+    }
+    let r = fc.arena_radius;
+    let circle = |radius: f64| -> Vec<(f64, f64)> {
+        (0..=180)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / 180.0;
+                (radius * t.cos(), radius * t.sin())
+            })
+            .collect()
+    };
+    let panels = [
+        (
+            format!(
+                "Fig. 3a: force chains before forcing ({} contacts)",
+                fc.before.len()
+            ),
+            &fc.before,
+        ),
+        (
+            format!(
+                "after dipolar f2 = {:.0e} ({} contacts)",
+                fc.f2,
+                fc.after.len()
+            ),
+            &fc.after,
+        ),
+    ];
+    svg((1080, 560), |root| {
+        for (area, (title, segs)) in root.split_evenly((1, 2)).iter().zip(&panels) {
+            let x = Axis::linear("x / D");
+            let y = Axis::linear("y / D");
+            let lim = 1.05 * r;
+            let mut chart = axes(area, title, (&x, -lim..lim), (&y, -lim..lim))?;
+            draw_chains(&mut chart, segs, mean)?;
+            draw_series(
+                &mut chart,
+                &[
+                    (format!("wall r_a = {r:.1}"), BLACK, circle(r), true),
+                    (
+                        format!("ring r_in = {:.2}", fc.r_in),
+                        RGBColor(150, 150, 150),
+                        circle(fc.r_in),
+                        true,
+                    ),
+                ],
+                SeriesLabelPosition::UpperLeft,
+            )?;
+        }
+        Ok(())
+    })
+}
+
+/// The contact segments of one Fig. 3a panel (width ∝ force / `mean`), with a legend entry.
+fn draw_chains<'a, 'b: 'a, X, Y>(
+    chart: &mut Chart<'a, 'b, X, Y>,
+    segs: &[ChainSegment],
+    mean: f64,
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let style = move |f: f64| {
+        let w = (MEAN_FORCE_WIDTH * f / mean).clamp(1.0, 12.0);
+        let shade = (w / 12.0).sqrt();
+        let c = RGBColor(
+            (190.0 * (1.0 - shade)) as u8,
+            (220.0 - 100.0 * shade) as u8,
+            (190.0 * (1.0 - shade)) as u8,
+        );
+        c.stroke_width(w.round() as u32)
+    };
+    chart
+        .draw_series(segs.iter().filter(|s| s.force.is_finite()).map(|s| {
+            PathElement::new(vec![(s.from.x, s.from.y), (s.to.x, s.to.y)], style(s.force))
+        }))
+        .map_err(err)?
+        .label(format!("contact, width ∝ F (⟨F⟩₀ = {mean:.1e})"))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style(mean)));
+    Ok(())
+}
+
+/// Fig. 3c: anisotropy A = |S_b| / (|S_b| + |P_b|) of each dipolar relaxation of the Fig. 3b
+/// scene against |S_l| (elastic and non-elastic relaxations apart), the fitted
+/// A(S_l) = |(1+B) S_l| / (|(1+B) S_l| + |P_l + α S_l²|) with the group's α and B and the mean
+/// P_l of its dipolar relaxations, and the fitted S_l where A falls to 1/2 as a vertical line.
+pub fn fig3c(d: &AuditData) -> Result<String, String> {
+    let dip: Vec<_> = d
+        .fig3b
+        .rows
+        .iter()
+        .filter(|r| r.kind == Kind::Dipolar)
+        .collect();
+    let point = |r: &&crate::experiments::run::Row| {
+        let (s, p) = (r.response.s_b.abs(), r.response.p_b.abs());
+        (r.response.s_l.abs(), s / (s + p))
+    };
+    let mut series: Vec<Series> = vec![
+        (
+            "elastic relaxation".into(),
+            BLUE,
+            dip.iter().filter(|r| r.elastic).map(point).collect(),
+            false,
+        ),
+        (
+            "not elastic (left out of the fits)".into(),
+            RGBColor(160, 160, 160),
+            dip.iter().filter(|r| !r.elastic).map(point).collect(),
+            false,
+        ),
+    ];
+    let s_l: Vec<f64> = dip
+        .iter()
+        .map(|r| r.response.s_l.abs())
+        .filter(|v| Scale::Log.shows(*v))
+        .collect();
+    let (lo, hi) = s_l
+        .iter()
+        .fold((f64::MAX, f64::MIN), |a, &v| (a.0.min(v), a.1.max(v)));
+    if let Some(f) = d.fig3b.fits.first() {
+        if let (Some(a), Some(b), false) = (f.alpha, f.b, s_l.is_empty()) {
+            let p_l = dip.iter().map(|r| r.response.p_l).sum::<f64>() / dip.len() as f64;
+            let top = f.s_l_half.map_or(hi, |h| hi.max(3.0 * h));
+            let curve = logspace(lo / 1.3, top, 40)
+                .into_iter()
+                .map(|x| {
+                    let s = ((1.0 + b.value) * x).abs();
+                    (x, s / (s + (p_l + a.value * x * x).abs()))
+                })
+                .collect();
+            series.push((
+                format!("fit: α = {:.0}, B = {:.2}", a.value, b.value),
+                RED,
+                curve,
+                true,
+            ));
+        }
+        if let Some(s) = f.s_l_half {
+            series.push((
+                format!("A = 1/2 at S_l = (1+B)/α = {s:.1e}"),
+                BLACK,
+                vec![(s, 0.0), (s, 1.0)],
+                true,
+            ));
+        }
+    }
+    plot(
+        "Fig. 3c: anisotropy A = |S_b|/(|S_b|+|P_b|) against S_l",
+        Axis::log("|S_l|"),
+        Axis::linear("A").range(0.0, 1.05),
+        &series,
+        SeriesLabelPosition::LowerLeft,
+    )
+}
+
+/// b values of the Hébraud–Lequeux curves.
+const HL_B: [f64; 4] = [0.0, 0.5, 1.0, 2.0];
+
+/// Colours of the Hébraud–Lequeux curves, one per entry of [`HL_B`].
+const HL_COLOURS: [RGBColor; 4] = [BLACK, BLUE, GREEN, RED];
+
+/// Fig. S14a: the no-flow self-consistency a(x) at μγ̇ = 0 (y = −b) of the supplement, for
+/// several b; the fluid state x = √(aΓ) > 0 exists above a(0) = a_c(b) = tanh(b/2)/b.
+pub fn fig_s14a() -> Result<String, String> {
+    let series: Vec<Series> = HL_B
+        .iter()
+        .zip(HL_COLOURS)
+        .map(|(&b, c)| {
+            let pts = (0..=60)
+                .filter_map(|k| {
+                    let x = 2.0 * k as f64 / 60.0;
+                    self_consistency_a(x, -b).ok().map(|a| (x, a))
+                })
+                .collect();
+            let ac = a_c(b).map_or("n/a".into(), |v| format!("{v:.3}"));
+            (format!("b = {b} (a_c = {ac})"), c, pts, true)
+        })
+        .collect();
+    plot(
+        "Fig. S14a: no-flow self-consistency a(x), y = −b",
+        Axis::linear("x = √(aΓ)"),
+        Axis::linear("a"),
+        &series,
+        SeriesLabelPosition::UpperLeft,
+    )
+}
+
+/// Fig. S14d: yield stress σ_Y(ψ) and susceptibility χ(ψ) of the jammed branch, and
+/// χ̃(b) = χ(b)/√(2b) of the rheology at unjamming (supplement Eqs. yield_stress_susceptibility,
+/// critical_rheology), on log–log axes since χ and χ̃ diverge at 0.
+pub fn fig_s14d() -> Result<String, String> {
+    let grid = logspace(1e-2, 10.0, 60);
+    let curve = |f: fn(f64) -> crate::theory::Result<f64>| -> Vec<(f64, f64)> {
+        grid.iter()
+            .filter_map(|&p| f(p).ok().map(|v| (p, v)))
+            .collect()
+    };
+    loglog(
+        "Fig. S14d: σ_Y(ψ), χ(ψ) and χ̃(b)",
+        "ψ (χ̃: b)",
+        "σ_Y, χ, χ̃",
+        &[
+            ("σ_Y(ψ)".into(), BLUE, curve(sigma_y), true),
+            ("χ(ψ)".into(), RED, curve(chi), true),
+            ("χ̃(b)".into(), GREEN, curve(chi_tilde), true),
+        ],
+        SeriesLabelPosition::LowerRight,
+    )
+}
+
+/// Flow curves of the Hébraud–Lequeux model with drift b at unjamming, a = a_c(b): the excess
+/// ⟨σ⟩ − σ_Y(b) against μγ̇ (closed form, jammed branch; σ_Y(0) = 0), with the supplement's
+/// asymptote χ̃(b)√(μγ̇) of Eq. critical_rheology for b > 0 (Herschel–Bulkley exponent 1/2;
+/// 1/5 at b = 0, main text Eq. 7).
+pub fn hl_flow() -> Result<String, String> {
+    let mut series: Vec<Series> = Vec::new();
+    for (&b, c) in HL_B.iter().zip(HL_COLOURS) {
+        let Ok(curve) =
+            a_c(b).and_then(|a| flow_curve(a, b, 1e-8, 1e-1, 29, None, Some((1e-8, 1e-5))))
+        else {
+            continue;
+        };
+        let pts = curve
+            .points
+            .iter()
+            .map(|p| (p.gdot, p.excess_stress))
+            .collect();
+        series.push((
+            format!("b = {b}: slope {:.2} below μγ̇ = 1e-5", curve.fit.exponent),
+            c,
+            pts,
+            false,
+        ));
+        if let Ok(ct) = chi_tilde(b) {
+            let asym = [1e-8f64, 1e-1]
+                .iter()
+                .map(|&g| (g, ct * g.sqrt()))
+                .collect();
+            series.push((format!("χ̃({b}) √(μγ̇)"), c, asym, true));
+        }
+    }
+    loglog(
+        "Fig. S14 (Eq. 7): ⟨σ⟩ − σ_Y at a = a_c(b) against μγ̇",
+        "μγ̇ (units σ_c/τ)",
+        "⟨σ⟩ − σ_Y(b)",
+        &series,
+        SeriesLabelPosition::UpperLeft,
     )
 }

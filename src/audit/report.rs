@@ -177,8 +177,13 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
     let figs: Vec<(&str, std::result::Result<String, String>)> = vec![
         ("pressure_scaling", plots::pressure_scaling(d)),
         ("contact_scaling", plots::contact_scaling(d)),
+        ("fig3a", plots::fig3a(d)),
         ("fig3b", plots::fig3b(d)),
+        ("fig3c", plots::fig3c(d)),
         ("fig5", plots::fig5()),
+        ("fig_s14a", plots::fig_s14a()),
+        ("fig_s14d", plots::fig_s14d()),
+        ("hl_flow", plots::hl_flow()),
     ];
     md.push_str("\n## Figures\n\n");
     let mut html_figs = String::new();
@@ -189,7 +194,10 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
                 md.push_str(&format!("![{name}]({name}.svg)\n\n"));
                 html_figs.push_str(&format!("<figure id=\"{name}\">{svg}</figure>\n"));
             }
-            Err(e) => md.push_str(&format!("- {name}: not drawn ({e})\n")),
+            Err(e) => {
+                md.push_str(&format!("- {name}: not drawn ({e})\n\n"));
+                html_figs.push_str(&format!("<p>{name}: not drawn ({})</p>\n", esc(e)));
+            }
         }
     }
     write_atomic(&dir.join("report.md"), md.as_bytes())?;
