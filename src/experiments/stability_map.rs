@@ -12,7 +12,7 @@
 //!   step runs its budget (`stable`) while an unstable one amplifies round-off past the
 //!   divergence factor 1e6 within tens of steps (`diverged`). Independent look: final max|F|
 //!   above 10× the initial one (a stable run ends below it), or non-finite. Measured: damped
-//!   (γ = 0.2) stable at dt = 1.9, diverged at 2.0; FIRE stable at 2.9, diverged at 3.0 (its
+//!   (γ = 0.2, drag in both half-kicks) stable at dt = 1.75, diverged at 1.8; FIRE stable at 2.9, diverged at 3.0 (its
 //!   step halving on uphill motion rescues steps beyond the Verlet limit, except when round-off
 //!   passes 1e6 within the first `n_delay` = 20 steps, in which dt may not shrink). Harmonic
 //!   estimates ([`harmonic_steps`]): Gershgorin bound 1.55 ≤ limit ≤ stiffest-pair 3.12.
@@ -242,7 +242,7 @@ impl Default for MapSpec {
             seed: 1,
             dphi: 0.03,
             fire_dt: vec![0.1, 1.0, 2.0, 2.5, 2.8, 2.9, 3.0, 3.5, 5.0, 10.0],
-            damped_dt: vec![0.1, 1.0, 1.5, 1.8, 1.9, 2.0, 2.2, 3.0, 5.0],
+            damped_dt: vec![0.1, 1.0, 1.5, 1.7, 1.75, 1.8, 1.9, 2.2, 3.0, 5.0],
             damped_gamma: DampedParams::default().gamma,
             dt_budget: 3000,
             hl_dt: vec![1e-5, 3e-5, 5e-5, 6e-5, 7e-5, 8e-5, 1e-4, 1e-3],
