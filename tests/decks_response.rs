@@ -138,10 +138,12 @@ fn live_lammps_ring_response_agrees_on_a_fresh_packing() {
 #[test]
 fn live_liggghts_damped_dynamics_follows_isojam() {
     use isojam::decks::bench::perturbed;
-    use isojam::decks::lammps::final_dump;
+    use isojam::decks::lammps::{final_dump, RingDeck};
     use isojam::decks::liggghts::{damped_relax, DampedDeck};
     use isojam::decks::parse::read_dump;
+    use isojam::decks::reference::RESPONSE_R_IN;
     use isojam::decks::runner::run_liggghts;
+    use isojam::forcing::{EdgeRule, RingForcing};
     use isojam::minimise::{Criteria, DampedDynamics, DampedParams, NoExternal, System};
     if !on_path("liggghts") {
         println!("skipped: `liggghts` is not on PATH (apt-get install liggghts)");
@@ -149,23 +151,34 @@ fn live_liggghts_damped_dynamics_follows_isojam() {
     }
     let p = perturbed(&reference_packing(), 0.002);
     let params = DampedParams::default();
-    for steps in [10, 100, 1000] {
+    let ring = RingDeck {
+        r_in: RESPONSE_R_IN,
+        f0: 0.0,
+        f2: 1e-5,
+        edge: EdgeRule::Dynamic,
+    };
+    for (steps, ring) in [(10, None), (100, None), (1000, None), (1000, Some(ring))] {
         let crit = Criteria {
             tolerance: Tolerance::Absolute(1e-300),
             max_iterations: steps,
             ..Criteria::default()
         };
         let mut sys = System::new(p.field(), p.disks.clone());
-        DampedDynamics::new(params, crit)
-            .unwrap()
-            .relax(&mut sys, &mut NoExternal, &mut ());
+        let damped = DampedDynamics::new(params, crit).unwrap();
+        match ring {
+            None => damped.relax(&mut sys, &mut NoExternal, &mut ()),
+            Some(g) => {
+                let mut force = RingForcing::new(g.r_in, g.f0, g.f2, g.edge, &p.disks.pos).unwrap();
+                damped.relax(&mut sys, &mut force, &mut ())
+            }
+        };
         let dir = tempfile::tempdir().unwrap();
         let deck = damped_relax(
             &p,
             &DampedDeck {
                 params,
                 steps,
-                ring: None,
+                ring,
             },
             "damped",
             "test",
@@ -181,9 +194,12 @@ fn live_liggghts_damped_dynamics_follows_isojam() {
             .zip(&sys.disks.pos)
             .map(|(r, q)| ((r[x] - q.x).powi(2) + (r[y] - q.y).powi(2)).sqrt())
             .fold(0.0, f64::max);
-        println!("{steps} steps: positions differ by at most {d:e}");
-        // the same velocity-Verlet arithmetic in f64 (the wall through LIGGGHTS's variable
-        // parser): round-off, seen ≤ 6e-14 D over 1000 steps; 1e-10 leaves room for its growth
+        println!(
+            "{steps} steps, ring {}: positions differ by at most {d:e}",
+            ring.is_some()
+        );
+        // the same velocity-Verlet arithmetic in f64 (the wall and ring through LIGGGHTS's
+        // variable parser): round-off, seen ≤ 6e-14 D over 1000 steps; 1e-10 leaves room
         assert!(d < 1e-10, "{steps} steps: {d:e}");
     }
 }

@@ -2,10 +2,12 @@
 
 use clap::{Args, Subcommand, ValueEnum};
 use isojam::decks::lammps::static_contacts;
+use isojam::decks::lammps::RingDeck;
+use isojam::decks::liggghts::{damped_relax, DampedDeck};
 use isojam::decks::response::ring_deck;
 use isojam::experiments::response::ResponseSpec;
 use isojam::forcing::EdgeRule;
-use isojam::minimise::FireParams;
+use isojam::minimise::{DampedParams, FireParams};
 use std::path::PathBuf;
 
 /// Engines decks are written for.
@@ -49,6 +51,10 @@ pub struct DecksArgs {
     /// Absolute force tolerance instead of --ftol.
     #[arg(long, allow_hyphen_values = true)]
     pub ftol_abs: Option<f64>,
+    /// LIGGGHTS ring deck: damped-dynamics steps (dt 0.1, γ 0.2; LIGGGHTS has no force-based
+    /// stop).
+    #[arg(long, default_value_t = 200_000)]
+    pub steps: usize,
 }
 
 /// Runs `isojam decks`.
@@ -85,7 +91,22 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
             ));
             match a.engine {
                 Engine::Lammps => ring_deck(&p, &spec, threshold, "relax", &command),
-                Engine::Liggghts => anyhow::bail!("the LIGGGHTS ring deck is not written yet"),
+                Engine::Liggghts => {
+                    if a.steps == 0 {
+                        anyhow::bail!("invalid --steps = 0: allowed >= 1");
+                    }
+                    let relax = DampedDeck {
+                        params: DampedParams::default(),
+                        steps: a.steps,
+                        ring: Some(RingDeck {
+                            r_in,
+                            f0: a.f0,
+                            f2: a.f2,
+                            edge: a.forcing,
+                        }),
+                    };
+                    damped_relax(&p, &relax, "relax", &command)?
+                }
             }
         }
     };
