@@ -4,7 +4,7 @@
 //! errors naming the key.
 
 use isojam::contact::Law;
-use isojam::experiments::response::{measure, respond, ResponseSpec};
+use isojam::experiments::response::{measure, respond, ResponseSpec, ELASTIC_MIN_KEPT};
 use isojam::observables::rotation::rotate;
 use isojam::observables::{per_disk_stress, WallTerm};
 use isojam::packing::{generate, Packing, PackingSpec, Target};
@@ -153,4 +153,49 @@ fn bad_specs_name_the_key() {
         let e = respond(p, &spec).err().expect("must fail").to_string();
         assert!(e.contains(key), "{e}");
     }
+}
+
+/// P_b is even in f2 once disorder is averaged out. f2 → −f2 is the forcing turned by 90°, so
+/// over independent packings P_b(+f2) and P_b(−f2) share one distribution; a single packing
+/// carries an odd term γ S_l (the γ ≈ 0.2) that flips sign with f2. Test: over 8
+/// quenched 300-disk packings at r_out/r_in = 2, f2 = ±1e-5, the mean of the odd part
+/// γ_k = [P_b(+f2) − P_b(−f2)]/(2 S_l) is within 3 standard errors of zero (a wrong sign in the
+/// eigenbasis or an anisotropic arena would make it systematic), while its spread is not zero.
+/// Pairs enter by the elastic rule fixed before fitting (converged, ≥ 95 % of contacts kept).
+/// Seen: γ_k from −0.33 to 0.67 and one −7.5 (seed 7: 95.8 % kept but a 0.54 D displacement —
+/// a rearrangement the contact rule admits), mean −0.85 ± 0.96.
+#[test]
+fn p_b_is_even_in_f2_on_average_over_packings() {
+    use rayon::prelude::*;
+    let gammas: Vec<f64> = (1..=8u64)
+        .into_par_iter()
+        .map(|seed| {
+            let mut s = PackingSpec::new(300, Law::Hertz, Target::Dphi(0.03));
+            s.seed = seed;
+            let p = generate(&s, &mut ()).unwrap();
+            let spec = |f2: f64| ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, f2);
+            let (plus, _) = respond(&p, &spec(1e-5)).unwrap();
+            let (minus, _) = respond(&p, &spec(-1e-5)).unwrap();
+            println!(
+                "seed {seed}: kept {:.3}/{:.3}, max displacement {:.2e}/{:.2e}",
+                plus.kept_fraction,
+                minus.kept_fraction,
+                plus.max_displacement,
+                minus.max_displacement
+            );
+            let elastic = plus.is_elastic(ELASTIC_MIN_KEPT) && minus.is_elastic(ELASTIC_MIN_KEPT);
+            elastic.then(|| (plus.p_b - minus.p_b) / (plus.s_l - minus.s_l))
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .flatten()
+        .collect();
+    assert!(gammas.len() >= 6, "{} elastic pairs of 8", gammas.len());
+    let n = gammas.len() as f64;
+    let mean = gammas.iter().sum::<f64>() / n;
+    let sd = (gammas.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let se = sd / n.sqrt();
+    println!("odd part γ per packing: {gammas:.3?}; mean {mean:.3} ± {se:.3}");
+    assert!(mean.abs() < 3.0 * se, "mean odd part {mean} ± {se}");
+    assert!(sd > 0.0);
 }
