@@ -59,6 +59,7 @@ fn mini_data(dir: &Path) -> AuditData {
         full: false,
         edge_rules: Vec::new(),
         stability_map: mini_stability_map(),
+        s13: None,
         force_chains: Some(chains),
     }
 }
@@ -135,6 +136,7 @@ fn empty_data_is_not_drawn() {
         full: false,
         edge_rules: Vec::new(),
         stability_map: Default::default(),
+        s13: None,
         force_chains: None,
     };
     let rows = audit_rows(&parse_claims(CLAIMS_TOML).unwrap(), &data);

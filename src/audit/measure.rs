@@ -34,6 +34,8 @@ pub struct AuditData {
     pub edge_rules: EdgeRuleResponses,
     /// Where each method fails and whether the failure is seen.
     pub stability_map: StabilityMap,
+    /// The Fig. S13 quasistatic ramp scene.
+    pub s13: Option<SceneResult>,
     /// Fig. 3a: the force chains of the same packing before and after that forcing under the
     /// default edge rule (`None` when the scene has no dipolar forcing or no packing).
     pub force_chains: Option<ForceChains>,
@@ -112,6 +114,13 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
     step("ring-edge rules and force chains");
     let (edge_rules, force_chains) =
         edge_rule_comparison(&scene, full, &out.join("fig3b"), &fig3b)?;
+    step("Fig. S13 ramp");
+    let s13 = Some(run_scene(
+        &Scene::load("s13")?,
+        full,
+        &out.join("s13"),
+        &|_, _| {},
+    )?);
     step("stability map");
     let stability_map = stability_map(&MapSpec::default())?;
     Ok(AuditData {
@@ -121,6 +130,7 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         full,
         edge_rules,
         stability_map,
+        s13,
         force_chains,
     })
 }
@@ -316,6 +326,60 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 value: e.value,
                 uncertainty: e.stderr,
                 evidence: fig3b_note(d),
+            }
+        }
+        "s13.z_cons_at_1e-3" | "s13.gaussian_tails" => {
+            let sc = d.s13.as_ref().ok_or("the Fig. S13 scene was not run")?;
+            let note = sc.fits.first().map_or(String::new(), |f| {
+                format!(
+                    "Fig. S13 ramp: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, {} packing(s), each step from the previous state",
+                    f.n, f.dphi, f.ratio, f.packings
+                )
+            });
+            if id == "s13.z_cons_at_1e-3" {
+                let row = sc
+                    .rows
+                    .iter()
+                    .min_by(|a, b| {
+                        (a.f2.abs() - 1e-3)
+                            .abs()
+                            .total_cmp(&(b.f2.abs() - 1e-3).abs())
+                    })
+                    .ok_or("no ramp steps")?;
+                let first = sc.rows.first().map_or(f64::NAN, |r| r.response.z_cons);
+                Measured {
+                    value: row.response.z_cons,
+                    uncertainty: 0.0,
+                    evidence: format!(
+                        "{note}; Z_cons = {first:.2} at the first step, {:.2} at |f2| = {:.1e} (one packing: no error bar)",
+                        row.response.z_cons,
+                        row.f2.abs()
+                    ),
+                }
+            } else {
+                let steps: Vec<&str> = sc
+                    .rows
+                    .iter()
+                    .filter(|r| r.f2.abs() <= 1e-3 * (1.0 + 1e-9))
+                    .filter_map(|r| r.response.displacement_tails.map(|t| t.verdict))
+                    .collect();
+                if steps.is_empty() {
+                    return Err("no ramp step with |f2| ≤ 1e-3".into());
+                }
+                let g = steps.iter().filter(|v| **v == "gaussian-like").count();
+                let last = sc
+                    .rows
+                    .last()
+                    .and_then(|r| r.response.displacement_tails.map(|t| (r.f2, t.verdict)));
+                Measured {
+                    value: g as f64 / steps.len() as f64,
+                    uncertainty: 0.0,
+                    evidence: format!(
+                        "{note}; {g} of {} steps with |f2| ≤ 1e-3 Gaussian-like (KS distance to Gaussian vs Laplace){}",
+                        steps.len(),
+                        last.map_or(String::new(), |(f2, v)| format!("; at f2 = {f2:.1e}: {v}"))
+                    ),
+                }
             }
         }
         "response.offdiag_below_10pct" => {

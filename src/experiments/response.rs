@@ -147,6 +147,8 @@ pub struct Response {
     /// Excess kurtosis of the displacement components of the initial non-rattlers (0 for a
     /// Gaussian, 3 for exponential tails; Fig. S13).
     pub displacement_kurtosis: f64,
+    /// Tail shape of the same components (Kolmogorov–Smirnov against Gaussian and Laplace).
+    pub displacement_tails: Option<TailShape>,
     /// Disks that flipped membership at least twice, most flips first (at most 20).
     pub chattering: Vec<ChatteringDisk>,
     /// Edge rule used.
@@ -261,6 +263,7 @@ pub fn respond_from(
         rotation: m.rotation,
         max_displacement: m.displacement.iter().map(|d| d.norm()).fold(0.0, f64::max),
         displacement_kurtosis: m.displacement_kurtosis,
+        displacement_tails: m.displacement_tails,
         chattering,
         edge: spec.edge,
     };
@@ -294,6 +297,62 @@ pub struct Measurement {
     pub displacement: Vec<Vec2>,
     /// Excess kurtosis of the non-rattlers' displacement components.
     pub displacement_kurtosis: f64,
+    /// Tail shape of the same components.
+    pub displacement_tails: Option<TailShape>,
+}
+
+/// The shape of a displacement distribution's tails (Fig. S13: "Gaussian-like" at small
+/// forcing, "exponential tails" beyond): the Kolmogorov–Smirnov distance of the sample to a
+/// Gaussian and to a Laplace law (exponential tails) of the same mean and variance (statrs
+/// distributions), and the nearer of the two.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TailShape {
+    pub ks_gaussian: f64,
+    pub ks_laplace: f64,
+    /// `gaussian-like` or `exponential`.
+    pub verdict: &'static str,
+}
+
+/// [`TailShape`] of a sample (`None` for fewer than 8 values or no spread).
+pub fn tail_shape(v: &[f64]) -> Option<TailShape> {
+    use statrs::distribution::{ContinuousCDF, Laplace, Normal};
+    let n = v.len();
+    if n < 8 {
+        return None;
+    }
+    let mean = v.iter().sum::<f64>() / n as f64;
+    let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+    if !(sd > 0.0 && sd.is_finite()) {
+        return None;
+    }
+    let gauss = Normal::new(mean, sd).ok()?;
+    // a Laplace law of scale b has variance 2 b²
+    let laplace = Laplace::new(mean, sd / std::f64::consts::SQRT_2).ok()?;
+    let mut sorted = v.to_vec();
+    sorted.sort_by(|a, b| a.total_cmp(b));
+    let ks = |cdf: &dyn Fn(f64) -> f64| {
+        sorted
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| {
+                let c = cdf(x);
+                (c - i as f64 / n as f64)
+                    .abs()
+                    .max(((i + 1) as f64 / n as f64 - c).abs())
+            })
+            .fold(0.0, f64::max)
+    };
+    let ks_gaussian = ks(&|x| gauss.cdf(x));
+    let ks_laplace = ks(&|x| laplace.cdf(x));
+    Some(TailShape {
+        ks_gaussian,
+        ks_laplace,
+        verdict: if ks_gaussian <= ks_laplace {
+            "gaussian-like"
+        } else {
+            "exponential"
+        },
+    })
 }
 
 /// Excess kurtosis `m4/m2² − 3` of a sample (0 when it has no spread).
@@ -347,6 +406,7 @@ pub fn measure(
         .collect();
     Measurement {
         displacement_kurtosis: excess_kurtosis(&components),
+        displacement_tails: tail_shape(&components),
         local: decompose(&sigma_l, &basis),
         boundary: decompose(&sigma_b, &basis),
         n_b,
@@ -359,7 +419,7 @@ pub fn measure(
 
 #[cfg(test)]
 mod tests {
-    use super::excess_kurtosis;
+    use super::{excess_kurtosis, tail_shape};
     use statrs::distribution::{ContinuousCDF, Normal};
 
     /// Quantile samples of a Gaussian and of a Laplace (exponential tails) law: excess
@@ -390,5 +450,12 @@ mod tests {
             "{}",
             excess_kurtosis(&laplace)
         );
+        let (g, l) = (tail_shape(&gauss).unwrap(), tail_shape(&laplace).unwrap());
+        assert_eq!(g.verdict, "gaussian-like", "{g:?}");
+        assert_eq!(l.verdict, "exponential", "{l:?}");
+        // each sample is (nearly) exactly its own law: KS ≤ 1/n-ish; the other law is ~0.05 off
+        assert!(g.ks_gaussian < 1e-3 && g.ks_laplace > 0.03, "{g:?}");
+        assert!(l.ks_laplace < 1e-3 && l.ks_gaussian > 0.03, "{l:?}");
+        assert!(tail_shape(&[1.0; 20]).is_none());
     }
 }

@@ -406,16 +406,19 @@ pub fn rows_csv(rows: &[Row]) -> String {
     let mut s = String::from(
         "seed,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,z_cons,iterations,max_force,seconds,\
          n,dphi,r_in,ratio,kind,kept_fraction,termination,rotation,elastic,max_displacement,\
-         displacement_kurtosis\n",
+         displacement_kurtosis,displacement_tails,ks_gaussian,ks_laplace\n",
     );
     for r in rows {
         let q = &r.response;
         s.push_str(&format!(
-            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{},{:?},{:?}\n",
+            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{},{:?},{:?},{},{},{}\n",
             r.seed, r.f0, r.f2, q.p_l, q.s_l, q.p_b, q.s_b, q.offdiag_ratio, q.n_l, q.z_cons,
             q.iterations, q.max_force, r.seconds, r.n, r.dphi, r.r_in, r.ratio, r.kind.name(),
             q.kept_fraction, q.termination, q.rotation, r.elastic, q.max_displacement,
-            q.displacement_kurtosis
+            q.displacement_kurtosis,
+            q.displacement_tails.map_or("", |t| t.verdict),
+            q.displacement_tails.map_or(String::new(), |t| format!("{:?}", t.ks_gaussian)),
+            q.displacement_tails.map_or(String::new(), |t| format!("{:?}", t.ks_laplace)),
         ));
     }
     s
