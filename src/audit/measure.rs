@@ -328,57 +328,58 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 evidence: fig3b_note(d),
             }
         }
-        "s13.z_cons_at_1e-3" | "s13.gaussian_tails" => {
+        "s13.z_cons_end" | "s13.displacement_tails" => {
             let sc = d.s13.as_ref().ok_or("the Fig. S13 scene was not run")?;
             let note = sc.fits.first().map_or(String::new(), |f| {
                 format!(
-                    "Fig. S13 ramp: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, {} packing(s), each step from the previous state",
-                    f.n, f.dphi, f.ratio, f.packings
+                    "Fig. S13 ramp: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, r_in = {:.2}, {} packing(s), each step from the previous state",
+                    f.n, f.dphi, f.ratio, f.r_in, f.packings
                 )
             });
-            if id == "s13.z_cons_at_1e-3" {
-                let row = sc
-                    .rows
+            let nearest = |f2: f64| {
+                sc.rows
                     .iter()
-                    .min_by(|a, b| {
-                        (a.f2.abs() - 1e-3)
-                            .abs()
-                            .total_cmp(&(b.f2.abs() - 1e-3).abs())
-                    })
-                    .ok_or("no ramp steps")?;
-                let first = sc.rows.first().map_or(f64::NAN, |r| r.response.z_cons);
+                    .min_by(|a, b| (a.f2.abs() - f2).abs().total_cmp(&(b.f2.abs() - f2).abs()))
+            };
+            if id == "s13.z_cons_end" {
+                let (first, last) = (sc.rows.first(), sc.rows.last());
+                let (Some(first), Some(last)) = (first, last) else {
+                    return Err("no ramp steps".into());
+                };
                 Measured {
-                    value: row.response.z_cons,
+                    value: last.response.z_cons,
                     uncertainty: 0.0,
                     evidence: format!(
-                        "{note}; Z_cons = {first:.2} at the first step, {:.2} at |f2| = {:.1e} (one packing: no error bar)",
-                        row.response.z_cons,
-                        row.f2.abs()
+                        "{note}; Z_cons = {:.2} at |f2| = {:.1e}, {:.2} at |f2| = {:.1e} (one packing: no error bar)",
+                        first.response.z_cons,
+                        first.f2.abs(),
+                        last.response.z_cons,
+                        last.f2.abs()
                     ),
                 }
             } else {
-                let steps: Vec<&str> = sc
-                    .rows
-                    .iter()
-                    .filter(|r| r.f2.abs() <= 1e-3 * (1.0 + 1e-9))
-                    .filter_map(|r| r.response.displacement_tails.map(|t| t.verdict))
-                    .collect();
-                if steps.is_empty() {
-                    return Err("no ramp step with |f2| ≤ 1e-3".into());
+                let mut parts = Vec::new();
+                let mut matched = 0;
+                for (f2, paper) in [(1e-3, "gaussian-like"), (2e-3, "exponential")] {
+                    let row = nearest(f2).ok_or("no ramp steps")?;
+                    let t = row
+                        .response
+                        .displacement_tails
+                        .ok_or("no displacement distribution")?;
+                    matched += usize::from(t.verdict == paper);
+                    parts.push(format!(
+                        "|f2| = {:.1e}: {} (KS to Gaussian {:.3}, to Laplace {:.3}; kurtosis {:.2})",
+                        row.f2.abs(),
+                        t.verdict,
+                        t.ks_gaussian,
+                        t.ks_laplace,
+                        row.response.displacement_kurtosis
+                    ));
                 }
-                let g = steps.iter().filter(|v| **v == "gaussian-like").count();
-                let last = sc
-                    .rows
-                    .last()
-                    .and_then(|r| r.response.displacement_tails.map(|t| (r.f2, t.verdict)));
                 Measured {
-                    value: g as f64 / steps.len() as f64,
+                    value: matched as f64 / 2.0,
                     uncertainty: 0.0,
-                    evidence: format!(
-                        "{note}; {g} of {} steps with |f2| ≤ 1e-3 Gaussian-like (KS distance to Gaussian vs Laplace){}",
-                        steps.len(),
-                        last.map_or(String::new(), |(f2, v)| format!("; at f2 = {f2:.1e}: {v}"))
-                    ),
+                    evidence: format!("{note}; {}", parts.join("; ")),
                 }
             }
         }
