@@ -43,10 +43,54 @@ fn bad_scenes_name_the_key() {
             MINI.replace("[forcing]", "[forcing]\nedge = \"sticky\""),
             "forcing.edge",
         ),
+        (
+            format!("{MINI}\n[relax]\nmethod = \"verlet\"\n"),
+            "relax.method",
+        ),
+        (format!("{MINI}\n[relax]\nmethd = \"fire\"\n"), "methd"),
     ];
     for (text, key) in cases {
         let e = Scene::parse(&text, "case").unwrap_err().to_string();
         assert!(e.contains(key), "{e} should name {key}");
+    }
+}
+
+/// `[relax] method` selects the relaxation method; absent, it is FIRE.
+#[test]
+fn relax_method_key_selects_the_method() {
+    use isojam::experiments::response::Method;
+    use isojam::minimise::DampedParams;
+    let fire = Scene::parse(MINI, "mini").unwrap();
+    assert_eq!(fire.method().unwrap(), Method::Fire);
+    let damped = Scene::parse(&format!("{MINI}\n[relax]\nmethod = \"damped\"\n"), "mini").unwrap();
+    assert_eq!(
+        damped.method().unwrap(),
+        Method::Damped(DampedParams::default())
+    );
+    assert_eq!(Method::parse("damped").unwrap().name(), "damped");
+}
+
+/// A damped-dynamics scene relaxes to the same response as FIRE (same packing, tolerance):
+/// both stop at max|F| < 1e-9 × mean contact force, so the stresses agree far below the
+/// forcing's own size.
+#[test]
+fn damped_scene_agrees_with_fire() {
+    use isojam::experiments::run::run_scene;
+    let dir = tempfile::tempdir().unwrap();
+    let fire = Scene::parse(MINI, "mini").unwrap();
+    let damped = Scene::parse(&format!("{MINI}\n[relax]\nmethod = \"damped\"\n"), "mini").unwrap();
+    let a = run_scene(&fire, false, dir.path(), &|_, _| {}).unwrap();
+    let b = run_scene(&damped, false, dir.path(), &|_, _| {}).unwrap();
+    assert_eq!(a.rows.len(), b.rows.len());
+    for (x, y) in a.rows.iter().zip(&b.rows) {
+        assert_eq!(y.response.termination, "converged");
+        let scale = x.response.s_l.abs().max(x.response.p_l.abs());
+        assert!(
+            (x.response.p_b - y.response.p_b).abs() < 1e-3 * scale,
+            "P_b fire {} damped {}",
+            x.response.p_b,
+            y.response.p_b
+        );
     }
 }
 

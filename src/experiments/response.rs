@@ -1,5 +1,5 @@
 //! One relaxation of the ring experiment: a packing, the forcing of Eq. A1 switched on at once,
-//! FIRE on forces, and the stresses of Eqs. A2–A3 decomposed as in Eq. 1.
+//! FIRE (or damped dynamics) on forces, and the stresses of Eqs. A2–A3 decomposed as in Eq. 1.
 //!
 //! Conventions of the measurement:
 //! * σ^μ from disk–disk contacts only ([`WallTerm::Exclude`]), σ^{μ,init} from the packing as
@@ -15,7 +15,10 @@
 use crate::contact::Contact;
 use crate::forcing::{EdgeRule, RingForcing};
 use crate::geometry::Vec2;
-use crate::minimise::{Criteria, Fire, FireParams, Relaxation, System, Termination, Tolerance};
+use crate::minimise::{
+    Criteria, DampedDynamics, DampedParams, Fire, FireParams, Relaxation, System, Termination,
+    Tolerance,
+};
 use crate::observables::ring_stress::{
     boundary_stress, decompose, eigenbasis, local_stress, PressureShear,
 };
@@ -26,6 +29,38 @@ use crate::units::MEAN_DIAMETER;
 use crate::{IsojamError, Result};
 use nalgebra::Matrix2;
 use serde::Serialize;
+
+/// The relaxation method of a response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "name", rename_all = "lowercase")]
+pub enum Method {
+    /// FIRE 2.0 with the spec's [`FireParams`].
+    Fire,
+    /// Damped molecular dynamics (velocity Verlet with viscous drag).
+    Damped(DampedParams),
+}
+
+impl Method {
+    /// The names accepted by [`Method::parse`].
+    pub const NAMES: &'static str = "fire or damped";
+
+    /// `fire`, or `damped` with the default [`DampedParams`].
+    pub fn parse(s: &str) -> Result<Method> {
+        match s {
+            "fire" => Ok(Method::Fire),
+            "damped" => Ok(Method::Damped(DampedParams::default())),
+            _ => Err(IsojamError::invalid("method", s, Method::NAMES)),
+        }
+    }
+
+    /// The name [`Method::parse`] reads back.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Fire => "fire",
+            Method::Damped(_) => "damped",
+        }
+    }
+}
 
 /// What to apply and how to relax.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -42,7 +77,9 @@ pub struct ResponseSpec {
     pub edge: EdgeRule,
     /// Force tolerance (relative to the mean contact force by default).
     pub ftol: Tolerance,
-    /// FIRE parameters.
+    /// Relaxation method.
+    pub method: Method,
+    /// FIRE parameters (used when `method` is [`Method::Fire`]).
     pub fire: FireParams,
     /// Iteration limit.
     pub max_iterations: usize,
@@ -51,7 +88,7 @@ pub struct ResponseSpec {
 }
 
 impl ResponseSpec {
-    /// Defaults: dynamic-then-frozen membership, relative tolerance 1e-9, FIRE dt 0.1.
+    /// Defaults: dynamic-then-frozen membership, relative tolerance 1e-9, FIRE with dt 0.1.
     pub fn new(r_in: f64, f0: f64, f2: f64) -> Self {
         ResponseSpec {
             r_in,
@@ -60,6 +97,7 @@ impl ResponseSpec {
             f2,
             edge: EdgeRule::default(),
             ftol: Tolerance::default(),
+            method: Method::Fire,
             fire: FireParams::default(),
             max_iterations: 1_000_000,
             stagnation_window: 50_000,
@@ -198,16 +236,16 @@ pub fn respond_from(
     let sigma_init = per_disk_stress(&sys.disks, &init_contacts, WallTerm::Exclude);
     sys.disks.pos = start.to_vec();
     let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?;
-    let fire = Fire::new(
-        spec.fire,
-        Criteria {
-            tolerance: spec.ftol,
-            max_iterations: spec.max_iterations,
-            stagnation_window: spec.stagnation_window,
-            ..Criteria::default()
-        },
-    )?;
-    let relaxation = fire.relax(&mut sys, &mut ring, &mut ());
+    let criteria = Criteria {
+        tolerance: spec.ftol,
+        max_iterations: spec.max_iterations,
+        stagnation_window: spec.stagnation_window,
+        ..Criteria::default()
+    };
+    let relaxation = match spec.method {
+        Method::Fire => Fire::new(spec.fire, criteria)?.relax(&mut sys, &mut ring, &mut ()),
+        Method::Damped(p) => DampedDynamics::new(p, criteria)?.relax(&mut sys, &mut ring, &mut ()),
+    };
     // a diverged or non-finite state has no meaningful stress; a stagnated or unfinished one is
     // reported as such with the last state reached
     if matches!(

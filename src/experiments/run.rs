@@ -95,6 +95,9 @@ pub struct SceneResult {
     pub rows: Vec<Row>,
     pub fits: Vec<GroupFit>,
     pub seconds: f64,
+    /// Sum of the generation seconds of the scene's packings, as recorded when each was
+    /// generated (also when it was read back from the cache).
+    pub packing_seconds: f64,
 }
 
 /// One relaxation to run.
@@ -120,6 +123,7 @@ pub fn run_scene(
     let sc = if full { scene.full() } else { scene.clone() };
     sc.validate()?;
     let edge = sc.edge()?;
+    let method = sc.method()?;
     // packings
     let mut keys = Vec::new();
     for &n in &sc.packing.n {
@@ -190,6 +194,7 @@ pub fn run_scene(
         s.r_res = sc.ring.r_res_over_r_in.map(|q| q * j.r_in);
         s.edge = edge;
         s.ftol = Tolerance::Relative(sc.relax.ftol);
+        s.method = method;
         s.fire = FireParams::with_dt(FireParams::default_dt(p.meta.law));
         s
     };
@@ -247,6 +252,7 @@ pub fn run_scene(
         rows,
         fits,
         seconds: start.elapsed().as_secs_f64(),
+        packing_seconds: packings.iter().map(|p| p.meta.seconds).sum(),
     })
 }
 

@@ -3,6 +3,7 @@
 //! forcing sweeps and the relaxation settings, with an optional `[full]` table of paper-size
 //! overrides. Unknown keys are errors that name the key.
 
+use super::response::Method;
 use crate::contact::Law;
 use crate::forcing::EdgeRule;
 use crate::geometry::WallCurvature;
@@ -87,6 +88,10 @@ pub struct RelaxTable {
     /// Relative force tolerance.
     #[serde(default = "default_ftol")]
     pub ftol: f64,
+    /// Relaxation method: `fire` (the default) or `damped` (damped dynamics with the default
+    /// time step and drag).
+    #[serde(default = "default_method")]
+    pub method: String,
     /// A relaxation counts as elastic when it converged and kept at least this fraction of the
     /// initial contacts (decided before any fit is looked at).
     #[serde(default = "default_kept")]
@@ -97,6 +102,10 @@ fn default_ftol() -> f64 {
     1e-9
 }
 
+fn default_method() -> String {
+    "fire".into()
+}
+
 fn default_kept() -> f64 {
     super::response::ELASTIC_MIN_KEPT
 }
@@ -105,6 +114,7 @@ impl Default for RelaxTable {
     fn default() -> Self {
         RelaxTable {
             ftol: default_ftol(),
+            method: default_method(),
             elastic_min_kept: default_kept(),
         }
     }
@@ -199,6 +209,12 @@ impl Scene {
         })
     }
 
+    /// The relaxation method of `relax.method`.
+    pub fn method(&self) -> Result<Method> {
+        Method::parse(&self.relax.method)
+            .map_err(|_| IsojamError::invalid("relax.method", &self.relax.method, Method::NAMES))
+    }
+
     /// Checks every key's range.
     pub fn validate(&self) -> Result<()> {
         if self.version != 1 {
@@ -275,6 +291,7 @@ impl Scene {
             }
         }
         self.edge()?;
+        self.method()?;
         if !(self.relax.ftol > 0.0 && self.relax.ftol.is_finite()) {
             return Err(IsojamError::invalid(
                 "relax.ftol",
