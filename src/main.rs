@@ -31,6 +31,8 @@ enum Command {
     Respond(cli::respond::RespondArgs),
     /// Run a scene (embedded name or TOML file): sweeps, fits, relaxations.csv, summary.json.
     Run(cli::run::RunArgs),
+    /// Error of α against CPU seconds over N, tolerance, packings and method; Pareto front.
+    SpeedAccuracy(cli::speed::SpeedArgs),
     /// List the embedded scenes.
     Scenes,
     /// The same relaxation with isojam and LAMMPS, timed in one run.
@@ -53,6 +55,7 @@ fn main() {
         Command::Moduli(args) => cli::moduli::run(args, cli.json),
         Command::Respond(args) => cli::respond::run(args, cli.json),
         Command::Run(args) => cli::run::run(args, cli.json),
+        Command::SpeedAccuracy(args) => cli::speed::run(args, cli.json),
         Command::Scenes => cli::run::list(cli.json),
         Command::Bench(args) => cli::bench::run(args, cli.json),
         Command::Decks(args) => cli::decks::run(args, cli.json),

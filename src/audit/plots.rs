@@ -650,3 +650,112 @@ pub fn hl_flow() -> Result<String, String> {
         SeriesLabelPosition::UpperLeft,
     )
 }
+
+/// "Speed against accuracy (α of Fig. 3b)": log–log error |α − α_ref| against CPU seconds,
+/// colour by N, circles for FIRE and triangles for damped dynamics, each point labelled with
+/// its tolerance and packing count; the Pareto front as a black line and the reference's own
+/// standard error as a dashed red line (errors below it are noise). The reference point
+/// (error 0) cannot sit on a log axis and is named in the legend instead; settings that differ
+/// only in tolerance give the same α and cost, so their labels overlap.
+pub fn speed_accuracy(
+    points: &[crate::experiments::speed_accuracy::Point],
+) -> Result<String, String> {
+    use crate::experiments::response::Method;
+    use crate::experiments::speed_accuracy::reference;
+    let r = reference(points).ok_or("no fitted point")?;
+    let shown: Vec<_> = points
+        .iter()
+        .filter(|p| p.error > 0.0 && p.error.is_finite() && p.seconds > 0.0)
+        .collect();
+    if shown.is_empty() {
+        return Err("no point with a non-zero error".into());
+    }
+    let noise = points[r].alpha_stderr;
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for p in &shown {
+        x0 = x0.min(p.seconds);
+        x1 = x1.max(p.seconds);
+        y0 = y0.min(p.error);
+        y1 = y1.max(p.error);
+    }
+    if noise > 0.0 {
+        y0 = y0.min(noise);
+        y1 = y1.max(noise);
+    }
+    let (x0, x1) = Scale::Log.padded(x0, x1, 0.5);
+    let (y0, y1) = Scale::Log.padded(y0, y1, 0.8);
+    let mut ns: Vec<usize> = points.iter().map(|p| p.setting.n).collect();
+    ns.sort_unstable();
+    ns.dedup();
+    let palette = [BLUE, GREEN, MAGENTA, CYAN, RGBColor(230, 120, 0)];
+    let colour = |n: usize| palette[ns.iter().position(|&m| m == n).unwrap_or(0) % palette.len()];
+    let mut front: Vec<(f64, f64)> = shown
+        .iter()
+        .filter(|p| p.pareto)
+        .map(|p| (p.seconds, p.error))
+        .collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let title = "Speed against accuracy (α of Fig. 3b)";
+    svg((760, 520), |root| {
+        let mut chart = axes(
+            root,
+            title,
+            (
+                &Axis::log("CPU seconds (relaxations + packing generation)"),
+                (x0..x1).log_scale(),
+            ),
+            (&Axis::log("|α − α_ref|"), (y0..y1).log_scale()),
+        )?;
+        for &n in &ns {
+            let c = colour(n);
+            let of_n: Vec<_> = shown.iter().filter(|p| p.setting.n == n).collect();
+            chart
+                .draw_series(of_n.iter().map(|p| {
+                    let at = (p.seconds, p.error);
+                    let label = format!("{:.0e}·{}p", p.setting.ftol, p.setting.packings);
+                    let text = Text::new(label, (6, -12), ("sans-serif", 10).into_font());
+                    let marker: DynElement<_, _> = match p.setting.method {
+                        Method::Fire => Circle::new((0, 0), 4, c.filled()).into_dyn(),
+                        Method::Damped(_) => TriangleMarker::new((0, 0), 6, c.filled()).into_dyn(),
+                    };
+                    EmptyElement::at(at) + marker + text
+                }))
+                .map_err(err)?
+                .label(format!("N = {n}"))
+                .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+        }
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new((x0, y0), 0, BLACK)))
+            .map_err(err)?
+            .label("▲ damped dynamics, ● FIRE; label: ftol·packings")
+            .legend(|(x, y)| TriangleMarker::new((x + 9, y), 5, BLACK.filled()));
+        chart
+            .draw_series(LineSeries::new(front.clone(), BLACK.stroke_width(2)))
+            .map_err(err)?
+            .label("Pareto front")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK));
+        if noise > 0.0 {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x0, noise), (x1, noise)],
+                    6,
+                    4,
+                    RED.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(format!(
+                    "reference stderr {noise:.0} (ref: {}, α = {:.0})",
+                    crate::experiments::speed_accuracy::describe(&points[r].setting),
+                    points[r].alpha
+                ))
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RED));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)
+    })
+}

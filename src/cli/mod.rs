@@ -11,4 +11,5 @@ pub mod probe;
 pub mod progress;
 pub mod respond;
 pub mod run;
+pub mod speed;
 pub mod theory;

@@ -6,5 +6,6 @@ pub mod response;
 pub mod run;
 pub mod scaling;
 pub mod scene;
+pub mod speed_accuracy;
 pub mod stability;
 pub mod stability_map;

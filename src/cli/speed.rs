@@ -1,0 +1,93 @@
+//! `isojam speed-accuracy`: the error of α against CPU seconds over settings of N, force
+//! tolerance, packings and relaxation method, with its Pareto front.
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use isojam::experiments::scene::Scene;
+use isojam::experiments::speed_accuracy::{
+    chosen_default, default_grid, describe, quick_grid, reference, run_grid, to_csv,
+};
+use std::path::PathBuf;
+
+/// Rerun the Fig. 3b α measurement over a grid of settings (N, relative force tolerance,
+/// packings, FIRE or damped dynamics); write DIR/speed_accuracy.csv and DIR/speed_accuracy.svg.
+/// Packings are cached in DIR/packings/ and shared between settings; each setting's cost
+/// counts its packings' generation seconds.
+#[derive(Debug, Args)]
+pub struct SpeedArgs {
+    /// Output folder.
+    #[arg(long, default_value = "out/speed_accuracy")]
+    pub out: PathBuf,
+    /// A small grid (N ≤ 500) of a minute or so instead of the default one.
+    #[arg(long)]
+    pub quick: bool,
+}
+
+/// Runs `isojam speed-accuracy`.
+pub fn run(a: &SpeedArgs, json: bool) -> anyhow::Result<()> {
+    let start = std::time::Instant::now();
+    let base = Scene::load("fig3b")?;
+    let grid = if a.quick {
+        quick_grid()
+    } else {
+        default_grid()
+    };
+    let bar = ProgressBar::new(grid.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "speed-accuracy [{elapsed_precise}] {bar:30} {pos}/{len} settings",
+        )
+        .expect("static template"),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(500));
+    let progress = |done: usize, _total: usize| bar.set_position(done as u64);
+    let points = run_grid(&base, &grid, &a.out, &progress);
+    bar.finish_and_clear();
+    let points = points?;
+    isojam::io::write_atomic(
+        &a.out.join("speed_accuracy.csv"),
+        to_csv(&points).as_bytes(),
+    )?;
+    let svg = isojam::audit::plots::speed_accuracy(&points).map_err(anyhow::Error::msg)?;
+    isojam::io::write_atomic(&a.out.join("speed_accuracy.svg"), svg.as_bytes())?;
+    let seconds = start.elapsed().as_secs_f64();
+    let chosen = chosen_default(&points).map(|p| describe(&p.setting));
+    let r = reference(&points).map(|i| points[i]);
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "out": a.out.display().to_string(),
+                "settings": points.len(),
+                "reference": r.map(|p| describe(&p.setting)),
+                "reference_alpha": r.map(|p| p.alpha),
+                "reference_stderr": r.map(|p| p.alpha_stderr),
+                "chosen_default": chosen,
+                "seconds": seconds,
+            })
+        );
+    } else {
+        for p in &points {
+            println!(
+                "{:48} α = {:>9.1} ± {:>7.1}  {:>8.2} s  error {:>8.1}{}",
+                describe(&p.setting),
+                p.alpha,
+                p.alpha_stderr,
+                p.seconds,
+                p.error,
+                if p.pareto { "  pareto" } else { "" }
+            );
+        }
+        if let Some(r) = r {
+            println!(
+                "reference: {} (α = {:.1} ± {:.1}); chosen default: {}; {seconds:.0} s wall -> {}",
+                describe(&r.setting),
+                r.alpha,
+                r.alpha_stderr,
+                chosen.unwrap_or_else(|| "none".into()),
+                a.out.display()
+            );
+        }
+    }
+    Ok(())
+}
