@@ -9,6 +9,7 @@ use isojam::experiments::response::{respond, ResponseSpec};
 use isojam::experiments::run::run_scene;
 use isojam::experiments::scaling::sweep;
 use isojam::experiments::scene::Scene;
+use isojam::experiments::speed_accuracy::{from_csv, REFERENCE_CSV};
 use isojam::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
 use isojam::packing::{PackingSpec, Target};
 use std::path::Path;
@@ -18,7 +19,7 @@ mod common;
 use common::MINI;
 
 /// The figures `write_report` lists, in order.
-const FIGURES: [&str; 10] = [
+const FIGURES: [&str; 11] = [
     "pressure_scaling",
     "contact_scaling",
     "fig3a",
@@ -26,6 +27,7 @@ const FIGURES: [&str; 10] = [
     "fig3c",
     "fig5",
     "stability_map",
+    "speed_accuracy",
     "fig_s14a",
     "fig_s14d",
     "hl_flow",
@@ -59,6 +61,7 @@ fn mini_data(dir: &Path) -> AuditData {
         full: false,
         edge_rules: Vec::new(),
         stability_map: mini_stability_map(),
+        speed_accuracy: from_csv(REFERENCE_CSV, "reference").unwrap(),
         force_chains: Some(chains),
     }
 }
@@ -135,13 +138,14 @@ fn empty_data_is_not_drawn() {
         full: false,
         edge_rules: Vec::new(),
         stability_map: Default::default(),
+        speed_accuracy: Vec::new(),
         force_chains: None,
     };
     let rows = audit_rows(&parse_claims(CLAIMS_TOML).unwrap(), &data);
     write_report(dir.path(), &rows, &data, 1.0).unwrap();
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
-    for name in ["fig3a", "fig3b", "fig3c", "stability_map"] {
+    for name in ["fig3a", "fig3b", "fig3c", "stability_map", "speed_accuracy"] {
         assert!(
             md.contains(&format!("- {name}: not drawn (")),
             "{name}: {md}"

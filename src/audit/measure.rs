@@ -7,6 +7,7 @@ use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::{run_scene, SceneResult};
 use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
+use crate::experiments::speed_accuracy::{self, Point as SpeedPoint};
 use crate::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
 use crate::forcing::EdgeRule;
 use crate::geometry::Vec2;
@@ -34,6 +35,9 @@ pub struct AuditData {
     pub edge_rules: EdgeRuleResponses,
     /// Where each method fails and whether the failure is seen.
     pub stability_map: StabilityMap,
+    /// Speed against accuracy of α: the committed `reference/speed_accuracy.csv`, rerun with
+    /// `full`.
+    pub speed_accuracy: Vec<SpeedPoint>,
     /// Fig. 3a: the force chains of the same packing before and after that forcing under the
     /// default edge rule (`None` when the scene has no dipolar forcing or no packing).
     pub force_chains: Option<ForceChains>,
@@ -114,6 +118,20 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         edge_rule_comparison(&scene, full, &out.join("fig3b"), &fig3b)?;
     step("stability map");
     let stability_map = stability_map(&MapSpec::default())?;
+    let speed_accuracy = if full {
+        step("speed against accuracy (grid rerun)");
+        speed_accuracy::run_grid(
+            &scene,
+            &speed_accuracy::default_grid(),
+            &out.join("speed_accuracy"),
+            &|_, _| {},
+        )?
+    } else {
+        speed_accuracy::from_csv(
+            speed_accuracy::REFERENCE_CSV,
+            "reference/speed_accuracy.csv",
+        )?
+    };
     Ok(AuditData {
         scaling,
         scaling_n: n,
@@ -121,6 +139,7 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         full,
         edge_rules,
         stability_map,
+        speed_accuracy,
         force_chains,
     })
 }

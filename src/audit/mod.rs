@@ -5,6 +5,7 @@ pub mod claims;
 pub mod measure;
 pub mod plots;
 pub mod report;
+pub mod speed;
 pub mod stability;
 
 pub use claims::{parse_claims, Claim, Measured, Verdict, CLAIMS_TOML};

@@ -175,6 +175,7 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
         md.push_str(&format!("- {f}\n"));
     }
     md.push_str(&super::stability::markdown(&d.stability_map));
+    md.push_str(&super::speed::markdown(&d.speed_accuracy));
     let figs: Vec<(&str, std::result::Result<String, String>)> = vec![
         ("pressure_scaling", plots::pressure_scaling(d)),
         ("contact_scaling", plots::contact_scaling(d)),
@@ -183,6 +184,7 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
         ("fig3c", plots::fig3c(d)),
         ("fig5", plots::fig5()),
         ("stability_map", super::stability::plot(&d.stability_map)),
+        ("speed_accuracy", plots::speed_accuracy(&d.speed_accuracy)),
         ("fig_s14a", plots::fig_s14a()),
         ("fig_s14d", plots::fig_s14d()),
         ("hl_flow", plots::hl_flow()),
@@ -241,6 +243,7 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
     }
     html.push_str("</ul>");
     html.push_str(&super::stability::html(&d.stability_map));
+    html.push_str(&super::speed::html(&d.speed_accuracy));
     html.push_str("<h2>Figures</h2>\n");
     html.push_str(&html_figs);
     html.push_str("</body></html>\n");

@@ -1,0 +1,134 @@
+//! The "Speed against accuracy" section of the report: the reference setting with its own
+//! noise, how many errors are below that noise, the Pareto front, the default chosen from it
+//! and whether the shipped scenes use it.
+
+use crate::experiments::scene::{Scene, EMBEDDED};
+use crate::experiments::speed_accuracy::{chosen_default, describe, reference, Point, Setting};
+
+/// Whether a shipped scene's default (not `[full]`) settings are `s`: all four for `fig3b`
+/// (the scene the chart measures), the tolerance and method for the others.
+fn scene_verdicts(s: &Setting) -> Vec<String> {
+    EMBEDDED
+        .iter()
+        .filter_map(|(name, text)| Scene::parse(text, name).ok())
+        .map(|sc| {
+            let same_relax =
+                sc.relax.ftol == s.ftol && sc.method().is_ok_and(|m| m.name() == s.method.name());
+            let verdict = if sc.name == "fig3b" {
+                let same =
+                    same_relax && sc.packing.n == [s.n] && sc.packing.seeds.len() == s.packings;
+                format!(
+                    "{} (N = {:?}, ftol {:e}, {} packings, {}): {}",
+                    sc.name,
+                    sc.packing.n,
+                    sc.relax.ftol,
+                    sc.packing.seeds.len(),
+                    sc.relax.method,
+                    if same {
+                        "uses them"
+                    } else {
+                        "does not use them"
+                    }
+                )
+            } else {
+                format!(
+                    "{} (ftol {:e}, {}): {}",
+                    sc.name,
+                    sc.relax.ftol,
+                    sc.relax.method,
+                    if same_relax {
+                        "same tolerance and method"
+                    } else {
+                        "different tolerance or method"
+                    }
+                )
+            };
+            verdict
+        })
+        .collect()
+}
+
+/// The section's sentences (empty data gives one sentence saying so).
+pub fn sentences(points: &[Point]) -> Vec<String> {
+    let Some(r) = reference(points).map(|i| points[i]) else {
+        return vec!["No speed-against-accuracy data.".into()];
+    };
+    let noise = r.alpha_stderr;
+    let others: Vec<&Point> = points.iter().filter(|p| **p != r).collect();
+    let below = others.iter().filter(|p| p.error <= noise).count();
+    let front: Vec<String> = {
+        let mut f: Vec<&Point> = points.iter().filter(|p| p.pareto).collect();
+        f.sort_by(|a, b| a.seconds.total_cmp(&b.seconds));
+        f.iter()
+            .map(|p| {
+                format!(
+                    "{} ({:.1} s, error {:.0})",
+                    describe(&p.setting),
+                    p.seconds,
+                    p.error
+                )
+            })
+            .collect()
+    };
+    let mut out = vec![
+        format!(
+            "{} settings of the Fig. 3b α measurement (same dipolar sweep, r_out/r_in, Δφ), from `reference/speed_accuracy.csv` (`isojam speed-accuracy`; `audit --full` reruns it). Cost = relaxation seconds + the generation seconds of the setting's packings. Reference (most accurate setting): {}, α = {:.0} ± {:.0}.",
+            points.len(),
+            describe(&r.setting),
+            r.alpha,
+            noise
+        ),
+        format!(
+            "{below} of {} other settings have |α − α_ref| below the reference's own standard error {noise:.0}: among those the chart ranks nothing, they cannot be told from the reference at this sample size.",
+            others.len()
+        ),
+        format!("Pareto front, cheapest first: {}.", front.join("; ")),
+    ];
+    // the tolerance is compared on the same packings, so its effect is free of sample noise
+    let spread = points
+        .iter()
+        .flat_map(|a| {
+            points
+                .iter()
+                .filter(move |b| {
+                    (b.setting.n, b.setting.packings, b.setting.method)
+                        == (a.setting.n, a.setting.packings, a.setting.method)
+                })
+                .map(move |b| (a.alpha - b.alpha).abs())
+        })
+        .fold(0.0, f64::max);
+    out.push(format!(
+        "The force tolerance is compared on the same packings (no sample noise): across tolerances at fixed N, packings and method α changes by at most {spread:.2}, against the reference stderr {noise:.0}."
+    ));
+    if let Some(c) = chosen_default(points) {
+        out.push(format!(
+            "Chosen default (the cheapest Pareto point as precise as the reference, stderr ≤ its stderr, and within that stderr of it): {}. Shipped scenes: {}.",
+            describe(&c.setting),
+            scene_verdicts(&c.setting).join("; ")
+        ));
+    }
+    out
+}
+
+/// The section in Markdown.
+pub fn markdown(points: &[Point]) -> String {
+    let mut s = String::from("\n## Speed against accuracy\n\n");
+    for line in sentences(points) {
+        s.push_str(&format!("{line}\n\n"));
+    }
+    s
+}
+
+/// The section in HTML.
+pub fn html(points: &[Point]) -> String {
+    let mut s = String::from("<h2>Speed against accuracy</h2>");
+    for line in sentences(points) {
+        s.push_str(&format!(
+            "<p>{}</p>",
+            line.replace('&', "&amp;")
+                .replace('<', "&lt;")
+                .replace('>', "&gt;")
+        ));
+    }
+    s
+}

@@ -1,0 +1,119 @@
+//! Speed against accuracy: the Pareto marking on synthetic points with a known front, the CSV
+//! round trip, and the chart and report section drawn from the committed
+//! `reference/speed_accuracy.csv`.
+
+use isojam::audit::plots::speed_accuracy as chart;
+use isojam::audit::speed::sentences;
+use isojam::experiments::response::Method;
+use isojam::experiments::speed_accuracy::{
+    chosen_default, from_csv, judge, pareto_front, reference, to_csv, Point, Setting, CSV_HEADER,
+    REFERENCE_CSV,
+};
+
+fn point(n: usize, ftol: f64, packings: usize, alpha: f64, stderr: f64, seconds: f64) -> Point {
+    Point {
+        setting: Setting {
+            n,
+            ftol,
+            packings,
+            method: Method::Fire,
+        },
+        alpha,
+        alpha_stderr: stderr,
+        seconds,
+        error: f64::NAN,
+        pareto: false,
+    }
+}
+
+/// Cost/error pairs whose front is known by hand: (1, 10), (2, 5), (4, 1) are optimal;
+/// (3, 6) is beaten by (2, 5), (5, 1) by (4, 1) (equal error, dearer), (2, 7) by (2, 5)
+/// (equal cost, worse); a NaN pair is never optimal and beats nothing.
+#[test]
+fn pareto_front_on_known_points() {
+    let pairs = [
+        (1.0, 10.0),
+        (2.0, 5.0),
+        (3.0, 6.0),
+        (4.0, 1.0),
+        (5.0, 1.0),
+        (2.0, 7.0),
+        (0.5, f64::NAN),
+    ];
+    assert_eq!(
+        pareto_front(&pairs),
+        vec![true, true, false, true, false, false, false]
+    );
+    // a duplicate of an optimal pair does not knock it off the front
+    assert_eq!(pareto_front(&[(1.0, 1.0), (1.0, 1.0)]), vec![true, true]);
+}
+
+/// `judge` measures errors against the largest-N, tightest-tolerance, most-packings point,
+/// which always lies on the front (error 0); the chosen default is the cheapest front point
+/// within the reference's stderr and as precise as the reference (the cheap N = 400 point is
+/// on the front and within 100 of it, but its stderr 400 is above the reference's 100).
+#[test]
+fn judge_picks_reference_and_default() {
+    let mut pts = vec![
+        point(400, 1e-6, 1, 950.0, 400.0, 2.0),
+        point(700, 1e-9, 3, 980.0, 100.0, 10.0),
+        point(1700, 1e-12, 3, 1000.0, 100.0, 100.0),
+        point(1700, 1e-9, 3, 990.0, 100.0, 90.0),
+        point(1700, 1e-12, 1, 1300.0, 300.0, 30.0),
+    ];
+    judge(&mut pts);
+    assert_eq!(reference(&pts), Some(2));
+    let errors: Vec<f64> = pts.iter().map(|p| p.error).collect();
+    assert_eq!(errors, vec![50.0, 20.0, 0.0, 10.0, 300.0]);
+    let front: Vec<bool> = pts.iter().map(|p| p.pareto).collect();
+    assert_eq!(front, vec![true, true, true, true, false]);
+    let c = chosen_default(&pts).unwrap();
+    assert_eq!(c.setting.n, 700, "cheapest front point with error ≤ 100");
+}
+
+#[test]
+fn csv_round_trips() {
+    let mut pts = vec![
+        point(400, 1e-6, 1, 512.25, 41.5, 2.125),
+        point(700, 1e-12, 6, -1688.0625, 700.0, 63.5),
+    ];
+    pts[1].setting.method = Method::parse("damped").unwrap();
+    judge(&mut pts);
+    let text = to_csv(&pts);
+    assert!(text.starts_with(&format!("{CSV_HEADER}\n")));
+    assert_eq!(from_csv(&text, "test").unwrap(), pts);
+    let e = from_csv("n,ftol\n1,2\n", "bad.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bad.csv") && e.contains("header"), "{e}");
+    let e = from_csv(
+        &format!("{CSV_HEADER}\n700,1e-9,3,verlet,1,1,1,1,true\n"),
+        "x",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("line 2") && e.contains("method"), "{e}");
+}
+
+/// The committed run parses, has its reference and front, and draws.
+#[test]
+fn chart_draws_from_committed_csv() {
+    let pts = from_csv(REFERENCE_CSV, "reference/speed_accuracy.csv").unwrap();
+    assert!(pts.len() >= 10, "{} points", pts.len());
+    let r = reference(&pts).unwrap();
+    assert_eq!(pts[r].error, 0.0);
+    assert!(pts[r].pareto);
+    let mut rejudged = pts.clone();
+    judge(&mut rejudged);
+    assert_eq!(
+        rejudged, pts,
+        "the committed errors and front are what judge computes"
+    );
+    let svg = chart(&pts).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("Speed against accuracy (α of Fig. 3b)"));
+    assert!(svg.contains("Pareto front"));
+    let text = sentences(&pts).join(" ");
+    println!("{text}");
+    assert!(text.contains("Chosen default"), "{text}");
+    assert!(text.contains("fig3b ("), "{text}");
+}
