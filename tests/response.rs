@@ -4,9 +4,10 @@
 //! errors naming the key.
 
 use isojam::contact::Law;
-use isojam::experiments::response::{measure, respond, ResponseSpec, ELASTIC_MIN_KEPT};
+use isojam::experiments::response::{
+    measure, respond, InitialState, ResponseSpec, ELASTIC_MIN_KEPT,
+};
 use isojam::observables::rotation::rotate;
-use isojam::observables::{per_disk_stress, WallTerm};
 use isojam::packing::{generate, Packing, PackingSpec, Target};
 use std::sync::OnceLock;
 
@@ -98,9 +99,6 @@ fn rotated_final_state_gives_the_same_boundary_stress() {
     let p = packing();
     let spec = ratio2(0.0, 2e-5);
     let (r, state) = respond(p, &spec).unwrap();
-    let mut sys0 = isojam::minimise::System::new(p.field(), p.disks.clone());
-    let c0 = sys0.contacts();
-    let sigma0 = per_disk_stress(&p.disks, &c0, WallTerm::Exclude);
     // turn the relaxed state and its applied forces by 0.035 rad (the example)
     let mut turned = state.system.clone();
     turned
@@ -113,13 +111,9 @@ fn rotated_final_state_gives_the_same_boundary_stress() {
         .iter()
         .map(|&(i, f)| (i, rotate(f, 0.035)))
         .collect();
-    let c1 = turned.contacts();
     let m = measure(
-        &p.disks.pos,
-        &sigma0,
-        &c0,
-        &turned,
-        &c1,
+        &InitialState::of(p),
+        &mut turned,
         &applied,
         spec.r_in,
         p.arena.r_out(),

@@ -1,8 +1,11 @@
 //! Parsers of shared command-line values, with messages naming the parameter and its range.
 
+use clap::Args;
 use isojam::contact::Law;
+use isojam::experiments::response::ResponseSpec;
 use isojam::forcing::EdgeRule;
 use isojam::geometry::WallCurvature;
+use isojam::minimise::{FireParams, Tolerance};
 use isojam::packing::Protocol;
 
 /// `--law hertz|harmonic`.
@@ -23,4 +26,38 @@ pub fn protocol(s: &str) -> Result<Protocol, String> {
 /// `--forcing dynamic|frozen|dynamic-then-frozen[:N]`.
 pub fn edge(s: &str) -> Result<EdgeRule, String> {
     EdgeRule::parse(s).map_err(|e| e.to_string())
+}
+
+/// The ring forcing of Eq. A1 and its relaxation tolerance (`respond`, `decks --r-in`).
+#[derive(Debug, Args)]
+pub struct ForcingArgs {
+    /// Isotropic forcing amplitude f0 (units of k).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub f0: f64,
+    /// Dipolar forcing amplitude f2 (units of k).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub f2: f64,
+    /// Ring-edge rule: dynamic, frozen or dynamic-then-frozen[:N] (default N = 20000).
+    #[arg(long, default_value = "dynamic-then-frozen", value_parser = edge)]
+    pub forcing: EdgeRule,
+    /// Force tolerance relative to the mean contact force.
+    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
+    pub ftol: f64,
+    /// Absolute force tolerance instead of --ftol.
+    #[arg(long, allow_hyphen_values = true)]
+    pub ftol_abs: Option<f64>,
+}
+
+impl ForcingArgs {
+    /// The response spec at ring radius `r_in`, FIRE at the law's default time step.
+    pub fn spec(&self, r_in: f64, law: Law) -> ResponseSpec {
+        let mut spec = ResponseSpec::new(r_in, self.f0, self.f2);
+        spec.edge = self.forcing;
+        spec.fire = FireParams::with_dt(FireParams::default_dt(law));
+        spec.ftol = match self.ftol_abs {
+            Some(f) => Tolerance::Absolute(f),
+            None => Tolerance::Relative(self.ftol),
+        };
+        spec
+    }
 }

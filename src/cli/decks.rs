@@ -1,13 +1,12 @@
 //! `isojam decks` and `isojam reference regenerate`.
 
+use super::args::ForcingArgs;
 use clap::{Args, Subcommand, ValueEnum};
 use isojam::decks::lammps::static_contacts;
 use isojam::decks::lammps::RingDeck;
 use isojam::decks::liggghts::{damped_relax, DampedDeck};
 use isojam::decks::response::ring_deck;
-use isojam::experiments::response::ResponseSpec;
-use isojam::forcing::EdgeRule;
-use isojam::minimise::{DampedParams, FireParams};
+use isojam::minimise::DampedParams;
 use std::path::PathBuf;
 
 /// Engines decks are written for.
@@ -35,22 +34,10 @@ pub struct DecksArgs {
     /// Ring radius r_in: write the forced relaxation deck.
     #[arg(long, allow_hyphen_values = true)]
     pub r_in: Option<f64>,
-    /// Isotropic forcing amplitude f0 (units of k).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub f0: f64,
-    /// Dipolar forcing amplitude f2 (units of k).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub f2: f64,
-    /// Ring-edge rule: dynamic, frozen or dynamic-then-frozen[:N].
-    #[arg(long, default_value = "dynamic-then-frozen", value_parser = super::args::edge)]
-    pub forcing: EdgeRule,
-    /// Force tolerance relative to the packing's mean contact force (written as an absolute
-    /// max|F| threshold).
-    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
-    pub ftol: f64,
-    /// Absolute force tolerance instead of --ftol.
-    #[arg(long, allow_hyphen_values = true)]
-    pub ftol_abs: Option<f64>,
+    /// Forcing and tolerance (with --r-in; the tolerance is written as an absolute max|F|
+    /// threshold of the packing's mean contact force).
+    #[command(flatten)]
+    pub ring: ForcingArgs,
     /// LIGGGHTS ring deck: damped-dynamics steps (dt 0.1, γ 0.2; LIGGGHTS has no force-based
     /// stop).
     #[arg(long, default_value_t = 200_000)]
@@ -75,19 +62,13 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
             Engine::Liggghts => isojam::decks::liggghts::static_forces(&p, &command)?,
         },
         Some(r_in) => {
-            let mut spec = ResponseSpec::new(r_in, a.f0, a.f2);
-            spec.edge = a.forcing;
-            spec.fire = FireParams::with_dt(FireParams::default_dt(p.meta.law));
+            let spec = a.ring.spec(r_in, p.meta.law);
             spec.validate(p.arena.r_out())?;
-            let threshold = match a.ftol_abs {
-                Some(f) if f.is_finite() && f > 0.0 => f,
-                Some(f) => anyhow::bail!("invalid --ftol-abs = {f}: allowed finite and > 0"),
-                None if a.ftol.is_finite() && a.ftol > 0.0 => a.ftol * p.mean_contact_force(),
-                None => anyhow::bail!("invalid --ftol = {}: allowed finite and > 0", a.ftol),
-            };
+            spec.ftol.validate()?;
+            let threshold = spec.ftol.threshold(p.mean_contact_force());
             command.push_str(&format!(
                 " --r-in {r_in} --f0 {} --f2 {} --forcing {} (max|F| < {threshold:e})",
-                a.f0, a.f2, a.forcing
+                spec.f0, spec.f2, spec.edge
             ));
             match a.engine {
                 Engine::Lammps => ring_deck(&p, &spec, threshold, "relax", &command),
@@ -100,9 +81,9 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
                         steps: a.steps,
                         ring: Some(RingDeck {
                             r_in,
-                            f0: a.f0,
-                            f2: a.f2,
-                            edge: a.forcing,
+                            f0: spec.f0,
+                            f2: spec.f2,
+                            edge: spec.edge,
                         }),
                     };
                     damped_relax(&p, &relax, "relax", &command)?

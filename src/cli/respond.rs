@@ -1,9 +1,8 @@
 //! `isojam respond`: one relaxation of the ring experiment (Eq. A1) and its stresses.
 
+use super::args::ForcingArgs;
 use clap::Args;
-use isojam::experiments::response::{respond, ResponseSpec};
-use isojam::forcing::EdgeRule;
-use isojam::minimise::{FireParams, Tolerance};
+use isojam::experiments::response::respond;
 use std::path::PathBuf;
 
 /// Apply the ring forcing f = (f0 + 2 f2 cos 2θ) r̂ to disks with centres in
@@ -20,21 +19,8 @@ pub struct RespondArgs {
     /// Intermediate measurement radius r_res instead of r_out (Fig. S12).
     #[arg(long, allow_hyphen_values = true)]
     pub r_res: Option<f64>,
-    /// Isotropic forcing amplitude f0 (units of k).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub f0: f64,
-    /// Dipolar forcing amplitude f2 (units of k).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub f2: f64,
-    /// Ring-edge rule: dynamic, frozen or dynamic-then-frozen[:N] (default N = 20000).
-    #[arg(long, default_value = "dynamic-then-frozen", value_parser = super::args::edge)]
-    pub forcing: EdgeRule,
-    /// Force tolerance relative to the mean contact force.
-    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
-    pub ftol: f64,
-    /// Absolute force tolerance instead of --ftol.
-    #[arg(long, allow_hyphen_values = true)]
-    pub ftol_abs: Option<f64>,
+    #[command(flatten)]
+    pub ring: ForcingArgs,
     /// Output folder for the relaxed packing and the applied forces (forces.csv).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -43,14 +29,8 @@ pub struct RespondArgs {
 /// Runs `isojam respond`.
 pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
     let packing = isojam::io::read_packing(&a.packing)?;
-    let mut spec = ResponseSpec::new(a.r_in, a.f0, a.f2);
+    let mut spec = a.ring.spec(a.r_in, packing.meta.law);
     spec.r_res = a.r_res;
-    spec.edge = a.forcing;
-    spec.fire = FireParams::with_dt(FireParams::default_dt(packing.meta.law));
-    spec.ftol = match a.ftol_abs {
-        Some(f) => Tolerance::Absolute(f),
-        None => Tolerance::Relative(a.ftol),
-    };
     let start = std::time::Instant::now();
     let (r, state) = respond(&packing, &spec)?;
     let seconds = start.elapsed().as_secs_f64();

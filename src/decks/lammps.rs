@@ -109,6 +109,34 @@ pub(crate) fn freeze_ring(group: &str) -> String {
     format!("group {group} variable inring\nvariable member atom gmask({group})\n")
 }
 
+/// The relaxation commands of a deck: `stage(total)`, or under dynamic-then-frozen:N with
+/// N < `total`, `stage(N)`, the freeze ([`freeze_ring`]) and `stage(total − N)` (the
+/// relaxation's iterations or steps split at the freeze).
+pub(crate) fn staged(
+    ring: Option<&RingDeck>,
+    total: usize,
+    stage: impl Fn(usize) -> String,
+) -> String {
+    match ring.map(|g| g.edge) {
+        Some(EdgeRule::DynamicThenFrozen(n)) if n < total => format!(
+            "{}# ring edge: freeze membership after {n} iterations\n{}{}",
+            stage(n),
+            freeze_ring("ring1"),
+            stage(total - n)
+        ),
+        _ => stage(total),
+    }
+}
+
+/// The extra final-dump column of a ring deck (` v_member`), empty without a ring.
+pub(crate) fn member_column(ring: Option<&RingDeck>) -> &'static str {
+    if ring.is_some() {
+        " v_member"
+    } else {
+        ""
+    }
+}
+
 /// The final-state dump of relaxation deck `name`.
 pub fn final_dump(name: &str) -> String {
     format!("final_{name}.dump")
@@ -216,27 +244,16 @@ fix_modify wall energy yes\n"
 pub fn fire_relax(p: &Packing, relax: &RelaxDeck, name: &str, command: &str) -> Deck {
     let ftol = relax.ftol;
     let max = relax.max_iterations;
-    let minimise = match relax.ring.map(|g| g.edge) {
-        Some(EdgeRule::DynamicThenFrozen(n)) if n < max => format!(
-            "minimize 0.0 {ftol:e} {n} {n}\n\
-# ring edge: freeze membership after {n} iterations\n\
-{freeze}\
-minimize 0.0 {ftol:e} {rest} {rest}\n",
-            rest = max - n,
-            freeze = freeze_ring("ring1"),
-        ),
-        _ => format!("minimize 0.0 {ftol:e} {max} {max}\n"),
-    };
-    let (what, member) = match &relax.ring {
-        None => (String::new(), ""),
-        Some(g) => (
-            format!(
-                ", ring r_in = {} f0 = {:e} f2 = {:e} ({})",
-                g.r_in, g.f0, g.f2, g.edge
-            ),
-            " v_member",
-        ),
-    };
+    let minimise = staged(relax.ring.as_ref(), max, |k| {
+        format!("minimize 0.0 {ftol:e} {k} {k}\n")
+    });
+    let member = member_column(relax.ring.as_ref());
+    let what = relax.ring.map_or(String::new(), |g| {
+        format!(
+            ", ring r_in = {} f0 = {:e} f2 = {:e} ({})",
+            g.r_in, g.f0, g.f2, g.edge
+        )
+    });
     let mut input = header("#", command);
     input.push_str(&format!(
         "# FIRE relaxation of a {n}-disk {law} packing (seed {seed}, wall {wall_name}){what} to max|F| < {ftol:e}\n\

@@ -11,10 +11,9 @@
 //! * LIGGGHTS's harmonic model derives its stiffness from Y and the overlap history; only the
 //!   Hertz law is mapped.
 
-use super::lammps::{external_fix, final_dump, freeze_ring, radius_types, RingDeck};
+use super::lammps::{external_fix, final_dump, member_column, radius_types, staged, RingDeck};
 use super::{header, Deck};
 use crate::contact::Law;
-use crate::forcing::EdgeRule;
 use crate::minimise::DampedParams;
 use crate::packing::Packing;
 use crate::{IsojamError, Result};
@@ -141,19 +140,8 @@ pub struct DampedDeck {
 pub fn damped_relax(p: &Packing, relax: &DampedDeck, name: &str, command: &str) -> Result<Deck> {
     relax.params.validate()?;
     let steps = relax.steps;
-    let run = match relax.ring.map(|g| g.edge) {
-        Some(EdgeRule::DynamicThenFrozen(n)) if n < steps => format!(
-            "run {n}\n# ring edge: freeze membership after {n} steps\n{}run {}\n",
-            freeze_ring("ring1"),
-            steps - n
-        ),
-        _ => format!("run {steps}\n"),
-    };
-    let member = if relax.ring.is_some() {
-        " v_member"
-    } else {
-        ""
-    };
+    let run = staged(relax.ring.as_ref(), steps, |k| format!("run {k}\n"));
+    let member = member_column(relax.ring.as_ref());
     let format = if relax.ring.is_some() {
         "%d %.17g %.17g %g"
     } else {

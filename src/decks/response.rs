@@ -6,11 +6,10 @@
 use super::lammps::{final_dump, fire_relax, RelaxDeck, RingDeck};
 use super::parse::{lammps_version, minimize_log, read_dump};
 use super::runner::run_lammps_ranks;
-use crate::experiments::response::{measure, ResponseSpec};
+use crate::experiments::response::{measure, InitialState, ResponseSpec};
 use crate::forcing::RingForcing;
 use crate::geometry::Vec2;
 use crate::minimise::System;
-use crate::observables::{per_disk_stress, WallTerm};
 use crate::packing::Packing;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -110,17 +109,11 @@ pub fn lammps_response(
         .filter(|(_, r)| r[cm] > 0.5)
         .map(|(i, _)| (i, ring.force_at(pos[i])))
         .collect();
-    let mut init = System::new(packing.field(), packing.disks.clone());
-    let init_contacts = init.contacts();
-    let sigma_init = per_disk_stress(&init.disks, &init_contacts, WallTerm::Exclude);
-    init.disks.pos = pos;
-    let final_contacts = init.contacts();
+    let mut fin = System::new(packing.field(), packing.disks.clone());
+    fin.disks.pos = pos;
     let r = measure(
-        &packing.disks.pos,
-        &sigma_init,
-        &init_contacts,
-        &init,
-        &final_contacts,
+        &InitialState::of(packing),
+        &mut fin,
         &applied,
         spec.r_in,
         spec.r_res.unwrap_or(packing.arena.r_out()),

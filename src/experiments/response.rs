@@ -232,10 +232,8 @@ pub fn respond_from(
     spec: &ResponseSpec,
 ) -> Result<(Response, ResponseState)> {
     spec.validate(packing.arena.r_out())?;
-    let field = packing.field();
-    let mut sys = System::new(field, packing.disks.clone());
-    let init_contacts = sys.contacts();
-    let sigma_init = per_disk_stress(&sys.disks, &init_contacts, WallTerm::Exclude);
+    let init = InitialState::of(packing);
+    let mut sys = System::new(packing.field(), packing.disks.clone());
     sys.disks.pos = start.to_vec();
     let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?;
     let criteria = Criteria {
@@ -257,13 +255,9 @@ pub fn respond_from(
         relaxation.into_result()?;
     }
     let applied = ring.applied(&sys.disks.pos);
-    let final_contacts = sys.contacts();
     let m = measure(
-        &packing.disks.pos,
-        &sigma_init,
-        &init_contacts,
-        &sys,
-        &final_contacts,
+        &init,
+        &mut sys,
         &applied,
         spec.r_in,
         spec.r_res.unwrap_or(packing.arena.r_out()),
@@ -409,20 +403,41 @@ pub fn excess_kurtosis(v: &[f64]) -> f64 {
     }
 }
 
-/// Measures Eqs. A2, A3 and Eq. 1 for the final state `fin` (with its contacts and the forces
-/// `applied` at its positions) against the initial positions, stresses and contacts, in the
-/// frame of the final state turned back by the best-fit rotation.
-#[allow(clippy::too_many_arguments)]
+/// The unforced state a response is measured against: positions, contacts and the per-disk
+/// stresses σ^{μ,init} of Eq. A3 (disk–disk contacts only).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InitialState {
+    pub pos: Vec<Vec2>,
+    pub contacts: Vec<Contact>,
+    pub sigma: Vec<Matrix2<f64>>,
+}
+
+impl InitialState {
+    /// The packing as given.
+    pub fn of(packing: &Packing) -> Self {
+        let mut sys = System::new(packing.field(), packing.disks.clone());
+        let contacts = sys.contacts();
+        let sigma = per_disk_stress(&sys.disks, &contacts, WallTerm::Exclude);
+        InitialState {
+            pos: packing.disks.pos.clone(),
+            contacts,
+            sigma,
+        }
+    }
+}
+
+/// Measures Eqs. A2, A3 and Eq. 1 for the final state `fin` (the forces `applied` at its
+/// positions) against `init`, in the frame of the final state turned back by the best-fit
+/// rotation.
 pub fn measure(
-    init_pos: &[Vec2],
-    sigma_init: &[Matrix2<f64>],
-    init_contacts: &[Contact],
-    fin: &System,
-    final_contacts: &[Contact],
+    init: &InitialState,
+    fin: &mut System,
     applied: &[(usize, Vec2)],
     r_in: f64,
     r_shell: f64,
 ) -> Measurement {
+    let (init_pos, sigma_init, init_contacts) = (&init.pos, &init.sigma, &init.contacts);
+    let final_contacts = &fin.contacts();
     let sigma = per_disk_stress(&fin.disks, final_contacts, WallTerm::Exclude);
     let theta = best_fit_angle(init_pos, &fin.disks.pos);
     let back = |x: Vec2| rotate(x, -theta);

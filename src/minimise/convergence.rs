@@ -34,7 +34,8 @@ impl Tolerance {
         }
     }
 
-    fn validate(self) -> Result<()> {
+    /// Checks that the value is finite and > 0 (error names `ftol`).
+    pub fn validate(self) -> Result<()> {
         let v = match self {
             Tolerance::Relative(v) | Tolerance::Absolute(v) => v,
         };

@@ -214,19 +214,22 @@ impl Packing {
 
     /// Every contact of the packing as stored (disk–disk from an exact pair list, then wall).
     pub fn contacts(&self) -> Vec<crate::contact::Contact> {
+        self.field().contacts(&self.disks, &self.exact_candidates())
+    }
+
+    /// Every touching pair and wall contact, from a skin-free neighbour list.
+    fn exact_candidates(&self) -> crate::geometry::Candidates {
         let mut nl = crate::geometry::VerletList::new(0.0);
         nl.build(&self.disks, self.arena.radius);
-        self.field().contacts(&self.disks, &nl.candidates)
+        nl.candidates
     }
 
     /// Mean disk–disk contact force (wall contacts when there are none): the scale a relative
     /// force tolerance multiplies ([`crate::minimise::Tolerance::Relative`]).
     pub fn mean_contact_force(&self) -> f64 {
-        let mut nl = crate::geometry::VerletList::new(0.0);
-        nl.build(&self.disks, self.arena.radius);
         let mut forces = vec![crate::geometry::Vec2::zeros(); self.disks.len()];
         self.field()
-            .compute(&self.disks, &nl.candidates, &mut forces)
+            .compute(&self.disks, &self.exact_candidates(), &mut forces)
             .mean_contact_force()
     }
 }
