@@ -102,7 +102,7 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
     ));
     if let Some(c) = chosen_default(points) {
         out.push(format!(
-            "Chosen default (the cheapest Pareto point as precise as the reference, stderr ≤ its stderr, and within that stderr of it): {}. Shipped scenes: {}.",
+            "Chosen default (the cheapest Pareto point as precise as the reference, stderr ≤ its stderr, and within that stderr of it; the stderr condition was added after the committed run, whose first rule picked a 1-packing N = 400 point that matched the reference by chance): {}. Shipped scenes: {}.",
             describe(&c.setting),
             scene_verdicts(&c.setting).join("; ")
         ));
