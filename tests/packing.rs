@@ -165,3 +165,30 @@ fn pressure_target_is_met() {
     let p = generate(&s, &mut ()).unwrap();
     assert!((p.meta.pressure / 1e-4 - 1.0).abs() < 1e-3, "{:?}", p.meta);
 }
+
+/// The two-probe check of a compressed packing's jamming point (`brackets`) agrees with the
+/// bisection: it holds for a bracket around the bisected φ_J, fails for brackets wholly above
+/// or below it, and rejects an empty bracket by name.
+#[test]
+fn bracket_test_agrees_with_bisection() {
+    use isojam::packing::{brackets, jammed_state};
+    let s = spec(120, Law::Hertz, 0.03, 5);
+    let state = jammed_state(&s, &mut ()).unwrap();
+    let jp = state.jamming;
+    let sys = state.system;
+    // bracket width of the bisection; a margin of 10 widths keeps both probes clear of φ_J
+    let w = (jp.phi_jammed - jp.phi_unjammed).max(s.search.resolution);
+    let check = |lo: f64, hi: f64| {
+        brackets(&sys, lo, hi, s.fire, &s.search, &mut ())
+            .unwrap()
+            .holds
+    };
+    assert!(check(jp.phi_unjammed - 10.0 * w, jp.phi_jammed + 10.0 * w));
+    assert!(!check(jp.phi_jammed + 10.0 * w, jp.phi_jammed + 20.0 * w));
+    assert!(!check(
+        jp.phi_unjammed - 20.0 * w,
+        jp.phi_unjammed - 10.0 * w
+    ));
+    let err = brackets(&sys, 0.84, 0.83, s.fire, &s.search, &mut ()).unwrap_err();
+    assert!(err.to_string().contains("lo"), "{err}");
+}

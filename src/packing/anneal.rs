@@ -5,6 +5,10 @@
 //! One cycle: compress to `φ_J + overcompression·Δφ`, relax; hold at temperature
 //! `T = temperature_fraction × (mean energy per contact)` with Langevin dynamics, cool linearly
 //! to zero, relax with FIRE; search φ_J of the annealed state by decompression bisection.
+//! φ_J before a cycle only sets how far that cycle over-compresses, so every search but the
+//! last is coarse ([`AnnealParams::coarse`]): the bisection's slowest probes are those next
+//! to φ_J (at N = 1700 a probe within 1e-4 of φ_J took up to 2.7e5 FIRE iterations, against
+//! ~1e4 for one 1e-3 away).
 
 use super::jamming::{
     find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint, JammingSearch,
@@ -51,6 +55,15 @@ impl Default for AnnealParams {
 }
 
 impl AnnealParams {
+    /// The search used before the last cycle: bracket width `overcompression·Δφ/20`, which
+    /// sets the over-compression to within 5 % (never finer than `search`).
+    pub fn coarse(&self, search: &JammingSearch, dphi: f64) -> JammingSearch {
+        JammingSearch {
+            resolution: (self.overcompression * dphi / 20.0).max(search.resolution),
+            ..*search
+        }
+    }
+
     /// Checks ranges.
     pub fn validate(&self) -> Result<()> {
         if self.cycles == 0 {
@@ -104,7 +117,7 @@ pub fn anneal(
         hold_steps: params.hold_steps,
         cool_steps: params.cool_steps,
     })?;
-    for _ in 0..params.cycles {
+    for cycle in 0..params.cycles {
         set_packing_fraction(sys, jp.phi_j + params.overcompression * dphi)?;
         relax.relax(sys, &mut NoExternal, observer).into_result()?;
         let e = sys.evaluate(&mut NoExternal);
@@ -117,10 +130,15 @@ pub fn anneal(
             rng,
         );
         relax.relax(sys, &mut NoExternal, observer).into_result()?;
+        let last = cycle + 1 == params.cycles;
         let restart = JammingSearch {
             phi_start: packing_fraction(sys),
             step: params.overcompression * dphi / 2.0,
-            ..*search
+            ..if last {
+                *search
+            } else {
+                params.coarse(search, dphi)
+            }
         };
         let found = find_jamming_point(sys, fire, &restart, observer)?;
         jp = JammingPoint {

@@ -5,7 +5,8 @@ use super::anneal::{anneal, AnnealParams};
 use super::dphi;
 use super::initial::random_state;
 use super::jamming::{
-    find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint, JammingSearch,
+    brackets, find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint,
+    JammingSearch,
 };
 use crate::contact::{ForceField, Law};
 use crate::geometry::{Arena, Disks, WallCurvature};
@@ -156,7 +157,7 @@ pub struct PackingMeta {
     pub r_out: f64,
     pub phi: f64,
     pub phi_j: f64,
-    /// Re-searches of φ_J on the compressed configuration.
+    /// Checks of φ_J on the compressed configuration (bracket tests, see [`compress`]).
     pub phi_j_checks: usize,
     /// How far those moved φ_J from the first search's value.
     pub phi_j_shift: f64,
@@ -258,7 +259,11 @@ pub fn jammed_state(spec: &PackingSpec, observer: &mut dyn Observer) -> Result<J
         },
         disks,
     );
-    let mut jamming = find_jamming_point(&mut system, spec.fire, &spec.search, observer)?;
+    let first_search = match spec.protocol {
+        Protocol::Quench => spec.search,
+        Protocol::Anneal => spec.anneal.coarse(&spec.search, anneal_dphi(spec.target)),
+    };
+    let mut jamming = find_jamming_point(&mut system, spec.fire, &first_search, observer)?;
     if spec.protocol == Protocol::Anneal {
         jamming = anneal(
             &mut system,
@@ -380,21 +385,34 @@ pub fn compress(
     let relaxation = match target {
         Target::Dphi(d) => {
             let mut r = relax_at(&fire, &mut sys, jp.phi_j + d, observer, &mut iterations)?;
-            // Compression can rearrange a marginal packing and move its jamming point; re-find
-            // the jamming point of the compressed configuration until it stays within 2 % of
-            // Δφ (or two bracket widths).
+            // Compression can rearrange a marginal packing and move its jamming point. Check
+            // that the compressed configuration still jams within ±band of φ_J (two probes
+            // away from φ_J, see `brackets`); when it does not, search its own jamming point
+            // again and recompress, at most `final_checks` times.
             while checks < spec.search.final_checks {
                 checks += 1;
+                let band = check_band(spec, d);
+                let test = brackets(
+                    &sys,
+                    jp.phi_j - band,
+                    jp.phi_j + band,
+                    spec.fire,
+                    &spec.search,
+                    observer,
+                )?;
+                iterations += test.iterations;
+                jp.probes += test.probes;
+                if test.holds {
+                    break;
+                }
                 let own = own_jamming_point(&sys, spec, jp.phi_j, d, observer)?;
                 iterations += own.iterations;
-                jp.probes += own.probes;
-                let shift = own.phi_j - jp.phi_j;
                 jp = JammingPoint {
-                    probes: jp.probes,
+                    probes: jp.probes + own.probes,
                     iterations: jp.iterations,
                     ..own
                 };
-                if shift.abs() <= check_band(spec, d) || checks == spec.search.final_checks {
+                if checks == spec.search.final_checks {
                     break;
                 }
                 r = relax_at(&fire, &mut sys, jp.phi_j + d, observer, &mut iterations)?;

@@ -116,6 +116,63 @@ pub fn set_packing_fraction(sys: &mut System, phi: f64) -> Result<()> {
     Ok(())
 }
 
+/// The verdict of one probe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Probe {
+    /// Converged with an energy per disk at or above the floor.
+    Jammed,
+    /// Fell below the energy floor.
+    Unjammed,
+    /// Neither balanced its forces nor unjammed within its budget.
+    Marginal,
+}
+
+/// FIRE with the probe criteria of `search`.
+fn probe_fire(fire: FireParams, search: &JammingSearch) -> Result<Fire> {
+    search.validate()?;
+    Fire::new(
+        fire,
+        Criteria {
+            tolerance: Tolerance::Relative(search.probe_tolerance),
+            max_iterations: search.max_iterations,
+            energy_floor: Some(search.energy_floor),
+            stagnation_window: search.stagnation_window,
+            ..Criteria::default()
+        },
+    )
+}
+
+/// Sets φ, relaxes and classifies the state; returns the verdict and the iterations.
+fn probe(
+    sys: &mut System,
+    phi: f64,
+    fire: &Fire,
+    search: &JammingSearch,
+    observer: &mut dyn Observer,
+) -> Result<(Probe, usize)> {
+    set_packing_fraction(sys, phi)?;
+    let r = fire.relax(sys, &mut NoExternal, observer);
+    let verdict = match r.termination {
+        Termination::Converged if r.energy / sys.disks.len() as f64 >= search.energy_floor => {
+            Probe::Jammed
+        }
+        Termination::Converged | Termination::EnergyFloor => Probe::Unjammed,
+        // A probe that neither balances its forces nor unjams within its budget is marginal:
+        // not a mechanically stable jammed state, so it counts as unjammed (seen at
+        // N = 6700 a few 1e-6 above φ_J: max|F| stuck at 2.6e-11 for 4e5 iterations).
+        Termination::Stagnated | Termination::MaxIterations => Probe::Marginal,
+        other => {
+            return r.into_result().and_then(|_| {
+                Err(IsojamError::NotConverged {
+                    what: "jamming-point probe".into(),
+                    detail: format!("ended with {other:?}"),
+                })
+            })
+        }
+    };
+    Ok((verdict, r.iterations))
+}
+
 /// Finds φ_J of the state in `sys`, which is left in the lowest jammed configuration, at
 /// `phi_jammed`.
 pub fn find_jamming_point(
@@ -124,49 +181,25 @@ pub fn find_jamming_point(
     search: &JammingSearch,
     observer: &mut dyn Observer,
 ) -> Result<JammingPoint> {
-    search.validate()?;
-    let criteria = Criteria {
-        tolerance: Tolerance::Relative(search.probe_tolerance),
-        max_iterations: search.max_iterations,
-        energy_floor: Some(search.energy_floor),
-        stagnation_window: search.stagnation_window,
-        ..Criteria::default()
-    };
-    let fire = Fire::new(fire, criteria)?;
+    let fire = probe_fire(fire, search)?;
     let (mut lo, mut hi): (Option<f64>, Option<f64>) = (None, None);
     let mut phi = search.phi_start;
     let (mut probes, mut iterations, mut marginal) = (0, 0, 0);
     // lowest jammed configuration so far, with its arena radius
     let mut jammed: Option<(Vec<crate::geometry::Vec2>, f64)> = None;
     loop {
-        set_packing_fraction(sys, phi)?;
-        let r = fire.relax(sys, &mut NoExternal, observer);
+        let (verdict, its) = probe(sys, phi, &fire, search, observer)?;
         probes += 1;
-        iterations += r.iterations;
-        match r.termination {
-            Termination::Converged if r.energy / sys.disks.len() as f64 >= search.energy_floor => {
-                hi = Some(phi);
-                jammed = Some((sys.disks.pos.clone(), sys.field.arena.radius));
-            }
-            // A probe that neither balances its forces nor unjams within its budget is marginal:
-            // not a mechanically stable jammed state, so it counts as unjammed (seen at
-            // N = 6700 a few 1e-6 above φ_J: max|F| stuck at 2.6e-11 for 4e5 iterations).
-            Termination::Converged
-            | Termination::EnergyFloor
-            | Termination::Stagnated
-            | Termination::MaxIterations => {
-                marginal += usize::from(matches!(
-                    r.termination,
-                    Termination::Stagnated | Termination::MaxIterations
-                ));
-                lo = Some(phi);
-                if let Some((pos, radius)) = &jammed {
-                    sys.disks.pos.clone_from(pos);
-                    sys.field.arena.radius = *radius;
-                }
-            }
-            _ => {
-                r.into_result()?;
+        iterations += its;
+        if verdict == Probe::Jammed {
+            hi = Some(phi);
+            jammed = Some((sys.disks.pos.clone(), sys.field.arena.radius));
+        } else {
+            marginal += usize::from(verdict == Probe::Marginal);
+            lo = Some(phi);
+            if let Some((pos, radius)) = &jammed {
+                sys.disks.pos.clone_from(pos);
+                sys.field.arena.radius = *radius;
             }
         }
         phi = match (lo, hi) {
@@ -196,4 +229,48 @@ pub fn find_jamming_point(
             });
         }
     }
+}
+
+/// The outcome of [`brackets`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BracketTest {
+    /// Whether φ_J of the configuration lies in `(lo, hi]`.
+    pub holds: bool,
+    /// Probes run (1 or 2).
+    pub probes: usize,
+    /// FIRE iterations over them.
+    pub iterations: usize,
+}
+
+/// Whether the jamming point of the configuration in `sys` (left unchanged) lies in
+/// `(lo, hi]`: jammed once rescaled to `hi` and unjammed once rescaled to `lo`, each probe
+/// starting from `sys`. Two probes at a distance from φ_J instead of a bisection down to the
+/// slowest probes next to it.
+pub fn brackets(
+    sys: &System,
+    lo: f64,
+    hi: f64,
+    fire: FireParams,
+    search: &JammingSearch,
+    observer: &mut dyn Observer,
+) -> Result<BracketTest> {
+    if !(lo < hi) {
+        return Err(IsojamError::invalid("lo", lo, format!("< hi = {hi}")));
+    }
+    let fire = probe_fire(fire, search)?;
+    let mut test = BracketTest {
+        holds: false,
+        probes: 0,
+        iterations: 0,
+    };
+    for (phi, wanted) in [(lo, false), (hi, true)] {
+        let (verdict, its) = probe(&mut sys.clone(), phi, &fire, search, observer)?;
+        test.probes += 1;
+        test.iterations += its;
+        if (verdict == Probe::Jammed) != wanted {
+            return Ok(test);
+        }
+    }
+    test.holds = true;
+    Ok(test)
 }

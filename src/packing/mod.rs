@@ -13,6 +13,7 @@ pub use generate::{
     PackingSpec, Protocol, Target,
 };
 pub use jamming::{
-    find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint, JammingSearch,
+    brackets, find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint,
+    JammingSearch,
 };
 pub use rattlers::rattlers;
