@@ -254,7 +254,7 @@ pub fn brackets(
     search: &JammingSearch,
     observer: &mut dyn Observer,
 ) -> Result<BracketTest> {
-    if !(lo < hi) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return Err(IsojamError::invalid("lo", lo, format!("< hi = {hi}")));
     }
     let fire = probe_fire(fire, search)?;
