@@ -1,31 +1,27 @@
-//! Fitted α against the theory curve (Eq. 4) on a small scene: the table (scene, Δφ,
-//! r_out/r_in, α_fit ± error, α_theory with O'Hern's prefactors, α_theory with this engine's
-//! measured constants) is snapshotted at two significant digits so every change is reviewed,
-//! and one assertion catches gross errors. Tolerance: the theory is a continuum, weakly
-//! nonlinear prediction, and a 700-disk packing at ratio 2 has a ring of ~40 disks, so α_fit
-//! is only expected within an order of magnitude; a sign error or a missing (r_out/r_in)²
-//! (a factor 16 in α at ratio 2) fails it. A disagreement is a finding for the audit.
+//! Fitted α against the theory curve (Eq. 4) on the small embedded S7–S9 scene (three
+//! annealed 1000-disk packings, r_out/r_in = 2, Δφ = 0.03, dipolar, isotropic and combined
+//! sweeps of both signs): the table (scene, Δφ, r_out/r_in, α_fit ± error, α_theory with
+//! O'Hern's prefactors, α_theory with this engine's measured constants) is snapshotted at two
+//! significant digits so every change is reviewed, and the assertions catch gross errors.
+//!
+//! Tolerances:
+//! * α > 0 and β > 0 (the paper's dilatancy, Figs. S7–S8) each by at least two standard errors
+//!   of its fit over the elastic relaxations (the standard error comes from the scatter
+//!   between packings and amplitudes; two of them is a 2.3 % one-sided chance of a false
+//!   failure for a Gaussian estimate, and the seeds are fixed, so the verdict is reproducible).
+//! * |α_fit| < 10 α_theory: the theory is a continuum, weakly nonlinear prediction and the
+//!   ring holds ~50 disks, so agreement is only expected within an order of magnitude; a sign
+//!   error or a missing (r_out/r_in)² (a factor 16 in α at ratio 2) fails it. A disagreement
+//!   is a finding for the audit, not a reason to widen the band.
+//!
+//! History: the 700-disk scene this test used before could not resolve α (580 ± 440, then
+//! 1900 ± 1400, then −160 ± 550 as the integrator, the packing protocol and the elastic rule
+//! changed), so it could not carry the α > 0 assertion; this scene does.
 
 use isojam::experiments::moduli::{measure_moduli, ModuliSpec};
 use isojam::experiments::run::run_scene;
 use isojam::experiments::scene::Scene;
 use isojam::theory::continuum::alpha_from_moduli;
-
-const SCENE: &str = r#"
-version = 1
-name = "alpha-small"
-paper = "Fig. 4 (small)"
-description = "ratio 2, Δφ = 0.03, two annealed 700-disk packings"
-[packing]
-n = [700]
-dphi = [0.03]
-protocol = "anneal"
-seeds = [1, 2]
-[ring]
-ratio = [2.0]
-[forcing]
-dipolar = [1e-5, 2e-5, 4e-5]
-"#;
 
 fn sig2(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
@@ -39,10 +35,11 @@ fn sig2(x: f64) -> String {
 #[test]
 fn fitted_alpha_against_theory() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = Scene::parse(SCENE, "alpha-small").unwrap();
+    let scene = Scene::load("s7-s9").unwrap();
     let r = run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
     let f = &r.fits[0];
     let fit = f.alpha.expect("α fitted");
+    let beta = f.beta.expect("β fitted");
     let theory = f.alpha_theory.expect("α theory");
     // this engine's constants, averaged over the scene's packings
     let mut own = Vec::new();
@@ -70,6 +67,18 @@ fn fitted_alpha_against_theory() {
     println!("{table}");
     insta::assert_snapshot!("alpha_vs_theory", table);
     assert!(theory > 0.0);
+    assert!(
+        fit.value > 2.0 * fit.stderr,
+        "α = {} ± {} is not positive by two standard errors",
+        fit.value,
+        fit.stderr
+    );
+    assert!(
+        beta.value > 2.0 * beta.stderr,
+        "β = {} ± {} is not positive by two standard errors",
+        beta.value,
+        beta.stderr
+    );
     assert!(
         fit.value.abs() < 10.0 * theory,
         "α_fit = {} ± {} against α_theory = {theory}",

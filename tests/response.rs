@@ -193,3 +193,31 @@ fn p_b_is_even_in_f2_on_average_over_packings() {
     assert!(mean.abs() < 3.0 * se, "mean odd part {mean} ± {se}");
     assert!(sd > 0.0);
 }
+
+/// Regression (seed 3 of the Fig. 3b scene, f2 = −5e-5: 97.8 % of contacts kept, a disk moved
+/// 0.24 D and P_b jumped 40-fold): a rearrangement that keeps more than `ELASTIC_MIN_KEPT` of
+/// the contacts is still not elastic, because it does not return once the forcing is removed.
+/// Tiny forcing returns to within the relaxation's tolerance; the first amplitude that does
+/// not return is flagged although the contact rule alone would pass it.
+#[test]
+fn rearrangement_keeping_most_contacts_is_not_elastic() {
+    use isojam::experiments::response::ELASTIC_MAX_RESIDUAL;
+    let p = packing();
+    let (tiny, _) = respond(p, &ratio2(0.0, 1e-6)).unwrap();
+    let back = tiny.residual_displacement.expect("unloaded by default");
+    assert!(back < 1e-5, "f2 = 1e-6 left a residual of {back} D");
+    assert!(tiny.is_elastic(ELASTIC_MIN_KEPT));
+    let first_irreversible = [1e-5, 2e-5, 5e-5, 1e-4, 2e-4]
+        .into_iter()
+        .map(|f2| (f2, respond(p, &ratio2(0.0, f2)).unwrap().0))
+        .find(|(_, r)| r.residual_displacement.unwrap() > ELASTIC_MAX_RESIDUAL);
+    let (f2, r) = first_irreversible.expect("some amplitude up to 2e-4 rearranges the packing");
+    println!(
+        "first irreversible f2 = {f2:e}: kept {:.4}, residual {:.3e} D, termination {}",
+        r.kept_fraction,
+        r.residual_displacement.unwrap(),
+        r.termination
+    );
+    assert!(r.kept_fraction >= ELASTIC_MIN_KEPT, "{r:?}");
+    assert!(!r.is_elastic(ELASTIC_MIN_KEPT));
+}

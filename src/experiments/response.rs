@@ -11,13 +11,17 @@
 //! * If FIRE stagnates (typically a disk chattering across the ring's edge under dynamic
 //!   membership), the final state is the last one reached; the response says so
 //!   (`termination`, `chattering`) rather than looping to the iteration limit.
+//! * Plasticity is told by reversibility ([`ResponseSpec::unload`]): the forcing is removed,
+//!   the final state relaxed again by the same method, and the largest distance of an initial
+//!   non-rattler from its initial position (rotation removed) is the response's
+//!   `residual_displacement`. An elastic response returns; a plastic rearrangement does not.
 
 use crate::contact::Contact;
 use crate::forcing::{EdgeRule, RingForcing};
 use crate::geometry::Vec2;
 use crate::minimise::{
-    Criteria, DampedDynamics, DampedParams, Fire, FireParams, Relaxation, System, Termination,
-    Tolerance,
+    Criteria, DampedDynamics, DampedParams, ExternalForce, Fire, FireParams, NoExternal,
+    Relaxation, System, Termination, Tolerance,
 };
 use crate::observables::ring_stress::{
     boundary_stress, decompose, eigenbasis, local_stress, PressureShear,
@@ -85,6 +89,9 @@ pub struct ResponseSpec {
     pub max_iterations: usize,
     /// Stagnation window (chattering detection).
     pub stagnation_window: usize,
+    /// Relax once more without the forcing and measure how far the packing stays from its
+    /// initial state (the reversibility test of the elastic rule).
+    pub unload: bool,
 }
 
 impl ResponseSpec {
@@ -101,6 +108,7 @@ impl ResponseSpec {
             fire: FireParams::default(),
             max_iterations: 1_000_000,
             stagnation_window: 50_000,
+            unload: true,
         }
     }
 
@@ -187,6 +195,9 @@ pub struct Response {
     pub displacement_kurtosis: f64,
     /// Tail shape of the same components (Kolmogorov–Smirnov against Gaussian and Laplace).
     pub displacement_tails: Option<TailShape>,
+    /// After unloading ([`ResponseSpec::unload`]): the largest distance of an initial
+    /// non-rattler from its initial position, rotation removed (`None` when not unloaded).
+    pub residual_displacement: Option<f64>,
     /// Disks that flipped membership at least twice, most flips first (at most 20).
     pub chattering: Vec<ChatteringDisk>,
     /// Edge rule used.
@@ -199,11 +210,28 @@ pub struct Response {
 /// once (24 % at f2 = 3e-4 there), so 5 % separates the two.
 pub const ELASTIC_MIN_KEPT: f64 = 0.95;
 
+/// Largest residual displacement (units of D) of an elastic response after unloading
+/// (relative tolerance 1e-9). Measured gaps between returning and non-returning responses:
+/// * the three annealed 1700-disk Fig. 3b packings (ratio 8, f2 = ±1e-5…±1e-4): returned to
+///   within 5e-8–4e-6 D; the two rearrangements stayed 0.235 D away although they kept
+///   97.8 % of their contacts (the contact rule alone let them through);
+/// * the three 1000-disk S7–S9 packings (ratio 2, 54 relaxations): 31 returned to within
+///   8e-9–2.2e-5 D, 20 stayed 0.015–0.30 D away.
+///
+/// 1e-3 D lies well over an order of magnitude from both sides.
+pub const ELASTIC_MAX_RESIDUAL: f64 = 1e-3;
+
 impl Response {
-    /// The elastic rule fixed before any fit: the relaxation converged and kept at least
-    /// `min_kept` of the initial contacts (a lower fraction is a plastic rearrangement).
+    /// The elastic rule fixed before any fit: the relaxation converged, kept at least
+    /// `min_kept` of the initial contacts, and (when unloaded) returned to within
+    /// [`ELASTIC_MAX_RESIDUAL`] of its initial state. A lower kept fraction or a residual
+    /// displacement is a plastic rearrangement.
     pub fn is_elastic(&self, min_kept: f64) -> bool {
-        self.termination == Termination::Converged.name() && self.kept_fraction >= min_kept
+        self.termination == Termination::Converged.name()
+            && self.kept_fraction >= min_kept
+            && self
+                .residual_displacement
+                .is_none_or(|d| d <= ELASTIC_MAX_RESIDUAL)
     }
 }
 
@@ -242,10 +270,13 @@ pub fn respond_from(
         stagnation_window: spec.stagnation_window,
         ..Criteria::default()
     };
-    let relaxation = match spec.method {
-        Method::Fire => Fire::new(spec.fire, criteria)?.relax(&mut sys, &mut ring, &mut ()),
-        Method::Damped(p) => DampedDynamics::new(p, criteria)?.relax(&mut sys, &mut ring, &mut ()),
+    let relax = |sys: &mut System, external: &mut dyn ExternalForce| -> Result<Relaxation> {
+        Ok(match spec.method {
+            Method::Fire => Fire::new(spec.fire, criteria)?.relax(sys, external, &mut ()),
+            Method::Damped(p) => DampedDynamics::new(p, criteria)?.relax(sys, external, &mut ()),
+        })
     };
+    let relaxation = relax(&mut sys, &mut ring)?;
     // a diverged or non-finite state has no meaningful stress; a stagnated or unfinished one is
     // reported as such with the last state reached
     if matches!(
@@ -276,6 +307,13 @@ pub fn respond_from(
         .collect();
     chattering.sort_by(|a, b| b.flips.cmp(&a.flips).then(a.id.cmp(&b.id)));
     chattering.truncate(20);
+    let residual_displacement = if spec.unload {
+        let mut unloaded = sys.clone();
+        relax(&mut unloaded, &mut NoExternal)?.into_result()?;
+        Some(residual_displacement(&init, &unloaded.disks.pos))
+    } else {
+        None
+    };
     let response = Response {
         p_l: m.local.p,
         s_l: m.local.s,
@@ -296,6 +334,7 @@ pub fn respond_from(
         max_displacement: m.displacement.iter().map(|d| d.norm()).fold(0.0, f64::max),
         displacement_kurtosis: m.displacement_kurtosis,
         displacement_tails: m.displacement_tails,
+        residual_displacement,
         chattering,
         edge: spec.edge,
     };
@@ -424,6 +463,19 @@ impl InitialState {
             sigma,
         }
     }
+}
+
+/// The largest distance of an initial non-rattler at `pos` from its initial position, after
+/// the best-fit rotation is removed (rattlers move freely and carry no stress).
+pub fn residual_displacement(init: &InitialState, pos: &[Vec2]) -> f64 {
+    let theta = best_fit_angle(&init.pos, pos);
+    let is_rattler = rattlers(init.pos.len(), &init.contacts);
+    pos.iter()
+        .zip(&init.pos)
+        .zip(is_rattler)
+        .filter(|(_, rattler)| !rattler)
+        .map(|((&a, b), _)| (rotate(a, -theta) - b).norm())
+        .fold(0.0, f64::max)
 }
 
 /// Measures Eqs. A2, A3 and Eq. 1 for the final state `fin` (the forces `applied` at its

@@ -45,7 +45,8 @@ pub struct Row {
     pub r_in: f64,
     pub ratio: f64,
     pub kind: Kind,
-    /// Converged and kept at least `relax.elastic_min_kept` of the contacts.
+    /// Converged, kept at least `relax.elastic_min_kept` of the contacts and (with
+    /// `relax.unload`) returned to its initial state ([`Response::is_elastic`]).
     pub elastic: bool,
     /// What the relaxation measured.
     pub response: Response,
@@ -195,6 +196,7 @@ pub fn run_scene(
         s.edge = edge;
         s.ftol = Tolerance::Relative(sc.relax.ftol);
         s.method = method;
+        s.unload = sc.relax.unload;
         s.fire = FireParams::with_dt(FireParams::default_dt(p.meta.law));
         s
     };
@@ -412,12 +414,12 @@ pub fn rows_csv(rows: &[Row]) -> String {
     let mut s = String::from(
         "seed,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,z_cons,iterations,max_force,seconds,\
          n,dphi,r_in,ratio,kind,kept_fraction,termination,rotation,elastic,max_displacement,\
-         displacement_kurtosis,displacement_tails,ks_gaussian,ks_laplace\n",
+         displacement_kurtosis,displacement_tails,ks_gaussian,ks_laplace,residual_displacement\n",
     );
     for r in rows {
         let q = &r.response;
         s.push_str(&format!(
-            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{},{:?},{:?},{},{},{}\n",
+            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{},{:?},{:?},{},{},{},{}\n",
             r.seed, r.f0, r.f2, q.p_l, q.s_l, q.p_b, q.s_b, q.offdiag_ratio, q.n_l, q.z_cons,
             q.iterations, q.max_force, r.seconds, r.n, r.dphi, r.r_in, r.ratio, r.kind.name(),
             q.kept_fraction, q.termination, q.rotation, r.elastic, q.max_displacement,
@@ -425,6 +427,7 @@ pub fn rows_csv(rows: &[Row]) -> String {
             q.displacement_tails.map_or("", |t| t.verdict),
             q.displacement_tails.map_or(String::new(), |t| format!("{:?}", t.ks_gaussian)),
             q.displacement_tails.map_or(String::new(), |t| format!("{:?}", t.ks_laplace)),
+            q.residual_displacement.map_or(String::new(), |d| format!("{d:?}")),
         ));
     }
     s

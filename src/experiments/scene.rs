@@ -96,6 +96,14 @@ pub struct RelaxTable {
     /// initial contacts (decided before any fit is looked at).
     #[serde(default = "default_kept")]
     pub elastic_min_kept: f64,
+    /// Unload every relaxation and require it to return to its initial state (the
+    /// reversibility part of the elastic rule, [`super::response::ResponseSpec::unload`]).
+    #[serde(default = "default_unload")]
+    pub unload: bool,
+}
+
+fn default_unload() -> bool {
+    true
 }
 
 fn default_ftol() -> f64 {
@@ -116,6 +124,7 @@ impl Default for RelaxTable {
             ftol: default_ftol(),
             method: default_method(),
             elastic_min_kept: default_kept(),
+            unload: default_unload(),
         }
     }
 }
