@@ -6,7 +6,7 @@
 use isojam::audit::{audit_rows, parse_claims, write_report, AuditData, ForceChains, CLAIMS_TOML};
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
-use isojam::experiments::run::run_scene;
+use isojam::experiments::run::{run_scene, Estimate, SceneResult};
 use isojam::experiments::scaling::sweep;
 use isojam::experiments::scene::Scene;
 use isojam::experiments::speed_accuracy::{from_csv, REFERENCE_CSV};
@@ -19,12 +19,15 @@ mod common;
 use common::MINI;
 
 /// The figures `write_report` lists, in order.
-const FIGURES: [&str; 11] = [
+const FIGURES: [&str; 14] = [
     "pressure_scaling",
     "contact_scaling",
     "fig3a",
     "fig3b",
     "fig3c",
+    "fig4a",
+    "fig4b",
+    "fig_s13",
     "fig5",
     "stability_map",
     "speed_accuracy",
@@ -57,14 +60,47 @@ fn mini_data(dir: &Path) -> AuditData {
     AuditData {
         scaling,
         scaling_n: 120,
-        fig3b,
         full: false,
         edge_rules: Vec::new(),
         stability_map: mini_stability_map(),
-        s13: None,
+        s13: Some(fig3b.clone()),
+        s7_s9: fig3b.clone(),
+        fig4a: groups(&fig3b, false),
+        fig4b: groups(&fig3b, true),
+        s11: fig3b.clone(),
+        s12: fig3b.clone(),
         speed_accuracy: from_csv(REFERENCE_CSV, "reference").unwrap(),
         force_chains: Some(chains),
+        fig3b,
     }
+}
+
+/// Synthetic groups for the sweep figures: the MINI scene's fit repeated at three Δφ (or
+/// three rings, `by_ring`), with coefficients that fall as Δφ^-2 (or as r_in grows).
+fn groups(base: &SceneResult, by_ring: bool) -> SceneResult {
+    let mut out = base.clone();
+    let f = base.fits[0].clone();
+    out.fits = (0..3)
+        .map(|k| {
+            let mut g = f.clone();
+            let e = |v: f64| {
+                Some(Estimate {
+                    value: v,
+                    stderr: 0.2 * v,
+                })
+            };
+            if by_ring {
+                g.ratio = [8.0, 4.0, 2.0][k];
+                g.r_in = f.r_in * f.ratio / g.ratio;
+            } else {
+                g.dphi = [0.01, 0.03, 0.1][k];
+            }
+            let a = 1000.0 / (k as f64 + 1.0).powi(2);
+            (g.alpha, g.beta, g.b) = (e(a), e(a / 9.0), e(0.1 * (k as f64 + 1.0)));
+            g
+        })
+        .collect();
+    out
 }
 
 /// Two points per scan (one each side of its limit) on a 150-disk packing.
@@ -135,6 +171,11 @@ fn empty_data_is_not_drawn() {
     let data = AuditData {
         scaling: Vec::new(),
         scaling_n: 0,
+        s7_s9: fig3b.clone(),
+        fig4a: fig3b.clone(),
+        fig4b: fig3b.clone(),
+        s11: fig3b.clone(),
+        s12: fig3b.clone(),
         fig3b,
         full: false,
         edge_rules: Vec::new(),
@@ -147,7 +188,16 @@ fn empty_data_is_not_drawn() {
     write_report(dir.path(), &rows, &data, 1.0).unwrap();
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
-    for name in ["fig3a", "fig3b", "fig3c", "stability_map", "speed_accuracy"] {
+    for name in [
+        "fig3a",
+        "fig3b",
+        "fig3c",
+        "fig4a",
+        "fig4b",
+        "fig_s13",
+        "stability_map",
+        "speed_accuracy",
+    ] {
         assert!(
             md.contains(&format!("- {name}: not drawn (")),
             "{name}: {md}"

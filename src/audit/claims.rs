@@ -82,16 +82,42 @@ impl Claim {
     }
 
     /// Judges a measurement: within `tolerance + 2 × uncertainty` of the paper's value (bounds:
-    /// on the right side of it, allowing 2 × uncertainty).
+    /// on the right side of it). A measurement too uncertain to test the claim is
+    /// inconclusive rather than reproduced: a value whose 2 × uncertainty exceeds |paper
+    /// value| (it cannot be told from zero), or a bound met only thanks to the allowance.
     pub fn judge(&self, m: &Measured) -> Verdict {
         if !(m.value.is_finite() && m.uncertainty.is_finite()) {
             return Verdict::Inconclusive("the measurement is not finite".into());
         }
         let slack = 2.0 * m.uncertainty;
+        let too_uncertain = || {
+            Verdict::Inconclusive(format!(
+                "2 × uncertainty = {slack:.3e} is too large to test the claim: {:.3e} ± {:.3e}",
+                m.value, m.uncertainty
+            ))
+        };
         let ok = match self.kind.as_str() {
-            "bound_above" => m.value - slack <= self.paper_value,
-            "bound_below" => m.value - slack < self.paper_value,
-            _ => (m.value - self.paper_value).abs() <= self.absolute_tolerance() + slack,
+            "bound_above" | "bound_below" => {
+                let strict = if self.kind == "bound_above" {
+                    m.value <= self.paper_value
+                } else {
+                    m.value < self.paper_value
+                };
+                if strict && m.value + slack >= self.paper_value && slack > 0.0 {
+                    // within the allowance of the bound on both sides: cannot tell
+                    return too_uncertain();
+                }
+                if !strict && m.value - slack < self.paper_value {
+                    return too_uncertain();
+                }
+                strict
+            }
+            _ => {
+                if self.paper_value != 0.0 && slack > self.paper_value.abs() {
+                    return too_uncertain();
+                }
+                (m.value - self.paper_value).abs() <= self.absolute_tolerance() + slack
+            }
         };
         if ok {
             Verdict::Reproduced
@@ -123,6 +149,22 @@ mod tests {
         assert_eq!(c.judge(&m(0.20, 0.01)), Verdict::Reproduced);
         assert!(matches!(
             c.judge(&m(f64::NAN, 0.0)),
+            Verdict::Inconclusive(_)
+        ));
+        // an estimate that cannot be told from zero tests nothing
+        assert!(matches!(c.judge(&m(0.30, 0.2)), Verdict::Inconclusive(_)));
+        let bound = claims
+            .iter()
+            .find(|c| c.id == "fig4b.alpha_decreases")
+            .unwrap();
+        assert_eq!(bound.judge(&m(0.5, 0.1)), Verdict::Reproduced);
+        assert_eq!(bound.judge(&m(1.5, 0.1)), Verdict::NotReproduced);
+        assert!(matches!(
+            bound.judge(&m(0.9, 0.2)),
+            Verdict::Inconclusive(_)
+        ));
+        assert!(matches!(
+            bound.judge(&m(1.1, 0.2)),
             Verdict::Inconclusive(_)
         ));
     }

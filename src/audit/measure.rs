@@ -4,7 +4,10 @@
 use super::claims::Measured;
 use crate::contact::Law;
 use crate::experiments::response::{respond, Response, ResponseSpec};
-use crate::experiments::run::{run_scene, SceneResult};
+use crate::experiments::run::Kind;
+use crate::experiments::run::{
+    first_packing, prepare_packings, rows_csv, run_scene_cached, SceneResult,
+};
 use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
 use crate::experiments::speed_accuracy::{self, Point as SpeedPoint};
@@ -37,6 +40,16 @@ pub struct AuditData {
     pub stability_map: StabilityMap,
     /// The Fig. S13 quasistatic ramp scene.
     pub s13: Option<SceneResult>,
+    /// Figs. S7–S9: dipolar, isotropic and combined sweeps at ratio 2.
+    pub s7_s9: SceneResult,
+    /// Fig. 4a: sweeps over Δφ at ratio 2.
+    pub fig4a: SceneResult,
+    /// Fig. 4b: dipolar sweeps at ratios 2, 4, 8.
+    pub fig4b: SceneResult,
+    /// Fig. S11: dipolar sweeps at ratio 2 for several N.
+    pub s11: SceneResult,
+    /// Fig. S12: ratio 8 measured at r_res = 4 r_in.
+    pub s12: SceneResult,
     /// Speed against accuracy of α: the committed `reference/speed_accuracy.csv`, rerun with
     /// `full`.
     pub speed_accuracy: Vec<SpeedPoint>,
@@ -112,25 +125,40 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
     ));
     let spec = PackingSpec::new(n, Law::Hertz, Target::Dphi(0.01));
     let scaling = sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?;
-    step("Fig. 3b scene");
-    let scene = Scene::load("fig3b")?;
-    let fig3b = run_scene(&scene, full, &out.join("fig3b"), &|_, _| {})?;
+    // every scene's packings in one parallel batch, shared between scenes (Figs. 3b, 4b,
+    // S12 and S13 use the same 1700-disk packings; Figs. 4a and S7–S9 the same 1000-disk ones)
+    let names = ["fig3b", "s13", "s7-s9", "fig4a", "fig4b", "s11", "s12"];
+    let scenes = names
+        .iter()
+        .map(|n| Scene::load(n))
+        .collect::<Result<Vec<_>>>()?;
+    let cache = out.join("packings");
+    step(&format!("packings of {} scenes", scenes.len()));
+    prepare_packings(&scenes, full, &cache)?;
+    let mut results = Vec::new();
+    for (name, scene) in names.iter().zip(&scenes) {
+        step(&format!("scene {name}"));
+        let r = run_scene_cached(scene, full, &cache, &|_, _| {})?;
+        crate::io::write_atomic(
+            &out.join(name).join("relaxations.csv"),
+            rows_csv(&r.rows).as_bytes(),
+        )?;
+        results.push(r);
+    }
+    let mut results = results.into_iter();
+    let mut next = || results.next().expect("one result per scene");
+    let (fig3b, s13, s7_s9, fig4a, fig4b, s11, s12) =
+        (next(), next(), next(), next(), next(), next(), next());
     step("ring-edge rules and force chains");
-    let (edge_rules, force_chains) =
-        edge_rule_comparison(&scene, full, &out.join("fig3b"), &fig3b)?;
-    step("Fig. S13 ramp");
-    let s13 = Some(run_scene(
-        &Scene::load("s13")?,
-        full,
-        &out.join("s13"),
-        &|_, _| {},
-    )?);
+    let (edge_rules, force_chains) = edge_rule_comparison(&scenes[0], full, &cache, &fig3b)?;
+    let s13 = Some(s13);
+    let scene = &scenes[0];
     step("stability map");
     let stability_map = stability_map(&MapSpec::default())?;
     let speed_accuracy = if full {
         step("speed against accuracy (grid rerun)");
         speed_accuracy::run_grid(
-            &scene,
+            scene,
             &speed_accuracy::default_grid(),
             &out.join("speed_accuracy"),
             &|_, _| {},
@@ -149,6 +177,11 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         edge_rules,
         stability_map,
         s13,
+        s7_s9,
+        fig4a,
+        fig4b,
+        s11,
+        s12,
         speed_accuracy,
         force_chains,
     })
@@ -159,7 +192,7 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
 fn edge_rule_comparison(
     scene: &Scene,
     full: bool,
-    dir: &Path,
+    cache: &Path,
     result: &SceneResult,
 ) -> Result<(EdgeRuleResponses, Option<ForceChains>)> {
     let sc = if full { scene.full() } else { scene.clone() };
@@ -169,13 +202,9 @@ fn edge_rule_comparison(
     ) else {
         return Ok((Vec::new(), None));
     };
-    let Some(first) = std::fs::read_dir(dir.join("packings"))
-        .ok()
-        .and_then(|mut d| d.find_map(|e| e.ok().map(|e| e.path())))
-    else {
+    let Some(packing) = first_packing(scene, full, cache)? else {
         return Ok((Vec::new(), None));
     };
-    let packing = crate::io::read_packing(&first)?;
     let mut out = Vec::new();
     let mut chains = None;
     for rule in [EdgeRule::Dynamic, EdgeRule::Frozen, EdgeRule::default()] {
@@ -407,7 +436,7 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 .fig3b
                 .rows
                 .iter()
-                .filter(|r| r.elastic)
+                .filter(|r| r.elastic && r.kind == Kind::Dipolar)
                 .map(|r| r.response.offdiag_ratio)
                 .collect();
             if el.is_empty() {
@@ -419,7 +448,7 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 value: max,
                 uncertainty: 0.0,
                 evidence: format!(
-                    "largest of {} elastic relaxations (mean {m:.3}); {}",
+                    "largest of {} elastic dipolar relaxations (mean {m:.3}); {}",
                     el.len(),
                     fig3b_note(d)
                 ),
@@ -450,7 +479,10 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 ),
             }
         }
-        other => return Err(format!("no measurement is implemented for `{other}` yet")),
+        other => {
+            return super::scene_claims::measure(other, d)
+                .unwrap_or_else(|| Err(format!("no measurement is implemented for `{other}` yet")))
+        }
     })
 }
 

@@ -5,6 +5,7 @@ pub mod claims;
 pub mod measure;
 pub mod plots;
 pub mod report;
+pub mod scene_claims;
 pub mod speed;
 pub mod stability;
 

@@ -1,7 +1,7 @@
 //! SVG plots of the audit (plotters), each titled with the figure it reproduces.
 
 use super::measure::{AuditData, ChainSegment};
-use crate::experiments::run::Kind;
+use crate::experiments::run::{Estimate, Kind};
 use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
 use crate::theory::hebraud_lequeux::closed_form::{
     a_c, chi, chi_tilde, self_consistency_a, sigma_y,
@@ -14,7 +14,8 @@ fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
-/// One plotted series: label, colour, points, drawn as a line (else as dots).
+/// One plotted series: label, colour, points, drawn as a line (else as dots); a line with an
+/// empty label is an error bar (thin, no legend entry).
 type Series = (String, RGBColor, Vec<(f64, f64)>, bool);
 
 /// How an axis maps values.
@@ -151,7 +152,12 @@ where
 {
     for (label, colour, pts, line) in series {
         let c = *colour;
-        if *line {
+        if *line && label.is_empty() {
+            // an error bar: a thin line without a legend entry
+            chart
+                .draw_series(LineSeries::new(pts.iter().cloned(), c.stroke_width(1)))
+                .map_err(err)?;
+        } else if *line {
             chart
                 .draw_series(LineSeries::new(pts.iter().cloned(), c.stroke_width(2)))
                 .map_err(err)?
@@ -758,4 +764,176 @@ pub fn speed_accuracy(
             .draw()
             .map_err(err)
     })
+}
+
+/// Vertical error bars `value ± stderr` at `x`, as unlabelled line series; on a log axis the
+/// lower end is clipped at value/20 so that a bar reaching below zero stays visible.
+fn error_bars(points: &[(f64, Estimate)], colour: RGBColor, log_y: bool) -> Vec<Series> {
+    points
+        .iter()
+        .map(|&(x, e)| {
+            let lo = e.value - e.stderr;
+            let lo = if log_y { lo.max(e.value / 20.0) } else { lo };
+            (
+                String::new(),
+                colour,
+                vec![(x, lo), (x, e.value + e.stderr)],
+                true,
+            )
+        })
+        .collect()
+}
+
+/// `label` with the number of points a log axis cannot show (values ≤ 0).
+fn with_hidden(label: &str, values: &[(f64, Estimate)]) -> String {
+    let hidden = values.iter().filter(|(_, e)| e.value <= 0.0).count();
+    if hidden == 0 {
+        label.to_string()
+    } else {
+        format!("{label} ({hidden} ≤ 0 not shown)")
+    }
+}
+
+/// Fig. 4a: fitted α and β (± standard error) against Δφ, log–log, with Eq. 4 (O'Hern
+/// prefactors, exact ν) at the scene's ratio and, for β, the paper's β ≃ α/9 on that line.
+pub fn fig4a(d: &AuditData) -> Result<String, String> {
+    let fits = &d.fig4a.fits;
+    let ratio = fits.first().map(|f| f.ratio).ok_or("no Fig. 4a fits")?;
+    let pick = |g: fn(&crate::experiments::run::GroupFit) -> Option<Estimate>| {
+        fits.iter()
+            .filter_map(|f| g(f).map(|e| (f.dphi, e)))
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (pick(|f| f.alpha), pick(|f| f.beta));
+    let (lo, hi) = fits.iter().fold((f64::MAX, f64::MIN), |(l, h), f| {
+        (l.min(f.dphi), h.max(f.dphi))
+    });
+    let theory: Vec<(f64, f64)> = logspace(lo / 1.5, hi * 1.5, 30)
+        .into_iter()
+        .filter_map(|x| {
+            alpha(&PowerLaw::HERTZ, x, ratio * ratio, PoissonMode::Exact)
+                .ok()
+                .map(|t| (x, t.alpha))
+        })
+        .collect();
+    let mut series: Vec<Series> = vec![
+        (
+            with_hidden("α (fit)", &a),
+            RED,
+            a.iter().map(|&(x, e)| (x, e.value)).collect(),
+            false,
+        ),
+        (
+            with_hidden("β (fit)", &b),
+            BLUE,
+            b.iter().map(|&(x, e)| (x, e.value)).collect(),
+            false,
+        ),
+        (
+            "Eq. 4 (O'Hern prefactors)".into(),
+            BLACK,
+            theory.clone(),
+            true,
+        ),
+        (
+            "Eq. 4 / 9 (paper: β ≃ α/9)".into(),
+            RGBColor(150, 150, 150),
+            theory.iter().map(|&(x, t)| (x, t / 9.0)).collect(),
+            true,
+        ),
+    ];
+    series.extend(error_bars(&a, RED, true));
+    series.extend(error_bars(&b, BLUE, true));
+    loglog(
+        &format!("Fig. 4a: α and β against Δφ (r_out/r_in = {ratio:.0})"),
+        "Δφ",
+        "α, β",
+        &series,
+        SeriesLabelPosition::UpperRight,
+    )
+}
+
+/// Fig. 4b: fitted α (± standard error) against r_in at fixed r_out, with Eq. 4 (O'Hern
+/// prefactors, exact ν) at the scene's mean Δφ and r_out.
+pub fn fig4b(d: &AuditData) -> Result<String, String> {
+    let fits = &d.fig4b.fits;
+    let first = fits.first().ok_or("no Fig. 4b fits")?;
+    let r_out = first.r_in * first.ratio;
+    let dphi = fits.iter().map(|f| f.dphi).sum::<f64>() / fits.len() as f64;
+    let a: Vec<(f64, Estimate)> = fits
+        .iter()
+        .filter_map(|f| f.alpha.map(|e| (f.r_in, e)))
+        .collect();
+    let (lo, hi) = fits.iter().fold((f64::MAX, f64::MIN), |(l, h), f| {
+        (l.min(f.r_in), h.max(f.r_in))
+    });
+    let theory: Vec<(f64, f64)> = (0..40)
+        .map(|i| 0.8 * lo + (hi * 1.1 - 0.8 * lo) * i as f64 / 39.0)
+        .filter(|&r| r < r_out)
+        .filter_map(|r| {
+            let q = r_out / r;
+            alpha(&PowerLaw::HERTZ, dphi, q * q, PoissonMode::Exact)
+                .ok()
+                .map(|t| (r, t.alpha))
+        })
+        .collect();
+    let mut series: Vec<Series> = vec![
+        (
+            with_hidden("α (fit)", &a),
+            RED,
+            a.iter().map(|&(x, e)| (x, e.value)).collect(),
+            false,
+        ),
+        ("Eq. 4 (O'Hern prefactors)".into(), BLACK, theory, true),
+    ];
+    series.extend(error_bars(&a, RED, false));
+    plot(
+        &format!("Fig. 4b: α against r_in (r_out = {r_out:.1}, Δφ = {dphi:.3})"),
+        Axis::linear("r_in"),
+        Axis::linear("α"),
+        &series,
+        SeriesLabelPosition::UpperRight,
+    )
+}
+
+/// Fig. S13a–c: the quasistatic ramp — Z_cons and the fraction of initial contacts kept
+/// against |f2| (log x), each step marked elastic or not.
+pub fn fig_s13(d: &AuditData) -> Result<String, String> {
+    let s13 = d.s13.as_ref().ok_or("the Fig. S13 scene was not run")?;
+    let pts = |elastic: bool, v: fn(&crate::experiments::run::Row) -> f64| {
+        s13.rows
+            .iter()
+            .filter(|r| r.elastic == elastic)
+            .map(|r| (r.f2.abs(), v(r)))
+            .collect::<Vec<_>>()
+    };
+    plot(
+        "Fig. S13a: contacts conserved along the quasistatic ramp",
+        Axis::log("|f2|"),
+        Axis::linear("Z_cons, 4 × kept fraction"),
+        &[
+            (
+                "Z_cons (elastic step)".into(),
+                BLUE,
+                pts(true, |r| r.response.z_cons),
+                false,
+            ),
+            (
+                "Z_cons (rearranged)".into(),
+                RED,
+                pts(false, |r| r.response.z_cons),
+                false,
+            ),
+            (
+                "4 × kept fraction".into(),
+                GREEN,
+                s13.rows
+                    .iter()
+                    .map(|r| (r.f2.abs(), 4.0 * r.response.kept_fraction))
+                    .collect(),
+                true,
+            ),
+        ],
+        SeriesLabelPosition::LowerLeft,
+    )
 }

@@ -24,7 +24,8 @@ pub enum Kind {
 }
 
 impl Kind {
-    fn name(self) -> &'static str {
+    /// Name in `relaxations.csv`.
+    pub fn name(self) -> &'static str {
         match self {
             Kind::Dipolar => "dipolar",
             Kind::Isotropic => "isotropic",
@@ -120,12 +121,11 @@ pub fn run_scene(
     out: &Path,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<SceneResult> {
-    let start = std::time::Instant::now();
-    let sc = if full { scene.full() } else { scene.clone() };
-    sc.validate()?;
-    let edge = sc.edge()?;
-    let method = sc.method()?;
-    // packings
+    run_scene_cached(scene, full, &out.join("packings"), progress)
+}
+
+/// The `(N, Δφ, seed)` of every packing a scene (already in its full or small variant) uses.
+fn packing_keys(sc: &Scene) -> Vec<(usize, f64, u64)> {
     let mut keys = Vec::new();
     for &n in &sc.packing.n {
         for &d in &sc.packing.dphi {
@@ -134,9 +134,56 @@ pub fn run_scene(
             }
         }
     }
-    let packings: Vec<Packing> = keys
+    keys
+}
+
+/// Generates every packing that `scenes` need (or finds it under `cache`) in one parallel
+/// batch, so that packings shared between scenes are made once and the batch keeps every core
+/// busy; returns how many distinct packings there are.
+pub fn prepare_packings(scenes: &[Scene], full: bool, cache: &Path) -> Result<usize> {
+    let mut jobs: Vec<(Scene, usize, f64, u64)> = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
+    for scene in scenes {
+        let sc = if full { scene.full() } else { scene.clone() };
+        sc.validate()?;
+        for (n, d, seed) in packing_keys(&sc) {
+            if seen.insert(packing_dir(&sc, n, d, seed, cache)) {
+                jobs.push((sc.clone(), n, d, seed));
+            }
+        }
+    }
+    jobs.par_iter()
+        .map(|(sc, n, d, seed)| packing_for(sc, *n, *d, *seed, cache).map(|_| ()))
+        .collect::<Result<Vec<()>>>()?;
+    Ok(jobs.len())
+}
+
+/// The packing of a scene's first `(N, Δφ, seed)` from `cache` (generated when missing);
+/// `None` for a scene without packings.
+pub fn first_packing(scene: &Scene, full: bool, cache: &Path) -> Result<Option<Packing>> {
+    let sc = if full { scene.full() } else { scene.clone() };
+    packing_keys(&sc)
+        .first()
+        .map(|&(n, d, seed)| packing_for(&sc, n, d, seed, cache))
+        .transpose()
+}
+
+/// [`run_scene`] with the packings read from (or written to) `cache`; the scene writes
+/// nothing else.
+pub fn run_scene_cached(
+    scene: &Scene,
+    full: bool,
+    cache: &Path,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<SceneResult> {
+    let start = std::time::Instant::now();
+    let sc = if full { scene.full() } else { scene.clone() };
+    sc.validate()?;
+    let edge = sc.edge()?;
+    let method = sc.method()?;
+    let packings: Vec<Packing> = packing_keys(&sc)
         .par_iter()
-        .map(|&(n, d, seed)| packing_for(&sc, n, d, seed, out))
+        .map(|&(n, d, seed)| packing_for(&sc, n, d, seed, cache))
         .collect::<Result<_>>()?;
     // jobs
     let mut jobs = Vec::new();
@@ -274,20 +321,26 @@ fn row(sc: &Scene, p: &Packing, j: &Job, r: Response, seconds: f64) -> Row {
     }
 }
 
-/// The packing of `(n, dphi, seed)`: read from `out/packings/…` when it is there and matches,
-/// else generated and written there.
-fn packing_for(sc: &Scene, n: usize, dphi: f64, seed: u64, out: &Path) -> Result<Packing> {
-    let dir = out.join("packings").join(format!(
+/// Where the packing of `(n, dphi, seed)` of a scene is cached.
+fn packing_dir(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> std::path::PathBuf {
+    cache.join(format!(
         "{}_{}_n{n}_dphi{dphi}_seed{seed}",
         sc.packing.law.name(),
         sc.packing.protocol.name()
-    ));
+    ))
+}
+
+/// The packing of `(n, dphi, seed)`: read from `cache` when it is there and matches, else
+/// generated and written there.
+fn packing_for(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> Result<Packing> {
+    let dir = packing_dir(sc, n, dphi, seed, cache);
     if let Ok(p) = crate::io::read_packing(&dir) {
         let m = &p.meta;
         if m.n == n
             && m.seed == seed
             && m.law == sc.packing.law
             && m.protocol == sc.packing.protocol
+            && m.wall == sc.packing.wall
         {
             return Ok(p);
         }

@@ -34,6 +34,10 @@ pub struct AnnealParams {
     pub hold_steps: usize,
     /// Langevin steps of linear cooling.
     pub cool_steps: usize,
+    /// Largest area fraction a cycle compresses to: at Δφ = 0.1 twice the target would ask
+    /// for φ ≈ 1.04, so the over-compression is capped here (the cap only binds for
+    /// Δφ ≳ 0.05).
+    pub max_phi: f64,
     /// Langevin time step and drag.
     pub dynamics: DampedParams,
 }
@@ -46,6 +50,7 @@ impl Default for AnnealParams {
             temperature_fraction: 0.3,
             hold_steps: 2000,
             cool_steps: 4000,
+            max_phi: 0.95,
             dynamics: DampedParams {
                 dt: 0.1,
                 gamma: 0.05,
@@ -83,6 +88,13 @@ impl AnnealParams {
                 "> 0",
             ));
         }
+        if !(self.max_phi > 0.0 && self.max_phi < 1.0) {
+            return Err(IsojamError::invalid(
+                "anneal.max_phi",
+                self.max_phi,
+                "in (0, 1)",
+            ));
+        }
         if self.cool_steps == 0 {
             return Err(IsojamError::invalid("anneal.cool_steps", 0, ">= 1"));
         }
@@ -118,7 +130,10 @@ pub fn anneal(
         cool_steps: params.cool_steps,
     })?;
     for cycle in 0..params.cycles {
-        set_packing_fraction(sys, jp.phi_j + params.overcompression * dphi)?;
+        set_packing_fraction(
+            sys,
+            (jp.phi_j + params.overcompression * dphi).min(params.max_phi),
+        )?;
         relax.relax(sys, &mut NoExternal, observer).into_result()?;
         let e = sys.evaluate(&mut NoExternal);
         let per_contact =
