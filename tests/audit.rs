@@ -64,11 +64,12 @@ fn mini_data(dir: &Path) -> AuditData {
         edge_rules: Vec::new(),
         stability_map: mini_stability_map(),
         s13: Some(fig3b.clone()),
-        s7_s9: fig3b.clone(),
-        fig4a: groups(&fig3b, false),
-        fig4b: groups(&fig3b, true),
-        s11: fig3b.clone(),
-        s12: fig3b.clone(),
+        s7_s9: Some(fig3b.clone()),
+        fig4a: Some(groups(&fig3b, false)),
+        fig4b: Some(groups(&fig3b, true)),
+        s11: Some(fig3b.clone()),
+        s12: Some(fig3b.clone()),
+        failures: Vec::new(),
         speed_accuracy: from_csv(REFERENCE_CSV, "reference").unwrap(),
         force_chains: Some(chains),
         fig3b,
@@ -171,11 +172,12 @@ fn empty_data_is_not_drawn() {
     let data = AuditData {
         scaling: Vec::new(),
         scaling_n: 0,
-        s7_s9: fig3b.clone(),
-        fig4a: fig3b.clone(),
-        fig4b: fig3b.clone(),
-        s11: fig3b.clone(),
-        s12: fig3b.clone(),
+        s7_s9: None,
+        fig4a: None,
+        fig4b: None,
+        s11: None,
+        s12: None,
+        failures: vec!["scene fig4a not run: a test".into()],
         fig3b,
         full: false,
         edge_rules: Vec::new(),
@@ -185,8 +187,18 @@ fn empty_data_is_not_drawn() {
         force_chains: None,
     };
     let rows = audit_rows(&parse_claims(CLAIMS_TOML).unwrap(), &data);
+    // a scene that could not run leaves its claims inconclusive, with the reason
+    let slope = rows
+        .iter()
+        .find(|r| r.claim.id == "fig4a.alpha_slope")
+        .unwrap();
+    match &slope.verdict {
+        isojam::audit::Verdict::Inconclusive(why) => assert!(why.contains("a test"), "{why}"),
+        v => panic!("{v:?}"),
+    }
     write_report(dir.path(), &rows, &data, 1.0).unwrap();
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(md.contains("Not measured: scene fig4a not run: a test."));
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
     for name in [
         "fig3a",

@@ -6,7 +6,7 @@ use crate::contact::Law;
 use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::Kind;
 use crate::experiments::run::{
-    first_packing, prepare_packings, rows_csv, run_scene_cached, SceneResult,
+    first_packing, packing_dirs, prepare_packings, rows_csv, run_scene_cached, SceneResult,
 };
 use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
@@ -40,16 +40,20 @@ pub struct AuditData {
     pub stability_map: StabilityMap,
     /// The Fig. S13 quasistatic ramp scene.
     pub s13: Option<SceneResult>,
-    /// Figs. S7–S9: dipolar, isotropic and combined sweeps at ratio 2.
-    pub s7_s9: SceneResult,
+    /// Figs. S7–S9: dipolar, isotropic and combined sweeps at ratio 2 (`None`: not run, see
+    /// `failures`; likewise below).
+    pub s7_s9: Option<SceneResult>,
     /// Fig. 4a: sweeps over Δφ at ratio 2.
-    pub fig4a: SceneResult,
+    pub fig4a: Option<SceneResult>,
     /// Fig. 4b: dipolar sweeps at ratios 2, 4, 8.
-    pub fig4b: SceneResult,
+    pub fig4b: Option<SceneResult>,
     /// Fig. S11: dipolar sweeps at ratio 2 for several N.
-    pub s11: SceneResult,
+    pub s11: Option<SceneResult>,
     /// Fig. S12: ratio 8 measured at r_res = 4 r_in.
-    pub s12: SceneResult,
+    pub s12: Option<SceneResult>,
+    /// Packings that could not be made and scenes that could not run, with the reason; their
+    /// claims are inconclusive.
+    pub failures: Vec<String>,
     /// Speed against accuracy of α: the committed `reference/speed_accuracy.csv`, rerun with
     /// `full`.
     pub speed_accuracy: Vec<SpeedPoint>,
@@ -134,24 +138,50 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         .collect::<Result<Vec<_>>>()?;
     let cache = out.join("packings");
     step(&format!("packings of {} scenes", scenes.len()));
-    prepare_packings(&scenes, full, &cache)?;
+    let failed = prepare_packings(&scenes, full, &cache)?;
+    let mut failures: Vec<String> = failed
+        .iter()
+        .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
+        .collect();
     let mut results = Vec::new();
     for (name, scene) in names.iter().zip(&scenes) {
-        step(&format!("scene {name}"));
-        let r = run_scene_cached(scene, full, &cache, &|_, _| {})?;
-        crate::io::write_atomic(
-            &out.join(name).join("relaxations.csv"),
-            rows_csv(&r.rows).as_bytes(),
-        )?;
-        results.push(r);
+        let blocked = packing_dirs(scene, full, &cache)
+            .into_iter()
+            .find(|d| failed.iter().any(|(f, _)| f == d));
+        let r = match blocked {
+            Some(dir) => Err(format!(
+                "scene {name} not run: its packing {} could not be made",
+                dir.display()
+            )),
+            None => {
+                step(&format!("scene {name}"));
+                run_scene_cached(scene, full, &cache, &|_, _| {})
+                    .map_err(|e| format!("scene {name} failed: {e}"))
+            }
+        };
+        match r {
+            Ok(r) => {
+                crate::io::write_atomic(
+                    &out.join(name).join("relaxations.csv"),
+                    rows_csv(&r.rows).as_bytes(),
+                )?;
+                results.push(Some(r));
+            }
+            Err(e) => {
+                failures.push(e);
+                results.push(None);
+            }
+        }
     }
     let mut results = results.into_iter();
-    let mut next = || results.next().expect("one result per scene");
-    let (fig3b, s13, s7_s9, fig4a, fig4b, s11, s12) =
-        (next(), next(), next(), next(), next(), next(), next());
+    let mut next = || results.next().flatten();
+    let fig3b = next().ok_or_else(|| crate::IsojamError::NotConverged {
+        what: "the Fig. 3b scene".into(),
+        detail: failures.join("; "),
+    })?;
+    let (s13, s7_s9, fig4a, fig4b, s11, s12) = (next(), next(), next(), next(), next(), next());
     step("ring-edge rules and force chains");
     let (edge_rules, force_chains) = edge_rule_comparison(&scenes[0], full, &cache, &fig3b)?;
-    let s13 = Some(s13);
     let scene = &scenes[0];
     step("stability map");
     let stability_map = stability_map(&MapSpec::default())?;
@@ -182,6 +212,7 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         fig4b,
         s11,
         s12,
+        failures,
         speed_accuracy,
         force_chains,
     })
@@ -366,10 +397,11 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
         }
         "response.alpha_fig3b" | "response.b_fig3b" => {
             let is_alpha = id == "response.alpha_fig3b";
-            small(if is_alpha { "α" } else { "B" })?;
+            let name = if is_alpha { "α" } else { "B" };
             let e = f3
                 .and_then(|f| if is_alpha { f.alpha } else { f.b })
                 .ok_or("no elastic dipolar relaxations to fit")?;
+            small(&format!("{name} = {:.3e} ± {:.1e}", e.value, e.stderr))?;
             Measured {
                 value: e.value,
                 uncertainty: e.stderr,

@@ -797,7 +797,7 @@ fn with_hidden(label: &str, values: &[(f64, Estimate)]) -> String {
 /// Fig. 4a: fitted α and β (± standard error) against Δφ, log–log, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's ratio and, for β, the paper's β ≃ α/9 on that line.
 pub fn fig4a(d: &AuditData) -> Result<String, String> {
-    let fits = &d.fig4a.fits;
+    let fits = &d.fig4a.as_ref().ok_or("the fig4a scene was not run")?.fits;
     let ratio = fits.first().map(|f| f.ratio).ok_or("no Fig. 4a fits")?;
     let pick = |g: fn(&crate::experiments::run::GroupFit) -> Option<Estimate>| {
         fits.iter()
@@ -856,7 +856,7 @@ pub fn fig4a(d: &AuditData) -> Result<String, String> {
 /// Fig. 4b: fitted α (± standard error) against r_in at fixed r_out, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's mean Δφ and r_out.
 pub fn fig4b(d: &AuditData) -> Result<String, String> {
-    let fits = &d.fig4b.fits;
+    let fits = &d.fig4b.as_ref().ok_or("the fig4b scene was not run")?.fits;
     let first = fits.first().ok_or("no Fig. 4b fits")?;
     let r_out = first.r_in * first.ratio;
     let dphi = fits.iter().map(|f| f.dphi).sum::<f64>() / fits.len() as f64;

@@ -64,7 +64,32 @@ fn evidence(r: &AuditRow) -> String {
 
 /// Findings the paper does not state, from the same data.
 fn findings(d: &AuditData) -> Vec<String> {
-    let mut out = Vec::new();
+    let mut out: Vec<String> = d
+        .failures
+        .iter()
+        .map(|f| format!("Not measured: {f}."))
+        .collect();
+    let irreversible: Vec<&crate::experiments::run::Row> = [Some(&d.fig3b), d.s7_s9.as_ref()]
+        .into_iter()
+        .flatten()
+        .flat_map(|s| s.rows.iter())
+        .filter(|r| {
+            r.response.termination == "converged"
+                && r.response.kept_fraction >= crate::experiments::response::ELASTIC_MIN_KEPT
+                && r.response
+                    .residual_displacement
+                    .is_some_and(|x| x > crate::experiments::response::ELASTIC_MAX_RESIDUAL)
+        })
+        .collect();
+    if !irreversible.is_empty() {
+        out.push(format!(
+            "Plastic rearrangements that keep most contacts: {} converged relaxations of the Fig. 3b and S7–S9 scenes kept at least {:.0} % of their contacts yet did not return once the forcing was removed (residual displacement {:.3}–{:.3} D against ≤ 1e-3 D for an elastic response); the elastic rule excludes them from the fits.",
+            irreversible.len(),
+            100.0 * crate::experiments::response::ELASTIC_MIN_KEPT,
+            irreversible.iter().filter_map(|r| r.response.residual_displacement).fold(f64::MAX, f64::min),
+            irreversible.iter().filter_map(|r| r.response.residual_displacement).fold(0.0, f64::max),
+        ));
+    }
     if let Some(f) = d.fig3b.fits.first() {
         if let Some(g) = f.gamma {
             out.push(format!(

@@ -13,30 +13,57 @@ type Outcome = std::result::Result<Measured, String>;
 
 /// The measurement of a scene claim, or `None` when `id` is not one.
 pub fn measure(id: &str, d: &AuditData) -> Option<Outcome> {
+    let not_run = |name: &str| {
+        let why: Vec<&String> = d
+            .failures
+            .iter()
+            .filter(|f| f.contains(&format!("scene {name} ")))
+            .collect();
+        format!(
+            "the {name} scene was not run{}",
+            why.first().map_or(String::new(), |w| format!(": {w}"))
+        )
+    };
+    let s7_s9 = d.s7_s9.as_ref().ok_or_else(|| not_run("s7-s9"));
+    let fig4a = d.fig4a.as_ref().ok_or_else(|| not_run("fig4a"));
+    let fig4b = d.fig4b.as_ref().ok_or_else(|| not_run("fig4b"));
+    let s11 = d.s11.as_ref().ok_or_else(|| not_run("s11"));
+    let s12 = d.s12.as_ref().ok_or_else(|| not_run("s12"));
     Some(match id {
-        "linear.s_b_over_s_l" => linear_ratio(&d.s7_s9, Kind::Dipolar),
-        "linear.p_b_over_p_l" => linear_ratio(&d.s7_s9, Kind::Isotropic),
-        "s7.alpha" => coefficient(&d.s7_s9, 2.0, "α", |f| f.alpha),
-        "s7.b" => coefficient(&d.s7_s9, 2.0, "B", |f| f.b),
-        "s7.vertical_contractile" => vertical(&d.s7_s9),
+        "linear.s_b_over_s_l" => s7_s9.clone().and_then(|s| linear_ratio(s, Kind::Dipolar)),
+        "linear.p_b_over_p_l" => s7_s9.clone().and_then(|s| linear_ratio(s, Kind::Isotropic)),
+        "s7.alpha" => s7_s9
+            .clone()
+            .and_then(|s| coefficient(s, 2.0, "α", |f| f.alpha)),
+        "s7.b" => s7_s9
+            .clone()
+            .and_then(|s| coefficient(s, 2.0, "B", |f| f.b)),
+        "s7.vertical_contractile" => s7_s9.clone().and_then(vertical),
         "s8.beta_ratio8" => coefficient(&d.fig3b, 8.0, "β", |f| f.beta),
-        "s8.beta_ratio2" => coefficient(&d.s7_s9, 2.0, "β", |f| f.beta),
-        "s9.alpha_combined" => coefficient(&d.s7_s9, 2.0, "α_combined", |f| f.alpha_combined),
-        "s9.additivity" => additivity(&d.s7_s9),
-        "fig4a.alpha_slope" => log_slope(&d.fig4a, "α", |f| f.alpha),
-        "fig4a.beta_slope" => log_slope(&d.fig4a, "β", |f| f.beta),
-        "fig4a.beta_over_alpha" => beta_over_alpha(&d.fig4a),
-        "fig4a.b_flat" => b_flat(&d.fig4a),
-        "fig4b.alpha_decreases" => alpha_decreases(&d.fig4b),
-        "fig4b.b_heuristic" => b_heuristic(&d.fig4b),
-        "fig4b.theory_agreement" => theory_agreement(&d.fig4b),
-        "s11.n_independence" => n_independence(&d.s11),
-        "s12.alpha" => coefficient(&d.s12, 8.0, "α", |f| f.alpha),
-        "s12.b" => coefficient(&d.s12, 8.0, "B", |f| f.b),
-        "s13.s_l_at_f2_1e-3" | "s13.kept_fraction" | "s13.s_l_linear" => match d.s13.as_ref() {
-            Some(s13) => ramp(id, s13),
-            None => Err("the Fig. S13 scene was not run".into()),
-        },
+        "s8.beta_ratio2" => s7_s9
+            .clone()
+            .and_then(|s| coefficient(s, 2.0, "β", |f| f.beta)),
+        "s9.alpha_combined" => s7_s9
+            .clone()
+            .and_then(|s| coefficient(s, 2.0, "α_combined", |f| f.alpha_combined)),
+        "s9.additivity" => s7_s9.clone().and_then(additivity),
+        "fig4a.alpha_slope" => fig4a.clone().and_then(|s| log_slope(s, "α", |f| f.alpha)),
+        "fig4a.beta_slope" => fig4a.clone().and_then(|s| log_slope(s, "β", |f| f.beta)),
+        "fig4a.beta_over_alpha" => fig4a.clone().and_then(beta_over_alpha),
+        "fig4a.b_flat" => fig4a.clone().and_then(b_flat),
+        "fig4b.alpha_decreases" => fig4b.clone().and_then(alpha_decreases),
+        "fig4b.b_heuristic" => fig4b.clone().and_then(b_heuristic),
+        "fig4b.theory_agreement" => fig4b.clone().and_then(theory_agreement),
+        "s11.n_independence" => s11.clone().and_then(n_independence),
+        "s12.alpha" => s12
+            .clone()
+            .and_then(|s| coefficient(s, 8.0, "α", |f| f.alpha)),
+        "s12.b" => s12.clone().and_then(|s| coefficient(s, 8.0, "B", |f| f.b)),
+        "s13.s_l_at_f2_1e-3" | "s13.kept_fraction" | "s13.s_l_linear" => d
+            .s13
+            .as_ref()
+            .ok_or_else(|| not_run("s13"))
+            .and_then(|s| ramp(id, s)),
         _ => return None,
     })
 }

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use isojam::experiments::run::{rows_csv, run_scene};
+use isojam::experiments::run::{rows_csv, run_scene_cached};
 use isojam::experiments::scene::{Scene, EMBEDDED};
 use std::path::PathBuf;
 
@@ -15,9 +15,13 @@ pub struct RunArgs {
     /// Paper sizes (the scene's [full] overrides).
     #[arg(long)]
     pub full: bool,
-    /// Output folder (packings are cached in DIR/packings/).
+    /// Output folder (packings are cached in DIR/packings/ unless --packings is given).
     #[arg(long, default_value = "out/run")]
     pub out: PathBuf,
+    /// Packing cache shared between runs (for example the Fig. 4a and 4b grids, which use the
+    /// same packings at Δφ = 0.03); default DIR/packings.
+    #[arg(long)]
+    pub packings: Option<PathBuf>,
 }
 
 /// Runs `isojam run`.
@@ -35,7 +39,8 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let result = run_scene(&scene, a.full, &a.out, &progress);
+    let cache = a.packings.clone().unwrap_or_else(|| a.out.join("packings"));
+    let result = run_scene_cached(&scene, a.full, &cache, &progress);
     bar.finish_and_clear();
     let result = result?;
     isojam::io::write_atomic(

@@ -12,7 +12,7 @@ use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
 use crate::{IsojamError, Result};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Kind of forcing of one relaxation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -139,8 +139,13 @@ fn packing_keys(sc: &Scene) -> Vec<(usize, f64, u64)> {
 
 /// Generates every packing that `scenes` need (or finds it under `cache`) in one parallel
 /// batch, so that packings shared between scenes are made once and the batch keeps every core
-/// busy; returns how many distinct packings there are.
-pub fn prepare_packings(scenes: &[Scene], full: bool, cache: &Path) -> Result<usize> {
+/// busy. A packing that cannot be made does not stop the others: the failures come back as
+/// (cache folder, error) pairs, and a scene using one of those folders should not be run.
+pub fn prepare_packings(
+    scenes: &[Scene],
+    full: bool,
+    cache: &Path,
+) -> Result<Vec<(PathBuf, String)>> {
     let mut jobs: Vec<(Scene, usize, f64, u64)> = Vec::new();
     let mut seen = std::collections::BTreeSet::new();
     for scene in scenes {
@@ -152,10 +157,23 @@ pub fn prepare_packings(scenes: &[Scene], full: bool, cache: &Path) -> Result<us
             }
         }
     }
-    jobs.par_iter()
-        .map(|(sc, n, d, seed)| packing_for(sc, *n, *d, *seed, cache).map(|_| ()))
-        .collect::<Result<Vec<()>>>()?;
-    Ok(jobs.len())
+    Ok(jobs
+        .par_iter()
+        .filter_map(|(sc, n, d, seed)| {
+            packing_for(sc, *n, *d, *seed, cache)
+                .err()
+                .map(|e| (packing_dir(sc, *n, *d, *seed, cache), e.to_string()))
+        })
+        .collect())
+}
+
+/// The cache folders of every packing a scene uses.
+pub fn packing_dirs(scene: &Scene, full: bool, cache: &Path) -> Vec<PathBuf> {
+    let sc = if full { scene.full() } else { scene.clone() };
+    packing_keys(&sc)
+        .into_iter()
+        .map(|(n, d, seed)| packing_dir(&sc, n, d, seed, cache))
+        .collect()
 }
 
 /// The packing of a scene's first `(N, Δφ, seed)` from `cache` (generated when missing);
@@ -322,7 +340,7 @@ fn row(sc: &Scene, p: &Packing, j: &Job, r: Response, seconds: f64) -> Row {
 }
 
 /// Where the packing of `(n, dphi, seed)` of a scene is cached.
-fn packing_dir(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> std::path::PathBuf {
+fn packing_dir(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> PathBuf {
     cache.join(format!(
         "{}_{}_n{n}_dphi{dphi}_seed{seed}",
         sc.packing.law.name(),
