@@ -784,14 +784,16 @@ fn error_bars(points: &[(f64, Estimate)], colour: RGBColor, log_y: bool) -> Vec<
         .collect()
 }
 
-/// `label` with the number of points a log axis cannot show (values ≤ 0).
-fn with_hidden(label: &str, values: &[(f64, Estimate)]) -> String {
+/// Fitted values as dots, the label counting those a log axis cannot show (values ≤ 0).
+fn estimates(label: &str, colour: RGBColor, values: &[(f64, Estimate)]) -> Series {
     let hidden = values.iter().filter(|(_, e)| e.value <= 0.0).count();
-    if hidden == 0 {
+    let label = if hidden == 0 {
         label.to_string()
     } else {
         format!("{label} ({hidden} ≤ 0 not shown)")
-    }
+    };
+    let pts = values.iter().map(|&(x, e)| (x, e.value)).collect();
+    (label, colour, pts, false)
 }
 
 /// Fig. 4a: fitted α and β (± standard error) against Δφ, log–log, with Eq. 4 (O'Hern
@@ -817,18 +819,8 @@ pub fn fig4a(d: &AuditData) -> Result<String, String> {
         })
         .collect();
     let mut series: Vec<Series> = vec![
-        (
-            with_hidden("α (fit)", &a),
-            RED,
-            a.iter().map(|&(x, e)| (x, e.value)).collect(),
-            false,
-        ),
-        (
-            with_hidden("β (fit)", &b),
-            BLUE,
-            b.iter().map(|&(x, e)| (x, e.value)).collect(),
-            false,
-        ),
+        estimates("α (fit)", RED, &a),
+        estimates("β (fit)", BLUE, &b),
         (
             "Eq. 4 (O'Hern prefactors)".into(),
             BLACK,
@@ -878,12 +870,7 @@ pub fn fig4b(d: &AuditData) -> Result<String, String> {
         })
         .collect();
     let mut series: Vec<Series> = vec![
-        (
-            with_hidden("α (fit)", &a),
-            RED,
-            a.iter().map(|&(x, e)| (x, e.value)).collect(),
-            false,
-        ),
+        estimates("α (fit)", RED, &a),
         ("Eq. 4 (O'Hern prefactors)".into(), BLACK, theory, true),
     ];
     series.extend(error_bars(&a, RED, false));

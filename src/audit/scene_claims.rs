@@ -333,36 +333,39 @@ fn by_r_in(scene: &SceneResult) -> Vec<&GroupFit> {
     g
 }
 
-/// α at the largest r_in over α at the smallest.
-fn alpha_decreases(scene: &SceneResult) -> Outcome {
-    let g = by_r_in(scene);
-    let (Some(small), Some(large)) = (g.first(), g.last()) else {
+/// α at the last of `g` over α at the first (the groups in order along the varied axis).
+fn end_ratio(
+    g: &[&GroupFit],
+    axis: fn(&GroupFit) -> String,
+) -> std::result::Result<Estimate, String> {
+    let (Some(first), Some(last)) = (g.first(), g.last()) else {
         return Err("no fits".into());
     };
-    let (Some(a_small), Some(a_large)) = (small.alpha, large.alpha) else {
-        return Err("α not fitted at both ends of the r_in range".into());
-    };
-    if a_small.value <= 0.0 {
+    let (Some(a), Some(b)) = (first.alpha, last.alpha) else {
         return Err(format!(
-            "α = {:.0} ± {:.0} ≤ 0 at the smallest r_in = {:.2}: no ratio",
-            a_small.value, a_small.stderr, small.r_in
+            "α not fitted at both {} and {}",
+            axis(first),
+            axis(last)
+        ));
+    };
+    if a.value <= 0.0 {
+        return Err(format!(
+            "α = {:.0} ± {:.0} ≤ 0 at {}: no ratio",
+            a.value,
+            a.stderr,
+            axis(first)
         ));
     }
-    let r = ratio_of(a_large, a_small);
-    Ok(Measured {
-        value: r.value,
-        uncertainty: r.stderr,
-        evidence: format!("α by r_in: {}; {}", alpha_table(&g), scene_note(scene)),
-    })
+    Ok(ratio_of(b, a))
 }
 
-fn alpha_table(g: &[&GroupFit]) -> String {
+/// `axis → α ± SE` for each group.
+fn alpha_table(g: &[&GroupFit], axis: fn(&GroupFit) -> String) -> String {
     g.iter()
         .map(|f| {
             format!(
-                "r_in {:.2} (ratio {:.1}) → {}",
-                f.r_in,
-                f.ratio,
+                "{} → {}",
+                axis(f),
                 f.alpha.map_or("n/a".into(), |a| format!(
                     "{:.0} ± {:.0}",
                     a.value, a.stderr
@@ -371,6 +374,35 @@ fn alpha_table(g: &[&GroupFit]) -> String {
         })
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// α at the largest r_in over α at the smallest.
+fn alpha_decreases(scene: &SceneResult) -> Outcome {
+    let g = by_r_in(scene);
+    let axis = |f: &GroupFit| format!("r_in {:.2} (ratio {:.1})", f.r_in, f.ratio);
+    let r = end_ratio(&g, axis)?;
+    Ok(Measured {
+        value: r.value,
+        uncertainty: r.stderr,
+        evidence: format!(
+            "α by r_in: {}; {}",
+            alpha_table(&g, axis),
+            scene_note(scene)
+        ),
+    })
+}
+
+/// α at the largest N over α at the smallest.
+fn n_independence(scene: &SceneResult) -> Outcome {
+    let mut g: Vec<&GroupFit> = scene.fits.iter().collect();
+    g.sort_by_key(|f| f.n);
+    let axis = |f: &GroupFit| format!("N = {}", f.n);
+    let r = end_ratio(&g, axis)?;
+    Ok(Measured {
+        value: r.value,
+        uncertainty: r.stderr,
+        evidence: format!("α by N: {}; {}", alpha_table(&g, axis), scene_note(scene)),
+    })
 }
 
 /// Weighted least-squares slope of B on `ratio − 1` through the origin.
@@ -424,44 +456,6 @@ fn theory_agreement(scene: &SceneResult) -> Outcome {
             "α_fit/α_theory (O'Hern prefactors) by ratio: {}; the farthest from 1 is judged; {}",
             v.iter()
                 .map(|(q, r, s)| format!("{q:.1} → {r:.2} ± {s:.2}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            scene_note(scene)
-        ),
-    })
-}
-
-/// α at the largest N over α at the smallest.
-fn n_independence(scene: &SceneResult) -> Outcome {
-    let mut g: Vec<&GroupFit> = scene.fits.iter().collect();
-    g.sort_by_key(|f| f.n);
-    let (Some(small), Some(large)) = (g.first(), g.last()) else {
-        return Err("no fits".into());
-    };
-    let (Some(a), Some(b)) = (small.alpha, large.alpha) else {
-        return Err("α not fitted at both N".into());
-    };
-    if a.value <= 0.0 {
-        return Err(format!(
-            "α = {:.0} ± {:.0} ≤ 0 at N = {}: no ratio",
-            a.value, a.stderr, small.n
-        ));
-    }
-    let r = ratio_of(b, a);
-    Ok(Measured {
-        value: r.value,
-        uncertainty: r.stderr,
-        evidence: format!(
-            "α by N: {}; {}",
-            g.iter()
-                .map(|f| format!(
-                    "{} → {}",
-                    f.n,
-                    f.alpha.map_or("n/a".into(), |a| format!(
-                        "{:.0} ± {:.0}",
-                        a.value, a.stderr
-                    ))
-                ))
                 .collect::<Vec<_>>()
                 .join(", "),
             scene_note(scene)
