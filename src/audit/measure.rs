@@ -513,6 +513,7 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
         }
         other => {
             return super::scene_claims::measure(other, d)
+                .or_else(|| super::hl_claims::measure(other))
                 .unwrap_or_else(|| Err(format!("no measurement is implemented for `{other}` yet")))
         }
     })

@@ -2,6 +2,7 @@
 //! the value measured here with its uncertainty, a verdict, and the plots that show it.
 
 pub mod claims;
+pub mod hl_claims;
 pub mod measure;
 pub mod plots;
 pub mod report;

@@ -1,0 +1,121 @@
+//! Hébraud–Lequeux claims checked with the finite-volume time solver of Eq. 6, a numerical
+//! method independent of the supplement's closed form: where the fluid state ends (a_c), and
+//! whether the transition is first order (two steady states from two starts).
+
+use super::claims::Measured;
+use crate::experiments::fit::least_squares;
+use crate::theory::hebraud_lequeux::closed_form::a_c;
+use crate::theory::hebraud_lequeux::time_solver::{solve_steady, Initial, Options};
+
+type Outcome = std::result::Result<Measured, String>;
+
+/// μγ̇ of the steady states: small enough that a jammed state's Γ (≈ 1.2 μγ̇ here) lies
+/// far below a fluid one's.
+const GDOT: f64 = 1e-8;
+
+/// A steady state counts as fluid when its Γ exceeds this multiple of μγ̇ (jammed states
+/// measured here: Γ = 1.0–1.2 μγ̇; fluid ones at b = 1: Γ ≈ 8.8e-4).
+const FLUID_OVER_GDOT: f64 = 100.0;
+
+/// Γ of the steady state reached from `initial` at (a, b, μγ̇ = [`GDOT`]).
+fn gamma(a: f64, b: f64, initial: Initial) -> std::result::Result<f64, String> {
+    let opts = Options {
+        initial,
+        max_steps: 20_000,
+        ..Options::default()
+    };
+    solve_steady(a, b, GDOT, &opts, false)
+        .map(|s| s.gamma)
+        .map_err(|e| e.to_string())
+}
+
+/// The measurement of a Hébraud–Lequeux solver claim, or `None` when `id` is not one.
+pub fn measure(id: &str) -> Option<Outcome> {
+    Some(match id {
+        "hl.a_c_b1" => fluid_edge(1.0),
+        "hl.first_order_b1" => steady_states(1.0),
+        _ => return None,
+    })
+}
+
+/// Where the fluid branch ends: fluid steady states (fluidised start) at a ∈ [a_lo, 0.49],
+/// x = √(aΓ) of each, and the expansion a = a_c + p x + q x² of the self-consistency in x
+/// fitted by least squares; its intercept (± its standard error) is a_c. The window starts at
+/// `a_lo` = 0.466, just above the closed form's edge, and all its states are fluid
+/// (Γ ≥ 1e-5 ≫ μγ̇), so the rounding of the transition by μγ̇ does not enter.
+fn fluid_edge(b: f64) -> Outcome {
+    let a_values = [0.466, 0.47, 0.475, 0.48, 0.485, 0.49];
+    let mut x = Vec::new();
+    for &a in &a_values {
+        let g = gamma(a, b, Initial::Fluidised)?;
+        if g < FLUID_OVER_GDOT * GDOT {
+            return Err(format!(
+                "the fluidised start jammed at a = {a}, b = {b} (Γ = {g:.3e})"
+            ));
+        }
+        x.push((a * g).sqrt());
+    }
+    let fit = least_squares(
+        &[
+            vec![1.0; x.len()],
+            x.clone(),
+            x.iter().map(|v| v * v).collect(),
+        ],
+        &a_values,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(Measured {
+        value: fit.coef[0],
+        uncertainty: fit.stderr[0],
+        evidence: format!(
+            "time solver of Eq. 6 (implicit, default grid), fluidised start, b = {b}, μγ̇ = {GDOT:e}: x = √(aΓ) from {:.4} to {:.4} over a ∈ [{}, {}]; intercept of a = a_c + p x + q x² (least squares, 6 points)",
+            x[0],
+            x[x.len() - 1],
+            a_values[0],
+            a_values[a_values.len() - 1]
+        ),
+    })
+}
+
+/// The number of distinct steady states (Γ apart by more than a factor e) reached from a
+/// jammed start (uniform on [−1/2, 1/2]) and a fluidised one, at the middle of
+/// (a_c(b), 1/2), and the same count at b = 0 for contrast.
+fn steady_states(b: f64) -> Outcome {
+    let count = |b: f64, a: f64| -> std::result::Result<(usize, f64, f64), String> {
+        let jammed = gamma(a, b, Initial::Uniform(0.5))?;
+        let fluid = gamma(a, b, Initial::Fluidised)?;
+        let distinct = (fluid / jammed).ln().abs() > 1.0;
+        Ok((1 + usize::from(distinct), jammed, fluid))
+    };
+    let ac = a_c(b).map_err(|e| e.to_string())?;
+    let a = 0.5 * (ac + 0.5);
+    let (n, j, f) = count(b, a)?;
+    let (n0, j0, f0) = count(0.0, a)?;
+    Ok(Measured {
+        value: n as f64,
+        uncertainty: 0.0,
+        evidence: format!(
+            "time solver of Eq. 6 at a = {a:.4}, μγ̇ = {GDOT:e}: b = {b}: Γ = {j:.3e} from a jammed start, {f:.3e} from a fluidised one ({n} steady state(s)); b = 0: Γ = {j0:.3e} and {f0:.3e} ({n0})"
+        ),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The time solver finds the closed form's a_c(1) = tanh(1/2) within the claim's
+    /// tolerance, and two coexisting steady states inside (a_c(1), 1/2).
+    #[test]
+    fn time_solver_finds_a_c_and_coexistence() {
+        let edge = fluid_edge(1.0).unwrap();
+        println!(
+            "{} → {:.6} ± {:.1e}",
+            edge.evidence, edge.value, edge.uncertainty
+        );
+        assert!((edge.value - 0.5f64.tanh()).abs() < 1e-4, "{edge:?}");
+        let states = steady_states(1.0).unwrap();
+        println!("{}", states.evidence);
+        assert_eq!(states.value, 2.0, "{states:?}");
+    }
+}
