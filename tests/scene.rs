@@ -137,3 +137,33 @@ fn a_tiny_scene_runs_and_writes_its_files() {
     // the packing is cached and reused on a second run
     assert!(out.join("packings").read_dir().unwrap().count() == 1);
 }
+
+/// Regression (the first `audit --full`: every Fig. 3b fit said "1 packings"): a scene whose
+/// ring is given by r_in, as every `[full]` variant is, fits its packings together, although
+/// r_out/r_in differs slightly between packings.
+#[test]
+fn rings_given_by_r_in_group_all_packings() {
+    let text = r#"
+version = 1
+name = "r-in-groups"
+paper = "test"
+description = "two packings, one ring radius"
+[packing]
+n = [300]
+dphi = [0.04]
+protocol = "quench"
+seeds = [1, 2]
+[ring]
+r_in = [3.0]
+[forcing]
+dipolar = [1e-5, 2e-5]
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let scene = isojam::experiments::scene::Scene::parse(text, "r-in-groups").unwrap();
+    let r = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
+    let ratios: Vec<f64> = r.rows.iter().map(|row| row.ratio).collect();
+    assert!(ratios.iter().any(|&q| q != ratios[0]), "{ratios:?}");
+    assert_eq!(r.fits.len(), 1, "{:?}", r.fits);
+    assert_eq!(r.fits[0].packings, 2);
+    assert_eq!(r.fits[0].relaxations, 8);
+}

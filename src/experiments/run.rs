@@ -395,7 +395,17 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
     let same = |a: &(usize, f64, f64), b: &(usize, f64, f64)| {
         a.0 == b.0 && a.1 == b.1 && (a.2 - b.2).abs() < 1e-9 * b.2
     };
-    let keys: Vec<(usize, f64, f64)> = rows.iter().map(|r| (r.n, target(r), r.ratio)).collect();
+    // the ring as the scene gives it: a ratio (exact for every packing, r_in varies with r_out)
+    // or an r_in (exact, the ratio varies); keying on the other one would split a group into
+    // one group per packing
+    let ring = |r: &Row| {
+        if sc.ring.ratio.is_empty() {
+            r.r_in
+        } else {
+            r.ratio
+        }
+    };
+    let keys: Vec<(usize, f64, f64)> = rows.iter().map(|r| (r.n, target(r), ring(r))).collect();
     let mut groups: Vec<(usize, f64, f64)> = Vec::new();
     for k in &keys {
         if !groups.iter().any(|g| same(g, k)) {
@@ -404,7 +414,7 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
     }
     let mut out = Vec::new();
     for group in groups {
-        let (n, dphi_t, ratio) = group;
+        let (n, dphi_t, _) = group;
         let g: Vec<&Row> = rows
             .iter()
             .zip(&keys)
@@ -444,6 +454,7 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
         };
         let packings: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
         let dphi = g.iter().map(|r| r.dphi).sum::<f64>() / g.len() as f64;
+        let ratio = g.iter().map(|r| r.ratio).sum::<f64>() / g.len() as f64;
         let law = match sc.packing.law {
             crate::contact::Law::Hertz => PowerLaw::HERTZ,
             crate::contact::Law::Harmonic => PowerLaw::HARMONIC,
