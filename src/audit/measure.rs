@@ -255,8 +255,8 @@ fn err_text<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
-/// Mean and standard error of the mean.
-fn mean_se(v: &[f64]) -> (f64, f64) {
+/// Mean and standard error of the mean (0 for a single value).
+pub(super) fn mean_se(v: &[f64]) -> (f64, f64) {
     let n = v.len() as f64;
     let m = v.iter().sum::<f64>() / n;
     let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);

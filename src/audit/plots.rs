@@ -784,6 +784,16 @@ fn error_bars(points: &[(f64, Estimate)], colour: RGBColor, log_y: bool) -> Vec<
         .collect()
 }
 
+/// Smallest and largest `key` over the fits.
+fn span(
+    fits: &[crate::experiments::run::GroupFit],
+    key: fn(&crate::experiments::run::GroupFit) -> f64,
+) -> (f64, f64) {
+    fits.iter()
+        .map(key)
+        .fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(v), h.max(v)))
+}
+
 /// Fitted values as dots, the label counting those a log axis cannot show (values ≤ 0).
 fn estimates(label: &str, colour: RGBColor, values: &[(f64, Estimate)]) -> Series {
     let hidden = values.iter().filter(|(_, e)| e.value <= 0.0).count();
@@ -807,9 +817,7 @@ pub fn fig4a(d: &AuditData) -> Result<String, String> {
             .collect::<Vec<_>>()
     };
     let (a, b) = (pick(|f| f.alpha), pick(|f| f.beta));
-    let (lo, hi) = fits.iter().fold((f64::MAX, f64::MIN), |(l, h), f| {
-        (l.min(f.dphi), h.max(f.dphi))
-    });
+    let (lo, hi) = span(fits, |f| f.dphi);
     let theory: Vec<(f64, f64)> = logspace(lo / 1.5, hi * 1.5, 30)
         .into_iter()
         .filter_map(|x| {
@@ -856,9 +864,7 @@ pub fn fig4b(d: &AuditData) -> Result<String, String> {
         .iter()
         .filter_map(|f| f.alpha.map(|e| (f.r_in, e)))
         .collect();
-    let (lo, hi) = fits.iter().fold((f64::MAX, f64::MIN), |(l, h), f| {
-        (l.min(f.r_in), h.max(f.r_in))
-    });
+    let (lo, hi) = span(fits, |f| f.r_in);
     let theory: Vec<(f64, f64)> = (0..40)
         .map(|i| 0.8 * lo + (hi * 1.1 - 0.8 * lo) * i as f64 / 39.0)
         .filter(|&r| r < r_out)

@@ -5,7 +5,7 @@
 //! standard error, propagated to first order through ratios.
 
 use super::claims::Measured;
-use super::measure::AuditData;
+use super::measure::{mean_se, AuditData};
 use crate::experiments::fit::least_squares;
 use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
 
@@ -113,14 +113,6 @@ fn ratio_of(a: Estimate, b: Estimate) -> Estimate {
         value: r,
         stderr: r.abs() * ((a.stderr / a.value).powi(2) + (b.stderr / b.value).powi(2)).sqrt(),
     }
-}
-
-/// Mean and standard error of the mean (0 for a single value).
-fn mean_se(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    (m, if v.len() > 1 { (var / n).sqrt() } else { 0.0 })
 }
 
 /// `S_b/S_l` (dipolar) or `P_b/P_l` (isotropic) at the scene's smallest amplitude, over the

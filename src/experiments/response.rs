@@ -442,13 +442,15 @@ pub fn excess_kurtosis(v: &[f64]) -> f64 {
     }
 }
 
-/// The unforced state a response is measured against: positions, contacts and the per-disk
-/// stresses σ^{μ,init} of Eq. A3 (disk–disk contacts only).
+/// The unforced state a response is measured against: positions, contacts, the per-disk
+/// stresses σ^{μ,init} of Eq. A3 (disk–disk contacts only) and its rattlers.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InitialState {
     pub pos: Vec<Vec2>,
     pub contacts: Vec<Contact>,
     pub sigma: Vec<Matrix2<f64>>,
+    /// Rattlers of the initial contact network ([`rattlers`]).
+    pub rattler: Vec<bool>,
 }
 
 impl InitialState {
@@ -457,10 +459,12 @@ impl InitialState {
         let mut sys = System::new(packing.field(), packing.disks.clone());
         let contacts = sys.contacts();
         let sigma = per_disk_stress(&sys.disks, &contacts, WallTerm::Exclude);
+        let rattler = rattlers(packing.disks.len(), &contacts);
         InitialState {
             pos: packing.disks.pos.clone(),
             contacts,
             sigma,
+            rattler,
         }
     }
 }
@@ -469,11 +473,10 @@ impl InitialState {
 /// the best-fit rotation is removed (rattlers move freely and carry no stress).
 pub fn residual_displacement(init: &InitialState, pos: &[Vec2]) -> f64 {
     let theta = best_fit_angle(&init.pos, pos);
-    let is_rattler = rattlers(init.pos.len(), &init.contacts);
     pos.iter()
         .zip(&init.pos)
-        .zip(is_rattler)
-        .filter(|(_, rattler)| !rattler)
+        .zip(&init.rattler)
+        .filter(|(_, &rattler)| !rattler)
         .map(|((&a, b), _)| (rotate(a, -theta) - b).norm())
         .fold(0.0, f64::max)
 }
@@ -504,9 +507,8 @@ pub fn measure(
     let (dd, w) = conserved_contacts(init_contacts, final_contacts);
     let n = fin.disks.len();
     let displacement: Vec<Vec2> = pos_back.iter().zip(init_pos).map(|(a, b)| a - b).collect();
-    let is_rattler = rattlers(n, init_contacts);
     let components: Vec<f64> = (0..n)
-        .filter(|&i| !is_rattler[i])
+        .filter(|&i| !init.rattler[i])
         .flat_map(|i| [displacement[i].x, displacement[i].y])
         .collect();
     Measurement {
