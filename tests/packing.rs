@@ -192,3 +192,41 @@ fn bracket_test_agrees_with_bisection() {
     let err = brackets(&sys, 0.84, 0.83, s.fire, &s.search, &mut ()).unwrap_err();
     assert!(err.to_string().contains("lo"), "{err}");
 }
+
+/// Jamming probes relaxed to 1e-4 of the mean contact force (the default) classify like
+/// probes relaxed to 1e-6: the final bracket of a search with loose probes — unjammed at
+/// `phi_unjammed`, jammed at `phi_jammed` — is confirmed by strict probes from the same
+/// configuration, for three seeds (quenched and annealed).
+#[test]
+fn loose_probes_bracket_like_strict_probes() {
+    use isojam::packing::{brackets, jammed_state};
+    for (seed, protocol) in [
+        (1, Protocol::Quench),
+        (2, Protocol::Quench),
+        (3, Protocol::Anneal),
+    ] {
+        let mut s = spec(300, Law::Hertz, 0.01, seed);
+        s.protocol = protocol;
+        assert_eq!(s.search.probe_tolerance, 1e-4);
+        let state = jammed_state(&s, &mut ()).unwrap();
+        let jp = state.jamming;
+        let strict = isojam::packing::JammingSearch {
+            probe_tolerance: 1e-6,
+            ..s.search
+        };
+        let test = brackets(
+            &state.system,
+            jp.phi_unjammed,
+            jp.phi_jammed,
+            s.fire,
+            &strict,
+            &mut (),
+        )
+        .unwrap();
+        assert!(
+            test.holds,
+            "seed {seed} {protocol:?}: strict probes disagree with the bracket [{}, {}]",
+            jp.phi_unjammed, jp.phi_jammed
+        );
+    }
+}

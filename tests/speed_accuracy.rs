@@ -12,12 +12,7 @@ use isojam::experiments::speed_accuracy::{
 
 fn point(n: usize, ftol: f64, packings: usize, alpha: f64, stderr: f64, seconds: f64) -> Point {
     Point {
-        setting: Setting {
-            n,
-            ftol,
-            packings,
-            method: Method::Fire,
-        },
+        setting: Setting::isojam(n, ftol, packings, Method::Fire),
         alpha,
         alpha_stderr: stderr,
         seconds,

@@ -1,6 +1,7 @@
 //! Hébraud–Lequeux claims checked with the finite-volume time solver of Eq. 6, a numerical
 //! method independent of the supplement's closed form: where the fluid state ends (a_c), and
-//! whether the transition is first order (two steady states from two starts).
+//! whether the transition is first order (two steady states from two starts), and the
+//! yield-stress rheology at unjamming (σ_Y(b) and χ̃(b) of the supplement's critical rheology).
 
 use super::claims::Measured;
 use crate::experiments::fit::least_squares;
@@ -34,6 +35,8 @@ pub fn measure(id: &str) -> Option<Outcome> {
     Some(match id {
         "hl.a_c_b1" => fluid_edge(1.0),
         "hl.first_order_b1" => steady_states(1.0),
+        "hl.sigma_y_b1" => rheology_at_unjamming(1.0).map(|r| r.sigma_y),
+        "hl.chi_tilde_b1" => rheology_at_unjamming(1.0).map(|r| r.chi_tilde),
         _ => return None,
     })
 }
@@ -100,6 +103,72 @@ fn steady_states(b: f64) -> Outcome {
     })
 }
 
+/// The two coefficients of ⟨σ⟩ = σ_Y + χ̃ √(μγ̇) + c μγ̇ measured at a = a_c(b).
+struct Rheology {
+    sigma_y: Measured,
+    chi_tilde: Measured,
+}
+
+/// μγ̇ of the rheology fit: s = √(μγ̇) from 1e-3 to 1.6e-2, a factor 2 apart, where the
+/// O(μγ̇) term is a small correction the fit carries (c s² ≤ 1.6e-2 · s).
+const RHEOLOGY_GDOT: [f64; 5] = [1e-6, 4e-6, 1.6e-5, 6.4e-5, 2.56e-4];
+
+/// Jammed-start steady states at a = a_c(b) (closed form: the point where the fluid branch
+/// ends, so the state on the yield-stress branch is the one the supplement expands), mean
+/// stress ⟨σ⟩ at each μγ̇ of [`RHEOLOGY_GDOT`], and the least-squares fit
+/// ⟨σ⟩ = σ_Y + χ̃ s + c s² in s = √(μγ̇): intercept and slope, with standard errors.
+fn rheology_at_unjamming(b: f64) -> std::result::Result<Rheology, String> {
+    let a = a_c(b).map_err(|e| e.to_string())?;
+    let opts = Options {
+        initial: Initial::Uniform(0.5),
+        max_steps: 20_000,
+        ..Options::default()
+    };
+    let mut stress = Vec::new();
+    for &g in &RHEOLOGY_GDOT {
+        stress.push(
+            solve_steady(a, b, g, &opts, false)
+                .map_err(|e| e.to_string())?
+                .mean_stress,
+        );
+    }
+    let s: Vec<f64> = RHEOLOGY_GDOT.iter().map(|g| g.sqrt()).collect();
+    let fit = least_squares(
+        &[
+            vec![1.0; s.len()],
+            s.clone(),
+            s.iter().map(|v| v * v).collect(),
+        ],
+        &stress,
+    )
+    .map_err(|e| e.to_string())?;
+    let evidence = format!(
+        "time solver of Eq. 6 (implicit, default grid), jammed start, a = a_c({b}) = {a:.6}: ⟨σ⟩ = {:.6} … {:.6} at μγ̇ = {:e} … {:e}; fit ⟨σ⟩ = σ_Y + χ̃ √(μγ̇) + c μγ̇ (least squares, {} points): σ_Y = {:.5} ± {:.1e}, χ̃ = {:.4} ± {:.1e}, c = {:.3}",
+        stress[0],
+        stress[stress.len() - 1],
+        RHEOLOGY_GDOT[0],
+        RHEOLOGY_GDOT[RHEOLOGY_GDOT.len() - 1],
+        stress.len(),
+        fit.coef[0],
+        fit.stderr[0],
+        fit.coef[1],
+        fit.stderr[1],
+        fit.coef[2],
+    );
+    Ok(Rheology {
+        sigma_y: Measured {
+            value: fit.coef[0],
+            uncertainty: fit.stderr[0],
+            evidence: evidence.clone(),
+        },
+        chi_tilde: Measured {
+            value: fit.coef[1],
+            uncertainty: fit.stderr[1],
+            evidence,
+        },
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,5 +186,26 @@ mod tests {
         let states = steady_states(1.0).unwrap();
         println!("{}", states.evidence);
         assert_eq!(states.value, 2.0, "{states:?}");
+    }
+
+    /// The time solver's rheology at unjamming (b = 1) against the closed forms σ_Y(1) and
+    /// χ̃(1), within the claims' tolerances.
+    #[test]
+    fn time_solver_rheology_matches_sigma_y_and_chi_tilde() {
+        use crate::theory::hebraud_lequeux::closed_form::{chi_tilde, sigma_y};
+        let r = rheology_at_unjamming(1.0).unwrap();
+        println!("{}", r.sigma_y.evidence);
+        let (sy, ct) = (sigma_y(1.0).unwrap(), chi_tilde(1.0).unwrap());
+        println!("closed form: σ_Y = {sy:.6}, χ̃ = {ct:.5}");
+        assert!(
+            (r.sigma_y.value - sy).abs() < 1e-4,
+            "σ_Y {:?}",
+            r.sigma_y.value
+        );
+        assert!(
+            (r.chi_tilde.value - ct).abs() < 0.02 * ct,
+            "χ̃ {:?}",
+            r.chi_tilde.value
+        );
     }
 }

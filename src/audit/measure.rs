@@ -187,12 +187,27 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
     let stability_map = stability_map(&MapSpec::default())?;
     let speed_accuracy = if full {
         step("speed against accuracy (grid rerun)");
-        speed_accuracy::run_grid(
+        // the grid shares the scenes' packing cache: its N = 1700 and 6700/13000 packings are
+        // those of Fig. 3b and S11
+        let lammps = crate::decks::speed::LammpsEngine;
+        let external: Vec<&dyn speed_accuracy::ExternalEngine> =
+            if crate::decks::runner::on_path("lmp") {
+                vec![&lammps]
+            } else {
+                Vec::new()
+            };
+        let points = speed_accuracy::run_grid(
             scene,
             &speed_accuracy::default_grid(),
-            &out.join("speed_accuracy"),
+            out,
+            &external,
             &|_, _| {},
-        )?
+        )?;
+        crate::io::write_atomic(
+            &out.join("speed_accuracy.csv"),
+            speed_accuracy::to_csv(&points).as_bytes(),
+        )?;
+        points
     } else {
         speed_accuracy::from_csv(
             speed_accuracy::REFERENCE_CSV,

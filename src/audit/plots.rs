@@ -668,6 +668,7 @@ pub fn speed_accuracy(
 ) -> Result<String, String> {
     use crate::experiments::response::Method;
     use crate::experiments::speed_accuracy::reference;
+    use crate::experiments::speed_accuracy::Engine;
     let r = reference(points).ok_or("no fitted point")?;
     let shown: Vec<_> = points
         .iter()
@@ -720,9 +721,14 @@ pub fn speed_accuracy(
                     let at = (p.seconds, p.error);
                     let label = format!("{:.0e}·{}p", p.setting.ftol, p.setting.packings);
                     let text = Text::new(label, (6, -12), ("sans-serif", 10).into_font());
-                    let marker: DynElement<_, _> = match p.setting.method {
-                        Method::Fire => Circle::new((0, 0), 4, c.filled()).into_dyn(),
-                        Method::Damped(_) => TriangleMarker::new((0, 0), 6, c.filled()).into_dyn(),
+                    let marker: DynElement<_, _> = match (p.setting.engine, p.setting.method) {
+                        (Engine::Lammps, _) => {
+                            Rectangle::new([(-4, -4), (4, 4)], c.filled()).into_dyn()
+                        }
+                        (_, Method::Fire) => Circle::new((0, 0), 4, c.filled()).into_dyn(),
+                        (_, Method::Damped(_)) => {
+                            TriangleMarker::new((0, 0), 6, c.filled()).into_dyn()
+                        }
                     };
                     EmptyElement::at(at) + marker + text
                 }))
@@ -733,7 +739,7 @@ pub fn speed_accuracy(
         chart
             .draw_series(std::iter::once(TriangleMarker::new((x0, y0), 0, BLACK)))
             .map_err(err)?
-            .label("▲ damped dynamics, ● FIRE; label: ftol·packings")
+            .label("▲ damped dynamics, ● FIRE, ■ LAMMPS FIRE; label: ftol·packings")
             .legend(|(x, y)| TriangleMarker::new((x + 9, y), 5, BLACK.filled()));
         chart
             .draw_series(LineSeries::new(front.clone(), BLACK.stroke_width(2)))

@@ -13,7 +13,7 @@ fn scene_verdicts(s: &Setting) -> Vec<String> {
         .filter_map(|(name, text)| Scene::parse(text, name).ok())
         .map(|sc| {
             let same_relax =
-                sc.relax.ftol == s.ftol && sc.method().is_ok_and(|m| m.name() == s.method.name());
+                sc.relax.ftol == s.ftol && sc.method().is_ok_and(|m| m.name() == s.method_name());
             let verdict = if sc.name == "fig3b" {
                 let same =
                     same_relax && sc.packing.n == [s.n] && sc.packing.seeds.len() == s.packings;
@@ -91,8 +91,17 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
             points
                 .iter()
                 .filter(move |b| {
-                    (b.setting.n, b.setting.packings, b.setting.method)
-                        == (a.setting.n, a.setting.packings, a.setting.method)
+                    (
+                        b.setting.n,
+                        b.setting.packings,
+                        b.setting.method,
+                        b.setting.engine,
+                    ) == (
+                        a.setting.n,
+                        a.setting.packings,
+                        a.setting.method,
+                        a.setting.engine,
+                    )
                 })
                 .map(move |b| (a.alpha - b.alpha).abs())
         })

@@ -45,7 +45,7 @@ pub struct PackArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Force tolerance of the jamming-search probes, relative to the mean contact force.
-    #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
     pub probe_ftol: f64,
     /// Output folder.
     #[arg(long, default_value = "out/pack")]

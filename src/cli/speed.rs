@@ -5,12 +5,12 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::experiments::scene::Scene;
 use isojam::experiments::speed_accuracy::{
-    chosen_default, default_grid, describe, quick_grid, reference, run_grid, to_csv,
+    chosen_default, default_grid, describe, quick_grid, reference, run_grid, to_csv, ExternalEngine,
 };
 use std::path::PathBuf;
 
 /// Rerun the Fig. 3b α measurement over a grid of settings (N, relative force tolerance,
-/// packings, FIRE or damped dynamics); write DIR/speed_accuracy.csv and DIR/speed_accuracy.svg.
+/// packings, FIRE, damped dynamics or LAMMPS FIRE); write DIR/speed_accuracy.csv and DIR/speed_accuracy.svg.
 /// Packings are cached in DIR/packings/ and shared between settings; each setting's cost
 /// counts its packings' generation seconds.
 #[derive(Debug, Args)]
@@ -41,7 +41,15 @@ pub fn run(a: &SpeedArgs, json: bool) -> anyhow::Result<()> {
     );
     bar.enable_steady_tick(std::time::Duration::from_millis(500));
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
-    let points = run_grid(&base, &grid, &a.out, &progress);
+    // LAMMPS settings run where `lmp` is installed, and are left out otherwise
+    let lammps = isojam::decks::speed::LammpsEngine;
+    let external: Vec<&dyn ExternalEngine> = if isojam::decks::runner::on_path("lmp") {
+        vec![&lammps]
+    } else {
+        eprintln!("lmp not found: the LAMMPS settings of the grid are left out");
+        Vec::new()
+    };
+    let points = run_grid(&base, &grid, &a.out, &external, &progress);
     bar.finish_and_clear();
     let points = points?;
     isojam::io::write_atomic(

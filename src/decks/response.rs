@@ -27,6 +27,8 @@ pub struct EngineResponse {
     pub s_b: f64,
     pub offdiag_ratio: f64,
     pub n_l: usize,
+    /// Fraction of the initial contacts still closed in the final state.
+    pub kept_fraction: f64,
     pub iterations: usize,
     /// The engine's final max force component.
     pub max_force: f64,
@@ -127,6 +129,7 @@ pub fn lammps_response(
         s_b: r.boundary.s,
         offdiag_ratio: r.boundary.offdiag_ratio,
         n_l: applied.len(),
+        kept_fraction: r.kept_fraction,
         iterations: m.iterations,
         max_force: m.final_max_force,
         stopping: m.stopping,

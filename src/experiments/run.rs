@@ -212,12 +212,7 @@ pub fn run_scene_cached(
     };
     for (k, p) in packings.iter().enumerate() {
         let r_out = p.arena.r_out();
-        let rings: Vec<(f64, f64)> = if sc.ring.ratio.is_empty() {
-            sc.ring.r_in.iter().map(|&r| (r, r_out / r)).collect()
-        } else {
-            sc.ring.ratio.iter().map(|&q| (r_out / q, q)).collect()
-        };
-        for (r_in, ratio) in rings {
+        for (r_in, ratio) in rings(&sc, r_out) {
             for &s in signs {
                 for &a in &sc.forcing.dipolar {
                     jobs.push(Job {
@@ -255,14 +250,13 @@ pub fn run_scene_cached(
     let total = jobs.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let spec_of = |j: &Job| {
-        let p = &packings[j.packing];
         let mut s = ResponseSpec::new(j.r_in, j.f0, j.f2);
         s.r_res = sc.ring.r_res_over_r_in.map(|q| q * j.r_in);
         s.edge = edge;
         s.ftol = Tolerance::Relative(sc.relax.ftol);
         s.method = method;
         s.unload = sc.relax.unload;
-        s.fire = FireParams::with_dt(FireParams::default_dt(p.meta.law));
+        s.fire = FireParams::with_dt(FireParams::default_dt(packings[j.packing].meta.law));
         s
     };
     let tick = || {
@@ -321,6 +315,26 @@ pub fn run_scene_cached(
         seconds: start.elapsed().as_secs_f64(),
         packing_seconds: packings.iter().map(|p| p.meta.seconds).sum(),
     })
+}
+
+/// The scene's rings in an arena of measurement radius `r_out`, as `(r_in, r_out/r_in)`: by
+/// ratio when the scene gives ratios, else by r_in.
+pub fn rings(sc: &Scene, r_out: f64) -> Vec<(f64, f64)> {
+    if sc.ring.ratio.is_empty() {
+        sc.ring.r_in.iter().map(|&r| (r, r_out / r)).collect()
+    } else {
+        sc.ring.ratio.iter().map(|&q| (r_out / q, q)).collect()
+    }
+}
+
+/// The dipolar fit of Eq. 2 with the single-packing odd term: `P_b − P_l = γ S_l + α S_l²`
+/// by least squares on `(S_l, P_b − P_l)` pairs; `(γ, α)`, or `None` when under-determined.
+pub fn gamma_alpha_fit(s_l: &[f64], dp: &[f64]) -> Option<(Estimate, Estimate)> {
+    let f = least_squares(&[s_l.to_vec(), s_l.iter().map(|v| v * v).collect()], dp).ok()?;
+    Some((
+        estimate(f.coef[0], f.stderr[0]),
+        estimate(f.coef[1], f.stderr[1]),
+    ))
 }
 
 fn row(sc: &Scene, p: &Packing, j: &Job, r: Response, seconds: f64) -> Row {
@@ -429,11 +443,7 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
         let quad = |rs: &[&Row], x: fn(&Row) -> f64| -> Option<(Estimate, Estimate)> {
             let xs: Vec<f64> = rs.iter().map(|r| x(r)).collect();
             let y: Vec<f64> = rs.iter().map(|r| r.response.p_b - r.response.p_l).collect();
-            let f = least_squares(&[xs.clone(), xs.iter().map(|v| v * v).collect()], &y).ok()?;
-            Some((
-                estimate(f.coef[0], f.stderr[0]),
-                estimate(f.coef[1], f.stderr[1]),
-            ))
+            gamma_alpha_fit(&xs, &y)
         };
         let (gamma, alpha_fit) = quad(&dip, |r| r.response.s_l).unzip();
         let (c_iso, beta) = quad(&iso, |r| r.response.p_l).unzip();

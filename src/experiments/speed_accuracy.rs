@@ -6,12 +6,27 @@
 //! Cost is counted as the sum of the relaxations' seconds plus the generation seconds of the
 //! packings the setting uses (as recorded when each packing was generated, so a packing shared
 //! by several settings is charged to each of them).
+//!
+//! Settings relaxed by another engine ([`Engine::Lammps`]) are measured through an
+//! [`ExternalEngine`] the caller supplies (the decks layer implements it for LAMMPS), so this
+//! module does not depend on the decks.
 
 use super::response::Method;
 use super::run::run_scene;
 use super::scene::Scene;
 use crate::{IsojamError, Result};
 use std::path::Path;
+
+/// Which engine relaxes a setting's responses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Engine {
+    /// This crate's minimisers.
+    #[default]
+    Isojam,
+    /// LAMMPS `min_style fire` on the generated ring decks (same packings, forcing, edge
+    /// rule and absolute force threshold).
+    Lammps,
+}
 
 /// One setting of the α measurement.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,6 +39,48 @@ pub struct Setting {
     pub packings: usize,
     /// Relaxation method.
     pub method: Method,
+    /// Engine that relaxes.
+    pub engine: Engine,
+}
+
+impl Setting {
+    /// A setting relaxed by isojam.
+    pub fn isojam(n: usize, ftol: f64, packings: usize, method: Method) -> Self {
+        Setting {
+            n,
+            ftol,
+            packings,
+            method,
+            engine: Engine::Isojam,
+        }
+    }
+
+    /// The `method` column of the CSV: `fire`, `damped`, or `lammps-fire`.
+    pub fn method_name(&self) -> &'static str {
+        match self.engine {
+            Engine::Isojam => self.method.name(),
+            Engine::Lammps => "lammps-fire",
+        }
+    }
+
+    /// Reads [`Setting::method_name`] back as (method, engine).
+    pub fn parse_method(s: &str) -> Result<(Method, Engine)> {
+        match s {
+            "lammps-fire" => Ok((Method::Fire, Engine::Lammps)),
+            other => Method::parse(other)
+                .map(|m| (m, Engine::Isojam))
+                .map_err(|_| IsojamError::invalid("method", s, "fire, damped or lammps-fire")),
+        }
+    }
+}
+
+/// Measures a setting of another engine: the same dipolar sweep on the same packings (cached
+/// under `out/packings/`), fitted as [`measure_setting`] does.
+pub trait ExternalEngine {
+    /// The engine measured.
+    fn engine(&self) -> Engine;
+    /// The setting's point (`error` and `pareto` left for [`judge`]).
+    fn measure(&self, base: &Scene, setting: &Setting, out: &Path) -> Result<Point>;
 }
 
 /// One measured setting.
@@ -42,56 +99,65 @@ pub struct Point {
 }
 
 /// The grid run for `reference/speed_accuracy.csv`: N ∈ {400, 700, 1700} × ftol ∈ {1e-6, 1e-9,
-/// 1e-12} × packings ∈ {1, 3, 6} with FIRE, and damped dynamics at ftol 1e-6 with 3 packings
-/// at N ∈ {400, 700}. Damped dynamics is left out at 1e-9 and 1e-12: on the first N = 700
-/// packing it did not reach either within the 10⁶-iteration limit (17–32 s per relaxation,
-/// against ~0.02 s for FIRE), so those points would only measure the iteration limit.
+/// 1e-12} × packings ∈ {1, 3, 6} with FIRE; N ∈ {6700, 13000} (the paper's sizes) at ftol
+/// 1e-9 with 1 and 3 packings (the packings of the S11 scene, shared in an audit); damped
+/// dynamics at ftol 1e-6 with 3 packings at N ∈ {400, 700}; LAMMPS FIRE at ftol 1e-9 with 3
+/// packings at N ∈ {400, 700} (run only where an [`ExternalEngine`] for it is given). Damped
+/// dynamics is left out at 1e-9 and 1e-12: on the first N = 700 packing it did not reach
+/// either within the 10⁶-iteration limit (17–32 s per relaxation, against ~0.02 s for FIRE),
+/// so those points would only measure the iteration limit.
 pub fn default_grid() -> Vec<Setting> {
     let mut out = Vec::new();
     for n in [400, 700, 1700] {
         for ftol in [1e-6, 1e-9, 1e-12] {
             for packings in [1, 3, 6] {
-                out.push(Setting {
-                    n,
-                    ftol,
-                    packings,
-                    method: Method::Fire,
-                });
+                out.push(Setting::isojam(n, ftol, packings, Method::Fire));
             }
         }
     }
+    for n in [6700, 13000] {
+        for packings in [1, 3] {
+            out.push(Setting::isojam(n, 1e-9, packings, Method::Fire));
+        }
+    }
+    for n in [400, 700] {
+        out.push(Setting::isojam(
+            n,
+            1e-6,
+            3,
+            Method::parse("damped").expect("known method"),
+        ));
+    }
     for n in [400, 700] {
         out.push(Setting {
-            n,
-            ftol: 1e-6,
-            packings: 3,
-            method: Method::parse("damped").expect("known method"),
+            engine: Engine::Lammps,
+            ..Setting::isojam(n, 1e-9, 3, Method::Fire)
         });
     }
     out
 }
 
-/// A grid of a minute or so: N ∈ {300, 500}, ftol ∈ {1e-6, 1e-9}, 1 or 2 packings, FIRE, and
-/// damped dynamics at N = 500, ftol 1e-6, 2 packings.
+/// A grid of a minute or so: N ∈ {300, 500}, ftol ∈ {1e-6, 1e-9}, 1 or 2 packings, FIRE,
+/// damped dynamics at N = 500, ftol 1e-6, 2 packings, and LAMMPS FIRE at N = 300, ftol 1e-9,
+/// 2 packings.
 pub fn quick_grid() -> Vec<Setting> {
     let mut out = Vec::new();
     for n in [300, 500] {
         for ftol in [1e-6, 1e-9] {
             for packings in [1, 2] {
-                out.push(Setting {
-                    n,
-                    ftol,
-                    packings,
-                    method: Method::Fire,
-                });
+                out.push(Setting::isojam(n, ftol, packings, Method::Fire));
             }
         }
     }
+    out.push(Setting::isojam(
+        500,
+        1e-6,
+        2,
+        Method::parse("damped").expect("known method"),
+    ));
     out.push(Setting {
-        n: 500,
-        ftol: 1e-6,
-        packings: 2,
-        method: Method::parse("damped").expect("known method"),
+        engine: Engine::Lammps,
+        ..Setting::isojam(300, 1e-9, 2, Method::Fire)
     });
     out
 }
@@ -128,30 +194,41 @@ pub fn measure_setting(base: &Scene, s: &Setting, out: &Path) -> Result<Point> {
 }
 
 /// Runs every setting in order, calling `progress(done, total)` after each, then [`judge`]s.
+/// A setting of another engine is measured by the matching engine of `external`, and left out
+/// when none is given (e.g. `lmp` is not installed).
 pub fn run_grid(
     base: &Scene,
     settings: &[Setting],
     out: &Path,
+    external: &[&dyn ExternalEngine],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Point>> {
-    let mut points = Vec::with_capacity(settings.len());
-    for (k, s) in settings.iter().enumerate() {
-        points.push(measure_setting(base, s, out)?);
-        progress(k + 1, settings.len());
+    let runnable: Vec<&Setting> = settings
+        .iter()
+        .filter(|s| s.engine == Engine::Isojam || external.iter().any(|e| e.engine() == s.engine))
+        .collect();
+    let mut points = Vec::with_capacity(runnable.len());
+    for (k, s) in runnable.iter().enumerate() {
+        points.push(match external.iter().find(|e| e.engine() == s.engine) {
+            Some(e) if s.engine != Engine::Isojam => e.measure(base, s, out)?,
+            _ => measure_setting(base, s, out)?,
+        });
+        progress(k + 1, runnable.len());
     }
     judge(&mut points);
     Ok(points)
 }
 
 /// Index of the most accurate setting: largest N, then tightest tolerance, then most
-/// packings, then FIRE over damped dynamics (the production method); among fitted points only.
+/// packings, then isojam FIRE over damped dynamics and LAMMPS (the production method); among
+/// fitted points only.
 pub fn reference(points: &[Point]) -> Option<usize> {
     let key = |p: &Point| {
         (
             p.setting.n,
             -p.setting.ftol,
             p.setting.packings,
-            p.setting.method == Method::Fire,
+            p.setting.method == Method::Fire && p.setting.engine == Engine::Isojam,
         )
     };
     (0..points.len())
@@ -218,7 +295,7 @@ pub fn to_csv(points: &[Point]) -> String {
             p.setting.n,
             p.setting.ftol,
             p.setting.packings,
-            p.setting.method.name(),
+            p.setting.method_name(),
             p.alpha,
             p.alpha_stderr,
             p.seconds,
@@ -262,12 +339,15 @@ pub fn from_csv(text: &str, origin: &str) -> Result<Vec<Point>> {
                 )
             })
         };
+        let (method, engine) =
+            Setting::parse_method(f[3]).map_err(|e| bad(k + 1, e.to_string()))?;
         out.push(Point {
             setting: Setting {
                 n: int(0)?,
                 ftol: num(1)?,
                 packings: int(2)?,
-                method: Method::parse(f[3]).map_err(|e| bad(k + 1, e.to_string()))?,
+                method,
+                engine,
             },
             alpha: num(4)?,
             alpha_stderr: num(5)?,
@@ -292,6 +372,6 @@ pub fn describe(s: &Setting) -> String {
         s.ftol,
         s.packings,
         if s.packings == 1 { "" } else { "s" },
-        s.method.name()
+        s.method_name()
     )
 }

@@ -98,7 +98,7 @@ impl PackingSpec {
             fire: FireParams::with_dt(FireParams::default_dt(law)),
             search: JammingSearch {
                 resolution: match target {
-                    Target::Dphi(d) if d.is_finite() => (d / 300.0).clamp(1e-5, 1e-4),
+                    Target::Dphi(d) if d.is_finite() => (d / 60.0).clamp(1e-5, 1e-3),
                     _ => 1e-5,
                 },
                 ..JammingSearch::default()

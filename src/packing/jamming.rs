@@ -27,12 +27,20 @@ pub struct JammingSearch {
     /// Initial step in φ.
     pub step: f64,
     /// Width of the final bracket. [`PackingSpec::new`](crate::packing::PackingSpec::new)
-    /// sets `Δφ/300` within [1e-5, 1e-4]: φ_J to 0.3 % of Δφ, without the slowest probes
-    /// closest to φ_J where a coarser bracket suffices.
+    /// sets `Δφ/60` within [1e-5, 1e-3]: φ_J to ±Δφ/120, so Δφ to ±0.8 %, α ∝ Δφ⁻² to ±1.7 %
+    /// and P ∝ Δφ^{3/2} to ±1.3 %, below the standard error of every fit made from the
+    /// packings (α: ≥ 7 % over three packings). A finer bracket only adds the slowest probes,
+    /// those next to φ_J: at N = 6700, Δφ = 0.006, the three probes within 3e-5 of φ_J took
+    /// 118 of the generation's 305 s with the earlier `Δφ/300`.
     pub resolution: f64,
     /// Energy per disk below which a state is unjammed (O'Hern et al. use 1e-16).
     pub energy_floor: f64,
-    /// Force tolerance of a probe, relative to the mean contact force.
+    /// Force tolerance of a probe, relative to the mean contact force. 1e-4: a probe only has
+    /// to tell jammed from unjammed, and the slowest probes are jammed ones next to φ_J, whose
+    /// last decades of force cost the most. Checked against 1e-6 on an annealed 6700-disk
+    /// packing at Δφ = 0.006 (searched with 1e-4 in 127 s, against 305 s with 1e-6): probes
+    /// at 1e-6 found it unjammed at φ_J − 5e-5 and jammed at φ_J + 1e-4, the bracket of the
+    /// 1e-4 search (test `loose_probes_bracket_like_strict_probes`).
     pub probe_tolerance: f64,
     /// Iteration limit of a probe.
     pub max_iterations: usize,
@@ -50,7 +58,7 @@ impl Default for JammingSearch {
             step: 0.01,
             resolution: 1e-5,
             energy_floor: 1e-16,
-            probe_tolerance: 1e-6,
+            probe_tolerance: 1e-4,
             max_iterations: 2_000_000,
             stagnation_window: 50_000,
             final_checks: 3,

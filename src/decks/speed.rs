@@ -1,0 +1,89 @@
+//! LAMMPS points of the speed-against-accuracy chart (issue #6 §3): the Fig. 3b dipolar sweep
+//! of a setting relaxed by LAMMPS `min_style fire` on the same packings, with the same
+//! forcing, edge rule and force threshold (the setting's relative tolerance resolved against
+//! each packing's mean contact force, as isojam resolves it at the start of a relaxation).
+//!
+//! Cost: the LAMMPS minimisation-loop seconds (its own `Loop time`, no start-up or file
+//! writing) plus the packings' generation seconds, as for isojam's points. Which relaxations
+//! enter the fit: those LAMMPS ended on its force tolerance and that kept at least the scene's
+//! `relax.elastic_min_kept` of the initial contacts. The unloading test of isojam's elastic
+//! rule is not run on LAMMPS (it would need a second deck from the final state), so a
+//! reversible-looking rearrangement can enter a LAMMPS fit where isojam would drop it.
+
+use super::response::lammps_response;
+use crate::experiments::response::ResponseSpec;
+use crate::experiments::run::{gamma_alpha_fit, packing_dirs, prepare_packings, rings};
+use crate::experiments::scene::Scene;
+use crate::experiments::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
+use crate::forcing::EdgeRule;
+use crate::minimise::FireParams;
+use crate::{IsojamError, Result};
+use std::path::Path;
+
+/// LAMMPS on one MPI rank.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LammpsEngine;
+
+/// The stopping criterion LAMMPS reports when `max|F|` fell below the threshold.
+const CONVERGED: &str = "force tolerance";
+
+impl ExternalEngine for LammpsEngine {
+    fn engine(&self) -> Engine {
+        Engine::Lammps
+    }
+
+    fn measure(&self, base: &Scene, setting: &Setting, out: &Path) -> Result<Point> {
+        let sc = scene_for(base, setting)?;
+        let edge: EdgeRule = sc.edge()?;
+        let cache = out.join("packings");
+        if let Some((dir, e)) = prepare_packings(std::slice::from_ref(&sc), false, &cache)?
+            .into_iter()
+            .next()
+        {
+            return Err(IsojamError::NotConverged {
+                what: format!("packing {}", dir.display()),
+                detail: e,
+            });
+        }
+        let (mut s_l, mut dp) = (Vec::new(), Vec::new());
+        let mut seconds = 0.0;
+        for dir in packing_dirs(&sc, false, &cache) {
+            let p = crate::io::read_packing(&dir)?;
+            seconds += p.meta.seconds;
+            let threshold = setting.ftol * p.mean_contact_force();
+            let work = out.join("lammps").join(
+                dir.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+            );
+            for (r_in, _) in rings(&sc, p.arena.r_out()) {
+                for sign in [1.0, -1.0] {
+                    for &a in &sc.forcing.dipolar {
+                        let mut spec = ResponseSpec::new(r_in, 0.0, sign * a);
+                        spec.edge = edge;
+                        spec.fire = FireParams::with_dt(FireParams::default_dt(p.meta.law));
+                        let name = format!("ftol{:e}_f2_{:e}", setting.ftol, sign * a);
+                        let r = lammps_response(&p, &spec, threshold, 1, &work, &name)?;
+                        seconds += r.seconds;
+                        let _ = std::fs::remove_file(
+                            work.join(crate::decks::lammps::final_dump(&name)),
+                        );
+                        if r.stopping == CONVERGED && r.kept_fraction >= sc.relax.elastic_min_kept {
+                            s_l.push(r.s_l);
+                            dp.push(r.p_b - r.p_l);
+                        }
+                    }
+                }
+            }
+        }
+        let fit = gamma_alpha_fit(&s_l, &dp).map(|(_, a)| a);
+        Ok(Point {
+            setting: *setting,
+            alpha: fit.map_or(f64::NAN, |e| e.value),
+            alpha_stderr: fit.map_or(f64::NAN, |e| e.stderr),
+            seconds,
+            error: f64::NAN,
+            pareto: false,
+        })
+    }
+}
