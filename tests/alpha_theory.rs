@@ -16,7 +16,10 @@
 //!
 //! History: the 700-disk scene this test used before could not resolve α (580 ± 440, then
 //! 1900 ± 1400, then −160 ± 550 as the integrator, the packing protocol and the elastic rule
-//! changed), so it could not carry the α > 0 assertion; this scene does.
+//! changed), so it could not carry the α > 0 assertion; this scene does. On this scene α went
+//! from 2100 ± 220 to 900 ± 100 when the jamming probes were loosened to 1e-4 (new packings,
+//! same protocol): the packing-to-packing spread of three 1000-disk packings, not resolved by
+//! either standard error alone.
 
 use isojam::experiments::moduli::{measure_moduli, ModuliSpec};
 use isojam::experiments::run::run_scene;

@@ -167,3 +167,50 @@ dipolar = [1e-5, 2e-5]
     assert_eq!(r.fits[0].packings, 2);
     assert_eq!(r.fits[0].relaxations, 8);
 }
+
+/// `[full] per_pressure = true` with its own amplitudes: every applied f2 is the amplitude
+/// times its packing's initial pressure, packing by packing.
+#[test]
+fn per_pressure_amplitudes_are_multiples_of_p_init() {
+    let text = r#"
+version = 1
+name = "per-pressure"
+paper = "test"
+description = "amplitudes in units of P_init"
+[packing]
+n = [300]
+dphi = [0.04]
+protocol = "quench"
+seeds = [1, 2]
+[ring]
+ratio = [2.0]
+[forcing]
+dipolar = [1e-5]
+[full]
+dipolar = [0.01, 0.03]
+per_pressure = true
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let scene = isojam::experiments::scene::Scene::parse(text, "per-pressure").unwrap();
+    assert!(!scene.forcing.per_pressure);
+    let full = scene.full();
+    assert!(full.forcing.per_pressure);
+    assert_eq!(full.forcing.dipolar, vec![0.01, 0.03]);
+    let r = isojam::experiments::run::run_scene(&scene, true, dir.path(), &|_, _| {}).unwrap();
+    assert_eq!(r.rows.len(), 2 * 2 * 2);
+    for row in &r.rows {
+        let dir = std::fs::read_dir(dir.path().join("packings"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.to_string_lossy().ends_with(&format!("seed{}", row.seed)))
+            .unwrap();
+        let p = isojam::io::read_packing(&dir).unwrap();
+        let unit = row.f2.abs() / p.meta.pressure;
+        assert!(
+            [0.01, 0.03].iter().any(|a| (unit - a).abs() < 1e-12 * a),
+            "f2 = {} is not a multiple of P_init = {}",
+            row.f2,
+            p.meta.pressure
+        );
+    }
+}

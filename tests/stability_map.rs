@@ -58,8 +58,8 @@ fn damped(dt: f64) -> Relaxation {
 
 /// Damped (velocity Verlet, γ = 0.2, the drag in both half-kicks as LAMMPS): stable at
 /// dt = 1.75, diverged at 1.8, inside the harmonic bracket [Gershgorin 1.55, stiffest pair
-/// 3.12]. FIRE: stable at 2.9 (its step halving
-/// rescues it), diverged at 3.0 (round-off passes ×1e6 within the 20 steps before it may
+/// 3.12]. FIRE: stable at 2.8 (its step halving
+/// rescues it), diverged at 2.9 (2.9/3.0 on the packing of the 1e-6 jamming probes; round-off passes ×1e6 within the 20 steps before it may
 /// shrink dt). A diverged end is `Termination::Diverged` and `into_result` is a typed
 /// `NotRelaxed` naming it.
 #[test]
@@ -69,8 +69,8 @@ fn time_steps_beyond_the_limit_diverge_and_say_so() {
     assert_eq!(damped(1.75).termination, Termination::MaxIterations);
     let d = damped(1.8);
     assert_eq!(d.termination, Termination::Diverged, "{d:?}");
-    assert_eq!(fire(2.9).termination, Termination::MaxIterations);
-    let f = fire(3.0);
+    assert_eq!(fire(2.8).termination, Termination::MaxIterations);
+    let f = fire(2.9);
     assert_eq!(f.termination, Termination::Diverged, "{f:?}");
     match f.into_result() {
         Err(IsojamError::NotRelaxed { reason, .. }) => assert_eq!(reason, "diverged"),

@@ -212,8 +212,14 @@ pub fn run_scene_cached(
     };
     for (k, p) in packings.iter().enumerate() {
         let r_out = p.arena.r_out();
+        let unit = if sc.forcing.per_pressure {
+            p.meta.pressure
+        } else {
+            1.0
+        };
         for (r_in, ratio) in rings(&sc, r_out) {
-            for &s in signs {
+            for &sign in signs {
+                let s = sign * unit;
                 for &a in &sc.forcing.dipolar {
                     jobs.push(Job {
                         packing: k,

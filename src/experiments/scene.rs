@@ -75,6 +75,11 @@ pub struct ForcingTable {
     /// the previous relaxed state.
     #[serde(default)]
     pub ramp: bool,
+    /// The amplitudes are multiples of each packing's initial pressure `P_init` (the paper
+    /// applies "forces of the order of, or smaller than, P_init"), so that one sweep stays as
+    /// gentle at every Δφ; `relaxations.csv` records the amplitudes applied.
+    #[serde(default)]
+    pub per_pressure: bool,
 }
 
 fn default_edge() -> String {
@@ -138,6 +143,10 @@ pub struct FullTable {
     pub dphi: Option<Vec<f64>>,
     pub ratio: Option<Vec<f64>>,
     pub r_in: Option<Vec<f64>>,
+    /// Replace `forcing.dipolar`, `forcing.isotropic`, `forcing.per_pressure`.
+    pub dipolar: Option<Vec<f64>>,
+    pub isotropic: Option<Vec<f64>>,
+    pub per_pressure: Option<bool>,
 }
 
 /// A scene.
@@ -203,6 +212,15 @@ impl Scene {
         if let Some(v) = &f.r_in {
             s.ring.r_in = v.clone();
             s.ring.ratio.clear();
+        }
+        if let Some(v) = &f.dipolar {
+            s.forcing.dipolar = v.clone();
+        }
+        if let Some(v) = &f.isotropic {
+            s.forcing.isotropic = v.clone();
+        }
+        if let Some(v) = f.per_pressure {
+            s.forcing.per_pressure = v;
         }
         s
     }

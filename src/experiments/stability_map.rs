@@ -12,7 +12,7 @@
 //!   step runs its budget (`stable`) while an unstable one amplifies round-off past the
 //!   divergence factor 1e6 within tens of steps (`diverged`). Independent look: final max|F|
 //!   above 10× the initial one (a stable run ends below it), or non-finite. Measured: damped
-//!   (γ = 0.2, drag in both half-kicks) stable at dt = 1.75, diverged at 1.8; FIRE stable at 2.9, diverged at 3.0 (its
+//!   (γ = 0.2, drag in both half-kicks) stable at dt = 1.75, diverged at 1.8; FIRE stable at 2.8, diverged at 2.9 (its
 //!   step halving on uphill motion rescues steps beyond the Verlet limit, except when round-off
 //!   passes 1e6 within the first `n_delay` = 20 steps, in which dt may not shrink). Harmonic
 //!   estimates ([`harmonic_steps`]): Gershgorin bound 1.55 ≤ limit ≤ stiffest-pair 3.12.
