@@ -138,28 +138,24 @@ fn a_tiny_scene_runs_and_writes_its_files() {
     assert!(out.join("packings").read_dir().unwrap().count() == 1);
 }
 
+/// Two quenched 300-disk packings at Δφ = 0.04 with the given `[ring]` line and the text
+/// after `[forcing]`.
+fn two_packing_scene(ring: &str, forcing: &str) -> isojam::experiments::scene::Scene {
+    let text = format!(
+        "version = 1\nname = \"test\"\npaper = \"test\"\ndescription = \"two packings\"\n\
+         [packing]\nn = [300]\ndphi = [0.04]\nprotocol = \"quench\"\nseeds = [1, 2]\n\
+         [ring]\n{ring}\n[forcing]\n{forcing}\n"
+    );
+    isojam::experiments::scene::Scene::parse(&text, "test").unwrap()
+}
+
 /// Regression (the first `audit --full`: every Fig. 3b fit said "1 packings"): a scene whose
 /// ring is given by r_in, as every `[full]` variant is, fits its packings together, although
 /// r_out/r_in differs slightly between packings.
 #[test]
 fn rings_given_by_r_in_group_all_packings() {
-    let text = r#"
-version = 1
-name = "r-in-groups"
-paper = "test"
-description = "two packings, one ring radius"
-[packing]
-n = [300]
-dphi = [0.04]
-protocol = "quench"
-seeds = [1, 2]
-[ring]
-r_in = [3.0]
-[forcing]
-dipolar = [1e-5, 2e-5]
-"#;
+    let scene = two_packing_scene("r_in = [3.0]", "dipolar = [1e-5, 2e-5]");
     let dir = tempfile::tempdir().unwrap();
-    let scene = isojam::experiments::scene::Scene::parse(text, "r-in-groups").unwrap();
     let r = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
     let ratios: Vec<f64> = r.rows.iter().map(|row| row.ratio).collect();
     assert!(ratios.iter().any(|&q| q != ratios[0]), "{ratios:?}");
@@ -172,26 +168,11 @@ dipolar = [1e-5, 2e-5]
 /// times its packing's initial pressure, packing by packing.
 #[test]
 fn per_pressure_amplitudes_are_multiples_of_p_init() {
-    let text = r#"
-version = 1
-name = "per-pressure"
-paper = "test"
-description = "amplitudes in units of P_init"
-[packing]
-n = [300]
-dphi = [0.04]
-protocol = "quench"
-seeds = [1, 2]
-[ring]
-ratio = [2.0]
-[forcing]
-dipolar = [1e-5]
-[full]
-dipolar = [0.01, 0.03]
-per_pressure = true
-"#;
+    let scene = two_packing_scene(
+        "ratio = [2.0]",
+        "dipolar = [1e-5]\n[full]\ndipolar = [0.01, 0.03]\nper_pressure = true",
+    );
     let dir = tempfile::tempdir().unwrap();
-    let scene = isojam::experiments::scene::Scene::parse(text, "per-pressure").unwrap();
     assert!(!scene.forcing.per_pressure);
     let full = scene.full();
     assert!(full.forcing.per_pressure);

@@ -30,6 +30,22 @@ fn gamma(a: f64, b: f64, initial: Initial) -> std::result::Result<f64, String> {
         .map_err(|e| e.to_string())
 }
 
+/// Least squares of `y = c0 + c1 x + c2 x²` (coefficients and standard errors in that order).
+fn quadratic_fit(
+    x: &[f64],
+    y: &[f64],
+) -> std::result::Result<crate::experiments::fit::LeastSquares, String> {
+    least_squares(
+        &[
+            vec![1.0; x.len()],
+            x.to_vec(),
+            x.iter().map(|v| v * v).collect(),
+        ],
+        y,
+    )
+    .map_err(|e| e.to_string())
+}
+
 /// The measurement of a Hébraud–Lequeux solver claim, or `None` when `id` is not one.
 pub fn measure(id: &str) -> Option<Outcome> {
     Some(match id {
@@ -58,15 +74,7 @@ fn fluid_edge(b: f64) -> Outcome {
         }
         x.push((a * g).sqrt());
     }
-    let fit = least_squares(
-        &[
-            vec![1.0; x.len()],
-            x.clone(),
-            x.iter().map(|v| v * v).collect(),
-        ],
-        &a_values,
-    )
-    .map_err(|e| e.to_string())?;
+    let fit = quadratic_fit(&x, &a_values)?;
     Ok(Measured {
         value: fit.coef[0],
         uncertainty: fit.stderr[0],
@@ -133,15 +141,7 @@ fn rheology_at_unjamming(b: f64) -> std::result::Result<Rheology, String> {
         );
     }
     let s: Vec<f64> = RHEOLOGY_GDOT.iter().map(|g| g.sqrt()).collect();
-    let fit = least_squares(
-        &[
-            vec![1.0; s.len()],
-            s.clone(),
-            s.iter().map(|v| v * v).collect(),
-        ],
-        &stress,
-    )
-    .map_err(|e| e.to_string())?;
+    let fit = quadratic_fit(&s, &stress)?;
     let evidence = format!(
         "time solver of Eq. 6 (implicit, default grid), jammed start, a = a_c({b}) = {a:.6}: ⟨σ⟩ = {:.6} … {:.6} at μγ̇ = {:e} … {:e}; fit ⟨σ⟩ = σ_Y + χ̃ √(μγ̇) + c μγ̇ (least squares, {} points): σ_Y = {:.5} ± {:.1e}, χ̃ = {:.4} ± {:.1e}, c = {:.3}",
         stress[0],
