@@ -195,3 +195,32 @@ fn per_pressure_amplitudes_are_multiples_of_p_init() {
         );
     }
 }
+
+/// α fitted packing by packing: with one packing it is the pooled fit itself; with two, one
+/// entry per packing with at least three elastic dipolar relaxations, each from that packing.
+#[test]
+fn alpha_per_packing_is_each_packing_fitted_alone() {
+    let mut scene = two_packing_scene("ratio = [2.0]", "dipolar = [1e-5, 2e-5]");
+    let dir = tempfile::tempdir().unwrap();
+    let both = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
+    let f = &both.fits[0];
+    assert!(f.alpha_per_packing.len() <= 2);
+    for p in &f.alpha_per_packing {
+        assert!(
+            [1, 2].contains(&p.seed) && (3..=4).contains(&p.relaxations),
+            "{p:?}"
+        );
+    }
+    scene.packing.seeds = vec![1];
+    let one = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
+    let f1 = &one.fits[0];
+    assert_eq!(
+        f1.alpha,
+        f1.alpha_per_packing.first().map(|p| p.alpha),
+        "{f1:?}"
+    );
+    // the same packing's entry in the two-packing group
+    if let Some(p) = f.alpha_per_packing.iter().find(|p| p.seed == 1) {
+        assert_eq!(Some(p.alpha), f1.alpha);
+    }
+}

@@ -129,10 +129,64 @@ fn findings(d: &AuditData) -> Vec<String> {
     }
     let plastic = d.fig3b.rows.iter().filter(|r| !r.elastic).count();
     out.push(format!(
-        "{plastic} of {} Fig. 3b relaxations were not elastic (not converged, or lost more than 5 % of the initial contacts) and were left out of the fits, by a rule fixed before fitting.",
+        "{plastic} of {} Fig. 3b relaxations were not elastic (not converged, lost more than 5 % of the initial contacts, or did not return to within 1e-3 D once unloaded) and were left out of the fits, by a rule fixed before fitting.",
         d.fig3b.rows.len()
     ));
+    if let Some(f) = packing_scatter(d) {
+        out.push(f);
+    }
     out
+}
+
+/// α fitted packing by packing against the pooled fit's standard error, for every group with
+/// at least two packings fitted alone: the regression's stderr of a pooled fit does not
+/// contain the packing-to-packing scatter, which the paper's Fig. 4 bars show.
+fn packing_scatter(d: &AuditData) -> Option<String> {
+    let scenes = [
+        Some(&d.fig3b),
+        d.s7_s9.as_ref(),
+        d.fig4a.as_ref(),
+        d.fig4b.as_ref(),
+        d.s11.as_ref(),
+        d.s12.as_ref(),
+    ];
+    let mut parts = Vec::new();
+    for sc in scenes.into_iter().flatten() {
+        for f in &sc.fits {
+            let (Some(pooled), k) = (f.alpha, f.alpha_per_packing.len()) else {
+                continue;
+            };
+            if k < 2 {
+                continue;
+            }
+            let values: Vec<f64> = f.alpha_per_packing.iter().map(|p| p.alpha.value).collect();
+            let mean = values.iter().sum::<f64>() / k as f64;
+            let sd =
+                (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (k - 1) as f64).sqrt();
+            let each: Vec<String> = f
+                .alpha_per_packing
+                .iter()
+                .map(|p| format!("{:.0} ± {:.0}", p.alpha.value, p.alpha.stderr))
+                .collect();
+            parts.push(format!(
+                "{} (N = {}, Δφ ≈ {}, r_in = {:.1}): pooled {:.0} ± {:.0}, per packing {} (SD/√k = {:.0})",
+                sc.scene,
+                f.n,
+                f.dphi_target,
+                f.r_in,
+                pooled.value,
+                pooled.stderr,
+                each.join(", "),
+                sd / (k as f64).sqrt()
+            ));
+        }
+    }
+    (!parts.is_empty()).then(|| {
+        format!(
+            "Packing-to-packing scatter of α: the verdicts use the pooled fit's regression standard error, which does not contain the scatter between packings; where two or more packings could be fitted alone: {}.",
+            parts.join("; ")
+        )
+    })
 }
 
 /// Writes `report.md`, `report.html` and `claims.csv` into `dir`.

@@ -60,6 +60,16 @@ pub struct Estimate {
     pub stderr: f64,
 }
 
+/// The dipolar α of one packing of a group, fitted on that packing's elastic relaxations
+/// alone (as the pooled fit, `P_b − P_l = γ S_l + α S_l²`; at least three of them).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PackingAlpha {
+    pub seed: u64,
+    pub alpha: Estimate,
+    /// Elastic dipolar relaxations of the packing.
+    pub relaxations: usize,
+}
+
 /// Fits of one group (same N, Δφ and ring).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GroupFit {
@@ -72,8 +82,13 @@ pub struct GroupFit {
     pub packings: usize,
     pub relaxations: usize,
     pub elastic: usize,
-    /// Dipolar: `P_b − P_l = γ S_l + α S_l²`.
+    /// Dipolar: `P_b − P_l = γ S_l + α S_l²`, pooled over the group's packings; its `stderr`
+    /// is the regression's, which does not contain the packing-to-packing scatter (see
+    /// `alpha_per_packing`; the paper's Fig. 4 bars are the spread across three packings).
     pub alpha: Option<Estimate>,
+    /// α of each packing fitted alone, for the packings with at least three elastic dipolar
+    /// relaxations.
+    pub alpha_per_packing: Vec<PackingAlpha>,
     pub gamma: Option<Estimate>,
     /// Dipolar: `S_b = (1 + B) S_l`.
     pub b: Option<Estimate>,
@@ -469,6 +484,18 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             _ => None,
         };
         let packings: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
+        let alpha_per_packing = packings
+            .iter()
+            .filter_map(|&seed| {
+                let own: Vec<&Row> = dip.iter().copied().filter(|r| r.seed == seed).collect();
+                let (_, alpha) = quad(&own, |r| r.response.s_l)?;
+                Some(PackingAlpha {
+                    seed,
+                    alpha,
+                    relaxations: own.len(),
+                })
+            })
+            .collect();
         let dphi = g.iter().map(|r| r.dphi).sum::<f64>() / g.len() as f64;
         let ratio = g.iter().map(|r| r.ratio).sum::<f64>() / g.len() as f64;
         let law = match sc.packing.law {
@@ -488,6 +515,7 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             relaxations: g.len(),
             elastic: el.len(),
             alpha: alpha_fit,
+            alpha_per_packing,
             gamma,
             b,
             beta,
