@@ -6,7 +6,7 @@
 use super::claims::Measured;
 use crate::experiments::fit::least_squares;
 use crate::theory::hebraud_lequeux::closed_form::a_c;
-use crate::theory::hebraud_lequeux::time_solver::{solve_steady, Initial, Options};
+use crate::theory::hebraud_lequeux::time_solver::{solve_steady, Initial, Options, TimeSolution};
 
 type Outcome = std::result::Result<Measured, String>;
 
@@ -18,16 +18,24 @@ const GDOT: f64 = 1e-8;
 /// measured here: Γ = 1.0–1.2 μγ̇; fluid ones at b = 1: Γ ≈ 8.8e-4).
 const FLUID_OVER_GDOT: f64 = 100.0;
 
-/// Γ of the steady state reached from `initial` at (a, b, μγ̇ = [`GDOT`]).
-fn gamma(a: f64, b: f64, initial: Initial) -> std::result::Result<f64, String> {
+/// The steady state reached from `initial` at (a, b, μγ̇) with the default grid and scheme.
+fn steady(
+    a: f64,
+    b: f64,
+    gdot: f64,
+    initial: Initial,
+) -> std::result::Result<TimeSolution, String> {
     let opts = Options {
         initial,
         max_steps: 20_000,
         ..Options::default()
     };
-    solve_steady(a, b, GDOT, &opts, false)
-        .map(|s| s.gamma)
-        .map_err(|e| e.to_string())
+    solve_steady(a, b, gdot, &opts, false).map_err(|e| e.to_string())
+}
+
+/// Γ of the steady state reached from `initial` at (a, b, μγ̇ = [`GDOT`]).
+fn gamma(a: f64, b: f64, initial: Initial) -> std::result::Result<f64, String> {
+    steady(a, b, GDOT, initial).map(|s| s.gamma)
 }
 
 /// Least squares of `y = c0 + c1 x + c2 x²` (coefficients and standard errors in that order).
@@ -127,19 +135,10 @@ const RHEOLOGY_GDOT: [f64; 5] = [1e-6, 4e-6, 1.6e-5, 6.4e-5, 2.56e-4];
 /// ⟨σ⟩ = σ_Y + χ̃ s + c s² in s = √(μγ̇): intercept and slope, with standard errors.
 fn rheology_at_unjamming(b: f64) -> std::result::Result<Rheology, String> {
     let a = a_c(b).map_err(|e| e.to_string())?;
-    let opts = Options {
-        initial: Initial::Uniform(0.5),
-        max_steps: 20_000,
-        ..Options::default()
-    };
-    let mut stress = Vec::new();
-    for &g in &RHEOLOGY_GDOT {
-        stress.push(
-            solve_steady(a, b, g, &opts, false)
-                .map_err(|e| e.to_string())?
-                .mean_stress,
-        );
-    }
+    let stress = RHEOLOGY_GDOT
+        .iter()
+        .map(|&g| steady(a, b, g, Initial::Uniform(0.5)).map(|s| s.mean_stress))
+        .collect::<std::result::Result<Vec<f64>, String>>()?;
     let s: Vec<f64> = RHEOLOGY_GDOT.iter().map(|g| g.sqrt()).collect();
     let fit = quadratic_fit(&s, &stress)?;
     let evidence = format!(

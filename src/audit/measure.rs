@@ -189,18 +189,11 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         step("speed against accuracy (grid rerun)");
         // the grid shares the scenes' packing cache: its N = 1700 and 6700/13000 packings are
         // those of Fig. 3b and S11
-        let lammps = crate::decks::speed::LammpsEngine;
-        let external: Vec<&dyn speed_accuracy::ExternalEngine> =
-            if crate::decks::runner::on_path("lmp") {
-                vec![&lammps]
-            } else {
-                Vec::new()
-            };
         let points = speed_accuracy::run_grid(
             scene,
             &speed_accuracy::default_grid(),
             out,
-            &external,
+            &crate::decks::speed::installed_engines(),
             &|_, _| {},
         )?;
         crate::io::write_atomic(

@@ -160,9 +160,7 @@ fn packing_scatter(d: &AuditData) -> Option<String> {
                 continue;
             }
             let values: Vec<f64> = f.alpha_per_packing.iter().map(|p| p.alpha.value).collect();
-            let mean = values.iter().sum::<f64>() / k as f64;
-            let sd =
-                (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (k - 1) as f64).sqrt();
+            let (_, scatter) = super::measure::mean_se(&values);
             let each: Vec<String> = f
                 .alpha_per_packing
                 .iter()
@@ -177,7 +175,7 @@ fn packing_scatter(d: &AuditData) -> Option<String> {
                 pooled.value,
                 pooled.stderr,
                 each.join(", "),
-                sd / (k as f64).sqrt()
+                scatter
             ));
         }
     }

@@ -90,18 +90,12 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
         .flat_map(|a| {
             points
                 .iter()
+                // same setting but for the tolerance
                 .filter(move |b| {
-                    (
-                        b.setting.n,
-                        b.setting.packings,
-                        b.setting.method,
-                        b.setting.engine,
-                    ) == (
-                        a.setting.n,
-                        a.setting.packings,
-                        a.setting.method,
-                        a.setting.engine,
-                    )
+                    Setting {
+                        ftol: a.setting.ftol,
+                        ..b.setting
+                    } == a.setting
                 })
                 .map(move |b| (a.alpha - b.alpha).abs())
         })

@@ -5,7 +5,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::experiments::scene::Scene;
 use isojam::experiments::speed_accuracy::{
-    chosen_default, default_grid, describe, quick_grid, reference, run_grid, to_csv, ExternalEngine,
+    chosen_default, default_grid, describe, quick_grid, reference, run_grid, to_csv,
 };
 use std::path::PathBuf;
 
@@ -42,13 +42,10 @@ pub fn run(a: &SpeedArgs, json: bool) -> anyhow::Result<()> {
     bar.enable_steady_tick(std::time::Duration::from_millis(500));
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
     // LAMMPS settings run where `lmp` is installed, and are left out otherwise
-    let lammps = isojam::decks::speed::LammpsEngine;
-    let external: Vec<&dyn ExternalEngine> = if isojam::decks::runner::on_path("lmp") {
-        vec![&lammps]
-    } else {
+    let external = isojam::decks::speed::installed_engines();
+    if external.is_empty() {
         eprintln!("lmp not found: the LAMMPS settings of the grid are left out");
-        Vec::new()
-    };
+    }
     let points = run_grid(&base, &grid, &a.out, &external, &progress);
     bar.finish_and_clear();
     let points = points?;

@@ -11,18 +11,28 @@
 //! reversible-looking rearrangement can enter a LAMMPS fit where isojam would drop it.
 
 use super::response::lammps_response;
-use crate::experiments::response::ResponseSpec;
-use crate::experiments::run::{gamma_alpha_fit, packing_dirs, prepare_packings, rings};
+use crate::experiments::run::{
+    gamma_alpha_fit, packing_dirs, prepare_packings, response_spec, rings,
+};
 use crate::experiments::scene::Scene;
 use crate::experiments::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
-use crate::forcing::EdgeRule;
-use crate::minimise::FireParams;
 use crate::{IsojamError, Result};
 use std::path::Path;
 
 /// LAMMPS on one MPI rank.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LammpsEngine;
+
+/// The other engines installed here (LAMMPS when `lmp` is on the path), for
+/// [`crate::experiments::speed_accuracy::run_grid`].
+pub fn installed_engines() -> Vec<&'static dyn ExternalEngine> {
+    static LAMMPS: LammpsEngine = LammpsEngine;
+    if super::runner::on_path("lmp") {
+        vec![&LAMMPS]
+    } else {
+        Vec::new()
+    }
+}
 
 /// The stopping criterion LAMMPS reports when `max|F|` fell below the threshold.
 const CONVERGED: &str = "force tolerance";
@@ -34,7 +44,6 @@ impl ExternalEngine for LammpsEngine {
 
     fn measure(&self, base: &Scene, setting: &Setting, out: &Path) -> Result<Point> {
         let sc = scene_for(base, setting)?;
-        let edge: EdgeRule = sc.edge()?;
         let cache = out.join("packings");
         if let Some((dir, e)) = prepare_packings(std::slice::from_ref(&sc), false, &cache)?
             .into_iter()
@@ -59,9 +68,7 @@ impl ExternalEngine for LammpsEngine {
             for (r_in, _) in rings(&sc, p.arena.r_out()) {
                 for sign in [1.0, -1.0] {
                     for &a in &sc.forcing.dipolar {
-                        let mut spec = ResponseSpec::new(r_in, 0.0, sign * a);
-                        spec.edge = edge;
-                        spec.fire = FireParams::with_dt(FireParams::default_dt(p.meta.law));
+                        let spec = response_spec(&sc, p.meta.law, r_in, 0.0, sign * a)?;
                         let name = format!("ftol{:e}_f2_{:e}", setting.ftol, sign * a);
                         let r = lammps_response(&p, &spec, threshold, 1, &work, &name)?;
                         seconds += r.seconds;

@@ -212,8 +212,6 @@ pub fn run_scene_cached(
     let start = std::time::Instant::now();
     let sc = if full { scene.full() } else { scene.clone() };
     sc.validate()?;
-    let edge = sc.edge()?;
-    let method = sc.method()?;
     let packings: Vec<Packing> = packing_keys(&sc)
         .par_iter()
         .map(|&(n, d, seed)| packing_for(&sc, n, d, seed, cache))
@@ -270,16 +268,7 @@ pub fn run_scene_cached(
     }
     let total = jobs.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let spec_of = |j: &Job| {
-        let mut s = ResponseSpec::new(j.r_in, j.f0, j.f2);
-        s.r_res = sc.ring.r_res_over_r_in.map(|q| q * j.r_in);
-        s.edge = edge;
-        s.ftol = Tolerance::Relative(sc.relax.ftol);
-        s.method = method;
-        s.unload = sc.relax.unload;
-        s.fire = FireParams::with_dt(FireParams::default_dt(packings[j.packing].meta.law));
-        s
-    };
+    let spec_of = |j: &Job| response_spec(&sc, packings[j.packing].meta.law, j.r_in, j.f0, j.f2);
     let tick = || {
         progress(
             done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
@@ -303,7 +292,7 @@ pub fn run_scene_cached(
                 let mut out = Vec::new();
                 for j in chain {
                     let t0 = std::time::Instant::now();
-                    let (r, st) = respond_from(p, &state, &spec_of(j))?;
+                    let (r, st) = respond_from(p, &state, &spec_of(j)?)?;
                     state = st.system.disks.pos.clone();
                     out.push(row(&sc, p, j, r, t0.elapsed().as_secs_f64()));
                     tick();
@@ -321,7 +310,7 @@ pub fn run_scene_cached(
             .map(|j| {
                 let p = &packings[j.packing];
                 let t0 = std::time::Instant::now();
-                let (r, _) = respond(p, &spec_of(j))?;
+                let (r, _) = respond(p, &spec_of(j)?)?;
                 tick();
                 Ok(row(&sc, p, j, r, t0.elapsed().as_secs_f64()))
             })
@@ -336,6 +325,26 @@ pub fn run_scene_cached(
         seconds: start.elapsed().as_secs_f64(),
         packing_seconds: packings.iter().map(|p| p.meta.seconds).sum(),
     })
+}
+
+/// The response spec of one relaxation of `sc` (already in its full or small variant) on a
+/// packing of `law`: ring, amplitudes, measurement radius, edge rule, relative tolerance,
+/// method, unloading, and the law's FIRE step.
+pub fn response_spec(
+    sc: &Scene,
+    law: crate::contact::Law,
+    r_in: f64,
+    f0: f64,
+    f2: f64,
+) -> Result<ResponseSpec> {
+    let mut s = ResponseSpec::new(r_in, f0, f2);
+    s.r_res = sc.ring.r_res_over_r_in.map(|q| q * r_in);
+    s.edge = sc.edge()?;
+    s.ftol = Tolerance::Relative(sc.relax.ftol);
+    s.method = sc.method()?;
+    s.unload = sc.relax.unload;
+    s.fire = FireParams::with_dt(FireParams::default_dt(law));
+    Ok(s)
 }
 
 /// The scene's rings in an arena of measurement radius `r_out`, as `(r_in, r_out/r_in)`: by

@@ -209,9 +209,12 @@ pub fn run_grid(
         .collect();
     let mut points = Vec::with_capacity(runnable.len());
     for (k, s) in runnable.iter().enumerate() {
-        points.push(match external.iter().find(|e| e.engine() == s.engine) {
-            Some(e) if s.engine != Engine::Isojam => e.measure(base, s, out)?,
-            _ => measure_setting(base, s, out)?,
+        let other = external
+            .iter()
+            .find(|e| s.engine != Engine::Isojam && e.engine() == s.engine);
+        points.push(match other {
+            Some(e) => e.measure(base, s, out)?,
+            None => measure_setting(base, s, out)?,
         });
         progress(k + 1, runnable.len());
     }
