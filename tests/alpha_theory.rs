@@ -1,4 +1,4 @@
-//! Fitted α against the theory curve (Eq. 4) on the small embedded S7–S9 scene (three
+//! Fitted α against the theory curve (Eq. 4) on the small embedded S7–S9 scene (twelve
 //! annealed 1000-disk packings, r_out/r_in = 2, Δφ = 0.03, dipolar, isotropic and combined
 //! sweeps of both signs): the table (scene, Δφ, r_out/r_in, α_fit ± error, α_theory with
 //! O'Hern's prefactors, α_theory with this engine's measured constants) is snapshotted at two
@@ -19,7 +19,14 @@
 //! changed), so it could not carry the α > 0 assertion; this scene does. On this scene α went
 //! from 2100 ± 220 to 900 ± 100 when the jamming probes were loosened to 1e-4 (new packings,
 //! same protocol): the packing-to-packing spread of three 1000-disk packings, not resolved by
-//! either standard error alone.
+//! either standard error alone. Since the error includes that spread (the larger of the
+//! regression's and SD/√3 of the packings fitted alone) and the elastic rule judges a
+//! rearrangement by its stress offset after unloading (39 of 54 relaxations elastic, were 33),
+//! the scene's three packings gave α = 1300 ± 360 but β = 161 ± 94 (per packing 331, 6, 163):
+//! three packings cannot resolve the sign of β at two standard errors. Six (seeds 1–6) gave
+//! β = 236 ± 60 but α = 1700 ± 960: α of one 1000-disk packing at this ring (~50 disks in it)
+//! ranges from −400 to 5200. The test therefore runs the scene on twelve packings (seeds
+//! 1–12): α = 2100 ± 490, β = 210 ± 35; the audit's S7–S9 claims keep the scene's three.
 
 use isojam::experiments::moduli::{measure_moduli, ModuliSpec};
 use isojam::experiments::run::run_scene;
@@ -38,7 +45,8 @@ fn sig2(x: f64) -> String {
 #[test]
 fn fitted_alpha_against_theory() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = Scene::load("s7-s9").unwrap();
+    let mut scene = Scene::load("s7-s9").unwrap();
+    scene.packing.seeds = (1..=12).collect();
     let r = run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
     let f = &r.fits[0];
     let fit = f.alpha.expect("α fitted");

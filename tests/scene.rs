@@ -1,6 +1,7 @@
 //! Scenes: every embedded scene parses; bad scenes are errors naming the key; a tiny scene
 //! runs end to end through the CLI and writes the contract files.
 
+use isojam::experiments::run::{pooled_uncertainty, Estimate};
 use isojam::experiments::scene::{Scene, EMBEDDED};
 use std::process::Command;
 
@@ -196,31 +197,57 @@ fn per_pressure_amplitudes_are_multiples_of_p_init() {
     }
 }
 
-/// α fitted packing by packing: with one packing it is the pooled fit itself; with two, one
-/// entry per packing with at least three elastic dipolar relaxations, each from that packing.
+/// Coefficients fitted packing by packing: with one packing α is the pooled fit itself; with
+/// two, one entry per packing, each from that packing's own elastic relaxations, and the
+/// pooled α carries the larger of the regression's error and the scatter between packings.
 #[test]
-fn alpha_per_packing_is_each_packing_fitted_alone() {
+fn per_packing_fits_are_each_packing_fitted_alone() {
     let mut scene = two_packing_scene("ratio = [2.0]", "dipolar = [1e-5, 2e-5]");
     let dir = tempfile::tempdir().unwrap();
     let both = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
     let f = &both.fits[0];
-    assert!(f.alpha_per_packing.len() <= 2);
-    for p in &f.alpha_per_packing {
+    assert_eq!(f.per_packing.len(), 2, "{f:?}");
+    for p in &f.per_packing {
         assert!(
-            [1, 2].contains(&p.seed) && (3..=4).contains(&p.relaxations),
+            [1, 2].contains(&p.seed) && p.relaxations <= 4 && p.beta.is_none(),
             "{p:?}"
         );
+    }
+    let each: Vec<_> = f.per_packing.iter().filter_map(|p| p.alpha).collect();
+    if let (Some(a), Some(reg)) = (f.alpha, f.regression_stderr.alpha) {
+        assert_eq!(
+            a,
+            pooled_uncertainty(
+                Estimate {
+                    value: a.value,
+                    stderr: reg
+                },
+                &each
+            )
+        );
+        assert!(a.stderr >= reg);
     }
     scene.packing.seeds = vec![1];
     let one = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
     let f1 = &one.fits[0];
-    assert_eq!(
-        f1.alpha,
-        f1.alpha_per_packing.first().map(|p| p.alpha),
-        "{f1:?}"
-    );
+    assert_eq!(f1.alpha, f1.per_packing[0].alpha, "{f1:?}");
+    assert_eq!(f1.alpha.map(|a| a.stderr), f1.regression_stderr.alpha);
     // the same packing's entry in the two-packing group
-    if let Some(p) = f.alpha_per_packing.iter().find(|p| p.seed == 1) {
-        assert_eq!(Some(p.alpha), f1.alpha);
-    }
+    let p1 = f.per_packing.iter().find(|p| p.seed == 1).unwrap();
+    assert_eq!(p1.alpha, f1.alpha);
+}
+
+/// The pooled uncertainty is the larger of the regression's standard error and SD/√k of the
+/// packings fitted alone (k ≥ 2): 5 and 15 give SD = 7.07, SD/√2 = 5.
+#[test]
+fn pooled_uncertainty_is_the_larger_of_regression_and_scatter() {
+    let e = |value, stderr| Estimate { value, stderr };
+    let scattered = [e(5.0, 0.1), e(15.0, 0.1)];
+    assert!((pooled_uncertainty(e(10.0, 1.0), &scattered).stderr - 5.0).abs() < 1e-12);
+    assert_eq!(pooled_uncertainty(e(10.0, 8.0), &scattered), e(10.0, 8.0));
+    // one packing: no scatter to estimate
+    assert_eq!(
+        pooled_uncertainty(e(10.0, 1.0), &scattered[..1]),
+        e(10.0, 1.0)
+    );
 }

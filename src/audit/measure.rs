@@ -3,6 +3,7 @@
 
 use super::claims::Measured;
 use crate::contact::Law;
+pub(super) use crate::experiments::fit::mean_se;
 use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::Kind;
 use crate::experiments::run::{
@@ -261,14 +262,6 @@ fn edge_rule_comparison(
 /// An error as the text of an inconclusive verdict.
 fn err_text<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
-}
-
-/// Mean and standard error of the mean (0 for a single value).
-pub(super) fn mean_se(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    (m, (var / n).sqrt())
 }
 
 /// Prefactor `A` of `y = A x^e` with the exponent fixed: mean of `ln y − e ln x`.

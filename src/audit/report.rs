@@ -4,6 +4,7 @@
 use super::claims::{Claim, Measured, Verdict};
 use super::measure::{measure, AuditData};
 use super::plots;
+use crate::experiments::run::Estimate;
 use crate::io::write_atomic;
 use crate::Result;
 use serde::Serialize;
@@ -69,25 +70,33 @@ fn findings(d: &AuditData) -> Vec<String> {
         .iter()
         .map(|f| format!("Not measured: {f}."))
         .collect();
-    let irreversible: Vec<&crate::experiments::run::Row> = [Some(&d.fig3b), d.s7_s9.as_ref()]
-        .into_iter()
-        .flatten()
-        .flat_map(|s| s.rows.iter())
-        .filter(|r| {
-            r.response.termination == "converged"
-                && r.response.kept_fraction >= crate::experiments::response::ELASTIC_MIN_KEPT
-                && r.response
-                    .residual_displacement
-                    .is_some_and(|x| x > crate::experiments::response::ELASTIC_MAX_RESIDUAL)
-        })
-        .collect();
+    let irreversible: Vec<&crate::experiments::run::Row> = [
+        Some(&d.fig3b),
+        d.s7_s9.as_ref(),
+        d.fig4a.as_ref(),
+        d.s11.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    .flat_map(|s| s.rows.iter())
+    .filter(|r| {
+        r.response.termination == "converged"
+            && r.response.kept_fraction >= crate::experiments::response::ELASTIC_MIN_KEPT
+            && r.response.returned() == Some(false)
+    })
+    .collect();
     if !irreversible.is_empty() {
+        let kept = irreversible.iter().filter(|r| r.elastic).count();
+        let residual = |r: &&crate::experiments::run::Row| r.response.residual_displacement;
         out.push(format!(
-            "Plastic rearrangements that keep most contacts: {} converged relaxations of the Fig. 3b and S7–S9 scenes kept at least {:.0} % of their contacts yet did not return once the forcing was removed (residual displacement {:.3}–{:.3} D against ≤ 1e-3 D for an elastic response); the elastic rule excludes them from the fits.",
+            "Rearrangements that keep most contacts: {} converged relaxations of the Fig. 3b, S7–S9, Fig. 4a and S11 scenes kept at least {:.0} % of their contacts yet did not return once the forcing was removed (residual displacement {:.3}–{:.3} D against ≤ 1e-3 D for a response that returns). The elastic rule judges them by the stress offset they leave after unloading (at most {:.0} % of the response's P_b − P_l and, under dipolar forcing, of S_b): {} of them enter the fits, {} are excluded.",
             irreversible.len(),
             100.0 * crate::experiments::response::ELASTIC_MIN_KEPT,
-            irreversible.iter().filter_map(|r| r.response.residual_displacement).fold(f64::MAX, f64::min),
-            irreversible.iter().filter_map(|r| r.response.residual_displacement).fold(0.0, f64::max),
+            irreversible.iter().filter_map(residual).fold(f64::MAX, f64::min),
+            irreversible.iter().filter_map(residual).fold(0.0, f64::max),
+            100.0 * crate::experiments::response::ELASTIC_MAX_STRESS_OFFSET,
+            kept,
+            irreversible.len() - kept,
         ));
     }
     if let Some(f) = d.fig3b.fits.first() {
@@ -129,7 +138,7 @@ fn findings(d: &AuditData) -> Vec<String> {
     }
     let plastic = d.fig3b.rows.iter().filter(|r| !r.elastic).count();
     out.push(format!(
-        "{plastic} of {} Fig. 3b relaxations were not elastic (not converged, lost more than 5 % of the initial contacts, or did not return to within 1e-3 D once unloaded) and were left out of the fits, by a rule fixed before fitting.",
+        "{plastic} of {} Fig. 3b relaxations were not elastic (not converged, lost more than 5 % of the initial contacts, or kept a stress offset above 10 % of the response once unloaded) and were left out of the fits, by a rule fixed before fitting.",
         d.fig3b.rows.len()
     ));
     if let Some(f) = packing_scatter(d) {
@@ -138,9 +147,10 @@ fn findings(d: &AuditData) -> Vec<String> {
     out
 }
 
-/// α fitted packing by packing against the pooled fit's standard error, for every group with
-/// at least two packings fitted alone: the regression's stderr of a pooled fit does not
-/// contain the packing-to-packing scatter, which the paper's Fig. 4 bars show.
+/// α fitted packing by packing against the pooled fit's regression standard error, for every
+/// group with at least two packings fitted alone: the regression's error does not contain the
+/// packing-to-packing scatter, which the paper's Fig. 4 bars show and which the verdicts'
+/// uncertainty includes ([`crate::experiments::run::pooled_uncertainty`]).
 fn packing_scatter(d: &AuditData) -> Option<String> {
     let scenes = [
         Some(&d.fig3b),
@@ -153,27 +163,27 @@ fn packing_scatter(d: &AuditData) -> Option<String> {
     let mut parts = Vec::new();
     for sc in scenes.into_iter().flatten() {
         for f in &sc.fits {
-            let (Some(pooled), k) = (f.alpha, f.alpha_per_packing.len()) else {
+            let each: Vec<Estimate> = f.per_packing.iter().filter_map(|p| p.alpha).collect();
+            let (Some(pooled), Some(regression)) = (f.alpha, f.regression_stderr.alpha) else {
                 continue;
             };
-            if k < 2 {
+            if each.len() < 2 {
                 continue;
             }
-            let values: Vec<f64> = f.alpha_per_packing.iter().map(|p| p.alpha.value).collect();
+            let values: Vec<f64> = each.iter().map(|e| e.value).collect();
             let (_, scatter) = super::measure::mean_se(&values);
-            let each: Vec<String> = f
-                .alpha_per_packing
+            let each: Vec<String> = each
                 .iter()
-                .map(|p| format!("{:.0} ± {:.0}", p.alpha.value, p.alpha.stderr))
+                .map(|e| format!("{:.0} ± {:.0}", e.value, e.stderr))
                 .collect();
             parts.push(format!(
-                "{} (N = {}, Δφ ≈ {}, r_in = {:.1}): pooled {:.0} ± {:.0}, per packing {} (SD/√k = {:.0})",
+                "{} (N = {}, Δφ ≈ {}, r_in = {:.1}): pooled {:.0}, regression stderr {:.0}, per packing {} (SD/√k = {:.0})",
                 sc.scene,
                 f.n,
                 f.dphi_target,
                 f.r_in,
                 pooled.value,
-                pooled.stderr,
+                regression,
                 each.join(", "),
                 scatter
             ));
@@ -181,7 +191,7 @@ fn packing_scatter(d: &AuditData) -> Option<String> {
     }
     (!parts.is_empty()).then(|| {
         format!(
-            "Packing-to-packing scatter of α: the verdicts use the pooled fit's regression standard error, which does not contain the scatter between packings; where two or more packings could be fitted alone: {}.",
+            "Packing-to-packing scatter of α: a pooled fit's regression standard error treats every relaxation as independent and leaves out the scatter between packings, so each verdict's uncertainty of α, β, B and α_combined is the larger of the two (SD/√k of the packings fitted alone, k ≥ 2). Where two or more packings could be fitted alone: {}.",
             parts.join("; ")
         )
     })

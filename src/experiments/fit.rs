@@ -68,6 +68,15 @@ pub fn least_squares(columns: &[Vec<f64>], y: &[f64]) -> Result<LeastSquares> {
     })
 }
 
+/// Mean and standard error of the mean, `SD/√n` with the `n − 1` variance (0 for a single
+/// value).
+pub fn mean_se(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (m, (var / n).sqrt())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

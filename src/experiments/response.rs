@@ -198,10 +198,19 @@ pub struct Response {
     /// After unloading ([`ResponseSpec::unload`]): the largest distance of an initial
     /// non-rattler from its initial position, rotation removed (`None` when not unloaded).
     pub residual_displacement: Option<f64>,
+    /// After unloading: `P_b` of the unloaded state (σ^b of Eq. A3 against the initial
+    /// state, in the loaded eigenbasis of σ^l), the offset an irreversible change leaves in
+    /// the measured `P_b` (`None` when not unloaded).
+    pub residual_p_b: Option<f64>,
+    /// After unloading: `S_b` of the unloaded state, in the same basis.
+    pub residual_s_b: Option<f64>,
     /// Disks that flipped membership at least twice, most flips first (at most 20).
     pub chattering: Vec<ChatteringDisk>,
     /// Edge rule used.
     pub edge: EdgeRule,
+    /// Isotropic and dipolar amplitudes applied (Eq. A1).
+    pub f0: f64,
+    pub f2: f64,
 }
 
 /// Default of the elastic rule: at least 95 % of the initial contacts kept. A weakly jammed
@@ -210,28 +219,57 @@ pub struct Response {
 /// once (24 % at f2 = 3e-4 there), so 5 % separates the two.
 pub const ELASTIC_MIN_KEPT: f64 = 0.95;
 
-/// Largest residual displacement (units of D) of an elastic response after unloading
-/// (relative tolerance 1e-9). Measured gaps between returning and non-returning responses:
+/// Residual displacement (units of D) beyond which a response did not return geometrically
+/// after unloading (relative tolerance 1e-9): an irreversible rearrangement. Measured gaps
+/// between returning and non-returning responses:
 /// * the three annealed 1700-disk Fig. 3b packings (ratio 8, f2 = ±1e-5…±1e-4): returned to
 ///   within 5e-8–4e-6 D; the two rearrangements stayed 0.235 D away although they kept
 ///   97.8 % of their contacts (the contact rule alone let them through);
 /// * the three 1000-disk S7–S9 packings (ratio 2, 54 relaxations): 31 returned to within
 ///   8e-9–2.2e-5 D, 20 stayed 0.015–0.30 D away.
 ///
-/// 1e-3 D lies well over an order of magnitude from both sides.
+/// 1e-3 D lies well over an order of magnitude from both sides. The elastic rule judges such
+/// a rearrangement by what it leaves in the stresses ([`ELASTIC_MAX_STRESS_OFFSET`]).
 pub const ELASTIC_MAX_RESIDUAL: f64 = 1e-3;
+
+/// Largest stress offset an unloaded response may keep, relative to its signal: `|P_b|` of
+/// the unloaded state at most this fraction of the loaded `|P_b − P_l|` (the left side of the
+/// fits of Eq. 2) and, under dipolar forcing, `|S_b|` of the unloaded state at most this
+/// fraction of the loaded `|S_b|`.
+///
+/// Why a stress criterion: at paper sizes ([`ELASTIC_MAX_RESIDUAL`] alone) one soft spot per
+/// packing flips under any forcing — the same 0.0402 D and 0.7145 D residual in five
+/// relaxations of two 6700-disk packings at Δφ = 0.006, at amplitudes from 0.01 P_init — and
+/// the displacement rule discarded 90–100 % of those relaxations while they kept 95–99.9 %
+/// of their contacts. An irreversible change biases a point of a fit by about the offset it
+/// leaves once unloaded; bounding that offset by 10 % of the point's own signal keeps the
+/// bias below the fits' uncertainty (10–50 % from the packing scatter on the default scenes).
+/// The 10 % is a choice, fixed before any fit under it was seen: on the default S7–S9 and
+/// Fig. 3b scenes the offsets of the non-returning responses spread continuously from 1 % to
+/// 10 times their signal (returning ones ≤ 0.8 %), so there is no gap to place it in.
+pub const ELASTIC_MAX_STRESS_OFFSET: f64 = 0.1;
 
 impl Response {
     /// The elastic rule fixed before any fit: the relaxation converged, kept at least
-    /// `min_kept` of the initial contacts, and (when unloaded) returned to within
-    /// [`ELASTIC_MAX_RESIDUAL`] of its initial state. A lower kept fraction or a residual
-    /// displacement is a plastic rearrangement.
+    /// `min_kept` of the initial contacts, and (when unloaded) left no stress offset above
+    /// [`ELASTIC_MAX_STRESS_OFFSET`] of its signal. A lower kept fraction or a larger offset is
+    /// a plastic rearrangement; a response may be elastic by this rule and still not return
+    /// geometrically ([`Response::returned`]).
     pub fn is_elastic(&self, min_kept: f64) -> bool {
+        let within = |offset: Option<f64>, signal: f64| {
+            offset.is_none_or(|o| o.abs() <= ELASTIC_MAX_STRESS_OFFSET * signal.abs())
+        };
         self.termination == Termination::Converged.name()
             && self.kept_fraction >= min_kept
-            && self
-                .residual_displacement
-                .is_none_or(|d| d <= ELASTIC_MAX_RESIDUAL)
+            && within(self.residual_p_b, self.p_b - self.p_l)
+            && (self.f2 == 0.0 || within(self.residual_s_b, self.s_b))
+    }
+
+    /// Whether every initial non-rattler came back to within [`ELASTIC_MAX_RESIDUAL`] once
+    /// the forcing was removed (`None` when not unloaded).
+    pub fn returned(&self) -> Option<bool> {
+        self.residual_displacement
+            .map(|d| d <= ELASTIC_MAX_RESIDUAL)
     }
 }
 
@@ -286,13 +324,8 @@ pub fn respond_from(
         relaxation.into_result()?;
     }
     let applied = ring.applied(&sys.disks.pos);
-    let m = measure(
-        &init,
-        &mut sys,
-        &applied,
-        spec.r_in,
-        spec.r_res.unwrap_or(packing.arena.r_out()),
-    );
+    let r_shell = spec.r_res.unwrap_or(packing.arena.r_out());
+    let m = measure(&init, &mut sys, &applied, spec.r_in, r_shell);
     let mut chattering: Vec<ChatteringDisk> = ring
         .flips()
         .iter()
@@ -307,14 +340,18 @@ pub fn respond_from(
         .collect();
     chattering.sort_by(|a, b| b.flips.cmp(&a.flips).then(a.id.cmp(&b.id)));
     chattering.truncate(20);
-    let residual_displacement = if spec.unload {
+    let residual = if spec.unload {
         let mut unloaded = sys.clone();
         relax(&mut unloaded, &mut NoExternal)?.into_result()?;
-        Some(residual_displacement(&init, &unloaded.disks.pos))
+        let u = measure(&init, &mut unloaded, &[], spec.r_in, r_shell);
+        let stress = decompose(&u.sigma_b, &m.basis);
+        Some((residual_displacement(&init, &unloaded.disks.pos), stress))
     } else {
         None
     };
     let response = Response {
+        f0: spec.f0,
+        f2: spec.f2,
         p_l: m.local.p,
         s_l: m.local.s,
         p_b: m.boundary.p,
@@ -334,7 +371,9 @@ pub fn respond_from(
         max_displacement: m.displacement.iter().map(|d| d.norm()).fold(0.0, f64::max),
         displacement_kurtosis: m.displacement_kurtosis,
         displacement_tails: m.displacement_tails,
-        residual_displacement,
+        residual_displacement: residual.map(|r| r.0),
+        residual_p_b: residual.map(|r| r.1.p),
+        residual_s_b: residual.map(|r| r.1.s),
         chattering,
         edge: spec.edge,
     };
@@ -356,6 +395,10 @@ pub struct Measurement {
     pub local: PressureShear,
     /// P, S of σ^b in the eigenbasis of σ^l.
     pub boundary: PressureShear,
+    /// σ^b (Eq. A3) in the initial frame, before decomposition.
+    pub sigma_b: Matrix2<f64>,
+    /// The eigenbasis of σ^l ([`eigenbasis`]) P and S are taken in.
+    pub basis: Matrix2<f64>,
     /// Disks in the measurement shell.
     pub n_b: usize,
     /// Best-fit rotation removed (rad).
@@ -516,6 +559,8 @@ pub fn measure(
         displacement_tails: tail_shape(&components),
         local: decompose(&sigma_l, &basis),
         boundary: decompose(&sigma_b, &basis),
+        sigma_b,
+        basis,
         n_b,
         rotation: theta,
         z_cons: 2.0 * (dd + w) as f64 / n as f64,

@@ -2,7 +2,7 @@
 //! independent relaxations), the fits of Eq. 2 per group, written as `relaxations.csv` and
 //! `summary.json`.
 
-use super::fit::least_squares;
+use super::fit::{least_squares, mean_se};
 use super::response::{respond, respond_from, Response, ResponseSpec};
 use super::scene::Scene;
 use crate::geometry::Vec2;
@@ -47,7 +47,8 @@ pub struct Row {
     pub ratio: f64,
     pub kind: Kind,
     /// Converged, kept at least `relax.elastic_min_kept` of the contacts and (with
-    /// `relax.unload`) returned to its initial state ([`Response::is_elastic`]).
+    /// `relax.unload`) left a stress offset of at most 10 % of its signal once unloaded
+    /// ([`Response::is_elastic`]).
     pub elastic: bool,
     /// What the relaxation measured.
     pub response: Response,
@@ -60,14 +61,27 @@ pub struct Estimate {
     pub stderr: f64,
 }
 
-/// The dipolar α of one packing of a group, fitted on that packing's elastic relaxations
-/// alone (as the pooled fit, `P_b − P_l = γ S_l + α S_l²`; at least three of them).
+/// The coefficients of one packing of a group fitted alone, as the pooled fits (α, β and
+/// α_combined from at least three elastic relaxations of their kind, B from two).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PackingAlpha {
+pub struct PackingFit {
     pub seed: u64,
-    pub alpha: Estimate,
-    /// Elastic dipolar relaxations of the packing.
+    /// Elastic relaxations of the packing, of all kinds.
     pub relaxations: usize,
+    pub alpha: Option<Estimate>,
+    pub b: Option<Estimate>,
+    pub beta: Option<Estimate>,
+    pub alpha_combined: Option<Estimate>,
+}
+
+/// The regression's own standard errors of the pooled coefficients of a [`GroupFit`], which
+/// leave out the packing-to-packing scatter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RegressionStderr {
+    pub alpha: Option<f64>,
+    pub b: Option<f64>,
+    pub beta: Option<f64>,
+    pub alpha_combined: Option<f64>,
 }
 
 /// Fits of one group (same N, Δφ and ring).
@@ -82,13 +96,10 @@ pub struct GroupFit {
     pub packings: usize,
     pub relaxations: usize,
     pub elastic: usize,
-    /// Dipolar: `P_b − P_l = γ S_l + α S_l²`, pooled over the group's packings; its `stderr`
-    /// is the regression's, which does not contain the packing-to-packing scatter (see
-    /// `alpha_per_packing`; the paper's Fig. 4 bars are the spread across three packings).
+    /// Dipolar: `P_b − P_l = γ S_l + α S_l²`, pooled over the group's packings. The
+    /// `stderr` of α, B, β and α_combined is [`pooled_uncertainty`]: the larger of the
+    /// regression's (`regression_stderr`) and the packing-to-packing scatter of `per_packing`.
     pub alpha: Option<Estimate>,
-    /// α of each packing fitted alone, for the packings with at least three elastic dipolar
-    /// relaxations.
-    pub alpha_per_packing: Vec<PackingAlpha>,
     pub gamma: Option<Estimate>,
     /// Dipolar: `S_b = (1 + B) S_l`.
     pub b: Option<Estimate>,
@@ -97,6 +108,10 @@ pub struct GroupFit {
     pub c_iso: Option<Estimate>,
     /// Combined (f0 = f2): `P_b − P_l = γ' S_l + α' S_l²`.
     pub alpha_combined: Option<Estimate>,
+    /// The regression's standard errors of α, B, β, α_combined.
+    pub regression_stderr: RegressionStderr,
+    /// Each packing of the group fitted alone.
+    pub per_packing: Vec<PackingFit>,
     /// Where the anisotropy `|S_b|/(|S_b| + |P_b|)` of the fitted response falls to 1/2:
     /// `S_l = (1 + B)/α` (absent unless α > 0).
     pub s_l_half: Option<f64>,
@@ -425,6 +440,23 @@ fn estimate(v: f64, se: f64) -> Estimate {
     }
 }
 
+/// The uncertainty of a pooled coefficient: the larger of its regression standard error and
+/// the standard error of the mean of the same coefficient fitted on each packing alone
+/// (`SD/√k` over the k ≥ 2 packings that could be fitted; the regression alone with fewer).
+/// The regression's error treats every relaxation as independent; relaxations of one packing
+/// share its disorder, so the scatter between packings (the paper's Fig. 4 error bars: the
+/// spread across three simulations) is the larger part on every scene measured (2–5× on the
+/// default scenes).
+pub fn pooled_uncertainty(pooled: Estimate, per_packing: &[Estimate]) -> Estimate {
+    let scatter = if per_packing.len() >= 2 {
+        let values: Vec<f64> = per_packing.iter().map(|e| e.value).collect();
+        mean_se(&values).1
+    } else {
+        0.0
+    };
+    estimate(pooled.value, pooled.stderr.max(scatter))
+}
+
 /// Fits of Eq. 2 per group on the elastic relaxations.
 fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
     // the scene's Δφ nearest to each row's measured Δφ: rows of one packing set share it
@@ -466,45 +498,67 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             .map(|(r, _)| r)
             .collect();
         let el: Vec<&Row> = g.iter().copied().filter(|r| r.elastic).collect();
-        let of = |k: Kind| -> Vec<&Row> { el.iter().copied().filter(|r| r.kind == k).collect() };
-        let dip = of(Kind::Dipolar);
-        let iso = of(Kind::Isotropic);
-        let com = of(Kind::Combined);
         let quad = |rs: &[&Row], x: fn(&Row) -> f64| -> Option<(Estimate, Estimate)> {
             let xs: Vec<f64> = rs.iter().map(|r| x(r)).collect();
             let y: Vec<f64> = rs.iter().map(|r| r.response.p_b - r.response.p_l).collect();
             gamma_alpha_fit(&xs, &y)
         };
-        let (gamma, alpha_fit) = quad(&dip, |r| r.response.s_l).unzip();
-        let (c_iso, beta) = quad(&iso, |r| r.response.p_l).unzip();
-        let alpha_combined = quad(&com, |r| r.response.s_l).map(|x| x.1);
-        let b = if dip.len() >= 2 {
-            least_squares(
-                &[dip.iter().map(|r| r.response.s_l).collect()],
-                &dip.iter().map(|r| r.response.s_b).collect::<Vec<_>>(),
-            )
-            .ok()
-            .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]))
-        } else {
-            None
+        let fits = |rows: &[&Row]| {
+            let of =
+                |k: Kind| -> Vec<&Row> { rows.iter().copied().filter(|r| r.kind == k).collect() };
+            let dip = of(Kind::Dipolar);
+            let (gamma, alpha) = quad(&dip, |r| r.response.s_l).unzip();
+            let (c_iso, beta) = quad(&of(Kind::Isotropic), |r| r.response.p_l).unzip();
+            let alpha_combined = quad(&of(Kind::Combined), |r| r.response.s_l).map(|x| x.1);
+            let b = (dip.len() >= 2)
+                .then(|| {
+                    least_squares(
+                        &[dip.iter().map(|r| r.response.s_l).collect()],
+                        &dip.iter().map(|r| r.response.s_b).collect::<Vec<_>>(),
+                    )
+                    .ok()
+                })
+                .flatten()
+                .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]));
+            (alpha, gamma, b, beta, c_iso, alpha_combined)
         };
+        let (alpha_fit, gamma, b_fit, beta_fit, c_iso, combined_fit) = fits(&el);
+        let packings: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
+        let per_packing: Vec<PackingFit> = packings
+            .iter()
+            .map(|&seed| {
+                let own: Vec<&Row> = el.iter().copied().filter(|r| r.seed == seed).collect();
+                let (alpha, _, b, beta, _, alpha_combined) = fits(&own);
+                PackingFit {
+                    seed,
+                    relaxations: own.len(),
+                    alpha,
+                    b,
+                    beta,
+                    alpha_combined,
+                }
+            })
+            .collect();
+        let pooled = |e: Option<Estimate>, pick: fn(&PackingFit) -> Option<Estimate>| {
+            e.map(|e| {
+                pooled_uncertainty(e, &per_packing.iter().filter_map(pick).collect::<Vec<_>>())
+            })
+        };
+        let alpha_fit_pooled = pooled(alpha_fit, |p| p.alpha);
+        let b = pooled(b_fit, |p| p.b);
+        let beta = pooled(beta_fit, |p| p.beta);
+        let alpha_combined = pooled(combined_fit, |p| p.alpha_combined);
+        let regression_stderr = RegressionStderr {
+            alpha: alpha_fit.map(|e| e.stderr),
+            b: b_fit.map(|e| e.stderr),
+            beta: beta_fit.map(|e| e.stderr),
+            alpha_combined: combined_fit.map(|e| e.stderr),
+        };
+        let alpha_fit = alpha_fit_pooled;
         let s_l_half = match (alpha_fit, b) {
             (Some(a), Some(b)) if a.value > 0.0 => Some((1.0 + b.value) / a.value),
             _ => None,
         };
-        let packings: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
-        let alpha_per_packing = packings
-            .iter()
-            .filter_map(|&seed| {
-                let own: Vec<&Row> = dip.iter().copied().filter(|r| r.seed == seed).collect();
-                let (_, alpha) = quad(&own, |r| r.response.s_l)?;
-                Some(PackingAlpha {
-                    seed,
-                    alpha,
-                    relaxations: own.len(),
-                })
-            })
-            .collect();
         let dphi = g.iter().map(|r| r.dphi).sum::<f64>() / g.len() as f64;
         let ratio = g.iter().map(|r| r.ratio).sum::<f64>() / g.len() as f64;
         let law = match sc.packing.law {
@@ -524,12 +578,13 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             relaxations: g.len(),
             elastic: el.len(),
             alpha: alpha_fit,
-            alpha_per_packing,
             gamma,
             b,
             beta,
             c_iso,
             alpha_combined,
+            regression_stderr,
+            per_packing,
             s_l_half,
             alpha_theory,
         });
@@ -549,12 +604,13 @@ pub fn rows_csv(rows: &[Row]) -> String {
     let mut s = String::from(
         "seed,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,z_cons,iterations,max_force,seconds,\
          n,dphi,r_in,ratio,kind,kept_fraction,termination,rotation,elastic,max_displacement,\
-         displacement_kurtosis,displacement_tails,ks_gaussian,ks_laplace,residual_displacement\n",
+         displacement_kurtosis,displacement_tails,ks_gaussian,ks_laplace,residual_displacement,\
+         residual_p_b,residual_s_b\n",
     );
     for r in rows {
         let q = &r.response;
         s.push_str(&format!(
-            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{},{:?},{:?},{},{},{},{}\n",
+            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{},{:?},{:?},{},{},{},{},{},{}\n",
             r.seed, r.f0, r.f2, q.p_l, q.s_l, q.p_b, q.s_b, q.offdiag_ratio, q.n_l, q.z_cons,
             q.iterations, q.max_force, r.seconds, r.n, r.dphi, r.r_in, r.ratio, r.kind.name(),
             q.kept_fraction, q.termination, q.rotation, r.elastic, q.max_displacement,
@@ -563,6 +619,8 @@ pub fn rows_csv(rows: &[Row]) -> String {
             q.displacement_tails.map_or(String::new(), |t| format!("{:?}", t.ks_gaussian)),
             q.displacement_tails.map_or(String::new(), |t| format!("{:?}", t.ks_laplace)),
             q.residual_displacement.map_or(String::new(), |d| format!("{d:?}")),
+            q.residual_p_b.map_or(String::new(), |d| format!("{d:?}")),
+            q.residual_s_b.map_or(String::new(), |d| format!("{d:?}")),
         ));
     }
     s
