@@ -144,6 +144,9 @@ fn findings(d: &AuditData) -> Vec<String> {
     if let Some(f) = packing_scatter(d) {
         out.push(f);
     }
+    if let Some(f) = unloading_test_effect(d) {
+        out.push(f);
+    }
     out
 }
 
@@ -192,6 +195,55 @@ fn packing_scatter(d: &AuditData) -> Option<String> {
     (!parts.is_empty()).then(|| {
         format!(
             "Packing-to-packing scatter of α: a pooled fit's regression standard error treats every relaxation as independent and leaves out the scatter between packings, so each verdict's uncertainty of α, β, B and α_combined is the larger of the two (SD/√k of the packings fitted alone, k ≥ 2). Where two or more packings could be fitted alone: {}.",
+            parts.join("; ")
+        )
+    })
+}
+
+/// The fits with and without the unloading test, group by group: the paper states no
+/// reversibility test, so the contact rule alone is the measurement as its protocol reads.
+fn unloading_test_effect(d: &AuditData) -> Option<String> {
+    let scenes = [
+        Some(&d.fig3b),
+        d.s7_s9.as_ref(),
+        d.fig4a.as_ref(),
+        d.fig4b.as_ref(),
+        d.s11.as_ref(),
+        d.s12.as_ref(),
+    ];
+    let show = |e: Option<Estimate>| {
+        e.map_or("n/a".to_string(), |e| {
+            format!("{:.3e} ± {:.1e}", e.value, e.stderr)
+        })
+    };
+    let mut parts = Vec::new();
+    for sc in scenes.into_iter().flatten() {
+        for f in &sc.fits {
+            let c = &f.contact_rule;
+            if c.relaxations == f.elastic {
+                continue;
+            }
+            parts.push(format!(
+                "{} (N = {}, Δφ ≈ {}, r_in = {:.1}): elastic rule {} relaxations, α = {}, β = {}, B = {}; contact rule alone {}, α = {}, β = {}, B = {}",
+                sc.scene,
+                f.n,
+                f.dphi_target,
+                f.r_in,
+                f.elastic,
+                show(f.alpha),
+                show(f.beta),
+                show(f.b),
+                c.relaxations,
+                show(c.alpha),
+                show(c.beta),
+                show(c.b),
+            ));
+        }
+    }
+    (!parts.is_empty()).then(|| {
+        format!(
+            "The unloading test: the paper states no reversibility test, so the same fits on every converged relaxation that kept ≥ {:.0} % of its contacts (the contact rule alone) are the measurement as its protocol reads; the verdicts use the elastic rule. Where the two differ: {}.",
+            100.0 * crate::experiments::response::ELASTIC_MIN_KEPT,
             parts.join("; ")
         )
     })

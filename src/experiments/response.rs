@@ -247,6 +247,12 @@ pub const ELASTIC_MAX_RESIDUAL: f64 = 1e-3;
 /// The 10 % is a choice, fixed before any fit under it was seen: on the default S7–S9 and
 /// Fig. 3b scenes the offsets of the non-returning responses spread continuously from 1 % to
 /// 10 times their signal (returning ones ≤ 0.8 %), so there is no gap to place it in.
+///
+/// Measured after the choice, on six 6700-disk Fig. 4a packings (r_in = 22, 0.01–0.1 P_init):
+/// it admits 8 of 36 relaxations at Δφ = 0.006 (the same 8 as the displacement rule) and 16
+/// of 36 at Δφ = 0.03 (13 before). At paper sizes most rearrangements leave offsets of 15 % to
+/// 150 times the dipolar signal, so they do bias P_b; the fits without the unloading test are
+/// reported beside the elastic ones ([`crate::experiments::run::ContactRuleFit`]).
 pub const ELASTIC_MAX_STRESS_OFFSET: f64 = 0.1;
 
 impl Response {
@@ -259,10 +265,15 @@ impl Response {
         let within = |offset: Option<f64>, signal: f64| {
             offset.is_none_or(|o| o.abs() <= ELASTIC_MAX_STRESS_OFFSET * signal.abs())
         };
-        self.termination == Termination::Converged.name()
-            && self.kept_fraction >= min_kept
+        self.holds_contacts(min_kept)
             && within(self.residual_p_b, self.p_b - self.p_l)
             && (self.f2 == 0.0 || within(self.residual_s_b, self.s_b))
+    }
+
+    /// The contact part of the elastic rule alone: converged and kept at least `min_kept` of
+    /// the initial contacts.
+    pub fn holds_contacts(&self, min_kept: f64) -> bool {
+        self.termination == Termination::Converged.name() && self.kept_fraction >= min_kept
     }
 
     /// Whether every initial non-rattler came back to within [`ELASTIC_MAX_RESIDUAL`] once

@@ -74,6 +74,18 @@ pub struct PackingFit {
     pub alpha_combined: Option<Estimate>,
 }
 
+/// The fits of a group on every relaxation that converged and kept at least
+/// `relax.elastic_min_kept` of its contacts ([`Response::holds_contacts`]), whether or not it
+/// returned once unloaded: the paper states no reversibility test, so this is the measurement
+/// as its protocol reads, beside the elastic rule's. Uncertainties as [`pooled_uncertainty`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ContactRuleFit {
+    pub relaxations: usize,
+    pub alpha: Option<Estimate>,
+    pub b: Option<Estimate>,
+    pub beta: Option<Estimate>,
+}
+
 /// The regression's own standard errors of the pooled coefficients of a [`GroupFit`], which
 /// leave out the packing-to-packing scatter.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -112,6 +124,8 @@ pub struct GroupFit {
     pub regression_stderr: RegressionStderr,
     /// Each packing of the group fitted alone.
     pub per_packing: Vec<PackingFit>,
+    /// The same fits without the unloading test ([`ContactRuleFit`]).
+    pub contact_rule: ContactRuleFit,
     /// Where the anisotropy `|S_b|/(|S_b| + |P_b|)` of the fitted response falls to 1/2:
     /// `S_l = (1 + B)/α` (absent unless α > 0).
     pub s_l_half: Option<f64>,
@@ -457,6 +471,83 @@ pub fn pooled_uncertainty(pooled: Estimate, per_packing: &[Estimate]) -> Estimat
     estimate(pooled.value, pooled.stderr.max(scatter))
 }
 
+/// The fits of Eq. 2 on one set of relaxations of a group, pooled and packing by packing.
+struct PooledFits {
+    alpha: Option<Estimate>,
+    gamma: Option<Estimate>,
+    b: Option<Estimate>,
+    beta: Option<Estimate>,
+    c_iso: Option<Estimate>,
+    alpha_combined: Option<Estimate>,
+    regression_stderr: RegressionStderr,
+    per_packing: Vec<PackingFit>,
+}
+
+/// α, γ, B, β, c and α_combined of `rows`, each from the rows of its kind.
+type Coefficients = [Option<Estimate>; 6];
+
+fn coefficients(rows: &[&Row]) -> Coefficients {
+    let of = |k: Kind| -> Vec<&Row> { rows.iter().copied().filter(|r| r.kind == k).collect() };
+    let quad = |rs: &[&Row], x: fn(&Row) -> f64| -> Option<(Estimate, Estimate)> {
+        let xs: Vec<f64> = rs.iter().map(|r| x(r)).collect();
+        let y: Vec<f64> = rs.iter().map(|r| r.response.p_b - r.response.p_l).collect();
+        gamma_alpha_fit(&xs, &y)
+    };
+    let dip = of(Kind::Dipolar);
+    let (gamma, alpha) = quad(&dip, |r| r.response.s_l).unzip();
+    let (c_iso, beta) = quad(&of(Kind::Isotropic), |r| r.response.p_l).unzip();
+    let alpha_combined = quad(&of(Kind::Combined), |r| r.response.s_l).map(|x| x.1);
+    let b = (dip.len() >= 2)
+        .then(|| {
+            least_squares(
+                &[dip.iter().map(|r| r.response.s_l).collect()],
+                &dip.iter().map(|r| r.response.s_b).collect::<Vec<_>>(),
+            )
+            .ok()
+        })
+        .flatten()
+        .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]));
+    [alpha, gamma, b, beta, c_iso, alpha_combined]
+}
+
+/// Pooled fits of `rows` with [`pooled_uncertainty`], and each of `packings` fitted alone.
+fn pooled_fits(rows: &[&Row], packings: &std::collections::BTreeSet<u64>) -> PooledFits {
+    let [alpha, gamma, b, beta, c_iso, alpha_combined] = coefficients(rows);
+    let per_packing: Vec<PackingFit> = packings
+        .iter()
+        .map(|&seed| {
+            let own: Vec<&Row> = rows.iter().copied().filter(|r| r.seed == seed).collect();
+            let [alpha, _, b, beta, _, alpha_combined] = coefficients(&own);
+            PackingFit {
+                seed,
+                relaxations: own.len(),
+                alpha,
+                b,
+                beta,
+                alpha_combined,
+            }
+        })
+        .collect();
+    let pooled = |e: Option<Estimate>, pick: fn(&PackingFit) -> Option<Estimate>| {
+        e.map(|e| pooled_uncertainty(e, &per_packing.iter().filter_map(pick).collect::<Vec<_>>()))
+    };
+    PooledFits {
+        alpha: pooled(alpha, |p| p.alpha),
+        gamma,
+        b: pooled(b, |p| p.b),
+        beta: pooled(beta, |p| p.beta),
+        c_iso,
+        alpha_combined: pooled(alpha_combined, |p| p.alpha_combined),
+        regression_stderr: RegressionStderr {
+            alpha: alpha.map(|e| e.stderr),
+            b: b.map(|e| e.stderr),
+            beta: beta.map(|e| e.stderr),
+            alpha_combined: alpha_combined.map(|e| e.stderr),
+        },
+        per_packing,
+    }
+}
+
 /// Fits of Eq. 2 per group on the elastic relaxations.
 fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
     // the scene's Δφ nearest to each row's measured Δφ: rows of one packing set share it
@@ -498,63 +589,30 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             .map(|(r, _)| r)
             .collect();
         let el: Vec<&Row> = g.iter().copied().filter(|r| r.elastic).collect();
-        let quad = |rs: &[&Row], x: fn(&Row) -> f64| -> Option<(Estimate, Estimate)> {
-            let xs: Vec<f64> = rs.iter().map(|r| x(r)).collect();
-            let y: Vec<f64> = rs.iter().map(|r| r.response.p_b - r.response.p_l).collect();
-            gamma_alpha_fit(&xs, &y)
-        };
-        let fits = |rows: &[&Row]| {
-            let of =
-                |k: Kind| -> Vec<&Row> { rows.iter().copied().filter(|r| r.kind == k).collect() };
-            let dip = of(Kind::Dipolar);
-            let (gamma, alpha) = quad(&dip, |r| r.response.s_l).unzip();
-            let (c_iso, beta) = quad(&of(Kind::Isotropic), |r| r.response.p_l).unzip();
-            let alpha_combined = quad(&of(Kind::Combined), |r| r.response.s_l).map(|x| x.1);
-            let b = (dip.len() >= 2)
-                .then(|| {
-                    least_squares(
-                        &[dip.iter().map(|r| r.response.s_l).collect()],
-                        &dip.iter().map(|r| r.response.s_b).collect::<Vec<_>>(),
-                    )
-                    .ok()
-                })
-                .flatten()
-                .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]));
-            (alpha, gamma, b, beta, c_iso, alpha_combined)
-        };
-        let (alpha_fit, gamma, b_fit, beta_fit, c_iso, combined_fit) = fits(&el);
         let packings: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
-        let per_packing: Vec<PackingFit> = packings
+        let elastic_fits = pooled_fits(&el, &packings);
+        let held: Vec<&Row> = g
             .iter()
-            .map(|&seed| {
-                let own: Vec<&Row> = el.iter().copied().filter(|r| r.seed == seed).collect();
-                let (alpha, _, b, beta, _, alpha_combined) = fits(&own);
-                PackingFit {
-                    seed,
-                    relaxations: own.len(),
-                    alpha,
-                    b,
-                    beta,
-                    alpha_combined,
-                }
-            })
+            .copied()
+            .filter(|r| r.response.holds_contacts(sc.relax.elastic_min_kept))
             .collect();
-        let pooled = |e: Option<Estimate>, pick: fn(&PackingFit) -> Option<Estimate>| {
-            e.map(|e| {
-                pooled_uncertainty(e, &per_packing.iter().filter_map(pick).collect::<Vec<_>>())
-            })
+        let contact = pooled_fits(&held, &packings);
+        let contact_rule = ContactRuleFit {
+            relaxations: held.len(),
+            alpha: contact.alpha,
+            b: contact.b,
+            beta: contact.beta,
         };
-        let alpha_fit_pooled = pooled(alpha_fit, |p| p.alpha);
-        let b = pooled(b_fit, |p| p.b);
-        let beta = pooled(beta_fit, |p| p.beta);
-        let alpha_combined = pooled(combined_fit, |p| p.alpha_combined);
-        let regression_stderr = RegressionStderr {
-            alpha: alpha_fit.map(|e| e.stderr),
-            b: b_fit.map(|e| e.stderr),
-            beta: beta_fit.map(|e| e.stderr),
-            alpha_combined: combined_fit.map(|e| e.stderr),
-        };
-        let alpha_fit = alpha_fit_pooled;
+        let PooledFits {
+            alpha: alpha_fit,
+            gamma,
+            b,
+            beta,
+            c_iso,
+            alpha_combined,
+            regression_stderr,
+            per_packing,
+        } = elastic_fits;
         let s_l_half = match (alpha_fit, b) {
             (Some(a), Some(b)) if a.value > 0.0 => Some((1.0 + b.value) / a.value),
             _ => None,
@@ -585,6 +643,7 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             alpha_combined,
             regression_stderr,
             per_packing,
+            contact_rule,
             s_l_half,
             alpha_theory,
         });
