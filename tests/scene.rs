@@ -214,18 +214,20 @@ fn per_packing_fits_are_each_packing_fitted_alone() {
         );
     }
     let each: Vec<_> = f.per_packing.iter().filter_map(|p| p.alpha).collect();
-    if let (Some(a), Some(reg)) = (f.alpha, f.regression_stderr.alpha) {
-        assert_eq!(
-            a,
-            pooled_uncertainty(
-                Estimate {
-                    value: a.value,
-                    stderr: reg
-                },
-                &each
-            )
-        );
-        assert!(a.stderr >= reg);
+    let reg = f
+        .regression_stderr
+        .alpha
+        .expect("α fitted on the pooled relaxations");
+    match f.alpha {
+        Some(a) => {
+            let from_regression = Estimate {
+                value: a.value,
+                stderr: reg,
+            };
+            assert_eq!(Some(a), pooled_uncertainty(from_regression, &each, 2));
+            assert!(a.stderr >= reg && each.len() == 2);
+        }
+        None => assert!(each.len() < 2, "{f:?}"),
     }
     scene.packing.seeds = vec![1];
     let one = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
@@ -238,16 +240,18 @@ fn per_packing_fits_are_each_packing_fitted_alone() {
 }
 
 /// The pooled uncertainty is the larger of the regression's standard error and SD/√k of the
-/// packings fitted alone (k ≥ 2): 5 and 15 give SD = 7.07, SD/√2 = 5.
+/// packings fitted alone (k ≥ 2): 5 and 15 give SD = 7.07, SD/√2 = 5. A one-packing group
+/// keeps the regression's error; a group of three with one packing fitted alone has no
+/// estimate of the scatter and no pooled coefficient.
 #[test]
 fn pooled_uncertainty_is_the_larger_of_regression_and_scatter() {
     let e = |value, stderr| Estimate { value, stderr };
     let scattered = [e(5.0, 0.1), e(15.0, 0.1)];
-    assert!((pooled_uncertainty(e(10.0, 1.0), &scattered).stderr - 5.0).abs() < 1e-12);
-    assert_eq!(pooled_uncertainty(e(10.0, 8.0), &scattered), e(10.0, 8.0));
-    // one packing: no scatter to estimate
-    assert_eq!(
-        pooled_uncertainty(e(10.0, 1.0), &scattered[..1]),
-        e(10.0, 1.0)
-    );
+    let wide = pooled_uncertainty(e(10.0, 1.0), &scattered, 3).unwrap();
+    assert!((wide.stderr - 5.0).abs() < 1e-12);
+    let narrow = pooled_uncertainty(e(10.0, 8.0), &scattered, 3);
+    assert_eq!(narrow, Some(e(10.0, 8.0)));
+    let one = pooled_uncertainty(e(10.0, 1.0), &scattered[..1], 1);
+    assert_eq!(one, Some(e(10.0, 1.0)));
+    assert_eq!(pooled_uncertainty(e(10.0, 1.0), &scattered[..1], 3), None);
 }

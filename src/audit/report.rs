@@ -4,7 +4,7 @@
 use super::claims::{Claim, Measured, Verdict};
 use super::measure::{measure, AuditData};
 use super::plots;
-use crate::experiments::run::Estimate;
+use crate::experiments::run::{Estimate, SceneResult};
 use crate::io::write_atomic;
 use crate::Result;
 use serde::Serialize;
@@ -150,21 +150,27 @@ fn findings(d: &AuditData) -> Vec<String> {
     out
 }
 
-/// α fitted packing by packing against the pooled fit's regression standard error, for every
-/// group with at least two packings fitted alone: the regression's error does not contain the
-/// packing-to-packing scatter, which the paper's Fig. 4 bars show and which the verdicts'
-/// uncertainty includes ([`crate::experiments::run::pooled_uncertainty`]).
-fn packing_scatter(d: &AuditData) -> Option<String> {
-    let scenes = [
+/// The scenes whose groups are fitted with Eq. 2 and that the audit ran.
+fn fitted_scenes(d: &AuditData) -> impl Iterator<Item = &SceneResult> {
+    [
         Some(&d.fig3b),
         d.s7_s9.as_ref(),
         d.fig4a.as_ref(),
         d.fig4b.as_ref(),
         d.s11.as_ref(),
         d.s12.as_ref(),
-    ];
+    ]
+    .into_iter()
+    .flatten()
+}
+
+/// α fitted packing by packing against the pooled fit's regression standard error, for every
+/// group with at least two packings fitted alone: the regression's error does not contain the
+/// packing-to-packing scatter, which the paper's Fig. 4 bars show and which the verdicts'
+/// uncertainty includes ([`crate::experiments::run::pooled_uncertainty`]).
+fn packing_scatter(d: &AuditData) -> Option<String> {
     let mut parts = Vec::new();
-    for sc in scenes.into_iter().flatten() {
+    for sc in fitted_scenes(d) {
         for f in &sc.fits {
             let each: Vec<Estimate> = f.per_packing.iter().filter_map(|p| p.alpha).collect();
             let (Some(pooled), Some(regression)) = (f.alpha, f.regression_stderr.alpha) else {
@@ -203,21 +209,13 @@ fn packing_scatter(d: &AuditData) -> Option<String> {
 /// The fits with and without the unloading test, group by group: the paper states no
 /// reversibility test, so the contact rule alone is the measurement as its protocol reads.
 fn unloading_test_effect(d: &AuditData) -> Option<String> {
-    let scenes = [
-        Some(&d.fig3b),
-        d.s7_s9.as_ref(),
-        d.fig4a.as_ref(),
-        d.fig4b.as_ref(),
-        d.s11.as_ref(),
-        d.s12.as_ref(),
-    ];
     let show = |e: Option<Estimate>| {
         e.map_or("n/a".to_string(), |e| {
             format!("{:.3e} ± {:.1e}", e.value, e.stderr)
         })
     };
     let mut parts = Vec::new();
-    for sc in scenes.into_iter().flatten() {
+    for sc in fitted_scenes(d) {
         for f in &sc.fits {
             let c = &f.contact_rule;
             if c.relaxations == f.elastic {

@@ -2,7 +2,8 @@
 //! S11, S12, S13) and on the linear limit of Eq. 2. Every value comes from the fits of
 //! [`crate::experiments::run`] over the elastic relaxations (the elastic rule is fixed before
 //! any fit, [`crate::experiments::response::Response::is_elastic`]); an uncertainty is a fit's
-//! standard error, propagated to first order through ratios.
+//! [`crate::experiments::run::pooled_uncertainty`] (the larger of the regression's standard
+//! error and the scatter between packings), propagated to first order through ratios.
 
 use super::claims::Measured;
 use super::measure::{mean_se, AuditData};
@@ -95,7 +96,7 @@ fn coefficient(
     let f = group(scene, ratio)?;
     let e = pick(f).ok_or_else(|| {
         format!(
-            "{name} could not be fitted: too few elastic relaxations ({})",
+            "{name} could not be fitted with an uncertainty: too few elastic relaxations (three of its kind in each of at least two packings, to estimate the scatter between packings; {})",
             describe(scene, f)
         )
     })?;

@@ -456,19 +456,29 @@ fn estimate(v: f64, se: f64) -> Estimate {
 
 /// The uncertainty of a pooled coefficient: the larger of its regression standard error and
 /// the standard error of the mean of the same coefficient fitted on each packing alone
-/// (`SD/√k` over the k ≥ 2 packings that could be fitted; the regression alone with fewer).
-/// The regression's error treats every relaxation as independent; relaxations of one packing
-/// share its disorder, so the scatter between packings (the paper's Fig. 4 error bars: the
-/// spread across three simulations) is the larger part on every scene measured (2–5× on the
-/// default scenes).
-pub fn pooled_uncertainty(pooled: Estimate, per_packing: &[Estimate]) -> Estimate {
-    let scatter = if per_packing.len() >= 2 {
-        let values: Vec<f64> = per_packing.iter().map(|e| e.value).collect();
-        mean_se(&values).1
-    } else {
-        0.0
-    };
-    estimate(pooled.value, pooled.stderr.max(scatter))
+/// (`SD/√k` over the k ≥ 2 packings that could be fitted). The regression's error treats every
+/// relaxation as independent; relaxations of one packing share its disorder, so the scatter
+/// between packings (the paper's Fig. 4 error bars: the spread across three simulations) is
+/// the larger part on every scene measured (2–5× on the default scenes). A group of
+/// `packings` ≥ 2 in which fewer than two packings could be fitted alone has no estimate of
+/// that scatter, so its pooled coefficient is not reported (`None`): at paper sizes such a fit
+/// rested on three relaxations of two packings. A single packing keeps the regression's error.
+pub fn pooled_uncertainty(
+    pooled: Estimate,
+    per_packing: &[Estimate],
+    packings: usize,
+) -> Option<Estimate> {
+    match per_packing.len() {
+        k if k >= 2 => {
+            let values: Vec<f64> = per_packing.iter().map(|e| e.value).collect();
+            Some(estimate(
+                pooled.value,
+                pooled.stderr.max(mean_se(&values).1),
+            ))
+        }
+        _ if packings <= 1 => Some(pooled),
+        _ => None,
+    }
 }
 
 /// The fits of Eq. 2 on one set of relaxations of a group, pooled and packing by packing.
@@ -529,7 +539,8 @@ fn pooled_fits(rows: &[&Row], packings: &std::collections::BTreeSet<u64>) -> Poo
         })
         .collect();
     let pooled = |e: Option<Estimate>, pick: fn(&PackingFit) -> Option<Estimate>| {
-        e.map(|e| pooled_uncertainty(e, &per_packing.iter().filter_map(pick).collect::<Vec<_>>()))
+        let each: Vec<Estimate> = per_packing.iter().filter_map(pick).collect();
+        e.and_then(|e| pooled_uncertainty(e, &each, packings.len()))
     };
     PooledFits {
         alpha: pooled(alpha, |p| p.alpha),
@@ -590,7 +601,7 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             .collect();
         let el: Vec<&Row> = g.iter().copied().filter(|r| r.elastic).collect();
         let packings: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
-        let elastic_fits = pooled_fits(&el, &packings);
+        let e = pooled_fits(&el, &packings);
         let held: Vec<&Row> = g
             .iter()
             .copied()
@@ -603,17 +614,7 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             b: contact.b,
             beta: contact.beta,
         };
-        let PooledFits {
-            alpha: alpha_fit,
-            gamma,
-            b,
-            beta,
-            c_iso,
-            alpha_combined,
-            regression_stderr,
-            per_packing,
-        } = elastic_fits;
-        let s_l_half = match (alpha_fit, b) {
+        let s_l_half = match (e.alpha, e.b) {
             (Some(a), Some(b)) if a.value > 0.0 => Some((1.0 + b.value) / a.value),
             _ => None,
         };
@@ -635,14 +636,14 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             packings: packings.len(),
             relaxations: g.len(),
             elastic: el.len(),
-            alpha: alpha_fit,
-            gamma,
-            b,
-            beta,
-            c_iso,
-            alpha_combined,
-            regression_stderr,
-            per_packing,
+            alpha: e.alpha,
+            gamma: e.gamma,
+            b: e.b,
+            beta: e.beta,
+            c_iso: e.c_iso,
+            alpha_combined: e.alpha_combined,
+            regression_stderr: e.regression_stderr,
+            per_packing: e.per_packing,
             contact_rule,
             s_l_half,
             alpha_theory,
