@@ -12,7 +12,7 @@
 
 use super::response::lammps_response;
 use crate::experiments::run::{
-    gamma_alpha_fit, packing_dirs, prepare_packings, response_spec, rings,
+    gamma_alpha_fit, packing_dirs, pooled_uncertainty, prepare_packings, response_spec, rings,
 };
 use crate::experiments::scene::Scene;
 use crate::experiments::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
@@ -54,10 +54,14 @@ impl ExternalEngine for LammpsEngine {
                 detail: e,
             });
         }
+        // (S_l, P_b − P_l) of the kept relaxations, pooled and packing by packing
         let (mut s_l, mut dp) = (Vec::new(), Vec::new());
+        let mut per_packing = Vec::new();
         let mut seconds = 0.0;
-        for dir in packing_dirs(&sc, false, &cache) {
-            let p = crate::io::read_packing(&dir)?;
+        let dirs = packing_dirs(&sc, false, &cache);
+        for dir in &dirs {
+            let first = s_l.len();
+            let p = crate::io::read_packing(dir)?;
             seconds += p.meta.seconds;
             let threshold = setting.ftol * p.mean_contact_force();
             let work = out.join("lammps").join(
@@ -82,8 +86,11 @@ impl ExternalEngine for LammpsEngine {
                     }
                 }
             }
+            per_packing.extend(gamma_alpha_fit(&s_l[first..], &dp[first..]).map(|(_, a)| a));
         }
-        let fit = gamma_alpha_fit(&s_l, &dp).map(|(_, a)| a);
+        // the same uncertainty as isojam's points (the packing scatter included)
+        let fit = gamma_alpha_fit(&s_l, &dp)
+            .and_then(|(_, a)| pooled_uncertainty(a, &per_packing, dirs.len()));
         Ok(Point {
             setting: *setting,
             alpha: fit.map_or(f64::NAN, |e| e.value),
