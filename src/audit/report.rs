@@ -80,8 +80,8 @@ fn findings(d: &AuditData) -> Vec<String> {
     .flatten()
     .flat_map(|s| s.rows.iter())
     .filter(|r| {
-        r.response.termination == "converged"
-            && r.response.kept_fraction >= crate::experiments::response::ELASTIC_MIN_KEPT
+        r.response
+            .holds_contacts(crate::experiments::response::ELASTIC_MIN_KEPT)
             && r.response.returned() == Some(false)
     })
     .collect();

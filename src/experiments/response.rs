@@ -354,9 +354,10 @@ pub fn respond_from(
     let residual = if spec.unload {
         let mut unloaded = sys.clone();
         relax(&mut unloaded, &mut NoExternal)?.into_result()?;
-        let u = measure(&init, &mut unloaded, &[], spec.r_in, r_shell);
+        // only the unloaded state's σ^b and positions are needed, not a full measurement
+        let u = BackRotated::of(&init, &mut unloaded, spec.r_in, r_shell);
         let stress = decompose(&u.sigma_b, &m.basis);
-        Some((residual_displacement(&init, &unloaded.disks.pos), stress))
+        Some((u.farthest_from_home(&init), stress))
     } else {
         None
     };
@@ -406,8 +407,6 @@ pub struct Measurement {
     pub local: PressureShear,
     /// P, S of σ^b in the eigenbasis of σ^l.
     pub boundary: PressureShear,
-    /// σ^b (Eq. A3) in the initial frame, before decomposition.
-    pub sigma_b: Matrix2<f64>,
     /// The eigenbasis of σ^l ([`eigenbasis`]) P and S are taken in.
     pub basis: Matrix2<f64>,
     /// Disks in the measurement shell.
@@ -523,16 +522,50 @@ impl InitialState {
     }
 }
 
-/// The largest distance of an initial non-rattler at `pos` from its initial position, after
-/// the best-fit rotation is removed (rattlers move freely and carry no stress).
-pub fn residual_displacement(init: &InitialState, pos: &[Vec2]) -> f64 {
-    let theta = best_fit_angle(&init.pos, pos);
-    pos.iter()
-        .zip(&init.pos)
-        .zip(&init.rattler)
-        .filter(|(_, &rattler)| !rattler)
-        .map(|((&a, b), _)| (rotate(a, -theta) - b).norm())
-        .fold(0.0, f64::max)
+/// A final state turned back into the initial frame by the best-fit rotation, with its σ^b.
+struct BackRotated {
+    /// Best-fit rotation removed (rad).
+    theta: f64,
+    /// Positions in the initial frame.
+    pos: Vec<Vec2>,
+    /// Contacts of the final state.
+    contacts: Vec<Contact>,
+    /// σ^b (Eq. A3) in the initial frame, and the disks of its shell.
+    sigma_b: Matrix2<f64>,
+    n_b: usize,
+}
+
+impl BackRotated {
+    /// Eq. A3's σ^b of `fin` against `init` over the shell at `r_shell`, in the initial frame.
+    fn of(init: &InitialState, fin: &mut System, r_in: f64, r_shell: f64) -> Self {
+        let contacts = fin.contacts();
+        let sigma = per_disk_stress(&fin.disks, &contacts, WallTerm::Exclude);
+        let theta = best_fit_angle(&init.pos, &fin.disks.pos);
+        let pos: Vec<Vec2> = fin.disks.pos.iter().map(|&x| rotate(x, -theta)).collect();
+        let (s, c) = (-theta).sin_cos();
+        let r = Matrix2::new(c, -s, s, c);
+        let sigma_back: Vec<Matrix2<f64>> = sigma.iter().map(|m| r * m * r.transpose()).collect();
+        let (sigma_b, n_b) = boundary_stress(&sigma_back, &init.sigma, &pos, r_shell, r_in);
+        BackRotated {
+            theta,
+            pos,
+            contacts,
+            sigma_b,
+            n_b,
+        }
+    }
+
+    /// The largest distance of an initial non-rattler from its initial position, rotation
+    /// removed (rattlers move freely and carry no stress): the residual displacement.
+    fn farthest_from_home(&self, init: &InitialState) -> f64 {
+        self.pos
+            .iter()
+            .zip(&init.pos)
+            .zip(&init.rattler)
+            .filter(|(_, &rattler)| !rattler)
+            .map(|((a, b), _)| (a - b).norm())
+            .fold(0.0, f64::max)
+    }
 }
 
 /// Measures Eqs. A2, A3 and Eq. 1 for the final state `fin` (the forces `applied` at its
@@ -545,20 +578,16 @@ pub fn measure(
     r_in: f64,
     r_shell: f64,
 ) -> Measurement {
-    let (init_pos, sigma_init, init_contacts) = (&init.pos, &init.sigma, &init.contacts);
-    let final_contacts = &fin.contacts();
-    let sigma = per_disk_stress(&fin.disks, final_contacts, WallTerm::Exclude);
-    let theta = best_fit_angle(init_pos, &fin.disks.pos);
-    let back = |x: Vec2| rotate(x, -theta);
-    let pos_back: Vec<Vec2> = fin.disks.pos.iter().map(|&x| back(x)).collect();
-    let applied_back: Vec<(usize, Vec2)> = applied.iter().map(|&(i, f)| (i, back(f))).collect();
-    let (s, c) = (-theta).sin_cos();
-    let r = Matrix2::new(c, -s, s, c);
-    let sigma_back: Vec<Matrix2<f64>> = sigma.iter().map(|m| r * m * r.transpose()).collect();
-    let sigma_l = local_stress(&applied_back, &pos_back, r_in);
-    let (sigma_b, n_b) = boundary_stress(&sigma_back, sigma_init, &pos_back, r_shell, r_in);
+    let (init_pos, init_contacts) = (&init.pos, &init.contacts);
+    let back = BackRotated::of(init, fin, r_in, r_shell);
+    let (theta, pos_back, sigma_b, n_b) = (back.theta, &back.pos, back.sigma_b, back.n_b);
+    let applied_back: Vec<(usize, Vec2)> = applied
+        .iter()
+        .map(|&(i, f)| (i, rotate(f, -theta)))
+        .collect();
+    let sigma_l = local_stress(&applied_back, pos_back, r_in);
     let basis = eigenbasis(&sigma_l);
-    let (dd, w) = conserved_contacts(init_contacts, final_contacts);
+    let (dd, w) = conserved_contacts(init_contacts, &back.contacts);
     let n = fin.disks.len();
     let displacement: Vec<Vec2> = pos_back.iter().zip(init_pos).map(|(a, b)| a - b).collect();
     let components: Vec<f64> = (0..n)
@@ -570,7 +599,6 @@ pub fn measure(
         displacement_tails: tail_shape(&components),
         local: decompose(&sigma_l, &basis),
         boundary: decompose(&sigma_b, &basis),
-        sigma_b,
         basis,
         n_b,
         rotation: theta,

@@ -481,20 +481,23 @@ pub fn pooled_uncertainty(
     }
 }
 
-/// The fits of Eq. 2 on one set of relaxations of a group, pooled and packing by packing.
+/// The fits of Eq. 2 on one set of relaxations of a group, pooled (α, B, β and α_combined
+/// with [`pooled_uncertainty`]) and packing by packing.
 struct PooledFits {
+    coef: Coefficients,
+    regression_stderr: RegressionStderr,
+    per_packing: Vec<PackingFit>,
+}
+
+/// The coefficients of Eq. 2 fitted on one set of rows, each from the rows of its kind.
+struct Coefficients {
     alpha: Option<Estimate>,
     gamma: Option<Estimate>,
     b: Option<Estimate>,
     beta: Option<Estimate>,
     c_iso: Option<Estimate>,
     alpha_combined: Option<Estimate>,
-    regression_stderr: RegressionStderr,
-    per_packing: Vec<PackingFit>,
 }
-
-/// α, γ, B, β, c and α_combined of `rows`, each from the rows of its kind.
-type Coefficients = [Option<Estimate>; 6];
 
 fn coefficients(rows: &[&Row]) -> Coefficients {
     let of = |k: Kind| -> Vec<&Row> { rows.iter().copied().filter(|r| r.kind == k).collect() };
@@ -517,24 +520,38 @@ fn coefficients(rows: &[&Row]) -> Coefficients {
         })
         .flatten()
         .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]));
-    [alpha, gamma, b, beta, c_iso, alpha_combined]
+    Coefficients {
+        alpha,
+        gamma,
+        b,
+        beta,
+        c_iso,
+        alpha_combined,
+    }
 }
 
 /// Pooled fits of `rows` with [`pooled_uncertainty`], and each of `packings` fitted alone.
 fn pooled_fits(rows: &[&Row], packings: &std::collections::BTreeSet<u64>) -> PooledFits {
-    let [alpha, gamma, b, beta, c_iso, alpha_combined] = coefficients(rows);
+    let Coefficients {
+        alpha,
+        gamma,
+        b,
+        beta,
+        c_iso,
+        alpha_combined,
+    } = coefficients(rows);
     let per_packing: Vec<PackingFit> = packings
         .iter()
         .map(|&seed| {
             let own: Vec<&Row> = rows.iter().copied().filter(|r| r.seed == seed).collect();
-            let [alpha, _, b, beta, _, alpha_combined] = coefficients(&own);
+            let c = coefficients(&own);
             PackingFit {
                 seed,
                 relaxations: own.len(),
-                alpha,
-                b,
-                beta,
-                alpha_combined,
+                alpha: c.alpha,
+                b: c.b,
+                beta: c.beta,
+                alpha_combined: c.alpha_combined,
             }
         })
         .collect();
@@ -543,12 +560,14 @@ fn pooled_fits(rows: &[&Row], packings: &std::collections::BTreeSet<u64>) -> Poo
         e.and_then(|e| pooled_uncertainty(e, &each, packings.len()))
     };
     PooledFits {
-        alpha: pooled(alpha, |p| p.alpha),
-        gamma,
-        b: pooled(b, |p| p.b),
-        beta: pooled(beta, |p| p.beta),
-        c_iso,
-        alpha_combined: pooled(alpha_combined, |p| p.alpha_combined),
+        coef: Coefficients {
+            alpha: pooled(alpha, |p| p.alpha),
+            gamma,
+            b: pooled(b, |p| p.b),
+            beta: pooled(beta, |p| p.beta),
+            c_iso,
+            alpha_combined: pooled(alpha_combined, |p| p.alpha_combined),
+        },
         regression_stderr: RegressionStderr {
             alpha: alpha.map(|e| e.stderr),
             b: b.map(|e| e.stderr),
@@ -610,11 +629,11 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
         let contact = pooled_fits(&held, &packings);
         let contact_rule = ContactRuleFit {
             relaxations: held.len(),
-            alpha: contact.alpha,
-            b: contact.b,
-            beta: contact.beta,
+            alpha: contact.coef.alpha,
+            b: contact.coef.b,
+            beta: contact.coef.beta,
         };
-        let s_l_half = match (e.alpha, e.b) {
+        let s_l_half = match (e.coef.alpha, e.coef.b) {
             (Some(a), Some(b)) if a.value > 0.0 => Some((1.0 + b.value) / a.value),
             _ => None,
         };
@@ -636,12 +655,12 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             packings: packings.len(),
             relaxations: g.len(),
             elastic: el.len(),
-            alpha: e.alpha,
-            gamma: e.gamma,
-            b: e.b,
-            beta: e.beta,
-            c_iso: e.c_iso,
-            alpha_combined: e.alpha_combined,
+            alpha: e.coef.alpha,
+            gamma: e.coef.gamma,
+            b: e.coef.b,
+            beta: e.coef.beta,
+            c_iso: e.coef.c_iso,
+            alpha_combined: e.coef.alpha_combined,
             regression_stderr: e.regression_stderr,
             per_packing: e.per_packing,
             contact_rule,
