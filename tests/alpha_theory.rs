@@ -14,19 +14,11 @@
 //!   error or a missing (r_out/r_in)² (a factor 16 in α at ratio 2) fails it. A disagreement
 //!   is a finding for the audit, not a reason to widen the band.
 //!
-//! History: the 700-disk scene this test used before could not resolve α (580 ± 440, then
-//! 1900 ± 1400, then −160 ± 550 as the integrator, the packing protocol and the elastic rule
-//! changed), so it could not carry the α > 0 assertion; this scene does. On this scene α went
-//! from 2100 ± 220 to 900 ± 100 when the jamming probes were loosened to 1e-4 (new packings,
-//! same protocol): the packing-to-packing spread of three 1000-disk packings, not resolved by
-//! either standard error alone. Since the error includes that spread (the larger of the
-//! regression's and SD/√3 of the packings fitted alone) and the elastic rule judges a
-//! rearrangement by its stress offset after unloading (39 of 54 relaxations elastic, were 33),
-//! the scene's three packings gave α = 1300 ± 360 but β = 161 ± 94 (per packing 331, 6, 163):
-//! three packings cannot resolve the sign of β at two standard errors. Six (seeds 1–6) gave
-//! β = 236 ± 60 but α = 1700 ± 960: α of one 1000-disk packing at this ring (~50 disks in it)
-//! ranges from −400 to 5200. The test therefore runs the scene on twelve packings (seeds
-//! 1–12): α = 2100 ± 490, β = 210 ± 35; the audit's S7–S9 claims keep the scene's three.
+//! Why twelve packings: α of one 1000-disk packing at this ring (~50 disks in it) scatters over
+//! an order of magnitude, and the uncertainty includes that scatter (the larger of the
+//! regression's error and SD/√k of the packings fitted alone), so three or six packings could
+//! not resolve the signs of α and β at two standard errors; the audit's S4–S6 claims use the
+//! scene as it is. The packings are made at the paper's P_init for Δφ = 0.03 (Appendix A).
 
 use isojam::experiments::moduli::{measure_moduli, ModuliSpec};
 use isojam::experiments::run::run_scene;

@@ -207,7 +207,7 @@ fn reference_pressures_and_contact_counts_match_lammps() {
         );
         let p = isojam::io::read_packing(&root().join(format!("reference/scaling_700/dphi_{k}")))
             .unwrap();
-        assert_eq!(p.meta.dphi, dphi);
+        assert_eq!(p.meta.dphi, Some(dphi));
         let contacts = p.contacts();
         let n_dd = contacts.iter().filter(|c| c.j != WALL).count();
         let ours = isojam::observables::pressure(&p.disks, &contacts, &p.arena);

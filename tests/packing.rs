@@ -55,9 +55,10 @@ fn relaxed_packing_meets_its_tolerance_and_record() {
         assert!(m.max_force < 1e-9 * m.mean_contact_force, "{law:?}: {m:?}");
         // the final φ_J re-search accepts a shift of at most 2 % of Δφ (unless it ran out of
         // checks, which the record says)
-        assert!((m.phi - m.phi_j - m.dphi).abs() < 1e-15);
+        let (phi_j, dphi) = (m.phi_j.unwrap(), m.dphi.unwrap());
+        assert!((m.phi - phi_j - dphi).abs() < 1e-15);
         assert!(
-            (m.dphi - 0.03).abs() <= 0.02 * 0.03 || m.phi_j_checks == s.search.final_checks,
+            (dphi - 0.03).abs() <= 0.02 * 0.03 || m.phi_j_checks == s.search.final_checks,
             "{m:?}"
         );
         assert!((p.disks.mean_diameter() - 1.0).abs() < 1e-14);
@@ -83,6 +84,47 @@ fn relaxed_packing_meets_its_tolerance_and_record() {
             "net wall force {wall}"
         );
     }
+}
+
+/// The paper's protocol (Appendix A): grown and annealed to a target pressure with no
+/// jamming-point search; P_init within the search's 1e-3, forces balanced to the tolerance,
+/// and the record carries Δφ from P and from Z but no φ_J.
+#[test]
+fn pressure_targeted_packings_hit_p_init_and_record_every_dphi() {
+    for (protocol, p_target) in [(Protocol::Quench, 1.40e-3), (Protocol::Anneal, 1.25e-4)] {
+        let mut s = PackingSpec::new(300, Law::Hertz, Target::Pressure(p_target));
+        s.protocol = protocol;
+        s.seed = 5;
+        let p = generate(&s, &mut ()).unwrap();
+        let m = &p.meta;
+        assert!((m.pressure / p_target - 1.0).abs() < 1e-3, "{m:?}");
+        assert!(m.max_force < 1e-9 * m.mean_contact_force, "{m:?}");
+        assert_eq!(m.phi_j, None);
+        assert_eq!(m.dphi, None);
+        assert_eq!(m.target, Some(Target::Pressure(p_target)));
+        let from_p = m.dphi_from_pressure.unwrap();
+        assert!((0.27 * from_p.powf(1.5) / m.pressure - 1.0).abs() < 1e-12);
+        assert!(m.dphi_from_z.is_some() && m.z_nonrattler > 4.0, "{m:?}");
+        assert_eq!(
+            m.langevin_steps,
+            if protocol == Protocol::Anneal {
+                s.anneal.cycles * (s.anneal.hold_steps + s.anneal.cool_steps)
+            } else {
+                0
+            }
+        );
+    }
+}
+
+/// `own_jamming_point` on a pressure target keeps the old path: φ_J searched and recorded.
+#[test]
+fn own_jamming_point_records_phi_j_for_a_pressure_target() {
+    let mut s = PackingSpec::new(120, Law::Hertz, Target::Pressure(1e-3));
+    s.own_jamming_point = true;
+    let p = generate(&s, &mut ()).unwrap();
+    let m = &p.meta;
+    assert!((m.pressure / 1e-3 - 1.0).abs() < 1e-3);
+    assert!(m.phi_j.is_some() && m.dphi.unwrap() > 0.0, "{m:?}");
 }
 
 /// The total force the wall exerts on the disks.

@@ -122,7 +122,7 @@ fn unjamming_is_reported_as_unjammed() {
     let p = packing();
     let relax = |dphi: f64| {
         let mut sys = System::new(p.field(), p.disks.clone());
-        set_packing_fraction(&mut sys, p.meta.phi_j + dphi).unwrap();
+        set_packing_fraction(&mut sys, p.meta.phi_j.unwrap() + dphi).unwrap();
         let criteria = Criteria {
             tolerance: Tolerance::Relative(1e-6),
             max_iterations: 40_000,

@@ -38,12 +38,12 @@ pub fn run(a: &ModuliArgs, json: bool) -> anyhow::Result<()> {
         let mut v = serde_json::to_value(measured)?;
         v["alpha"] = alpha.alpha.into();
         v["ratio"] = a.ratio.into();
-        v["dphi"] = p.meta.dphi.into();
+        v["dphi"] = p.meta.jamming_reference()?.1.into();
         println!("{v}");
     } else {
         println!(
             "Δφ = {:.4}: κ0 = {:.4e}, μ0 = {:.4e}, κ1 = {:.3} ± {:.2}, μ1 = {:.3} ± {:.2}, ν = {:.4}; α(r_out/r_in = {}) = {:.4e}",
-            p.meta.dphi, m.kappa0, m.mu0, m.kappa1, measured.kappa1_stderr, m.mu1, measured.mu1_stderr, measured.nu, a.ratio, alpha.alpha
+            p.meta.jamming_reference()?.1, m.kappa0, m.mu0, m.kappa1, measured.kappa1_stderr, m.mu1, measured.mu1_stderr, measured.nu, a.ratio, alpha.alpha
         );
     }
     Ok(())

@@ -10,16 +10,23 @@ use isojam::packing::{generate, PackingSpec, Protocol, Target};
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Generate a mechanically stable jammed packing at Δφ above its own jamming point (or at a
-/// target pressure) and write DIR/disks.csv and DIR/packing.json.
+/// Generate a mechanically stable jammed packing and write DIR/disks.csv and DIR/packing.json.
+/// By default the paper's protocol: grown to the target pressure (--pressure, or the paper's
+/// P_init = 0.27 Δφ^{3/2} for --dphi), no jamming-point search; --own-jamming-point places it
+/// at Δφ above its own jamming point instead (bisection, slower).
 #[derive(Debug, Args)]
 pub struct PackArgs {
     /// Number of disks (>= 2), 50:50 bidisperse, diameter ratio 1.4, mean diameter 1.
     #[arg(long, default_value_t = 700)]
     pub n: usize,
-    /// Distance above the jamming point, 0 < dphi < 0.5 (default 0.03 when no --pressure).
+    /// Δφ, 0 < dphi < 0.5 (default 0.03 when no --pressure): the paper's (Appendix A), i.e. a
+    /// target pressure 0.27 Δφ^{3/2} (Hertz only), or φ − φ_J with --own-jamming-point.
     #[arg(long, conflicts_with = "pressure", allow_hyphen_values = true)]
     pub dphi: Option<f64>,
+    /// Search the packing's own jamming point φ_J (bisection): --dphi is then φ − φ_J, and a
+    /// --pressure packing records φ − φ_J beside Δφ from P and Z.
+    #[arg(long)]
+    pub own_jamming_point: bool,
     /// Target pressure in units of k (> 0), instead of --dphi.
     #[arg(long, allow_hyphen_values = true)]
     pub pressure: Option<f64>,
@@ -54,12 +61,14 @@ pub struct PackArgs {
 
 /// Runs `isojam pack`.
 pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
-    let target = match (a.dphi, a.pressure) {
-        (_, Some(p)) => Target::Pressure(p),
-        (Some(d), None) => Target::Dphi(d),
-        (None, None) => Target::Dphi(0.03),
+    let dphi = a.dphi.unwrap_or(0.03);
+    let target = match (a.pressure, a.own_jamming_point) {
+        (Some(p), _) => Target::Pressure(p),
+        (None, true) => Target::Dphi(dphi),
+        (None, false) => Target::Pressure(isojam::packing::dphi::pressure_for(a.law, dphi)?),
     };
     let mut spec = PackingSpec::new(a.n, a.law, target);
+    spec.own_jamming_point = a.own_jamming_point;
     spec.wall = a.wall;
     spec.protocol = a.protocol;
     spec.seed = a.seed;
@@ -84,7 +93,7 @@ pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string(m)?);
     } else {
         println!(
-            "N = {} ({}, {}), phi = {:.5}, phi_J = {:.5}, dphi = {:.4e}\n\
+            "N = {} ({}, {}), phi = {:.5}, phi_J = {}, phi - phi_J = {}\n\
              P = {:.4e}, Z = {:.3}, Z_nr = {:.3}, rattlers = {}, max|F| = {:.2e}\n\
              dphi from P = {}, from Z = {}\n\
              {} iterations in {:.2} s -> {}",
@@ -92,8 +101,8 @@ pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
             m.law.name(),
             m.protocol.name(),
             m.phi,
-            m.phi_j,
-            m.dphi,
+            fmt_opt(m.phi_j),
+            fmt_opt(m.dphi),
             m.pressure,
             m.z,
             m.z_nonrattler,

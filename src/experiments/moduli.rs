@@ -131,11 +131,12 @@ pub fn measure_moduli(packing: &Packing, spec: &ModuliSpec) -> Result<MeasuredMo
     if !(spec.strain > 0.0 && spec.strain < 1e-2) {
         return Err(IsojamError::invalid("strain", spec.strain, "in (0, 0.01)"));
     }
-    if !(spec.dphi_step > 0.0 && 2.0 * spec.dphi_step < packing.meta.dphi) {
+    let (phi_c, dphi) = packing.meta.jamming_reference()?;
+    if !(spec.dphi_step > 0.0 && 2.0 * spec.dphi_step < dphi) {
         return Err(IsojamError::invalid(
             "dphi_step",
             spec.dphi_step,
-            format!("in (0, Δφ/2 = {})", packing.meta.dphi / 2.0),
+            format!("in (0, Δφ/2 = {})", dphi / 2.0),
         ));
     }
     let field = packing.field();
@@ -164,7 +165,6 @@ pub fn measure_moduli(packing: &Packing, spec: &ModuliSpec) -> Result<MeasuredMo
     let ones = vec![1.0; x.len()];
     let fk = least_squares(&[ones.clone(), x.clone()], &k)?;
     let fm = least_squares(&[ones, x], &m)?;
-    let phi_c = packing.meta.phi_j;
     Ok(MeasuredModuli {
         moduli: Moduli {
             kappa0,

@@ -7,6 +7,7 @@ use super::response::{respond, respond_from, Response, ResponseSpec};
 use super::scene::Scene;
 use crate::geometry::Vec2;
 use crate::minimise::{FireParams, Tolerance};
+use crate::packing::dphi::DphiConvention;
 use crate::packing::{generate, Packing, PackingSpec, Target};
 use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
 use crate::{IsojamError, Result};
@@ -403,7 +404,10 @@ fn row(sc: &Scene, p: &Packing, j: &Job, r: Response, seconds: f64) -> Row {
         f2: j.f2,
         seconds,
         n: p.meta.n,
-        dphi: p.meta.dphi,
+        dphi: p
+            .meta
+            .dphi_as(sc.packing.dphi_convention)
+            .unwrap_or(f64::NAN),
         r_in: j.r_in,
         ratio: j.ratio,
         kind: j.kind,
@@ -415,9 +419,10 @@ fn row(sc: &Scene, p: &Packing, j: &Job, r: Response, seconds: f64) -> Row {
 /// Where the packing of `(n, dphi, seed)` of a scene is cached.
 fn packing_dir(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> PathBuf {
     cache.join(format!(
-        "{}_{}_n{n}_dphi{dphi}_seed{seed}",
+        "{}_{}_{}_n{n}_dphi{dphi}_seed{seed}",
         sc.packing.law.name(),
-        sc.packing.protocol.name()
+        sc.packing.protocol.name(),
+        sc.packing.dphi_convention.name()
     ))
 }
 
@@ -425,6 +430,10 @@ fn packing_dir(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> Path
 /// generated and written there.
 fn packing_for(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> Result<Packing> {
     let dir = packing_dir(sc, n, dphi, seed, cache);
+    let target = match sc.packing.dphi_convention {
+        DphiConvention::OwnJammingPoint => Target::Dphi(dphi),
+        _ => Target::Pressure(crate::packing::dphi::pressure_for(sc.packing.law, dphi)?),
+    };
     if let Ok(p) = crate::io::read_packing(&dir) {
         let m = &p.meta;
         if m.n == n
@@ -432,11 +441,12 @@ fn packing_for(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> Resu
             && m.law == sc.packing.law
             && m.protocol == sc.packing.protocol
             && m.wall == sc.packing.wall
+            && m.target == Some(target)
         {
             return Ok(p);
         }
     }
-    let mut spec = PackingSpec::new(n, sc.packing.law, Target::Dphi(dphi));
+    let mut spec = PackingSpec::new(n, sc.packing.law, target);
     spec.seed = seed;
     spec.protocol = sc.packing.protocol;
     spec.wall = sc.packing.wall;

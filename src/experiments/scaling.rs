@@ -31,16 +31,18 @@ pub fn sweep(spec: &PackingSpec, seeds: &[u64], dphis: &[f64]) -> Result<Vec<Sca
         .map(|&seed| {
             let s = PackingSpec { seed, ..*spec };
             let packings = generate_series(&s, dphis, &mut ())?;
-            Ok(packings
+            packings
                 .iter()
-                .map(|p| ScalingPoint {
-                    seed,
-                    dphi: p.meta.dphi,
-                    pressure: p.meta.pressure,
-                    z_nonrattler: p.meta.z_nonrattler,
-                    n_rattlers: p.meta.n_rattlers,
+                .map(|p| {
+                    Ok(ScalingPoint {
+                        seed,
+                        dphi: p.meta.jamming_reference()?.1,
+                        pressure: p.meta.pressure,
+                        z_nonrattler: p.meta.z_nonrattler,
+                        n_rattlers: p.meta.n_rattlers,
+                    })
                 })
-                .collect())
+                .collect()
         })
         .collect();
     let mut out = Vec::new();

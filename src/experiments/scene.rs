@@ -7,6 +7,7 @@ use super::response::Method;
 use crate::contact::Law;
 use crate::forcing::EdgeRule;
 use crate::geometry::WallCurvature;
+use crate::packing::dphi::DphiConvention;
 use crate::packing::Protocol;
 use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
@@ -28,8 +29,13 @@ pub const EMBEDDED: &[(&str, &str)] = &[
 pub struct PackingTable {
     /// Disk counts (one packing set per N).
     pub n: Vec<usize>,
-    /// Distances above jamming.
+    /// Distances above jamming, read by `dphi_convention`.
     pub dphi: Vec<f64>,
+    /// What Δφ means: `paper` (the default: packings made at the paper's
+    /// `P_init = 0.27 Δφ^{3/2}`, Appendix A) or `own-jamming-point` (`φ_J + Δφ` of each
+    /// packing's own jamming point).
+    #[serde(default)]
+    pub dphi_convention: DphiConvention,
     #[serde(default)]
     pub law: Law,
     #[serde(default)]
@@ -260,6 +266,20 @@ impl Scene {
                 "packing.dphi",
                 format!("{:?}", p.dphi),
                 "a non-empty list in (0, 0.5)",
+            ));
+        }
+        if p.dphi_convention == DphiConvention::Contacts {
+            return Err(IsojamError::invalid(
+                "packing.dphi_convention",
+                "contacts",
+                "paper or own-jamming-point (Δφ from Z is a reading recorded for every packing, not a target)",
+            ));
+        }
+        if p.dphi_convention == DphiConvention::Paper && p.law != Law::Hertz {
+            return Err(IsojamError::invalid(
+                "packing.dphi_convention",
+                format!("paper with law {}", p.law.name()),
+                "own-jamming-point for harmonic packings (the paper's P_init relation is for Hertz contacts)",
             ));
         }
         if p.seeds.is_empty() {

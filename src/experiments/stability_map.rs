@@ -413,7 +413,7 @@ pub fn stability_map_on(packing: &Packing, spec: &MapSpec) -> Result<StabilityMa
     rows.extend(ring_scan(packing, spec)?);
     rows.extend(alpha_scan(spec)?);
     Ok(StabilityMap {
-        packing_dphi: packing.meta.dphi,
+        packing_dphi: packing.meta.jamming_reference()?.1,
         packing_n: packing.meta.n,
         harmonic: Some(harmonic_steps(packing)),
         hl_bound: Some(explicit_step_bound(HL_A, HL_B, HL_GDOT, &hl)?),
@@ -543,13 +543,17 @@ fn unjamming_scan(packing: &Packing, spec: &MapSpec) -> Vec<MapRow> {
     };
     scan(UNJAMMING, &spec.unjam_dphi, |d| {
         let mut sys = System::new(packing.field(), packing.disks.clone());
-        let relaxed = set_packing_fraction(&mut sys, packing.meta.phi_j + d).and_then(|()| {
-            Ok(Fire::new(FireParams::default(), criteria)?.relax(
-                &mut sys,
-                &mut NoExternal,
-                &mut (),
-            ))
-        });
+        let relaxed = packing
+            .meta
+            .jamming_reference()
+            .and_then(|(phi_j, _)| set_packing_fraction(&mut sys, phi_j + d))
+            .and_then(|()| {
+                Ok(Fire::new(FireParams::default(), criteria)?.relax(
+                    &mut sys,
+                    &mut NoExternal,
+                    &mut (),
+                ))
+            });
         match relaxed {
             Ok(r) => {
                 let stats = NetworkStats::of(sys.disks.len(), &sys.contacts());

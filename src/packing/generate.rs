@@ -8,6 +8,7 @@ use super::jamming::{
     brackets, find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint,
     JammingSearch,
 };
+use super::pressure::{PressureProtocol, PressureSearch};
 use crate::contact::{ForceField, Law};
 use crate::geometry::{Arena, Disks, WallCurvature};
 use crate::minimise::{
@@ -20,12 +21,14 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 /// What the packing is compressed to.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Target {
-    /// `φ = φ_J + Δφ`, `0 < Δφ < 0.5`.
+    /// `φ = φ_J + Δφ` above the packing's own jamming point, `0 < Δφ < 0.5` (needs the φ_J
+    /// search).
     Dphi(f64),
-    /// Pressure `P > 0` (units of k), reached within relative 1e-3.
+    /// Pressure `P > 0` (units of k), reached within relative 1e-3: the paper's protocol,
+    /// whose Δφ is read from `P_init` afterwards (Appendix A).
     Pressure(f64),
 }
 
@@ -74,6 +77,11 @@ pub struct PackingSpec {
     pub seed: u64,
     /// Generation protocol.
     pub protocol: Protocol,
+    /// Search the packing's own jamming point also for a pressure target (a
+    /// [`Target::Dphi`] always does): slower, and records `φ − φ_J` beside Δφ from P and Z.
+    pub own_jamming_point: bool,
+    /// The secant search of a pressure target without φ_J ([`super::pressure`]).
+    pub pressure_search: PressureSearch,
     /// Force tolerance of the final relaxation.
     pub ftol: Tolerance,
     /// FIRE parameters.
@@ -94,6 +102,8 @@ impl PackingSpec {
             target,
             seed: 1,
             protocol: Protocol::Quench,
+            own_jamming_point: false,
+            pressure_search: PressureSearch::default(),
             ftol: Tolerance::default(),
             fire: FireParams::with_dt(FireParams::default_dt(law)),
             search: JammingSearch {
@@ -135,6 +145,7 @@ impl PackingSpec {
             _ => {}
         }
         self.fire.validate()?;
+        self.pressure_search.validate()?;
         if self.protocol == Protocol::Anneal {
             self.anneal.validate()?;
         }
@@ -153,16 +164,21 @@ pub struct PackingMeta {
     pub wall: WallCurvature,
     pub protocol: Protocol,
     pub seed: u64,
+    /// What the generation aimed at (absent in records written before this field existed).
+    #[serde(default)]
+    pub target: Option<Target>,
     pub arena_radius: f64,
     pub r_out: f64,
     pub phi: f64,
-    pub phi_j: f64,
+    /// The packing's own jamming point, when it was searched (`None` for the paper's
+    /// pressure-targeted protocol, which never needs it).
+    pub phi_j: Option<f64>,
     /// Checks of φ_J on the compressed configuration (bracket tests, see [`compress`]).
     pub phi_j_checks: usize,
     /// How far those moved φ_J from the first search's value.
     pub phi_j_shift: f64,
-    /// Measured `φ − φ_J`.
-    pub dphi: f64,
+    /// Measured `φ − φ_J` (when φ_J was searched).
+    pub dphi: Option<f64>,
     /// `(P/0.27)^{2/3}` (Hertz only).
     pub dphi_from_pressure: Option<f64>,
     /// `((Z_nr − 4)/3.3)²`.
@@ -188,12 +204,41 @@ pub struct PackingMeta {
     pub force_threshold: f64,
     /// FIRE iterations over the whole generation.
     pub iterations: usize,
+    /// Langevin steps of the annealing cycles (0 for records written before this field).
+    #[serde(default)]
+    pub langevin_steps: usize,
     /// Jamming-search probes.
     pub jamming_probes: usize,
     /// Wall-clock seconds of the generation (filled by the caller that timed it).
     pub seconds: f64,
     /// isojam version.
     pub version: String,
+}
+
+impl PackingMeta {
+    /// Δφ under `convention`, when the record has what it needs (from P: Hertz only; own: when
+    /// φ_J was searched).
+    pub fn dphi_as(&self, convention: dphi::DphiConvention) -> Option<f64> {
+        match convention {
+            dphi::DphiConvention::Paper => self.dphi_from_pressure,
+            dphi::DphiConvention::Contacts => self.dphi_from_z,
+            dphi::DphiConvention::OwnJammingPoint => self.dphi,
+        }
+    }
+
+    /// The jamming point a measurement relative to it uses, `(φ_c, Δφ)`: the packing's own
+    /// when it was searched, else the paper's reading, `φ_c = φ − Δφ(P_init)`.
+    pub fn jamming_reference(&self) -> Result<(f64, f64)> {
+        match (self.phi_j, self.dphi, self.dphi_from_pressure) {
+            (Some(phi_j), Some(d), _) => Ok((phi_j, d)),
+            (_, _, Some(d)) => Ok((self.phi - d, d)),
+            _ => Err(IsojamError::invalid(
+                "packing",
+                format!("{} packing without a jamming point", self.law.name()),
+                "a packing whose φ_J was searched (pack --own-jamming-point) or a Hertz packing (Δφ from P_init)",
+            )),
+        }
+    }
 }
 
 /// A relaxed packing with its record.
@@ -287,10 +332,52 @@ fn anneal_dphi(target: Target) -> f64 {
     }
 }
 
-/// Generates a packing from `spec`.
+/// Generates a packing from `spec`: a pressure target without `own_jamming_point` by the
+/// paper's protocol ([`super::pressure`]), anything else through the jamming-point search.
 pub fn generate(spec: &PackingSpec, observer: &mut dyn Observer) -> Result<Packing> {
-    let state = jammed_state(spec, observer)?;
-    compress(state, spec, spec.target, observer)
+    match spec.target {
+        Target::Pressure(p) if !spec.own_jamming_point => at_pressure(spec, p, observer),
+        target => {
+            let state = jammed_state(spec, observer)?;
+            compress(state, spec, target, observer)
+        }
+    }
+}
+
+/// The paper's protocol: random disks grown to pressure `p`, annealed there (with
+/// [`Protocol::Anneal`]), relaxed; no jamming point.
+fn at_pressure(spec: &PackingSpec, p: f64, observer: &mut dyn Observer) -> Result<Packing> {
+    spec.validate()?;
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let (disks, arena) = random_state(spec.n, spec.pressure_search.phi_start, spec.wall, &mut rng)?;
+    let mut sys = System::new(
+        ForceField {
+            law: spec.law,
+            arena,
+        },
+        disks,
+    );
+    let protocol = PressureProtocol {
+        exponent: spec.law.force_exponent(),
+        fire: spec.fire,
+        tolerance: spec.ftol,
+        search: spec.pressure_search,
+        anneal: (spec.protocol == Protocol::Anneal).then_some(spec.anneal),
+    };
+    let run = protocol.run(&mut sys, p, &mut rng, observer)?;
+    record(
+        spec,
+        sys,
+        &run.relaxation,
+        None,
+        Generation {
+            iterations: run.iterations,
+            langevin_steps: run.langevin_steps,
+            probes: 0,
+            checks: 0,
+            shift: 0.0,
+        },
+    )
 }
 
 /// Packings of one jammed state at several Δφ: the protocol runs once, then each Δφ is reached
@@ -461,6 +548,42 @@ pub fn compress(
             r
         }
     };
+    record(
+        spec,
+        sys,
+        &relaxation,
+        Some(jp),
+        Generation {
+            iterations,
+            langevin_steps: if spec.protocol == Protocol::Anneal {
+                spec.anneal.cycles * (spec.anneal.hold_steps + spec.anneal.cool_steps)
+            } else {
+                0
+            },
+            probes: jp.probes,
+            checks,
+            shift: jp.phi_j - first_phi_j,
+        },
+    )
+}
+
+/// Counts of a generation, for its record.
+struct Generation {
+    iterations: usize,
+    langevin_steps: usize,
+    probes: usize,
+    checks: usize,
+    shift: f64,
+}
+
+/// The record of the relaxed state of `sys` (at its own jamming point `jp` when searched).
+fn record(
+    spec: &PackingSpec,
+    mut sys: System,
+    relaxation: &Relaxation,
+    jp: Option<JammingPoint>,
+    counts: Generation,
+) -> Result<Packing> {
     let contacts = sys.contacts();
     let stats = NetworkStats::of(sys.disks.len(), &contacts);
     if relaxation.energy / (sys.disks.len() as f64) < spec.search.energy_floor {
@@ -479,13 +602,14 @@ pub fn compress(
         wall: spec.wall,
         protocol: spec.protocol,
         seed: spec.seed,
+        target: Some(spec.target),
         arena_radius: arena.radius,
         r_out: arena.r_out(),
         phi,
-        phi_j: jp.phi_j,
-        dphi: phi - jp.phi_j,
-        phi_j_checks: checks,
-        phi_j_shift: jp.phi_j - first_phi_j,
+        phi_j: jp.map(|j| j.phi_j),
+        dphi: jp.map(|j| phi - j.phi_j),
+        phi_j_checks: counts.checks,
+        phi_j_shift: counts.shift,
         dphi_from_pressure: dphi::from_pressure(spec.law, p),
         dphi_from_z: dphi::from_contacts(stats.z_nonrattler),
         pressure: p,
@@ -500,8 +624,9 @@ pub fn compress(
         max_force: relaxation.max_force,
         mean_contact_force: relaxation.mean_contact_force,
         force_threshold: relaxation.threshold,
-        iterations,
-        jamming_probes: jp.probes,
+        iterations: counts.iterations,
+        langevin_steps: counts.langevin_steps,
+        jamming_probes: counts.probes,
         seconds: 0.0,
         version: crate::VERSION.into(),
     };

@@ -6,6 +6,7 @@ pub mod dphi;
 pub mod generate;
 pub mod initial;
 pub mod jamming;
+pub mod pressure;
 pub mod rattlers;
 
 pub use generate::{
