@@ -1,5 +1,5 @@
 //! Engine benchmarks: one force evaluation and a full FIRE relaxation after a perturbation,
-//! at N = 700 and 6700 (Hertz, Δφ = 0.03). Fixture packings are generated once and cached
+//! at N = 700 and 6700 (Hertz, the paper's P_init for Δφ = 0.03). Fixture packings are generated once and cached
 //! under target/bench-fixtures/.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
@@ -16,7 +16,11 @@ fn fixture(n: usize) -> Packing {
         return p;
     }
     let p = generate(
-        &PackingSpec::new(n, Law::Hertz, Target::Dphi(0.03)),
+        &PackingSpec::new(
+            n,
+            Law::Hertz,
+            Target::Pressure(isojam::packing::dphi::pressure_for(Law::Hertz, 0.03).unwrap()),
+        ),
         &mut (),
     )
     .unwrap();

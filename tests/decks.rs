@@ -42,7 +42,7 @@ fn pair_only(p: &Packing) -> (Vec<Vec2>, Vec<nalgebra::Matrix2<f64>>) {
     let mut nl = VerletList::new(0.0);
     nl.build(&p.disks, p.arena.radius);
     let near = Candidates {
-        pairs: nl.candidates.pairs.clone(),
+        pairs: nl.candidates().pairs.clone(),
         wall: vec![],
     };
     let mut f = vec![Vec2::zeros(); p.disks.len()];

@@ -42,7 +42,7 @@ fn cell_grid_equals_brute_force(#[case] n: usize, #[case] half: f64) {
         let mut nl = VerletList::new(skin);
         nl.build(&d, WALL);
         assert_eq!(
-            sorted(nl.candidates.pairs.clone()),
+            sorted(nl.candidates().pairs.clone()),
             sorted(brute_force_pairs(&d, skin))
         );
     }
@@ -53,7 +53,7 @@ fn cell_grid_equals_brute_force(#[case] n: usize, #[case] half: f64) {
         *p += Vec2::new(rng.random_range(-0.1..0.1), rng.random_range(-0.1..0.1));
     }
     assert!(!nl.ensure(&d, WALL), "moves of < skin/2 must not rebuild");
-    let listed: std::collections::BTreeSet<_> = nl.candidates.pairs.iter().cloned().collect();
+    let listed: std::collections::BTreeSet<_> = nl.candidates().pairs.iter().cloned().collect();
     for pair in brute_force_pairs(&d, 0.0) {
         assert!(listed.contains(&pair), "touching pair {pair:?} missing");
     }
@@ -85,7 +85,7 @@ fn wall_candidates_hold_every_wall_contact_until_a_rebuild() {
     assert!(!touching.is_empty(), "scene must have wall contacts");
     for i in touching {
         assert!(
-            nl.candidates.wall.contains(&i),
+            nl.candidates().wall.contains(&i),
             "disk {i} touches the wall but is not listed"
         );
     }

@@ -214,11 +214,15 @@ fn rearrangement_keeping_most_contacts_is_seen_on_unloading() {
         "f2 = 1e-6 left {tiny_offset} of its P_b signal"
     );
     assert!(tiny.is_elastic(ELASTIC_MIN_KEPT));
-    let first_irreversible = [1e-5, 2e-5, 5e-5, 1e-4, 2e-4]
+    // the smallest amplitude (either sign) whose rearrangement keeps most contacts: the case
+    // the contact rule alone let through
+    let first_irreversible = [1e-5, 2e-5, 3e-5, 4e-5, 5e-5, 1e-4, 2e-4]
         .into_iter()
+        .flat_map(|a| [a, -a])
         .map(|f2| (f2, respond(p, &ratio2(0.0, f2)).unwrap().0))
-        .find(|(_, r)| r.returned() == Some(false));
-    let (f2, r) = first_irreversible.expect("some amplitude up to 2e-4 rearranges the packing");
+        .find(|(_, r)| r.returned() == Some(false) && r.kept_fraction >= ELASTIC_MIN_KEPT);
+    let (f2, r) = first_irreversible
+        .expect("some amplitude up to 2e-4 rearranges the packing and keeps 95 % of its contacts");
     let offset_p = r.residual_p_b.unwrap().abs() / (r.p_b - r.p_l).abs();
     let offset_s = r.residual_s_b.unwrap().abs() / r.s_b.abs();
     println!(
@@ -227,7 +231,6 @@ fn rearrangement_keeping_most_contacts_is_seen_on_unloading() {
         r.residual_displacement.unwrap(),
         r.termination
     );
-    assert!(r.kept_fraction >= ELASTIC_MIN_KEPT, "{r:?}");
     assert!(offset_p.max(offset_s) > 1e-4, "{r:?}");
     let within = offset_p <= ELASTIC_MAX_STRESS_OFFSET && offset_s <= ELASTIC_MAX_STRESS_OFFSET;
     assert_eq!(r.is_elastic(ELASTIC_MIN_KEPT), within);

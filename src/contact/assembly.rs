@@ -5,7 +5,7 @@
 //! outwards and the force on the disk is `−F n`.
 
 use super::law::{ContactLaw, Harmonic, Hertz, Law};
-use crate::geometry::{Arena, Candidates, Disks, Vec2};
+use crate::geometry::{Arena, Candidates, Disks, PairLayout, Vec2, VerletList};
 
 /// The `j` of a disk–wall contact.
 pub const WALL: i64 = -1;
@@ -65,13 +65,95 @@ pub struct ForceField {
     pub arena: Arena,
 }
 
+/// Lanes of the pair loop: four pairs at a time, so that the square roots and divisions of
+/// independent pairs overlap (and vectorise).
+const LANES: usize = 4;
+
+/// The forces of every pair added to its disks, and their sums (kept per lane, added in lane
+/// order). Branch-free: a pair out of contact gets δ = 0, hence F = U = 0, and adds exact
+/// zeros (a mispredicted branch per pair cost more than the arithmetic it skips).
+#[inline(always)]
+fn scatter_pairs<L: ContactLaw>(
+    law: &L,
+    pos: &[Vec2],
+    near: &Candidates,
+    layout: &PairLayout,
+    forces: &mut [Vec2],
+) -> ForceSummary {
+    let pairs = &near.pairs[..];
+    let radii = layout.radii();
+    let (mut energy, mut count, mut sum_f, mut virial) =
+        ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    for b in 0..pairs.len().div_ceil(LANES) {
+        // a short last block is padded with a copy of its first pair, weighted 0
+        let m = (pairs.len() - b * LANES).min(LANES);
+        let (mut dx, mut dy, mut sr, mut re) =
+            ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for l in 0..LANES {
+            let k = b * LANES + if l < m { l } else { 0 };
+            let (i, j) = pairs[k];
+            let d = pos[j as usize] - pos[i as usize];
+            dx[l] = d.x;
+            dy[l] = d.y;
+            (sr[l], re[l]) = radii[k];
+        }
+        let mut g = [0.0; LANES];
+        for l in 0..LANES {
+            let dist = (dx[l] * dx[l] + dy[l] * dy[l]).sqrt();
+            let delta = (sr[l] - dist).max(0.0);
+            let f = law.force(delta, re[l]);
+            g[l] = f / dist;
+            let w = if l < m { 1.0 } else { 0.0 };
+            energy[l] += w * law.energy_from_force(f, delta);
+            count[l] += if delta > 0.0 { w } else { 0.0 };
+            sum_f[l] += w * f;
+            virial[l] += w * f * dist;
+        }
+        for l in 0..m {
+            let (i, j) = pairs[b * LANES + l];
+            let fv = Vec2::new(dx[l] * g[l], dy[l] * g[l]);
+            forces[j as usize] += fv;
+            forces[i as usize] -= fv;
+        }
+    }
+    let mut s = ForceSummary::default();
+    for l in 0..LANES {
+        s.energy += energy[l];
+        s.n_contacts += count[l] as usize;
+        s.sum_contact_force += sum_f[l];
+        s.pair_virial += virial[l];
+    }
+    s
+}
+
 impl ForceField {
     /// Overwrites `forces` with the contact and wall forces of the current positions, using the
     /// candidates `near` (every touching pair and wall contact must be among them).
     pub fn compute(&self, disks: &Disks, near: &Candidates, forces: &mut [Vec2]) -> ForceSummary {
+        self.compute_with_layout(disks, near, &PairLayout::new(near, disks), forces)
+    }
+
+    /// [`ForceField::compute`] over a neighbour list and its [`PairLayout`] (the hot path of
+    /// every relaxation).
+    pub fn compute_listed(
+        &self,
+        disks: &Disks,
+        list: &VerletList,
+        forces: &mut [Vec2],
+    ) -> ForceSummary {
+        self.compute_with_layout(disks, list.candidates(), list.layout(), forces)
+    }
+
+    fn compute_with_layout(
+        &self,
+        disks: &Disks,
+        near: &Candidates,
+        layout: &PairLayout,
+        forces: &mut [Vec2],
+    ) -> ForceSummary {
         match self.law {
-            Law::Hertz => self.compute_with(&Hertz, disks, near, forces),
-            Law::Harmonic => self.compute_with(&Harmonic, disks, near, forces),
+            Law::Hertz => self.compute_with(&Hertz, disks, near, layout, forces),
+            Law::Harmonic => self.compute_with(&Harmonic, disks, near, layout, forces),
         }
     }
 
@@ -80,35 +162,21 @@ impl ForceField {
         law: &L,
         disks: &Disks,
         near: &Candidates,
+        layout: &PairLayout,
         forces: &mut [Vec2],
     ) -> ForceSummary {
-        let mut s = ForceSummary::default();
+        assert_eq!(
+            layout.radii().len(),
+            near.pairs.len(),
+            "layout of another list"
+        );
         forces.iter_mut().for_each(|f| *f = Vec2::zeros());
-        let (pos, rad) = (&disks.pos, &disks.radius);
-        for &(i, j) in &near.pairs {
-            let (i, j) = (i as usize, j as usize);
-            let d = pos[j] - pos[i];
-            let sum_r = rad[i] + rad[j];
-            let dist2 = d.norm_squared();
-            if dist2 >= sum_r * sum_r {
-                continue;
-            }
-            let dist = dist2.sqrt();
-            let delta = sum_r - dist;
-            let reff = rad[i] * rad[j] / sum_r;
-            let f = law.force(delta, reff);
-            let fv = d * (f / dist);
-            forces[j] += fv;
-            forces[i] -= fv;
-            s.energy += law.energy(delta, reff);
-            s.n_contacts += 1;
-            s.sum_contact_force += f;
-            s.pair_virial += f * dist;
-        }
+        let pos = &disks.pos;
+        let mut s = scatter_pairs(law, pos, near, layout, forces);
         for &i in &near.wall {
             let i = i as usize;
-            if let Some((delta, n)) = self.arena.wall_overlap(pos[i], rad[i]) {
-                let reff = self.arena.wall_reff(rad[i]);
+            if let Some((delta, n)) = self.arena.wall_overlap(pos[i], disks.radius[i]) {
+                let reff = self.arena.wall_reff(disks.radius[i]);
                 let f = law.force(delta, reff);
                 forces[i] -= n * f;
                 s.energy += law.energy(delta, reff);

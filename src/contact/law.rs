@@ -21,6 +21,9 @@ pub trait ContactLaw {
     fn energy(&self, delta: f64, reff: f64) -> f64;
     /// Contact stiffness `dF/dδ`.
     fn stiffness(&self, delta: f64, reff: f64) -> f64;
+    /// `U` from the force already computed at the same overlap: `U = F δ/(a + 1)` for
+    /// `F ∝ δ^a` (saves the force evaluation a second square root).
+    fn energy_from_force(&self, force: f64, delta: f64) -> f64;
 }
 
 /// Hertz: `F = k sqrt(R_eff) δ^{3/2}`, `U = (2/5) k sqrt(R_eff) δ^{5/2}` (Appendix A).
@@ -40,6 +43,10 @@ impl ContactLaw for Hertz {
     fn stiffness(&self, delta: f64, reff: f64) -> f64 {
         1.5 * (reff * delta).sqrt()
     }
+    #[inline(always)]
+    fn energy_from_force(&self, force: f64, delta: f64) -> f64 {
+        0.4 * force * delta
+    }
 }
 
 /// Harmonic: `F = k δ`, `U = k δ²/2` (End Matter, "harmonic potential ∝ δ²").
@@ -58,6 +65,10 @@ impl ContactLaw for Harmonic {
     #[inline(always)]
     fn stiffness(&self, _delta: f64, _reff: f64) -> f64 {
         1.0
+    }
+    #[inline(always)]
+    fn energy_from_force(&self, force: f64, delta: f64) -> f64 {
+        0.5 * force * delta
     }
 }
 

@@ -75,6 +75,13 @@ pub fn stability_probe(
     }
     let field = packing.field();
     let mut sys = System::new(field, packing.disks.clone());
+    let fire = Fire::new(
+        FireParams::with_dt(FireParams::default_dt(packing.meta.law)),
+        Criteria {
+            tolerance: Tolerance::Relative(ftol),
+            ..Criteria::default()
+        },
+    )?;
     let before = sys.contacts();
     let e0 = sys.evaluate(&mut NoExternal);
     let force = amplitude * e0.summary.mean_contact_force();
@@ -83,25 +90,22 @@ pub fn stability_probe(
         .map(|_| force * (2.0 * rng.random::<f64>() - 1.0))
         .collect();
     let start = sys.disks.pos.clone();
-    let fire = Fire::new(
-        FireParams::with_dt(FireParams::default_dt(packing.meta.law)),
-        Criteria {
-            tolerance: Tolerance::Relative(ftol),
-            ..Criteria::default()
-        },
-    )?;
     let r = fire
         .relax(&mut sys, &mut RadialForces(amplitudes), &mut ())
         .into_result()?;
     let after = sys.contacts();
     let (dd, w) = conserved_contacts(&before, &after);
     let kept = dd + w;
-    let theta = best_fit_angle(&start, &sys.disks.pos);
-    // rattlers carry no load and drift freely under any force: displacements of the network
+    // rattlers carry no load and drift freely under any force: the network's rotation and
+    // displacements are measured without them (a rotation fitted with them was off by
+    // 1e-4 rad on 150 disks, 8.5e-4 D of false displacement at any amplitude)
     let is_rattler = rattlers(sys.disks.len(), &before);
-    let d2: Vec<f64> = (0..sys.disks.len())
-        .filter(|&i| !is_rattler[i])
-        .map(|i| (sys.disks.pos[i] - rotate(start[i], theta)).norm_squared())
+    let network: Vec<usize> = (0..sys.disks.len()).filter(|&i| !is_rattler[i]).collect();
+    let pick = |p: &[Vec2]| network.iter().map(|&i| p[i]).collect::<Vec<_>>();
+    let theta = best_fit_angle(&pick(&start), &pick(&sys.disks.pos));
+    let d2: Vec<f64> = network
+        .iter()
+        .map(|&i| (sys.disks.pos[i] - rotate(start[i], theta)).norm_squared())
         .collect();
     Ok(StabilityReport {
         energy_per_disk: e0.summary.energy / sys.disks.len() as f64,

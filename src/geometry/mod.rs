@@ -2,8 +2,10 @@
 
 pub mod arena;
 pub mod disks;
+pub mod layout;
 pub mod neighbours;
 
 pub use arena::{Arena, WallCurvature};
 pub use disks::{Disks, Vec2};
+pub use layout::PairLayout;
 pub use neighbours::{brute_force_candidates, brute_force_pairs, Candidates, VerletList};

@@ -21,8 +21,10 @@ pub struct Candidates {
 /// Verlet neighbour list built on a uniform cell grid.
 #[derive(Debug, Clone)]
 pub struct VerletList {
-    /// The candidate lists.
-    pub candidates: Candidates,
+    /// The candidate lists (read with [`VerletList::candidates`]).
+    candidates: Candidates,
+    /// Their per-pair radii, rebuilt with them.
+    layout: super::PairLayout,
     skin: f64,
     reference: Vec<Vec2>,
     wall_radius: f64,
@@ -37,6 +39,7 @@ impl VerletList {
     pub fn new(skin: f64) -> Self {
         VerletList {
             candidates: Candidates::default(),
+            layout: super::PairLayout::default(),
             skin,
             reference: Vec::new(),
             wall_radius: f64::NAN,
@@ -44,6 +47,16 @@ impl VerletList {
             cell_start: Vec::new(),
             sorted: Vec::new(),
         }
+    }
+
+    /// The candidate lists of the last build.
+    pub fn candidates(&self) -> &Candidates {
+        &self.candidates
+    }
+
+    /// The layout of those lists ([`super::PairLayout`]).
+    pub fn layout(&self) -> &super::PairLayout {
+        &self.layout
     }
 
     /// Default skin of 0.1 D: relaxations move disks by far less, so rebuilds stay rare while
@@ -72,6 +85,11 @@ impl VerletList {
 
     /// Forces a rebuild from the current positions for a wall of radius `wall_radius`.
     pub fn build(&mut self, disks: &Disks, wall_radius: f64) {
+        self.build_lists(disks, wall_radius);
+        self.layout.rebuild(&self.candidates, disks);
+    }
+
+    fn build_lists(&mut self, disks: &Disks, wall_radius: f64) {
         self.reference.clear();
         self.reference.extend_from_slice(&disks.pos);
         self.wall_radius = wall_radius;

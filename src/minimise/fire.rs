@@ -155,14 +155,16 @@ impl Fire {
         let (mut dt, mut alpha) = (p.dt, p.alpha0);
         let (mut last_uphill, mut uphill_run) = (0usize, 0usize);
         for iter in 1.. {
-            let (mut power, mut vv, mut ff) = (0.0, 0.0, 0.0);
+            // one pass for the power, the norms and the largest velocity component (the
+            // displacement cap of a step that does not start from rest)
+            let (mut power, mut vv, mut ff, mut vmax) = (0.0, 0.0, 0.0, 0.0f64);
             for (v, f) in v.iter().zip(&sys.forces) {
                 power += v.dot(f);
                 vv += v.norm_squared();
                 ff += f.norm_squared();
+                vmax = vmax.max(v.x.abs().max(v.y.abs()));
             }
             let mut mix = None;
-            let mut from_rest = false;
             if power > 0.0 {
                 uphill_run = 0;
                 let s2 = if ff <= 1e-40 {
@@ -194,21 +196,19 @@ impl Fire {
                     sys.evaluate(external);
                 }
                 v.iter_mut().for_each(|v| *v = Vec2::zeros());
-                from_rest = true;
-            }
-            // cap the displacement per step at dmax (velocities from rest: dt F/m)
-            let mut dtv = dt;
-            for (i, vi) in v.iter().enumerate() {
-                let probe = if from_rest {
-                    sys.forces[i] * (dt * inv_mass[i])
-                } else {
-                    *vi
-                };
-                let vmax = probe.x.abs().max(probe.y.abs());
-                if dtv * vmax > p.dmax {
-                    dtv = p.dmax / vmax;
+                // from rest the step's velocities are dt F/m
+                vmax = 0.0;
+                for (f, im) in sys.forces.iter().zip(&inv_mass) {
+                    let probe = f * (dt * im);
+                    vmax = vmax.max(probe.x.abs().max(probe.y.abs()));
                 }
             }
+            // cap the displacement per step at dmax
+            let dtv = if dt * vmax > p.dmax {
+                p.dmax / vmax
+            } else {
+                dt
+            };
             for i in 0..n {
                 v[i] += sys.forces[i] * (dtv * inv_mass[i]);
                 if let Some((s1, s2)) = mix {

@@ -62,9 +62,9 @@ impl System {
     /// Evaluates contact, wall and external forces at the current positions.
     pub fn evaluate(&mut self, external: &mut dyn ExternalForce) -> Evaluation {
         self.neighbours.ensure(&self.disks, self.field.arena.radius);
-        let summary =
-            self.field
-                .compute(&self.disks, &self.neighbours.candidates, &mut self.forces);
+        let summary = self
+            .field
+            .compute_listed(&self.disks, &self.neighbours, &mut self.forces);
         external.add_forces(&self.disks.pos, &mut self.forces);
         if let Some(pinned) = &self.pinned {
             for (f, &p) in self.forces.iter_mut().zip(pinned) {
@@ -90,6 +90,6 @@ impl System {
     pub fn contacts(&mut self) -> Vec<crate::contact::Contact> {
         self.neighbours.ensure(&self.disks, self.field.arena.radius);
         self.field
-            .contacts(&self.disks, &self.neighbours.candidates)
+            .contacts(&self.disks, self.neighbours.candidates())
     }
 }

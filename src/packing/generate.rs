@@ -267,7 +267,7 @@ impl Packing {
     fn exact_candidates(&self) -> crate::geometry::Candidates {
         let mut nl = crate::geometry::VerletList::new(0.0);
         nl.build(&self.disks, self.arena.radius);
-        nl.candidates
+        nl.candidates().clone()
     }
 
     /// Mean disk–disk contact force (wall contacts when there are none): the scale a relative

@@ -26,7 +26,10 @@ pub fn bidisperse_radii(n: usize) -> Vec<f64> {
 }
 
 /// Random disks at area fraction `phi` in an arena sized to it: `r_a = sqrt(Σ r²/φ)`; each
-/// centre uniform in the disk of radius `r_a − r_i`.
+/// centre uniform in the disk of radius `r_a − r_i`. The disks are then numbered along a
+/// serpentine through cells of side 1.5 D ([`spatial_order`]), so that disks near in space
+/// are near in memory: the force loop reads and writes neighbours' slots together, and
+/// threads summing different cell rows do not share cache lines.
 pub fn random_state(
     n: usize,
     phi: f64,
@@ -42,7 +45,7 @@ pub fn random_state(
     let radius = bidisperse_radii(n);
     let r2: f64 = radius.iter().map(|r| r * r).sum();
     let arena = Arena::new((r2 / phi).sqrt(), wall)?;
-    let pos = radius
+    let pos: Vec<Vec2> = radius
         .iter()
         .map(|&r| {
             let rho = (arena.radius - r) * rng.random::<f64>().sqrt();
@@ -50,7 +53,29 @@ pub fn random_state(
             Vec2::new(rho * th.cos(), rho * th.sin())
         })
         .collect();
-    Ok((Disks::new(pos, radius)?, arena))
+    let order = spatial_order(&pos, arena.radius, 1.5);
+    Ok((
+        Disks::new(
+            order.iter().map(|&i| pos[i]).collect(),
+            order.iter().map(|&i| radius[i]).collect(),
+        )?,
+        arena,
+    ))
+}
+
+/// The disks' indices along a serpentine through square cells of side `cell` covering the
+/// arena of radius `r_a`: row by row in y, alternately left to right and right to left, in
+/// index order within a cell.
+pub fn spatial_order(pos: &[Vec2], r_a: f64, cell: f64) -> Vec<usize> {
+    let side = ((2.0 * r_a / cell).ceil() as usize).max(1);
+    let key = |p: &Vec2| {
+        let c = |v: f64| (((v + r_a) / cell).floor().max(0.0) as usize).min(side - 1);
+        let (cx, cy) = (c(p.x), c(p.y));
+        cy * side + if cy % 2 == 0 { cx } else { side - 1 - cx }
+    };
+    let mut order: Vec<usize> = (0..pos.len()).collect();
+    order.sort_by_key(|&i| key(&pos[i]));
+    order
 }
 
 #[cfg(test)]
