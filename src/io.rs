@@ -18,20 +18,73 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> IsojamError + '_ {
     }
 }
 
-/// Writes `bytes` to `path` atomically (temporary sibling, fsync, rename).
+/// Writes `bytes` to `path` atomically: a temporary sibling unique to this writer (process id
+/// and a per-process counter, so threads writing one path never share it), fsync, rename, and
+/// an fsync of the folder so that the rename itself survives a crash. The temporary file is
+/// removed on every error path.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+    static WRITER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    if let Some(dir) = dir {
         std::fs::create_dir_all(dir).map_err(io_err(dir))?;
     }
     let mut tmp = path.as_os_str().to_owned();
-    tmp.push(format!(".tmp{}", std::process::id()));
+    tmp.push(format!(
+        ".tmp{}-{}",
+        std::process::id(),
+        WRITER.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    ));
     let tmp = PathBuf::from(tmp);
-    {
+    let written = (|| {
         let mut f = std::fs::File::create(&tmp).map_err(io_err(&tmp))?;
         f.write_all(bytes).map_err(io_err(&tmp))?;
         f.sync_all().map_err(io_err(&tmp))?;
+        std::fs::rename(&tmp, path).map_err(io_err(path))
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+        return written;
     }
-    std::fs::rename(&tmp, path).map_err(io_err(path))
+    if let Some(dir) = dir {
+        // a folder cannot be opened for syncing on every platform; the data is already safe
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+    }
+    Ok(())
+}
+
+/// Serialises `rows` as CSV with a header from the record's field names (serde).
+pub fn csv_string<T: serde::Serialize>(rows: &[T]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| IsojamError::BadInput {
+            path: "csv".into(),
+            message: e.to_string(),
+        })?;
+    }
+    let bytes = w.into_inner().map_err(|e| IsojamError::BadInput {
+        path: "csv".into(),
+        message: e.to_string(),
+    })?;
+    String::from_utf8(bytes).map_err(|e| IsojamError::BadInput {
+        path: "csv".into(),
+        message: e.to_string(),
+    })
+}
+
+/// Reads CSV rows of `T` (header by field name); `origin` names the source in errors.
+pub fn csv_rows<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Result<Vec<T>> {
+    csv::Reader::from_reader(text.as_bytes())
+        .deserialize()
+        .enumerate()
+        .map(|(k, r)| {
+            r.map_err(|e| IsojamError::BadInput {
+                path: origin.into(),
+                message: format!("row {}: {e}", k + 1),
+            })
+        })
+        .collect()
 }
 
 /// `disks.csv` text: header `id,x,y,radius`, one row per disk, f64 in Rust's shortest

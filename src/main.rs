@@ -33,6 +33,8 @@ enum Command {
     Run(cli::run::RunArgs),
     /// Error of α against CPU seconds over N, tolerance, packings and method; Pareto front.
     SpeedAccuracy(cli::speed::SpeedArgs),
+    /// FIRE's time step against cost and outcome on one packing.
+    FireStep(cli::fire_step::FireStepArgs),
     /// List the embedded scenes.
     Scenes,
     /// The same relaxation with isojam and LAMMPS, timed in one run.
@@ -56,6 +58,7 @@ fn main() {
         Command::Respond(args) => cli::respond::run(args, cli.json),
         Command::Run(args) => cli::run::run(args, cli.json),
         Command::SpeedAccuracy(args) => cli::speed::run(args, cli.json),
+        Command::FireStep(args) => cli::fire_step::run(args, cli.json),
         Command::Scenes => cli::run::list(cli.json),
         Command::Bench(args) => cli::bench::run(args, cli.json),
         Command::Decks(args) => cli::decks::run(args, cli.json),

@@ -1,11 +1,11 @@
-//! Fitted α against the theory curve (Eq. 4) on the small embedded S7–S9 scene (twelve
+//! Fitted α against the theory curve (Eq. 4) on the small embedded S4–S6 scene (twelve
 //! annealed 1000-disk packings, r_out/r_in = 2, Δφ = 0.03, dipolar, isotropic and combined
 //! sweeps of both signs): the table (scene, Δφ, r_out/r_in, α_fit ± error, α_theory with
 //! O'Hern's prefactors, α_theory with this engine's measured constants) is snapshotted at two
 //! significant digits so every change is reviewed, and the assertions catch gross errors.
 //!
 //! Tolerances:
-//! * α > 0 and β > 0 (the paper's dilatancy, Figs. S7–S8) each by at least two standard errors
+//! * α > 0 and β > 0 (the paper's dilatancy, Figs. S4–S5) each by at least two standard errors
 //!   of its fit over the elastic relaxations (the standard error comes from the scatter
 //!   between packings and amplitudes; two of them is a 2.3 % one-sided chance of a false
 //!   failure for a Gaussian estimate, and the seeds are fixed, so the verdict is reproducible).
@@ -37,7 +37,7 @@ fn sig2(x: f64) -> String {
 #[test]
 fn fitted_alpha_against_theory() {
     let dir = tempfile::tempdir().unwrap();
-    let mut scene = Scene::load("s7-s9").unwrap();
+    let mut scene = Scene::load("s4-s6").unwrap();
     scene.packing.seeds = (1..=12).collect();
     let r = run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
     let f = &r.fits[0];

@@ -112,3 +112,26 @@ fn chart_draws_from_committed_csv() {
     assert!(text.contains("Chosen default"), "{text}");
     assert!(text.contains("fig3b ("), "{text}");
 }
+
+/// The committed FIRE time-step scan (`reference/fire_step.csv`, `isojam fire-step` on an
+/// annealed 6700-disk packing at the paper's P_init): it parses, the reference row is the
+/// default setting, and a cap within the measured plateau (dt_max ≤ 1.3) stays in the
+/// default's minimum while dt_max ≥ 2 does not in the ring case.
+#[test]
+fn committed_fire_step_scan_supports_the_default_step() {
+    use isojam::experiments::fire_step::{from_csv, params, REFERENCE_CSV};
+    use isojam::minimise::FireParams;
+    let rows = from_csv(REFERENCE_CSV, "reference/fire_step.csv").unwrap();
+    assert_eq!(rows.len(), 18);
+    let default = FireParams::default();
+    assert_eq!((rows[0].dt, rows[0].dt_max), (default.dt, default.dt_max));
+    assert_eq!(params(default.dt, default.dt_max), default);
+    for r in &rows {
+        if r.dt_max <= 1.3 {
+            assert!(r.same_minimum, "{r:?}");
+        }
+        if r.case == "ring" && r.dt_max >= 2.0 {
+            assert!(!r.same_minimum, "{r:?}");
+        }
+    }
+}

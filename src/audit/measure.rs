@@ -39,19 +39,19 @@ pub struct AuditData {
     pub edge_rules: EdgeRuleResponses,
     /// Where each method fails and whether the failure is seen.
     pub stability_map: StabilityMap,
-    /// The Fig. S13 quasistatic ramp scene.
-    pub s13: Option<SceneResult>,
-    /// Figs. S7–S9: dipolar, isotropic and combined sweeps at ratio 2 (`None`: not run, see
+    /// The Fig. S9 quasistatic ramp scene.
+    pub s9: Option<SceneResult>,
+    /// Figs. S4–S6: dipolar, isotropic and combined sweeps at ratio 2 (`None`: not run, see
     /// `failures`; likewise below).
-    pub s7_s9: Option<SceneResult>,
+    pub s4_s6: Option<SceneResult>,
     /// Fig. 4a: sweeps over Δφ at ratio 2.
     pub fig4a: Option<SceneResult>,
     /// Fig. 4b: dipolar sweeps at ratios 2, 4, 8.
     pub fig4b: Option<SceneResult>,
-    /// Fig. S11: dipolar sweeps at ratio 2 for several N.
-    pub s11: Option<SceneResult>,
-    /// Fig. S12: ratio 8 measured at r_res = 4 r_in.
-    pub s12: Option<SceneResult>,
+    /// Fig. S7: dipolar sweeps at ratio 2 for several N.
+    pub s7: Option<SceneResult>,
+    /// Fig. S8: ratio 8 measured at r_res = 4 r_in.
+    pub s8: Option<SceneResult>,
     /// Packings that could not be made and scenes that could not run, with the reason; their
     /// claims are inconclusive.
     pub failures: Vec<String>,
@@ -131,8 +131,8 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
     let spec = PackingSpec::new(n, Law::Hertz, Target::Dphi(0.01));
     let scaling = sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?;
     // every scene's packings in one parallel batch, shared between scenes (Figs. 3b, 4b,
-    // S12 and S13 use the same 1700-disk packings; Figs. 4a and S7–S9 the same 1000-disk ones)
-    let names = ["fig3b", "s13", "s7-s9", "fig4a", "fig4b", "s11", "s12"];
+    // S8 and S9 use the same 1700-disk packings; Figs. 4a and S4–S6 the same 1000-disk ones)
+    let names = ["fig3b", "s9", "s4-s6", "fig4a", "fig4b", "s7", "s8"];
     let scenes = names
         .iter()
         .map(|n| Scene::load(n))
@@ -180,7 +180,7 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         what: "the Fig. 3b scene".into(),
         detail: failures.join("; "),
     })?;
-    let (s13, s7_s9, fig4a, fig4b, s11, s12) = (next(), next(), next(), next(), next(), next());
+    let (s9, s4_s6, fig4a, fig4b, s7, s8) = (next(), next(), next(), next(), next(), next());
     step("ring-edge rules and force chains");
     let (edge_rules, force_chains) = edge_rule_comparison(&scenes[0], full, &cache, &fig3b)?;
     let scene = &scenes[0];
@@ -189,7 +189,7 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
     let speed_accuracy = if full {
         step("speed against accuracy (grid rerun)");
         // the grid shares the scenes' packing cache: its N = 1700 and 6700/13000 packings are
-        // those of Fig. 3b and S11
+        // those of Fig. 3b and S7
         let points = speed_accuracy::run_grid(
             scene,
             &speed_accuracy::default_grid(),
@@ -215,12 +215,12 @@ pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<A
         full,
         edge_rules,
         stability_map,
-        s13,
-        s7_s9,
+        s9,
+        s4_s6,
         fig4a,
         fig4b,
-        s11,
-        s12,
+        s7,
+        s8,
         failures,
         speed_accuracy,
         force_chains,
@@ -409,11 +409,11 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 evidence: fig3b_note(d),
             }
         }
-        "s13.z_cons_end" | "s13.displacement_tails" => {
-            let sc = d.s13.as_ref().ok_or("the Fig. S13 scene was not run")?;
+        "s9.z_cons_end" | "s9.displacement_tails" => {
+            let sc = d.s9.as_ref().ok_or("the Fig. S9 scene was not run")?;
             let note = sc.fits.first().map_or(String::new(), |f| {
                 format!(
-                    "Fig. S13 ramp: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, r_in = {:.2}, {} packing(s), each step from the previous state",
+                    "Fig. S9 ramp: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, r_in = {:.2}, {} packing(s), each step from the previous state",
                     f.n, f.dphi, f.ratio, f.r_in, f.packings
                 )
             });
@@ -422,7 +422,7 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                     .iter()
                     .min_by(|a, b| (a.f2.abs() - f2).abs().total_cmp(&(b.f2.abs() - f2).abs()))
             };
-            if id == "s13.z_cons_end" {
+            if id == "s9.z_cons_end" {
                 let (first, last) = (sc.rows.first(), sc.rows.last());
                 let (Some(first), Some(last)) = (first, last) else {
                     return Err("no ramp steps".into());

@@ -568,9 +568,9 @@ const HL_B: [f64; 4] = [0.0, 0.5, 1.0, 2.0];
 /// Colours of the Hébraud–Lequeux curves, one per entry of [`HL_B`].
 const HL_COLOURS: [RGBColor; 4] = [BLACK, BLUE, GREEN, RED];
 
-/// Fig. S14a: the no-flow self-consistency a(x) at μγ̇ = 0 (y = −b) of the supplement, for
+/// Fig. S10a: the no-flow self-consistency a(x) at μγ̇ = 0 (y = −b) of the supplement, for
 /// several b; the fluid state x = √(aΓ) > 0 exists above a(0) = a_c(b) = tanh(b/2)/b.
-pub fn fig_s14a() -> Result<String, String> {
+pub fn fig_s10a() -> Result<String, String> {
     let series: Vec<Series> = HL_B
         .iter()
         .zip(HL_COLOURS)
@@ -586,7 +586,7 @@ pub fn fig_s14a() -> Result<String, String> {
         })
         .collect();
     plot(
-        "Fig. S14a: no-flow self-consistency a(x), y = −b",
+        "Fig. S10a: no-flow self-consistency a(x), y = −b",
         Axis::linear("x = √(aΓ)"),
         Axis::linear("a"),
         &series,
@@ -594,10 +594,10 @@ pub fn fig_s14a() -> Result<String, String> {
     )
 }
 
-/// Fig. S14d: yield stress σ_Y(ψ) and susceptibility χ(ψ) of the jammed branch, and
+/// Fig. S10d: yield stress σ_Y(ψ) and susceptibility χ(ψ) of the jammed branch, and
 /// χ̃(b) = χ(b)/√(2b) of the rheology at unjamming (supplement Eqs. yield_stress_susceptibility,
 /// critical_rheology), on log–log axes since χ and χ̃ diverge at 0.
-pub fn fig_s14d() -> Result<String, String> {
+pub fn fig_s10d() -> Result<String, String> {
     let grid = logspace(1e-2, 10.0, 60);
     let curve = |f: fn(f64) -> crate::theory::Result<f64>| -> Vec<(f64, f64)> {
         grid.iter()
@@ -605,7 +605,7 @@ pub fn fig_s14d() -> Result<String, String> {
             .collect()
     };
     loglog(
-        "Fig. S14d: σ_Y(ψ), χ(ψ) and χ̃(b)",
+        "Fig. S10d: σ_Y(ψ), χ(ψ) and χ̃(b)",
         "ψ (χ̃: b)",
         "σ_Y, χ, χ̃",
         &[
@@ -649,7 +649,7 @@ pub fn hl_flow() -> Result<String, String> {
         }
     }
     loglog(
-        "Fig. S14 (Eq. 7): ⟨σ⟩ − σ_Y at a = a_c(b) against μγ̇",
+        "Fig. S10 (Eq. 7): ⟨σ⟩ − σ_Y at a = a_c(b) against μγ̇",
         "μγ̇ (units σ_c/τ)",
         "⟨σ⟩ − σ_Y(b)",
         &series,
@@ -895,19 +895,19 @@ pub fn fig4b(d: &AuditData) -> Result<String, String> {
     )
 }
 
-/// Fig. S13a–c: the quasistatic ramp — Z_cons and the fraction of initial contacts kept
+/// Fig. S9a–c: the quasistatic ramp — Z_cons and the fraction of initial contacts kept
 /// against |f2| (log x), each step marked elastic or not.
-pub fn fig_s13(d: &AuditData) -> Result<String, String> {
-    let s13 = d.s13.as_ref().ok_or("the Fig. S13 scene was not run")?;
+pub fn fig_s9(d: &AuditData) -> Result<String, String> {
+    let s9 = d.s9.as_ref().ok_or("the Fig. S9 scene was not run")?;
     let pts = |elastic: bool, v: fn(&crate::experiments::run::Row) -> f64| {
-        s13.rows
+        s9.rows
             .iter()
             .filter(|r| r.elastic == elastic)
             .map(|r| (r.f2.abs(), v(r)))
             .collect::<Vec<_>>()
     };
     plot(
-        "Fig. S13a: contacts conserved along the quasistatic ramp",
+        "Fig. S9a: contacts conserved along the quasistatic ramp",
         Axis::log("|f2|"),
         Axis::linear("Z_cons, 4 × kept fraction"),
         &[
@@ -926,7 +926,7 @@ pub fn fig_s13(d: &AuditData) -> Result<String, String> {
             (
                 "4 × kept fraction".into(),
                 GREEN,
-                s13.rows
+                s9.rows
                     .iter()
                     .map(|r| (r.f2.abs(), 4.0 * r.response.kept_fraction))
                     .collect(),

@@ -72,9 +72,9 @@ fn findings(d: &AuditData) -> Vec<String> {
         .collect();
     let irreversible: Vec<&crate::experiments::run::Row> = [
         Some(&d.fig3b),
-        d.s7_s9.as_ref(),
+        d.s4_s6.as_ref(),
         d.fig4a.as_ref(),
-        d.s11.as_ref(),
+        d.s7.as_ref(),
     ]
     .into_iter()
     .flatten()
@@ -89,7 +89,7 @@ fn findings(d: &AuditData) -> Vec<String> {
         let kept = irreversible.iter().filter(|r| r.elastic).count();
         let residual = |r: &&crate::experiments::run::Row| r.response.residual_displacement;
         out.push(format!(
-            "Rearrangements that keep most contacts: {} converged relaxations of the Fig. 3b, S7–S9, Fig. 4a and S11 scenes kept at least {:.0} % of their contacts yet did not return once the forcing was removed (residual displacement {:.3}–{:.3} D against ≤ 1e-3 D for a response that returns). The elastic rule judges them by the stress offset they leave after unloading (at most {:.0} % of the response's P_b − P_l and, under dipolar forcing, of S_b): {} of them enter the fits, {} are excluded.",
+            "Rearrangements that keep most contacts: {} converged relaxations of the Fig. 3b, S4–S6, Fig. 4a and S7 scenes kept at least {:.0} % of their contacts yet did not return once the forcing was removed (residual displacement {:.3}–{:.3} D against ≤ 1e-3 D for a response that returns). The elastic rule judges them by the stress offset they leave after unloading (at most {:.0} % of the response's P_b − P_l and, under dipolar forcing, of S_b): {} of them enter the fits, {} are excluded.",
             irreversible.len(),
             100.0 * crate::experiments::response::ELASTIC_MIN_KEPT,
             irreversible.iter().filter_map(residual).fold(f64::MAX, f64::min),
@@ -154,11 +154,11 @@ fn findings(d: &AuditData) -> Vec<String> {
 fn fitted_scenes(d: &AuditData) -> impl Iterator<Item = &SceneResult> {
     [
         Some(&d.fig3b),
-        d.s7_s9.as_ref(),
+        d.s4_s6.as_ref(),
         d.fig4a.as_ref(),
         d.fig4b.as_ref(),
-        d.s11.as_ref(),
-        d.s12.as_ref(),
+        d.s7.as_ref(),
+        d.s8.as_ref(),
     ]
     .into_iter()
     .flatten()
@@ -321,12 +321,12 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
         ("fig3c", plots::fig3c(d)),
         ("fig4a", plots::fig4a(d)),
         ("fig4b", plots::fig4b(d)),
-        ("fig_s13", plots::fig_s13(d)),
+        ("fig_s9", plots::fig_s9(d)),
         ("fig5", plots::fig5()),
         ("stability_map", super::stability::plot(&d.stability_map)),
         ("speed_accuracy", plots::speed_accuracy(&d.speed_accuracy)),
-        ("fig_s14a", plots::fig_s14a()),
-        ("fig_s14d", plots::fig_s14d()),
+        ("fig_s10a", plots::fig_s10a()),
+        ("fig_s10d", plots::fig_s10d()),
         ("hl_flow", plots::hl_flow()),
     ];
     md.push_str("\n## Figures\n\n");

@@ -1,5 +1,5 @@
-//! Measurements of the claims that rest on the supplementary scenes (Figs. 4a, 4b, S7–S9,
-//! S11, S12, S13) and on the linear limit of Eq. 2. Every value comes from the fits of
+//! Measurements of the claims that rest on the supplementary scenes (Figs. 4a, 4b, S4–S6,
+//! S7, S8, S9) and on the linear limit of Eq. 2. Every value comes from the fits of
 //! [`crate::experiments::run`] over the elastic relaxations (the elastic rule is fixed before
 //! any fit, [`crate::experiments::response::Response::is_elastic`]); an uncertainty is a fit's
 //! [`crate::experiments::run::pooled_uncertainty`] (the larger of the regression's standard
@@ -25,29 +25,29 @@ pub fn measure(id: &str, d: &AuditData) -> Option<Outcome> {
             why.first().map_or(String::new(), |w| format!(": {w}"))
         )
     };
-    let s7_s9 = d.s7_s9.as_ref().ok_or_else(|| not_run("s7-s9"));
+    let s4_s6 = d.s4_s6.as_ref().ok_or_else(|| not_run("s4-s6"));
     let fig4a = d.fig4a.as_ref().ok_or_else(|| not_run("fig4a"));
     let fig4b = d.fig4b.as_ref().ok_or_else(|| not_run("fig4b"));
-    let s11 = d.s11.as_ref().ok_or_else(|| not_run("s11"));
-    let s12 = d.s12.as_ref().ok_or_else(|| not_run("s12"));
+    let s7 = d.s7.as_ref().ok_or_else(|| not_run("s7"));
+    let s8 = d.s8.as_ref().ok_or_else(|| not_run("s8"));
     Some(match id {
-        "linear.s_b_over_s_l" => s7_s9.clone().and_then(|s| linear_ratio(s, Kind::Dipolar)),
-        "linear.p_b_over_p_l" => s7_s9.clone().and_then(|s| linear_ratio(s, Kind::Isotropic)),
-        "s7.alpha" => s7_s9
+        "linear.s_b_over_s_l" => s4_s6.clone().and_then(|s| linear_ratio(s, Kind::Dipolar)),
+        "linear.p_b_over_p_l" => s4_s6.clone().and_then(|s| linear_ratio(s, Kind::Isotropic)),
+        "s4.alpha" => s4_s6
             .clone()
             .and_then(|s| coefficient(s, 2.0, "α", |f| f.alpha)),
-        "s7.b" => s7_s9
+        "s4.b" => s4_s6
             .clone()
             .and_then(|s| coefficient(s, 2.0, "B", |f| f.b)),
-        "s7.vertical_contractile" => s7_s9.clone().and_then(vertical),
-        "s8.beta_ratio8" => coefficient(&d.fig3b, 8.0, "β", |f| f.beta),
-        "s8.beta_ratio2" => s7_s9
+        "s4.vertical_contractile" => s4_s6.clone().and_then(vertical),
+        "s5.beta_ratio8" => coefficient(&d.fig3b, 8.0, "β", |f| f.beta),
+        "s5.beta_ratio2" => s4_s6
             .clone()
             .and_then(|s| coefficient(s, 2.0, "β", |f| f.beta)),
-        "s9.alpha_combined" => s7_s9
+        "s6.alpha_combined" => s4_s6
             .clone()
             .and_then(|s| coefficient(s, 2.0, "α_combined", |f| f.alpha_combined)),
-        "s9.additivity" => s7_s9.clone().and_then(additivity),
+        "s6.additivity" => s4_s6.clone().and_then(additivity),
         "fig4a.alpha_slope" => fig4a.clone().and_then(|s| log_slope(s, "α", |f| f.alpha)),
         "fig4a.beta_slope" => fig4a.clone().and_then(|s| log_slope(s, "β", |f| f.beta)),
         "fig4a.beta_over_alpha" => fig4a.clone().and_then(beta_over_alpha),
@@ -55,16 +55,16 @@ pub fn measure(id: &str, d: &AuditData) -> Option<Outcome> {
         "fig4b.alpha_decreases" => fig4b.clone().and_then(alpha_decreases),
         "fig4b.b_heuristic" => fig4b.clone().and_then(b_heuristic),
         "fig4b.theory_agreement" => fig4b.clone().and_then(theory_agreement),
-        "s11.n_independence" => s11.clone().and_then(n_independence),
-        "s12.alpha" => s12
+        "s7.n_independence" => s7.clone().and_then(n_independence),
+        "s8.alpha" => s8
             .clone()
             .and_then(|s| coefficient(s, 8.0, "α", |f| f.alpha)),
-        "s12.b" => s12.clone().and_then(|s| coefficient(s, 8.0, "B", |f| f.b)),
-        "s13.s_l_at_f2_1e-3" | "s13.kept_fraction" | "s13.s_l_linear" => d
-            .s13
-            .as_ref()
-            .ok_or_else(|| not_run("s13"))
-            .and_then(|s| ramp(id, s)),
+        "s8.b" => s8.clone().and_then(|s| coefficient(s, 8.0, "B", |f| f.b)),
+        "s9.s_l_at_f2_1e-3" | "s9.kept_fraction" | "s9.s_l_linear" => {
+            d.s9.as_ref()
+                .ok_or_else(|| not_run("s9"))
+                .and_then(|s| ramp(id, s))
+        }
         _ => return None,
     })
 }
@@ -456,29 +456,29 @@ fn theory_agreement(scene: &SceneResult) -> Outcome {
     })
 }
 
-/// The Fig. S13 ramp claims.
-fn ramp(id: &str, s13: &SceneResult) -> Outcome {
+/// The Fig. S9 ramp claims.
+fn ramp(id: &str, s9: &SceneResult) -> Outcome {
     let nearest = |f2: f64| {
-        s13.rows
+        s9.rows
             .iter()
             .min_by(|a, b| (a.f2.abs() - f2).abs().total_cmp(&(b.f2.abs() - f2).abs()))
             .ok_or("no ramp steps")
     };
     let (first, last) = (
-        s13.rows.first().ok_or("no ramp steps")?,
-        s13.rows.last().ok_or("no ramp steps")?,
+        s9.rows.first().ok_or("no ramp steps")?,
+        s9.rows.last().ok_or("no ramp steps")?,
     );
     let at = nearest(1e-3)?;
     let note = format!(
-        "Fig. S13 ramp, one packing (no error bar); {}",
-        scene_note(s13)
+        "Fig. S9 ramp, one packing (no error bar); {}",
+        scene_note(s9)
     );
     let (value, evidence) = match id {
-        "s13.s_l_at_f2_1e-3" => (
+        "s9.s_l_at_f2_1e-3" => (
             at.response.s_l.abs(),
             format!("|S_l| at |f2| = {:.1e}; {note}", at.f2.abs()),
         ),
-        "s13.kept_fraction" => (
+        "s9.kept_fraction" => (
             last.response.kept_fraction,
             format!(
                 "fraction of initial contacts kept at |f2| = {:.1e}; {note}",

@@ -5,6 +5,7 @@ pub mod audit;
 pub mod bench;
 pub mod contacts;
 pub mod decks;
+pub mod fire_step;
 pub mod moduli;
 pub mod pack;
 pub mod probe;

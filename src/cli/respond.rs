@@ -16,7 +16,7 @@ pub struct RespondArgs {
     /// Ring radius r_in (1 < r_in < r_out − 1).
     #[arg(long, allow_hyphen_values = true)]
     pub r_in: f64,
-    /// Intermediate measurement radius r_res instead of r_out (Fig. S12).
+    /// Intermediate measurement radius r_res instead of r_out (Fig. S8).
     #[arg(long, allow_hyphen_values = true)]
     pub r_res: Option<f64>,
     #[command(flatten)]

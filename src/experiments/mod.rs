@@ -1,5 +1,6 @@
 //! Experiments: sweeps over scenes and the fits that summarise them.
 
+pub mod fire_step;
 pub mod fit;
 pub mod moduli;
 pub mod response;

@@ -191,7 +191,7 @@ pub struct Response {
     /// Largest displacement of a disk (rotation removed).
     pub max_displacement: f64,
     /// Excess kurtosis of the displacement components of the initial non-rattlers (0 for a
-    /// Gaussian, 3 for exponential tails; Fig. S13).
+    /// Gaussian, 3 for exponential tails; Fig. S9).
     pub displacement_kurtosis: f64,
     /// Tail shape of the same components (Kolmogorov–Smirnov against Gaussian and Laplace).
     pub displacement_tails: Option<TailShape>,
@@ -225,7 +225,7 @@ pub const ELASTIC_MIN_KEPT: f64 = 0.95;
 /// * the three annealed 1700-disk Fig. 3b packings (ratio 8, f2 = ±1e-5…±1e-4): returned to
 ///   within 5e-8–4e-6 D; the two rearrangements stayed 0.235 D away although they kept
 ///   97.8 % of their contacts (the contact rule alone let them through);
-/// * the three 1000-disk S7–S9 packings (ratio 2, 54 relaxations): 31 returned to within
+/// * the three 1000-disk S4–S6 packings (ratio 2, 54 relaxations): 31 returned to within
 ///   8e-9–2.2e-5 D, 20 stayed 0.015–0.30 D away.
 ///
 /// 1e-3 D lies well over an order of magnitude from both sides. The elastic rule judges such
@@ -244,7 +244,7 @@ pub const ELASTIC_MAX_RESIDUAL: f64 = 1e-3;
 /// of their contacts. An irreversible change biases a point of a fit by about the offset it
 /// leaves once unloaded; bounding that offset by 10 % of the point's own signal keeps the
 /// bias below the fits' uncertainty (10–50 % from the packing scatter on the default scenes).
-/// The 10 % is a choice, fixed before any fit under it was seen: on the default S7–S9 and
+/// The 10 % is a choice, fixed before any fit under it was seen: on the default S4–S6 and
 /// Fig. 3b scenes the offsets of the non-returning responses spread continuously from 1 % to
 /// 10 times their signal (returning ones ≤ 0.8 %), so there is no gap to place it in.
 ///
@@ -425,7 +425,7 @@ pub struct Measurement {
     pub displacement_tails: Option<TailShape>,
 }
 
-/// The shape of a displacement distribution's tails (Fig. S13: "Gaussian-like" at small
+/// The shape of a displacement distribution's tails (Fig. S9: "Gaussian-like" at small
 /// forcing, "exponential tails" beyond): the Kolmogorov–Smirnov distance of the sample to a
 /// Gaussian and to a Laplace law (exponential tails) of the same mean and variance (statrs
 /// distributions), and the nearer of the two.

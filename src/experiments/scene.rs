@@ -17,10 +17,10 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("fig3b", include_str!("../scenes/fig3b.toml")),
     ("fig4a", include_str!("../scenes/fig4a.toml")),
     ("fig4b", include_str!("../scenes/fig4b.toml")),
-    ("s7-s9", include_str!("../scenes/s7-s9.toml")),
-    ("s11", include_str!("../scenes/s11.toml")),
-    ("s12", include_str!("../scenes/s12.toml")),
-    ("s13", include_str!("../scenes/s13.toml")),
+    ("s4-s6", include_str!("../scenes/s4-s6.toml")),
+    ("s7", include_str!("../scenes/s7.toml")),
+    ("s8", include_str!("../scenes/s8.toml")),
+    ("s9", include_str!("../scenes/s9.toml")),
 ];
 
 /// Packings of a scene.
@@ -54,7 +54,7 @@ pub struct RingTable {
     pub ratio: Vec<f64>,
     #[serde(default)]
     pub r_in: Vec<f64>,
-    /// Measurement radius in units of r_in (Fig. S12: 4), `r_out` when absent.
+    /// Measurement radius in units of r_in (Fig. S8: 4), `r_out` when absent.
     #[serde(default)]
     pub r_res_over_r_in: Option<f64>,
 }

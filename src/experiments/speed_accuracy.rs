@@ -100,7 +100,7 @@ pub struct Point {
 
 /// The grid run for `reference/speed_accuracy.csv`: N ∈ {400, 700, 1700} × ftol ∈ {1e-6, 1e-9,
 /// 1e-12} × packings ∈ {1, 3, 6} with FIRE; N ∈ {6700, 13000} (the paper's sizes) at ftol
-/// 1e-9 with 1 and 3 packings (the packings of the S11 scene, shared in an audit); damped
+/// 1e-9 with 1 and 3 packings (the packings of the S7 scene, shared in an audit); damped
 /// dynamics at ftol 1e-6 with 3 packings at N ∈ {400, 700}; LAMMPS FIRE at ftol 1e-9 with 3
 /// packings at N ∈ {400, 700} (run only where an [`ExternalEngine`] for it is given). Damped
 /// dynamics is left out at 1e-9 and 1e-12: on the first N = 700 packing it did not reach

@@ -7,7 +7,7 @@
 
 use super::system::Evaluation;
 use crate::{IsojamError, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Force tolerance on `max_i |F_i|`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -99,7 +99,7 @@ impl Criteria {
 }
 
 /// Why a relaxation stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
     /// `max|F|` below the threshold.

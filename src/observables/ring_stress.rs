@@ -20,7 +20,7 @@ pub fn local_stress(applied: &[(usize, Vec2)], pos: &[Vec2], r_in: f64) -> Matri
 }
 
 /// Boundary stress of Eq. A3 measured on the shell of radius `r_shell` (`r_out` in the paper,
-/// an intermediate `r_res` in Fig. S12):
+/// an intermediate `r_res` in Fig. S8):
 /// `σ^b_ij = (2/A_b)(r_shell²/r_in²) Σ_k Σ_{μ∈I_b} (σ^μ_ik − σ^{μ,init}_ik) r̂^μ_k r̂^μ_j`,
 /// `A_b = 2π r_shell D`, `I_b` the disks with centres in `[r_shell − D/2, r_shell + D/2]` at
 /// positions `pos`. Returns the tensor and the number of disks in the shell.
