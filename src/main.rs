@@ -48,6 +48,21 @@ enum Command {
 }
 
 fn main() {
+    // `println!` panics when stdout is closed (`isojam … --json | head -c 1`): that is the
+    // reader leaving, not a failure of the command, so exit quietly with success
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let text = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if text.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        default_hook(info);
+    }));
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Audit(args) => cli::audit::run(args, cli.json),
@@ -66,7 +81,27 @@ fn main() {
         Command::Theory(args) => cli::theory::run(args, cli.json),
     };
     if let Err(err) = result {
+        // a closed stdout (`isojam … | head -c 1`) is not an error of the command
+        if err
+            .chain()
+            .filter_map(|e| e.downcast_ref::<std::io::Error>())
+            .any(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+        {
+            std::process::exit(0);
+        }
         eprintln!("error: {err:#}");
+        if cli.json {
+            let parameter = err.chain().find_map(|e| match e.downcast_ref() {
+                Some(isojam::IsojamError::InvalidParameter { name, .. }) => Some(*name),
+                _ => None,
+            });
+            let mut v = serde_json::json!({ "error": format!("{err:#}") });
+            if let Some(p) = parameter {
+                v["parameter"] = p.into();
+            }
+            use std::io::Write;
+            let _ = writeln!(std::io::stdout(), "{v}");
+        }
         std::process::exit(2);
     }
 }

@@ -1,6 +1,6 @@
-//! Fitted α against the theory curve (Eq. 4) on the small embedded S4–S6 scene (twelve
-//! annealed 1000-disk packings, r_out/r_in = 2, Δφ = 0.03, dipolar, isotropic and combined
-//! sweeps of both signs): the table (scene, Δφ, r_out/r_in, α_fit ± error, α_theory with
+//! Fitted α against the theory curve (Eq. 4) on the quick S4–S6 scene with twelve annealed
+//! 1000-disk packings (r_out/r_in = 2, the paper's Δφ = 0.03, dipolar, isotropic and combined
+//! sweeps of both signs, the paper's reading of the fits): the table (scene, Δφ, r_out/r_in, α_fit ± error, α_theory with
 //! O'Hern's prefactors, α_theory with this engine's measured constants) is snapshotted at two
 //! significant digits so every change is reviewed, and the assertions catch gross errors.
 //!
@@ -37,12 +37,13 @@ fn sig2(x: f64) -> String {
 #[test]
 fn fitted_alpha_against_theory() {
     let dir = tempfile::tempdir().unwrap();
-    let mut scene = Scene::load("s4-s6").unwrap();
+    let mut scene = Scene::load("s4-s6").unwrap().variant(true);
+    scene.packing.n = vec![1000];
     scene.packing.seeds = (1..=12).collect();
     let r = run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
     let f = &r.fits[0];
-    let fit = f.alpha.expect("α fitted");
-    let beta = f.beta.expect("β fitted");
+    let fit = f.paper.coefficients.alpha.expect("α fitted");
+    let beta = f.paper.coefficients.beta.expect("β fitted");
     let theory = f.alpha_theory.expect("α theory");
     // this engine's constants, averaged over the scene's packings
     let mut own = Vec::new();

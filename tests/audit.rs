@@ -3,7 +3,10 @@
 //! are judged exactly (not inconclusive), and (when `chromium` is on PATH) a headless browser
 //! renders every listed figure as an SVG.
 
-use isojam::audit::{audit_rows, parse_claims, write_report, AuditData, ForceChains, CLAIMS_TOML};
+use isojam::audit::{
+    audit_rows, parse_claims, registry, write_report, AuditData, ClaimKind, ForceChains, Variant,
+    CLAIMS_TOML,
+};
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
 use isojam::experiments::run::{run_scene, Estimate, SceneResult};
@@ -19,12 +22,13 @@ mod common;
 use common::MINI;
 
 /// The figures `write_report` lists, in order.
-const FIGURES: [&str; 14] = [
+const FIGURES: [&str; 15] = [
     "pressure_scaling",
     "contact_scaling",
     "fig3a",
     "fig3b",
     "fig3c",
+    "fig_s4",
     "fig4a",
     "fig4b",
     "fig_s9",
@@ -57,22 +61,30 @@ fn mini_data(dir: &Path) -> AuditData {
     let (r_in, f2) = (fig3b.fits[0].r_in, 2e-5);
     let (_, mut state) = respond(&packing, &ResponseSpec::new(r_in, 0.0, f2)).unwrap();
     let chains = ForceChains::new(&packing, &mut state.system, r_in, f2);
+    let mut scenes = std::collections::BTreeMap::new();
+    for name in ["s9", "s4-s6", "s7"] {
+        scenes.insert(name.to_string(), Ok(fig3b.clone()));
+    }
+    scenes.insert("fig4a".into(), Ok(groups(&fig3b, false)));
+    scenes.insert("fig4b".into(), Ok(groups(&fig3b, true)));
+    scenes.insert("fig3b".into(), Ok(fig3b));
     AuditData {
+        variant: Variant::Paper,
         scaling,
         scaling_n: 120,
-        full: false,
+        scenes,
+        packings: vec![packing.meta.clone()],
         edge_rules: Vec::new(),
         stability_map: mini_stability_map(),
-        s9: Some(fig3b.clone()),
-        s4_s6: Some(fig3b.clone()),
-        fig4a: Some(groups(&fig3b, false)),
-        fig4b: Some(groups(&fig3b, true)),
-        s7: Some(fig3b.clone()),
-        s8: Some(fig3b.clone()),
-        failures: Vec::new(),
         speed_accuracy: from_csv(REFERENCE_CSV, "reference").unwrap(),
+        fire_step: isojam::experiments::fire_step::from_csv(
+            isojam::experiments::fire_step::REFERENCE_CSV,
+            "reference",
+        )
+        .unwrap(),
         force_chains: Some(chains),
-        fig3b,
+        own_moduli_alpha: None,
+        failures: Vec::new(),
     }
 }
 
@@ -97,7 +109,8 @@ fn groups(base: &SceneResult, by_ring: bool) -> SceneResult {
                 g.dphi = [0.01, 0.03, 0.1][k];
             }
             let a = 1000.0 / (k as f64 + 1.0).powi(2);
-            (g.alpha, g.beta, g.b) = (e(a), e(a / 9.0), e(0.1 * (k as f64 + 1.0)));
+            let c = &mut g.paper.coefficients;
+            (c.alpha, c.beta, c.b) = (e(a), e(a / 9.0), e(0.1 * (k as f64 + 1.0)));
             g
         })
         .collect();
@@ -129,10 +142,7 @@ fn report_has_every_claim_and_inline_figures() {
     let rows = audit_rows(&claims, &data);
     assert_eq!(rows.len(), claims.len());
     for r in &rows {
-        if r.claim.kind == "theory"
-            || r.claim.id.starts_with("theory.")
-            || r.claim.id.starts_with("hl.")
-        {
+        if r.claim.kind == ClaimKind::Formula {
             assert!(
                 r.measured.is_some(),
                 "{} must be computed exactly: {:?}",
@@ -143,10 +153,14 @@ fn report_has_every_claim_and_inline_figures() {
     }
     write_report(dir.path(), &rows, &data, 1.0).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("claims.csv")).unwrap();
-    assert!(
-        csv.starts_with("id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence\n")
-    );
-    assert_eq!(csv.lines().count(), 1 + claims.len());
+    assert!(csv.starts_with(
+        "id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind\n"
+    ));
+    let parsed: Vec<csv::StringRecord> = csv::Reader::from_reader(csv.as_bytes())
+        .records()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert_eq!(parsed.len(), claims.len());
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
     for name in FIGURES {
         assert!(
@@ -154,10 +168,13 @@ fn report_has_every_claim_and_inline_figures() {
             "{name} inline"
         );
     }
-    assert_eq!(html.matches("<svg").count(), FIGURES.len(), "one SVG each");
+    // one SVG per figure, and Fig. 3b once more in the headline block
+    assert_eq!(html.matches("<svg").count(), FIGURES.len() + 1);
+    assert!(html.contains("<section id=\"headline\">") && html.contains("<nav id=\"contents\">"));
     assert!(!html.contains("NaN") && !html.contains("inf "));
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
-    assert!(md.contains("Findings the paper does not state"));
+    assert!(md.contains("## Findings") && md.contains("## Headline"));
+    assert!(md.contains("reproductions reproduced"), "split counts");
     assert!(!md.contains("not drawn"), "{md}");
 }
 
@@ -169,22 +186,22 @@ fn empty_data_is_not_drawn() {
     let mut fig3b = run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
     fig3b.rows.clear();
     fig3b.fits.clear();
+    let mut scenes = std::collections::BTreeMap::new();
+    scenes.insert("fig3b".to_string(), Ok(fig3b));
+    scenes.insert("fig4a".to_string(), Err("a test".to_string()));
     let data = AuditData {
+        variant: Variant::Full,
         scaling: Vec::new(),
         scaling_n: 0,
-        s4_s6: None,
-        fig4a: None,
-        fig4b: None,
-        s7: None,
-        s8: None,
-        failures: vec!["scene fig4a not run: a test".into()],
-        fig3b,
-        full: false,
+        scenes,
+        packings: Vec::new(),
         edge_rules: Vec::new(),
         stability_map: Default::default(),
-        s9: None,
         speed_accuracy: Vec::new(),
+        fire_step: Vec::new(),
         force_chains: None,
+        own_moduli_alpha: None,
+        failures: vec!["scene fig4a not run: a test".into()],
     };
     let rows = audit_rows(&parse_claims(CLAIMS_TOML).unwrap(), &data);
     // a scene that could not run leaves its claims inconclusive, with the reason
@@ -198,12 +215,13 @@ fn empty_data_is_not_drawn() {
     }
     write_report(dir.path(), &rows, &data, 1.0).unwrap();
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
-    assert!(md.contains("Not measured: scene fig4a not run: a test."));
+    assert!(md.contains("**Not measured.** scene fig4a not run: a test."));
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
     for name in [
         "fig3a",
         "fig3b",
         "fig3c",
+        "fig_s4",
         "fig4a",
         "fig4b",
         "fig_s9",
@@ -214,7 +232,10 @@ fn empty_data_is_not_drawn() {
             md.contains(&format!("- {name}: not drawn (")),
             "{name}: {md}"
         );
-        assert!(html.contains(&format!("<p>{name}: not drawn (")), "{name}");
+        assert!(
+            html.contains(&format!("<p id=\"{name}\">{name}: not drawn (")),
+            "{name}"
+        );
     }
 }
 
@@ -263,9 +284,11 @@ fn chromium_renders_every_figure() {
     );
     let dom = String::from_utf8_lossy(&out.stdout);
     assert!(!dom.contains("not drawn"));
+    assert!(dom.contains("id=\"headline\"") && dom.contains("id=\"contents\""));
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(!md.contains("not drawn"), "{md}");
-    let listed: Vec<&str> = md
+    let figures = &md[md.find("\n## Figures").expect("a figures section")..];
+    let listed: Vec<&str> = figures
         .lines()
         .filter_map(|l| l.strip_prefix("![")?.split(']').next())
         .collect();
@@ -304,4 +327,20 @@ fn chromium_renders_every_figure() {
             }
         }
     }
+}
+
+/// Every claim of the shipped file has exactly one registered measurement, and every
+/// registered measurement a claim.
+#[test]
+fn every_claim_has_exactly_one_measurement() {
+    let claims = parse_claims(CLAIMS_TOML).unwrap();
+    let reg = registry();
+    for c in &claims {
+        let n = reg.iter().filter(|(id, _)| *id == c.id).count();
+        assert_eq!(n, 1, "{}: {n} measurements", c.id);
+    }
+    for (id, _) in &reg {
+        assert!(claims.iter().any(|c| c.id == *id), "{id} has no claim");
+    }
+    assert!(claims.len() >= 60, "{} claims", claims.len());
 }

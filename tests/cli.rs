@@ -100,7 +100,7 @@ fn pack_writes_contract_files_and_json() {
 fn bad_pack_arguments_name_the_parameter_and_range() {
     fails_naming(
         &isojam(&["pack", "--n", "1", "--out", "/tmp/x"]),
-        &["`n`", ">= 2"],
+        &["`n`", "[2, 4000000]"],
     );
     fails_naming(&isojam(&["pack", "--n=-3"]), &["--n"]);
     fails_naming(

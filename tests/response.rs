@@ -117,6 +117,8 @@ fn rotated_final_state_gives_the_same_boundary_stress() {
         &applied,
         spec.r_in,
         p.arena.r_out(),
+        None,
+        0.0,
     );
     assert!((m.rotation - r.rotation - 0.035).abs() < 1e-9);
     for (a, b) in [

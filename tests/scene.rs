@@ -9,12 +9,15 @@ mod common;
 use common::MINI;
 
 #[test]
-fn embedded_scenes_parse_and_have_full_variants() {
-    assert!(EMBEDDED.len() >= 7);
+fn embedded_scenes_parse_and_have_quick_variants() {
+    assert!(EMBEDDED.len() >= 6);
     for (name, text) in EMBEDDED {
         let s = Scene::parse(text, name).unwrap();
         assert_eq!(&s.name, name);
-        s.full().validate().unwrap();
+        s.variant(true).validate().unwrap();
+        // the paper's protocol by default: Δφ from P_init, dynamic ring membership
+        assert_eq!(s.packing.dphi_convention.name(), "paper");
+        assert_eq!(s.forcing.edge, "dynamic-then-frozen");
     }
 }
 
@@ -49,6 +52,23 @@ fn bad_scenes_name_the_key() {
             "relax.method",
         ),
         (format!("{MINI}\n[relax]\nmethd = \"fire\"\n"), "methd"),
+        (
+            MINI.replace("[packing]", "[packing]\ndphi_convention = \"contacts\""),
+            "packing.dphi_convention",
+        ),
+        (
+            MINI.replace("[packing]", "[packing]\ndphi_convention = \"from-z\""),
+            "dphi_convention",
+        ),
+        (
+            MINI.replace("[forcing]", "[forcing]\norientations = []"),
+            "forcing.orientations",
+        ),
+        (
+            MINI.replace("seeds = [1]", "seeds = [1, 1]"),
+            "packing.seeds",
+        ),
+        (MINI.replace("version = 2", "version = 1"), "version"),
     ];
     for (text, key) in cases {
         let e = Scene::parse(&text, "case").unwrap_err().to_string();
@@ -125,15 +145,19 @@ fn a_tiny_scene_runs_and_writes_its_files() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let fit = &v["fits"][0];
     for key in [
-        "alpha",
-        "gamma",
-        "b",
-        "beta",
+        "paper",
+        "odd_term",
+        "elastic_subset",
         "alpha_theory",
+        "alpha_theory_z",
+        "converged",
         "elastic",
         "relaxations",
     ] {
         assert!(fit.get(key).is_some(), "summary lacks {key}");
+    }
+    for key in ["alpha", "gamma", "b", "beta", "alpha_combined"] {
+        assert!(fit["paper"]["coefficients"].get(key).is_some(), "no {key}");
     }
     // the packing is cached and reused on a second run
     assert!(out.join("packings").read_dir().unwrap().count() == 1);
@@ -143,7 +167,7 @@ fn a_tiny_scene_runs_and_writes_its_files() {
 /// after `[forcing]`.
 fn two_packing_scene(ring: &str, forcing: &str) -> isojam::experiments::scene::Scene {
     let text = format!(
-        "version = 1\nname = \"test\"\npaper = \"test\"\ndescription = \"two packings\"\n\
+        "version = 2\nname = \"test\"\npaper = \"test\"\ndescription = \"two packings\"\n\
          [packing]\nn = [300]\ndphi = [0.04]\nprotocol = \"quench\"\nseeds = [1, 2]\n\
          [ring]\n{ring}\n[forcing]\n{forcing}\n"
     );
@@ -165,19 +189,19 @@ fn rings_given_by_r_in_group_all_packings() {
     assert_eq!(r.fits[0].relaxations, 8);
 }
 
-/// `[full] per_pressure = true` with its own amplitudes: every applied f2 is the amplitude
+/// `[quick] per_pressure = true` with its own amplitudes: every applied f2 is the amplitude
 /// times its packing's initial pressure, packing by packing.
 #[test]
 fn per_pressure_amplitudes_are_multiples_of_p_init() {
     let scene = two_packing_scene(
         "ratio = [2.0]",
-        "dipolar = [1e-5]\n[full]\ndipolar = [0.01, 0.03]\nper_pressure = true",
+        "dipolar = [1e-5]\n[quick]\ndipolar = [0.01, 0.03]\nper_pressure = true",
     );
     let dir = tempfile::tempdir().unwrap();
     assert!(!scene.forcing.per_pressure);
-    let full = scene.full();
-    assert!(full.forcing.per_pressure);
-    assert_eq!(full.forcing.dipolar, vec![0.01, 0.03]);
+    let quick = scene.variant(true);
+    assert!(quick.forcing.per_pressure);
+    assert_eq!(quick.forcing.dipolar, vec![0.01, 0.03]);
     let r = isojam::experiments::run::run_scene(&scene, true, dir.path(), &|_, _| {}).unwrap();
     assert_eq!(r.rows.len(), 2 * 2 * 2);
     for row in &r.rows {
@@ -198,45 +222,112 @@ fn per_pressure_amplitudes_are_multiples_of_p_init() {
 }
 
 /// Coefficients fitted packing by packing: with one packing α is the pooled fit itself; with
-/// two, one entry per packing, each from that packing's own elastic relaxations, and the
+/// two, one entry per packing, each from that packing's own converged relaxations, and the
 /// pooled α carries the larger of the regression's error and the scatter between packings.
 #[test]
 fn per_packing_fits_are_each_packing_fitted_alone() {
     let mut scene = two_packing_scene("ratio = [2.0]", "dipolar = [1e-5, 2e-5]");
     let dir = tempfile::tempdir().unwrap();
     let both = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
-    let f = &both.fits[0];
+    let f = &both.fits[0].paper;
     assert_eq!(f.per_packing.len(), 2, "{f:?}");
     for p in &f.per_packing {
         assert!(
-            [1, 2].contains(&p.seed) && p.relaxations <= 4 && p.beta.is_none(),
+            [1, 2].contains(&p.seed) && p.relaxations <= 4 && p.coefficients.beta.is_none(),
             "{p:?}"
         );
     }
-    let each: Vec<_> = f.per_packing.iter().filter_map(|p| p.alpha).collect();
+    let each: Vec<_> = f
+        .per_packing
+        .iter()
+        .filter_map(|p| p.coefficients.alpha)
+        .collect();
     let reg = f
-        .regression_stderr
+        .regression
         .alpha
         .expect("α fitted on the pooled relaxations");
-    match f.alpha {
+    match f.coefficients.alpha {
         Some(a) => {
-            let from_regression = Estimate {
-                value: a.value,
-                stderr: reg,
-            };
-            assert_eq!(Some(a), pooled_uncertainty(from_regression, &each, 2));
-            assert!(a.stderr >= reg && each.len() == 2);
+            assert_eq!(Some(a), pooled_uncertainty(reg, &each, 2));
+            assert!(a.stderr >= reg.stderr && each.len() == 2);
         }
         None => assert!(each.len() < 2, "{f:?}"),
     }
     scene.packing.seeds = vec![1];
     let one = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
-    let f1 = &one.fits[0];
-    assert_eq!(f1.alpha, f1.per_packing[0].alpha, "{f1:?}");
-    assert_eq!(f1.alpha.map(|a| a.stderr), f1.regression_stderr.alpha);
+    let f1 = &one.fits[0].paper;
+    assert_eq!(
+        f1.coefficients.alpha, f1.per_packing[0].coefficients.alpha,
+        "{f1:?}"
+    );
+    assert_eq!(f1.coefficients.alpha, f1.regression.alpha);
     // the same packing's entry in the two-packing group
     let p1 = f.per_packing.iter().find(|p| p.seed == 1).unwrap();
-    assert_eq!(p1.alpha, f1.alpha);
+    assert_eq!(p1.coefficients.alpha, f1.coefficients.alpha);
+}
+
+/// Dipoles along several orientations sample one packing's disorder several times for the
+/// same estimand: the odd term a single packing carries along one axis (γ S_l) averages out
+/// over orientations 0°, 22.5°, 45°, 67.5° (both signs each; θ0 + 90° is the sign flip), so γ
+/// of P_b − P_l = γ S_l + α S_l² pooled over them is within 3 standard errors of 0 (the
+/// regression's error: one packing).
+#[test]
+fn orientations_cancel_the_odd_term_on_one_packing() {
+    let scene = Scene::parse(
+        &MINI.replace(
+            "dipolar = [1e-5, 2e-5]\nisotropic = [1e-5, 2e-5]",
+            "dipolar = [1e-5, 2e-5, 4e-5]\norientations = [0.0, 22.5, 45.0, 67.5]",
+        ),
+        "mini",
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let r = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
+    assert_eq!(r.rows.len(), 3 * 2 * 4);
+    let g = r.fits[0].odd_term.coefficients.gamma.expect("γ fitted");
+    println!("γ over four orientations: {} ± {}", g.value, g.stderr);
+    assert!(
+        g.value.abs() < 3.0 * g.stderr,
+        "γ = {} ± {}",
+        g.value,
+        g.stderr
+    );
+}
+
+/// θ0 + 90° is f2 → −f2 at θ0: the same forcing and the same P_b; S_l, measured along each
+/// one's own dipole axis, flips sign.
+#[test]
+fn a_quarter_turn_of_the_dipole_flips_its_sign() {
+    use isojam::experiments::response::{respond, ResponseSpec};
+    let dir = tempfile::tempdir().unwrap();
+    let scene = Scene::parse(MINI, "mini").unwrap();
+    let r = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
+    let p = isojam::io::read_packing(
+        &std::fs::read_dir(dir.path().join("packings"))
+            .unwrap()
+            .next()
+            .unwrap()
+            .unwrap()
+            .path(),
+    )
+    .unwrap();
+    let r_in = r.fits[0].r_in;
+    let mut turned = ResponseSpec::new(r_in, 0.0, 1e-5);
+    turned.theta0 = std::f64::consts::FRAC_PI_2;
+    let (a, _) = respond(&p, &turned).unwrap();
+    let (b, _) = respond(&p, &ResponseSpec::new(r_in, 0.0, -1e-5)).unwrap();
+    assert!(
+        (a.s_l + b.s_l).abs() < 1e-9 * b.s_l.abs(),
+        "{} {}",
+        a.s_l,
+        b.s_l
+    );
+    assert!(
+        (a.p_b - b.p_b).abs() < 1e-6 * b.s_l.abs(),
+        "{} {}",
+        a.p_b,
+        b.p_b
+    );
 }
 
 /// The pooled uncertainty is the larger of the regression's standard error and SD/√k of the

@@ -1,11 +1,62 @@
 //! The paper's claims (`reference/paper_claims.toml`, embedded) and how a measurement is
 //! judged against one.
+//!
+//! The rule (README, "Reading a verdict"), with `m ± σ` the measurement, `p` the paper's value
+//! and `tol` the claim's tolerance (fixed from the paper's stated precision before measuring):
+//! * *not reproduced*: the paper's value lies outside the measured 95 % interval widened by
+//!   the tolerance, `|m − p| > tol + 2σ`;
+//! * *reproduced*: `|m − p| ≤ tol + 2σ` **and** the measurement is decisive, `2σ ≤ tol` (it
+//!   would have rejected a value a few tolerances away);
+//! * *inconclusive*: anything else (close but too imprecise), or no honest measurement.
+//!
+//! A bound (`comparison = "at_most"`: the paper says `m ≤ p`; `"below"`: `m < p`; `"above"`:
+//! `m > p`) holds when the whole interval `m ± 2σ` lies on the paper's side of `p`, fails when
+//! the whole interval lies on the other side, and is inconclusive when it straddles `p`.
+//!
+//! A claim of kind *formula* evaluates the paper's own formula (it can only test arithmetic or
+//! rounding); its verdicts read "formula agrees" / "formula disagrees" and are counted apart
+//! from the reproductions.
 
 use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
 
 /// The claims file shipped with the binary.
 pub const CLAIMS_TOML: &str = include_str!("../../reference/paper_claims.toml");
+
+/// What a claim tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ClaimKind {
+    /// A value measured here by simulation or an independent numerical method.
+    Reproduction,
+    /// The paper's own formula evaluated here: a check of arithmetic and rounding.
+    Formula,
+}
+
+impl ClaimKind {
+    /// Name in `claims.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ClaimKind::Reproduction => "reproduction",
+            ClaimKind::Formula => "formula",
+        }
+    }
+}
+
+/// How the measurement is compared with the paper's value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Comparison {
+    /// `|m − p|` against the tolerance.
+    #[default]
+    Value,
+    /// The paper says `m ≤ p`.
+    AtMost,
+    /// The paper says `m < p`.
+    Below,
+    /// The paper says `m > p`.
+    Above,
+}
 
 /// One quantitative claim.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -19,9 +70,9 @@ pub struct Claim {
     pub tolerance: f64,
     #[serde(default)]
     pub absolute: bool,
-    /// `packing`, `theory`, `response`, `bound_above` (measured ≤ paper), `bound_below`
-    /// (measured < paper).
-    pub kind: String,
+    pub kind: ClaimKind,
+    #[serde(default)]
+    pub comparison: Comparison,
 }
 
 #[derive(Debug, Deserialize)]
@@ -37,8 +88,8 @@ pub fn parse_claims(text: &str) -> Result<Vec<Claim>> {
         path: "paper_claims.toml".into(),
         message: e.to_string(),
     })?;
-    if f.version != 1 {
-        return Err(IsojamError::invalid("version", f.version, "1"));
+    if f.version != 2 {
+        return Err(IsojamError::invalid("version", f.version, "2"));
     }
     Ok(f.claim)
 }
@@ -56,17 +107,19 @@ pub struct Measured {
 pub enum Verdict {
     Reproduced,
     NotReproduced,
-    /// No honest measurement; the reason.
+    /// No decisive or no honest measurement; the reason.
     Inconclusive(String),
 }
 
 impl Verdict {
-    /// Label used in reports.
-    pub fn label(&self) -> &'static str {
-        match self {
-            Verdict::Reproduced => "reproduced",
-            Verdict::NotReproduced => "not reproduced",
-            Verdict::Inconclusive(_) => "inconclusive",
+    /// Label used in reports for a claim of `kind`.
+    pub fn label(&self, kind: ClaimKind) -> &'static str {
+        match (self, kind) {
+            (Verdict::Reproduced, ClaimKind::Reproduction) => "reproduced",
+            (Verdict::NotReproduced, ClaimKind::Reproduction) => "not reproduced",
+            (Verdict::Reproduced, ClaimKind::Formula) => "formula agrees",
+            (Verdict::NotReproduced, ClaimKind::Formula) => "formula disagrees",
+            (Verdict::Inconclusive(_), _) => "inconclusive",
         }
     }
 }
@@ -81,48 +134,44 @@ impl Claim {
         }
     }
 
-    /// Judges a measurement: within `tolerance + 2 × uncertainty` of the paper's value (bounds:
-    /// on the right side of it). A measurement too uncertain to test the claim is
-    /// inconclusive rather than reproduced: a value whose 2 × uncertainty exceeds |paper
-    /// value| (it cannot be told from zero), or a bound met only thanks to the allowance.
+    /// Judges a measurement by the rule of the module documentation.
     pub fn judge(&self, m: &Measured) -> Verdict {
-        if !(m.value.is_finite() && m.uncertainty.is_finite()) {
-            return Verdict::Inconclusive("the measurement is not finite".into());
+        if !(m.value.is_finite() && m.uncertainty.is_finite() && m.uncertainty >= 0.0) {
+            return Verdict::Inconclusive(format!(
+                "the measurement is not finite: {} ± {}",
+                m.value, m.uncertainty
+            ));
         }
         let slack = 2.0 * m.uncertainty;
-        let too_uncertain = || {
-            Verdict::Inconclusive(format!(
-                "2 × uncertainty = {slack:.3e} is too large to test the claim: {:.3e} ± {:.3e}",
-                m.value, m.uncertainty
-            ))
-        };
-        let ok = match self.kind.as_str() {
-            "bound_above" | "bound_below" => {
-                let strict = if self.kind == "bound_above" {
-                    m.value <= self.paper_value
-                } else {
-                    m.value < self.paper_value
+        let interval = format!("{} ± {}", m.value, m.uncertainty);
+        match self.comparison {
+            Comparison::AtMost | Comparison::Below | Comparison::Above => {
+                let holds = |v: f64| match self.comparison {
+                    Comparison::AtMost => v <= self.paper_value,
+                    Comparison::Below => v < self.paper_value,
+                    _ => v > self.paper_value,
                 };
-                if strict && m.value + slack >= self.paper_value && slack > 0.0 {
-                    // within the allowance of the bound on both sides: cannot tell
-                    return too_uncertain();
+                match (holds(m.value - slack), holds(m.value + slack)) {
+                    (true, true) => Verdict::Reproduced,
+                    (false, false) => Verdict::NotReproduced,
+                    _ => Verdict::Inconclusive(format!(
+                        "the 95 % interval of {interval} straddles the bound {}",
+                        self.paper_value
+                    )),
                 }
-                if !strict && m.value - slack < self.paper_value {
-                    return too_uncertain();
-                }
-                strict
             }
-            _ => {
-                if self.paper_value != 0.0 && slack > self.paper_value.abs() {
-                    return too_uncertain();
+            Comparison::Value => {
+                let tol = self.absolute_tolerance();
+                if (m.value - self.paper_value).abs() > tol + slack {
+                    Verdict::NotReproduced
+                } else if slack <= tol {
+                    Verdict::Reproduced
+                } else {
+                    Verdict::Inconclusive(format!(
+                        "not decisive: 2σ = {slack:.2e} exceeds the tolerance {tol:.2e} ({interval})"
+                    ))
                 }
-                (m.value - self.paper_value).abs() <= self.absolute_tolerance() + slack
             }
-        };
-        if ok {
-            Verdict::Reproduced
-        } else {
-            Verdict::NotReproduced
         }
     }
 }
@@ -130,42 +179,83 @@ impl Claim {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rstest::rstest;
+
+    fn claim(comparison: Comparison) -> Claim {
+        Claim {
+            id: "t".into(),
+            source: "test".into(),
+            wording: "test".into(),
+            paper_value: 100.0,
+            tolerance: 0.1,
+            absolute: false,
+            kind: ClaimKind::Reproduction,
+            comparison,
+        }
+    }
+
+    fn m(value: f64, uncertainty: f64) -> Measured {
+        Measured {
+            value,
+            uncertainty,
+            evidence: String::new(),
+        }
+    }
+
+    /// The table of the verdicts issue: tolerance 10 (10 % of 100).
+    #[rstest]
+    #[case::precise_and_close(105.0, 2.0, "reproduced")]
+    #[case::precise_at_the_edge(114.0, 2.0, "reproduced")]
+    #[case::precise_and_far(130.0, 2.0, "not reproduced")]
+    #[case::imprecise_and_close(105.0, 20.0, "inconclusive")]
+    #[case::imprecise_but_far_beyond(300.0, 20.0, "not reproduced")]
+    #[case::zero_uncertainty_close(100.0, 0.0, "reproduced")]
+    #[case::not_finite(f64::NAN, 1.0, "inconclusive")]
+    fn value_claims(#[case] value: f64, #[case] sigma: f64, #[case] verdict: &str) {
+        let v = claim(Comparison::Value).judge(&m(value, sigma));
+        assert_eq!(v.label(ClaimKind::Reproduction), verdict, "{v:?}");
+    }
+
+    #[rstest]
+    #[case::well_below(50.0, 10.0, "reproduced", "not reproduced")]
+    #[case::straddling(95.0, 10.0, "inconclusive", "inconclusive")]
+    #[case::well_above(150.0, 10.0, "not reproduced", "reproduced")]
+    fn bound_claims(
+        #[case] value: f64,
+        #[case] sigma: f64,
+        #[case] upper: &str,
+        #[case] lower: &str,
+    ) {
+        for (c, verdict) in [
+            (Comparison::AtMost, upper),
+            (Comparison::Below, upper),
+            (Comparison::Above, lower),
+        ] {
+            let v = claim(c).judge(&m(value, sigma));
+            assert_eq!(v.label(ClaimKind::Reproduction), verdict, "{c:?}: {v:?}");
+        }
+    }
 
     #[test]
-    fn shipped_claims_parse_and_judging_uses_tolerance_and_uncertainty() {
+    fn formula_verdicts_have_their_own_labels() {
+        assert_eq!(
+            Verdict::Reproduced.label(ClaimKind::Formula),
+            "formula agrees"
+        );
+        assert_eq!(
+            Verdict::NotReproduced.label(ClaimKind::Formula),
+            "formula disagrees"
+        );
+    }
+
+    #[test]
+    fn shipped_claims_parse_with_unique_ids() {
         let claims = parse_claims(CLAIMS_TOML).unwrap();
-        assert!(claims.len() >= 15);
-        let c = claims
-            .iter()
-            .find(|c| c.id == "packing.pressure_prefactor")
-            .unwrap();
-        let m = |v: f64, u: f64| Measured {
-            value: v,
-            uncertainty: u,
-            evidence: String::new(),
-        };
-        assert_eq!(c.judge(&m(0.30, 0.0)), Verdict::Reproduced);
-        assert_eq!(c.judge(&m(0.20, 0.0)), Verdict::NotReproduced);
-        assert_eq!(c.judge(&m(0.20, 0.01)), Verdict::Reproduced);
-        assert!(matches!(
-            c.judge(&m(f64::NAN, 0.0)),
-            Verdict::Inconclusive(_)
-        ));
-        // an estimate that cannot be told from zero tests nothing
-        assert!(matches!(c.judge(&m(0.30, 0.2)), Verdict::Inconclusive(_)));
-        let bound = claims
-            .iter()
-            .find(|c| c.id == "fig4b.alpha_decreases")
-            .unwrap();
-        assert_eq!(bound.judge(&m(0.5, 0.1)), Verdict::Reproduced);
-        assert_eq!(bound.judge(&m(1.5, 0.1)), Verdict::NotReproduced);
-        assert!(matches!(
-            bound.judge(&m(0.9, 0.2)),
-            Verdict::Inconclusive(_)
-        ));
-        assert!(matches!(
-            bound.judge(&m(1.1, 0.2)),
-            Verdict::Inconclusive(_)
-        ));
+        let mut ids: Vec<&str> = claims.iter().map(|c| c.id.as_str()).collect();
+        ids.sort_unstable();
+        let n = ids.len();
+        ids.dedup();
+        assert_eq!(ids.len(), n, "duplicate claim ids");
+        assert!(claims.iter().all(|c| c.tolerance >= 0.0));
     }
 }

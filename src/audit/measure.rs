@@ -1,267 +1,150 @@
-//! Measurements behind the claims: theory claims exactly, packing claims from a scaling sweep,
-//! response claims from the Fig. 3b scene (small by default, paper size with `full`).
+//! The measurements of the packing, theory and Fig. 3 claims, and the helpers every claims
+//! module shares. Response claims read the fits of the
+//! paper's reading ([`crate::experiments::run::Fits`]: every converged relaxation, Eq. 2 as
+//! written), whose uncertainty includes the scatter between packings.
 
 use super::claims::Measured;
-use crate::contact::Law;
+use super::data::{AuditData, Variant, SCALING_DPHI};
+use crate::experiments::fit::least_squares;
 pub(super) use crate::experiments::fit::mean_se;
-use crate::experiments::response::{respond, Response, ResponseSpec};
-use crate::experiments::run::Kind;
-use crate::experiments::run::{
-    first_packing, packing_dirs, prepare_packings, rows_csv, run_scene_cached, SceneResult,
+use crate::experiments::run::{Coefficients, Estimate, GroupFit, Kind, Row, SceneResult};
+use crate::theory::continuum::{
+    alpha, alpha1, alpha2, local_slope, moduli, poisson_exact, window_slope, PoissonMode, PowerLaw,
 };
-use crate::experiments::scaling::{sweep, ScalingPoint};
-use crate::experiments::scene::Scene;
-use crate::experiments::speed_accuracy::{self, Point as SpeedPoint};
-use crate::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
-use crate::forcing::EdgeRule;
-use crate::geometry::Vec2;
-use crate::minimise::System;
-use crate::packing::Packing;
-use crate::packing::{PackingSpec, Target};
-use crate::theory::continuum::{alpha, moduli, window_slope, PoissonMode, PowerLaw};
-use crate::theory::hebraud_lequeux::closed_form::{a_c, Branch};
+use crate::theory::hebraud_lequeux::closed_form::{a_c, chi_tilde, Branch};
 use crate::theory::hebraud_lequeux::flow::local_exponent_at;
-use crate::Result;
-use std::path::Path;
 
-/// What an audit run measured (inputs of the claims, the plots and the findings).
-pub struct AuditData {
-    /// Hertz packings over Δφ (several seeds).
-    pub scaling: Vec<ScalingPoint>,
-    /// N of the scaling sweep.
-    pub scaling_n: usize,
-    /// The Fig. 3b scene.
-    pub fig3b: SceneResult,
-    /// Whether paper sizes were used.
-    pub full: bool,
-    /// The largest dipolar forcing of the Fig. 3b scene on its first packing under each
-    /// ring-edge rule: (rule, response).
-    pub edge_rules: EdgeRuleResponses,
-    /// Where each method fails and whether the failure is seen.
-    pub stability_map: StabilityMap,
-    /// The Fig. S9 quasistatic ramp scene.
-    pub s9: Option<SceneResult>,
-    /// Figs. S4–S6: dipolar, isotropic and combined sweeps at ratio 2 (`None`: not run, see
-    /// `failures`; likewise below).
-    pub s4_s6: Option<SceneResult>,
-    /// Fig. 4a: sweeps over Δφ at ratio 2.
-    pub fig4a: Option<SceneResult>,
-    /// Fig. 4b: dipolar sweeps at ratios 2, 4, 8.
-    pub fig4b: Option<SceneResult>,
-    /// Fig. S7: dipolar sweeps at ratio 2 for several N.
-    pub s7: Option<SceneResult>,
-    /// Fig. S8: ratio 8 measured at r_res = 4 r_in.
-    pub s8: Option<SceneResult>,
-    /// Packings that could not be made and scenes that could not run, with the reason; their
-    /// claims are inconclusive.
-    pub failures: Vec<String>,
-    /// Speed against accuracy of α: the committed `reference/speed_accuracy.csv`, rerun with
-    /// `full`.
-    pub speed_accuracy: Vec<SpeedPoint>,
-    /// Fig. 3a: the force chains of the same packing before and after that forcing under the
-    /// default edge rule (`None` when the scene has no dipolar forcing or no packing).
-    pub force_chains: Option<ForceChains>,
+/// A measurement, or why there is none.
+pub type Outcome = std::result::Result<Measured, String>;
+
+/// The measurement of one claim.
+pub type Measure = fn(&AuditData) -> Outcome;
+
+/// An error as the text of an inconclusive verdict.
+pub(super) fn err_text<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
 }
 
-/// (edge rule, response) pairs.
-pub type EdgeRuleResponses = Vec<(String, Response)>;
-
-/// One disk–disk contact drawn as the segment between the two centres.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ChainSegment {
-    pub from: Vec2,
-    pub to: Vec2,
-    /// Contact force magnitude (units of k).
-    pub force: f64,
-}
-
-/// The disk–disk contacts of a packing before and after a dipolar forcing (Fig. 3a).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ForceChains {
-    /// Wall radius r_a (the arena circle).
-    pub arena_radius: f64,
-    /// Forcing-ring radius.
-    pub r_in: f64,
-    /// Dipolar amplitude of the forced state.
-    pub f2: f64,
-    /// Contacts of the unforced packing.
-    pub before: Vec<ChainSegment>,
-    /// Contacts of the relaxed forced state.
-    pub after: Vec<ChainSegment>,
-}
-
-impl ForceChains {
-    /// The disk–disk contacts of `packing` and of `relaxed` (its state relaxed under the ring
-    /// forcing of radius `r_in`, amplitude `f2`); wall contacts are left out.
-    pub fn new(packing: &Packing, relaxed: &mut System, r_in: f64, f2: f64) -> ForceChains {
-        let segments = |pos: &[Vec2], contacts: Vec<crate::contact::Contact>| {
-            contacts
-                .into_iter()
-                .filter_map(|c| {
-                    let j = usize::try_from(c.j).ok()?;
-                    Some(ChainSegment {
-                        from: pos[c.i],
-                        to: pos[j],
-                        force: c.force,
-                    })
-                })
-                .collect()
-        };
-        let after = relaxed.contacts();
-        ForceChains {
-            arena_radius: packing.arena.radius,
-            r_in,
-            f2,
-            before: segments(&packing.disks.pos, packing.contacts()),
-            after: segments(&relaxed.disks.pos, after),
-        }
-    }
-}
-
-/// Δφ of the scaling sweep.
-pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
-
-/// Runs the simulations the claims need; `step(label)` reports progress.
-pub fn collect(full: bool, out: &Path, step: &(dyn Fn(&str) + Sync)) -> Result<AuditData> {
-    let n = if full { 1700 } else { 700 };
-    step(&format!(
-        "scaling sweep: N = {n}, 3 seeds × {} Δφ",
-        SCALING_DPHI.len()
-    ));
-    let spec = PackingSpec::new(n, Law::Hertz, Target::Dphi(0.01));
-    let scaling = sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?;
-    // every scene's packings in one parallel batch, shared between scenes (Figs. 3b, 4b,
-    // S8 and S9 use the same 1700-disk packings; Figs. 4a and S4–S6 the same 1000-disk ones)
-    let names = ["fig3b", "s9", "s4-s6", "fig4a", "fig4b", "s7", "s8"];
-    let scenes = names
-        .iter()
-        .map(|n| Scene::load(n))
-        .collect::<Result<Vec<_>>>()?;
-    let cache = out.join("packings");
-    step(&format!("packings of {} scenes", scenes.len()));
-    let failed = prepare_packings(&scenes, full, &cache)?;
-    let mut failures: Vec<String> = failed
-        .iter()
-        .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
-        .collect();
-    let mut results = Vec::new();
-    for (name, scene) in names.iter().zip(&scenes) {
-        let blocked = packing_dirs(scene, full, &cache)
-            .into_iter()
-            .find(|d| failed.iter().any(|(f, _)| f == d));
-        let r = match blocked {
-            Some(dir) => Err(format!(
-                "scene {name} not run: its packing {} could not be made",
-                dir.display()
-            )),
-            None => {
-                step(&format!("scene {name}"));
-                run_scene_cached(scene, full, &cache, &|_, _| {})
-                    .map_err(|e| format!("scene {name} failed: {e}"))
-            }
-        };
-        match r {
-            Ok(r) => {
-                crate::io::write_atomic(
-                    &out.join(name).join("relaxations.csv"),
-                    rows_csv(&r.rows).as_bytes(),
-                )?;
-                results.push(Some(r));
-            }
-            Err(e) => {
-                failures.push(e);
-                results.push(None);
-            }
-        }
-    }
-    let mut results = results.into_iter();
-    let mut next = || results.next().flatten();
-    let fig3b = next().ok_or_else(|| crate::IsojamError::NotConverged {
-        what: "the Fig. 3b scene".into(),
-        detail: failures.join("; "),
-    })?;
-    let (s9, s4_s6, fig4a, fig4b, s7, s8) = (next(), next(), next(), next(), next(), next());
-    step("ring-edge rules and force chains");
-    let (edge_rules, force_chains) = edge_rule_comparison(&scenes[0], full, &cache, &fig3b)?;
-    let scene = &scenes[0];
-    step("stability map");
-    let stability_map = stability_map(&MapSpec::default())?;
-    let speed_accuracy = if full {
-        step("speed against accuracy (grid rerun)");
-        // the grid shares the scenes' packing cache: its N = 1700 and 6700/13000 packings are
-        // those of Fig. 3b and S7
-        let points = speed_accuracy::run_grid(
-            scene,
-            &speed_accuracy::default_grid(),
-            out,
-            &crate::decks::speed::installed_engines(),
-            &|_, _| {},
-        )?;
-        crate::io::write_atomic(
-            &out.join("speed_accuracy.csv"),
-            speed_accuracy::to_csv(&points).as_bytes(),
-        )?;
-        points
-    } else {
-        speed_accuracy::from_csv(
-            speed_accuracy::REFERENCE_CSV,
-            "reference/speed_accuracy.csv",
-        )?
-    };
-    Ok(AuditData {
-        scaling,
-        scaling_n: n,
-        fig3b,
-        full,
-        edge_rules,
-        stability_map,
-        s9,
-        s4_s6,
-        fig4a,
-        fig4b,
-        s7,
-        s8,
-        failures,
-        speed_accuracy,
-        force_chains,
+/// A value with its uncertainty and evidence.
+pub(super) fn measured(value: f64, uncertainty: f64, evidence: String) -> Outcome {
+    Ok(Measured {
+        value,
+        uncertainty,
+        evidence,
     })
 }
 
-/// The first packing of the scene under its largest dipolar amplitude with each edge rule,
-/// and its force chains before and after that forcing under the default rule.
-fn edge_rule_comparison(
-    scene: &Scene,
-    full: bool,
-    cache: &Path,
-    result: &SceneResult,
-) -> Result<(EdgeRuleResponses, Option<ForceChains>)> {
-    let sc = if full { scene.full() } else { scene.clone() };
-    let (Some(fit), Some(&f2)) = (
-        result.fits.first(),
-        sc.forcing.dipolar.iter().max_by(|a, b| a.total_cmp(b)),
-    ) else {
-        return Ok((Vec::new(), None));
-    };
-    let Some(packing) = first_packing(scene, full, cache)? else {
-        return Ok((Vec::new(), None));
-    };
-    let mut out = Vec::new();
-    let mut chains = None;
-    for rule in [EdgeRule::Dynamic, EdgeRule::Frozen, EdgeRule::default()] {
-        let mut spec = ResponseSpec::new(fit.r_in, 0.0, f2);
-        spec.edge = rule;
-        let (r, mut state) = respond(&packing, &spec)?;
-        if rule == EdgeRule::default() {
-            chains = Some(ForceChains::new(&packing, &mut state.system, fit.r_in, f2));
-        }
-        out.push((format!("{rule:?}"), r));
+/// Response claims are judged at the paper's sizes only.
+pub(super) fn paper_size(d: &AuditData) -> std::result::Result<(), String> {
+    if d.variant == Variant::Quick {
+        Err("measured on the quick scenes (smaller N and ring than the paper's): run `isojam audit` for the paper's sizes".into())
+    } else {
+        Ok(())
     }
-    Ok((out, chains))
 }
 
-/// An error as the text of an inconclusive verdict.
-fn err_text<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
+/// What a group fit rests on, for the evidence column.
+pub(super) fn describe(scene: &SceneResult, f: &GroupFit) -> String {
+    format!(
+        "scene {}: N = {}, Δφ = {:.4} (from P_init; {:.4} from Z), r_out/r_in = {:.1}, r_in = {:.2}, {} packings, {} of {} relaxations converged (paper's reading: all of them fitted)",
+        scene.scene,
+        f.key.n,
+        f.dphi,
+        f.dphi_z,
+        f.ratio,
+        f.r_in,
+        f.packings,
+        f.converged,
+        f.relaxations
+    )
+}
+
+/// The group of `scene` whose ratio is nearest `ratio`.
+pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&GroupFit, String> {
+    scene
+        .fits
+        .iter()
+        .min_by(|a, b| (a.ratio - ratio).abs().total_cmp(&(b.ratio - ratio).abs()))
+        .ok_or_else(|| format!("scene {} has no fit", scene.scene))
+}
+
+/// A coefficient of the paper's reading of the group of `scene` nearest `ratio`.
+pub(super) fn paper_estimate(
+    d: &AuditData,
+    scene: &str,
+    ratio: f64,
+    name: &str,
+    pick: fn(&Coefficients) -> Option<Estimate>,
+) -> std::result::Result<(Estimate, String), String> {
+    paper_size(d)?;
+    let s = d.scene(scene)?;
+    let f = group(s, ratio)?;
+    let e = pick(&f.paper.coefficients).ok_or_else(|| {
+        format!(
+            "{name} could not be fitted with an uncertainty: too few converged relaxations (two of its kind in each of at least two packings, to estimate the scatter between packings; {})",
+            describe(s, f)
+        )
+    })?;
+    Ok((e, describe(s, f)))
+}
+
+/// [`paper_estimate`] as a measurement.
+pub(super) fn coefficient(
+    d: &AuditData,
+    scene: &str,
+    ratio: f64,
+    name: &str,
+    pick: fn(&Coefficients) -> Option<Estimate>,
+) -> Outcome {
+    let (e, why) = paper_estimate(d, scene, ratio, name, pick)?;
+    measured(e.value, e.stderr, format!("{name} = {}; {why}", e.value))
+}
+
+/// `a/b` with first-order error propagation.
+pub(super) fn ratio_of(a: Estimate, b: Estimate) -> Estimate {
+    let r = a.value / b.value;
+    Estimate {
+        value: r,
+        stderr: r.abs() * ((a.stderr / a.value).powi(2) + (b.stderr / b.value).powi(2)).sqrt(),
+    }
+}
+
+/// The converged rows of `kind` of a scene at the ratio nearest `ratio`.
+pub(super) fn converged_rows(
+    scene: &SceneResult,
+    ratio: f64,
+    kind: Kind,
+) -> std::result::Result<Vec<&Row>, String> {
+    let f = group(scene, ratio)?;
+    let rows: Vec<&Row> = scene
+        .rows
+        .iter()
+        .filter(|r| r.kind == kind && r.converged && (r.ratio - f.ratio).abs() < 1e-6 * f.ratio)
+        .collect();
+    if rows.is_empty() {
+        return Err(format!(
+            "no converged {kind:?} relaxation in scene {} at r_out/r_in = {:.1}",
+            scene.scene, f.ratio
+        ));
+    }
+    Ok(rows)
+}
+
+/// Mean and standard error of `f` over the packings, each packing's mean taken first (the
+/// packings are the independent samples).
+pub(super) fn per_packing_mean(rows: &[&Row], f: impl Fn(&Row) -> f64) -> (f64, f64, usize) {
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let means: Vec<f64> = seeds
+        .iter()
+        .map(|&s| {
+            let v: Vec<f64> = rows.iter().filter(|r| r.seed == s).map(|r| f(r)).collect();
+            v.iter().sum::<f64>() / v.len() as f64
+        })
+        .collect();
+    let (m, se) = mean_se(&means);
+    (m, se, seeds.len())
 }
 
 /// Prefactor `A` of `y = A x^e` with the exponent fixed: mean of `ln y − e ln x`.
@@ -271,105 +154,205 @@ fn prefactor(points: &[(f64, f64)], e: f64) -> (f64, f64) {
     (m.exp(), m.exp() * se)
 }
 
-/// The measurement of claim `id`, or the reason there is none.
-pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String> {
-    let hertz = PowerLaw::HERTZ;
-    let pz: Vec<(f64, f64)> = d.scaling.iter().map(|p| (p.dphi, p.pressure)).collect();
-    let zz: Vec<(f64, f64)> = d
-        .scaling
-        .iter()
-        .filter(|p| p.z_nonrattler > 4.0)
-        .map(|p| (p.dphi, p.z_nonrattler - 4.0))
-        .collect();
-    let sweep_note = format!(
-        "{} Hertz packings, N = {}, seeds 1–3, Δφ ∈ {:?} (quench, φ_J re-searched after compression)",
+fn sweep_note(d: &AuditData) -> String {
+    format!(
+        "{} Hertz packings, N = {}, seeds 1–3, own Δφ = φ − φ_J ∈ {:?} (quench, φ_J by bisection)",
         d.scaling.len(),
         d.scaling_n,
         SCALING_DPHI
-    );
-    let fit = || crate::experiments::scaling::fit(&d.scaling).map_err(err_text);
-    let f3 = d.fig3b.fits.first();
-    let small = |what: &str| -> std::result::Result<(), String> {
-        if d.full {
-            Ok(())
-        } else {
-            let r_in = f3.map_or(0.0, |f| f.r_in);
-            Err(format!(
-                "{what} measured on the small default scene (N = 1700, r_in = {r_in:.2}) differs from the paper's condition (N ≈ 6700, r_in ≈ 5.5); run `isojam audit --full`"
-            ))
-        }
-    };
-    Ok(match id {
-        "packing.pressure_prefactor" => {
-            let (a, se) = prefactor(&pz, 1.5);
-            Measured {
-                value: a,
-                uncertainty: se,
-                evidence: format!("mean of ln P − 1.5 ln Δφ over {sweep_note}"),
+    )
+}
+
+fn pressure_points(d: &AuditData) -> Vec<(f64, f64)> {
+    d.scaling.iter().map(|p| (p.dphi, p.pressure)).collect()
+}
+
+fn contact_points(d: &AuditData) -> Vec<(f64, f64)> {
+    d.scaling
+        .iter()
+        .filter(|p| p.z_nonrattler > 4.0)
+        .map(|p| (p.dphi, p.z_nonrattler - 4.0))
+        .collect()
+}
+
+/// Eq. B4's κ1 or μ1 at Δφ (formula check).
+fn b4(dphi: f64, kappa: bool) -> Outcome {
+    let m = moduli(&PowerLaw::HERTZ, dphi).map_err(err_text)?;
+    measured(
+        if kappa { m.kappa1 } else { m.mu1 },
+        0.0,
+        format!("Eq. B4 with s = 0.5, t = 1, φ_c = 0.84 at Δφ = {dphi}"),
+    )
+}
+
+/// The Fig. 5 window slope of Eq. 4 at `ratio` (formula check).
+fn fig5_slope(ratio: f64) -> Outcome {
+    let s = window_slope(
+        &PowerLaw::HERTZ,
+        1e-3,
+        1e-1,
+        ratio * ratio,
+        PoissonMode::Exact,
+    )
+    .map_err(err_text)?;
+    measured(
+        s,
+        0.0,
+        format!("ln α(0.1)/α(0.001) / ln 100 from Eq. 4 with exact ν, r_out/r_in = {ratio}"),
+    )
+}
+
+/// Δφ of the Fig. 3b packings by `reading`: mean and standard error over the packings.
+fn dphi_of(d: &AuditData, reading: fn(&crate::packing::PackingMeta) -> Option<f64>) -> (f64, f64) {
+    let v: Vec<f64> = d.packings.iter().filter_map(reading).collect();
+    mean_se(&v)
+}
+
+/// The registry of this module's claims.
+pub(super) fn claims() -> Vec<(&'static str, Measure)> {
+    vec![
+        ("packing.pressure_prefactor", |d| {
+            let (a, se) = prefactor(&pressure_points(d), 1.5);
+            measured(
+                a,
+                se,
+                format!("mean of ln P − 1.5 ln Δφ over {}", sweep_note(d)),
+            )
+        }),
+        ("packing.pressure_exponent", |d| {
+            let f = crate::experiments::scaling::fit(&d.scaling).map_err(err_text)?;
+            measured(
+                f.pressure.exponent,
+                f.pressure.exponent_stderr,
+                format!("log–log fit over {}", sweep_note(d)),
+            )
+        }),
+        ("packing.contact_prefactor", |d| {
+            let (a, se) = prefactor(&contact_points(d), 0.5);
+            measured(a, se, format!("mean of ln(Z_nr − 4) − 0.5 ln Δφ over {}; Z = 2(N_dd + N_wall)/N over non-rattlers", sweep_note(d)))
+        }),
+        ("packing.contact_exponent", |d| {
+            let f = crate::experiments::scaling::fit(&d.scaling).map_err(err_text)?;
+            measured(
+                f.contacts.exponent,
+                f.contacts.exponent_stderr,
+                format!("log–log fit of Z_nr − 4 over {}", sweep_note(d)),
+            )
+        }),
+        ("packing.phi_c", |d| {
+            let mut phi_j: Vec<f64> = Vec::new();
+            for p in &d.scaling {
+                phi_j.push(p.phi_j);
             }
-        }
-        "packing.pressure_exponent" => {
-            let f = fit()?;
-            Measured {
-                value: f.pressure.exponent,
-                uncertainty: f.pressure.exponent_stderr,
-                evidence: format!("log–log fit over {sweep_note}"),
+            let (m, se) = mean_se(&phi_j);
+            measured(
+                m,
+                se,
+                format!("mean own jamming point φ_J over {}", sweep_note(d)),
+            )
+        }),
+        ("packing.dphi_readings_agree", |d| {
+            let ratios: Vec<f64> = d
+                .packings
+                .iter()
+                .filter_map(|m| Some(m.dphi_from_z? / m.dphi_from_pressure?))
+                .collect();
+            if ratios.len() < 2 {
+                return Err("fewer than two Fig. 3b packings with both readings".into());
             }
-        }
-        "packing.contact_prefactor" => {
-            let (a, se) = prefactor(&zz, 0.5);
-            Measured { value: a, uncertainty: se, evidence: format!("mean of ln(Z_nr − 4) − 0.5 ln Δφ over {sweep_note}; Z = 2(N_dd + N_wall)/N over non-rattlers") }
-        }
-        "packing.contact_exponent" => {
-            let f = fit()?;
-            Measured {
-                value: f.contacts.exponent,
-                uncertainty: f.contacts.exponent_stderr,
-                evidence: format!("log–log fit of Z_nr − 4 over {sweep_note}"),
-            }
-        }
-        "theory.kappa1_0.1" | "theory.kappa1_0.001" | "theory.mu1_0.1" | "theory.mu1_0.001" => {
-            let dphi = if id.ends_with("0.1") { 0.1 } else { 0.001 };
-            let m = moduli(&hertz, dphi).map_err(err_text)?;
-            let v = if id.contains("kappa") {
-                m.kappa1
-            } else {
-                m.mu1
-            };
-            Measured {
-                value: v,
-                uncertainty: 0.0,
-                evidence: format!("Eq. B4 with s = 0.5, t = 1, φ_c = 0.84 at Δφ = {dphi}"),
-            }
-        }
-        "theory.fig5_slope_ratio10" | "theory.fig5_slope_ratio1.3" => {
-            let ratio: f64 = if id.ends_with("10") { 10.0 } else { 1.3 };
-            let s = window_slope(&hertz, 1e-3, 1e-1, ratio * ratio, PoissonMode::Exact)
-                .map_err(err_text)?;
-            Measured {
-                value: s,
-                uncertainty: 0.0,
-                evidence: format!(
-                    "ln α(0.1)/α(0.001) / ln 100 from Eq. 4 with exact ν, r_out/r_in = {ratio}"
+            let (m, se) = mean_se(&ratios);
+            let (p, _) = dphi_of(d, |m| m.dphi_from_pressure);
+            let (z, _) = dphi_of(d, |m| m.dphi_from_z);
+            measured(
+                m,
+                se,
+                format!(
+                    "Δφ from Z over Δφ from P_init on the {} Fig. 3b packings (N = {}): Δφ_P = {p:.4}, Δφ_Z = {z:.4}",
+                    ratios.len(),
+                    d.packings.first().map_or(0, |m| m.n)
                 ),
-            }
-        }
-        "theory.harmonic_weaker" => {
-            let h = alpha(&hertz, 0.01, 64.0, PoissonMode::Exact)
+            )
+        }),
+        ("theory.kappa1_0.1", |_| b4(0.1, true)),
+        ("theory.kappa1_0.01", |_| b4(0.01, true)),
+        ("theory.kappa1_0.001", |_| b4(0.001, true)),
+        ("theory.mu1_0.1", |_| b4(0.1, false)),
+        ("theory.mu1_0.01", |_| b4(0.01, false)),
+        ("theory.mu1_0.001", |_| b4(0.001, false)),
+        ("theory.fig5_slope_ratio10", |_| fig5_slope(10.0)),
+        ("theory.fig5_slope_ratio1.3", |_| fig5_slope(1.3)),
+        ("theory.harmonic_weaker", |_| {
+            let h = alpha(&PowerLaw::HERTZ, 0.01, 64.0, PoissonMode::Exact)
                 .map_err(err_text)?
                 .alpha;
             let g = alpha(&PowerLaw::HARMONIC, 0.01, 64.0, PoissonMode::Exact)
                 .map_err(err_text)?
                 .alpha;
-            Measured {
-                value: g / h,
-                uncertainty: 0.0,
-                evidence: format!(
-                    "α_harmonic = {g:.4e}, α_Hertz = {h:.4e} at Δφ = 0.01, r_out/r_in = 8"
-                ),
+            measured(
+                g / h,
+                0.0,
+                format!("α_harmonic = {g:.4e}, α_Hertz = {h:.4e} at Δφ = 0.01, r_out/r_in = 8"),
+            )
+        }),
+        ("theory.one_minus_nu_exponent", |_| {
+            let nu = |d: f64| {
+                let m = moduli(&PowerLaw::HERTZ, d).map_err(err_text)?;
+                poisson_exact(m.kappa0, m.mu0).map_err(err_text)
+            };
+            let slope = ((1.0 - nu(0.1)?) / (1.0 - nu(0.001)?)).ln() / 100f64.ln();
+            measured(
+                slope,
+                0.0,
+                "ln[(1 − ν(0.1))/(1 − ν(0.001))]/ln 100 with ν = (κ0 − μ0)/(κ0 + μ0), κ0 = 0.3 Δφ^0.5, μ0 = 0.2 Δφ (Eq. B5)".into(),
+            )
+        }),
+        ("theory.harmonic_exponent", |_| {
+            let s = local_slope(&PowerLaw::HARMONIC, 1e-6, 64.0, PoissonMode::Exact)
+                .map_err(err_text)?;
+            measured(
+                s,
+                0.0,
+                "local slope d ln α/d ln Δφ of Eq. 4 for harmonic contacts (s = 0, t = 0.5) at Δφ = 1e-6, r_out/r_in = 8".into(),
+            )
+        }),
+        ("theory.slope_small_dphi", |_| {
+            let s =
+                local_slope(&PowerLaw::HERTZ, 1e-6, 4.0, PoissonMode::Exact).map_err(err_text)?;
+            measured(
+                s,
+                0.0,
+                "local slope d ln α/d ln Δφ of Eq. 4 (Hertz) at Δφ = 1e-6, r_out/r_in = 2".into(),
+            )
+        }),
+        ("theory.alpha12_positive", |_| {
+            let mut low = f64::INFINITY;
+            for ratio in [1.3, 2.0, 4.0, 8.0, 10.0] {
+                for nu in [0.0, 0.5, 0.9, 0.99] {
+                    let rho = ratio * ratio;
+                    low = low
+                        .min(alpha1(rho, nu).map_err(err_text)?)
+                        .min(alpha2(rho, nu).map_err(err_text)?);
+                }
             }
-        }
-        "hl.exponent_b0" => {
+            measured(
+                low,
+                0.0,
+                "smallest of α1, α2 (Appendix B) over r_out/r_in ∈ {1.3, 2, 4, 8, 10}, ν ∈ {0, 0.5, 0.9, 0.99}".into(),
+            )
+        }),
+        ("theory.moduli_corrections_negative", |_| {
+            let mut high = f64::NEG_INFINITY;
+            for dphi in [1e-3, 1e-2, 0.03, 0.1] {
+                let m = moduli(&PowerLaw::HERTZ, dphi).map_err(err_text)?;
+                high = high.max(m.kappa1).max(m.mu1);
+            }
+            measured(
+                high,
+                0.0,
+                "largest of κ1, μ1 (Eq. B4) over Δφ ∈ {1e-3, 1e-2, 0.03, 0.1}".into(),
+            )
+        }),
+        ("hl.exponent_b0", |_| {
             let e = local_exponent_at(
                 0.5,
                 0.0,
@@ -377,162 +360,390 @@ pub fn measure(id: &str, d: &AuditData) -> std::result::Result<Measured, String>
                 Branch::physical(0.5, 0.0).map_err(err_text)?,
             )
             .map_err(err_text)?;
-            Measured {
-                value: e,
-                uncertainty: 0.0,
-                evidence:
-                    "local exponent d ln⟨σ⟩/d ln γ̇ of the closed form at a = 1/2, b = 0, γ̇ = 1e-12"
-                        .into(),
-            }
-        }
-        "hl.exponent_b1" => {
+            measured(
+                e,
+                0.0,
+                "local exponent d ln⟨σ⟩/d ln γ̇ of the closed form at a = 1/2, b = 0, γ̇ = 1e-12"
+                    .into(),
+            )
+        }),
+        ("hl.exponent_b1", |_| {
             let a = a_c(1.0).map_err(err_text)?;
             let e = local_exponent_at(a, 1.0, 1e-12, Branch::physical(a, 1.0).map_err(err_text)?)
                 .map_err(err_text)?;
-            Measured {
-                value: e,
-                uncertainty: 0.0,
-                evidence: "local exponent of ⟨σ⟩ − σ_Y at a = a_c(1), γ̇ = 1e-12 (closed form)"
-                    .into(),
-            }
-        }
-        "response.alpha_fig3b" | "response.b_fig3b" => {
-            let is_alpha = id == "response.alpha_fig3b";
-            let name = if is_alpha { "α" } else { "B" };
-            let e = f3
-                .and_then(|f| if is_alpha { f.alpha } else { f.b })
-                .ok_or("no elastic dipolar relaxations to fit")?;
-            small(&format!("{name} = {:.3e} ± {:.1e}", e.value, e.stderr))?;
-            Measured {
-                value: e.value,
-                uncertainty: e.stderr,
-                evidence: fig3b_note(d),
-            }
-        }
-        "s9.z_cons_end" | "s9.displacement_tails" => {
-            let sc = d.s9.as_ref().ok_or("the Fig. S9 scene was not run")?;
-            let note = sc.fits.first().map_or(String::new(), |f| {
-                format!(
-                    "Fig. S9 ramp: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, r_in = {:.2}, {} packing(s), each step from the previous state",
-                    f.n, f.dphi, f.ratio, f.r_in, f.packings
-                )
-            });
-            let nearest = |f2: f64| {
-                sc.rows
-                    .iter()
-                    .min_by(|a, b| (a.f2.abs() - f2).abs().total_cmp(&(b.f2.abs() - f2).abs()))
+            measured(
+                e,
+                0.0,
+                "local exponent of ⟨σ⟩ − σ_Y at a = a_c(1), γ̇ = 1e-12 (closed form)".into(),
+            )
+        }),
+        ("hl.exponent_jammed_b0", |_| {
+            let e = local_exponent_at(
+                0.3,
+                0.0,
+                1e-12,
+                Branch::physical(0.3, 0.0).map_err(err_text)?,
+            )
+            .map_err(err_text)?;
+            measured(
+                e,
+                0.0,
+                "local exponent of ⟨σ⟩ − σ_Y at a = 0.3 (jammed, below a_c = 1/2), b = 0, γ̇ = 1e-12 (closed form)".into(),
+            )
+        }),
+        ("hl.newtonian_above_ac", |_| {
+            // at γ̇ = 1e-6: ⟨σ⟩ − ⟨σ(0)⟩ is then ~1e-6 of ⟨σ(0)⟩, far above double-precision
+            // cancellation (at 1e-12 it is 1e-11 of it and the exponent carries 1 % of noise)
+            let e = local_exponent_at(
+                0.6,
+                1.0,
+                1e-6,
+                Branch::physical(0.6, 1.0).map_err(err_text)?,
+            )
+            .map_err(err_text)?;
+            measured(
+                e,
+                0.0,
+                "local exponent d ln(⟨σ⟩ − ⟨σ(0)⟩)/d ln γ̇ at a = 0.6 > a_c(1), b = 1, γ̇ = 1e-6 (closed form)".into(),
+            )
+        }),
+        ("hl.chi_tilde_diverges", |_| {
+            let (small, one) = (
+                chi_tilde(0.01).map_err(err_text)?,
+                chi_tilde(1.0).map_err(err_text)?,
+            );
+            measured(
+                small / one,
+                0.0,
+                format!("χ̃(0.01)/χ̃(1) = {small:.4}/{one:.4} (closed form)"),
+            )
+        }),
+        ("fig3b.alpha", |d| {
+            coefficient(d, "fig3b", 8.0, "α", |c| c.alpha)
+        }),
+        ("fig3b.b", |d| coefficient(d, "fig3b", 8.0, "B", |c| c.b)),
+        ("fig3b.alpha_positive", |d| {
+            coefficient(d, "fig3b", 8.0, "α", |c| c.alpha)
+        }),
+        ("fig3b.b_positive", |d| {
+            coefficient(d, "fig3b", 8.0, "B", |c| c.b)
+        }),
+        ("fig3b.dilation_dominates", dilation_dominates),
+        ("fig3c.anisotropy_falls", anisotropy_falls),
+        ("fig3c.s_l_half", |d| {
+            let (a, why) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
+            let (b, _) = paper_estimate(d, "fig3b", 8.0, "B", |c| c.b)?;
+            let one_b = Estimate {
+                value: 1.0 + b.value,
+                stderr: b.stderr,
             };
-            if id == "s9.z_cons_end" {
-                let (first, last) = (sc.rows.first(), sc.rows.last());
-                let (Some(first), Some(last)) = (first, last) else {
-                    return Err("no ramp steps".into());
-                };
-                Measured {
-                    value: last.response.z_cons,
-                    uncertainty: 0.0,
-                    evidence: format!(
-                        "{note}; Z_cons = {:.2} at |f2| = {:.1e}, {:.2} at |f2| = {:.1e} (one packing: no error bar)",
-                        first.response.z_cons,
-                        first.f2.abs(),
-                        last.response.z_cons,
-                        last.f2.abs()
-                    ),
-                }
-            } else {
-                let mut parts = Vec::new();
-                let mut matched = 0;
-                for (f2, paper) in [(1e-3, "gaussian-like"), (2e-3, "exponential")] {
-                    let row = nearest(f2).ok_or("no ramp steps")?;
-                    let t = row
-                        .response
-                        .displacement_tails
-                        .ok_or("no displacement distribution")?;
-                    matched += usize::from(t.verdict == paper);
-                    parts.push(format!(
-                        "|f2| = {:.1e}: {} (KS to Gaussian {:.3}, to Laplace {:.3}; kurtosis {:.2})",
-                        row.f2.abs(),
-                        t.verdict,
-                        t.ks_gaussian,
-                        t.ks_laplace,
-                        row.response.displacement_kurtosis
-                    ));
-                }
-                Measured {
-                    value: matched as f64 / 2.0,
-                    uncertainty: 0.0,
-                    evidence: format!("{note}; {}", parts.join("; ")),
-                }
-            }
-        }
-        "response.offdiag_below_10pct" => {
-            let el: Vec<f64> = d
-                .fig3b
-                .rows
+            let s = ratio_of(one_b, a);
+            measured(
+                s.value,
+                s.stderr,
+                format!(
+                    "(1 + B)/α of the paper's fit (α = {:.0}, B = {:.2}); {why}",
+                    a.value, b.value
+                ),
+            )
+        }),
+        ("symmetry.offdiag_below_10pct", |d| {
+            paper_size(d)?;
+            let s = d.scene("fig3b")?;
+            let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
+            let max = rows
                 .iter()
-                .filter(|r| r.elastic && r.kind == Kind::Dipolar)
                 .map(|r| r.response.offdiag_ratio)
-                .collect();
-            if el.is_empty() {
-                return Err("no elastic relaxations".into());
-            }
-            let max = el.iter().cloned().fold(0.0, f64::max);
-            let (m, _) = mean_se(&el);
-            Measured {
-                value: max,
-                uncertainty: 0.0,
-                evidence: format!(
-                    "largest of {} elastic dipolar relaxations (mean {m:.3}); {}",
-                    el.len(),
-                    fig3b_note(d)
+                .fold(0.0, f64::max);
+            let (m, _, _) = per_packing_mean(&rows, |r| r.response.offdiag_ratio);
+            measured(
+                max,
+                0.0,
+                format!(
+                    "largest (|σ12| + |σ21|)/(|σ11| + |σ22|) of σ^b over {} converged dipolar relaxations (mean {m:.3}); {}",
+                    rows.len(),
+                    describe(s, group(s, 8.0)?)
                 ),
-            }
-        }
-        "response.s_l_over_f2" => {
-            let v: Vec<f64> = d
-                .fig3b
-                .rows
+            )
+        }),
+        ("symmetry.offdiag_average_vanishes", |d| {
+            paper_size(d)?;
+            let s = d.scene("fig3b")?;
+            let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
+            let (m, se, k) = per_packing_mean(&rows, |r| {
+                r.response.q_b / r.response.s_b.abs().max(r.response.p_b.abs())
+            });
+            measured(
+                m,
+                se,
+                format!(
+                    "off-diagonal Q_b of σ^b over the larger of |P_b|, |S_b|, averaged over {} converged dipolar relaxations (both signs, all orientations), packing by packing (SE over {k} packings)",
+                    rows.len()
+                ),
+            )
+        }),
+        ("symmetry.odd_term_vanishes", |d| {
+            paper_size(d)?;
+            let s = d.scene("fig3b")?;
+            let f = group(s, 8.0)?;
+            let g = f
+                .odd_term
+                .coefficients
+                .gamma
+                .ok_or("the odd term γ could not be fitted")?;
+            let spread = f
+                .odd_term
+                .per_packing
                 .iter()
-                .filter(|r| r.f2 != 0.0 && r.response.n_l > 0)
-                .map(|r| {
-                    r.response.s_l
-                        / (r.response.n_l as f64 / (std::f64::consts::TAU * r.r_in) * r.f2)
-                })
-                .collect();
-            if v.len() < 2 {
-                return Err("no dipolar relaxations".into());
-            }
-            let (m, se) = mean_se(&v);
-            Measured {
-                value: m,
-                uncertainty: se,
-                evidence: format!(
-                    "mean over {} dipolar relaxations of S_l/((D N_l/A_l) f2); {}",
-                    v.len(),
-                    fig3b_note(d)
+                .filter_map(|p| p.coefficients.gamma)
+                .map(|e| e.value)
+                .collect::<Vec<_>>();
+            let (_, se) = mean_se(&spread);
+            measured(
+                g.value,
+                g.stderr.max(se),
+                format!(
+                    "γ of P_b − P_l = γ S_l + α S_l² pooled over both signs and every orientation (each packing alone: {spread:.3?}); {}",
+                    describe(s, f)
                 ),
-            }
-        }
-        other => {
-            return super::scene_claims::measure(other, d)
-                .or_else(|| super::hl_claims::measure(other))
-                .unwrap_or_else(|| Err(format!("no measurement is implemented for `{other}` yet")))
-        }
-    })
+            )
+        }),
+        ("eq2.describes_data", describes_data),
+        ("response.s_l_over_f2", |d| {
+            geometric_ratio(d, Kind::Dipolar)
+        }),
+        ("response.p_l_over_f0", |d| {
+            geometric_ratio(d, Kind::Isotropic)
+        }),
+        ("response.s_l_linear", |d| linearity(d, Kind::Dipolar)),
+        ("response.p_l_linear", |d| linearity(d, Kind::Isotropic)),
+        ("fig3b.theory_own_moduli", |d| {
+            paper_size(d)?;
+            let own = d
+                .own_moduli_alpha
+                .ok_or("this engine's moduli could not be measured on the first Fig. 3b packing")?;
+            let (a, why) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
+            let r = Estimate {
+                value: a.value / own.alpha,
+                stderr: a.stderr / own.alpha,
+            };
+            measured(
+                r.value,
+                r.stderr,
+                format!(
+                    "α_fit / α of Eq. 4 from this engine's measured κ0, μ0, κ1, μ1 (packing seed {}, r_out/r_in = {}: {:.0}); {why}",
+                    own.seed, own.ratio, own.alpha
+                ),
+            )
+        }),
+    ]
 }
 
-fn fig3b_note(d: &AuditData) -> String {
-    match d.fig3b.fits.first() {
-        Some(f) => format!(
-            "Fig. 3b scene: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, r_in = {:.2}, {} packings, {} of {} relaxations elastic, α(theory, O'Hern) = {}",
-            f.n,
-            f.dphi,
-            f.ratio,
-            f.r_in,
-            f.packings,
-            f.elastic,
-            f.relaxations,
-            f.alpha_theory.map_or("n/a".into(), |a| format!("{a:.0}"))
-        ),
-        None => "Fig. 3b scene: no fit".into(),
+/// Under dipolar forcing, `P_b > |S_b|` once `|S_l| ≳ 1/α` (the paper's α ≃ 4400): the
+/// fraction of the converged relaxations beyond `2/4400` in which it holds (binomial error).
+fn dilation_dominates(d: &AuditData) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene("fig3b")?;
+    let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
+    let beyond: Vec<&&Row> = rows
+        .iter()
+        .filter(|r| r.response.s_l.abs() > 2.0 / 4400.0)
+        .collect();
+    if beyond.is_empty() {
+        return Err(format!(
+            "no converged dipolar relaxation with |S_l| > 2/4400 = {:.1e} (the largest converged |S_l| is {:.1e})",
+            2.0 / 4400.0,
+            rows.iter().map(|r| r.response.s_l.abs()).fold(0.0, f64::max)
+        ));
     }
+    let n = beyond.len() as f64;
+    let k = beyond
+        .iter()
+        .filter(|r| r.response.p_b > r.response.s_b.abs())
+        .count() as f64;
+    let p = k / n;
+    measured(
+        p,
+        (p * (1.0 - p) / n).sqrt(),
+        format!(
+            "{k} of {n} converged dipolar relaxations with |S_l| > 2/α = 4.5e-4 have P_b > |S_b|"
+        ),
+    )
+}
+
+/// Fig. 3c: the slope of the anisotropy `|S_b|/(|S_b| + |P_b|)` against `log10 |S_l|` over the
+/// converged dipolar relaxations (least squares; its standard error).
+fn anisotropy_falls(d: &AuditData) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene("fig3b")?;
+    let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
+    let x: Vec<f64> = rows.iter().map(|r| r.response.s_l.abs().log10()).collect();
+    let y: Vec<f64> = rows
+        .iter()
+        .map(|r| {
+            let (p, q) = (r.response.p_b.abs(), r.response.s_b.abs());
+            q / (p + q)
+        })
+        .collect();
+    let ones = vec![1.0; x.len()];
+    let f = least_squares(&[ones, x], &y).map_err(err_text)?;
+    measured(
+        f.coef[1],
+        f.stderr[1],
+        format!(
+            "slope of |S_b|/(|S_b| + |P_b|) against log10 |S_l| over {} converged dipolar relaxations; {}",
+            rows.len(),
+            describe(s, group(s, 8.0)?)
+        ),
+    )
+}
+
+/// Eq. 2 "describes our data well even where the nonlinear terms are comparable to or larger
+/// than the linear ones": the share of the variance of `P_b − P_l` that `α S_l²` explains
+/// over the converged dipolar relaxations with `α |S_l| ≥ 1`, packing by packing.
+fn describes_data(d: &AuditData) -> Outcome {
+    let (a, why) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
+    let s = d.scene("fig3b")?;
+    let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
+    let strong: Vec<&Row> = rows
+        .iter()
+        .copied()
+        .filter(|r| a.value * r.response.s_l.abs() >= 1.0)
+        .collect();
+    let mut seeds: Vec<u64> = strong.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let r2: Vec<f64> = seeds
+        .iter()
+        .filter_map(|&seed| {
+            let own: Vec<&Row> = strong.iter().copied().filter(|r| r.seed == seed).collect();
+            let y: Vec<f64> = own
+                .iter()
+                .map(|r| r.response.p_b - r.response.p_l)
+                .collect();
+            if y.len() < 3 {
+                return None;
+            }
+            let mean = y.iter().sum::<f64>() / y.len() as f64;
+            let tot: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
+            let res: f64 = own
+                .iter()
+                .zip(&y)
+                .map(|(r, v)| (v - a.value * r.response.s_l.powi(2)).powi(2))
+                .sum();
+            (tot > 0.0).then(|| 1.0 - res / tot)
+        })
+        .collect();
+    if r2.len() < 2 {
+        return Err(format!(
+            "fewer than two packings with three converged relaxations where α |S_l| ≥ 1 ({} such relaxations); {why}",
+            strong.len()
+        ));
+    }
+    let (m, se) = mean_se(&r2);
+    measured(
+        m,
+        se,
+        format!(
+            "R² of P_b − P_l = α S_l² (α = {:.0} pooled) over the {} converged dipolar relaxations with α |S_l| ≥ 1, per packing {r2:.3?}; {why}",
+            a.value,
+            strong.len()
+        ),
+    )
+}
+
+/// `S_l/((D N_l/A_l) f2)` or `P_l/((D N_l/A_l) f0)` (supplement): one by the geometry of the
+/// ring, a formula check, averaged over the converged relaxations of Fig. 3b at the smallest
+/// amplitude (where the ring has not moved).
+fn geometric_ratio(d: &AuditData, kind: Kind) -> Outcome {
+    let s = d.scene("fig3b")?;
+    let amp = |r: &Row| r.f0.abs().max(r.f2.abs());
+    let smallest = s
+        .rows
+        .iter()
+        .filter(|r| r.kind == kind)
+        .map(amp)
+        .fold(f64::INFINITY, f64::min);
+    let v: Vec<f64> = s
+        .rows
+        .iter()
+        .filter(|r| r.kind == kind && r.converged && amp(r) == smallest && r.response.n_l > 0)
+        .map(|r| {
+            let dn_a = r.response.n_l as f64 / (std::f64::consts::TAU * r.r_in);
+            match kind {
+                Kind::Isotropic => r.response.p_l / (dn_a * r.f0),
+                _ => r.response.s_l / (dn_a * r.f2),
+            }
+        })
+        .collect();
+    if v.len() < 2 {
+        return Err(format!("fewer than two {kind:?} relaxations"));
+    }
+    let (m, se) = mean_se(&v);
+    measured(
+        m,
+        se,
+        format!(
+            "mean over {} converged {kind:?} relaxations of the Fig. 3b scene at the smallest amplitude {smallest:e} of the local stress over (D N_l/A_l) × amplitude",
+            v.len()
+        ),
+    )
+}
+
+/// `S_l ∝ f2` (`P_l ∝ f0`) for `f ≲ P_init` (Appendix A): `S_l/f2` at the largest converged
+/// amplitude up to P_init over `S_l/f2` at the smallest, per packing, averaged.
+fn linearity(d: &AuditData, kind: Kind) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene("fig3b")?;
+    let rows = converged_rows(s, 8.0, kind)?;
+    let p_init = d
+        .packings
+        .iter()
+        .map(|m| m.pressure)
+        .fold(f64::INFINITY, f64::min);
+    let amp = |r: &Row| if kind == Kind::Isotropic { r.f0 } else { r.f2 };
+    let per = |r: &Row| {
+        if kind == Kind::Isotropic {
+            r.response.p_l / r.f0
+        } else {
+            r.response.s_l / r.f2
+        }
+    };
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let mut ratios = Vec::new();
+    let mut top = 0.0f64;
+    for &seed in &seeds {
+        let own: Vec<&&Row> = rows
+            .iter()
+            .filter(|r| r.seed == seed && amp(r).abs() <= p_init)
+            .collect();
+        let lo = own
+            .iter()
+            .min_by(|a, b| amp(a).abs().total_cmp(&amp(b).abs()));
+        let hi = own
+            .iter()
+            .max_by(|a, b| amp(a).abs().total_cmp(&amp(b).abs()));
+        if let (Some(lo), Some(hi)) = (lo, hi) {
+            if amp(hi).abs() > 2.0 * amp(lo).abs() {
+                ratios.push(per(hi) / per(lo));
+                top = top.max(amp(hi).abs());
+            }
+        }
+    }
+    if ratios.len() < 2 {
+        return Err(
+            "fewer than two packings with converged relaxations over a factor 2 in amplitude"
+                .into(),
+        );
+    }
+    let (m, se) = mean_se(&ratios);
+    measured(
+        m,
+        se,
+        format!(
+            "local stress per unit amplitude at the largest converged amplitude ≤ P_init (up to {top:.1e}) over that at the smallest, per packing {ratios:.3?}"
+        ),
+    )
 }

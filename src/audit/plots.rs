@@ -1,7 +1,7 @@
 //! SVG plots of the audit (plotters), each titled with the figure it reproduces.
 
-use super::measure::{AuditData, ChainSegment};
-use crate::experiments::run::{Estimate, Kind};
+use super::data::{AuditData, ChainSegment};
+use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
 use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
 use crate::theory::hebraud_lequeux::closed_form::{
     a_c, chi, chi_tilde, self_consistency_a, sigma_y,
@@ -331,9 +331,34 @@ pub fn fig5() -> Result<String, String> {
     )
 }
 
-/// Fig. 3b: P_b and S_b against S_l (absolute values, log–log), with the fits.
-pub fn fig3b(d: &AuditData) -> Result<String, String> {
-    let rows: Vec<_> = d.fig3b.rows.iter().filter(|r| r.f2 != 0.0).collect();
+/// The converged rows of `kind` of the group of `scene` nearest `ratio`, with that group.
+fn converged(
+    scene: &SceneResult,
+    ratio: f64,
+    kind: Kind,
+) -> Result<(&GroupFit, Vec<&Row>), String> {
+    let f = scene
+        .fits
+        .iter()
+        .min_by(|a, b| (a.ratio - ratio).abs().total_cmp(&(b.ratio - ratio).abs()))
+        .ok_or("no fits")?;
+    let rows = scene
+        .rows
+        .iter()
+        .filter(|r| r.kind == kind && r.converged && (r.ratio - f.ratio).abs() < 1e-6 * f.ratio)
+        .collect();
+    Ok((f, rows))
+}
+
+/// |P_b| and |S_b| against |S_l| (log–log) of the converged dipolar relaxations at `ratio`,
+/// with the paper's-reading fits, the paper's α line and the A = 1/2 marker.
+fn dipolar_response(
+    scene: &SceneResult,
+    ratio: f64,
+    paper_alpha: f64,
+    title: &str,
+) -> Result<String, String> {
+    let (f, rows) = converged(scene, ratio, Kind::Dipolar)?;
     let pb: Vec<(f64, f64)> = rows
         .iter()
         .map(|r| (r.response.s_l.abs(), r.response.p_b.abs()))
@@ -346,47 +371,75 @@ pub fn fig3b(d: &AuditData) -> Result<String, String> {
         ("|P_b|".to_string(), RED, pb, false),
         ("|S_b|".to_string(), BLUE, sb, false),
     ];
-    let xs = logspace(
-        rows.iter()
-            .map(|r| r.response.s_l.abs())
-            .fold(f64::MAX, f64::min)
-            .max(1e-9),
-        rows.iter()
-            .map(|r| r.response.s_l.abs())
-            .fold(0.0, f64::max)
-            .max(2e-9),
-        20,
-    );
-    if let Some(f) = d.fig3b.fits.first() {
-        if let Some(a) = f.alpha {
-            series.push((
-                format!("α S_l², α = {:.0}", a.value),
-                RED,
-                xs.iter().map(|&x| (x, a.value.abs() * x * x)).collect(),
-                true,
-            ));
-        }
-        if let Some(b) = f.b {
-            series.push((
-                format!("(1 + B) S_l, B = {:.2}", b.value),
-                BLUE,
-                xs.iter().map(|&x| (x, (1.0 + b.value) * x)).collect(),
-                true,
-            ));
-        }
+    let s_l = rows.iter().map(|r| r.response.s_l.abs());
+    let (lo, hi) = s_l.fold((f64::MAX, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    let xs = logspace(lo.max(1e-9), hi.max(2e-9), 20);
+    let c = &f.paper.coefficients;
+    if let Some(a) = c.alpha {
         series.push((
-            "paper: 4400 S_l²".into(),
-            BLACK,
-            xs.iter().map(|&x| (x, 4400.0 * x * x)).collect(),
+            format!("α S_l², α = {:.0}", a.value),
+            RED,
+            xs.iter().map(|&x| (x, a.value.abs() * x * x)).collect(),
+            true,
+        ));
+    }
+    if let Some(b) = c.b {
+        series.push((
+            format!("(1 + B) S_l, B = {:.2}", b.value),
+            BLUE,
+            xs.iter().map(|&x| (x, (1.0 + b.value) * x)).collect(),
+            true,
+        ));
+    }
+    series.push((
+        format!("paper: {paper_alpha:.0} S_l²"),
+        BLACK,
+        xs.iter().map(|&x| (x, paper_alpha * x * x)).collect(),
+        true,
+    ));
+    if let Some(h) = f.s_l_half {
+        let ys: Vec<f64> = series
+            .iter()
+            .flat_map(|s| s.2.iter().map(|p| p.1))
+            .filter(|v| *v > 0.0)
+            .collect();
+        let (y0, y1) = ys
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(l, u), &v| (l.min(v), u.max(v)));
+        series.push((
+            format!("A = 1/2 at S_l = {h:.1e}"),
+            RGBColor(120, 120, 120),
+            vec![(h, y0), (h, y1)],
             true,
         ));
     }
     loglog(
-        "Fig. 3b: boundary response to dipolar forcing",
+        title,
         "|S_l|",
         "|P_b|, |S_b|",
         &series,
         SeriesLabelPosition::UpperLeft,
+    )
+}
+
+/// Fig. 3b: P_b and S_b against S_l (absolute values, log–log), with the fits, as the paper
+/// draws it.
+pub fn fig3b(d: &AuditData) -> Result<String, String> {
+    dipolar_response(
+        d.scene("fig3b")?,
+        8.0,
+        4400.0,
+        "Fig. 3b: boundary response to dipolar forcing (r_out/r_in = 8)",
+    )
+}
+
+/// Fig. S4: the same at r_out/r_in = 2.
+pub fn fig_s4(d: &AuditData) -> Result<String, String> {
+    dipolar_response(
+        d.scene("s4-s6")?,
+        2.0,
+        910.0,
+        "Fig. S4: boundary response to dipolar forcing (r_out/r_in = 2)",
     )
 }
 
@@ -489,35 +542,22 @@ where
     Ok(())
 }
 
-/// Fig. 3c: anisotropy A = |S_b| / (|S_b| + |P_b|) of each dipolar relaxation of the Fig. 3b
-/// scene against |S_l| (elastic and non-elastic relaxations apart), the fitted
-/// A(S_l) = |(1+B) S_l| / (|(1+B) S_l| + |P_l + α S_l²|) with the group's α and B and the mean
-/// P_l of its dipolar relaxations, and the fitted S_l where A falls to 1/2 as a vertical line.
+/// Fig. 3c: anisotropy A = |S_b| / (|S_b| + |P_b|) of each converged dipolar relaxation of
+/// the Fig. 3b scene against |S_l|, the fitted A(S_l) = |(1+B) S_l| / (|(1+B) S_l| +
+/// |P_l + α S_l²|) of the paper's reading with the mean P_l of the relaxations, and the fitted
+/// S_l where A falls to 1/2 as a vertical line.
 pub fn fig3c(d: &AuditData) -> Result<String, String> {
-    let dip: Vec<_> = d
-        .fig3b
-        .rows
-        .iter()
-        .filter(|r| r.kind == Kind::Dipolar)
-        .collect();
-    let point = |r: &&crate::experiments::run::Row| {
+    let (f, dip) = converged(d.scene("fig3b")?, 8.0, Kind::Dipolar)?;
+    let point = |r: &&Row| {
         let (s, p) = (r.response.s_b.abs(), r.response.p_b.abs());
         (r.response.s_l.abs(), s / (s + p))
     };
-    let mut series: Vec<Series> = vec![
-        (
-            "elastic relaxation".into(),
-            BLUE,
-            dip.iter().filter(|r| r.elastic).map(point).collect(),
-            false,
-        ),
-        (
-            "not elastic (left out of the fits)".into(),
-            RGBColor(160, 160, 160),
-            dip.iter().filter(|r| !r.elastic).map(point).collect(),
-            false,
-        ),
-    ];
+    let mut series: Vec<Series> = vec![(
+        "converged relaxation".into(),
+        BLUE,
+        dip.iter().map(point).collect(),
+        false,
+    )];
     let s_l: Vec<f64> = dip
         .iter()
         .map(|r| r.response.s_l.abs())
@@ -526,32 +566,31 @@ pub fn fig3c(d: &AuditData) -> Result<String, String> {
     let (lo, hi) = s_l
         .iter()
         .fold((f64::MAX, f64::MIN), |a, &v| (a.0.min(v), a.1.max(v)));
-    if let Some(f) = d.fig3b.fits.first() {
-        if let (Some(a), Some(b), false) = (f.alpha, f.b, s_l.is_empty()) {
-            let p_l = dip.iter().map(|r| r.response.p_l).sum::<f64>() / dip.len() as f64;
-            let top = f.s_l_half.map_or(hi, |h| hi.max(3.0 * h));
-            let curve = logspace(lo / 1.3, top, 40)
-                .into_iter()
-                .map(|x| {
-                    let s = ((1.0 + b.value) * x).abs();
-                    (x, s / (s + (p_l + a.value * x * x).abs()))
-                })
-                .collect();
-            series.push((
-                format!("fit: α = {:.0}, B = {:.2}", a.value, b.value),
-                RED,
-                curve,
-                true,
-            ));
-        }
-        if let Some(s) = f.s_l_half {
-            series.push((
-                format!("A = 1/2 at S_l = (1+B)/α = {s:.1e}"),
-                BLACK,
-                vec![(s, 0.0), (s, 1.0)],
-                true,
-            ));
-        }
+    let c = &f.paper.coefficients;
+    if let (Some(a), Some(b), false) = (c.alpha, c.b, s_l.is_empty()) {
+        let p_l = dip.iter().map(|r| r.response.p_l).sum::<f64>() / dip.len() as f64;
+        let top = f.s_l_half.map_or(hi, |h| hi.max(3.0 * h));
+        let curve = logspace(lo / 1.3, top, 40)
+            .into_iter()
+            .map(|x| {
+                let s = ((1.0 + b.value) * x).abs();
+                (x, s / (s + (p_l + a.value * x * x).abs()))
+            })
+            .collect();
+        series.push((
+            format!("fit: α = {:.0}, B = {:.2}", a.value, b.value),
+            RED,
+            curve,
+            true,
+        ));
+    }
+    if let Some(s) = f.s_l_half {
+        series.push((
+            format!("A = 1/2 at S_l = (1+B)/α = {s:.1e}"),
+            BLACK,
+            vec![(s, 0.0), (s, 1.0)],
+            true,
+        ));
     }
     plot(
         "Fig. 3c: anisotropy A = |S_b|/(|S_b|+|P_b|) against S_l",
@@ -791,10 +830,7 @@ fn error_bars(points: &[(f64, Estimate)], colour: RGBColor, log_y: bool) -> Vec<
 }
 
 /// Smallest and largest `key` over the fits.
-fn span(
-    fits: &[crate::experiments::run::GroupFit],
-    key: fn(&crate::experiments::run::GroupFit) -> f64,
-) -> (f64, f64) {
+fn span(fits: &[GroupFit], key: fn(&GroupFit) -> f64) -> (f64, f64) {
     fits.iter()
         .map(key)
         .fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(v), h.max(v)))
@@ -815,14 +851,17 @@ fn estimates(label: &str, colour: RGBColor, values: &[(f64, Estimate)]) -> Serie
 /// Fig. 4a: fitted α and β (± standard error) against Δφ, log–log, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's ratio and, for β, the paper's β ≃ α/9 on that line.
 pub fn fig4a(d: &AuditData) -> Result<String, String> {
-    let fits = &d.fig4a.as_ref().ok_or("the fig4a scene was not run")?.fits;
+    let fits = &d.scene("fig4a")?.fits;
     let ratio = fits.first().map(|f| f.ratio).ok_or("no Fig. 4a fits")?;
-    let pick = |g: fn(&crate::experiments::run::GroupFit) -> Option<Estimate>| {
+    let pick = |g: fn(&GroupFit) -> Option<Estimate>| {
         fits.iter()
             .filter_map(|f| g(f).map(|e| (f.dphi, e)))
             .collect::<Vec<_>>()
     };
-    let (a, b) = (pick(|f| f.alpha), pick(|f| f.beta));
+    let (a, b) = (
+        pick(|f| f.paper.coefficients.alpha),
+        pick(|f| f.paper.coefficients.beta),
+    );
     let (lo, hi) = span(fits, |f| f.dphi);
     let theory: Vec<(f64, f64)> = logspace(lo / 1.5, hi * 1.5, 30)
         .into_iter()
@@ -862,13 +901,13 @@ pub fn fig4a(d: &AuditData) -> Result<String, String> {
 /// Fig. 4b: fitted α (± standard error) against r_in at fixed r_out, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's mean Δφ and r_out.
 pub fn fig4b(d: &AuditData) -> Result<String, String> {
-    let fits = &d.fig4b.as_ref().ok_or("the fig4b scene was not run")?.fits;
+    let fits = &d.scene("fig4b")?.fits;
     let first = fits.first().ok_or("no Fig. 4b fits")?;
     let r_out = first.r_in * first.ratio;
     let dphi = fits.iter().map(|f| f.dphi).sum::<f64>() / fits.len() as f64;
     let a: Vec<(f64, Estimate)> = fits
         .iter()
-        .filter_map(|f| f.alpha.map(|e| (f.r_in, e)))
+        .filter_map(|f| f.paper.coefficients.alpha.map(|e| (f.r_in, e)))
         .collect();
     let (lo, hi) = span(fits, |f| f.r_in);
     let theory: Vec<(f64, f64)> = (0..40)
@@ -895,14 +934,14 @@ pub fn fig4b(d: &AuditData) -> Result<String, String> {
     )
 }
 
-/// Fig. S9a–c: the quasistatic ramp — Z_cons and the fraction of initial contacts kept
-/// against |f2| (log x), each step marked elastic or not.
+/// Fig. S9a: the quasistatic ramp — Z_cons and 4 × the fraction of initial contacts kept
+/// against |f2| (log x) for every packing, converged steps apart.
 pub fn fig_s9(d: &AuditData) -> Result<String, String> {
-    let s9 = d.s9.as_ref().ok_or("the Fig. S9 scene was not run")?;
-    let pts = |elastic: bool, v: fn(&crate::experiments::run::Row) -> f64| {
+    let s9 = d.scene("s9")?;
+    let pts = |converged: bool, v: fn(&Row) -> f64| {
         s9.rows
             .iter()
-            .filter(|r| r.elastic == elastic)
+            .filter(|r| r.converged == converged)
             .map(|r| (r.f2.abs(), v(r)))
             .collect::<Vec<_>>()
     };
@@ -912,25 +951,22 @@ pub fn fig_s9(d: &AuditData) -> Result<String, String> {
         Axis::linear("Z_cons, 4 × kept fraction"),
         &[
             (
-                "Z_cons (elastic step)".into(),
+                "Z_cons (converged step)".into(),
                 BLUE,
                 pts(true, |r| r.response.z_cons),
                 false,
             ),
             (
-                "Z_cons (rearranged)".into(),
+                "Z_cons (not converged)".into(),
                 RED,
                 pts(false, |r| r.response.z_cons),
                 false,
             ),
             (
-                "4 × kept fraction".into(),
+                "4 × kept fraction (converged)".into(),
                 GREEN,
-                s9.rows
-                    .iter()
-                    .map(|r| (r.f2.abs(), 4.0 * r.response.kept_fraction))
-                    .collect(),
-                true,
+                pts(true, |r| 4.0 * r.response.kept_fraction),
+                false,
             ),
         ],
         SeriesLabelPosition::LowerLeft,

@@ -1,10 +1,13 @@
 //! The audit report: `report.md`, a self-contained `report.html` (plots inline as SVG) and
-//! `claims.csv` (id, source, paper_value, measured, uncertainty, tolerance, verdict, evidence).
+//! `claims.csv` (`id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind`).
+//! It opens with the paper's headline claims, counts reproductions apart from formula checks,
+//! and prints every number rounded to its uncertainty.
 
-use super::claims::{Claim, Measured, Verdict};
-use super::measure::{measure, AuditData};
+use super::claims::{Claim, ClaimKind, Measured, Verdict};
+use super::data::AuditData;
 use super::plots;
-use crate::experiments::run::{Estimate, SceneResult};
+use super::registry;
+use crate::experiments::run::{Estimate, Fits, GroupFit, SceneResult};
 use crate::io::write_atomic;
 use crate::Result;
 use serde::Serialize;
@@ -18,307 +21,462 @@ pub struct AuditRow {
     pub verdict: Verdict,
 }
 
-/// Judges every claim on the collected data.
+impl AuditRow {
+    /// The verdict's label for this claim's kind.
+    pub fn label(&self) -> &'static str {
+        self.verdict.label(self.claim.kind)
+    }
+}
+
+/// Judges every claim on the collected data with its registered measurement.
 pub fn audit_rows(claims: &[Claim], d: &AuditData) -> Vec<AuditRow> {
+    let registry = registry();
     claims
         .iter()
-        .map(|c| match measure(&c.id, d) {
-            Ok(m) => AuditRow {
-                verdict: c.judge(&m),
-                measured: Some(m),
-                claim: c.clone(),
-            },
-            Err(why) => AuditRow {
-                verdict: Verdict::Inconclusive(why),
-                measured: None,
-                claim: c.clone(),
-            },
+        .map(|c| {
+            let measure = registry.iter().find(|(id, _)| *id == c.id).map(|(_, f)| f);
+            match measure.map(|f| f(d)) {
+                Some(Ok(m)) => AuditRow {
+                    verdict: c.judge(&m),
+                    measured: Some(m),
+                    claim: c.clone(),
+                },
+                Some(Err(why)) => AuditRow {
+                    verdict: Verdict::Inconclusive(why),
+                    measured: None,
+                    claim: c.clone(),
+                },
+                None => AuditRow {
+                    verdict: Verdict::Inconclusive(format!(
+                        "no measurement is registered for `{}`",
+                        c.id
+                    )),
+                    measured: None,
+                    claim: c.clone(),
+                },
+            }
         })
         .collect()
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
+/// Verdict counts, reproductions apart from formula checks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+pub struct Tally {
+    pub reproductions: usize,
+    pub reproduced: usize,
+    pub not_reproduced: usize,
+    pub inconclusive: usize,
+    pub formula_checks: usize,
+    pub formula_agrees: usize,
+    pub formula_disagrees: usize,
+    pub formula_inconclusive: usize,
+}
+
+impl Tally {
+    /// Counts `rows`.
+    pub fn of(rows: &[AuditRow]) -> Tally {
+        let mut t = Tally::default();
+        for r in rows {
+            let reproduction = r.claim.kind == ClaimKind::Reproduction;
+            let slot = match (&r.verdict, reproduction) {
+                (Verdict::Reproduced, true) => &mut t.reproduced,
+                (Verdict::NotReproduced, true) => &mut t.not_reproduced,
+                (Verdict::Inconclusive(_), true) => &mut t.inconclusive,
+                (Verdict::Reproduced, false) => &mut t.formula_agrees,
+                (Verdict::NotReproduced, false) => &mut t.formula_disagrees,
+                (Verdict::Inconclusive(_), false) => &mut t.formula_inconclusive,
+            };
+            *slot += 1;
+            if reproduction {
+                t.reproductions += 1;
+            } else {
+                t.formula_checks += 1;
+            }
+        }
+        t
+    }
+
+    /// "X of Y reproductions reproduced, Z not, W inconclusive; F formula checks (…)".
+    pub fn sentence(&self) -> String {
+        format!(
+            "{} of {} reproductions reproduced, {} not, {} inconclusive; {} formula checks ({} agree, {} disagree, {} inconclusive)",
+            self.reproduced,
+            self.reproductions,
+            self.not_reproduced,
+            self.inconclusive,
+            self.formula_checks,
+            self.formula_agrees,
+            self.formula_disagrees,
+            self.formula_inconclusive
+        )
     }
 }
 
-fn fmt(v: f64) -> String {
+/// `value ± uncertainty` rounded to the uncertainty's first two significant digits
+/// (`1290 ± 360`, `0.71 ± 0.12`, `3.9e-4 ± 4.1e-5`); a value without uncertainty to four.
+pub fn pm(value: f64, uncertainty: f64) -> String {
+    if !value.is_finite() {
+        return format!("{value}");
+    }
+    // no uncertainty, or one below the value's own rounding: the value alone
+    if !(uncertainty > 1e-9 * value.abs() && uncertainty.is_finite()) {
+        return sig(value, 4);
+    }
+    let e = uncertainty.log10().floor() as i32 - 1;
+    let big = value.abs().max(uncertainty);
+    if !(1e-3..1e5).contains(&big) {
+        let x = big.log10().floor() as i32;
+        let digits = (x - e).max(1) as usize;
+        return format!(
+            "{:.*e} ± {:.1e}",
+            digits.saturating_sub(1),
+            value,
+            uncertainty
+        );
+    }
+    let decimals = (-e).max(0) as usize;
+    let scale = 10f64.powi(e);
+    let round = |v: f64| (v / scale).round() * scale;
+    format!(
+        "{:.*} ± {:.*}",
+        decimals,
+        round(value),
+        decimals,
+        round(uncertainty)
+    )
+}
+
+/// `v` to `n` significant digits.
+fn sig(v: f64, n: i32) -> String {
     if v == 0.0 {
-        "0".into()
-    } else if v.abs() >= 1e-3 && v.abs() < 1e5 {
-        format!("{v:.4}")
-    } else {
-        format!("{v:.4e}")
+        return "0".into();
     }
+    let x = v.abs().log10().floor() as i32;
+    if !(-3..5).contains(&x) {
+        return format!("{:.*e}", (n - 1) as usize, v);
+    }
+    let decimals = (n - 1 - x).max(0) as usize;
+    format!("{v:.decimals$}")
 }
 
+/// The evidence of a row: the measurement's, with the reason first when inconclusive.
 fn evidence(r: &AuditRow) -> String {
     match (&r.measured, &r.verdict) {
-        (_, Verdict::Inconclusive(why)) => why.clone(),
+        (Some(m), Verdict::Inconclusive(why)) => format!("{why}. {}", m.evidence),
+        (None, Verdict::Inconclusive(why)) => why.clone(),
         (Some(m), _) => m.evidence.clone(),
         (None, _) => String::new(),
     }
 }
 
-/// Findings the paper does not state, from the same data.
+/// The figure a claim is drawn in (anchor of its plot in the report).
+fn figure_of(id: &str) -> Option<&'static str> {
+    let prefix = id.split('.').next()?;
+    Some(match prefix {
+        "packing" => "pressure_scaling",
+        "fig3b" | "symmetry" | "eq2" | "response" => "fig3b",
+        "fig3c" => "fig3c",
+        "fig4a" => "fig4a",
+        "fig4b" => "fig4b",
+        "s9" => "fig_s9",
+        "theory" => "fig5",
+        "hl" => "fig_s10a",
+        "s4" | "s5" | "s6" | "linear" => "fig_s4",
+        _ => return None,
+    })
+}
+
+/// The headline claims opening the report.
+const HEADLINE: [&str; 6] = [
+    "fig3b.alpha",
+    "fig3b.b",
+    "fig3c.s_l_half",
+    "fig4b.theory_ratio8",
+    "fig4a.alpha_slope",
+    "fig4a.theory_worst",
+];
+
+/// One readings line of a group: the paper's fit beside the odd-term and elastic-subset fits.
+fn readings(scene: &SceneResult, f: &GroupFit) -> String {
+    let show = |fits: &Fits| {
+        let c = &fits.coefficients;
+        let e = |x: Option<Estimate>| x.map_or("n/a".to_string(), |e| pm(e.value, e.stderr));
+        format!(
+            "{} relaxations: α = {}, B = {}, β = {}",
+            fits.relaxations,
+            e(c.alpha),
+            e(c.b),
+            e(c.beta)
+        )
+    };
+    format!(
+        "| {} | {} | {:.1} | {:.4} / {:.4} | {} | {} | {} |",
+        scene.scene,
+        f.key.n,
+        f.ratio,
+        f.dphi,
+        f.dphi_z,
+        show(&f.paper),
+        show(&f.odd_term),
+        show(&f.elastic_subset)
+    )
+}
+
+/// Findings the paper does not state, as short paragraphs, each with its table when it has one.
 fn findings(d: &AuditData) -> Vec<String> {
     let mut out: Vec<String> = d
         .failures
         .iter()
-        .map(|f| format!("Not measured: {f}."))
+        .map(|f| format!("**Not measured.** {f}."))
         .collect();
-    let irreversible: Vec<&crate::experiments::run::Row> = [
-        Some(&d.fig3b),
-        d.s4_s6.as_ref(),
-        d.fig4a.as_ref(),
-        d.s7.as_ref(),
-    ]
-    .into_iter()
-    .flatten()
-    .flat_map(|s| s.rows.iter())
-    .filter(|r| {
-        r.response
-            .holds_contacts(crate::experiments::response::ELASTIC_MIN_KEPT)
-            && r.response.returned() == Some(false)
-    })
-    .collect();
-    if !irreversible.is_empty() {
-        let kept = irreversible.iter().filter(|r| r.elastic).count();
-        let residual = |r: &&crate::experiments::run::Row| r.response.residual_displacement;
-        out.push(format!(
-            "Rearrangements that keep most contacts: {} converged relaxations of the Fig. 3b, S4–S6, Fig. 4a and S7 scenes kept at least {:.0} % of their contacts yet did not return once the forcing was removed (residual displacement {:.3}–{:.3} D against ≤ 1e-3 D for a response that returns). The elastic rule judges them by the stress offset they leave after unloading (at most {:.0} % of the response's P_b − P_l and, under dipolar forcing, of S_b): {} of them enter the fits, {} are excluded.",
-            irreversible.len(),
-            100.0 * crate::experiments::response::ELASTIC_MIN_KEPT,
-            irreversible.iter().filter_map(residual).fold(f64::MAX, f64::min),
-            irreversible.iter().filter_map(residual).fold(0.0, f64::max),
-            100.0 * crate::experiments::response::ELASTIC_MAX_STRESS_OFFSET,
-            kept,
-            irreversible.len() - kept,
-        ));
-    }
-    if let Some(f) = d.fig3b.fits.first() {
-        if let Some(g) = f.gamma {
-            out.push(format!(
-                "P_b has a term odd in S_l: γ = {:.3} ± {:.3} in P_b − P_l = γ S_l + α S_l² (Fig. 3b scene, {} packings). Symmetry makes its average over disorder vanish, but in a few packings it is as large as α S_l² at small forcing, so α is fitted on both signs of f2 with γ free.",
-                g.value, g.stderr, f.packings
-            ));
+    let scenes: Vec<&SceneResult> = d.scenes.values().filter_map(|r| r.as_ref().ok()).collect();
+    let mut table = String::from(
+        "**Readings of the same relaxations.** The verdicts use the paper's reading (every converged relaxation, Eq. 2 as written); beside it, the same relaxations with a linear term free (γ S_l, c P_l), and the elastic subset (≥ 95 % of contacts kept and stresses that return once unloaded, a reversibility test the paper does not apply).\n\n\
+         | scene | N | r_out/r_in | Δφ (P / Z) | paper | with odd term | elastic subset |\n|---|---|---|---|---|---|---|\n",
+    );
+    for s in &scenes {
+        for f in &s.fits {
+            table.push_str(&readings(s, f));
+            table.push('\n');
         }
     }
-    let rot = d
-        .fig3b
-        .rows
-        .iter()
-        .map(|r| r.response.rotation.abs())
-        .fold(0.0, f64::max);
-    out.push(format!(
-        "The frictionless circular arena has a rigid-rotation zero mode: relaxations turned the packing by up to {rot:.2e} rad; σ^b is measured after turning the state back by the best-fit angle (Eq. A3 is not rotation invariant)."
-    ));
-    if !d.edge_rules.is_empty() {
-        let parts: Vec<String> = d
-            .edge_rules
-            .iter()
-            .map(|(rule, r)| {
-                format!(
-                    "{rule}: P_b = {:.3e}, S_b = {:.3e}, {} after {} iterations, {} disks chattered",
-                    r.p_b,
-                    r.s_b,
-                    r.termination,
-                    r.iterations,
-                    r.chattering.len()
-                )
-            })
-            .collect();
-        out.push(format!(
-            "Ring-edge rule (first Fig. 3b packing, largest f2): {}.",
-            parts.join("; ")
+    out.push(table);
+    let mut conv = String::from(
+        "**Which relaxations converged.** A relaxation whose disk chatters across the ring's edge ends stagnated and enters no fit (as with LAMMPS at |f2| = 1e-3, ratio 8).\n\n| scene | relaxations | converged | elastic | failed |\n|---|---|---|---|---|\n",
+    );
+    for s in &scenes {
+        conv.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            s.scene,
+            s.rows.len(),
+            s.rows.iter().filter(|r| r.converged).count(),
+            s.rows.iter().filter(|r| r.elastic).count(),
+            s.failed.len()
         ));
     }
-    let plastic = d.fig3b.rows.iter().filter(|r| !r.elastic).count();
-    out.push(format!(
-        "{plastic} of {} Fig. 3b relaxations were not elastic (not converged, lost more than 5 % of the initial contacts, or kept a stress offset above 10 % of the response once unloaded) and were left out of the fits, by a rule fixed before fitting.",
-        d.fig3b.rows.len()
-    ));
-    if let Some(f) = packing_scatter(d) {
-        out.push(f);
+    out.push(conv);
+    if let Ok(s) = d.scene("fig3b") {
+        let mut scatter = String::from("**Scatter between packings.** A pooled fit's regression error treats every relaxation as independent; the verdicts' uncertainty is the larger of it and SD/√k of the packings fitted alone.\n\n| ring | pooled α | regression ± | per packing |\n|---|---|---|---|\n");
+        for f in &s.fits {
+            let each: Vec<String> = f
+                .paper
+                .per_packing
+                .iter()
+                .filter_map(|p| {
+                    p.coefficients
+                        .alpha
+                        .map(|a| format!("{} ({})", pm(a.value, a.stderr), p.seed))
+                })
+                .collect();
+            if let (Some(a), Some(r)) = (f.paper.coefficients.alpha, f.paper.regression.alpha) {
+                scatter.push_str(&format!(
+                    "| {:.1} | {} | {} | {} |\n",
+                    f.ratio,
+                    pm(a.value, a.stderr),
+                    sig(r.stderr, 2),
+                    each.join(", ")
+                ));
+            }
+        }
+        out.push(scatter);
+        if let Some(f) = s.fits.first() {
+            let own = d
+                .own_moduli_alpha
+                .map_or("not measured".to_string(), |o| format!("{:.0}", o.alpha));
+            out.push(format!(
+                "**Δφ readings.** The Fig. 3b packings are made at the paper's P_init for Δφ = 0.03; their Δφ from P_init is {:.4} and from Z_init {:.4}. Eq. 4 (O'Hern's K, M) at ratio {:.0} gives α = {} at Δφ from P and {} at Δφ from Z; with this engine's own κ0, μ0, κ1, μ1 on the first packing: {own}.",
+                f.dphi,
+                f.dphi_z,
+                f.ratio,
+                f.alpha_theory.map_or("n/a".into(), |v| format!("{v:.0}")),
+                f.alpha_theory_z.map_or("n/a".into(), |v| format!("{v:.0}")),
+            ));
+        }
+        let rot = s
+            .rows
+            .iter()
+            .map(|r| r.response.rotation.abs())
+            .fold(0.0, f64::max);
+        out.push(format!(
+            "**Rotation mode.** The frictionless circular arena has a rigid-rotation zero mode: relaxations turned the packing by up to {rot:.2e} rad; σ^b is measured after turning the state back by the best-fit angle."
+        ));
     }
-    if let Some(f) = unloading_test_effect(d) {
-        out.push(f);
+    if !d.edge_rules.is_empty() {
+        let mut t = format!(
+            "**Ring-edge rule** (first Fig. 3b packing, f2 = {:e}).\n\n| rule | P_b | S_b | end | iterations | chattering disks |\n|---|---|---|---|---|---|\n",
+            super::data::CHAINS_F2
+        );
+        for (rule, r) in &d.edge_rules {
+            t.push_str(&format!(
+                "| {rule} | {} | {} | {} | {} | {} |\n",
+                sig(r.p_b, 3),
+                sig(r.s_b, 3),
+                r.termination,
+                r.iterations,
+                r.chattering.len()
+            ));
+        }
+        out.push(t);
     }
     out
 }
 
-/// The scenes whose groups are fitted with Eq. 2 and that the audit ran.
-fn fitted_scenes(d: &AuditData) -> impl Iterator<Item = &SceneResult> {
-    [
-        Some(&d.fig3b),
-        d.s4_s6.as_ref(),
-        d.fig4a.as_ref(),
-        d.fig4b.as_ref(),
-        d.s7.as_ref(),
-        d.s8.as_ref(),
-    ]
-    .into_iter()
-    .flatten()
+/// One row of `claims.csv` (the eight historical columns, then `kind`).
+#[derive(Serialize)]
+struct CsvRow<'a> {
+    id: &'a str,
+    source: &'a str,
+    paper_value: f64,
+    measured: Option<f64>,
+    uncertainty: Option<f64>,
+    tolerance: f64,
+    verdict: &'a str,
+    evidence: String,
+    kind: &'a str,
 }
 
-/// α fitted packing by packing against the pooled fit's regression standard error, for every
-/// group with at least two packings fitted alone: the regression's error does not contain the
-/// packing-to-packing scatter, which the paper's Fig. 4 bars show and which the verdicts'
-/// uncertainty includes ([`crate::experiments::run::pooled_uncertainty`]).
-fn packing_scatter(d: &AuditData) -> Option<String> {
-    let mut parts = Vec::new();
-    for sc in fitted_scenes(d) {
-        for f in &sc.fits {
-            let each: Vec<Estimate> = f.per_packing.iter().filter_map(|p| p.alpha).collect();
-            let (Some(pooled), Some(regression)) = (f.alpha, f.regression_stderr.alpha) else {
-                continue;
-            };
-            if each.len() < 2 {
-                continue;
-            }
-            let values: Vec<f64> = each.iter().map(|e| e.value).collect();
-            let (_, scatter) = super::measure::mean_se(&values);
-            let each: Vec<String> = each
-                .iter()
-                .map(|e| format!("{:.0} ± {:.0}", e.value, e.stderr))
-                .collect();
-            parts.push(format!(
-                "{} (N = {}, Δφ ≈ {}, r_in = {:.1}): pooled {:.0}, regression stderr {:.0}, per packing {} (SD/√k = {:.0})",
-                sc.scene,
-                f.n,
-                f.dphi_target,
-                f.r_in,
-                pooled.value,
-                regression,
-                each.join(", "),
-                scatter
-            ));
-        }
+fn claims_table_md(rows: &[&AuditRow]) -> String {
+    let mut md = String::from(
+        "| claim | source | paper | measured | tolerance | verdict |\n|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let m = r
+            .measured
+            .as_ref()
+            .map_or("—".into(), |m| pm(m.value, m.uncertainty));
+        let link = figure_of(&r.claim.id).map_or(String::new(), |f| format!(" [plot](#{f})"));
+        md.push_str(&format!(
+            "| `{}` {}{link} | {} | {} | {m} | {} | **{}** |\n",
+            r.claim.id,
+            r.claim.wording,
+            r.claim.source,
+            sig(r.claim.paper_value, 4),
+            sig(r.claim.absolute_tolerance(), 2),
+            r.label()
+        ));
     }
-    (!parts.is_empty()).then(|| {
-        format!(
-            "Packing-to-packing scatter of α: a pooled fit's regression standard error treats every relaxation as independent and leaves out the scatter between packings, so each verdict's uncertainty of α, β, B and α_combined is the larger of the two (SD/√k of the packings fitted alone, k ≥ 2). Where two or more packings could be fitted alone: {}.",
-            parts.join("; ")
-        )
-    })
+    md
 }
 
-/// The fits with and without the unloading test, group by group: the paper states no
-/// reversibility test, so the contact rule alone is the measurement as its protocol reads.
-fn unloading_test_effect(d: &AuditData) -> Option<String> {
-    let show = |e: Option<Estimate>| {
-        e.map_or("n/a".to_string(), |e| {
-            format!("{:.3e} ± {:.1e}", e.value, e.stderr)
+/// The report's groups of claims, by figure.
+fn sections(rows: &[AuditRow]) -> Vec<(&'static str, Vec<&AuditRow>)> {
+    let groups: [(&str, &[&str]); 9] = [
+        ("Appendix A: packings", &["packing"]),
+        (
+            "Fig. 3: dipolar forcing at r_out/r_in = 8",
+            &["fig3b", "fig3c", "symmetry", "eq2", "response"],
+        ),
+        (
+            "Linear limit and Figs. S4–S6 (r_out/r_in = 2)",
+            &["linear", "s4", "s5", "s6"],
+        ),
+        ("Fig. S7: system size", &["s7"]),
+        ("Fig. S8: measurement radius", &["s8"]),
+        ("Fig. S9: quasistatic ramp", &["s9"]),
+        ("Fig. 4: Δφ and r_in", &["fig4a", "fig4b"]),
+        ("Appendix B and Fig. 5: theory", &["theory"]),
+        ("Hébraud–Lequeux (Eq. 6, Fig. S10)", &["hl"]),
+    ];
+    groups
+        .iter()
+        .map(|(title, prefixes)| {
+            (
+                *title,
+                rows.iter()
+                    .filter(|r| prefixes.contains(&r.claim.id.split('.').next().unwrap_or("")))
+                    .collect(),
+            )
         })
-    };
-    let mut parts = Vec::new();
-    for sc in fitted_scenes(d) {
-        for f in &sc.fits {
-            let c = &f.contact_rule;
-            if c.relaxations == f.elastic {
-                continue;
-            }
-            parts.push(format!(
-                "{} (N = {}, Δφ ≈ {}, r_in = {:.1}): elastic rule {} relaxations, α = {}, β = {}, B = {}; contact rule alone {}, α = {}, β = {}, B = {}",
-                sc.scene,
-                f.n,
-                f.dphi_target,
-                f.r_in,
-                f.elastic,
-                show(f.alpha),
-                show(f.beta),
-                show(f.b),
-                c.relaxations,
-                show(c.alpha),
-                show(c.beta),
-                show(c.b),
-            ));
-        }
-    }
-    (!parts.is_empty()).then(|| {
-        format!(
-            "The unloading test: the paper states no reversibility test, so the same fits on every converged relaxation that kept ≥ {:.0} % of its contacts (the contact rule alone) are the measurement as its protocol reads; the verdicts use the elastic rule. Where the two differ: {}.",
-            100.0 * crate::experiments::response::ELASTIC_MIN_KEPT,
-            parts.join("; ")
-        )
-    })
+        .collect()
+}
+
+fn anchor(title: &str) -> String {
+    title
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || *c == ' ')
+        .collect::<String>()
+        .trim()
+        .replace(' ', "-")
+        .to_lowercase()
 }
 
 /// Writes `report.md`, `report.html` and `claims.csv` into `dir`.
 pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) -> Result<()> {
-    let mut csv =
-        String::from("id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence\n");
-    for r in rows {
-        let (m, u) = r
-            .measured
-            .as_ref()
-            .map_or((String::new(), String::new()), |m| {
-                (format!("{:?}", m.value), format!("{:?}", m.uncertainty))
-            });
-        csv.push_str(&format!(
-            "{},{},{:?},{},{},{:?},{},{}\n",
-            csv_field(&r.claim.id),
-            csv_field(&r.claim.source),
-            r.claim.paper_value,
-            m,
-            u,
-            r.claim.absolute_tolerance(),
-            r.verdict.label(),
-            csv_field(&evidence(r))
-        ));
-    }
-    write_atomic(&dir.join("claims.csv"), csv.as_bytes())?;
+    let records: Vec<CsvRow> = rows
+        .iter()
+        .map(|r| CsvRow {
+            id: &r.claim.id,
+            source: &r.claim.source,
+            paper_value: r.claim.paper_value,
+            measured: r.measured.as_ref().map(|m| m.value),
+            uncertainty: r.measured.as_ref().map(|m| m.uncertainty),
+            tolerance: r.claim.absolute_tolerance(),
+            verdict: r.label(),
+            evidence: evidence(r),
+            kind: r.claim.kind.name(),
+        })
+        .collect();
+    write_atomic(
+        &dir.join("claims.csv"),
+        crate::io::csv_string(&records)?.as_bytes(),
+    )?;
 
-    let count = |l: &str| rows.iter().filter(|r| r.verdict.label() == l).count();
+    let tally = Tally::of(rows);
+    let variant = match d.variant {
+        super::data::Variant::Paper => "paper-size (default)",
+        super::data::Variant::Full => "paper-size with Fig. 4a and S7 (--full)",
+        super::data::Variant::Quick => "quick (small scenes)",
+    };
+    let headline: Vec<&AuditRow> = HEADLINE
+        .iter()
+        .filter_map(|id| rows.iter().find(|r| r.claim.id == *id))
+        .collect();
+    let sections = sections(rows);
     let mut md = format!(
         "# isojam audit of \"Stress Isotropization in Weakly Jammed Granular Packings\"\n\n\
-         isojam {} — {} scenes — {:.0} s. {} reproduced, {} not reproduced, {} inconclusive.\n\n\
-         A claim is *reproduced* when |measured − paper| ≤ tolerance + 2 × uncertainty (bounds: on \
-         the claimed side within 2 × uncertainty); tolerances and their reasons are in \
-         `reference/paper_claims.toml`. *Inconclusive* says why no honest measurement was made.\n\n\
-         | claim | source | paper | measured | ± | tolerance | verdict |\n|---|---|---|---|---|---|---|\n",
+         isojam {} — {variant} — {:.0} s. **{}.**\n\n\
+         A claim is *reproduced* when |measured − paper| ≤ tolerance + 2σ **and** 2σ ≤ tolerance \
+         (the measurement could have rejected a wrong value); *not reproduced* when \
+         |measured − paper| > tolerance + 2σ; *inconclusive* otherwise. Tolerances come from \
+         the paper's stated precision and are justified in `reference/paper_claims.toml`. \
+         *Formula* claims evaluate the paper's own formulae and are counted apart.\n\n\
+         ## Headline\n\n{}\n![fig3b](fig3b.svg)\n\n## Contents\n\n",
         crate::VERSION,
-        if d.full { "paper-size" } else { "small default" },
         seconds,
-        count("reproduced"),
-        count("not reproduced"),
-        count("inconclusive"),
+        tally.sentence(),
+        claims_table_md(&headline),
     );
-    for r in rows {
-        let (m, u) = r.measured.as_ref().map_or(("—".into(), "—".into()), |m| {
-            (fmt(m.value), fmt(m.uncertainty))
-        });
-        md.push_str(&format!(
-            "| `{}` {} | {} | {} | {} | {} | {} | **{}** |\n",
-            r.claim.id,
-            r.claim.wording,
-            r.claim.source,
-            fmt(r.claim.paper_value),
-            m,
-            u,
-            fmt(r.claim.absolute_tolerance()),
-            r.verdict.label()
-        ));
+    for (title, group) in &sections {
+        if !group.is_empty() {
+            md.push_str(&format!("- [{title}](#{})\n", anchor(title)));
+        }
     }
-    md.push_str("\n## Evidence\n\n");
-    for r in rows {
-        md.push_str(&format!("- `{}`: {}\n", r.claim.id, evidence(r)));
+    md.push_str("- [Findings](#findings)\n- [Figures](#figures)\n\n");
+    for (title, group) in &sections {
+        if group.is_empty() {
+            continue;
+        }
+        md.push_str(&format!("## {title}\n\n{}\n", claims_table_md(group)));
+        for r in group {
+            md.push_str(&format!("- `{}`: {}\n", r.claim.id, evidence(r)));
+        }
+        md.push('\n');
     }
-    md.push_str("\n## Findings the paper does not state\n\n");
-    for f in findings(d) {
-        md.push_str(&format!("- {f}\n"));
+    md.push_str("## Findings\n\n");
+    let findings = findings(d);
+    for f in &findings {
+        md.push_str(&format!("{f}\n\n"));
     }
     md.push_str(&super::stability::markdown(&d.stability_map));
     md.push_str(&super::speed::markdown(&d.speed_accuracy));
+    md.push_str(&super::speed::fire_step_markdown(&d.fire_step));
     let figs: Vec<(&str, std::result::Result<String, String>)> = vec![
         ("pressure_scaling", plots::pressure_scaling(d)),
         ("contact_scaling", plots::contact_scaling(d)),
         ("fig3a", plots::fig3a(d)),
         ("fig3b", plots::fig3b(d)),
         ("fig3c", plots::fig3c(d)),
+        ("fig_s4", plots::fig_s4(d)),
         ("fig4a", plots::fig4a(d)),
         ("fig4b", plots::fig4b(d)),
         ("fig_s9", plots::fig_s9(d)),
@@ -335,63 +493,158 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
         match svg {
             Ok(svg) => {
                 write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
-                md.push_str(&format!("![{name}]({name}.svg)\n\n"));
+                md.push_str(&format!("<a id=\"{name}\"></a>\n![{name}]({name}.svg)\n\n"));
                 html_figs.push_str(&format!("<figure id=\"{name}\">{svg}</figure>\n"));
             }
             Err(e) => {
                 md.push_str(&format!("- {name}: not drawn ({e})\n\n"));
-                html_figs.push_str(&format!("<p>{name}: not drawn ({})</p>\n", esc(e)));
+                html_figs.push_str(&format!(
+                    "<p id=\"{name}\">{name}: not drawn ({})</p>\n",
+                    esc(e)
+                ));
             }
         }
     }
     write_atomic(&dir.join("report.md"), md.as_bytes())?;
+
     let mut html = String::from(
         "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>isojam audit</title>\
          <style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}\
          td,th{border:1px solid #999;padding:3px 6px;font-size:13px}.reproduced{background:#dfd}\
-         .not{background:#fdd}.inconclusive{background:#ffd}</style></head><body>\n",
+         .not{background:#fdd}.inconclusive{background:#ffd}.formula{background:#eef}\
+         #headline{border:2px solid #333;padding:8px;margin:12px 0}</style></head><body>\n",
     );
     html.push_str(&format!(
-        "<h1>isojam audit</h1><p>isojam {} — {} scenes — {:.0} s</p><table><tr><th>claim</th><th>source</th><th>paper</th><th>measured</th><th>±</th><th>tolerance</th><th>verdict</th><th>evidence</th></tr>\n",
+        "<h1>isojam audit</h1><p>isojam {} — {variant} — {seconds:.0} s. <b>{}</b></p>\n",
         crate::VERSION,
-        if d.full { "paper-size" } else { "small default" },
-        seconds
+        esc(&tally.sentence())
     ));
-    for r in rows {
-        let class = match r.verdict {
-            Verdict::Reproduced => "reproduced",
-            Verdict::NotReproduced => "not",
-            Verdict::Inconclusive(_) => "inconclusive",
-        };
-        let (m, u) = r.measured.as_ref().map_or(("—".into(), "—".into()), |m| {
-            (fmt(m.value), fmt(m.uncertainty))
-        });
-        html.push_str(&format!(
-            "<tr class=\"{class}\"><td><code>{}</code><br>{}</td><td>{}</td><td>{}</td><td>{m}</td><td>{u}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            esc(&r.claim.id),
-            esc(&r.claim.wording),
-            esc(&r.claim.source),
-            fmt(r.claim.paper_value),
-            fmt(r.claim.absolute_tolerance()),
-            r.verdict.label(),
-            esc(&evidence(r))
-        ));
+    html.push_str("<section id=\"headline\"><h2>Headline</h2>");
+    html.push_str(&claims_table_html(&headline));
+    if let Some((_, Ok(svg))) = figs.iter().find(|(n, _)| *n == "fig3b") {
+        html.push_str(&format!("<figure>{svg}</figure>"));
     }
-    html.push_str("</table><h2>Findings the paper does not state</h2><ul>");
-    for f in findings(d) {
-        html.push_str(&format!("<li>{}</li>", esc(&f)));
+    html.push_str("</section>\n<nav id=\"contents\"><h2>Contents</h2><ul>");
+    for (title, group) in &sections {
+        if !group.is_empty() {
+            html.push_str(&format!(
+                "<li><a href=\"#{}\">{}</a></li>",
+                anchor(title),
+                esc(title)
+            ));
+        }
     }
-    html.push_str("</ul>");
+    html.push_str("<li><a href=\"#findings\">Findings</a></li><li><a href=\"#figures\">Figures</a></li></ul></nav>\n");
+    for (title, group) in &sections {
+        if group.is_empty() {
+            continue;
+        }
+        html.push_str(&format!("<h2 id=\"{}\">{}</h2>", anchor(title), esc(title)));
+        html.push_str(&claims_table_html(group));
+    }
+    html.push_str("<h2 id=\"findings\">Findings</h2>");
+    for f in &findings {
+        html.push_str(&markdown_block_html(f));
+    }
     html.push_str(&super::stability::html(&d.stability_map));
     html.push_str(&super::speed::html(&d.speed_accuracy));
-    html.push_str("<h2>Figures</h2>\n");
+    html.push_str(&markdown_block_html(&super::speed::fire_step_markdown(
+        &d.fire_step,
+    )));
+    html.push_str("<h2 id=\"figures\">Figures</h2>\n");
     html.push_str(&html_figs);
     html.push_str("</body></html>\n");
     write_atomic(&dir.join("report.html"), html.as_bytes())
+}
+
+fn claims_table_html(rows: &[&AuditRow]) -> String {
+    let mut html = String::from("<table><tr><th>claim</th><th>source</th><th>paper</th><th>measured</th><th>tolerance</th><th>verdict</th><th>evidence</th></tr>\n");
+    for r in rows {
+        let class = match (&r.verdict, r.claim.kind) {
+            (Verdict::Inconclusive(_), _) => "inconclusive",
+            (_, ClaimKind::Formula) => "formula",
+            (Verdict::Reproduced, _) => "reproduced",
+            (Verdict::NotReproduced, _) => "not",
+        };
+        let m = r
+            .measured
+            .as_ref()
+            .map_or("—".into(), |m| pm(m.value, m.uncertainty));
+        let link =
+            figure_of(&r.claim.id).map_or(String::new(), |f| format!(" <a href=\"#{f}\">plot</a>"));
+        html.push_str(&format!(
+            "<tr class=\"{class}\"><td><code>{}</code><br>{}{link}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&r.claim.id),
+            esc(&r.claim.wording),
+            esc(&r.claim.source),
+            sig(r.claim.paper_value, 4),
+            esc(&m),
+            sig(r.claim.absolute_tolerance(), 2),
+            r.label(),
+            esc(&evidence(r))
+        ));
+    }
+    html.push_str("</table>\n");
+    html
+}
+
+/// A finding (a bold lead, a paragraph, maybe a pipe table) as HTML.
+fn markdown_block_html(block: &str) -> String {
+    let mut html = String::new();
+    let mut in_table = false;
+    for line in block.lines() {
+        let l = line.trim();
+        if l.starts_with('|') {
+            if l.starts_with("|---") {
+                continue;
+            }
+            if !in_table {
+                html.push_str("<table>");
+                in_table = true;
+            }
+            let cells: Vec<String> = l
+                .trim_matches('|')
+                .split('|')
+                .map(|c| format!("<td>{}</td>", esc(c.trim())))
+                .collect();
+            html.push_str(&format!("<tr>{}</tr>", cells.concat()));
+        } else {
+            if in_table {
+                html.push_str("</table>");
+                in_table = false;
+            }
+            if let Some(h) = l.strip_prefix("## ") {
+                html.push_str(&format!("<h2>{}</h2>", esc(h)));
+            } else if !l.is_empty() {
+                let t = esc(l);
+                let t = t.replacen("**", "<b>", 1).replacen("**", "</b>", 1);
+                html.push_str(&format!("<p>{t}</p>"));
+            }
+        }
+    }
+    if in_table {
+        html.push_str("</table>");
+    }
+    html
 }
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rstest::rstest;
+
+    #[rstest]
+    #[case(1288.3, 355.0, "1290 ± 360")]
+    #[case(0.7123, 0.118, "0.71 ± 0.12")]
+    #[case(3.87e-4, 4.1e-5, "3.9e-4 ± 4.1e-5")]
+    #[case(4400.0, 0.0, "4400")]
+    fn numbers_round_to_their_uncertainty(#[case] v: f64, #[case] u: f64, #[case] text: &str) {
+        assert_eq!(pm(v, u), text);
+    }
 }

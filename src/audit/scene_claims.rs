@@ -1,409 +1,571 @@
-//! Measurements of the claims that rest on the supplementary scenes (Figs. 4a, 4b, S4–S6,
-//! S7, S8, S9) and on the linear limit of Eq. 2. Every value comes from the fits of
-//! [`crate::experiments::run`] over the elastic relaxations (the elastic rule is fixed before
-//! any fit, [`crate::experiments::response::Response::is_elastic`]); an uncertainty is a fit's
+//! Measurements of the claims on Figs. S4–S9, Fig. 4 and the linear limit of Eq. 2, from the
+//! fits of the paper's reading ([`crate::experiments::run::Fits`]); an uncertainty is a fit's
 //! [`crate::experiments::run::pooled_uncertainty`] (the larger of the regression's standard
 //! error and the scatter between packings), propagated to first order through ratios.
 
-use super::claims::Measured;
-use super::measure::{mean_se, AuditData};
-use crate::experiments::fit::least_squares;
-use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
+use super::data::AuditData;
+use super::measure::{
+    coefficient, converged_rows, describe, group, measured, paper_estimate, paper_size,
+    per_packing_mean, ratio_of, Measure, Outcome,
+};
+use crate::experiments::fit::{least_squares, mean_se};
+use crate::experiments::run::{Coefficients, Estimate, GroupFit, Kind, Row, SceneResult};
 
-type Outcome = std::result::Result<Measured, String>;
-
-/// The measurement of a scene claim, or `None` when `id` is not one.
-pub fn measure(id: &str, d: &AuditData) -> Option<Outcome> {
-    let not_run = |name: &str| {
-        let why: Vec<&String> = d
-            .failures
-            .iter()
-            .filter(|f| f.contains(&format!("scene {name} ")))
-            .collect();
-        format!(
-            "the {name} scene was not run{}",
-            why.first().map_or(String::new(), |w| format!(": {w}"))
-        )
-    };
-    let s4_s6 = d.s4_s6.as_ref().ok_or_else(|| not_run("s4-s6"));
-    let fig4a = d.fig4a.as_ref().ok_or_else(|| not_run("fig4a"));
-    let fig4b = d.fig4b.as_ref().ok_or_else(|| not_run("fig4b"));
-    let s7 = d.s7.as_ref().ok_or_else(|| not_run("s7"));
-    let s8 = d.s8.as_ref().ok_or_else(|| not_run("s8"));
-    Some(match id {
-        "linear.s_b_over_s_l" => s4_s6.clone().and_then(|s| linear_ratio(s, Kind::Dipolar)),
-        "linear.p_b_over_p_l" => s4_s6.clone().and_then(|s| linear_ratio(s, Kind::Isotropic)),
-        "s4.alpha" => s4_s6
-            .clone()
-            .and_then(|s| coefficient(s, 2.0, "α", |f| f.alpha)),
-        "s4.b" => s4_s6
-            .clone()
-            .and_then(|s| coefficient(s, 2.0, "B", |f| f.b)),
-        "s4.vertical_contractile" => s4_s6.clone().and_then(vertical),
-        "s5.beta_ratio8" => coefficient(&d.fig3b, 8.0, "β", |f| f.beta),
-        "s5.beta_ratio2" => s4_s6
-            .clone()
-            .and_then(|s| coefficient(s, 2.0, "β", |f| f.beta)),
-        "s6.alpha_combined" => s4_s6
-            .clone()
-            .and_then(|s| coefficient(s, 2.0, "α_combined", |f| f.alpha_combined)),
-        "s6.additivity" => s4_s6.clone().and_then(additivity),
-        "fig4a.alpha_slope" => fig4a.clone().and_then(|s| log_slope(s, "α", |f| f.alpha)),
-        "fig4a.beta_slope" => fig4a.clone().and_then(|s| log_slope(s, "β", |f| f.beta)),
-        "fig4a.beta_over_alpha" => fig4a.clone().and_then(beta_over_alpha),
-        "fig4a.b_flat" => fig4a.clone().and_then(b_flat),
-        "fig4b.alpha_decreases" => fig4b.clone().and_then(alpha_decreases),
-        "fig4b.b_heuristic" => fig4b.clone().and_then(b_heuristic),
-        "fig4b.theory_agreement" => fig4b.clone().and_then(theory_agreement),
-        "s7.n_independence" => s7.clone().and_then(n_independence),
-        "s8.alpha" => s8
-            .clone()
-            .and_then(|s| coefficient(s, 8.0, "α", |f| f.alpha)),
-        "s8.b" => s8.clone().and_then(|s| coefficient(s, 8.0, "B", |f| f.b)),
-        "s9.s_l_at_f2_1e-3" | "s9.kept_fraction" | "s9.s_l_linear" => {
-            d.s9.as_ref()
-                .ok_or_else(|| not_run("s9"))
-                .and_then(|s| ramp(id, s))
-        }
-        _ => return None,
-    })
+/// The registry of this module's claims.
+pub(super) fn claims() -> Vec<(&'static str, Measure)> {
+    vec![
+        ("linear.s_b_over_s_l", |d| linear_ratio(d, Kind::Dipolar)),
+        ("linear.p_b_over_p_l", |d| linear_ratio(d, Kind::Isotropic)),
+        ("s4.alpha", |d| {
+            coefficient(d, "s4-s6", 2.0, "α", |c| c.alpha)
+        }),
+        ("s4.b", |d| coefficient(d, "s4-s6", 2.0, "B", |c| c.b)),
+        ("s4.vertical_contractile", vertical),
+        ("s5.beta_ratio8", |d| {
+            coefficient(d, "fig3b", 8.0, "β", |c| c.beta)
+        }),
+        ("s5.beta_ratio2", |d| {
+            coefficient(d, "s4-s6", 2.0, "β", |c| c.beta)
+        }),
+        ("s5.beta_positive", |d| {
+            coefficient(d, "fig3b", 8.0, "β", |c| c.beta)
+        }),
+        ("s6.alpha_combined", |d| {
+            coefficient(d, "s4-s6", 2.0, "α'", |c| c.alpha_combined)
+        }),
+        ("s6.additivity", additivity),
+        ("s7.alpha_n700", |d| alpha_at_n(d, 700)),
+        ("s7.alpha_n13000", |d| alpha_at_n(d, 13000)),
+        ("s7.b_independent", b_over_n),
+        ("s8.alpha", |d| at_r_res(d, "α", |c| c.alpha)),
+        ("s8.b", |d| at_r_res(d, "B", |c| c.b)),
+        ("s8.alpha_below_r_out", |d| {
+            let (res, why) = r_res_estimate(d, "α", |c| c.alpha)?;
+            let (out, _) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
+            let r = ratio_of(res, out);
+            measured(
+                r.value,
+                r.stderr,
+                format!(
+                    "α at r_res = {:.0} over α at r_out = {:.0}; {why}",
+                    res.value, out.value
+                ),
+            )
+        }),
+        ("s9.z_cons_start", |d| ramp_z_cons(d, true)),
+        ("s9.z_cons_end", |d| ramp_z_cons(d, false)),
+        ("s9.s_l_at_f2_1e-3", |d| {
+            let (rows, note) = ramp_rows(d)?;
+            let (m, se, k) = per_packing_mean(&at_step_of_two(&rows, 1e-3, &note)?, |r| {
+                r.response.s_l.abs()
+            });
+            measured(
+                m,
+                se,
+                format!("|S_l| at the step nearest |f2| = 1e-3, mean over {k} packings; {note}"),
+            )
+        }),
+        ("s9.s_l_linear", |d| {
+            let (rows, note) = ramp_rows(d)?;
+            let first = rows
+                .iter()
+                .map(|r| r.f2.abs())
+                .fold(f64::INFINITY, f64::min);
+            let lo = at_step(&rows, first);
+            let hi = at_step_of_two(&rows, 1e-3, &note)?;
+            let ratios: Vec<f64> = hi
+                .iter()
+                .filter_map(|h| {
+                    let l = lo.iter().find(|l| l.seed == h.seed)?;
+                    Some((h.response.s_l / h.f2) / (l.response.s_l / l.f2))
+                })
+                .collect();
+            let (m, se) = mean_se(&ratios);
+            measured(m, se, format!("(S_l/f2 at |f2| ≈ 1e-3)/(S_l/f2 at {first:e}) per packing {ratios:.3?}; {note}"))
+        }),
+        ("s9.displacement_tails", ramp_tails),
+        ("s9.avalanches_only_large", |d| {
+            let (rows, note) = ramp_rows(d)?;
+            let small: Vec<&&Row> = rows.iter().filter(|r| r.f2.abs() <= 1e-3 * 1.001).collect();
+            let gauss = small
+                .iter()
+                .filter(|r| {
+                    r.response
+                        .displacement_tails
+                        .is_some_and(|t| t.verdict == "gaussian-like")
+                })
+                .count();
+            measured(
+                gauss as f64 / small.len().max(1) as f64,
+                0.0,
+                format!("{gauss} of {} ramp steps with |f2| ≤ 1e-3 have Gaussian-like displacements (nearer law by KS distance); {note}", small.len()),
+            )
+        }),
+        ("s9.p_b_follows_alpha", |d| {
+            let (a, _) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
+            let (rows, note) = ramp_rows(d)?;
+            let small: Vec<&Row> = rows
+                .iter()
+                .copied()
+                .filter(|r| r.f2.abs() <= 1e-3 * 1.001 && r.f2.abs() >= 2e-4)
+                .collect();
+            let (m, se, k) = per_packing_mean(&small, |r| {
+                (r.response.p_b - r.response.p_l) / r.response.s_l.powi(2)
+            });
+            let r = ratio_of(
+                Estimate {
+                    value: m,
+                    stderr: se,
+                },
+                a,
+            );
+            measured(
+                r.value,
+                r.stderr,
+                format!("(P_b − P_l)/S_l² over ramp steps with 2e-4 ≤ |f2| ≤ 1e-3 ({} steps, {k} packings) over Fig. 3b's α = {:.0}; {note}", small.len(), a.value),
+            )
+        }),
+        ("fig4a.alpha_slope", |d| log_slope(d, "α", |c| c.alpha)),
+        ("fig4a.beta_slope", |d| log_slope(d, "β", |c| c.beta)),
+        ("fig4a.beta_over_alpha", beta_over_alpha),
+        ("fig4a.b_flat", b_flat),
+        ("fig4a.theory_worst", |d| theory_extreme(d, "fig4a")),
+        ("fig4b.alpha_decreases", alpha_decreases),
+        ("fig4b.b_heuristic", b_heuristic),
+        ("fig4b.b_large_small_r_in", |d| {
+            let (b8, why) = paper_estimate(d, "fig4b", 8.0, "B", |c| c.b)?;
+            let (b2, _) = paper_estimate(d, "fig4b", 2.0, "B", |c| c.b)?;
+            measured(
+                b8.value - b2.value,
+                (b8.stderr.powi(2) + b2.stderr.powi(2)).sqrt(),
+                format!(
+                    "B at r_out/r_in = 8 ({:.2}) minus B at 2 ({:.2}); {why}",
+                    b8.value, b2.value
+                ),
+            )
+        }),
+        ("fig4b.theory_ratio2", |d| theory_ratio(d, 2.0)),
+        ("fig4b.theory_ratio4", |d| theory_ratio(d, 4.0)),
+        ("fig4b.theory_ratio8", |d| theory_ratio(d, 8.0)),
+    ]
 }
 
-/// What a group fit rests on, for the evidence column.
-fn describe(scene: &SceneResult, f: &GroupFit) -> String {
-    format!(
-        "scene {}: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, r_in = {:.2}, {} packings, {} of {} relaxations elastic",
-        scene.scene, f.n, f.dphi, f.ratio, f.r_in, f.packings, f.elastic, f.relaxations
+/// `S_b/S_l` (dipolar) or `P_b/P_l` (isotropic) at the smallest amplitude at ratio 2, over
+/// the converged relaxations of both signs, packing by packing.
+fn linear_ratio(d: &AuditData, kind: Kind) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene("s4-s6")?;
+    let rows = converged_rows(s, 2.0, kind)?;
+    let amp = |r: &Row| r.f0.abs().max(r.f2.abs());
+    let smallest = rows.iter().map(|r| amp(r)).fold(f64::INFINITY, f64::min);
+    let at: Vec<&Row> = rows
+        .iter()
+        .copied()
+        .filter(|r| amp(r) == smallest)
+        .collect();
+    let (m, se, k) = per_packing_mean(&at, |r| match kind {
+        Kind::Isotropic => r.response.p_b / r.response.p_l,
+        _ => r.response.s_b / r.response.s_l,
+    });
+    measured(
+        m,
+        se,
+        format!(
+            "mean over {} converged relaxations at the smallest amplitude {smallest:e} ({k} packings); {}",
+            at.len(),
+            describe(s, group(s, 2.0)?)
+        ),
     )
 }
 
-/// The group whose ratio is nearest `ratio`.
-fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&GroupFit, String> {
-    scene
-        .fits
-        .iter()
-        .min_by(|a, b| (a.ratio - ratio).abs().total_cmp(&(b.ratio - ratio).abs()))
-        .ok_or_else(|| format!("scene {} has no fit", scene.scene))
+/// Fig. S4: `P_b − |S_b| < 0` for moderate forcing, judged by the paper's fitted response at
+/// `|S_l| = P_init` (the top of "moderate", `f ≲ P_init`): `α P_init² − (1 + B) P_init`.
+fn vertical(d: &AuditData) -> Outcome {
+    let (a, why) = paper_estimate(d, "s4-s6", 2.0, "α", |c| c.alpha)?;
+    let (b, _) = paper_estimate(d, "s4-s6", 2.0, "B", |c| c.b)?;
+    let p = d.packings.iter().map(|m| m.pressure).sum::<f64>() / d.packings.len().max(1) as f64;
+    let v = a.value * p * p - (1.0 + b.value) * p;
+    let se = ((a.stderr * p * p).powi(2) + (b.stderr * p).powi(2)).sqrt();
+    measured(
+        v,
+        se,
+        format!("α S_l² − (1 + B) S_l of the paper's fit at S_l = P_init = {p:.3e} (α = {:.0}, B = {:.3}); {why}", a.value, b.value),
+    )
 }
 
-/// A fitted coefficient of the group nearest `ratio`.
-fn coefficient(
-    scene: &SceneResult,
-    ratio: f64,
-    name: &str,
-    pick: fn(&GroupFit) -> Option<Estimate>,
-) -> Outcome {
-    let f = group(scene, ratio)?;
-    let e = pick(f).ok_or_else(|| {
-        format!(
-            "{name} could not be fitted with an uncertainty: too few elastic relaxations (three of its kind in each of at least two packings, to estimate the scatter between packings; {})",
-            describe(scene, f)
-        )
-    })?;
-    Ok(Measured {
-        value: e.value,
-        uncertainty: e.stderr,
-        evidence: describe(scene, f),
-    })
-}
-
-/// `a/b` with first-order error propagation.
-fn ratio_of(a: Estimate, b: Estimate) -> Estimate {
-    let r = a.value / b.value;
-    Estimate {
-        value: r,
-        stderr: r.abs() * ((a.stderr / a.value).powi(2) + (b.stderr / b.value).powi(2)).sqrt(),
-    }
-}
-
-/// `S_b/S_l` (dipolar) or `P_b/P_l` (isotropic) at the scene's smallest amplitude, over the
-/// elastic relaxations of both signs.
-fn linear_ratio(scene: &SceneResult, kind: Kind) -> Outcome {
-    let amp = |r: &Row| match kind {
-        Kind::Isotropic => r.f0.abs(),
-        _ => r.f2.abs(),
-    };
-    let rows: Vec<&Row> = scene.rows.iter().filter(|r| r.kind == kind).collect();
-    let smallest = rows.iter().map(|r| amp(r)).fold(f64::INFINITY, f64::min);
-    let v: Vec<f64> = rows
-        .iter()
-        .filter(|r| r.elastic && amp(r) == smallest)
-        .map(|r| match kind {
-            Kind::Isotropic => r.response.p_b / r.response.p_l,
-            _ => r.response.s_b / r.response.s_l,
-        })
-        .collect();
-    if v.is_empty() {
-        return Err(format!(
-            "no elastic {} relaxation at the smallest amplitude in scene {}",
-            kind.name(),
-            scene.scene
-        ));
-    }
-    let (m, se) = mean_se(&v);
-    let f = group(scene, 2.0)?;
-    Ok(Measured {
-        value: m,
-        uncertainty: se,
-        evidence: format!(
-            "mean over {} elastic {} relaxations at amplitude {smallest:.0e} (both signs); {}",
-            v.len(),
-            kind.name(),
-            describe(scene, f)
-        ),
-    })
-}
-
-/// The largest `P_b − |S_b|` over the elastic dipolar relaxations.
-fn vertical(scene: &SceneResult) -> Outcome {
-    let el: Vec<&Row> = scene
-        .rows
-        .iter()
-        .filter(|r| r.elastic && r.kind == Kind::Dipolar)
-        .collect();
-    let worst = el
-        .iter()
-        .max_by(|a, b| {
-            let v = |r: &Row| r.response.p_b - r.response.s_b.abs();
-            v(a).total_cmp(&v(b))
-        })
-        .ok_or("no elastic dipolar relaxation")?;
-    let f = group(scene, 2.0)?;
-    Ok(Measured {
-        value: worst.response.p_b - worst.response.s_b.abs(),
-        uncertainty: 0.0,
-        evidence: format!(
-            "largest P_b − |S_b| of {} elastic dipolar relaxations (seed {}, f2 = {:.0e}); {}",
-            el.len(),
-            worst.seed,
-            worst.f2,
-            describe(scene, f)
-        ),
-    })
-}
-
-/// `α_combined/(α + β)` of one group.
-fn additivity(scene: &SceneResult) -> Outcome {
-    let f = group(scene, 2.0)?;
-    let (Some(c), Some(a), Some(b)) = (f.alpha_combined, f.alpha, f.beta) else {
-        return Err(format!(
-            "needs α, β and α_combined fitted ({})",
-            describe(scene, f)
-        ));
-    };
+/// Fig. S6: `α'/(α + β)` at ratio 2.
+fn additivity(d: &AuditData) -> Outcome {
+    let (c, why) = paper_estimate(d, "s4-s6", 2.0, "α'", |c| c.alpha_combined)?;
+    let (a, _) = paper_estimate(d, "s4-s6", 2.0, "α", |c| c.alpha)?;
+    let (b, _) = paper_estimate(d, "s4-s6", 2.0, "β", |c| c.beta)?;
     let sum = Estimate {
         value: a.value + b.value,
-        stderr: a.stderr.hypot(b.stderr),
+        stderr: (a.stderr.powi(2) + b.stderr.powi(2)).sqrt(),
     };
     let r = ratio_of(c, sum);
-    Ok(Measured {
-        value: r.value,
-        uncertainty: r.stderr,
-        evidence: format!(
-            "α_combined = {:.0} ± {:.0}, α + β = {:.0} ± {:.0}; {}",
-            c.value,
-            c.stderr,
-            sum.value,
-            sum.stderr,
-            describe(scene, f)
+    measured(
+        r.value,
+        r.stderr,
+        format!(
+            "α' = {:.0} over α + β = {:.0} + {:.0}; {why}",
+            c.value, a.value, b.value
         ),
-    })
+    )
+}
+
+/// The group of the S7 scene at `n` disks.
+fn s7_group(d: &AuditData, n: usize) -> std::result::Result<(&SceneResult, &GroupFit), String> {
+    paper_size(d)?;
+    let s = d.scene("s7")?;
+    let f = s
+        .fits
+        .iter()
+        .find(|f| f.key.n == n)
+        .ok_or_else(|| format!("scene s7 has no group at N = {n}"))?;
+    Ok((s, f))
+}
+
+/// Fig. S7: "the fits are those determined in Fig. S4" at every N: α at `n`.
+fn alpha_at_n(d: &AuditData, n: usize) -> Outcome {
+    let (s, f) = s7_group(d, n)?;
+    let a = f.paper.coefficients.alpha.ok_or("α not fitted")?;
+    measured(a.value, a.stderr, describe(s, f))
+}
+
+/// B at the largest N minus B at the smallest.
+fn b_over_n(d: &AuditData) -> Outcome {
+    let (s, lo) = s7_group(d, 700)?;
+    let (_, hi) = s7_group(d, 13000)?;
+    let (a, b) = (
+        hi.paper.coefficients.b.ok_or("B not fitted at N = 13000")?,
+        lo.paper.coefficients.b.ok_or("B not fitted at N = 700")?,
+    );
+    measured(
+        a.value - b.value,
+        (a.stderr.powi(2) + b.stderr.powi(2)).sqrt(),
+        format!(
+            "B(13000) = {:.3} minus B(700) = {:.3}; {}",
+            a.value,
+            b.value,
+            describe(s, hi)
+        ),
+    )
+}
+
+fn r_res_estimate(
+    d: &AuditData,
+    name: &str,
+    pick: fn(&Coefficients) -> Option<Estimate>,
+) -> std::result::Result<(Estimate, String), String> {
+    paper_size(d)?;
+    let s = d.scene("fig3b")?;
+    let f = group(s, 8.0)?;
+    let fits = f.at_r_res.as_ref().ok_or("σ^b was not measured at r_res")?;
+    let e = pick(&fits.coefficients).ok_or_else(|| format!("{name} at r_res not fitted"))?;
+    Ok((e, format!("σ^b at r_res = 4 r_in; {}", describe(s, f))))
+}
+
+/// Fig. S8: a coefficient of the paper's fit with σ^b measured at `r_res = 4 r_in`.
+fn at_r_res(d: &AuditData, name: &str, pick: fn(&Coefficients) -> Option<Estimate>) -> Outcome {
+    let (e, why) = r_res_estimate(d, name, pick)?;
+    measured(e.value, e.stderr, why)
+}
+
+/// The ramp steps of Fig. S9 that converged, with a note.
+fn ramp_rows(d: &AuditData) -> std::result::Result<(Vec<&Row>, String), String> {
+    paper_size(d)?;
+    let s = d.scene("s9")?;
+    let rows: Vec<&Row> = s.rows.iter().filter(|r| r.converged).collect();
+    let seeds: std::collections::BTreeSet<u64> = s.rows.iter().map(|r| r.seed).collect();
+    let note = match s.fits.first() {
+        Some(f) => format!(
+            "Fig. S9 ramp: N = {}, Δφ = {:.4}, r_out/r_in = {:.1}, {} packings, each step from the previous state; {} of {} steps converged (only those enter)",
+            f.key.n, f.dphi, f.ratio, seeds.len(), rows.len(), s.rows.len()
+        ),
+        None => "Fig. S9 ramp: no fit".into(),
+    };
+    if seeds.len() < 3 {
+        return Err(format!(
+            "the ramp ran on {} packings (3 needed for a scatter); {note}",
+            seeds.len()
+        ));
+    }
+    Ok((rows, note))
+}
+
+/// Per packing, the converged step at `|f2| = f` (within 10 %); packings whose step there did
+/// not converge have none.
+fn at_step<'a>(rows: &[&'a Row], f: f64) -> Vec<&'a Row> {
+    rows.iter()
+        .copied()
+        .filter(|r| (r.f2.abs() / f - 1.0).abs() <= 0.1)
+        .collect()
+}
+
+/// [`at_step`] on at least two packings, or why not.
+fn at_step_of_two<'a>(
+    rows: &[&'a Row],
+    f: f64,
+    note: &str,
+) -> std::result::Result<Vec<&'a Row>, String> {
+    let at = at_step(rows, f);
+    if at.len() < 2 {
+        return Err(format!(
+            "{} packing(s) have a converged ramp step at |f2| = {f:e} (two needed; a claim never rests on an unrelaxed state); {note}",
+            at.len()
+        ));
+    }
+    Ok(at)
+}
+
+/// Z_cons at the first or the last converged ramp step.
+fn ramp_z_cons(d: &AuditData, start: bool) -> Outcome {
+    let (rows, note) = ramp_rows(d)?;
+    let s = d.scene("s9")?;
+    let f = if start {
+        s.rows
+            .iter()
+            .map(|r| r.f2.abs())
+            .fold(f64::INFINITY, f64::min)
+    } else {
+        s.rows.iter().map(|r| r.f2.abs()).fold(0.0, f64::max)
+    };
+    let (m, se, k) = per_packing_mean(&at_step_of_two(&rows, f, &note)?, |r| r.response.z_cons);
+    measured(
+        m,
+        se,
+        format!("Z_cons at the step nearest |f2| = {f:.1e}, mean over {k} packings; {note}"),
+    )
+}
+
+/// Fig. S9d: Gaussian-like at |f2| = 1e-3, exponential tails at 2e-3: the fraction of the two
+/// steps, over the packings, whose nearer law matches.
+fn ramp_tails(d: &AuditData) -> Outcome {
+    let (rows, note) = ramp_rows(d)?;
+    let mut matched = Vec::new();
+    let mut parts = Vec::new();
+    for (f, paper) in [(1e-3, "gaussian-like"), (2e-3, "exponential")] {
+        for r in at_step_of_two(&rows, f, &note)? {
+            let t = r
+                .response
+                .displacement_tails
+                .ok_or("no displacement distribution")?;
+            matched.push(f64::from(u8::from(t.verdict == paper)));
+            parts.push(format!(
+                "seed {} at |f2| = {:.1e}: {}",
+                r.seed,
+                r.f2.abs(),
+                t.verdict
+            ));
+        }
+    }
+    let (m, se) = mean_se(&matched);
+    measured(m, se, format!("{}; {note}", parts.join(", ")))
 }
 
 /// Least-squares line `y = a + b x`: slope and its standard error.
 fn slope(x: &[f64], y: &[f64]) -> std::result::Result<Estimate, String> {
     let ones = vec![1.0; x.len()];
-    let fit = least_squares(&[ones, x.to_vec()], y).map_err(|e| e.to_string())?;
+    let f = least_squares(&[ones, x.to_vec()], y).map_err(|e| e.to_string())?;
     Ok(Estimate {
-        value: fit.coef[1],
-        stderr: fit.stderr[1],
+        value: f.coef[1],
+        stderr: f.stderr[1],
     })
 }
 
-/// The log–log slope of a coefficient against Δφ over the scene's groups.
-fn log_slope(scene: &SceneResult, name: &str, pick: fn(&GroupFit) -> Option<Estimate>) -> Outcome {
-    let mut pts = Vec::new();
-    for f in &scene.fits {
-        match pick(f) {
-            Some(e) if e.value > 0.0 => pts.push((f.dphi, e.value)),
-            Some(e) => {
-                return Err(format!(
-                    "{name} = {:.3e} ± {:.1e} ≤ 0 at Δφ = {:.4}: no power law to fit",
-                    e.value, e.stderr, f.dphi
-                ))
-            }
-            None => return Err(format!("{name} not fitted at Δφ = {:.4}", f.dphi)),
-        }
-    }
-    if pts.len() < 3 {
-        return Err(format!("{name} at {} Δφ: a slope needs 3", pts.len()));
-    }
-    let x: Vec<f64> = pts.iter().map(|p| p.0.ln()).collect();
-    let y: Vec<f64> = pts.iter().map(|p| p.1.ln()).collect();
-    let s = slope(&x, &y)?;
-    Ok(Measured {
-        value: s.value,
-        uncertainty: s.stderr,
-        evidence: format!(
-            "unweighted fit of ln {name} on ln Δφ over {}: {}",
-            pts.iter()
-                .map(|(d, v)| format!("{d:.4} → {v:.0}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            scene_note(scene)
-        ),
-    })
-}
+/// Fitted values against an axis.
+type Points = Vec<(f64, Estimate)>;
 
-fn scene_note(scene: &SceneResult) -> String {
-    scene
-        .fits
-        .first()
-        .map_or(String::new(), |f| describe(scene, f))
-}
-
-/// Mean of β/α over the scene's Δφ.
-fn beta_over_alpha(scene: &SceneResult) -> Outcome {
-    let mut v = Vec::new();
-    for f in &scene.fits {
-        let (Some(a), Some(b)) = (f.alpha, f.beta) else {
-            return Err(format!("α or β not fitted at Δφ = {:.4}", f.dphi));
-        };
-        v.push(ratio_of(b, a));
-    }
-    if v.is_empty() {
-        return Err("no fits".into());
-    }
-    let m = v.iter().map(|e| e.value).sum::<f64>() / v.len() as f64;
-    let se = v.iter().map(|e| e.stderr.powi(2)).sum::<f64>().sqrt() / v.len() as f64;
-    Ok(Measured {
-        value: m,
-        uncertainty: se,
-        evidence: format!(
-            "β/α per Δφ: {}; {}",
-            scene
-                .fits
-                .iter()
-                .zip(&v)
-                .map(|(f, e)| format!("{:.4} → {:.3} ± {:.3}", f.dphi, e.value, e.stderr))
-                .collect::<Vec<_>>()
-                .join(", "),
-            scene_note(scene)
-        ),
-    })
-}
-
-/// Slope of B against log10 Δφ.
-fn b_flat(scene: &SceneResult) -> Outcome {
-    let pts: Vec<(f64, f64)> = scene
+/// The groups of the Fig. 4a scene with a fitted coefficient `pick`, against Δφ.
+fn fig4a_points(
+    d: &AuditData,
+    pick: fn(&Coefficients) -> Option<Estimate>,
+) -> std::result::Result<(&SceneResult, Points), String> {
+    paper_size(d)?;
+    let s = d.scene("fig4a")?;
+    let pts = s
         .fits
         .iter()
-        .filter_map(|f| f.b.map(|b| (f.dphi.log10(), b.value)))
+        .filter_map(|f| pick(&f.paper.coefficients).map(|e| (f.dphi, e)))
         .collect();
-    if pts.len() < 3 {
-        return Err(format!("B fitted at {} Δφ: a slope needs 3", pts.len()));
+    Ok((s, pts))
+}
+
+/// The log–log slope of a coefficient against Δφ (weighted by 1/SE of ln).
+fn log_slope(d: &AuditData, name: &str, pick: fn(&Coefficients) -> Option<Estimate>) -> Outcome {
+    let (s, pts) = fig4a_points(d, pick)?;
+    let pos: Vec<&(f64, Estimate)> = pts.iter().filter(|(_, e)| e.value > 0.0).collect();
+    if pos.len() < 3 {
+        return Err(format!(
+            "{name} > 0 at {} of {} Δφ: a power law needs three ({})",
+            pos.len(),
+            pts.len(),
+            table(&pts)
+        ));
     }
-    let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().cloned().unzip();
-    let s = slope(&x, &y)?;
-    Ok(Measured {
-        value: s.value,
-        uncertainty: s.stderr,
-        evidence: format!(
-            "fit of B on log10 Δφ over {}; {}",
-            pts.iter()
-                .map(|(x, b)| format!("{:.4} → {b:.3}", 10f64.powf(*x)))
-                .collect::<Vec<_>>()
-                .join(", "),
-            scene_note(scene)
+    let x: Vec<f64> = pos.iter().map(|(d, _)| d.ln()).collect();
+    let y: Vec<f64> = pos.iter().map(|(_, e)| e.value.ln()).collect();
+    let e = slope(&x, &y)?;
+    // the scatter of each point enters through the fit's residuals; each point's own error is
+    // added in quadrature through its relative error
+    let point = pos
+        .iter()
+        .map(|(_, e)| (e.stderr / e.value).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / (x.iter().cloned().fold(f64::MIN, f64::max) - x.iter().cloned().fold(f64::MAX, f64::min));
+    measured(
+        e.value,
+        e.stderr.hypot(point),
+        format!(
+            "log–log slope of {name} over Δφ (from P_init): {}; scene {}",
+            table(&pts),
+            s.scene
         ),
-    })
+    )
 }
 
-/// The groups ordered by increasing r_in.
-fn by_r_in(scene: &SceneResult) -> Vec<&GroupFit> {
-    let mut g: Vec<&GroupFit> = scene.fits.iter().collect();
-    g.sort_by(|a, b| a.r_in.total_cmp(&b.r_in));
-    g
-}
-
-/// α at the last of `g` over α at the first (the groups in order along the varied axis).
-fn end_ratio(
-    g: &[&GroupFit],
-    axis: fn(&GroupFit) -> String,
-) -> std::result::Result<Estimate, String> {
-    let (Some(first), Some(last)) = (g.first(), g.last()) else {
-        return Err("no fits".into());
-    };
-    let (Some(a), Some(b)) = (first.alpha, last.alpha) else {
-        return Err(format!(
-            "α not fitted at both {} and {}",
-            axis(first),
-            axis(last)
-        ));
-    };
-    if a.value <= 0.0 {
-        return Err(format!(
-            "α = {:.0} ± {:.0} ≤ 0 at {}: no ratio",
-            a.value,
-            a.stderr,
-            axis(first)
-        ));
-    }
-    Ok(ratio_of(b, a))
-}
-
-/// `axis → α ± SE` for each group.
-fn alpha_table(g: &[&GroupFit], axis: fn(&GroupFit) -> String) -> String {
-    g.iter()
-        .map(|f| {
-            format!(
-                "{} → {}",
-                axis(f),
-                f.alpha.map_or("n/a".into(), |a| format!(
-                    "{:.0} ± {:.0}",
-                    a.value, a.stderr
-                ))
-            )
-        })
+fn table(pts: &[(f64, Estimate)]) -> String {
+    pts.iter()
+        .map(|(x, e)| format!("{x:.4} → {:.3e} ± {:.1e}", e.value, e.stderr))
         .collect::<Vec<_>>()
         .join(", ")
 }
 
-/// α at the largest r_in over α at the smallest.
-fn alpha_decreases(scene: &SceneResult) -> Outcome {
-    let g = by_r_in(scene);
-    let axis = |f: &GroupFit| format!("r_in {:.2} (ratio {:.1})", f.r_in, f.ratio);
-    let r = end_ratio(&g, axis)?;
-    Ok(Measured {
-        value: r.value,
-        uncertainty: r.stderr,
-        evidence: format!(
-            "α by r_in: {}; {}",
-            alpha_table(&g, axis),
-            scene_note(scene)
+/// Fig. 4a: the mean of β/α over the Δφ where both were fitted.
+fn beta_over_alpha(d: &AuditData) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene("fig4a")?;
+    let r: Vec<Estimate> = s
+        .fits
+        .iter()
+        .filter_map(|f| {
+            Some(ratio_of(
+                f.paper.coefficients.beta?,
+                f.paper.coefficients.alpha?,
+            ))
+        })
+        .filter(|e| e.value.is_finite())
+        .collect();
+    if r.is_empty() {
+        return Err("β and α not both fitted at any Δφ".into());
+    }
+    let m = r.iter().map(|e| e.value).sum::<f64>() / r.len() as f64;
+    let se = r.iter().map(|e| e.stderr.powi(2)).sum::<f64>().sqrt() / r.len() as f64;
+    measured(
+        m,
+        se,
+        format!(
+            "mean β/α over {} Δφ: {:.3?}",
+            r.len(),
+            r.iter().map(|e| e.value).collect::<Vec<_>>()
         ),
-    })
+    )
 }
 
-/// α at the largest N over α at the smallest.
-fn n_independence(scene: &SceneResult) -> Outcome {
-    let mut g: Vec<&GroupFit> = scene.fits.iter().collect();
-    g.sort_by_key(|f| f.n);
-    let axis = |f: &GroupFit| format!("N = {}", f.n);
-    let r = end_ratio(&g, axis)?;
-    Ok(Measured {
-        value: r.value,
-        uncertainty: r.stderr,
-        evidence: format!("α by N: {}; {}", alpha_table(&g, axis), scene_note(scene)),
-    })
+/// Fig. 4a inset: slope of B against log10 Δφ.
+fn b_flat(d: &AuditData) -> Outcome {
+    let (s, pts) = fig4a_points(d, |c| c.b)?;
+    if pts.len() < 3 {
+        return Err(format!("B fitted at {} Δφ: needs 3", pts.len()));
+    }
+    let x: Vec<f64> = pts.iter().map(|(d, _)| d.log10()).collect();
+    let y: Vec<f64> = pts.iter().map(|(_, e)| e.value).collect();
+    let e = slope(&x, &y)?;
+    measured(
+        e.value,
+        e.stderr,
+        format!("slope dB/dlog10 Δφ: {}; scene {}", table(&pts), s.scene),
+    )
+}
+
+/// α_fit/α_theory at the group where it lies farthest from 1 in ln (agreement "without
+/// adjustable parameters" must hold at every point), with the others in the evidence.
+fn theory_extreme(d: &AuditData, scene: &str) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene(scene)?;
+    let r: Vec<(f64, Estimate)> = s
+        .fits
+        .iter()
+        .filter_map(|f| {
+            let a = f.paper.coefficients.alpha?;
+            let t = f.alpha_theory?;
+            Some((
+                f.dphi,
+                Estimate {
+                    value: a.value / t,
+                    stderr: a.stderr / t,
+                },
+            ))
+        })
+        .collect();
+    let worst = r
+        .iter()
+        .filter(|(_, e)| e.value > 0.0)
+        .max_by(|a, b| a.1.value.ln().abs().total_cmp(&b.1.value.ln().abs()))
+        .or_else(|| r.first())
+        .ok_or("α or its theory value missing at every Δφ")?;
+    measured(
+        worst.1.value,
+        worst.1.stderr,
+        format!(
+            "α_fit/α_theory (Eq. 4, O'Hern's K, M, exact ν) by Δφ: {}; the farthest from 1 judged",
+            table(&r)
+        ),
+    )
+}
+
+/// Fig. 4b: α decreases with r_in, i.e. grows with r_out/r_in: the slope of ln α against
+/// ln(r_out/r_in) over the rings (weighted by each point's relative error).
+fn alpha_decreases(d: &AuditData) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene("fig4b")?;
+    let pts: Vec<(f64, Estimate)> = s
+        .fits
+        .iter()
+        .filter_map(|f| f.paper.coefficients.alpha.map(|a| (f.ratio, a)))
+        .collect();
+    if pts.iter().any(|(_, e)| e.value <= 0.0) || pts.len() < 2 {
+        return Err(format!(
+            "α must be > 0 at two rings or more for a log slope: {}",
+            table(&pts)
+        ));
+    }
+    let x: Vec<f64> = pts.iter().map(|(r, _)| r.ln()).collect();
+    let y: Vec<f64> = pts.iter().map(|(_, e)| e.value.ln()).collect();
+    let w: Vec<f64> = pts
+        .iter()
+        .map(|(_, e)| (e.value / e.stderr).powi(2))
+        .collect();
+    let sw: f64 = w.iter().sum();
+    let mx = x.iter().zip(&w).map(|(x, w)| x * w).sum::<f64>() / sw;
+    let my = y.iter().zip(&w).map(|(y, w)| y * w).sum::<f64>() / sw;
+    let sxx: f64 = x.iter().zip(&w).map(|(x, w)| w * (x - mx).powi(2)).sum();
+    let sxy: f64 = x
+        .iter()
+        .zip(&y)
+        .zip(&w)
+        .map(|((x, y), w)| w * (x - mx) * (y - my))
+        .sum();
+    measured(
+        sxy / sxx,
+        1.0 / sxx.sqrt(),
+        format!(
+            "weighted slope of ln α against ln(r_out/r_in): {}; scene {}",
+            table(&pts),
+            s.scene
+        ),
+    )
 }
 
 /// Weighted least-squares slope of B on `ratio − 1` through the origin.
-fn b_heuristic(scene: &SceneResult) -> Outcome {
-    let pts: Vec<(f64, Estimate)> = scene
+fn b_heuristic(d: &AuditData) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene("fig4b")?;
+    let pts: Vec<(f64, Estimate)> = s
         .fits
         .iter()
-        .filter_map(|f| f.b.map(|b| (f.ratio - 1.0, b)))
+        .filter_map(|f| f.paper.coefficients.b.map(|b| (f.ratio - 1.0, b)))
         .filter(|(_, b)| b.stderr > 0.0)
         .collect();
     if pts.len() < 2 {
@@ -412,96 +574,30 @@ fn b_heuristic(scene: &SceneResult) -> Outcome {
     let w = |b: &Estimate| 1.0 / (b.stderr * b.stderr);
     let sxx: f64 = pts.iter().map(|(x, b)| w(b) * x * x).sum();
     let sxy: f64 = pts.iter().map(|(x, b)| w(b) * x * b.value).sum();
-    Ok(Measured {
-        value: sxy / sxx,
-        uncertainty: 1.0 / sxx.sqrt(),
-        evidence: format!(
-            "B by ratio: {}; weights 1/SE²; {}",
-            pts.iter()
-                .map(|(x, b)| format!("{:.1} → {:.2} ± {:.2}", x + 1.0, b.value, b.stderr))
-                .collect::<Vec<_>>()
-                .join(", "),
-            scene_note(scene)
+    measured(
+        sxy / sxx,
+        1.0 / sxx.sqrt(),
+        format!(
+            "B against r_out/r_in − 1: {}; weights 1/SE²; scene {}",
+            table(&pts),
+            s.scene
         ),
-    })
+    )
 }
 
-/// α_fit/α_theory at the ring where it lies farthest from 1 (in ln): "agreement without
-/// adjustable parameters" must hold at every ring, and a mean of ratios would let a factor 2
-/// above at one ring cancel a factor 2 below at another.
-fn theory_agreement(scene: &SceneResult) -> Outcome {
-    let mut v = Vec::new();
-    for f in &scene.fits {
-        let (Some(a), Some(t)) = (f.alpha, f.alpha_theory) else {
-            return Err(format!("α or α_theory missing at ratio {:.1}", f.ratio));
-        };
-        v.push((f.ratio, a.value / t, a.stderr / t));
-    }
-    let far = |r: f64| if r > 0.0 { r.ln().abs() } else { f64::INFINITY };
-    let worst = v
-        .iter()
-        .max_by(|a, b| far(a.1).total_cmp(&far(b.1)))
-        .ok_or("no fits")?;
-    Ok(Measured {
-        value: worst.1,
-        uncertainty: worst.2,
-        evidence: format!(
-            "α_fit/α_theory (O'Hern prefactors) by ratio: {}; the farthest from 1 is judged; {}",
-            v.iter()
-                .map(|(q, r, s)| format!("{q:.1} → {r:.2} ± {s:.2}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            scene_note(scene)
+/// Fig. 4b: α_fit/α_theory at one ring.
+fn theory_ratio(d: &AuditData, ratio: f64) -> Outcome {
+    let (a, why) = paper_estimate(d, "fig4b", ratio, "α", |c| c.alpha)?;
+    let s = d.scene("fig4b")?;
+    let f = group(s, ratio)?;
+    let t = f.alpha_theory.ok_or("no theory value")?;
+    let z = f.alpha_theory_z.map_or("n/a".into(), |v| format!("{v:.0}"));
+    measured(
+        a.value / t,
+        a.stderr / t,
+        format!(
+            "α = {:.0} ± {:.0} over Eq. 4 = {t:.0} at Δφ from P_init (at Δφ from Z: {z}); {why}",
+            a.value, a.stderr
         ),
-    })
-}
-
-/// The Fig. S9 ramp claims.
-fn ramp(id: &str, s9: &SceneResult) -> Outcome {
-    let nearest = |f2: f64| {
-        s9.rows
-            .iter()
-            .min_by(|a, b| (a.f2.abs() - f2).abs().total_cmp(&(b.f2.abs() - f2).abs()))
-            .ok_or("no ramp steps")
-    };
-    let (first, last) = (
-        s9.rows.first().ok_or("no ramp steps")?,
-        s9.rows.last().ok_or("no ramp steps")?,
-    );
-    let at = nearest(1e-3)?;
-    let note = format!(
-        "Fig. S9 ramp, one packing (no error bar); {}",
-        scene_note(s9)
-    );
-    let (value, evidence) = match id {
-        "s9.s_l_at_f2_1e-3" => (
-            at.response.s_l.abs(),
-            format!("|S_l| at |f2| = {:.1e}; {note}", at.f2.abs()),
-        ),
-        "s9.kept_fraction" => (
-            last.response.kept_fraction,
-            format!(
-                "fraction of initial contacts kept at |f2| = {:.1e}; {note}",
-                last.f2.abs()
-            ),
-        ),
-        _ => {
-            let lin = |r: &Row| r.response.s_l / r.f2;
-            (
-                lin(at) / lin(first),
-                format!(
-                    "S_l/f2 = {:.4} at |f2| = {:.1e} against {:.4} at {:.1e}; {note}",
-                    lin(at),
-                    at.f2.abs(),
-                    lin(first),
-                    first.f2.abs()
-                ),
-            )
-        }
-    };
-    Ok(Measured {
-        value,
-        uncertainty: 0.0,
-        evidence,
-    })
+    )
 }

@@ -135,3 +135,24 @@ pub fn html(points: &[Point]) -> String {
     }
     s
 }
+
+/// The FIRE time-step scan (`reference/fire_step.csv`) as a section with its table.
+pub fn fire_step_markdown(rows: &[crate::experiments::fire_step::FireStepRow]) -> String {
+    let mut s = String::from(
+        "\n## FIRE time step\n\nThe same two relaxations of an annealed 6700-disk packing at the paper's P_init (perturbed by 0.002 D; the Fig. 3b ring at f2 = 1e-4) with several initial steps dt and caps dt_max, each against the default (dt = 0.1, dt_max = 1): the default is kept because no cap within the stable range is faster on ring relaxations, and caps of 2 or more cost 25–60 times the iterations and end the ring in another minimum.\n\n| case | dt | dt_max | end | iterations | seconds | same minimum | max |Δx| (D) |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {} | {:?} | {} | {:.2} | {} | {:.1e} |\n",
+            r.case,
+            r.dt,
+            r.dt_max,
+            r.termination,
+            r.iterations,
+            r.seconds,
+            r.same_minimum,
+            r.max_position_change
+        ));
+    }
+    s
+}

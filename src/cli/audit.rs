@@ -2,18 +2,23 @@
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use isojam::audit::{audit_rows, collect, parse_claims, write_report, CLAIMS_TOML};
+use isojam::audit::report::pm;
+use isojam::audit::{audit_rows, collect, parse_claims, write_report, Tally, Variant, CLAIMS_TOML};
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-/// Judge every claim of reference/paper_claims.toml: theory claims exactly, simulation claims
-/// on the small default scenes (paper sizes with --full); write DIR/report.md, DIR/report.html
-/// (plots inline) and DIR/claims.csv.
+/// Judge every claim of reference/paper_claims.toml: theory claims exactly, simulation claims at
+/// the paper's sizes (N ≈ 6700, three packings at the paper's Δφ ≈ 0.03) for Figs. 3, S4–S6,
+/// S8, S9 and 4b; --full adds Fig. 4a's Δφ series and Fig. S7's N series; --quick runs every
+/// scene small. Writes DIR/report.md, DIR/report.html (plots inline) and DIR/claims.csv.
 #[derive(Debug, Args)]
 pub struct AuditArgs {
-    /// Paper-size scenes (N ≈ 6700; long).
-    #[arg(long)]
+    /// Add Fig. 4a (Δφ from 0.006 to 0.1) and Fig. S7 (N from 700 to 13000).
+    #[arg(long, conflicts_with = "quick")]
     pub full: bool,
+    /// Small scenes only, for a one-minute look (response claims are then inconclusive).
+    #[arg(long)]
+    pub quick: bool,
     /// Output folder.
     #[arg(long, default_value = "out/audit")]
     pub out: PathBuf,
@@ -23,20 +28,27 @@ pub struct AuditArgs {
 pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let claims = parse_claims(CLAIMS_TOML)?;
-    let bar = Mutex::new(ProgressBar::new_spinner());
+    let variant = match (a.full, a.quick) {
+        (true, _) => Variant::Full,
+        (_, true) => Variant::Quick,
+        _ => Variant::Paper,
+    };
+    let bar = Mutex::new(ProgressBar::new(0));
     if let Ok(b) = bar.lock() {
         b.set_style(
-            ProgressStyle::with_template("{spinner} audit [{elapsed_precise}] {msg}")
+            ProgressStyle::with_template("audit [{elapsed_precise}] {bar:30} {pos}/{len} {msg}")
                 .expect("static template"),
         );
         b.enable_steady_tick(std::time::Duration::from_millis(200));
     }
-    let step = |msg: &str| {
+    let step = |msg: &str, done: usize, total: usize| {
         if let Ok(b) = bar.lock() {
             b.set_message(msg.to_string());
+            b.set_length(total as u64);
+            b.set_position(done as u64);
         }
     };
-    let data = collect(a.full, &a.out, &step);
+    let data = collect(variant, &a.out, &step);
     if let Ok(b) = bar.lock() {
         b.finish_and_clear();
     }
@@ -44,37 +56,37 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let rows = audit_rows(&claims, &data);
     let seconds = start.elapsed().as_secs_f64();
     write_report(&a.out, &rows, &data, seconds)?;
-    let count = |l: &str| rows.iter().filter(|r| r.verdict.label() == l).count();
+    let tally = Tally::of(&rows);
     if json {
         println!(
             "{}",
             serde_json::json!({
                 "out": a.out.display().to_string(),
                 "claims": rows.len(),
-                "reproduced": count("reproduced"),
-                "not_reproduced": count("not reproduced"),
-                "inconclusive": count("inconclusive"),
+                "reproduced": tally.reproduced,
+                "not_reproduced": tally.not_reproduced,
+                "inconclusive": tally.inconclusive,
+                "tally": tally,
                 "seconds": seconds,
             })
         );
     } else {
         for r in &rows {
-            let m = r.measured.as_ref().map_or("—".to_string(), |m| {
-                format!("{:.4e} ± {:.1e}", m.value, m.uncertainty)
-            });
+            let m = r
+                .measured
+                .as_ref()
+                .map_or("—".to_string(), |m| pm(m.value, m.uncertainty));
             println!(
-                "{:32} paper {:>11.4e}  measured {:24} {}",
+                "{:34} paper {:>10}  measured {:26} {}",
                 r.claim.id,
-                r.claim.paper_value,
+                format!("{}", r.claim.paper_value),
                 m,
-                r.verdict.label()
+                r.label()
             );
         }
         println!(
-            "{} reproduced, {} not reproduced, {} inconclusive in {seconds:.0} s -> {}/report.html",
-            count("reproduced"),
-            count("not reproduced"),
-            count("inconclusive"),
+            "{} in {seconds:.0} s -> {}/report.html",
+            tally.sentence(),
             a.out.display()
         );
     }

@@ -16,21 +16,39 @@ pub struct RespondArgs {
     /// Ring radius r_in (1 < r_in < r_out − 1).
     #[arg(long, allow_hyphen_values = true)]
     pub r_in: f64,
-    /// Intermediate measurement radius r_res instead of r_out (Fig. S8).
+    /// A second measurement radius r_res inside the arena (Fig. S8), reported as p_b_res,
+    /// s_b_res beside p_b, s_b at r_out.
     #[arg(long, allow_hyphen_values = true)]
     pub r_res: Option<f64>,
     #[command(flatten)]
     pub ring: ForcingArgs,
-    /// Output folder for the relaxed packing and the applied forces (forces.csv).
+    /// Orientation of the dipole's axis θ0 in degrees: the force is f0 + 2 f2 cos 2(θ − θ0).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub theta0: f64,
+    /// Output folder for the relaxed packing and the applied forces (forces.csv); not the
+    /// input packing's folder.
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
 
 /// Runs `isojam respond`.
 pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
+    if let Some(out) = &a.out {
+        let same = match (out.canonicalize(), a.packing.canonicalize()) {
+            (Ok(o), Ok(p)) => o == p,
+            _ => false,
+        };
+        if same {
+            anyhow::bail!(
+                "invalid parameter `out` = {}: allowed a folder other than --packing (the relaxed state would overwrite the packing it is measured against)",
+                out.display()
+            );
+        }
+    }
     let packing = isojam::io::read_packing(&a.packing)?;
     let mut spec = a.ring.spec(a.r_in, packing.meta.law);
     spec.r_res = a.r_res;
+    spec.theta0 = a.theta0.to_radians();
     let start = std::time::Instant::now();
     let (r, state) = respond(&packing, &spec)?;
     let seconds = start.elapsed().as_secs_f64();

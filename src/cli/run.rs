@@ -12,8 +12,11 @@ use std::path::PathBuf;
 pub struct RunArgs {
     /// Embedded scene name (see `isojam scenes`) or path to a scene TOML file.
     pub scene: String,
-    /// Paper sizes (the scene's [full] overrides).
+    /// The scene's small [quick] variant instead of the paper's sizes.
     #[arg(long)]
+    pub quick: bool,
+    /// Paper sizes (the default since scenes version 2; kept so older scripts still run).
+    #[arg(long, conflicts_with = "quick")]
     pub full: bool,
     /// Output folder (packings are cached in DIR/packings/ unless --packings is given).
     #[arg(long, default_value = "out/run")]
@@ -40,17 +43,18 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
         bar.set_position(done as u64);
     };
     let cache = a.packings.clone().unwrap_or_else(|| a.out.join("packings"));
-    let result = run_scene_cached(&scene, a.full, &cache, &progress);
+    let result = run_scene_cached(&scene, a.quick, &cache, &progress);
     bar.finish_and_clear();
     let result = result?;
     isojam::io::write_atomic(
         &a.out.join("relaxations.csv"),
-        rows_csv(&result.rows).as_bytes(),
+        rows_csv(&result.rows)?.as_bytes(),
     )?;
     let summary = serde_json::json!({
         "scene": result.scene,
         "paper": scene.paper,
-        "full": result.full,
+        "quick": result.quick,
+        "failed": result.failed,
         "seconds": result.seconds,
         "relaxations": result.rows.len(),
         "fits": result.fits,
@@ -74,24 +78,26 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
         for f in &result.fits {
             let e = |x: Option<isojam::experiments::run::Estimate>| {
                 x.map_or("n/a".to_string(), |v| {
-                    format!("{:.3e} ± {:.1e}", v.value, v.stderr)
+                    isojam::audit::report::pm(v.value, v.stderr)
                 })
             };
+            let c = &f.paper.coefficients;
             println!(
-                "  N = {}, Δφ = {:.4}, r_out/r_in = {:.2} (r_in = {:.2}): {} of {} elastic\n    \
-                 α = {}  γ = {}  B = {}  β = {}  α(combined) = {}  α(theory) = {}",
-                f.n,
+                "  N = {}, Δφ = {:.4} (Z: {:.4}), r_out/r_in = {:.2} (r_in = {:.2}): {} of {} converged, {} elastic\n    \
+                 paper's reading: α = {}  B = {}  β = {}  α' = {}  α(theory) = {}",
+                f.key.n,
                 f.dphi,
+                f.dphi_z,
                 f.ratio,
                 f.r_in,
-                f.elastic,
+                f.converged,
                 f.relaxations,
-                e(f.alpha),
-                e(f.gamma),
-                e(f.b),
-                e(f.beta),
-                e(f.alpha_combined),
-                f.alpha_theory.map_or("n/a".into(), |v| format!("{v:.3e}")),
+                f.elastic,
+                e(c.alpha),
+                e(c.b),
+                e(c.beta),
+                e(c.alpha_combined),
+                f.alpha_theory.map_or("n/a".into(), |v| format!("{v:.0}")),
             );
         }
     }

@@ -118,7 +118,9 @@ pub fn lammps_response(
         &mut fin,
         &applied,
         spec.r_in,
-        spec.r_res.unwrap_or(packing.arena.r_out()),
+        packing.arena.r_out(),
+        spec.r_res,
+        spec.theta0,
     );
     Ok(EngineResponse {
         engine: lammps_version(&log).unwrap_or_else(|| "LAMMPS".into()),

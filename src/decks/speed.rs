@@ -1,18 +1,16 @@
-//! LAMMPS points of the speed-against-accuracy chart (issue #6 §3): the Fig. 3b dipolar sweep
-//! of a setting relaxed by LAMMPS `min_style fire` on the same packings, with the same
-//! forcing, edge rule and force threshold (the setting's relative tolerance resolved against
-//! each packing's mean contact force, as isojam resolves it at the start of a relaxation).
+//! LAMMPS points of the speed-against-accuracy chart: the Fig. 3b dipolar sweep of a setting
+//! relaxed by LAMMPS `min_style fire` on the same packings, with the same forcing, edge rule and
+//! force threshold (the setting's relative tolerance resolved against each packing's mean
+//! contact force, as isojam resolves it at the start of a relaxation), fitted by the paper's
+//! reading as isojam's points are: every relaxation LAMMPS ended on its force tolerance,
+//! `P_b − P_l = α S_l²`.
 //!
 //! Cost: the LAMMPS minimisation-loop seconds (its own `Loop time`, no start-up or file
-//! writing) plus the packings' generation seconds, as for isojam's points. Which relaxations
-//! enter the fit: those LAMMPS ended on its force tolerance and that kept at least the scene's
-//! `relax.elastic_min_kept` of the initial contacts. The unloading test of isojam's elastic
-//! rule is not run on LAMMPS (it would need a second deck from the final state), so a
-//! reversible-looking rearrangement can enter a LAMMPS fit where isojam would drop it.
+//! writing) plus the packings' generation seconds, as for isojam's points.
 
 use super::response::lammps_response;
 use crate::experiments::run::{
-    gamma_alpha_fit, packing_dirs, pooled_uncertainty, prepare_packings, response_spec, rings,
+    packing_dirs, paper_alpha, pooled_uncertainty, prepare_packings, response_spec, rings,
 };
 use crate::experiments::scene::Scene;
 use crate::experiments::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
@@ -45,7 +43,7 @@ impl ExternalEngine for LammpsEngine {
     fn measure(&self, base: &Scene, setting: &Setting, out: &Path) -> Result<Point> {
         let sc = scene_for(base, setting)?;
         let cache = out.join("packings");
-        if let Some((dir, e)) = prepare_packings(std::slice::from_ref(&sc), false, &cache)?
+        if let Some((dir, e)) = prepare_packings(std::slice::from_ref(&sc), &cache)?
             .into_iter()
             .next()
         {
@@ -58,7 +56,7 @@ impl ExternalEngine for LammpsEngine {
         let (mut s_l, mut dp) = (Vec::new(), Vec::new());
         let mut per_packing = Vec::new();
         let mut seconds = 0.0;
-        let dirs = packing_dirs(&sc, false, &cache);
+        let dirs = packing_dirs(&sc, &cache);
         for dir in &dirs {
             let first = s_l.len();
             let p = crate::io::read_packing(dir)?;
@@ -79,18 +77,18 @@ impl ExternalEngine for LammpsEngine {
                         let _ = std::fs::remove_file(
                             work.join(crate::decks::lammps::final_dump(&name)),
                         );
-                        if r.stopping == CONVERGED && r.kept_fraction >= sc.relax.elastic_min_kept {
+                        if r.stopping == CONVERGED {
                             s_l.push(r.s_l);
                             dp.push(r.p_b - r.p_l);
                         }
                     }
                 }
             }
-            per_packing.extend(gamma_alpha_fit(&s_l[first..], &dp[first..]).map(|(_, a)| a));
+            per_packing.extend(paper_alpha(&s_l[first..], &dp[first..]));
         }
         // the same uncertainty as isojam's points (the packing scatter included)
-        let fit = gamma_alpha_fit(&s_l, &dp)
-            .and_then(|(_, a)| pooled_uncertainty(a, &per_packing, dirs.len()));
+        let fit =
+            paper_alpha(&s_l, &dp).and_then(|a| pooled_uncertainty(a, &per_packing, dirs.len()));
         Ok(Point {
             setting: *setting,
             alpha: fit.map_or(f64::NAN, |e| e.value),

@@ -71,8 +71,11 @@ impl Method {
 pub struct ResponseSpec {
     /// Ring radius `r_in`.
     pub r_in: f64,
-    /// Measurement shell (`r_out` when `None`).
+    /// A second measurement shell inside the arena (Fig. S8's `r_res`), measured beside the
+    /// one at `r_out`.
     pub r_res: Option<f64>,
+    /// Orientation of the dipole's axis θ0 (rad, [`RingForcing::oriented`]).
+    pub theta0: f64,
     /// Isotropic amplitude.
     pub f0: f64,
     /// Dipolar amplitude.
@@ -100,6 +103,7 @@ impl ResponseSpec {
         ResponseSpec {
             r_in,
             r_res: None,
+            theta0: 0.0,
             f0,
             f2,
             edge: EdgeRule::default(),
@@ -140,7 +144,7 @@ impl ResponseSpec {
                 ));
             }
         }
-        for (name, v) in [("f0", self.f0), ("f2", self.f2)] {
+        for (name, v) in [("f0", self.f0), ("f2", self.f2), ("theta0", self.theta0)] {
             if !v.is_finite() {
                 return Err(IsojamError::invalid(name, v, "finite"));
             }
@@ -170,6 +174,13 @@ pub struct Response {
     pub s_b: f64,
     /// Off-diagonal weight of σ^b in the eigenbasis of σ^l.
     pub offdiag_ratio: f64,
+    /// The signed off-diagonal part `Q_b` of σ^b in that basis.
+    pub q_b: f64,
+    /// `P_b`, `S_b` at the second shell `r_res` ([`ResponseSpec::r_res`]).
+    pub p_b_res: Option<f64>,
+    pub s_b_res: Option<f64>,
+    /// Orientation of the dipole θ0 (rad).
+    pub theta0: f64,
     /// Disks in the ring at the end.
     pub n_l: usize,
     /// `Z_cons = 2 (conserved contacts)/N`, contacts present initially and finally.
@@ -182,6 +193,9 @@ pub struct Response {
     pub threshold: f64,
     /// How the relaxation ended.
     pub termination: &'static str,
+    /// Whether every forced disk ended within `D` of `r_in`: the forcing is still the ring of
+    /// Eq. A1 (false when a frozen membership let the ring flow).
+    pub ring_intact: bool,
     /// Disks in the measurement shell.
     pub n_b: usize,
     /// `D N_l/A_l`: the supplement's `S_l ≈ (k D N_l/A_l) f2`.
@@ -273,7 +287,13 @@ impl Response {
     /// The contact part of the elastic rule alone: converged and kept at least `min_kept` of
     /// the initial contacts.
     pub fn holds_contacts(&self, min_kept: f64) -> bool {
-        self.termination == Termination::Converged.name() && self.kept_fraction >= min_kept
+        self.converged() && self.kept_fraction >= min_kept
+    }
+
+    /// A converged state of the ring experiment: forces balanced, and the forced disks still
+    /// the ring of Eq. A1 ([`Response::ring_intact`]). The paper's reading fits every one.
+    pub fn converged(&self) -> bool {
+        self.termination == Termination::Converged.name() && self.ring_intact
     }
 
     /// Whether every initial non-rattler came back to within [`ELASTIC_MAX_RESIDUAL`] once
@@ -312,20 +332,34 @@ pub fn respond_from(
     let init = InitialState::of(packing);
     let mut sys = System::new(packing.field(), packing.disks.clone());
     sys.disks.pos = start.to_vec();
-    let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?;
+    let mut ring =
+        RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?.oriented(spec.theta0)?;
     let criteria = Criteria {
         tolerance: spec.ftol,
         max_iterations: spec.max_iterations,
         stagnation_window: spec.stagnation_window,
         ..Criteria::default()
     };
-    let relax = |sys: &mut System, external: &mut dyn ExternalForce| -> Result<Relaxation> {
+    let relax = |sys: &mut System,
+                 external: &mut dyn ExternalForce,
+                 criteria: Criteria|
+     -> Result<Relaxation> {
         Ok(match spec.method {
             Method::Fire => Fire::new(spec.fire, criteria)?.relax(sys, external, &mut ()),
             Method::Damped(p) => DampedDynamics::new(p, criteria)?.relax(sys, external, &mut ()),
         })
     };
-    let relaxation = relax(&mut sys, &mut ring)?;
+    // A disk chattering on the ring's edge stalls FIRE (2000 uphill steps in a row) before the
+    // edge rule's count freezes the membership (seen from |f2| = 1e-4 at ratio 2, 6700 disks):
+    // the membership is frozen there and the relaxation goes on. A frozen ring can flow under
+    // strong forcing (47 D, to the wall, at |f2| = 1e-3): `ring_intact` records whether the
+    // forced disks still form the ring of Eq. A1 at the end.
+    let mut relaxation = relax(&mut sys, &mut ring, criteria)?;
+    if relaxation.termination == Termination::Stagnated && ring.freeze() {
+        let first = relaxation.iterations;
+        relaxation = relax(&mut sys, &mut ring, criteria)?;
+        relaxation.iterations += first;
+    }
     // a diverged or non-finite state has no meaningful stress; a stagnated or unfinished one is
     // reported as such with the last state reached
     if matches!(
@@ -335,8 +369,16 @@ pub fn respond_from(
         relaxation.into_result()?;
     }
     let applied = ring.applied(&sys.disks.pos);
-    let r_shell = spec.r_res.unwrap_or(packing.arena.r_out());
-    let m = measure(&init, &mut sys, &applied, spec.r_in, r_shell);
+    let r_shell = packing.arena.r_out();
+    let m = measure(
+        &init,
+        &mut sys,
+        &applied,
+        spec.r_in,
+        r_shell,
+        spec.r_res,
+        spec.theta0,
+    );
     let mut chattering: Vec<ChatteringDisk> = ring
         .flips()
         .iter()
@@ -351,9 +393,21 @@ pub fn respond_from(
         .collect();
     chattering.sort_by(|a, b| b.flips.cmp(&a.flips).then(a.id.cmp(&b.id)));
     chattering.truncate(20);
-    let residual = if spec.unload {
+    // only a converged response is tested for reversibility (the others enter no fit); the
+    // unloaded state is relaxed to the loaded one's force threshold, which stays meaningful
+    // when the unloaded state unjams (a threshold relative to its own vanishing mean contact
+    // force never is met)
+    let ring_intact = ring.spread(&sys.disks.pos) <= MEAN_DIAMETER;
+    let residual = if spec.unload && relaxation.termination == Termination::Converged && ring_intact
+    {
         let mut unloaded = sys.clone();
-        relax(&mut unloaded, &mut NoExternal)?.into_result()?;
+        // 10 × the loaded threshold: forces balanced to 1e-8 of a contact force fix the
+        // offset to 1e-4 of the smallest signals the scenes fit (f2 = 1e-6 in the tests)
+        let anchored = Criteria {
+            tolerance: Tolerance::Absolute(10.0 * relaxation.threshold),
+            ..criteria
+        };
+        relax(&mut unloaded, &mut NoExternal, anchored)?.into_result()?;
         // only the unloaded state's σ^b and positions are needed, not a full measurement
         let u = BackRotated::of(&init, &mut unloaded, spec.r_in, r_shell);
         let stress = decompose(&u.sigma_b, &m.basis);
@@ -369,6 +423,10 @@ pub fn respond_from(
         p_b: m.boundary.p,
         s_b: m.boundary.s,
         offdiag_ratio: m.boundary.offdiag_ratio,
+        q_b: m.boundary.q,
+        p_b_res: m.boundary_res.map(|b| b.p),
+        s_b_res: m.boundary_res.map(|b| b.s),
+        theta0: spec.theta0,
         n_l: applied.len(),
         z_cons: m.z_cons,
         kept_fraction: m.kept_fraction,
@@ -376,6 +434,7 @@ pub fn respond_from(
         max_force: relaxation.max_force,
         threshold: relaxation.threshold,
         termination: relaxation.termination.name(),
+        ring_intact,
         n_b: m.n_b,
         dn_over_a: MEAN_DIAMETER * applied.len() as f64
             / (std::f64::consts::TAU * spec.r_in * MEAN_DIAMETER),
@@ -407,6 +466,8 @@ pub struct Measurement {
     pub local: PressureShear,
     /// P, S of σ^b in the eigenbasis of σ^l.
     pub boundary: PressureShear,
+    /// The same at the second shell `r_res`, when asked for.
+    pub boundary_res: Option<PressureShear>,
     /// The eigenbasis of σ^l ([`eigenbasis`]) P and S are taken in.
     pub basis: Matrix2<f64>,
     /// Disks in the measurement shell.
@@ -530,6 +591,8 @@ struct BackRotated {
     pos: Vec<Vec2>,
     /// Contacts of the final state.
     contacts: Vec<Contact>,
+    /// Per-disk stresses in the initial frame.
+    sigma: Vec<Matrix2<f64>>,
     /// σ^b (Eq. A3) in the initial frame, and the disks of its shell.
     sigma_b: Matrix2<f64>,
     n_b: usize,
@@ -550,9 +613,15 @@ impl BackRotated {
             theta,
             pos,
             contacts,
+            sigma: sigma_back,
             sigma_b,
             n_b,
         }
+    }
+
+    /// σ^b over another shell `r_shell`.
+    fn boundary_at(&self, init: &InitialState, r_shell: f64, r_in: f64) -> Matrix2<f64> {
+        boundary_stress(&self.sigma, &init.sigma, &self.pos, r_shell, r_in).0
     }
 
     /// The largest distance of an initial non-rattler from its initial position, rotation
@@ -570,13 +639,16 @@ impl BackRotated {
 
 /// Measures Eqs. A2, A3 and Eq. 1 for the final state `fin` (the forces `applied` at its
 /// positions) against `init`, in the frame of the final state turned back by the best-fit
-/// rotation.
+/// rotation; σ^b over the shell at `r_shell`, and over `r_res` too when given; P and S in the
+/// eigenbasis of σ^l nearest the dipole's axis `axis` ([`eigenbasis`]).
 pub fn measure(
     init: &InitialState,
     fin: &mut System,
     applied: &[(usize, Vec2)],
     r_in: f64,
     r_shell: f64,
+    r_res: Option<f64>,
+    axis: f64,
 ) -> Measurement {
     let (init_pos, init_contacts) = (&init.pos, &init.contacts);
     let back = BackRotated::of(init, fin, r_in, r_shell);
@@ -586,7 +658,7 @@ pub fn measure(
         .map(|&(i, f)| (i, rotate(f, -theta)))
         .collect();
     let sigma_l = local_stress(&applied_back, pos_back, r_in);
-    let basis = eigenbasis(&sigma_l);
+    let basis = eigenbasis(&sigma_l, axis);
     let (dd, w) = conserved_contacts(init_contacts, &back.contacts);
     let n = fin.disks.len();
     let displacement: Vec<Vec2> = pos_back.iter().zip(init_pos).map(|(a, b)| a - b).collect();
@@ -599,6 +671,7 @@ pub fn measure(
         displacement_tails: tail_shape(&components),
         local: decompose(&sigma_l, &basis),
         boundary: decompose(&sigma_b, &basis),
+        boundary_res: r_res.map(|r| decompose(&back.boundary_at(init, r, r_in), &basis)),
         basis,
         n_b,
         rotation: theta,

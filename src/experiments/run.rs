@@ -1,6 +1,17 @@
-//! Running a scene: packings (generated or reused), every relaxation (in parallel across
-//! independent relaxations), the fits of Eq. 2 per group, written as `relaxations.csv` and
-//! `summary.json`.
+//! Running scenes: packings (generated or reused), every relaxation (in parallel across
+//! independent relaxations, each computed once however many scenes ask for it), and the fits
+//! of Eq. 2 per group under each reading, written as `relaxations.csv` and `summary.json`.
+//!
+//! Readings of the same relaxations ([`Fits`]):
+//! * `paper` — the paper's protocol: every relaxation that converged, fitted as Eq. 2 and the
+//!   captions write it: dipolar `P_b − P_l = α S_l²`, isotropic `P_b − P_l = β P_l²`, combined
+//!   (f0 = f2) `P_b − P_l = α' S_l²`, and `S_b = (1 + B) S_l`. The verdicts use this one.
+//! * `odd_term` — the same relaxations with a linear term free (`γ S_l`, `c P_l`): a single
+//!   packing's response has a part odd in the forcing that only the disorder average removes.
+//! * `elastic` — the paper's model on the relaxations that pass the elastic rule
+//!   ([`Response::is_elastic`]: ≥ 95 % of the contacts kept and the stresses return once the
+//!   forcing is removed), a reversibility filter the paper does not apply.
+//! * `at_r_res` — the paper's reading with σ^b measured at the second shell `r_res` (Fig. S8).
 
 use super::fit::{least_squares, mean_se};
 use super::response::{respond, respond_from, Response, ResponseSpec};
@@ -13,26 +24,16 @@ use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
 use crate::{IsojamError, Result};
 use rayon::prelude::*;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Kind of forcing of one relaxation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Kind {
     Dipolar,
     Isotropic,
     Combined,
-}
-
-impl Kind {
-    /// Name in `relaxations.csv`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Kind::Dipolar => "dipolar",
-            Kind::Isotropic => "isotropic",
-            Kind::Combined => "combined",
-        }
-    }
 }
 
 /// One relaxation of a scene (a row of `relaxations.csv`).
@@ -41,18 +42,36 @@ pub struct Row {
     pub seed: u64,
     pub f0: f64,
     pub f2: f64,
+    /// Dipole orientation θ0 (degrees).
+    pub theta0: f64,
     pub seconds: f64,
     pub n: usize,
+    /// Δφ of the packing under the scene's convention (the paper's: from P_init).
     pub dphi: f64,
+    /// Δφ of the packing from its contact number, the paper's second relation.
+    pub dphi_z: f64,
     pub r_in: f64,
     pub ratio: f64,
     pub kind: Kind,
-    /// Converged, kept at least `relax.elastic_min_kept` of the contacts and (with
-    /// `relax.unload`) left a stress offset of at most 10 % of its signal once unloaded
-    /// ([`Response::is_elastic`]).
+    /// Ended with balanced forces and the ring intact ([`Response::converged`]; the paper's
+    /// reading: it enters the fits).
+    pub converged: bool,
+    /// Passes the elastic rule ([`Response::is_elastic`]).
     pub elastic: bool,
     /// What the relaxation measured.
     pub response: Response,
+}
+
+/// A relaxation that could not be measured at all (diverged, non-finite, unloading failed):
+/// it enters no fit and is counted in the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FailedRelaxation {
+    pub seed: u64,
+    pub f0: f64,
+    pub f2: f64,
+    pub theta0: f64,
+    pub r_in: f64,
+    pub error: String,
 }
 
 /// A fitted coefficient with its standard error.
@@ -62,92 +81,95 @@ pub struct Estimate {
     pub stderr: f64,
 }
 
-/// The coefficients of one packing of a group fitted alone, as the pooled fits (α, β and
-/// α_combined from at least three elastic relaxations of their kind, B from two).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PackingFit {
-    pub seed: u64,
-    /// Elastic relaxations of the packing, of all kinds.
-    pub relaxations: usize,
+/// The coefficients of Eq. 2 fitted on one set of rows, each from the rows of its kind.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Coefficients {
+    /// Dipolar `α` of `P_b − P_l = [γ S_l +] α S_l²`.
     pub alpha: Option<Estimate>,
+    /// The odd term γ (only with it free).
+    pub gamma: Option<Estimate>,
+    /// `S_b = (1 + B) S_l` over the dipolar rows.
     pub b: Option<Estimate>,
+    /// Isotropic `β` of `P_b − P_l = [c P_l +] β P_l²`.
     pub beta: Option<Estimate>,
+    /// The isotropic linear term c (only with it free).
+    pub c_iso: Option<Estimate>,
+    /// Combined (f0 = f2) `α'` of `P_b − P_l = [γ' S_l +] α' S_l²`.
     pub alpha_combined: Option<Estimate>,
 }
 
-/// The fits of a group on every relaxation that converged and kept at least
-/// `relax.elastic_min_kept` of its contacts ([`Response::holds_contacts`]), whether or not it
-/// returned once unloaded: the paper states no reversibility test, so this is the measurement
-/// as its protocol reads, beside the elastic rule's. Uncertainties as [`pooled_uncertainty`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ContactRuleFit {
+/// One packing of a group fitted alone.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PackingFit {
+    pub seed: u64,
     pub relaxations: usize,
-    pub alpha: Option<Estimate>,
-    pub b: Option<Estimate>,
-    pub beta: Option<Estimate>,
+    pub coefficients: Coefficients,
 }
 
-/// The regression's own standard errors of the pooled coefficients of a [`GroupFit`], which
-/// leave out the packing-to-packing scatter.
+/// The fits of one reading of a group.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fits {
+    /// Relaxations used.
+    pub relaxations: usize,
+    /// Pooled over the group's packings; α, B, β and α' carry [`pooled_uncertainty`].
+    pub coefficients: Coefficients,
+    /// The same with the regression's own standard errors.
+    pub regression: Coefficients,
+    /// Each packing fitted alone.
+    pub per_packing: Vec<PackingFit>,
+}
+
+/// What groups a scene's relaxations: N, the scene's Δφ, and the ring as the scene gives it (a
+/// ratio, exact for every packing, or an r_in).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct RegressionStderr {
-    pub alpha: Option<f64>,
-    pub b: Option<f64>,
-    pub beta: Option<f64>,
-    pub alpha_combined: Option<f64>,
+pub struct GroupKey {
+    pub n: usize,
+    pub dphi_target: f64,
+    pub ring: f64,
 }
 
 /// Fits of one group (same N, Δφ and ring).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GroupFit {
-    pub n: usize,
-    pub dphi_target: f64,
-    /// Mean measured Δφ of the group's packings.
+    pub key: GroupKey,
+    /// Mean Δφ of the group's packings under the scene's convention and from Z.
     pub dphi: f64,
+    pub dphi_z: f64,
     pub r_in: f64,
     pub ratio: f64,
     pub packings: usize,
     pub relaxations: usize,
+    pub converged: usize,
     pub elastic: usize,
-    /// Dipolar: `P_b − P_l = γ S_l + α S_l²`, pooled over the group's packings. The
-    /// `stderr` of α, B, β and α_combined is [`pooled_uncertainty`]: the larger of the
-    /// regression's (`regression_stderr`) and the packing-to-packing scatter of `per_packing`.
-    pub alpha: Option<Estimate>,
-    pub gamma: Option<Estimate>,
-    /// Dipolar: `S_b = (1 + B) S_l`.
-    pub b: Option<Estimate>,
-    /// Isotropic: `P_b − P_l = c P_l + β P_l²`.
-    pub beta: Option<Estimate>,
-    pub c_iso: Option<Estimate>,
-    /// Combined (f0 = f2): `P_b − P_l = γ' S_l + α' S_l²`.
-    pub alpha_combined: Option<Estimate>,
-    /// The regression's standard errors of α, B, β, α_combined.
-    pub regression_stderr: RegressionStderr,
-    /// Each packing of the group fitted alone.
-    pub per_packing: Vec<PackingFit>,
-    /// The same fits without the unloading test ([`ContactRuleFit`]).
-    pub contact_rule: ContactRuleFit,
-    /// Where the anisotropy `|S_b|/(|S_b| + |P_b|)` of the fitted response falls to 1/2:
-    /// `S_l = (1 + B)/α` (absent unless α > 0).
+    pub paper: Fits,
+    pub odd_term: Fits,
+    pub elastic_subset: Fits,
+    pub at_r_res: Option<Fits>,
+    /// Where the anisotropy `|S_b|/(|S_b| + |P_b|)` of the paper's fitted response falls to
+    /// 1/2: `S_l = (1 + B)/α` (absent unless α > 0).
     pub s_l_half: Option<f64>,
-    /// Eq. 4 with O'Hern's prefactors (Appendix B) at the group's Δφ and ratio.
+    /// Eq. 4 with O'Hern's prefactors (Appendix B) at the group's Δφ and ratio, and at its Δφ
+    /// from Z.
     pub alpha_theory: Option<f64>,
+    pub alpha_theory_z: Option<f64>,
 }
 
 /// The result of a scene.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SceneResult {
     pub scene: String,
-    pub full: bool,
+    pub quick: bool,
     pub rows: Vec<Row>,
+    pub failed: Vec<FailedRelaxation>,
     pub fits: Vec<GroupFit>,
+    /// Seconds of the relaxations this scene asked for (shared ones counted in each).
     pub seconds: f64,
     /// Sum of the generation seconds of the scene's packings, as recorded when each was
     /// generated (also when it was read back from the cache).
     pub packing_seconds: f64,
 }
 
-/// One relaxation to run.
+/// One relaxation a scene asks for.
 #[derive(Debug, Clone, Copy)]
 struct Job {
     packing: usize,
@@ -156,20 +178,10 @@ struct Job {
     kind: Kind,
     f0: f64,
     f2: f64,
+    theta0_deg: f64,
 }
 
-/// Runs `scene` (its `[full]` variant when `full`), caching packings under
-/// `out/packings/`; `progress(done, total)` is called as relaxations finish.
-pub fn run_scene(
-    scene: &Scene,
-    full: bool,
-    out: &Path,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<SceneResult> {
-    run_scene_cached(scene, full, &out.join("packings"), progress)
-}
-
-/// The `(N, Δφ, seed)` of every packing a scene (already in its full or small variant) uses.
+/// The `(N, Δφ, seed)` of every packing a scene (already a variant) uses.
 fn packing_keys(sc: &Scene) -> Vec<(usize, f64, u64)> {
     let mut keys = Vec::new();
     for &n in &sc.packing.n {
@@ -182,26 +194,22 @@ fn packing_keys(sc: &Scene) -> Vec<(usize, f64, u64)> {
     keys
 }
 
-/// Generates every packing that `scenes` need (or finds it under `cache`) in one parallel
-/// batch, so that packings shared between scenes are made once and the batch keeps every core
-/// busy. A packing that cannot be made does not stop the others: the failures come back as
-/// (cache folder, error) pairs, and a scene using one of those folders should not be run.
-pub fn prepare_packings(
-    scenes: &[Scene],
-    full: bool,
-    cache: &Path,
-) -> Result<Vec<(PathBuf, String)>> {
-    let mut jobs: Vec<(Scene, usize, f64, u64)> = Vec::new();
+/// Generates every packing that `scenes` (already variants) need, or finds it under `cache`,
+/// in one parallel batch. A packing that cannot be made does not stop the others: the failures
+/// come back as (cache folder, error) pairs.
+pub fn prepare_packings(scenes: &[Scene], cache: &Path) -> Result<Vec<(PathBuf, String)>> {
+    let mut jobs: Vec<(&Scene, usize, f64, u64)> = Vec::new();
     let mut seen = std::collections::BTreeSet::new();
-    for scene in scenes {
-        let sc = if full { scene.full() } else { scene.clone() };
+    for sc in scenes {
         sc.validate()?;
-        for (n, d, seed) in packing_keys(&sc) {
-            if seen.insert(packing_dir(&sc, n, d, seed, cache)) {
-                jobs.push((sc.clone(), n, d, seed));
+        for (n, d, seed) in packing_keys(sc) {
+            if seen.insert(packing_dir(sc, n, d, seed, cache)) {
+                jobs.push((sc, n, d, seed));
             }
         }
     }
+    // largest first: the batch ends sooner when the long jobs start early
+    jobs.sort_by_key(|j| std::cmp::Reverse(j.1));
     Ok(jobs
         .par_iter()
         .filter_map(|(sc, n, d, seed)| {
@@ -212,154 +220,320 @@ pub fn prepare_packings(
         .collect())
 }
 
-/// The cache folders of every packing a scene uses.
-pub fn packing_dirs(scene: &Scene, full: bool, cache: &Path) -> Vec<PathBuf> {
-    let sc = if full { scene.full() } else { scene.clone() };
-    packing_keys(&sc)
+/// The cache folders of every packing a scene (a variant) uses.
+pub fn packing_dirs(sc: &Scene, cache: &Path) -> Vec<PathBuf> {
+    packing_keys(sc)
         .into_iter()
-        .map(|(n, d, seed)| packing_dir(&sc, n, d, seed, cache))
+        .map(|(n, d, seed)| packing_dir(sc, n, d, seed, cache))
         .collect()
 }
 
-/// The packing of a scene's first `(N, Δφ, seed)` from `cache` (generated when missing);
-/// `None` for a scene without packings.
-pub fn first_packing(scene: &Scene, full: bool, cache: &Path) -> Result<Option<Packing>> {
-    let sc = if full { scene.full() } else { scene.clone() };
-    packing_keys(&sc)
+/// The packing of a scene's first `(N, Δφ, seed)` from `cache` (generated when missing).
+pub fn first_packing(sc: &Scene, cache: &Path) -> Result<Option<Packing>> {
+    packing_keys(sc)
         .first()
-        .map(|&(n, d, seed)| packing_for(&sc, n, d, seed, cache))
+        .map(|&(n, d, seed)| packing_for(sc, n, d, seed, cache))
         .transpose()
 }
 
-/// [`run_scene`] with the packings read from (or written to) `cache`; the scene writes
-/// nothing else.
+/// Runs `scene` (its `[quick]` variant when `quick`), caching packings under
+/// `out/packings/`.
+pub fn run_scene(
+    scene: &Scene,
+    quick: bool,
+    out: &Path,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<SceneResult> {
+    run_scene_cached(scene, quick, &out.join("packings"), progress)
+}
+
+/// [`run_scene`] with the packings under `cache`.
 pub fn run_scene_cached(
     scene: &Scene,
-    full: bool,
+    quick: bool,
     cache: &Path,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<SceneResult> {
-    let start = std::time::Instant::now();
-    let sc = if full { scene.full() } else { scene.clone() };
-    sc.validate()?;
-    let packings: Vec<Packing> = packing_keys(&sc)
-        .par_iter()
-        .map(|&(n, d, seed)| packing_for(&sc, n, d, seed, cache))
-        .collect::<Result<_>>()?;
-    // jobs
-    let mut jobs = Vec::new();
-    let signs: &[f64] = if sc.forcing.positive_only {
-        &[1.0]
-    } else {
-        &[1.0, -1.0]
-    };
-    for (k, p) in packings.iter().enumerate() {
-        let r_out = p.arena.r_out();
-        let unit = if sc.forcing.per_pressure {
-            p.meta.pressure
-        } else {
-            1.0
-        };
-        for (r_in, ratio) in rings(&sc, r_out) {
-            for &sign in signs {
-                let s = sign * unit;
-                for &a in &sc.forcing.dipolar {
-                    jobs.push(Job {
-                        packing: k,
-                        r_in,
-                        ratio,
-                        kind: Kind::Dipolar,
-                        f0: 0.0,
-                        f2: s * a,
+    let mut all = run_scenes(&[scene.variant(quick)], cache, progress);
+    let mut r = all.pop().expect("one scene in, one result out")?;
+    r.quick = quick;
+    Ok(r)
+}
+
+/// The relaxations of every scene of `scenes` (variants) in one parallel batch, each distinct
+/// relaxation (same packing, ring, amplitudes, orientation and relaxation settings) computed
+/// once; then each scene's rows and fits. A scene whose packings cannot be had fails alone.
+pub fn run_scenes(
+    scenes: &[Scene],
+    cache: &Path,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<Result<SceneResult>> {
+    // packings of every scene, each read or made once
+    let mut packings: Vec<Packing> = Vec::new();
+    let mut packing_index: BTreeMap<PathBuf, usize> = BTreeMap::new();
+    let mut scene_packings: Vec<Result<Vec<usize>>> = Vec::new();
+    for sc in scenes {
+        let got = sc.validate().and_then(|()| {
+            packing_keys(sc)
+                .into_iter()
+                .map(|(n, d, seed)| {
+                    let dir = packing_dir(sc, n, d, seed, cache);
+                    if let Some(&k) = packing_index.get(&dir) {
+                        return Ok(k);
+                    }
+                    let p = packing_for(sc, n, d, seed, cache)?;
+                    packings.push(p);
+                    packing_index.insert(dir, packings.len() - 1);
+                    Ok(packings.len() - 1)
+                })
+                .collect::<Result<Vec<usize>>>()
+        });
+        scene_packings.push(got);
+    }
+    // every scene's jobs and the distinct relaxations behind them
+    let mut unique: Vec<(usize, ResponseSpec)> = Vec::new();
+    let mut index: BTreeMap<String, usize> = BTreeMap::new();
+    let mut scene_jobs: Vec<Result<Vec<(Job, usize)>>> = Vec::new();
+    for (sc, ks) in scenes.iter().zip(&scene_packings) {
+        let jobs = ks.as_ref().map_err(clone_err).and_then(|ks| {
+            if sc.forcing.ramp {
+                return Ok(Vec::new());
+            }
+            jobs_of(sc, ks, &packings)?
+                .into_iter()
+                .map(|j| {
+                    let spec = job_spec(sc, &packings[j.packing], &j)?;
+                    // the second shell is a measurement, not a different relaxation: jobs that
+                    // differ only in it run once, measured at every shell asked for
+                    let key = format!(
+                        "{}|{:?}",
+                        j.packing,
+                        ResponseSpec {
+                            r_res: None,
+                            ..spec
+                        }
+                    );
+                    let k = *index.entry(key).or_insert_with(|| {
+                        unique.push((j.packing, spec));
+                        unique.len() - 1
                     });
-                }
-                for &a in &sc.forcing.isotropic {
-                    jobs.push(Job {
-                        packing: k,
-                        r_in,
-                        ratio,
-                        kind: Kind::Isotropic,
-                        f0: s * a,
-                        f2: 0.0,
-                    });
-                }
-                for &a in &sc.forcing.combined {
-                    jobs.push(Job {
-                        packing: k,
-                        r_in,
-                        ratio,
-                        kind: Kind::Combined,
-                        f0: s * a,
-                        f2: s * a,
-                    });
+                    if spec.r_res.is_some() {
+                        unique[k].1.r_res = spec.r_res;
+                    }
+                    Ok((j, k))
+                })
+                .collect()
+        });
+        scene_jobs.push(jobs);
+    }
+    // quasistatic ramps: one chain per packing and ring, each a single task of the batch
+    let mut chains: Vec<(usize, Vec<Job>)> = Vec::new();
+    for (i, (sc, ks)) in scenes.iter().zip(&scene_packings).enumerate() {
+        if let (true, Ok(ks)) = (sc.forcing.ramp, ks) {
+            for j in jobs_of(sc, ks, &packings).unwrap_or_default() {
+                match chains.last_mut() {
+                    Some((c, js))
+                        if *c == i && js[0].packing == j.packing && js[0].r_in == j.r_in =>
+                    {
+                        js.push(j)
+                    }
+                    _ => chains.push((i, vec![j])),
                 }
             }
         }
     }
-    let total = jobs.len();
+    let total = unique.len() + chains.iter().map(|(_, c)| c.len()).sum::<usize>();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let spec_of = |j: &Job| response_spec(&sc, packings[j.packing].meta.law, j.r_in, j.f0, j.f2);
     let tick = || {
         progress(
             done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
             total,
         )
     };
-    let rows: Vec<Row> = if sc.forcing.ramp {
-        // quasistatic: per packing and ring, dipolar amplitudes in order from the last state
-        let mut chains: Vec<Vec<Job>> = Vec::new();
-        for j in &jobs {
-            match chains.last_mut() {
-                Some(c) if c[0].packing == j.packing && c[0].r_in == j.r_in => c.push(*j),
-                _ => chains.push(vec![*j]),
+    // the chains first, then the strongest forcing first: they take longest
+    let mut order: Vec<usize> = (0..unique.len()).collect();
+    order.sort_by(|&a, &b| {
+        let size = |k: usize| unique[k].1.f0.abs() + unique[k].1.f2.abs();
+        size(b).total_cmp(&size(a))
+    });
+    let tasks: Vec<Task> = (0..chains.len())
+        .map(Task::Chain)
+        .chain(order.into_iter().map(Task::Single))
+        .collect();
+    let done_tasks: Vec<Done> = tasks
+        .par_iter()
+        .map(|t| match *t {
+            Task::Single(k) => {
+                let (p, spec) = &unique[k];
+                let t0 = std::time::Instant::now();
+                let r = respond(&packings[*p], spec)
+                    .map(|(r, _)| r)
+                    .map_err(|e| e.to_string());
+                tick();
+                Done::Single(k, Box::new(r), t0.elapsed().as_secs_f64())
+            }
+            Task::Chain(c) => {
+                let (i, jobs) = &chains[c];
+                Done::Chain(*i, ramp(&scenes[*i], jobs, &packings, &tick))
+            }
+        })
+        .collect();
+    let mut outcomes: Vec<Option<(std::result::Result<Response, String>, f64)>> =
+        vec![None; unique.len()];
+    let mut ramps: Vec<(Vec<Row>, Vec<FailedRelaxation>)> = vec![Default::default(); scenes.len()];
+    for d in done_tasks {
+        match d {
+            Done::Single(k, r, s) => outcomes[k] = Some((*r, s)),
+            Done::Chain(i, (rows, failed)) => {
+                ramps[i].0.extend(rows);
+                ramps[i].1.extend(failed);
             }
         }
-        let per_chain: Vec<Result<Vec<Row>>> = chains
-            .par_iter()
-            .map(|chain| {
-                let p = &packings[chain[0].packing];
-                let mut state: Vec<Vec2> = p.disks.pos.clone();
-                let mut out = Vec::new();
-                for j in chain {
-                    let t0 = std::time::Instant::now();
-                    let (r, st) = respond_from(p, &state, &spec_of(j)?)?;
-                    state = st.system.disks.pos.clone();
-                    out.push(row(&sc, p, j, r, t0.elapsed().as_secs_f64()));
-                    tick();
+    }
+    scenes
+        .iter()
+        .zip(scene_packings)
+        .zip(scene_jobs)
+        .zip(ramps)
+        .map(|(((sc, ks), jobs), ramp)| {
+            let ks = ks?;
+            let (rows, failed) = if sc.forcing.ramp {
+                ramp
+            } else {
+                let mut rows = Vec::new();
+                let mut failed = Vec::new();
+                for (j, k) in jobs? {
+                    let p = &packings[j.packing];
+                    match outcomes[k].as_ref().expect("every job ran") {
+                        (Ok(r), s) => rows.push(row(sc, p, &j, r.clone(), *s)),
+                        (Err(e), _) => failed.push(failure(p, &j, e.clone())),
+                    }
                 }
-                Ok(out)
+                (rows, failed)
+            };
+            let fits = group_fits(sc, &rows)?;
+            let seconds = rows.iter().map(|r| r.seconds).sum::<f64>();
+            let mut seen = std::collections::BTreeSet::new();
+            let packing_seconds = ks
+                .iter()
+                .filter(|k| seen.insert(**k))
+                .map(|&k| packings[k].meta.seconds)
+                .sum();
+            Ok(SceneResult {
+                scene: sc.name.clone(),
+                quick: false,
+                rows,
+                failed,
+                fits,
+                seconds,
+                packing_seconds,
             })
-            .collect();
-        let mut rows = Vec::new();
-        for c in per_chain {
-            rows.extend(c?);
-        }
-        rows
-    } else {
-        jobs.par_iter()
-            .map(|j| {
-                let p = &packings[j.packing];
-                let t0 = std::time::Instant::now();
-                let (r, _) = respond(p, &spec_of(j)?)?;
-                tick();
-                Ok(row(&sc, p, j, r, t0.elapsed().as_secs_f64()))
-            })
-            .collect::<Result<_>>()?
-    };
-    let fits = group_fits(&sc, &rows)?;
-    Ok(SceneResult {
-        scene: sc.name.clone(),
-        full,
-        rows,
-        fits,
-        seconds: start.elapsed().as_secs_f64(),
-        packing_seconds: packings.iter().map(|p| p.meta.seconds).sum(),
-    })
+        })
+        .collect()
 }
 
-/// The response spec of one relaxation of `sc` (already in its full or small variant) on a
-/// packing of `law`: ring, amplitudes, measurement radius, edge rule, relative tolerance,
-/// method, unloading, and the law's FIRE step.
+/// One task of a scene batch: a distinct relaxation, or a whole quasistatic chain.
+enum Task {
+    Single(usize),
+    Chain(usize),
+}
+
+/// What a task gave.
+enum Done {
+    Single(usize, Box<std::result::Result<Response, String>>, f64),
+    Chain(usize, (Vec<Row>, Vec<FailedRelaxation>)),
+}
+
+fn clone_err(e: &IsojamError) -> IsojamError {
+    IsojamError::NotConverged {
+        what: "scene".into(),
+        detail: e.to_string(),
+    }
+}
+
+/// The relaxations a scene asks for on its packings `ks`.
+fn jobs_of(sc: &Scene, ks: &[usize], packings: &[Packing]) -> Result<Vec<Job>> {
+    let signs: &[f64] = if sc.forcing.positive_only {
+        &[1.0]
+    } else {
+        &[1.0, -1.0]
+    };
+    let mut jobs = Vec::new();
+    for &k in ks {
+        let p = &packings[k];
+        let unit = if sc.forcing.per_pressure {
+            p.meta.pressure
+        } else {
+            1.0
+        };
+        for (r_in, ratio) in rings(sc, p.arena.r_out()) {
+            for &sign in signs {
+                let s = sign * unit;
+                let mut push = |kind, f0: f64, f2: f64, theta0_deg: f64| {
+                    jobs.push(Job {
+                        packing: k,
+                        r_in,
+                        ratio,
+                        kind,
+                        f0,
+                        f2,
+                        theta0_deg,
+                    })
+                };
+                for &theta in &sc.forcing.orientations {
+                    for &a in &sc.forcing.dipolar {
+                        push(Kind::Dipolar, 0.0, s * a, theta);
+                    }
+                    for &a in &sc.forcing.combined {
+                        push(Kind::Combined, s * a, s * a, theta);
+                    }
+                }
+                for &a in &sc.forcing.isotropic {
+                    push(Kind::Isotropic, s * a, 0.0, 0.0);
+                }
+            }
+        }
+    }
+    Ok(jobs)
+}
+
+fn job_spec(sc: &Scene, p: &Packing, j: &Job) -> Result<ResponseSpec> {
+    let mut s = response_spec(sc, p.meta.law, j.r_in, j.f0, j.f2)?;
+    s.theta0 = j.theta0_deg.to_radians();
+    Ok(s)
+}
+
+/// One quasistatic ramp: the dipolar amplitudes of `chain` in order on one packing and ring,
+/// each relaxation from the last state (converged or not: the ramp is one trajectory).
+fn ramp(
+    sc: &Scene,
+    chain: &[Job],
+    packings: &[Packing],
+    tick: &(dyn Fn() + Sync),
+) -> (Vec<Row>, Vec<FailedRelaxation>) {
+    let p = &packings[chain[0].packing];
+    let mut state: Vec<Vec2> = p.disks.pos.clone();
+    let (mut rows, mut failed) = (Vec::new(), Vec::new());
+    for j in chain {
+        let t0 = std::time::Instant::now();
+        let got = job_spec(sc, p, j).and_then(|spec| respond_from(p, &state, &spec));
+        tick();
+        match got {
+            Ok((r, st)) => {
+                state = st.system.disks.pos;
+                rows.push(row(sc, p, j, r, t0.elapsed().as_secs_f64()));
+            }
+            Err(e) => {
+                failed.push(failure(p, j, e.to_string()));
+                break;
+            }
+        }
+    }
+    (rows, failed)
+}
+
+/// The response spec of one relaxation of `sc` on a packing of `law`: ring, amplitudes,
+/// second shell, edge rule, relative tolerance, method, unloading, and the law's FIRE step.
 pub fn response_spec(
     sc: &Scene,
     law: crate::contact::Law,
@@ -374,6 +548,7 @@ pub fn response_spec(
     s.method = sc.method()?;
     s.unload = sc.relax.unload;
     s.fire = FireParams::with_dt(FireParams::default_dt(law));
+    s.max_iterations = sc.relax.iteration_limit(s.method);
     Ok(s)
 }
 
@@ -387,32 +562,36 @@ pub fn rings(sc: &Scene, r_out: f64) -> Vec<(f64, f64)> {
     }
 }
 
-/// The dipolar fit of Eq. 2 with the single-packing odd term: `P_b − P_l = γ S_l + α S_l²`
-/// by least squares on `(S_l, P_b − P_l)` pairs; `(γ, α)`, or `None` when under-determined.
-pub fn gamma_alpha_fit(s_l: &[f64], dp: &[f64]) -> Option<(Estimate, Estimate)> {
-    let f = least_squares(&[s_l.to_vec(), s_l.iter().map(|v| v * v).collect()], dp).ok()?;
-    Some((
-        estimate(f.coef[0], f.stderr[0]),
-        estimate(f.coef[1], f.stderr[1]),
-    ))
-}
-
 fn row(sc: &Scene, p: &Packing, j: &Job, r: Response, seconds: f64) -> Row {
     Row {
         seed: p.meta.seed,
         f0: j.f0,
         f2: j.f2,
+        theta0: j.theta0_deg,
         seconds,
         n: p.meta.n,
         dphi: p
             .meta
             .dphi_as(sc.packing.dphi_convention)
             .unwrap_or(f64::NAN),
+        dphi_z: p.meta.dphi_from_z.unwrap_or(f64::NAN),
         r_in: j.r_in,
         ratio: j.ratio,
         kind: j.kind,
+        converged: r.converged(),
         elastic: r.is_elastic(sc.relax.elastic_min_kept),
         response: r,
+    }
+}
+
+fn failure(p: &Packing, j: &Job, error: String) -> FailedRelaxation {
+    FailedRelaxation {
+        seed: p.meta.seed,
+        f0: j.f0,
+        f2: j.f2,
+        theta0: j.theta0_deg,
+        r_in: j.r_in,
+        error,
     }
 }
 
@@ -469,10 +648,9 @@ fn estimate(v: f64, se: f64) -> Estimate {
 /// (`SD/√k` over the k ≥ 2 packings that could be fitted). The regression's error treats every
 /// relaxation as independent; relaxations of one packing share its disorder, so the scatter
 /// between packings (the paper's Fig. 4 error bars: the spread across three simulations) is
-/// the larger part on every scene measured (2–5× on the default scenes). A group of
-/// `packings` ≥ 2 in which fewer than two packings could be fitted alone has no estimate of
-/// that scatter, so its pooled coefficient is not reported (`None`): at paper sizes such a fit
-/// rested on three relaxations of two packings. A single packing keeps the regression's error.
+/// usually the larger part. A group of `packings` ≥ 2 in which fewer than two packings could be
+/// fitted alone has no estimate of that scatter, so its pooled coefficient is not reported
+/// (`None`). A single packing keeps the regression's error.
 pub fn pooled_uncertainty(
     pooled: Estimate,
     per_packing: &[Estimate],
@@ -491,226 +669,285 @@ pub fn pooled_uncertainty(
     }
 }
 
-/// The fits of Eq. 2 on one set of relaxations of a group, pooled (α, B, β and α_combined
-/// with [`pooled_uncertainty`]) and packing by packing.
-struct PooledFits {
-    coef: Coefficients,
-    regression_stderr: RegressionStderr,
-    per_packing: Vec<PackingFit>,
+/// Which response a fit reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Shell {
+    Boundary,
+    Res,
 }
 
-/// The coefficients of Eq. 2 fitted on one set of rows, each from the rows of its kind.
-struct Coefficients {
-    alpha: Option<Estimate>,
-    gamma: Option<Estimate>,
-    b: Option<Estimate>,
-    beta: Option<Estimate>,
-    c_iso: Option<Estimate>,
-    alpha_combined: Option<Estimate>,
+/// `(P_b, S_b)` of a row at `shell`.
+fn shell_stress(r: &Row, shell: Shell) -> Option<(f64, f64)> {
+    match shell {
+        Shell::Boundary => Some((r.response.p_b, r.response.s_b)),
+        Shell::Res => Some((r.response.p_b_res?, r.response.s_b_res?)),
+    }
 }
 
-fn coefficients(rows: &[&Row]) -> Coefficients {
-    let of = |k: Kind| -> Vec<&Row> { rows.iter().copied().filter(|r| r.kind == k).collect() };
-    let quad = |rs: &[&Row], x: fn(&Row) -> f64| -> Option<(Estimate, Estimate)> {
-        let xs: Vec<f64> = rs.iter().map(|r| x(r)).collect();
-        let y: Vec<f64> = rs.iter().map(|r| r.response.p_b - r.response.p_l).collect();
-        gamma_alpha_fit(&xs, &y)
+/// Least squares of `y` on `x²` (and `x` when `odd`): `(linear term, quadratic term)`.
+fn quadratic(x: &[f64], y: &[f64], odd: bool) -> Option<(Option<Estimate>, Estimate)> {
+    let sq: Vec<f64> = x.iter().map(|v| v * v).collect();
+    if odd {
+        let f = least_squares(&[x.to_vec(), sq], y).ok()?;
+        Some((
+            Some(estimate(f.coef[0], f.stderr[0])),
+            estimate(f.coef[1], f.stderr[1]),
+        ))
+    } else {
+        let f = least_squares(&[sq], y).ok()?;
+        Some((None, estimate(f.coef[0], f.stderr[0])))
+    }
+}
+
+/// The paper's dipolar fit `P_b − P_l = α S_l²` on `(S_l, P_b − P_l)` pairs (`None` when
+/// under-determined).
+pub fn paper_alpha(s_l: &[f64], dp: &[f64]) -> Option<Estimate> {
+    quadratic(s_l, dp, false).map(|x| x.1)
+}
+
+/// Eq. 2 on one set of rows, each coefficient from the rows of its kind.
+fn coefficients(rows: &[&Row], odd: bool, shell: Shell) -> Coefficients {
+    let data = |k: Kind, x: fn(&Row) -> f64| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let mut out = (Vec::new(), Vec::new(), Vec::new());
+        for r in rows.iter().filter(|r| r.kind == k) {
+            if let Some((p_b, s_b)) = shell_stress(r, shell) {
+                out.0.push(x(r));
+                out.1.push(p_b - r.response.p_l);
+                out.2.push(s_b);
+            }
+        }
+        out
     };
-    let dip = of(Kind::Dipolar);
-    let (gamma, alpha) = quad(&dip, |r| r.response.s_l).unzip();
-    let (c_iso, beta) = quad(&of(Kind::Isotropic), |r| r.response.p_l).unzip();
-    let alpha_combined = quad(&of(Kind::Combined), |r| r.response.s_l).map(|x| x.1);
-    let b = (dip.len() >= 2)
-        .then(|| {
-            least_squares(
-                &[dip.iter().map(|r| r.response.s_l).collect()],
-                &dip.iter().map(|r| r.response.s_b).collect::<Vec<_>>(),
-            )
-            .ok()
-        })
-        .flatten()
+    let (s_l, dp, s_b) = data(Kind::Dipolar, |r| r.response.s_l);
+    let (gamma, alpha) = quadratic(&s_l, &dp, odd).unzip();
+    let b = least_squares(std::slice::from_ref(&s_l), &s_b)
+        .ok()
         .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]));
+    let (p_l, dp_iso, _) = data(Kind::Isotropic, |r| r.response.p_l);
+    let (c_iso, beta) = quadratic(&p_l, &dp_iso, odd).unzip();
+    let (s_c, dp_c, _) = data(Kind::Combined, |r| r.response.s_l);
+    let alpha_combined = quadratic(&s_c, &dp_c, odd).map(|x| x.1);
     Coefficients {
         alpha,
-        gamma,
+        gamma: gamma.flatten(),
         b,
         beta,
-        c_iso,
+        c_iso: c_iso.flatten(),
         alpha_combined,
     }
 }
 
-/// Pooled fits of `rows` with [`pooled_uncertainty`], and each of `packings` fitted alone.
-fn pooled_fits(rows: &[&Row], packings: &std::collections::BTreeSet<u64>) -> PooledFits {
-    let Coefficients {
-        alpha,
-        gamma,
-        b,
-        beta,
-        c_iso,
-        alpha_combined,
-    } = coefficients(rows);
-    let per_packing: Vec<PackingFit> = packings
+/// Pooled fits of `rows` with [`pooled_uncertainty`], and each of `seeds` fitted alone.
+fn fits(rows: &[&Row], seeds: &std::collections::BTreeSet<u64>, odd: bool, shell: Shell) -> Fits {
+    let regression = coefficients(rows, odd, shell);
+    let per_packing: Vec<PackingFit> = seeds
         .iter()
         .map(|&seed| {
             let own: Vec<&Row> = rows.iter().copied().filter(|r| r.seed == seed).collect();
-            let c = coefficients(&own);
             PackingFit {
                 seed,
                 relaxations: own.len(),
-                alpha: c.alpha,
-                b: c.b,
-                beta: c.beta,
-                alpha_combined: c.alpha_combined,
+                coefficients: coefficients(&own, odd, shell),
             }
         })
         .collect();
-    let pooled = |e: Option<Estimate>, pick: fn(&PackingFit) -> Option<Estimate>| {
-        let each: Vec<Estimate> = per_packing.iter().filter_map(pick).collect();
-        e.and_then(|e| pooled_uncertainty(e, &each, packings.len()))
+    let pooled = |e: Option<Estimate>, pick: fn(&Coefficients) -> Option<Estimate>| {
+        let each: Vec<Estimate> = per_packing
+            .iter()
+            .filter_map(|p| pick(&p.coefficients))
+            .collect();
+        e.and_then(|e| pooled_uncertainty(e, &each, seeds.len()))
     };
-    PooledFits {
-        coef: Coefficients {
-            alpha: pooled(alpha, |p| p.alpha),
-            gamma,
-            b: pooled(b, |p| p.b),
-            beta: pooled(beta, |p| p.beta),
-            c_iso,
-            alpha_combined: pooled(alpha_combined, |p| p.alpha_combined),
+    Fits {
+        relaxations: rows.len(),
+        coefficients: Coefficients {
+            alpha: pooled(regression.alpha, |c| c.alpha),
+            b: pooled(regression.b, |c| c.b),
+            beta: pooled(regression.beta, |c| c.beta),
+            alpha_combined: pooled(regression.alpha_combined, |c| c.alpha_combined),
+            ..regression
         },
-        regression_stderr: RegressionStderr {
-            alpha: alpha.map(|e| e.stderr),
-            b: b.map(|e| e.stderr),
-            beta: beta.map(|e| e.stderr),
-            alpha_combined: alpha_combined.map(|e| e.stderr),
-        },
+        regression,
         per_packing,
     }
 }
 
-/// Fits of Eq. 2 per group on the elastic relaxations.
-fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
-    // the scene's Δφ nearest to each row's measured Δφ: rows of one packing set share it
-    let target = |r: &Row| {
-        sc.packing
-            .dphi
-            .iter()
-            .cloned()
-            .min_by(|a, b| (a - r.dphi).abs().total_cmp(&(b - r.dphi).abs()))
-            .unwrap_or(r.dphi)
-    };
-    let same = |a: &(usize, f64, f64), b: &(usize, f64, f64)| {
-        a.0 == b.0 && a.1 == b.1 && (a.2 - b.2).abs() < 1e-9 * b.2
-    };
-    // the ring as the scene gives it: a ratio (exact for every packing, r_in varies with r_out)
-    // or an r_in (exact, the ratio varies); keying on the other one would split a group into
-    // one group per packing
-    let ring = |r: &Row| {
-        if sc.ring.ratio.is_empty() {
+/// The group of a row: N, the scene's Δφ nearest its measured Δφ, and the ring as the scene
+/// gives it.
+fn group_key(sc: &Scene, r: &Row) -> GroupKey {
+    let dphi_target = sc
+        .packing
+        .dphi
+        .iter()
+        .cloned()
+        .min_by(|a, b| (a - r.dphi).abs().total_cmp(&(b - r.dphi).abs()))
+        .unwrap_or(r.dphi);
+    GroupKey {
+        n: r.n,
+        dphi_target,
+        ring: if sc.ring.ratio.is_empty() {
             r.r_in
         } else {
             r.ratio
-        }
-    };
-    let keys: Vec<(usize, f64, f64)> = rows.iter().map(|r| (r.n, target(r), ring(r))).collect();
-    let mut groups: Vec<(usize, f64, f64)> = Vec::new();
+        },
+    }
+}
+
+impl GroupKey {
+    fn same(&self, o: &GroupKey) -> bool {
+        self.n == o.n
+            && self.dphi_target == o.dphi_target
+            && (self.ring - o.ring).abs() < 1e-9 * o.ring
+    }
+}
+
+/// Fits of Eq. 2 per group, under every reading.
+fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
+    let keys: Vec<GroupKey> = rows.iter().map(|r| group_key(sc, r)).collect();
+    let mut groups: Vec<GroupKey> = Vec::new();
     for k in &keys {
-        if !groups.iter().any(|g| same(g, k)) {
+        if !groups.iter().any(|g| g.same(k)) {
             groups.push(*k);
         }
     }
+    let law = match sc.packing.law {
+        crate::contact::Law::Hertz => PowerLaw::HERTZ,
+        crate::contact::Law::Harmonic => PowerLaw::HARMONIC,
+    };
     let mut out = Vec::new();
-    for group in groups {
-        let (n, dphi_t, _) = group;
+    for key in groups {
         let g: Vec<&Row> = rows
             .iter()
             .zip(&keys)
-            .filter(|(_, k)| same(k, &group))
+            .filter(|(_, k)| k.same(&key))
             .map(|(r, _)| r)
             .collect();
-        let el: Vec<&Row> = g.iter().copied().filter(|r| r.elastic).collect();
-        let packings: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
-        let e = pooled_fits(&el, &packings);
-        let held: Vec<&Row> = g
-            .iter()
-            .copied()
-            .filter(|r| r.response.holds_contacts(sc.relax.elastic_min_kept))
-            .collect();
-        let contact = pooled_fits(&held, &packings);
-        let contact_rule = ContactRuleFit {
-            relaxations: held.len(),
-            alpha: contact.coef.alpha,
-            b: contact.coef.b,
-            beta: contact.coef.beta,
-        };
-        let s_l_half = match (e.coef.alpha, e.coef.b) {
+        let seeds: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
+        let converged: Vec<&Row> = g.iter().copied().filter(|r| r.converged).collect();
+        let elastic: Vec<&Row> = g.iter().copied().filter(|r| r.elastic).collect();
+        let paper = fits(&converged, &seeds, false, Shell::Boundary);
+        let at_r_res = sc
+            .ring
+            .r_res_over_r_in
+            .map(|_| fits(&converged, &seeds, false, Shell::Res));
+        let s_l_half = match (paper.coefficients.alpha, paper.coefficients.b) {
             (Some(a), Some(b)) if a.value > 0.0 => Some((1.0 + b.value) / a.value),
             _ => None,
         };
-        let dphi = g.iter().map(|r| r.dphi).sum::<f64>() / g.len() as f64;
-        let ratio = g.iter().map(|r| r.ratio).sum::<f64>() / g.len() as f64;
-        let law = match sc.packing.law {
-            crate::contact::Law::Hertz => PowerLaw::HERTZ,
-            crate::contact::Law::Harmonic => PowerLaw::HARMONIC,
+        let mean = |f: fn(&Row) -> f64| g.iter().map(|r| f(r)).sum::<f64>() / g.len() as f64;
+        let (dphi, dphi_z, ratio) = (mean(|r| r.dphi), mean(|r| r.dphi_z), mean(|r| r.ratio));
+        let theory = |d: f64| {
+            alpha(&law, d, ratio * ratio, PoissonMode::Exact)
+                .ok()
+                .map(|a| a.alpha)
         };
-        let alpha_theory = alpha(&law, dphi, ratio * ratio, PoissonMode::Exact)
-            .ok()
-            .map(|a| a.alpha);
         out.push(GroupFit {
-            n,
-            dphi_target: dphi_t,
+            key,
             dphi,
-            r_in: g.iter().map(|r| r.r_in).sum::<f64>() / g.len() as f64,
+            dphi_z,
+            r_in: mean(|r| r.r_in),
             ratio,
-            packings: packings.len(),
+            packings: seeds.len(),
             relaxations: g.len(),
-            elastic: el.len(),
-            alpha: e.coef.alpha,
-            gamma: e.coef.gamma,
-            b: e.coef.b,
-            beta: e.coef.beta,
-            c_iso: e.coef.c_iso,
-            alpha_combined: e.coef.alpha_combined,
-            regression_stderr: e.regression_stderr,
-            per_packing: e.per_packing,
-            contact_rule,
+            converged: converged.len(),
+            elastic: elastic.len(),
+            odd_term: fits(&converged, &seeds, true, Shell::Boundary),
+            elastic_subset: fits(&elastic, &seeds, false, Shell::Boundary),
+            paper,
+            at_r_res,
             s_l_half,
-            alpha_theory,
+            alpha_theory: theory(dphi),
+            alpha_theory_z: theory(dphi_z),
         });
-    }
-    if out.is_empty() {
-        return Err(IsojamError::invalid(
-            "forcing",
-            "no relaxations",
-            "at least one",
-        ));
     }
     Ok(out)
 }
 
-/// `relaxations.csv`: the issue's columns first, then the scene's context.
-pub fn rows_csv(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "seed,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,z_cons,iterations,max_force,seconds,\
-         n,dphi,r_in,ratio,kind,kept_fraction,termination,rotation,elastic,max_displacement,\
-         displacement_kurtosis,displacement_tails,ks_gaussian,ks_laplace,residual_displacement,\
-         residual_p_b,residual_s_b\n",
-    );
-    for r in rows {
-        let q = &r.response;
-        s.push_str(&format!(
-            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?},{},{:?},{:.3},{},{:?},{:?},{:?},{},{:?},{},{:?},{},{:?},{:?},{},{},{},{},{},{}\n",
-            r.seed, r.f0, r.f2, q.p_l, q.s_l, q.p_b, q.s_b, q.offdiag_ratio, q.n_l, q.z_cons,
-            q.iterations, q.max_force, r.seconds, r.n, r.dphi, r.r_in, r.ratio, r.kind.name(),
-            q.kept_fraction, q.termination, q.rotation, r.elastic, q.max_displacement,
-            q.displacement_kurtosis,
-            q.displacement_tails.map_or("", |t| t.verdict),
-            q.displacement_tails.map_or(String::new(), |t| format!("{:?}", t.ks_gaussian)),
-            q.displacement_tails.map_or(String::new(), |t| format!("{:?}", t.ks_laplace)),
-            q.residual_displacement.map_or(String::new(), |d| format!("{d:?}")),
-            q.residual_p_b.map_or(String::new(), |d| format!("{d:?}")),
-            q.residual_s_b.map_or(String::new(), |d| format!("{d:?}")),
-        ));
-    }
-    s
+/// One row of `relaxations.csv`: the issue's columns first, then the scene's context (serde
+/// writes them in this order).
+#[derive(Debug, Serialize)]
+struct CsvRow<'a> {
+    seed: u64,
+    f0: f64,
+    f2: f64,
+    p_l: f64,
+    s_l: f64,
+    p_b: f64,
+    s_b: f64,
+    offdiag_ratio: f64,
+    n_l: usize,
+    z_cons: f64,
+    iterations: usize,
+    max_force: f64,
+    seconds: f64,
+    n: usize,
+    dphi: f64,
+    r_in: f64,
+    ratio: f64,
+    kind: Kind,
+    kept_fraction: f64,
+    termination: &'a str,
+    rotation: f64,
+    elastic: bool,
+    max_displacement: f64,
+    displacement_kurtosis: f64,
+    displacement_tails: &'a str,
+    ks_gaussian: Option<f64>,
+    ks_laplace: Option<f64>,
+    residual_displacement: Option<f64>,
+    residual_p_b: Option<f64>,
+    residual_s_b: Option<f64>,
+    theta0: f64,
+    dphi_z: f64,
+    converged: bool,
+    p_b_res: Option<f64>,
+    s_b_res: Option<f64>,
+}
+
+/// `relaxations.csv`.
+pub fn rows_csv(rows: &[Row]) -> Result<String> {
+    let records: Vec<CsvRow> = rows
+        .iter()
+        .map(|r| {
+            let q = &r.response;
+            CsvRow {
+                seed: r.seed,
+                f0: r.f0,
+                f2: r.f2,
+                p_l: q.p_l,
+                s_l: q.s_l,
+                p_b: q.p_b,
+                s_b: q.s_b,
+                offdiag_ratio: q.offdiag_ratio,
+                n_l: q.n_l,
+                z_cons: q.z_cons,
+                iterations: q.iterations,
+                max_force: q.max_force,
+                seconds: r.seconds,
+                n: r.n,
+                dphi: r.dphi,
+                r_in: r.r_in,
+                ratio: r.ratio,
+                kind: r.kind,
+                kept_fraction: q.kept_fraction,
+                termination: q.termination,
+                rotation: q.rotation,
+                elastic: r.elastic,
+                max_displacement: q.max_displacement,
+                displacement_kurtosis: q.displacement_kurtosis,
+                displacement_tails: q.displacement_tails.map_or("", |t| t.verdict),
+                ks_gaussian: q.displacement_tails.map(|t| t.ks_gaussian),
+                ks_laplace: q.displacement_tails.map(|t| t.ks_laplace),
+                residual_displacement: q.residual_displacement,
+                residual_p_b: q.residual_p_b,
+                residual_s_b: q.residual_s_b,
+                theta0: r.theta0,
+                dphi_z: r.dphi_z,
+                converged: r.converged,
+                p_b_res: q.p_b_res,
+                s_b_res: q.s_b_res,
+            }
+        })
+        .collect();
+    crate::io::csv_string(&records)
 }

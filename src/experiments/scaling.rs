@@ -11,7 +11,10 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ScalingPoint {
     pub seed: u64,
+    /// `φ − φ_J` of the packing's own jamming point.
     pub dphi: f64,
+    /// That jamming point.
+    pub phi_j: f64,
     pub pressure: f64,
     pub z_nonrattler: f64,
     pub n_rattlers: usize,
@@ -37,6 +40,7 @@ pub fn sweep(spec: &PackingSpec, seeds: &[u64], dphis: &[f64]) -> Result<Vec<Sca
                     Ok(ScalingPoint {
                         seed,
                         dphi: p.meta.jamming_reference()?.1,
+                        phi_j: p.meta.jamming_reference()?.0,
                         pressure: p.meta.pressure,
                         z_nonrattler: p.meta.z_nonrattler,
                         n_rattlers: p.meta.n_rattlers,

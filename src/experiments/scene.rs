@@ -1,7 +1,9 @@
 //! Scenes: experiments as data. A scene is a small versioned TOML file naming the packings
-//! (N, Δφ, law, protocol, seeds), the ring geometry (r_out/r_in or r_in, optional r_res), the
-//! forcing sweeps and the relaxation settings, with an optional `[full]` table of paper-size
-//! overrides. Unknown keys are errors that name the key.
+//! (N, Δφ and how Δφ is read, law, protocol, seeds), the ring geometry (r_out/r_in or r_in,
+//! optional r_res), the forcing sweeps (amplitudes, both signs, dipole orientations) and the
+//! relaxation settings. Its top level is the paper's setting (paper sizes); an optional
+//! `[quick]` table gives small overrides for a one-minute look. Unknown keys are errors that
+//! name the key.
 
 use super::response::Method;
 use crate::contact::Law;
@@ -19,7 +21,6 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("fig4b", include_str!("../scenes/fig4b.toml")),
     ("s4-s6", include_str!("../scenes/s4-s6.toml")),
     ("s7", include_str!("../scenes/s7.toml")),
-    ("s8", include_str!("../scenes/s8.toml")),
     ("s9", include_str!("../scenes/s9.toml")),
 ];
 
@@ -59,13 +60,23 @@ pub struct RingTable {
     pub r_res_over_r_in: Option<f64>,
 }
 
-/// Forcing sweeps; every amplitude is applied with both signs unless `positive_only`.
+/// Forcing sweeps; every amplitude is applied with both signs unless `positive_only`, and every
+/// dipolar or combined one at each orientation of `orientations`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ForcingTable {
-    /// Ring-edge rule (`dynamic`, `frozen`, `dynamic-then-frozen[:N]`).
+    /// Ring-edge rule (`dynamic`, `frozen`, `dynamic-then-frozen[:N]`). Default
+    /// `dynamic-then-frozen`: Eq. A1 forces the disks in the ring at the current positions
+    /// (Fig. 2b: "some gray disks are now subject to the forcing, and some orange ones are
+    /// not") until a disk chatters across the edge or 2e4 evaluations pass, then the membership
+    /// is frozen so the relaxation can converge (with the dynamic rule alone, 5 of 6 paper-size
+    /// relaxations from |f2| = 1e-4 ran 5e4 iterations and stagnated).
     #[serde(default = "default_edge")]
     pub edge: String,
+    /// Orientations θ0 of the dipole's axis in degrees (Eq. A1 with `cos 2(θ − θ0)`): more
+    /// samples of one packing's disorder for the same estimand (θ0 and θ0 + 90° flip S_l).
+    #[serde(default = "default_orientations")]
+    pub orientations: Vec<f64>,
     /// Dipolar amplitudes f2 (f0 = 0).
     #[serde(default)]
     pub dipolar: Vec<f64>,
@@ -92,6 +103,10 @@ fn default_edge() -> String {
     "dynamic-then-frozen".into()
 }
 
+fn default_orientations() -> Vec<f64> {
+    vec![0.0]
+}
+
 /// Relaxation settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -111,6 +126,22 @@ pub struct RelaxTable {
     /// reversibility part of the elastic rule, [`super::response::ResponseSpec::unload`]).
     #[serde(default = "default_unload")]
     pub unload: bool,
+    /// Iteration limit of one relaxation; default 4e4 for FIRE (6 s at 6700 disks: in the
+    /// first paper-size audit every converged relaxation with its ring intact took at most
+    /// 2.5e4 iterations, 99th percentile 2.2e4, and the ones that ran longer were rings flowing
+    /// to the wall) and 1e6 for damped dynamics (which needs 10–50 times FIRE's iterations).
+    #[serde(default)]
+    pub max_iterations: Option<usize>,
+}
+
+impl RelaxTable {
+    /// The iteration limit of a relaxation by `method`.
+    pub fn iteration_limit(&self, method: Method) -> usize {
+        self.max_iterations.unwrap_or(match method {
+            Method::Fire => 40_000,
+            Method::Damped(_) => 1_000_000,
+        })
+    }
 }
 
 fn default_unload() -> bool {
@@ -136,22 +167,26 @@ impl Default for RelaxTable {
             method: default_method(),
             elastic_min_kept: default_kept(),
             unload: default_unload(),
+            max_iterations: None,
         }
     }
 }
 
-/// Paper-size overrides (`--full`).
+/// Small overrides (`--quick`): a one-minute look at the same scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
-pub struct FullTable {
+pub struct QuickTable {
     pub n: Option<Vec<usize>>,
     pub seeds: Option<Vec<u64>>,
     pub dphi: Option<Vec<f64>>,
     pub ratio: Option<Vec<f64>>,
     pub r_in: Option<Vec<f64>>,
-    /// Replace `forcing.dipolar`, `forcing.isotropic`, `forcing.per_pressure`.
+    /// Replace `forcing.dipolar`, `forcing.isotropic`, `forcing.combined`,
+    /// `forcing.orientations`, `forcing.per_pressure`.
     pub dipolar: Option<Vec<f64>>,
     pub isotropic: Option<Vec<f64>>,
+    pub combined: Option<Vec<f64>>,
+    pub orientations: Option<Vec<f64>>,
     pub per_pressure: Option<bool>,
 }
 
@@ -171,7 +206,7 @@ pub struct Scene {
     #[serde(default)]
     pub relax: RelaxTable,
     #[serde(default)]
-    pub full: FullTable,
+    pub quick: QuickTable,
 }
 
 impl Scene {
@@ -198,19 +233,25 @@ impl Scene {
         Scene::parse(&text, name_or_path)
     }
 
-    /// The scene with its `[full]` overrides applied.
-    pub fn full(&self) -> Scene {
+    /// The scene as run: itself, or with its `[quick]` overrides applied when `quick`.
+    pub fn variant(&self, quick: bool) -> Scene {
         let mut s = self.clone();
-        let f = &self.full;
+        if !quick {
+            return s;
+        }
+        let f = &self.quick;
+        let set = |dst: &mut Vec<f64>, src: &Option<Vec<f64>>| {
+            if let Some(v) = src {
+                dst.clone_from(v);
+            }
+        };
         if let Some(v) = &f.n {
             s.packing.n = v.clone();
         }
         if let Some(v) = &f.seeds {
             s.packing.seeds = v.clone();
         }
-        if let Some(v) = &f.dphi {
-            s.packing.dphi = v.clone();
-        }
+        set(&mut s.packing.dphi, &f.dphi);
         if let Some(v) = &f.ratio {
             s.ring.ratio = v.clone();
             s.ring.r_in.clear();
@@ -219,12 +260,10 @@ impl Scene {
             s.ring.r_in = v.clone();
             s.ring.ratio.clear();
         }
-        if let Some(v) = &f.dipolar {
-            s.forcing.dipolar = v.clone();
-        }
-        if let Some(v) = &f.isotropic {
-            s.forcing.isotropic = v.clone();
-        }
+        set(&mut s.forcing.dipolar, &f.dipolar);
+        set(&mut s.forcing.isotropic, &f.isotropic);
+        set(&mut s.forcing.combined, &f.combined);
+        set(&mut s.forcing.orientations, &f.orientations);
         if let Some(v) = f.per_pressure {
             s.forcing.per_pressure = v;
         }
@@ -250,15 +289,20 @@ impl Scene {
 
     /// Checks every key's range.
     pub fn validate(&self) -> Result<()> {
-        if self.version != 1 {
-            return Err(IsojamError::invalid("version", self.version, "1"));
+        if self.version != 2 {
+            return Err(IsojamError::invalid(
+                "version",
+                self.version,
+                "2 (version 1 scenes were small by default with a [full] table: the top level is now the paper size, small overrides go in [quick])",
+            ));
         }
         let p = &self.packing;
-        if p.n.is_empty() || p.n.iter().any(|&n| n < 2) {
+        let max = crate::packing::generate::MAX_DISKS;
+        if p.n.is_empty() || p.n.iter().any(|&n| !(2..=max).contains(&n)) {
             return Err(IsojamError::invalid(
                 "packing.n",
                 format!("{:?}", p.n),
-                "a non-empty list of integers >= 2",
+                format!("a non-empty list of integers in [2, {max}]"),
             ));
         }
         if p.dphi.is_empty() || p.dphi.iter().any(|&d| !(d > 0.0 && d < 0.5)) {
@@ -337,6 +381,23 @@ impl Scene {
                 ));
             }
         }
+        if f.orientations.is_empty() || f.orientations.iter().any(|x| !x.is_finite()) {
+            return Err(IsojamError::invalid(
+                "forcing.orientations",
+                format!("{:?}", f.orientations),
+                "a non-empty list of finite angles in degrees",
+            ));
+        }
+        let mut seeds = p.seeds.clone();
+        seeds.sort_unstable();
+        seeds.dedup();
+        if seeds.len() != p.seeds.len() {
+            return Err(IsojamError::invalid(
+                "packing.seeds",
+                format!("{:?}", p.seeds),
+                "distinct seeds (a repeated seed is the same packing counted twice)",
+            ));
+        }
         self.edge()?;
         self.method()?;
         if !(self.relax.ftol > 0.0 && self.relax.ftol.is_finite()) {
@@ -345,6 +406,9 @@ impl Scene {
                 self.relax.ftol,
                 "finite and > 0",
             ));
+        }
+        if self.relax.max_iterations == Some(0) {
+            return Err(IsojamError::invalid("relax.max_iterations", 0, ">= 1"));
         }
         if !(self.relax.elastic_min_kept > 0.0 && self.relax.elastic_min_kept <= 1.0) {
             return Err(IsojamError::invalid(

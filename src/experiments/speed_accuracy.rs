@@ -168,6 +168,10 @@ pub fn scene_for(base: &Scene, s: &Setting) -> Result<Scene> {
         return Err(IsojamError::invalid("packings", 0, ">= 1"));
     }
     let mut sc = base.clone();
+    // α needs the dipolar sweep only
+    sc.forcing.isotropic.clear();
+    sc.forcing.combined.clear();
+    sc.ring.r_res_over_r_in = None;
     sc.packing.n = vec![s.n];
     sc.packing.seeds = (1..=s.packings as u64).collect();
     sc.relax.ftol = s.ftol;
@@ -181,7 +185,7 @@ pub fn scene_for(base: &Scene, s: &Setting) -> Result<Scene> {
 pub fn measure_setting(base: &Scene, s: &Setting, out: &Path) -> Result<Point> {
     let sc = scene_for(base, s)?;
     let r = run_scene(&sc, false, out, &|_, _| {})?;
-    let fit = r.fits.first().and_then(|f| f.alpha);
+    let fit = r.fits.first().and_then(|f| f.paper.coefficients.alpha);
     let relax_seconds: f64 = r.rows.iter().map(|row| row.seconds).sum();
     Ok(Point {
         setting: *s,

@@ -83,6 +83,9 @@ pub struct RingForcing {
     pub f0: f64,
     /// Dipolar amplitude `f2`.
     pub f2: f64,
+    /// Orientation θ0 of the dipole's axis (rad): the force is `f0 + 2 f2 cos 2(θ − θ0)`
+    /// (Eq. A1 is θ0 = 0; θ0 and θ0 + π/2 flip the sign of S_l).
+    pub theta0: f64,
     rule: EdgeRule,
     evaluations: usize,
     members: Vec<bool>,
@@ -110,6 +113,7 @@ impl RingForcing {
             r_in,
             f0,
             f2,
+            theta0: 0.0,
             rule,
             evaluations: 0,
             members: initial.iter().map(|x| in_ring(x.norm(), r_in)).collect(),
@@ -117,16 +121,33 @@ impl RingForcing {
         })
     }
 
-    /// The force of Eq. A1 on a disk at `x` (whatever its membership).
+    /// The same forcing with its dipole turned to `theta0` (rad, finite).
+    pub fn oriented(self, theta0: f64) -> Result<Self> {
+        if !theta0.is_finite() {
+            return Err(IsojamError::invalid("theta0", theta0, "finite (radians)"));
+        }
+        Ok(RingForcing { theta0, ..self })
+    }
+
+    /// The force of Eq. A1 on a disk at `x` (whatever its membership), with the dipole along
+    /// `theta0`.
     #[inline]
     pub fn force_at(&self, x: Vec2) -> Vec2 {
         let rho = x.norm();
         if rho == 0.0 {
             return Vec2::zeros();
         }
-        // cos 2θ = (x² − y²)/ρ²
-        let cos2 = (x.x * x.x - x.y * x.y) / (rho * rho);
-        x * ((self.f0 + 2.0 * self.f2 * cos2) / rho)
+        // cos 2θ = (x² − y²)/ρ², sin 2θ = 2xy/ρ²; cos 2(θ − θ0) by the addition formula
+        let rho2 = rho * rho;
+        let cos2 = (x.x * x.x - x.y * x.y) / rho2;
+        let shape = if self.theta0 == 0.0 {
+            cos2
+        } else {
+            let sin2 = 2.0 * x.x * x.y / rho2;
+            let (s0, c0) = (2.0 * self.theta0).sin_cos();
+            cos2 * c0 + sin2 * s0
+        };
+        x * ((self.f0 + 2.0 * self.f2 * shape) / rho)
     }
 
     /// Current membership of every disk.
@@ -137,6 +158,29 @@ impl RingForcing {
     /// How often each disk entered or left the ring.
     pub fn flips(&self) -> &[u32] {
         &self.flips
+    }
+
+    /// Freezes a [`EdgeRule::DynamicThenFrozen`] membership now, before its evaluation count
+    /// (a relaxation that stagnated on a chattering edge goes on frozen); true when it did.
+    pub fn freeze(&mut self) -> bool {
+        match self.rule {
+            EdgeRule::DynamicThenFrozen(_) if self.is_dynamic() => {
+                self.rule = EdgeRule::Frozen;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The largest distance `|ρ − r_in|` of a forced disk from the ring's centre line at
+    /// positions `pos` (0 when none is forced): beyond `D`, the forced disks no longer form the
+    /// ring of Eq. A1 (a frozen membership can let them flow away).
+    pub fn spread(&self, pos: &[Vec2]) -> f64 {
+        pos.iter()
+            .zip(&self.members)
+            .filter(|(_, &m)| m)
+            .map(|(x, _)| (x.norm() - self.r_in).abs())
+            .fold(0.0, f64::max)
     }
 
     /// Whether membership is still re-evaluated.

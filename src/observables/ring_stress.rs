@@ -46,18 +46,22 @@ pub fn boundary_stress(
 }
 
 /// The eigenbasis of (the symmetric part of) `sigma_l`, as the columns `(e1, e2)` of a
-/// rotation: `e1` is the eigenvector closest to the x axis, so that a dipolar forcing
-/// `f2 > 0` gives `S_l > 0` (Eq. 1 with `S_l ≈ (D N_l/A_l) f2`).
-pub fn eigenbasis(sigma_l: &Matrix2<f64>) -> Matrix2<f64> {
+/// rotation: `e1` is the eigenvector closest to the dipole's axis `axis` (rad; the x axis for
+/// Eq. A1 as written), so that a dipolar forcing `f2 > 0` along any axis gives `S_l > 0`
+/// (Eq. 1 with `S_l ≈ (D N_l/A_l) f2`) and a sign flip of f2 is a sign flip of S_l.
+pub fn eigenbasis(sigma_l: &Matrix2<f64>, axis: f64) -> Matrix2<f64> {
     let sym = (sigma_l + sigma_l.transpose()) * 0.5;
     let eig = SymmetricEigen::new(sym);
     let (a, b) = (eig.eigenvectors.column(0), eig.eigenvectors.column(1));
-    let mut e1 = if a[0].abs() >= b[0].abs() {
-        Vec2::new(a[0], a[1])
+    let (s, c) = axis.sin_cos();
+    let along = |v: Vec2| v.x * c + v.y * s;
+    let (a, b) = (Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]));
+    let mut e1 = if along(a).abs() >= along(b).abs() {
+        a
     } else {
-        Vec2::new(b[0], b[1])
+        b
     };
-    if e1.x < 0.0 {
+    if along(e1) < 0.0 {
         e1 = -e1;
     }
     let e2 = Vec2::new(-e1.y, e1.x);
@@ -74,6 +78,9 @@ pub struct PressureShear {
     /// `(|σ12| + |σ21|)/(|σ11| + |σ22|)` (0 for a zero tensor): the paper's "off-diagonal
     /// components relative to the diagonal ones".
     pub offdiag_ratio: f64,
+    /// The signed off-diagonal part `Q = −(σ12 + σ21)/2` (its disorder average vanishes by
+    /// symmetry, main text after Eq. 1).
+    pub q: f64,
 }
 
 /// Decomposes `sigma` in the orthonormal `basis` (columns e1, e2).
@@ -88,6 +95,7 @@ pub fn decompose(sigma: &Matrix2<f64>, basis: &Matrix2<f64>) -> PressureShear {
         } else {
             0.0
         },
+        q: -(t[(0, 1)] + t[(1, 0)]) / 2.0,
     }
 }
 
@@ -116,7 +124,7 @@ mod tests {
             })
             .collect();
         let s = local_stress(&applied, &pos, r_in);
-        let basis = eigenbasis(&s);
+        let basis = eigenbasis(&s, 0.0);
         let ps = decompose(&s, &basis);
         let dn_a = MEAN_DIAMETER * n as f64 / (TAU * r_in * MEAN_DIAMETER);
         assert!((ps.p - dn_a * f0).abs() < 1e-15, "{ps:?}");

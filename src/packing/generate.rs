@@ -62,6 +62,10 @@ impl Protocol {
     }
 }
 
+/// The largest packing one process generates: 4e6 disks is ~2 GB of neighbour lists and
+/// buffers; larger systems belong on a cluster (the LAMMPS decks).
+pub const MAX_DISKS: usize = 4_000_000;
+
 /// Everything that defines a packing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PackingSpec {
@@ -119,8 +123,26 @@ impl PackingSpec {
 
     /// Checks every user-facing range.
     pub fn validate(&self) -> Result<()> {
-        if self.n < 2 {
-            return Err(IsojamError::invalid("n", self.n, "an integer >= 2"));
+        if !(2..=MAX_DISKS).contains(&self.n) {
+            return Err(IsojamError::invalid(
+                "n",
+                self.n,
+                format!("an integer in [2, {MAX_DISKS}] (one process holds every disk, its contacts and neighbour list in memory)"),
+            ));
+        }
+        let ftol = match self.ftol {
+            Tolerance::Relative(v) | Tolerance::Absolute(v) => v,
+        };
+        if let Tolerance::Relative(v) = self.ftol {
+            if !(v > 0.0 && v < 1.0) {
+                return Err(IsojamError::invalid(
+                    "ftol",
+                    v,
+                    "in (0, 1): max|F| below a fraction of the mean contact force (>= 1 is not a balanced packing)",
+                ));
+            }
+        } else if !(ftol > 0.0 && ftol.is_finite()) {
+            return Err(IsojamError::invalid("ftol-abs", ftol, "finite and > 0"));
         }
         match self.target {
             Target::Dphi(d) if !(d > 0.0 && d < 0.5) => {

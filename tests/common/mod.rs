@@ -2,7 +2,7 @@
 
 /// A tiny scene: one 300-disk quenched packing, ratio 2, dipolar and isotropic sweeps.
 pub const MINI: &str = r#"
-version = 1
+version = 2
 name = "mini"
 paper = "test"
 description = "tiny"

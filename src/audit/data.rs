@@ -1,0 +1,306 @@
+//! What an audit run measures: the scenes (keyed by name), the packings behind them, the
+//! scaling sweep, and the method studies the report draws. Collected once; every claim is a
+//! function of it ([`super::registry`]).
+
+use crate::contact::Law;
+use crate::experiments::fire_step::{self, FireStepRow};
+use crate::experiments::moduli::{measure_moduli, ModuliSpec};
+use crate::experiments::response::{respond, Response, ResponseSpec};
+use crate::experiments::run::{
+    first_packing, packing_dirs, prepare_packings, rows_csv, run_scenes, SceneResult,
+};
+use crate::experiments::scaling::{sweep, ScalingPoint};
+use crate::experiments::scene::Scene;
+use crate::experiments::speed_accuracy::{self, Point as SpeedPoint};
+use crate::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
+use crate::forcing::EdgeRule;
+use crate::geometry::Vec2;
+use crate::minimise::System;
+use crate::packing::{Packing, PackingMeta, PackingSpec, Target};
+use crate::theory::continuum::alpha_from_moduli;
+use crate::Result;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Which sizes an audit runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variant {
+    /// The paper's sizes for Figs. 3, S4–S6, S8, S9 and 4b (the default).
+    Paper,
+    /// The paper's sizes plus Fig. 4a's Δφ series and Fig. S7's N series.
+    Full,
+    /// Every scene small (`[quick]` overrides): a one-minute look, claims that need the
+    /// paper's sizes are inconclusive.
+    Quick,
+}
+
+impl Variant {
+    /// The scenes this variant runs, in report order.
+    pub fn scenes(self) -> &'static [&'static str] {
+        match self {
+            Variant::Paper => &["fig3b", "s4-s6", "fig4b", "s9"],
+            Variant::Full | Variant::Quick => &["fig3b", "s4-s6", "fig4b", "s9", "fig4a", "s7"],
+        }
+    }
+
+    /// Whether scenes run their `[quick]` variant.
+    pub fn quick(self) -> bool {
+        self == Variant::Quick
+    }
+}
+
+/// (edge rule, response) pairs.
+pub type EdgeRuleResponses = Vec<(String, Response)>;
+
+/// One disk–disk contact drawn as the segment between the two centres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainSegment {
+    pub from: Vec2,
+    pub to: Vec2,
+    /// Contact force magnitude (units of k).
+    pub force: f64,
+}
+
+/// The disk–disk contacts of a packing before and after a dipolar forcing (Fig. 3a).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceChains {
+    /// Wall radius r_a (the arena circle).
+    pub arena_radius: f64,
+    /// Forcing-ring radius.
+    pub r_in: f64,
+    /// Dipolar amplitude of the forced state.
+    pub f2: f64,
+    /// Contacts of the unforced packing.
+    pub before: Vec<ChainSegment>,
+    /// Contacts of the relaxed forced state.
+    pub after: Vec<ChainSegment>,
+}
+
+impl ForceChains {
+    /// The disk–disk contacts of `packing` and of `relaxed` (its state relaxed under the ring
+    /// forcing of radius `r_in`, amplitude `f2`); wall contacts are left out.
+    pub fn new(packing: &Packing, relaxed: &mut System, r_in: f64, f2: f64) -> ForceChains {
+        let segments = |pos: &[Vec2], contacts: Vec<crate::contact::Contact>| {
+            contacts
+                .into_iter()
+                .filter_map(|c| {
+                    let j = usize::try_from(c.j).ok()?;
+                    Some(ChainSegment {
+                        from: pos[c.i],
+                        to: pos[j],
+                        force: c.force,
+                    })
+                })
+                .collect()
+        };
+        let after = relaxed.contacts();
+        ForceChains {
+            arena_radius: packing.arena.radius,
+            r_in,
+            f2,
+            before: segments(&packing.disks.pos, packing.contacts()),
+            after: segments(&relaxed.disks.pos, after),
+        }
+    }
+}
+
+/// α of Eq. 4 from this engine's own measured moduli (`isojam moduli`) on one packing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OwnModuliAlpha {
+    pub seed: u64,
+    pub ratio: f64,
+    pub alpha: f64,
+}
+
+/// What an audit run measured (inputs of the claims, the plots and the findings).
+pub struct AuditData {
+    pub variant: Variant,
+    /// Hertz packings over their own Δφ (several seeds): the Appendix A scalings.
+    pub scaling: Vec<ScalingPoint>,
+    /// N of the scaling sweep.
+    pub scaling_n: usize,
+    /// Every scene run, by name; a scene that could not run holds the reason.
+    pub scenes: BTreeMap<String, std::result::Result<SceneResult, String>>,
+    /// The records of the Fig. 3b packings (shared by Figs. S4–S6, S8, S9 and 4b).
+    pub packings: Vec<PackingMeta>,
+    /// The largest converged-range dipolar forcing of Fig. 3b on its first packing under each
+    /// ring-edge rule.
+    pub edge_rules: EdgeRuleResponses,
+    /// Where each method fails and whether the failure is seen.
+    pub stability_map: StabilityMap,
+    /// Speed against accuracy of α: the committed `reference/speed_accuracy.csv`.
+    pub speed_accuracy: Vec<SpeedPoint>,
+    /// FIRE's time step against cost: the committed `reference/fire_step.csv`.
+    pub fire_step: Vec<FireStepRow>,
+    /// Fig. 3a: the force chains of the first Fig. 3b packing before and after that forcing.
+    pub force_chains: Option<ForceChains>,
+    /// α of Eq. 4 from the engine's own moduli on the first Fig. 3b packing.
+    pub own_moduli_alpha: Option<OwnModuliAlpha>,
+    /// Packings that could not be made and scenes that could not run, with the reason.
+    pub failures: Vec<String>,
+}
+
+impl AuditData {
+    /// The result of scene `name`, or why there is none.
+    pub fn scene(&self, name: &str) -> std::result::Result<&SceneResult, String> {
+        match self.scenes.get(name) {
+            Some(Ok(s)) => Ok(s),
+            Some(Err(why)) => Err(format!("the {name} scene did not run: {why}")),
+            None => Err(format!(
+                "the {name} scene is not part of this audit (run `isojam audit --full`)"
+            )),
+        }
+    }
+}
+
+/// Seeds of the Fig. 3b packings with `--full`.
+pub const FULL_FIG3B_SEEDS: [u64; 6] = [1, 2, 3, 4, 5, 6];
+
+/// Δφ of the scaling sweep (own jamming points).
+pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
+
+/// The dipolar amplitude of the edge-rule comparison and of Fig. 3a: within the range where
+/// Fig. 3b's relaxations converge (with LAMMPS too, |f2| ≤ 5e-4 at ratio 8).
+pub const CHAINS_F2: f64 = 4e-4;
+
+/// Runs the simulations the claims need; `step(label, done, total)` reports progress (`total`
+/// 0 for a step without a count).
+pub fn collect(
+    variant: Variant,
+    out: &Path,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<AuditData> {
+    let scaling_n = 700;
+    step(
+        &format!("scaling sweep: N = {scaling_n}, 3 seeds × 4 Δφ (own φ_J)"),
+        0,
+        0,
+    );
+    let spec = PackingSpec::new(scaling_n, Law::Hertz, Target::Dphi(0.01));
+    let scaling = sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?;
+    let mut scenes: Vec<Scene> = variant
+        .scenes()
+        .iter()
+        .map(|n| Scene::load(n).map(|s| s.variant(variant.quick())))
+        .collect::<Result<_>>()?;
+    if variant == Variant::Full {
+        // the packing scatter of the first paper-size audit (α = 4120 ± 820 over three
+        // packings, two orientations each) puts α's 15 % target at six packings
+        scenes[0].packing.seeds = FULL_FIG3B_SEEDS.to_vec();
+    }
+    let cache = out.join("packings");
+    step("packings", 0, 0);
+    let failed = prepare_packings(&scenes, &cache)?;
+    let mut failures: Vec<String> = failed
+        .iter()
+        .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
+        .collect();
+    // scenes whose packings all exist run in one batch
+    let (runnable, blocked): (Vec<&Scene>, Vec<&Scene>) = scenes.iter().partition(|sc| {
+        !packing_dirs(sc, &cache)
+            .iter()
+            .any(|d| failed.iter().any(|(f, _)| f == d))
+    });
+    let mut results: BTreeMap<String, std::result::Result<SceneResult, String>> = BTreeMap::new();
+    for sc in blocked {
+        let why = "one of its packings could not be made".to_string();
+        failures.push(format!("scene {} not run: {why}", sc.name));
+        results.insert(sc.name.clone(), Err(why));
+    }
+    let batch: Vec<Scene> = runnable.into_iter().cloned().collect();
+    let progress = |done: usize, total: usize| step("relaxations", done, total);
+    for (sc, r) in batch.iter().zip(run_scenes(&batch, &cache, &progress)) {
+        let r = r.map(|mut r| {
+            r.quick = variant.quick();
+            r
+        });
+        match r {
+            Ok(r) => {
+                crate::io::write_atomic(
+                    &out.join(&sc.name).join("relaxations.csv"),
+                    rows_csv(&r.rows)?.as_bytes(),
+                )?;
+                results.insert(sc.name.clone(), Ok(r));
+            }
+            Err(e) => {
+                failures.push(format!("scene {} failed: {e}", sc.name));
+                results.insert(sc.name.clone(), Err(e.to_string()));
+            }
+        }
+    }
+    let fig3b = &scenes[0];
+    let packings: Vec<PackingMeta> = packing_dirs(fig3b, &cache)
+        .iter()
+        .filter_map(|d| crate::io::read_packing(d).ok())
+        .map(|p| p.meta)
+        .collect();
+    step("ring-edge rules, force chains, own moduli", 0, 0);
+    let first = first_packing(fig3b, &cache).ok().flatten();
+    let (edge_rules, force_chains) = match &first {
+        Some(p) => edge_rule_comparison(p, fig3b)?,
+        None => (Vec::new(), None),
+    };
+    let own_moduli_alpha = first.as_ref().and_then(|p| own_alpha(p, fig3b));
+    step("stability map", 0, 0);
+    let stability_map = stability_map(&MapSpec::default())?;
+    Ok(AuditData {
+        variant,
+        scaling,
+        scaling_n,
+        scenes: results,
+        packings,
+        edge_rules,
+        stability_map,
+        speed_accuracy: speed_accuracy::from_csv(
+            speed_accuracy::REFERENCE_CSV,
+            "reference/speed_accuracy.csv",
+        )?,
+        fire_step: fire_step::from_csv(fire_step::REFERENCE_CSV, "reference/fire_step.csv")?,
+        force_chains,
+        own_moduli_alpha,
+        failures,
+    })
+}
+
+/// Fig. 3b's ring on `packing` at [`CHAINS_F2`] under each edge rule, and the force chains
+/// before and after it under the scene's rule.
+fn edge_rule_comparison(
+    packing: &Packing,
+    sc: &Scene,
+) -> Result<(EdgeRuleResponses, Option<ForceChains>)> {
+    let Some(&ratio) = sc.ring.ratio.first() else {
+        return Ok((Vec::new(), None));
+    };
+    let r_in = packing.arena.r_out() / ratio;
+    let mut out = Vec::new();
+    let mut chains = None;
+    let scene_rule = sc.edge()?;
+    for rule in [EdgeRule::Dynamic, EdgeRule::Frozen, EdgeRule::default()] {
+        let mut spec = ResponseSpec::new(r_in, 0.0, CHAINS_F2);
+        spec.edge = rule;
+        spec.unload = false;
+        let (r, mut state) = respond(packing, &spec)?;
+        if rule == scene_rule {
+            chains = Some(ForceChains::new(
+                packing,
+                &mut state.system,
+                r_in,
+                CHAINS_F2,
+            ));
+        }
+        out.push((rule.to_string(), r));
+    }
+    Ok((out, chains))
+}
+
+/// α of Eq. 4 from the packing's own κ0, μ0, κ1, μ1 at the scene's first ratio.
+fn own_alpha(p: &Packing, sc: &Scene) -> Option<OwnModuliAlpha> {
+    let ratio = *sc.ring.ratio.first()?;
+    let m = measure_moduli(p, &ModuliSpec::default()).ok()?.moduli;
+    let a = alpha_from_moduli(m.kappa0, m.mu0, m.kappa1, m.mu1, ratio * ratio).ok()?;
+    Some(OwnModuliAlpha {
+        seed: p.meta.seed,
+        ratio,
+        alpha: a.alpha,
+    })
+}
