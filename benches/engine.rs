@@ -1,6 +1,6 @@
 //! Engine benchmarks: one force evaluation and a full FIRE relaxation after a perturbation,
-//! at N = 700 and 6700 (Hertz, the paper's P_init for Δφ = 0.03). Fixture packings are generated once and cached
-//! under target/bench-fixtures/.
+//! at N = 700 and 6700, and one annealed packing at N = 1700 (Hertz, the paper's P_init for
+//! Δφ = 0.03). Fixture packings are generated once and cached under target/bench-fixtures/.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use isojam::contact::Law;
@@ -87,5 +87,22 @@ fn benches(c: &mut Criterion) {
     }
 }
 
-criterion_group!(engine, benches);
+/// The paper's protocol end to end: one annealed 1700-disk packing at the P_init of Δφ = 0.03
+/// (`isojam pack-cost` times the larger sizes once each).
+fn packing(c: &mut Criterion) {
+    let mut spec = PackingSpec::new(
+        1700,
+        Law::Hertz,
+        Target::Pressure(isojam::packing::dphi::pressure_for(Law::Hertz, 0.03).unwrap()),
+    );
+    spec.protocol = isojam::packing::Protocol::Anneal;
+    let mut g = c.benchmark_group("pack");
+    g.sample_size(10);
+    g.bench_function("N=1700", |b| {
+        b.iter(|| black_box(generate(&spec, &mut ()).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(engine, benches, packing);
 criterion_main!(engine);

@@ -35,6 +35,10 @@ enum Command {
     SpeedAccuracy(cli::speed::SpeedArgs),
     /// FIRE's time step against cost and outcome on one packing.
     FireStep(cli::fire_step::FireStepArgs),
+    /// Seconds of one annealed packing over N and Δφ (one core).
+    PackCost(cli::cost::PackCostArgs),
+    /// Annealing schedules against what they change downstream.
+    AnnealSchedule(cli::cost::ScheduleArgs),
     /// List the embedded scenes.
     Scenes,
     /// The same relaxation with isojam and LAMMPS, timed in one run.
@@ -74,6 +78,8 @@ fn main() {
         Command::Run(args) => cli::run::run(args, cli.json),
         Command::SpeedAccuracy(args) => cli::speed::run(args, cli.json),
         Command::FireStep(args) => cli::fire_step::run(args, cli.json),
+        Command::PackCost(args) => cli::cost::run_cost(args, cli.json),
+        Command::AnnealSchedule(args) => cli::cost::run_schedule(args, cli.json),
         Command::Scenes => cli::run::list(cli.json),
         Command::Bench(args) => cli::bench::run(args, cli.json),
         Command::Decks(args) => cli::decks::run(args, cli.json),

@@ -22,7 +22,7 @@ mod common;
 use common::MINI;
 
 /// The figures `write_report` lists, in order.
-const FIGURES: [&str; 15] = [
+const FIGURES: [&str; 17] = [
     "pressure_scaling",
     "contact_scaling",
     "fig3a",
@@ -35,6 +35,8 @@ const FIGURES: [&str; 15] = [
     "fig5",
     "stability_map",
     "speed_accuracy",
+    "packing_cost",
+    "anneal_schedule",
     "fig_s10a",
     "fig_s10d",
     "hl_flow",
@@ -79,6 +81,16 @@ fn mini_data(dir: &Path) -> AuditData {
         speed_accuracy: from_csv(REFERENCE_CSV, "reference").unwrap(),
         fire_step: isojam::experiments::fire_step::from_csv(
             isojam::experiments::fire_step::REFERENCE_CSV,
+            "reference",
+        )
+        .unwrap(),
+        packing_cost: isojam::io::csv_rows(
+            isojam::experiments::packing_cost::COST_CSV,
+            "reference",
+        )
+        .unwrap(),
+        anneal_schedule: isojam::io::csv_rows(
+            isojam::experiments::packing_cost::SCHEDULE_CSV,
             "reference",
         )
         .unwrap(),
@@ -199,6 +211,8 @@ fn empty_data_is_not_drawn() {
         stability_map: Default::default(),
         speed_accuracy: Vec::new(),
         fire_step: Vec::new(),
+        packing_cost: Vec::new(),
+        anneal_schedule: Vec::new(),
         force_chains: None,
         own_moduli_alpha: None,
         failures: vec!["scene fig4a not run: a test".into()],
@@ -227,6 +241,8 @@ fn empty_data_is_not_drawn() {
         "fig_s9",
         "stability_map",
         "speed_accuracy",
+        "packing_cost",
+        "anneal_schedule",
     ] {
         assert!(
             md.contains(&format!("- {name}: not drawn (")),

@@ -135,3 +135,23 @@ fn committed_fire_step_scan_supports_the_default_step() {
         }
     }
 }
+
+/// The committed packing-cost scan and schedule comparison parse; the cost grows faster than N
+/// (the relaxations lengthen with the system) but slower than N²; the default schedule is one
+/// of those compared.
+#[test]
+fn committed_packing_cost_and_schedules_parse() {
+    use isojam::experiments::packing_cost::{
+        n_slope, schedules, CostRow, ScheduleRow, COST_CSV, SCHEDULE_CSV,
+    };
+    let cost: Vec<CostRow> = isojam::io::csv_rows(COST_CSV, "packing_cost.csv").unwrap();
+    assert!(cost.len() >= 5);
+    let k = n_slope(&cost).unwrap();
+    assert!(k > 1.0 && k < 2.0, "seconds ∝ N^{k}");
+    let rows: Vec<ScheduleRow> = isojam::io::csv_rows(SCHEDULE_CSV, "anneal_schedule.csv").unwrap();
+    assert_eq!(rows.len(), schedules().len());
+    let d = isojam::packing::anneal::AnnealParams::default();
+    assert!(rows
+        .iter()
+        .any(|r| (r.cycles, r.hold_steps, r.cool_steps) == (d.cycles, d.hold_steps, d.cool_steps)));
+}

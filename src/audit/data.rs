@@ -5,6 +5,7 @@
 use crate::contact::Law;
 use crate::experiments::fire_step::{self, FireStepRow};
 use crate::experiments::moduli::{measure_moduli, ModuliSpec};
+use crate::experiments::packing_cost::{self, CostRow, ScheduleRow};
 use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::{
     first_packing, packing_dirs, prepare_packings, rows_csv, run_scenes, SceneResult,
@@ -132,6 +133,10 @@ pub struct AuditData {
     pub speed_accuracy: Vec<SpeedPoint>,
     /// FIRE's time step against cost: the committed `reference/fire_step.csv`.
     pub fire_step: Vec<FireStepRow>,
+    /// Packing cost over N and Δφ: the committed `reference/packing_cost.csv`.
+    pub packing_cost: Vec<CostRow>,
+    /// Annealing schedules downstream: the committed `reference/anneal_schedule.csv`.
+    pub anneal_schedule: Vec<ScheduleRow>,
     /// Fig. 3a: the force chains of the first Fig. 3b packing before and after that forcing.
     pub force_chains: Option<ForceChains>,
     /// α of Eq. 4 from the engine's own moduli on the first Fig. 3b packing.
@@ -256,6 +261,11 @@ pub fn collect(
             "reference/speed_accuracy.csv",
         )?,
         fire_step: fire_step::from_csv(fire_step::REFERENCE_CSV, "reference/fire_step.csv")?,
+        packing_cost: crate::io::csv_rows(packing_cost::COST_CSV, "reference/packing_cost.csv")?,
+        anneal_schedule: crate::io::csv_rows(
+            packing_cost::SCHEDULE_CSV,
+            "reference/anneal_schedule.csv",
+        )?,
         force_chains,
         own_moduli_alpha,
         failures,

@@ -972,3 +972,60 @@ pub fn fig_s9(d: &AuditData) -> Result<String, String> {
         SeriesLabelPosition::LowerLeft,
     )
 }
+
+/// Packing cost: seconds of one annealed packing at the paper's P_init against N (log–log, at
+/// Δφ = 0.03, with its fitted slope) from the committed `reference/packing_cost.csv`.
+pub fn packing_cost(d: &AuditData) -> Result<String, String> {
+    use crate::experiments::packing_cost::n_slope;
+    let pts: Vec<(f64, f64)> = d
+        .packing_cost
+        .iter()
+        .filter(|r| r.dphi == 0.03)
+        .map(|r| (r.n as f64, r.seconds))
+        .collect();
+    let slope = n_slope(&d.packing_cost).ok_or("fewer than two points at Δφ = 0.03")?;
+    let (x0, y0) = pts[0];
+    let line: Vec<(f64, f64)> = pts
+        .iter()
+        .map(|&(x, _)| (x, y0 * (x / x0).powf(slope)))
+        .collect();
+    loglog(
+        "Packing cost: annealed, at P_init of Δφ = 0.03, one core",
+        "N",
+        "seconds",
+        &[
+            ("measured".into(), BLUE, pts, false),
+            (format!("∝ N^{slope:.2}"), BLACK, line, true),
+        ],
+        SeriesLabelPosition::UpperLeft,
+    )
+}
+
+/// Annealing schedules: the share of elastic relaxations against the seconds per packing, one
+/// point per schedule, from the committed `reference/anneal_schedule.csv`.
+pub fn anneal_schedule(d: &AuditData) -> Result<String, String> {
+    let series: Vec<Series> = d
+        .anneal_schedule
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let colours = [BLACK, RED, BLUE, GREEN, MAGENTA, CYAN];
+            (
+                format!(
+                    "{} cycles, hold {}, cool {}",
+                    r.cycles, r.hold_steps, r.cool_steps
+                ),
+                colours[k % colours.len()],
+                vec![(r.seconds, r.elastic_fraction)],
+                false,
+            )
+        })
+        .collect();
+    plot(
+        "Annealing schedule: cost against stability (N = 1700, 3 packings each)",
+        Axis::linear("seconds per packing"),
+        Axis::linear("elastic share of converged relaxations").range(0.0, 1.05),
+        &series,
+        SeriesLabelPosition::LowerRight,
+    )
+}

@@ -470,6 +470,10 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
     md.push_str(&super::stability::markdown(&d.stability_map));
     md.push_str(&super::speed::markdown(&d.speed_accuracy));
     md.push_str(&super::speed::fire_step_markdown(&d.fire_step));
+    md.push_str(&super::speed::packing_markdown(
+        &d.packing_cost,
+        &d.anneal_schedule,
+    ));
     let figs: Vec<(&str, std::result::Result<String, String>)> = vec![
         ("pressure_scaling", plots::pressure_scaling(d)),
         ("contact_scaling", plots::contact_scaling(d)),
@@ -483,6 +487,8 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
         ("fig5", plots::fig5()),
         ("stability_map", super::stability::plot(&d.stability_map)),
         ("speed_accuracy", plots::speed_accuracy(&d.speed_accuracy)),
+        ("packing_cost", plots::packing_cost(d)),
+        ("anneal_schedule", plots::anneal_schedule(d)),
         ("fig_s10a", plots::fig_s10a()),
         ("fig_s10d", plots::fig_s10d()),
         ("hl_flow", plots::hl_flow()),
@@ -550,6 +556,10 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
     html.push_str(&super::speed::html(&d.speed_accuracy));
     html.push_str(&markdown_block_html(&super::speed::fire_step_markdown(
         &d.fire_step,
+    )));
+    html.push_str(&markdown_block_html(&super::speed::packing_markdown(
+        &d.packing_cost,
+        &d.anneal_schedule,
     )));
     html.push_str("<h2 id=\"figures\">Figures</h2>\n");
     html.push_str(&html_figs);

@@ -72,7 +72,7 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
     };
     let mut out = vec![
         format!(
-            "{} settings of the Fig. 3b α measurement (same dipolar sweep, r_out/r_in, Δφ), from `reference/speed_accuracy.csv` (`isojam speed-accuracy`; `audit --full` reruns it). Cost = relaxation seconds + the generation seconds of the setting's packings. Reference (most accurate setting): {}, α = {:.0} ± {:.0}.",
+            "{} settings of the Fig. 3b α measurement (same dipolar sweep, r_out/r_in, Δφ), from `reference/speed_accuracy.csv` (`isojam speed-accuracy`). That run predates the paper's protocol (own-φ_J packings at Δφ = 0.03, fits with the odd term on the elastic relaxations): its α values are not the audit's, its ranking of settings by cost is. Cost = relaxation seconds + the generation seconds of the setting's packings. Reference (most accurate setting): {}, α = {:.0} ± {:.0}.",
             points.len(),
             describe(&r.setting),
             r.alpha,
@@ -153,6 +153,46 @@ pub fn fire_step_markdown(rows: &[crate::experiments::fire_step::FireStepRow]) -
             r.same_minimum,
             r.max_position_change
         ));
+    }
+    s
+}
+
+/// The packing-cost scan and the annealing-schedule comparison as a section with tables.
+pub fn packing_markdown(
+    cost: &[crate::experiments::packing_cost::CostRow],
+    schedules: &[crate::experiments::packing_cost::ScheduleRow],
+) -> String {
+    use crate::experiments::packing_cost::n_slope;
+    let mut s = String::from("\n## Packing cost\n\n");
+    if let Some(k) = n_slope(cost) {
+        s.push_str(&format!(
+            "One annealed packing at the paper's P_init, seed 1, one core (`isojam pack-cost`, `reference/packing_cost.csv`): seconds grow as N^{k:.2} at Δφ = 0.03.\n\n"
+        ));
+    }
+    s.push_str("| N | Δφ (paper) | P_init | seconds | FIRE iterations | Langevin steps | E/N |\n|---|---|---|---|---|---|---|\n");
+    for r in cost {
+        s.push_str(&format!(
+            "| {} | {} | {:.3e} | {:.1} | {} | {} | {:.3e} |\n",
+            r.n, r.dphi, r.pressure, r.seconds, r.iterations, r.langevin_steps, r.energy_per_disk
+        ));
+    }
+    if !schedules.is_empty() {
+        s.push_str("\nAnnealing schedules against what they change downstream (`isojam anneal-schedule`, `reference/anneal_schedule.csv`: the quick Fig. 3b scene, N = 1700, three packings per schedule; 0 cycles is a quench):\n\n| cycles | hold | cool | seconds per packing | E/N | elastic share of converged | α |\n|---|---|---|---|---|---|---|\n");
+        for r in schedules {
+            let a = match (r.alpha, r.alpha_stderr) {
+                (Some(v), Some(e)) => super::report::pm(v, e),
+                _ => "n/a".into(),
+            };
+            s.push_str(&format!(
+                "| {} | {} | {} | {:.1} | {:.3e} | {:.0} % | {a} |\n",
+                r.cycles,
+                r.hold_steps,
+                r.cool_steps,
+                r.seconds,
+                r.energy_per_disk,
+                100.0 * r.elastic_fraction
+            ));
+        }
     }
     s
 }

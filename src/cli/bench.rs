@@ -80,6 +80,10 @@ pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
             r.n, r.perturbation, r.ftol
         );
         print_runs(&r.runs);
+        println!(
+            "  the ring relaxation (r_out/r_in = 2, f2 = 1e-5, 1e-9 of the mean contact force):"
+        );
+        print_runs(&r.ring);
         if let Some(s) = r.speedup_vs_serial {
             println!("  isojam is {s:.1}x faster than serial LAMMPS");
         }
@@ -95,11 +99,12 @@ pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
 fn print_runs(runs: &[EngineRun]) {
     for e in runs {
         println!(
-            "  {:34} ranks {}  {:7} iterations  {:8.3} s  max|F| {:.2e}  ({}){}",
+            "  {:34} ranks {}  {:7} iterations  {:8.3} s  {:6.1} ns/disk-step  max|F| {:.2e}  ({}){}",
             e.engine,
             e.ranks,
             e.iterations,
             e.seconds,
+            e.ns_per_disk_step,
             e.final_max_force,
             e.stopping,
             e.modify_seconds

@@ -4,6 +4,7 @@ pub mod args;
 pub mod audit;
 pub mod bench;
 pub mod contacts;
+pub mod cost;
 pub mod decks;
 pub mod fire_step;
 pub mod moduli;

@@ -26,6 +26,15 @@ pub struct EngineRun {
     pub stopping: String,
     /// LAMMPS only: seconds spent in fixes (the variable-based wall).
     pub modify_seconds: Option<f64>,
+    /// `seconds / (iterations × N)` in nanoseconds.
+    pub ns_per_disk_step: f64,
+}
+
+impl EngineRun {
+    fn per_disk_step(mut self, n: usize) -> Self {
+        self.ns_per_disk_step = 1e9 * self.seconds / (self.iterations.max(1) * n) as f64;
+        self
+    }
 }
 
 /// The comparison.
@@ -35,6 +44,9 @@ pub struct VersusLammps {
     pub ftol: f64,
     pub perturbation: f64,
     pub runs: Vec<EngineRun>,
+    /// The ring-forced relaxation of the README's table (r_out/r_in = 2, f2 = 1e-5, max|F| <
+    /// 1e-9 × the mean contact force, dynamic-then-frozen edge, no unloading), isojam first.
+    pub ring: Vec<EngineRun>,
     /// LAMMPS serial wall time over isojam's.
     pub speedup_vs_serial: Option<f64>,
     /// The same without LAMMPS's time in fixes (a lower bound on the speed-up: the wall costs
@@ -64,7 +76,9 @@ fn timed(start: &Packing, relax: impl FnOnce(&mut System) -> Relaxation) -> (Eng
         final_max_force: r.max_force,
         stopping: r.termination.name().into(),
         modify_seconds: None,
-    };
+        ns_per_disk_step: 0.0,
+    }
+    .per_disk_step(start.disks.len());
     (run, sys.disks.pos)
 }
 
@@ -137,7 +151,9 @@ pub fn versus_liggghts(
         final_max_force: e.max_force,
         stopping: "step count".into(),
         modify_seconds: None,
-    };
+        ns_per_disk_step: 0.0,
+    }
+    .per_disk_step(p.disks.len());
     Ok(VersusLiggghts {
         n: p.disks.len(),
         ftol,
@@ -192,16 +208,21 @@ pub fn versus_lammps(
             path: dir.join("log.lammps"),
             message: "no minimisation summary in the LAMMPS log".into(),
         })?;
-        runs.push(EngineRun {
-            engine: super::parse::lammps_version(&log).unwrap_or_else(|| "LAMMPS".into()),
-            ranks: m.procs,
-            iterations: m.iterations,
-            seconds: m.loop_seconds,
-            final_max_force: m.final_max_force,
-            stopping: m.stopping,
-            modify_seconds: m.modify_seconds,
-        });
+        runs.push(
+            EngineRun {
+                engine: super::parse::lammps_version(&log).unwrap_or_else(|| "LAMMPS".into()),
+                ranks: m.procs,
+                iterations: m.iterations,
+                seconds: m.loop_seconds,
+                final_max_force: m.final_max_force,
+                stopping: m.stopping,
+                modify_seconds: m.modify_seconds,
+                ns_per_disk_step: 0.0,
+            }
+            .per_disk_step(p.disks.len()),
+        );
     }
+    let ring = ring_runs(p, ranks, &dir.join("ring"))?;
     let speedup_vs_serial = runs
         .iter()
         .skip(1)
@@ -218,6 +239,49 @@ pub fn versus_lammps(
         ftol,
         perturbation: amplitude,
         runs,
+        ring,
         speedup_vs_serial,
     })
+}
+
+/// The ring relaxation of [`VersusLammps::ring`] by isojam (`respond`) and LAMMPS on each rank
+/// count, from the packing as given.
+fn ring_runs(p: &Packing, ranks: &[usize], dir: &Path) -> Result<Vec<EngineRun>> {
+    use crate::experiments::response::{respond, ResponseSpec};
+    let mut spec = ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, 1e-5);
+    spec.unload = false;
+    let threshold = 1e-9 * p.mean_contact_force();
+    let t0 = std::time::Instant::now();
+    let (r, _) = respond(p, &spec)?;
+    let mut out = vec![EngineRun {
+        engine: format!("isojam {} (fire, ring)", crate::VERSION),
+        ranks: 1,
+        iterations: r.iterations,
+        seconds: t0.elapsed().as_secs_f64(),
+        final_max_force: r.max_force,
+        stopping: r.termination.into(),
+        modify_seconds: None,
+        ns_per_disk_step: 0.0,
+    }
+    .per_disk_step(p.disks.len())];
+    for &k in ranks {
+        if k > 1 && !on_path("mpirun") {
+            continue;
+        }
+        let l = super::response::lammps_response(p, &spec, threshold, k, dir, "ring")?;
+        out.push(
+            EngineRun {
+                engine: format!("{} (ring)", l.engine),
+                ranks: l.ranks,
+                iterations: l.iterations,
+                seconds: l.seconds,
+                final_max_force: l.max_force,
+                stopping: l.stopping,
+                modify_seconds: None,
+                ns_per_disk_step: 0.0,
+            }
+            .per_disk_step(p.disks.len()),
+        );
+    }
+    Ok(out)
 }

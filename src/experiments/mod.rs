@@ -3,6 +3,7 @@
 pub mod fire_step;
 pub mod fit;
 pub mod moduli;
+pub mod packing_cost;
 pub mod response;
 pub mod run;
 pub mod scaling;

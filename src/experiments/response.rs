@@ -356,8 +356,13 @@ pub fn respond_from(
     // forced disks still form the ring of Eq. A1 at the end.
     let mut relaxation = relax(&mut sys, &mut ring, criteria)?;
     if relaxation.termination == Termination::Stagnated && ring.freeze() {
+        // the iteration limit holds for the whole relaxation, both stages
         let first = relaxation.iterations;
-        relaxation = relax(&mut sys, &mut ring, criteria)?;
+        let rest = Criteria {
+            max_iterations: criteria.max_iterations.saturating_sub(first).max(1),
+            ..criteria
+        };
+        relaxation = relax(&mut sys, &mut ring, rest)?;
         relaxation.iterations += first;
     }
     // a diverged or non-finite state has no meaningful stress; a stagnated or unfinished one is

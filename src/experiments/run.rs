@@ -514,7 +514,13 @@ fn ramp(
     let p = &packings[chain[0].packing];
     let mut state: Vec<Vec2> = p.disks.pos.clone();
     let (mut rows, mut failed) = (Vec::new(), Vec::new());
-    for j in chain {
+    for (k, j) in chain.iter().enumerate() {
+        // two steps in a row without a converged state: the ramp has left the regime where
+        // its states mean anything (no claim rests on an unrelaxed state), stop it
+        if rows.len() >= 2 && rows[rows.len() - 2..].iter().all(|r: &Row| !r.converged) {
+            (k..chain.len()).for_each(|_| tick());
+            break;
+        }
         let t0 = std::time::Instant::now();
         let got = job_spec(sc, p, j).and_then(|spec| respond_from(p, &state, &spec));
         tick();
@@ -597,8 +603,11 @@ fn failure(p: &Packing, j: &Job, error: String) -> FailedRelaxation {
 
 /// Where the packing of `(n, dphi, seed)` of a scene is cached.
 fn packing_dir(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> PathBuf {
+    let schedule = sc.packing.anneal.map_or(String::new(), |a| {
+        format!("_c{}h{}k{}", a.cycles, a.hold_steps, a.cool_steps)
+    });
     cache.join(format!(
-        "{}_{}_{}_n{n}_dphi{dphi}_seed{seed}",
+        "{}_{}{schedule}_{}_n{n}_dphi{dphi}_seed{seed}",
         sc.packing.law.name(),
         sc.packing.protocol.name(),
         sc.packing.dphi_convention.name()
@@ -629,6 +638,11 @@ fn packing_for(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Path) -> Resu
     spec.seed = seed;
     spec.protocol = sc.packing.protocol;
     spec.wall = sc.packing.wall;
+    if let Some(a) = sc.packing.anneal {
+        spec.anneal.cycles = a.cycles;
+        spec.anneal.hold_steps = a.hold_steps;
+        spec.anneal.cool_steps = a.cool_steps;
+    }
     let t0 = std::time::Instant::now();
     let mut p = generate(&spec, &mut ())?;
     p.meta.seconds = t0.elapsed().as_secs_f64();

@@ -45,6 +45,18 @@ pub struct PackingTable {
     pub wall: WallCurvature,
     /// Seeds of independent packings.
     pub seeds: Vec<u64>,
+    /// The annealing schedule (`protocol = "anneal"`); the default's when absent.
+    #[serde(default)]
+    pub anneal: Option<AnnealTable>,
+}
+
+/// An annealing schedule ([`crate::packing::anneal::AnnealParams`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnnealTable {
+    pub cycles: usize,
+    pub hold_steps: usize,
+    pub cool_steps: usize,
 }
 
 /// Ring geometry: either ratios r_out/r_in or radii r_in.

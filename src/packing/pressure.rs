@@ -25,6 +25,9 @@ use crate::{IsojamError, Result};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
+/// The largest area fraction the secant tries (set_packing_fraction needs φ < 1).
+const MAX_PHI: f64 = 0.999;
+
 /// Settings of the pressure search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PressureSearch {
@@ -310,7 +313,9 @@ impl PressureProtocol {
             model: Model::new(exponent),
             relaxers: Relaxers::new(self.fire, self.tolerance, search)?,
             search: *search,
-            max_phi: anneal.map_or(0.95, |a| a.max_phi),
+            // the secant may go beyond the annealing cap: at the paper's Δφ = 0.1 the target
+            // pressure lies near φ = 0.97 on this engine (its prefactor is 0.17, not 0.27)
+            max_phi: MAX_PHI,
         };
         let mut langevin_steps = 0;
         set_packing_fraction(sys, search.phi_start)?;
