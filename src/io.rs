@@ -110,10 +110,23 @@ pub fn contacts_csv(contacts: &[Contact]) -> String {
     s
 }
 
-/// Writes `DIR/disks.csv` and `DIR/packing.json`.
+/// The SHA-256 of `text`, in hexadecimal.
+pub fn sha256_hex(text: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(text)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Writes `DIR/disks.csv` and `DIR/packing.json`, the record carrying the checksum of the disks
+/// file (so a half-replaced pair, or a disks file cut or edited, is found on reading).
 pub fn write_packing(dir: &Path, packing: &Packing) -> Result<()> {
-    write_atomic(&dir.join("disks.csv"), disks_csv(&packing.disks).as_bytes())?;
-    let json = serde_json::to_string_pretty(&packing.meta).map_err(|e| IsojamError::BadInput {
+    let csv = disks_csv(&packing.disks);
+    let mut meta = packing.meta.clone();
+    meta.disks_sha256 = Some(sha256_hex(csv.as_bytes()));
+    write_atomic(&dir.join("disks.csv"), csv.as_bytes())?;
+    let json = serde_json::to_string_pretty(&meta).map_err(|e| IsojamError::BadInput {
         path: dir.join("packing.json"),
         message: e.to_string(),
     })?;
@@ -185,9 +198,12 @@ pub fn read_disks_csv(path: &Path) -> Result<Disks> {
 }
 
 /// Reads `DIR/disks.csv` and `DIR/packing.json`, checking that every disk lies inside the
-/// arena (`|x| < r_a`) and that the record matches the disks.
+/// arena (`|x| < r_a`) and that the record matches the disks: its N, the checksum of the disks
+/// file (records written before it existed have none), and the pressure recomputed from the
+/// contacts (to 1e-6: a disk moved or a packing swapped for another shows).
 pub fn read_packing(dir: &Path) -> Result<Packing> {
-    let disks = read_disks_csv(&dir.join("disks.csv"))?;
+    let dpath = dir.join("disks.csv");
+    let disks = read_disks_csv(&dpath)?;
     let jpath = dir.join("packing.json");
     let text = std::fs::read_to_string(&jpath).map_err(io_err(&jpath))?;
     let meta: PackingMeta = serde_json::from_str(&text).map_err(|e| IsojamError::BadInput {
@@ -211,5 +227,26 @@ pub fn read_packing(dir: &Path) -> Result<Packing> {
             ),
         });
     }
-    Ok(Packing { disks, arena, meta })
+    if let Some(sum) = &meta.disks_sha256 {
+        let bytes = std::fs::read(&dpath).map_err(io_err(&dpath))?;
+        if &sha256_hex(&bytes) != sum {
+            return Err(IsojamError::BadInput {
+                path: dpath,
+                message: "does not match the checksum recorded in packing.json (cut, edited or replaced without its record): regenerate the packing".into(),
+            });
+        }
+    }
+    let packing = Packing { disks, arena, meta };
+    let c = packing.contacts();
+    let p = crate::observables::pressure(&packing.disks, &c, &packing.arena);
+    let recorded = packing.meta.pressure;
+    if (p - recorded).abs() > 1e-6 * recorded.abs() + 1e-300 {
+        return Err(IsojamError::BadInput {
+            path: jpath,
+            message: format!(
+                "records P = {recorded:e} but the disks give P = {p:e}: the record belongs to another state"
+            ),
+        });
+    }
+    Ok(packing)
 }

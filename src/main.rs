@@ -67,7 +67,25 @@ fn main() {
         }
         default_hook(info);
     }));
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::{ContextKind, ErrorKind};
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
+                || !std::env::args().any(|a| a == "--json")
+            {
+                e.exit();
+            }
+            // --json: the same message, and one JSON object a script can read
+            let _ = e.print();
+            let mut v = serde_json::json!({ "error": e.to_string().trim() });
+            if let Some(arg) = e.get(ContextKind::InvalidArg) {
+                v["parameter"] = arg.to_string().into();
+            }
+            println!("{v}");
+            std::process::exit(2);
+        }
+    };
     let result = match &cli.command {
         Command::Audit(args) => cli::audit::run(args, cli.json),
         Command::Pack(args) => cli::pack::run(args, cli.json),

@@ -220,3 +220,38 @@ fn reference_pressures_and_contact_counts_match_lammps() {
     }
     assert_eq!(k, 4);
 }
+
+/// Regression (LIGGGHTS 3.8 aborted `read_data` with no message when a deck was written under
+/// a long path: the data file's first line, its title, held the whole command line and passed
+/// 255 characters): the title stays short whatever the command, and the command is kept on a
+/// comment line.
+#[test]
+fn deck_title_stays_short_under_a_long_path() {
+    let p = isojam::io::read_packing(&root().join("reference/packing_700")).unwrap();
+    let command = format!(
+        "isojam decks --out /{}",
+        "very-long-folder-name/".repeat(30)
+    );
+    for text in [
+        isojam::decks::lammps::data_file(&p, &command),
+        isojam::decks::liggghts::data_file(&p, &command),
+    ] {
+        assert!(
+            text.lines().all(|l| l.len() < 256),
+            "a line of 256 bytes or more"
+        );
+        let title = text.lines().next().unwrap();
+        assert!(title.len() < 100, "{title}");
+        // the command survives, cut over comment lines
+        let kept: String = text
+            .lines()
+            .skip(1)
+            .take_while(|l| l.starts_with('#'))
+            .map(|l| {
+                l.trim_start_matches("# command: ")
+                    .trim_start_matches("#   ")
+            })
+            .collect();
+        assert_eq!(kept, command);
+    }
+}

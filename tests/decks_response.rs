@@ -203,3 +203,39 @@ fn live_liggghts_damped_dynamics_follows_isojam() {
         assert!(d < 1e-10, "{steps} steps: {d:e}");
     }
 }
+
+/// Regression (LIGGGHTS 3.8 aborted in `read_data` with only an Open MPI message when the
+/// command line, written into the data file's header, made a line longer than 255 bytes):
+/// a damped-dynamics ring deck written by the CLI under a 340-character path runs to its end.
+#[test]
+fn live_liggghts_deck_under_a_long_path_runs() {
+    if !on_path("liggghts") {
+        println!("skipped: `liggghts` is not on PATH (apt-get install liggghts)");
+        return;
+    }
+    let base = tempfile::tempdir().unwrap();
+    let mut dir = base.path().to_path_buf();
+    for k in 0..14 {
+        dir.push(format!("very_long_folder_name_{k}"));
+    }
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_isojam"))
+        .args(["decks", "--packing"])
+        .arg(root().join("reference/packing_700"))
+        .args([
+            "--engine", "liggghts", "--r-in", "7", "--f2", "1e-5", "--steps", "100", "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let run = std::process::Command::new("liggghts")
+        .args(["-in", "in.relax"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stdout)
+    );
+}

@@ -161,6 +161,10 @@ impl AuditData {
 /// Seeds of the Fig. 3b packings with `--full`.
 pub const FULL_FIG3B_SEEDS: [u64; 6] = [1, 2, 3, 4, 5, 6];
 
+/// Dipole orientations of Fig. 3b with `--full` (degrees): a second orientation narrowed α's
+/// uncertainty from 950 to 820 on the three default packings.
+pub const FULL_FIG3B_ORIENTATIONS: [f64; 2] = [0.0, 45.0];
+
 /// Δφ of the scaling sweep (own jamming points).
 pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
 
@@ -176,13 +180,6 @@ pub fn collect(
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<AuditData> {
     let scaling_n = 700;
-    step(
-        &format!("scaling sweep: N = {scaling_n}, 3 seeds × 4 Δφ (own φ_J)"),
-        0,
-        0,
-    );
-    let spec = PackingSpec::new(scaling_n, Law::Hertz, Target::Dphi(0.01));
-    let scaling = sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?;
     let mut scenes: Vec<Scene> = variant
         .scenes()
         .iter()
@@ -192,10 +189,23 @@ pub fn collect(
         // the packing scatter of the first paper-size audit (α = 4120 ± 820 over three
         // packings, two orientations each) puts α's 15 % target at six packings
         scenes[0].packing.seeds = FULL_FIG3B_SEEDS.to_vec();
+        scenes[0].forcing.orientations = FULL_FIG3B_ORIENTATIONS.to_vec();
     }
     let cache = out.join("packings");
-    step("packings", 0, 0);
-    let failed = prepare_packings(&scenes, &cache)?;
+    // independent stages side by side, so that both cores stay busy
+    step("scaling sweep, stability map and packings", 0, 0);
+    let (side, failed) = rayon::join(
+        || -> Result<_> {
+            let spec = PackingSpec::new(scaling_n, Law::Hertz, Target::Dphi(0.01));
+            Ok((
+                sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?,
+                stability_map(&MapSpec::default())?,
+            ))
+        },
+        || prepare_packings(&scenes, &cache),
+    );
+    let (scaling, stability_map) = side?;
+    let failed = failed?;
     let mut failures: Vec<String> = failed
         .iter()
         .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
@@ -214,7 +224,24 @@ pub fn collect(
     }
     let batch: Vec<Scene> = runnable.into_iter().cloned().collect();
     let progress = |done: usize, total: usize| step("relaxations", done, total);
-    for (sc, r) in batch.iter().zip(run_scenes(&batch, &cache, &progress)) {
+    let fig3b = &scenes[0];
+    let first = first_packing(fig3b, &cache).ok().flatten();
+    let (batch_results, side) = rayon::join(
+        || run_scenes(&batch, &cache, &progress),
+        || -> Result<_> {
+            let (edge_rules, force_chains) = match &first {
+                Some(p) => edge_rule_comparison(p, fig3b)?,
+                None => (Vec::new(), None),
+            };
+            Ok((
+                edge_rules,
+                force_chains,
+                first.as_ref().and_then(|p| own_alpha(p, fig3b)),
+            ))
+        },
+    );
+    let (edge_rules, force_chains, own_moduli_alpha) = side?;
+    for (sc, r) in batch.iter().zip(batch_results) {
         let r = r.map(|mut r| {
             r.quick = variant.quick();
             r
@@ -233,21 +260,11 @@ pub fn collect(
             }
         }
     }
-    let fig3b = &scenes[0];
     let packings: Vec<PackingMeta> = packing_dirs(fig3b, &cache)
         .iter()
         .filter_map(|d| crate::io::read_packing(d).ok())
         .map(|p| p.meta)
         .collect();
-    step("ring-edge rules, force chains, own moduli", 0, 0);
-    let first = first_packing(fig3b, &cache).ok().flatten();
-    let (edge_rules, force_chains) = match &first {
-        Some(p) => edge_rule_comparison(p, fig3b)?,
-        None => (Vec::new(), None),
-    };
-    let own_moduli_alpha = first.as_ref().and_then(|p| own_alpha(p, fig3b));
-    step("stability map", 0, 0);
-    let stability_map = stability_map(&MapSpec::default())?;
     Ok(AuditData {
         variant,
         scaling,
@@ -289,6 +306,7 @@ fn edge_rule_comparison(
         let mut spec = ResponseSpec::new(r_in, 0.0, CHAINS_F2);
         spec.edge = rule;
         spec.unload = false;
+        spec.max_iterations = sc.relax.iteration_limit(spec.method);
         let (r, mut state) = respond(packing, &spec)?;
         if rule == scene_rule {
             chains = Some(ForceChains::new(

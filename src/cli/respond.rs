@@ -55,7 +55,8 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
     if let Some(dir) = &a.out {
         let mut relaxed = packing.clone();
         relaxed.disks = state.system.disks.clone();
-        relaxed.meta.max_force = r.max_force;
+        // the record describes the relaxed disks (unforced pressure, contacts, forces)
+        relaxed.refresh_record();
         relaxed.meta.seconds = seconds;
         isojam::io::write_packing(dir, &relaxed)?;
         let mut csv = String::from("id,fx,fy\n");

@@ -34,7 +34,7 @@ pub fn disk_density(r: f64) -> f64 {
 /// LIGGGHTS data file (`atom_style granular`: id type diameter density x y z), one atom type
 /// per disk size as in the LAMMPS decks ([`radius_types`]: atom-style variables cannot read
 /// `radius` in LIGGGHTS either).
-fn data_file(p: &Packing, command: &str) -> String {
+pub fn data_file(p: &Packing, command: &str) -> String {
     let radii = radius_types(p);
     let l = p.arena.radius + 1.0;
     let mut s = header("#", command);

@@ -19,7 +19,6 @@ use crate::io::write_atomic;
 use crate::minimise::FireParams;
 use crate::packing::{generate, PackingSpec, Target};
 use crate::{IsojamError, Result};
-use sha2::{Digest, Sha256};
 use std::path::Path;
 
 /// Seed of the reference packing.
@@ -28,10 +27,7 @@ pub const REFERENCE_SEED: u64 = 7;
 pub const REFERENCE_N: usize = 700;
 
 fn sha256(text: &str) -> String {
-    Sha256::digest(text.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    crate::io::sha256_hex(text.as_bytes())
 }
 
 /// Regenerates set (a) under `root` (the repository: `reference/`, `lammps_inputs/`).

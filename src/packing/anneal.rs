@@ -69,6 +69,27 @@ impl AnnealParams {
         }
     }
 
+    /// Holds `sys` at `temperature_fraction` × its mean elastic energy per contact with
+    /// Langevin dynamics for `hold_steps`, then cools it linearly to zero over `cool_steps`:
+    /// the heating of one cycle, shared by both protocols.
+    pub fn heat_and_cool(&self, sys: &mut System, rng: &mut ChaCha8Rng) -> Result<()> {
+        let langevin = Langevin::new(LangevinParams {
+            dynamics: self.dynamics,
+            hold_steps: self.hold_steps,
+            cool_steps: self.cool_steps,
+        })?;
+        let e = sys.evaluate(&mut NoExternal);
+        let per_contact =
+            e.summary.energy / (e.summary.n_contacts + e.summary.n_wall).max(1) as f64;
+        langevin.anneal(
+            sys,
+            &mut NoExternal,
+            self.temperature_fraction * per_contact,
+            rng,
+        );
+        Ok(())
+    }
+
     /// Checks ranges.
     pub fn validate(&self) -> Result<()> {
         if self.cycles == 0 {
@@ -124,26 +145,13 @@ pub fn anneal(
             ..Criteria::default()
         },
     )?;
-    let langevin = Langevin::new(LangevinParams {
-        dynamics: params.dynamics,
-        hold_steps: params.hold_steps,
-        cool_steps: params.cool_steps,
-    })?;
     for cycle in 0..params.cycles {
         set_packing_fraction(
             sys,
             (jp.phi_j + params.overcompression * dphi).min(params.max_phi),
         )?;
         relax.relax(sys, &mut NoExternal, observer).into_result()?;
-        let e = sys.evaluate(&mut NoExternal);
-        let per_contact =
-            e.summary.energy / (e.summary.n_contacts + e.summary.n_wall).max(1) as f64;
-        langevin.anneal(
-            sys,
-            &mut NoExternal,
-            params.temperature_fraction * per_contact,
-            rng,
-        );
+        params.heat_and_cool(sys, rng)?;
         relax.relax(sys, &mut NoExternal, observer).into_result()?;
         let last = cycle + 1 == params.cycles;
         let restart = JammingSearch {

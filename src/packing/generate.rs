@@ -233,6 +233,9 @@ pub struct PackingMeta {
     pub jamming_probes: usize,
     /// Wall-clock seconds of the generation (filled by the caller that timed it).
     pub seconds: f64,
+    /// SHA-256 of `disks.csv` as written ([`crate::io::write_packing`] fills it).
+    #[serde(default)]
+    pub disks_sha256: Option<String>,
     /// isojam version.
     pub version: String,
 }
@@ -290,6 +293,33 @@ impl Packing {
         let mut nl = crate::geometry::VerletList::new(0.0);
         nl.build(&self.disks, self.arena.radius);
         nl.candidates().clone()
+    }
+
+    /// Recomputes the record's measured fields (pressure, contacts, energy, forces) from the
+    /// disks as they are now, for a state that is no longer the one generated (a relaxed
+    /// response written out): the record then describes the disks it is stored with.
+    pub fn refresh_record(&mut self) {
+        let contacts = self.contacts();
+        let stats = NetworkStats::of(self.disks.len(), &contacts);
+        let mut sys = System::new(self.field(), self.disks.clone());
+        let e = sys.evaluate(&mut NoExternal);
+        let m = &mut self.meta;
+        m.pressure = pressure(&self.disks, &contacts, &self.arena);
+        m.wall_pressure = wall_pressure(&contacts, &self.arena);
+        m.dphi_from_pressure = dphi::from_pressure(m.law, m.pressure);
+        m.dphi_from_z = dphi::from_contacts(stats.z_nonrattler);
+        m.energy = e.summary.energy;
+        m.z = stats.z;
+        m.z_nonrattler = stats.z_nonrattler;
+        m.n_rattlers = stats.n_rattlers;
+        m.n_contacts = stats.n_contacts;
+        m.n_wall_contacts = stats.n_wall;
+        m.max_force = e.max_force;
+        m.mean_contact_force = e.summary.mean_contact_force();
+        m.phi = self.disks.total_area() / self.arena.area();
+        m.disks_sha256 = Some(crate::io::sha256_hex(
+            crate::io::disks_csv(&self.disks).as_bytes(),
+        ));
     }
 
     /// Mean disk–disk contact force (wall contacts when there are none): the scale a relative
@@ -650,6 +680,9 @@ fn record(
         langevin_steps: counts.langevin_steps,
         jamming_probes: counts.probes,
         seconds: 0.0,
+        disks_sha256: Some(crate::io::sha256_hex(
+            crate::io::disks_csv(&sys.disks).as_bytes(),
+        )),
         version: crate::VERSION.into(),
     };
     Ok(Packing {

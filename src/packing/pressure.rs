@@ -18,8 +18,7 @@
 use super::anneal::AnnealParams;
 use super::jamming::{packing_fraction, set_packing_fraction};
 use crate::minimise::{
-    Criteria, Fire, FireParams, Langevin, LangevinParams, NoExternal, Observer, Relaxation, System,
-    Termination, Tolerance,
+    Criteria, Fire, FireParams, NoExternal, Observer, Relaxation, System, Termination, Tolerance,
 };
 use crate::{IsojamError, Result};
 use rand_chacha::ChaCha8Rng;
@@ -322,25 +321,12 @@ impl PressureProtocol {
         seeker.seek(sys, false, observer)?;
         if let Some(a) = anneal {
             a.validate()?;
-            let langevin = Langevin::new(LangevinParams {
-                dynamics: a.dynamics,
-                hold_steps: a.hold_steps,
-                cool_steps: a.cool_steps,
-            })?;
             for _ in 0..a.cycles {
                 if let Some(phi) = seeker.model.scaled(p_target, a.overcompression, a.max_phi) {
                     set_packing_fraction(sys, phi)?;
                 }
                 seeker.relaxers.relax(sys, false, observer)?;
-                let e = sys.evaluate(&mut NoExternal);
-                let per_contact =
-                    e.summary.energy / (e.summary.n_contacts + e.summary.n_wall).max(1) as f64;
-                langevin.anneal(
-                    sys,
-                    &mut NoExternal,
-                    a.temperature_fraction * per_contact,
-                    rng,
-                );
+                a.heat_and_cool(sys, rng)?;
                 langevin_steps += a.hold_steps + a.cool_steps;
                 seeker.model.reset();
                 seeker.seek(sys, false, observer)?;
