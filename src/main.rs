@@ -113,13 +113,19 @@ fn main() {
         {
             std::process::exit(0);
         }
-        eprintln!("error: {err:#}");
+        let message = describe(&err);
+        eprintln!("error: {message}");
         if cli.json {
-            let parameter = err.chain().find_map(|e| match e.downcast_ref() {
-                Some(isojam::IsojamError::InvalidParameter { name, .. }) => Some(*name),
-                _ => None,
-            });
-            let mut v = serde_json::json!({ "error": format!("{err:#}") });
+            let parameter = err
+                .chain()
+                .find_map(|e| match (e.downcast_ref(), e.downcast_ref()) {
+                    (Some(isojam::IsojamError::InvalidParameter { name, .. }), _)
+                    | (_, Some(isojam::theory::TheoryError::InvalidParameter { name, .. })) => {
+                        Some(*name)
+                    }
+                    _ => None,
+                });
+            let mut v = serde_json::json!({ "error": message });
             if let Some(p) = parameter {
                 v["parameter"] = p.into();
             }
@@ -128,4 +134,21 @@ fn main() {
         }
         std::process::exit(2);
     }
+}
+
+/// The error and its causes joined by ": ", a cause left out when the message before it already
+/// ends with it (an I/O error names its path and its OS reason; the OS reason is also its cause).
+fn describe(err: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in err.chain() {
+        let part = cause.to_string();
+        if text.ends_with(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
 }

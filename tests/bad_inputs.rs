@@ -195,6 +195,49 @@ fn bad_cli_values_name_the_parameter_and_range() {
             vec!["moduli", "--packing", "/nonexistent/y"],
             vec!["/nonexistent/y"],
         ),
+        // out-of-regime values that used to pass silently, and messages that named internals
+        (
+            vec!["pack", "--pressure", "1e6", "--out", o],
+            vec!["`pressure`", "packing fraction"],
+        ),
+        (
+            vec!["pack", "--ftol-abs", "1e10", "--out", o],
+            vec!["`ftol-abs`", "target pressure"],
+        ),
+        (
+            vec!["respond", "--packing", &p, "--r-in", "2", "--ftol-abs", "1"],
+            vec!["`ftol-abs`", "mean contact force"],
+        ),
+        (
+            vec!["theory", "alpha", "--dphi", "0.999", "--ratio", "8"],
+            vec!["`dphi`", "cannot exceed 1"],
+        ),
+        (
+            vec!["theory", "alpha", "--dphi", "1e-300", "--ratio", "8"],
+            vec!["`dphi` = 1e-300", "Poisson"],
+        ),
+        (
+            vec!["theory", "hl-time", "--a", "1", "--b", "1", "--gdot", "0"],
+            vec!["`gdot`", "> 0"],
+        ),
+        (
+            vec!["moduli", "--packing", &p, "--ratio", "0.5"],
+            vec!["`ratio`"],
+        ),
+        (
+            vec![
+                "decks",
+                "--packing",
+                &p,
+                "--engine",
+                "lammps",
+                "--f2",
+                "1e-4",
+                "--out",
+                o,
+            ],
+            vec!["`r-in`", "--f2"],
+        ),
     ];
     for (args, names) in &cases {
         rejects(args, names, Some(&out));
@@ -352,4 +395,47 @@ fn broken_scene_files_name_the_key() {
         );
         assert!(!out.join("relaxations.csv").exists());
     }
+}
+
+#[test]
+fn out_of_regime_values_warn_and_still_run() {
+    let p = good_packing().to_str().unwrap().to_string();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["theory", "alpha", "--dphi", "0.15", "--ratio", "8"],
+            "--dphi",
+        ),
+        (
+            vec![
+                "theory",
+                "alpha-table",
+                "--dphi-min",
+                "1e-5",
+                "--out",
+                "/dev/null",
+            ],
+            "--dphi-min",
+        ),
+        (
+            vec!["respond", "--packing", &p, "--r-in", "2", "--f2", "0.5"],
+            "--f2",
+        ),
+    ];
+    for (args, flag) in cases {
+        let o = isojam(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{args:?}: {err}");
+        assert!(
+            err.contains(&format!("warning: {flag}")),
+            "{args:?}: stderr {err:?} should warn about {flag}"
+        );
+    }
+}
+
+#[test]
+fn io_error_reason_printed_once() {
+    let o = isojam(&["pack", "--n", "50", "--out", "/proc/no/such/dir"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
 }

@@ -49,6 +49,33 @@ pub struct ForcingArgs {
 }
 
 impl ForcingArgs {
+    /// Checks the forcing against the packing it acts on: an absolute tolerance must lie below
+    /// the mean contact force (else the unforced packing already counts as relaxed); forcing far
+    /// beyond the paper's regime (Appendix A: f0, f2 ≲ P_init) is legal but warned about.
+    pub fn check_against(&self, packing: &isojam::packing::Packing) -> anyhow::Result<()> {
+        let mean_force = packing.mean_contact_force();
+        if let Some(f) = self.ftol_abs {
+            if !(f > 0.0 && f < mean_force) {
+                return Err(isojam::IsojamError::invalid(
+                    "ftol-abs",
+                    f,
+                    format!(
+                        "in (0, {mean_force:.3e}): below the packing's mean contact force, or its unforced state already passes"
+                    ),
+                )
+                .into());
+            }
+        }
+        let p = packing.meta.pressure;
+        for (flag, v) in [("f0", self.f0), ("f2", self.f2)] {
+            warn_regime(flag, v.abs() <= 10.0 * p, &format!(
+                "|{v:e}| is more than 10 P_init = {:.2e}: the paper's forcing stays ≲ P_init (Appendix A) and the ring may tear out of the packing",
+                10.0 * p
+            ));
+        }
+        Ok(())
+    }
+
     /// The response spec at ring radius `r_in`, FIRE at the law's default time step.
     pub fn spec(&self, r_in: f64, law: Law) -> ResponseSpec {
         let mut spec = ResponseSpec::new(r_in, self.f0, self.f2);
@@ -59,5 +86,12 @@ impl ForcingArgs {
             None => Tolerance::Relative(self.ftol),
         };
         spec
+    }
+}
+
+/// Prints a warning on stderr when a legal value lies outside the regime the paper studied.
+pub fn warn_regime(flag: &str, inside: bool, why: &str) {
+    if !inside {
+        eprintln!("warning: --{flag}: {why}; computed anyway");
     }
 }

@@ -56,12 +56,21 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
         a.packing.display(),
         a.out.display()
     );
+    if a.r_in.is_none() && (a.ring.f0 != 0.0 || a.ring.f2 != 0.0) {
+        return Err(isojam::IsojamError::invalid(
+            "r-in",
+            "missing",
+            "a ring radius whenever --f0 or --f2 is set (without one the deck is the static deck, with no forcing)",
+        )
+        .into());
+    }
     let deck = match a.r_in {
         None => match a.engine {
             Engine::Lammps => static_contacts(&p, &command),
             Engine::Liggghts => isojam::decks::liggghts::static_forces(&p, &command)?,
         },
         Some(r_in) => {
+            a.ring.check_against(&p)?;
             let spec = a.ring.spec(r_in, p.meta.law);
             spec.validate(p.arena.r_out())?;
             spec.ftol.validate()?;

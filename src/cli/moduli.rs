@@ -25,6 +25,8 @@ pub struct ModuliArgs {
 
 /// Runs `isojam moduli`.
 pub fn run(a: &ModuliArgs, json: bool) -> anyhow::Result<()> {
+    // checked before the measurement, which takes minutes at paper size
+    let rho = isojam::theory::continuum::rho_from_ratio(a.ratio)?;
     let p = isojam::io::read_packing(&a.packing)?;
     let spec = ModuliSpec {
         strain: a.strain,
@@ -33,7 +35,7 @@ pub fn run(a: &ModuliArgs, json: bool) -> anyhow::Result<()> {
     };
     let measured = measure_moduli(&p, &spec)?;
     let m = measured.moduli;
-    let alpha = alpha_from_moduli(m.kappa0, m.mu0, m.kappa1, m.mu1, a.ratio * a.ratio)?;
+    let alpha = alpha_from_moduli(m.kappa0, m.mu0, m.kappa1, m.mu1, rho)?;
     if json {
         let mut v = serde_json::to_value(measured)?;
         v["alpha"] = alpha.alpha.into();

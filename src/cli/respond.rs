@@ -46,6 +46,7 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
         }
     }
     let packing = isojam::io::read_packing(&a.packing)?;
+    a.ring.check_against(&packing)?;
     let mut spec = a.ring.spec(a.r_in, packing.meta.law);
     spec.r_res = a.r_res;
     spec.theta0 = a.theta0.to_radians();

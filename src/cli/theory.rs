@@ -1,12 +1,11 @@
 //! `isojam theory …` subcommands: continuum α (Eq. 4, Appendix B) and the Hébraud–Lequeux
 //! model with drift b (Eq. 6, supplement).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::{Args, Subcommand, ValueEnum};
 use isojam::theory::continuum::{self, Law, PoissonMode, PowerLaw};
 use isojam::theory::hebraud_lequeux::{closed_form, flow, time_solver};
 use serde_json::json;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Theory subcommands (continuum α, Hébraud–Lequeux).
@@ -265,6 +264,7 @@ fn alpha(
     let rho = continuum::rho_from_ratio(ratio)?;
     let p = law.params();
     let r = continuum::alpha(&p, dphi, rho, mode)?;
+    warn_dphi_regime("dphi", dphi);
     let asym = continuum::alpha_asymptotic(&p, dphi, rho)?;
     let (a0, a1) = continuum::alpha_asymptotic_coefficients(&p, rho)?;
     let shown = finite("alpha", if asymptotic { asym } else { r.alpha })?;
@@ -309,39 +309,6 @@ fn alpha(
 }
 
 /// Writes `contents` to `path` atomically: a temporary file in the same directory, then rename.
-fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .with_context(|| format!("`out` = {}: allowed a file path", path.display()))?
-        .to_string_lossy()
-        .to_string();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let result = (|| -> Result<()> {
-        let mut f =
-            std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
-fn csv_bytes<T: serde::Serialize>(rows: &[T]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r)?;
-    }
-    Ok(w.into_inner()?)
-}
-
 #[allow(clippy::too_many_arguments)]
 fn alpha_table(
     ratios: &[f64],
@@ -355,7 +322,9 @@ fn alpha_table(
 ) -> Result<()> {
     let p = law.params();
     let rows = continuum::alpha_table(&p, ratios, dphi_min, dphi_max, points, mode)?;
-    write_atomic(out, &csv_bytes(&rows)?)?;
+    warn_dphi_regime("dphi-min", dphi_min);
+    warn_dphi_regime("dphi-max", dphi_max);
+    isojam::io::write_atomic(out, isojam::io::csv_string(&rows)?.as_bytes())?;
     let mut summary = Vec::new();
     for &ratio in ratios {
         let rho = continuum::rho_from_ratio(ratio)?;
@@ -460,7 +429,7 @@ fn hl_flow(
 ) -> Result<()> {
     let br = branch_of(branch, a, b)?;
     let c = flow::flow_curve(a, b, gdot_min, gdot_max, points, Some(br), window)?;
-    write_atomic(out, &csv_bytes(&c.points)?)?;
+    isojam::io::write_atomic(out, isojam::io::csv_string(&c.points)?.as_bytes())?;
     let first = c.points.first().map(|p| p.local_exponent);
     if json_out {
         println!(
@@ -539,4 +508,14 @@ fn hl_time(a: f64, b: f64, gdot: f64, n: usize, richardson: bool, json_out: bool
         }
     }
     Ok(())
+}
+
+/// Warns when Δφ leaves the range in which the paper states its scalings (Δφ ≲ 0.2, Fig. 4 on
+/// Δφ ∈ [1e-3, 1e-1]).
+fn warn_dphi_regime(flag: &str, dphi: f64) {
+    super::args::warn_regime(
+        flag,
+        (1e-3..=0.1).contains(&dphi),
+        &format!("Δφ = {dphi:e} is outside [1e-3, 0.1], the range of the paper's Fig. 4 and simulations (0.006 to 0.1)"),
+    );
 }

@@ -143,6 +143,15 @@ impl PackingSpec {
             }
         } else if !(ftol > 0.0 && ftol.is_finite()) {
             return Err(IsojamError::invalid("ftol-abs", ftol, "finite and > 0"));
+        } else if let Target::Pressure(p) = self.target {
+            // the mean contact force of a disk packing at pressure P is ≈ 0.8 P D
+            if ftol >= p {
+                return Err(IsojamError::invalid(
+                    "ftol-abs",
+                    ftol,
+                    format!("below the target pressure {p:.3e} (the mean contact force is ≈ 0.8 P D: a larger max|F| is not a balanced packing)"),
+                ));
+            }
         }
         match self.target {
             Target::Dphi(d) if !(d > 0.0 && d < 0.5) => {

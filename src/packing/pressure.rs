@@ -247,6 +247,18 @@ impl Seeker {
             let next = self
                 .model
                 .next(self.p_target, self.search.step, self.max_phi);
+            // the disks already cover the arena and the pressure is still short of the target
+            let at_cap = phi >= self.max_phi - 1e-9 && next >= self.max_phi - 1e-9;
+            if let Some(p) = last.filter(|&p| p < self.p_target && at_cap) {
+                return Err(IsojamError::invalid(
+                    "pressure",
+                    self.p_target,
+                    format!(
+                        "at most the pressure {p:.3e} reached at packing fraction {} (disk area / arena area; a higher pressure needs more disk area than the arena holds)",
+                        self.max_phi
+                    ),
+                ));
+            }
             if !(next > 0.0 && next < 1.0) || (next - phi).abs() < 1e-15 {
                 break;
             }

@@ -139,10 +139,21 @@ fn check_nu(nu: f64) -> Result<f64> {
     check_open("nu", nu, Some(-1.0), Some(1.0))
 }
 
-/// κ0 = KΔφˢ, κ1 = −sφc/Δφ, μ0 = MΔφᵗ, μ1 = −tφc/Δφ (Eq. B4). Δφ ∈ (0, 1).
+/// κ0 = KΔφˢ, κ1 = −sφc/Δφ, μ0 = MΔφᵗ, μ1 = −tφc/Δφ (Eq. B4). Δφ ∈ (0, 1 − φc): a
+/// packing fraction φ = φc + Δφ above 1 is not a packing.
 pub fn moduli(law: &PowerLaw, dphi: f64) -> Result<Moduli> {
     law.validate()?;
     let dphi = check_dphi(dphi)?;
+    if law.phi_c + dphi >= 1.0 {
+        return Err(TheoryError::invalid(
+            "dphi",
+            dphi,
+            format!(
+                "below 1 − φc = {:.4} (φ = φc + Δφ cannot exceed 1)",
+                1.0 - law.phi_c
+            ),
+        ));
+    }
     Ok(Moduli {
         kappa0: law.k * dphi.powf(law.s),
         mu0: law.m * dphi.powf(law.t),
@@ -296,9 +307,17 @@ pub fn alpha(law: &PowerLaw, dphi: f64, rho: f64, mode: PoissonMode) -> Result<A
 fn moduli_and_nu(law: &PowerLaw, dphi: f64, mode: PoissonMode) -> Result<(Moduli, f64)> {
     let m = moduli(law, dphi)?;
     let nu = match mode {
-        PoissonMode::Exact => poisson_exact(m.kappa0, m.mu0)?,
-        PoissonMode::Linearised => poisson_linearised(law, dphi)?,
+        PoissonMode::Exact => poisson_exact(m.kappa0, m.mu0),
+        PoissonMode::Linearised => poisson_linearised(law, dphi),
     };
+    // ν → 1 as Δφ → 0 (κ0/μ0 ∝ Δφ^{s−t} diverges): name the user's parameter, not ν
+    let nu = nu.map_err(|_| {
+        TheoryError::invalid(
+            "dphi",
+            dphi,
+            "large enough that Poisson's ratio ν(Δφ) stays below 1 in double precision (κ0/μ0 diverges as Δφ → 0)",
+        )
+    })?;
     Ok((m, nu))
 }
 
@@ -571,14 +590,14 @@ mod tests {
         assert!(alpha1(4.0, 1.0).is_err());
         assert!(alpha2(4.0, -1.0).is_err());
         assert!(alpha2(4.0, f64::NAN).is_err());
-        // Linearised ν leaves (−1, 1) for large Δφ with a stiff shear law.
+        // Linearised ν leaves (−1, 1) with a stiff shear law: the error names the user's Δφ
         let law = PowerLaw {
-            m: 5.0,
+            m: 100.0 * PowerLaw::HERTZ.k,
             ..PowerLaw::HERTZ
         };
         assert!(matches!(
-            alpha(&law, 0.5, 4.0, PoissonMode::Linearised),
-            Err(TheoryError::InvalidParameter { name: "nu", .. })
+            alpha(&law, 0.1, 4.0, PoissonMode::Linearised),
+            Err(TheoryError::InvalidParameter { name: "dphi", .. })
         ));
         assert!(alpha_from_moduli(0.1, 0.0, -1.0, -1.0, 4.0).is_err());
         assert!(alpha_from_moduli(0.1, 0.1, f64::NAN, -1.0, 4.0).is_err());

@@ -57,7 +57,12 @@ impl TheoryError {
     pub fn invalid(name: &'static str, value: f64, allowed: impl ToString) -> Self {
         TheoryError::InvalidParameter {
             name,
-            value: format!("{value}"),
+            // 1e-300 as 1e-300, not as 300 digits
+            value: if value != 0.0 && !(1e-4..1e6).contains(&value.abs()) {
+                format!("{value:e}")
+            } else {
+                format!("{value}")
+            },
             allowed: allowed.to_string(),
         }
     }

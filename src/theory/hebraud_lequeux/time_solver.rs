@@ -377,6 +377,14 @@ fn validate(opts: &Options) -> Result<()> {
 /// The validated mesh, model and normalised initial density of a run.
 fn setup(a: f64, b: f64, gdot: f64, opts: &Options) -> Result<(Mesh, Model, Vec<f64>)> {
     check_params(a, b, gdot)?;
+    // at γ̇ = 0 the steady state is reached only as t → ∞ (the fluidity decays, nothing drives it)
+    if gdot <= 0.0 {
+        return Err(TheoryError::invalid(
+            "gdot",
+            gdot,
+            "> 0 for the time solver (at rest the relaxation to the steady state never ends; use `theory hl` for γ̇ = 0)",
+        ));
+    }
     validate(opts)?;
     let tail = opts.grid.tail_lengths * (a.sqrt() + gdot + b * a);
     let mesh = build_mesh(&opts.grid, tail);
