@@ -5,6 +5,7 @@
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use isojam::contact::Law;
 use isojam::geometry::Vec2;
+use isojam::minimise::Relaxer;
 use isojam::minimise::{Criteria, Fire, FireParams, NoExternal, System, Tolerance};
 use isojam::packing::{generate, Packing, PackingSpec, Target};
 use std::hint::black_box;

@@ -2,8 +2,10 @@
 //! Granular Packings" (Benoist, Bouzid, Lenz).
 //!
 //! Layers, each knowing only those below it:
-//! [`geometry`] → [`contact`] → [`minimise`] → [`packing`] → [`observables`];
-//! beside them [`theory`] (continuum α, Hébraud–Lequeux). Units: see [`units`].
+//! [`geometry`] → [`contact`] → [`observables`] (pure functions of a state's contacts) →
+//! [`minimise`] → [`packing`] → [`forcing`] → [`experiments`] → [`audit`]; beside them
+//! [`theory`] (continuum α, Hébraud–Lequeux), [`decks`] (other engines' inputs and outputs) and
+//! [`interchange`] (packing files in and out, on top of [`decks`]). Units: see [`units`].
 
 pub mod audit;
 pub mod contact;
@@ -12,6 +14,7 @@ pub mod error;
 pub mod experiments;
 pub mod forcing;
 pub mod geometry;
+pub mod interchange;
 pub mod io;
 pub mod minimise;
 pub mod observables;

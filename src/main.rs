@@ -45,6 +45,10 @@ enum Command {
     Bench(cli::bench::BenchArgs),
     /// Write a LAMMPS deck of a packing.
     Decks(cli::decks::DecksArgs),
+    /// A packing folder from a LAMMPS data file or dump.
+    Import(cli::interchange::ImportArgs),
+    /// A packing and its per-disk observables as a LAMMPS dump or extended XYZ (OVITO).
+    Export(cli::interchange::ExportArgs),
     /// Reference data: regenerate reference/ with LAMMPS.
     Reference(cli::decks::ReferenceArgs),
     /// Theory: continuum α (Eq. 4, Appendix B) and the Hébraud–Lequeux model (Eq. 6).
@@ -101,6 +105,8 @@ fn main() {
         Command::Scenes => cli::run::list(cli.json),
         Command::Bench(args) => cli::bench::run(args, cli.json),
         Command::Decks(args) => cli::decks::run(args, cli.json),
+        Command::Import(args) => cli::interchange::run_import(args, cli.json),
+        Command::Export(args) => cli::interchange::run_export(args, cli.json),
         Command::Reference(args) => cli::decks::reference(args, cli.json),
         Command::Theory(args) => cli::theory::run(args, cli.json),
     };

@@ -15,6 +15,7 @@ use isojam::decks::reference::{response_spec, response_sweep, RESPONSE_AMPLITUDE
 use isojam::decks::response::{lammps_response, ring_deck};
 use isojam::decks::runner::on_path;
 use isojam::experiments::response::respond;
+use isojam::minimise::Relaxer;
 use isojam::minimise::Tolerance;
 use isojam::packing::Packing;
 use std::path::Path;

@@ -4,6 +4,7 @@
 
 use isojam::contact::{ForceField, Law};
 use isojam::geometry::{Disks, Vec2};
+use isojam::minimise::Relaxer;
 use isojam::minimise::{
     Criteria, DampedDynamics, DampedParams, ExternalForce, Fire, FireParams, NoExternal, System,
     Termination, Tolerance,

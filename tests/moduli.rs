@@ -4,6 +4,7 @@
 
 use isojam::contact::{ForceField, Law};
 use isojam::experiments::moduli::{measure_moduli, ModuliSpec};
+use isojam::minimise::Relaxer;
 use isojam::minimise::{Criteria, Fire, FireParams, NoExternal, System, Tolerance};
 use isojam::observables::pressure;
 use isojam::packing::{generate, packing_fraction, set_packing_fraction, PackingSpec, Target};

@@ -3,6 +3,7 @@
 
 use isojam::contact::{ForceField, Law, WALL};
 use isojam::geometry::Vec2;
+use isojam::minimise::Relaxer;
 use isojam::minimise::{Criteria, ExternalForce, Fire, FireParams, System, Tolerance};
 use isojam::packing::{generate, PackingSpec, Protocol, Target};
 

@@ -7,6 +7,7 @@ use isojam::contact::Law;
 use isojam::experiments::response::{
     measure, respond, InitialState, ResponseSpec, ELASTIC_MIN_KEPT,
 };
+use isojam::minimise::Termination;
 use isojam::observables::rotation::rotate;
 use isojam::packing::{generate, Packing, PackingSpec, Target};
 use std::sync::OnceLock;
@@ -78,7 +79,7 @@ fn linear_regime_propagates_stress_unchanged() {
     // factor 4, a missing 2 a factor 2, a sign flip), not disorder; the values are the audit's.
     let p = packing();
     let (iso, _) = respond(p, &ratio2(1e-5, 0.0)).unwrap();
-    assert_eq!(iso.termination, "converged");
+    assert_eq!(iso.termination, Termination::Converged);
     assert!((iso.p_b / iso.p_l - 1.0).abs() < 0.5, "{iso:?}");
     let (dip, _) = respond(p, &ratio2(0.0, 1e-5)).unwrap();
     let ratio = dip.s_b / dip.s_l;

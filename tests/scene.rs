@@ -3,6 +3,7 @@
 
 use isojam::experiments::run::{pooled_uncertainty, Estimate};
 use isojam::experiments::scene::{Scene, EMBEDDED};
+use isojam::minimise::Termination;
 use std::process::Command;
 
 mod common;
@@ -104,7 +105,7 @@ fn damped_scene_agrees_with_fire() {
     let b = run_scene(&damped, false, dir.path(), &|_, _| {}).unwrap();
     assert_eq!(a.rows.len(), b.rows.len());
     for (x, y) in a.rows.iter().zip(&b.rows) {
-        assert_eq!(y.response.termination, "converged");
+        assert_eq!(y.response.termination, Termination::Converged);
         let scale = x.response.s_l.abs().max(x.response.p_l.abs());
         assert!(
             (x.response.p_b - y.response.p_b).abs() < 1e-3 * scale,

@@ -8,6 +8,7 @@ use isojam::experiments::response::{respond, ResponseSpec, ELASTIC_MIN_KEPT};
 use isojam::experiments::stability_map::{
     harmonic_steps, stability_map_on, MapSpec, Outcome, SCANS,
 };
+use isojam::minimise::Relaxer;
 use isojam::minimise::{
     Criteria, DampedDynamics, DampedParams, Fire, FireParams, NoExternal, Relaxation, System,
     Termination, Tolerance,

@@ -143,7 +143,7 @@ pub fn fire_step_markdown(rows: &[crate::experiments::fire_step::FireStepRow]) -
     );
     for r in rows {
         s.push_str(&format!(
-            "| {} | {} | {} | {:?} | {} | {:.2} | {} | {:.1e} |\n",
+            "| {} | {} | {} | {} | {} | {:.2} | {} | {:.1e} |\n",
             r.case,
             r.dt,
             r.dt_max,

@@ -23,8 +23,30 @@ pub enum Engine {
 #[derive(Debug, Args)]
 pub struct DecksArgs {
     /// Packing folder (disks.csv + packing.json).
+    #[arg(
+        long,
+        required_unless_present = "generate",
+        conflicts_with = "generate"
+    )]
+    pub packing: Option<PathBuf>,
+    /// Write a LAMMPS deck that generates a packing by `pack`'s protocol (from isojam's random
+    /// start of --seed, grown to --pressure, annealed with --protocol anneal), for sizes beyond
+    /// one process; `isojam import --lammps-dump final.dump --tag final.tag` reads its end state.
     #[arg(long)]
-    pub packing: PathBuf,
+    pub generate: bool,
+    /// --generate: number of disks.
+    #[arg(long, default_value_t = 6700)]
+    pub n: usize,
+    /// --generate: target pressure P_init (units of k); default the paper's 0.27 Δφ^{3/2} at
+    /// Δφ = 0.03.
+    #[arg(long, allow_hyphen_values = true)]
+    pub pressure: Option<f64>,
+    /// --generate: quench or anneal.
+    #[arg(long, default_value = "anneal", value_parser = super::args::protocol)]
+    pub protocol: isojam::packing::Protocol,
+    /// --generate: seed of the random start.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// Engine.
     #[arg(long, value_enum, default_value = "lammps")]
     pub engine: Engine,
@@ -46,14 +68,17 @@ pub struct DecksArgs {
 
 /// Runs `isojam decks`.
 pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
-    let p = isojam::io::read_packing(&a.packing)?;
+    let Some(packing) = &a.packing else {
+        return generate(a, json);
+    };
+    let p = isojam::io::read_packing(packing)?;
     let (name, exe) = match a.engine {
         Engine::Lammps => ("lammps", "lmp"),
         Engine::Liggghts => ("liggghts", "liggghts"),
     };
     let mut command = format!(
         "isojam decks --packing {} --engine {name} --out {}",
-        a.packing.display(),
+        packing.display(),
         a.out.display()
     );
     if a.r_in.is_none() && (a.ring.f0 != 0.0 || a.ring.f2 != 0.0) {
@@ -148,6 +173,55 @@ pub fn reference(a: &ReferenceArgs, json: bool) -> anyhow::Result<()> {
                 println!("reference regenerated with {}", prov["engine"]);
             }
         }
+    }
+    Ok(())
+}
+
+/// `decks --generate`: the LAMMPS generation deck.
+fn generate(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
+    if !matches!(a.engine, Engine::Lammps) {
+        return Err(isojam::IsojamError::invalid(
+            "engine",
+            "liggghts",
+            "lammps with --generate (LIGGGHTS has no FIRE minimiser to reach force balance)",
+        )
+        .into());
+    }
+    let law = isojam::contact::Law::Hertz;
+    let p_target = match a.pressure {
+        Some(p) => p,
+        None => isojam::packing::dphi::pressure_for(law, 0.03)?,
+    };
+    let mut spec =
+        isojam::packing::PackingSpec::new(a.n, law, isojam::packing::Target::Pressure(p_target));
+    spec.protocol = a.protocol;
+    spec.seed = a.seed;
+    let command = format!(
+        "isojam decks --generate --engine lammps --n {} --pressure {p_target:e} --protocol {} --seed {} --out {}",
+        a.n,
+        a.protocol.name(),
+        a.seed,
+        a.out.display()
+    );
+    let start = isojam::packing::pressure_start(&spec)?;
+    let deck = isojam::decks::generate::generation_deck(&start, &spec, p_target, &command)?;
+    deck.write(&a.out)?;
+    let back = format!(
+        "isojam import --lammps-dump {}/final.dump --tag {}/final.tag --out DIR",
+        a.out.display(),
+        a.out.display()
+    );
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"engine": "lammps", "out": a.out.display().to_string(), "files": ["in.generate", "in.seek", "data.start"], "import": back})
+        );
+    } else {
+        println!(
+            "wrote {} (run: cd {} && lmp -in in.generate, or mpirun -np K lmp -in in.generate; then {back})",
+            a.out.display(),
+            a.out.display()
+        );
     }
     Ok(())
 }

@@ -123,6 +123,6 @@ pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn fmt_opt(v: Option<f64>) -> String {
+pub fn fmt_opt(v: Option<f64>) -> String {
     v.map_or("n/a".into(), |x| format!("{x:.4e}"))
 }

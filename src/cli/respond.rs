@@ -66,7 +66,7 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
         }
         isojam::io::write_atomic(&dir.join("forces.csv"), csv.as_bytes())?;
     }
-    if r.termination != "converged" {
+    if r.termination != isojam::minimise::Termination::Converged {
         eprintln!(
             "warning: relaxation {} after {} iterations at max|F| = {:.3e} (threshold {:.3e}); \
              the state reported is the last one reached; {} disks chattered across the ring edge",

@@ -6,6 +6,7 @@ use super::liggghts::{damped_relax, DampedDeck};
 use super::parse::{loop_time, minimize_log, read_dump, MinimizeLog};
 use super::runner::{on_path, run_lammps_ranks, run_liggghts};
 use crate::geometry::Vec2;
+use crate::minimise::Relaxer;
 use crate::minimise::{
     Criteria, DampedDynamics, DampedParams, Fire, FireParams, NoExternal, Relaxation, System,
     Tolerance,
@@ -259,7 +260,7 @@ fn ring_runs(p: &Packing, ranks: &[usize], dir: &Path) -> Result<Vec<EngineRun>>
         iterations: r.iterations,
         seconds: t0.elapsed().as_secs_f64(),
         final_max_force: r.max_force,
-        stopping: r.termination.into(),
+        stopping: r.termination.name().into(),
         modify_seconds: None,
         ns_per_disk_step: 0.0,
     }

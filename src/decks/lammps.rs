@@ -28,11 +28,28 @@ pub fn radius_types(p: &Packing) -> Vec<f64> {
     r
 }
 
-/// The LAMMPS data file of a packing (ids are isojam ids + 1).
+/// The comment line of an isojam-written LAMMPS data file that carries what the data format has
+/// no field for: `# isojam-packing arena_radius=R wall=W law=L protocol=P seed=S`.
+pub const PACKING_TAG: &str = "# isojam-packing";
+
+/// The [`PACKING_TAG`] line of a packing.
+pub fn packing_tag(p: &Packing) -> String {
+    format!(
+        "{PACKING_TAG} arena_radius={:?} wall={} law={} protocol={} seed={}\n",
+        p.arena.radius,
+        p.meta.wall.name(),
+        p.meta.law.name(),
+        p.meta.protocol.name(),
+        p.meta.seed
+    )
+}
+
+/// The LAMMPS data file of a packing (ids are isojam ids + 1), with its [`PACKING_TAG`] line.
 pub fn data_file(p: &Packing, command: &str) -> String {
     let radii = radius_types(p);
     let l = p.arena.radius + 1.0;
     let mut s = header("#", command);
+    s.push_str(&packing_tag(p));
     s.push_str(&format!(
         "\n{} atoms\n{} atom types\n\n{:?} {l:?} xlo xhi\n{:?} {l:?} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n",
         p.disks.len(),

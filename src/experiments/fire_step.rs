@@ -7,6 +7,7 @@
 
 use super::response::{respond, ResponseSpec};
 use crate::geometry::Vec2;
+use crate::minimise::Relaxer;
 use crate::minimise::{Criteria, Fire, FireParams, NoExternal, System, Termination, Tolerance};
 use crate::packing::Packing;
 use crate::Result;

@@ -18,6 +18,7 @@
 
 use super::fit::least_squares;
 use crate::geometry::Vec2;
+use crate::minimise::Relaxer;
 use crate::minimise::{Criteria, Fire, FireParams, NoExternal, System, Tolerance};
 use crate::observables::{per_disk_stress, WallTerm};
 use crate::packing::{packing_fraction, set_packing_fraction, Packing};

@@ -21,7 +21,7 @@ use crate::forcing::{EdgeRule, RingForcing};
 use crate::geometry::Vec2;
 use crate::minimise::{
     Criteria, DampedDynamics, DampedParams, ExternalForce, Fire, FireParams, NoExternal,
-    Relaxation, System, Termination, Tolerance,
+    Relaxation, Relaxer, System, Termination, Tolerance,
 };
 use crate::observables::ring_stress::{
     boundary_stress, decompose, eigenbasis, local_stress, PressureShear,
@@ -55,6 +55,14 @@ impl Method {
             "damped" => Ok(Method::Damped(DampedParams::default())),
             _ => Err(IsojamError::invalid("method", s, Method::NAMES)),
         }
+    }
+
+    /// The relaxer of this method with `criteria` (FIRE with `fire`).
+    pub fn relaxer(self, fire: FireParams, criteria: Criteria) -> Result<Box<dyn Relaxer>> {
+        Ok(match self {
+            Method::Fire => Box::new(Fire::new(fire, criteria)?),
+            Method::Damped(p) => Box::new(DampedDynamics::new(p, criteria)?),
+        })
     }
 
     /// The name [`Method::parse`] reads back.
@@ -192,7 +200,7 @@ pub struct Response {
     /// Force threshold of the relaxation.
     pub threshold: f64,
     /// How the relaxation ended.
-    pub termination: &'static str,
+    pub termination: Termination,
     /// Whether every forced disk ended within `D` of `r_in`: the forcing is still the ring of
     /// Eq. A1 (false when a frozen membership let the ring flow).
     pub ring_intact: bool,
@@ -293,7 +301,7 @@ impl Response {
     /// A converged state of the ring experiment: forces balanced, and the forced disks still
     /// the ring of Eq. A1 ([`Response::ring_intact`]). The paper's reading fits every one.
     pub fn converged(&self) -> bool {
-        self.termination == Termination::Converged.name() && self.ring_intact
+        self.termination == Termination::Converged && self.ring_intact
     }
 
     /// Whether every initial non-rattler came back to within [`ELASTIC_MAX_RESIDUAL`] once
@@ -344,10 +352,10 @@ pub fn respond_from(
                  external: &mut dyn ExternalForce,
                  criteria: Criteria|
      -> Result<Relaxation> {
-        Ok(match spec.method {
-            Method::Fire => Fire::new(spec.fire, criteria)?.relax(sys, external, &mut ()),
-            Method::Damped(p) => DampedDynamics::new(p, criteria)?.relax(sys, external, &mut ()),
-        })
+        Ok(spec
+            .method
+            .relaxer(spec.fire, criteria)?
+            .relax(sys, external, &mut ()))
     };
     // A disk chattering on the ring's edge stalls FIRE (2000 uphill steps in a row) before the
     // edge rule's count freezes the membership (seen from |f2| = 1e-4 at ratio 2, 6700 disks):
@@ -438,7 +446,7 @@ pub fn respond_from(
         iterations: relaxation.iterations,
         max_force: relaxation.max_force,
         threshold: relaxation.threshold,
-        termination: relaxation.termination.name(),
+        termination: relaxation.termination,
         ring_intact,
         n_b: m.n_b,
         dn_over_a: MEAN_DIAMETER * applied.len() as f64

@@ -17,7 +17,7 @@ use super::fit::{least_squares, mean_se};
 use super::response::{respond, respond_from, Response, ResponseSpec};
 use super::scene::Scene;
 use crate::geometry::Vec2;
-use crate::minimise::{FireParams, Tolerance};
+use crate::minimise::{FireParams, Termination, Tolerance};
 use crate::packing::dphi::DphiConvention;
 use crate::packing::{generate, Packing, PackingSpec, Target};
 use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
@@ -900,7 +900,7 @@ struct CsvRow<'a> {
     ratio: f64,
     kind: Kind,
     kept_fraction: f64,
-    termination: &'a str,
+    termination: Termination,
     rotation: f64,
     elastic: bool,
     max_displacement: f64,

@@ -10,6 +10,7 @@
 //! rotated frame.
 
 use crate::geometry::Vec2;
+use crate::minimise::Relaxer;
 use crate::minimise::{Criteria, ExternalForce, Fire, FireParams, NoExternal, System, Tolerance};
 use crate::observables::conserved_contacts;
 use crate::observables::rotation::{best_fit_angle, rotate};

@@ -43,11 +43,11 @@
 //!   [`TheoryError::InvalidParameter`] on `ratio` (ρ ≤ 1 on `rho`). Independent look:
 //!   |α/((ρ−1)·slope) − 1| ≤ ρ − 1 (the first correction is ≈ 0.7 (ρ − 1)), up to 1e-9 rounding.
 
-use super::response::{respond, Response, ResponseSpec, ELASTIC_MIN_KEPT};
+use super::response::{respond, Method, Response, ResponseSpec, ELASTIC_MIN_KEPT};
 use crate::contact::{Law, WALL};
+use crate::minimise::Relaxer;
 use crate::minimise::{
-    Criteria, DampedDynamics, DampedParams, Fire, FireParams, NoExternal, Relaxation, System,
-    Termination, Tolerance,
+    Criteria, DampedParams, Fire, FireParams, NoExternal, System, Termination, Tolerance,
 };
 use crate::observables::NetworkStats;
 use crate::packing::dphi::Z_ISOSTATIC;
@@ -379,26 +379,20 @@ pub fn stability_map(spec: &MapSpec) -> Result<StabilityMap> {
 pub fn stability_map_on(packing: &Packing, spec: &MapSpec) -> Result<StabilityMap> {
     let t0 = std::time::Instant::now();
     let hl = hl_options(spec, 1e-3);
-    let mut rows = dt_scan(
-        FIRE_DT,
-        packing,
-        &spec.fire_dt,
-        spec.dt_budget,
-        |dt, c, sys| {
-            Ok(Fire::new(FireParams::with_dt(dt), c)?.relax(sys, &mut NoExternal, &mut ()))
-        },
-    );
+    let mut rows = dt_scan(FIRE_DT, packing, &spec.fire_dt, spec.dt_budget, |dt| {
+        (Method::Fire, FireParams::with_dt(dt))
+    });
     rows.extend(dt_scan(
         DAMPED_DT,
         packing,
         &spec.damped_dt,
         spec.dt_budget,
-        |dt, c, sys| {
+        |dt| {
             let params = DampedParams {
                 dt,
                 gamma: spec.damped_gamma,
             };
-            Ok(DampedDynamics::new(params, c)?.relax(sys, &mut NoExternal, &mut ()))
+            (Method::Damped(params), FireParams::default())
         },
     ));
     rows.extend(hl_scan(spec)?);
@@ -454,7 +448,7 @@ fn dt_scan(
     packing: &Packing,
     dts: &[f64],
     budget: usize,
-    relax: impl Fn(f64, Criteria, &mut System) -> Result<Relaxation>,
+    method_at: impl Fn(f64) -> (Method, FireParams),
 ) -> Vec<MapRow> {
     let criteria = Criteria {
         // unreachable on purpose: only stability is probed (see the module doc)
@@ -465,7 +459,11 @@ fn dt_scan(
     scan(s, dts, |dt| {
         let mut sys = System::new(packing.field(), packing.disks.clone());
         let initial = sys.evaluate(&mut NoExternal).max_force;
-        match relax(dt, criteria, &mut sys) {
+        let (method, fire) = method_at(dt);
+        let relaxed = method
+            .relaxer(fire, criteria)
+            .map(|r| r.relax(&mut sys, &mut NoExternal, &mut ()));
+        match relaxed {
             Ok(r) => (
                 Outcome::of_relaxation(r.termination, Outcome::Stable),
                 !(r.max_force.is_finite() && r.max_force <= GROWTH_FACTOR * initial),

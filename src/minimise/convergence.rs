@@ -116,8 +116,14 @@ pub enum Termination {
     Stagnated,
 }
 
+impl std::fmt::Display for Termination {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl Termination {
-    /// Name used in reports.
+    /// Name used in reports (and in CSVs, through serde).
     pub fn name(self) -> &'static str {
         match self {
             Termination::Converged => "converged",
@@ -135,11 +141,37 @@ impl Termination {
     }
 }
 
+/// Which relaxer produced a [`Relaxation`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Algorithm {
+    /// FIRE 2.0 ([`super::Fire`]).
+    Fire,
+    /// Damped dynamics ([`super::DampedDynamics`]).
+    Damped,
+}
+
+impl Algorithm {
+    /// Name in reports: `fire`, `damped`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Fire => "fire",
+            Algorithm::Damped => "damped",
+        }
+    }
+}
+
+impl std::fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The outcome of one relaxation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Relaxation {
-    /// Method name (`fire`, `damped`).
-    pub method: &'static str,
+    /// The relaxer that ran.
+    pub method: Algorithm,
     /// Why it stopped.
     pub termination: Termination,
     /// Iterations done.
@@ -163,7 +195,7 @@ impl Relaxation {
             Ok(self)
         } else {
             Err(IsojamError::NotRelaxed {
-                method: self.method,
+                method: self.method.name(),
                 reason: self.termination.name(),
                 iterations: self.iterations,
                 max_force: self.max_force,
@@ -196,7 +228,7 @@ impl Monitor {
     /// Evaluates the start state and checks it: the monitor and that evaluation, or the
     /// finished relaxation when the start state already ends it.
     pub(crate) fn start(
-        method: &'static str,
+        method: Algorithm,
         criteria: Criteria,
         sys: &mut super::system::System,
         external: &mut dyn super::system::ExternalForce,
@@ -260,7 +292,7 @@ impl Monitor {
 
     pub(crate) fn finish(
         &self,
-        method: &'static str,
+        method: Algorithm,
         termination: Termination,
         iterations: usize,
         e: &Evaluation,

@@ -2,8 +2,9 @@
 //! `fix nve` + `fix viscous γ`, the drag evaluated with the half-step velocity as LAMMPS does),
 //! stopped by the same criteria as FIRE on the conservative plus external force (not the drag).
 
-use super::convergence::{Criteria, Monitor, Observer, Relaxation};
+use super::convergence::{Algorithm, Criteria, Monitor, Observer, Relaxation};
 use super::system::{Evaluation, ExternalForce, System};
+use super::Relaxer;
 use crate::geometry::Vec2;
 use crate::{IsojamError, Result};
 use rand::Rng;
@@ -116,16 +117,23 @@ impl DampedDynamics {
         criteria.validate()?;
         Ok(DampedDynamics { params, criteria })
     }
+}
+
+impl Relaxer for DampedDynamics {
+    fn criteria(&self) -> &Criteria {
+        &self.criteria
+    }
 
     /// Relaxes `sys` from rest under `external` forces.
-    pub fn relax(
+    fn relax(
         &self,
         sys: &mut System,
         external: &mut dyn ExternalForce,
         observer: &mut dyn Observer,
     ) -> Relaxation {
         let mut state = VerletState::at_rest(sys.disks.len());
-        let (mut monitor, _) = match Monitor::start("damped", self.criteria, sys, external) {
+        let (mut monitor, _) = match Monitor::start(Algorithm::Damped, self.criteria, sys, external)
+        {
             Ok(started) => started,
             Err(done) => return done,
         };
@@ -139,7 +147,7 @@ impl DampedDynamics {
             );
             observer.observe(iter, &e, self.params.dt);
             if let Some(t) = monitor.check(iter, &e) {
-                return monitor.finish("damped", t, iter, &e);
+                return monitor.finish(Algorithm::Damped, t, iter, &e);
             }
         }
         unreachable!("the iteration limit ends the loop")

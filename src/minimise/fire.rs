@@ -10,8 +10,9 @@
 //!   end the relaxation as stagnated (LAMMPS `vdfmax`);
 //! * `v ← v + dt F/m`, `x ← x + dt v`, with `dt` reduced so that no disk moves more than `dmax`.
 
-use super::convergence::{Criteria, Monitor, Observer, Relaxation, Termination};
+use super::convergence::{Algorithm, Criteria, Monitor, Observer, Relaxation, Termination};
 use super::system::{ExternalForce, System};
+use super::Relaxer;
 use crate::geometry::Vec2;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -130,15 +131,16 @@ impl Fire {
         criteria.validate()?;
         Ok(Fire { params, criteria })
     }
+}
 
-    /// The criteria in use.
-    pub fn criteria(&self) -> &Criteria {
+impl Relaxer for Fire {
+    fn criteria(&self) -> &Criteria {
         &self.criteria
     }
 
     /// Relaxes `sys` under `external` forces from rest. Always returns the state reached; see
     /// [`Relaxation::termination`] (and [`Relaxation::into_result`]) for how it ended.
-    pub fn relax(
+    fn relax(
         &self,
         sys: &mut System,
         external: &mut dyn ExternalForce,
@@ -148,10 +150,11 @@ impl Fire {
         let n = sys.disks.len();
         let mut v = vec![Vec2::zeros(); n];
         let inv_mass: Vec<f64> = sys.disks.mass.iter().map(|m| 1.0 / m).collect();
-        let (mut monitor, mut e) = match Monitor::start("fire", self.criteria, sys, external) {
-            Ok(started) => started,
-            Err(done) => return done,
-        };
+        let (mut monitor, mut e) =
+            match Monitor::start(Algorithm::Fire, self.criteria, sys, external) {
+                Ok(started) => started,
+                Err(done) => return done,
+            };
         let (mut dt, mut alpha) = (p.dt, p.alpha0);
         let (mut last_uphill, mut uphill_run) = (0usize, 0usize);
         for iter in 1.. {
@@ -187,7 +190,7 @@ impl Fire {
                 }
                 uphill_run += 1;
                 if uphill_run > p.max_uphill {
-                    return monitor.finish("fire", Termination::Stagnated, iter, &e);
+                    return monitor.finish(Algorithm::Fire, Termination::Stagnated, iter, &e);
                 }
                 if p.half_step_back {
                     for (x, v) in sys.disks.pos.iter_mut().zip(&v) {
@@ -219,7 +222,7 @@ impl Fire {
             e = sys.evaluate(external);
             observer.observe(iter, &e, dtv);
             if let Some(t) = monitor.check(iter, &e) {
-                return monitor.finish("fire", t, iter, &e);
+                return monitor.finish(Algorithm::Fire, t, iter, &e);
             }
         }
         unreachable!("the iteration limit ends the loop")

@@ -8,8 +8,24 @@ pub mod fire;
 pub mod langevin;
 pub mod system;
 
-pub use convergence::{Criteria, Observer, Relaxation, Termination, Tolerance};
+pub use convergence::{Algorithm, Criteria, Observer, Relaxation, Termination, Tolerance};
 pub use damped::{DampedDynamics, DampedParams};
 pub use fire::{Fire, FireParams};
 pub use langevin::{Langevin, LangevinParams};
 pub use system::{Evaluation, ExternalForce, NoExternal, System};
+
+/// A method that moves a system to force balance under external forces: FIRE and damped
+/// dynamics. It always returns the state reached, with a typed [`Termination`] saying how it
+/// ended ([`Relaxation::into_result`] turns a failed end into an error).
+pub trait Relaxer {
+    /// Relaxes `sys` from rest under `external`, reporting each step to `observer`.
+    fn relax(
+        &self,
+        sys: &mut System,
+        external: &mut dyn ExternalForce,
+        observer: &mut dyn Observer,
+    ) -> Relaxation;
+
+    /// The stopping criteria in use.
+    fn criteria(&self) -> &Criteria;
+}

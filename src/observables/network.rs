@@ -7,8 +7,8 @@
 //! N = 700). Over non-rattlers: contacts among non-rattlers and their wall contacts, over the
 //! number of non-rattlers. (The rattler rule counts a wall contact as one contact of its disk.)
 
+use super::rattlers::rattlers;
 use crate::contact::{Contact, WALL};
-use crate::packing::rattlers;
 use serde::Serialize;
 use std::collections::BTreeSet;
 

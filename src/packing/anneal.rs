@@ -13,6 +13,7 @@
 use super::jamming::{
     find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint, JammingSearch,
 };
+use crate::minimise::Relaxer;
 use crate::minimise::{
     Criteria, DampedParams, Fire, FireParams, Langevin, LangevinParams, NoExternal, Observer,
     System, Tolerance,

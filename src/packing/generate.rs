@@ -11,6 +11,7 @@ use super::jamming::{
 use super::pressure::{PressureProtocol, PressureSearch};
 use crate::contact::{ForceField, Law};
 use crate::geometry::{Arena, Disks, WallCurvature};
+use crate::minimise::Relaxer;
 use crate::minimise::{
     Criteria, Fire, FireParams, NoExternal, Observer, Relaxation, System, Tolerance,
 };
@@ -245,6 +246,10 @@ pub struct PackingMeta {
     /// SHA-256 of `disks.csv` as written ([`crate::io::write_packing`] fills it).
     #[serde(default)]
     pub disks_sha256: Option<String>,
+    /// Where the disks came from when isojam did not generate them (`isojam import`: the file,
+    /// its format and SHA-256); absent for generated packings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<String>,
     /// isojam version.
     pub version: String,
 }
@@ -302,6 +307,60 @@ impl Packing {
         let mut nl = crate::geometry::VerletList::new(0.0);
         nl.build(&self.disks, self.arena.radius);
         nl.candidates().clone()
+    }
+
+    /// A packing of disks made elsewhere (`origin` says where), its record measured from the
+    /// disks as they are ([`Self::refresh_record`]): no target, no jamming point, and the force
+    /// threshold is the max|F| the disks have (isojam did not relax them).
+    pub fn from_disks(
+        disks: Disks,
+        arena: Arena,
+        law: Law,
+        protocol: Protocol,
+        seed: u64,
+        origin: String,
+    ) -> Packing {
+        let meta = PackingMeta {
+            n: disks.len(),
+            law,
+            stiffness: crate::units::STIFFNESS,
+            wall: arena.wall,
+            protocol,
+            seed,
+            target: None,
+            arena_radius: arena.radius,
+            r_out: arena.r_out(),
+            phi: 0.0,
+            phi_j: None,
+            phi_j_checks: 0,
+            phi_j_shift: 0.0,
+            dphi: None,
+            dphi_from_pressure: None,
+            dphi_from_z: None,
+            pressure: 0.0,
+            wall_pressure: 0.0,
+            energy: 0.0,
+            z: 0.0,
+            z_nonrattler: 0.0,
+            n_rattlers: 0,
+            n_contacts: 0,
+            n_wall_contacts: 0,
+            z_convention: Z_CONVENTION.into(),
+            max_force: 0.0,
+            mean_contact_force: 0.0,
+            force_threshold: 0.0,
+            iterations: 0,
+            langevin_steps: 0,
+            jamming_probes: 0,
+            seconds: 0.0,
+            disks_sha256: None,
+            origin: Some(origin),
+            version: crate::VERSION.into(),
+        };
+        let mut packing = Packing { disks, arena, meta };
+        packing.refresh_record();
+        packing.meta.force_threshold = packing.meta.max_force;
+        packing
     }
 
     /// Recomputes the record's measured fields (pressure, contacts, energy, forces) from the
@@ -403,6 +462,22 @@ pub fn generate(spec: &PackingSpec, observer: &mut dyn Observer) -> Result<Packi
             compress(state, spec, target, observer)
         }
     }
+}
+
+/// The random state the paper's protocol starts from ([`generate`] with a pressure target draws
+/// the same disks from the same seed): what a generation deck for another engine starts from.
+pub fn pressure_start(spec: &PackingSpec) -> Result<Packing> {
+    spec.validate()?;
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let (disks, arena) = random_state(spec.n, spec.pressure_search.phi_start, spec.wall, &mut rng)?;
+    Ok(Packing::from_disks(
+        disks,
+        arena,
+        spec.law,
+        spec.protocol,
+        spec.seed,
+        format!("isojam random start (seed {})", spec.seed),
+    ))
 }
 
 /// The paper's protocol: random disks grown to pressure `p`, annealed there (with
@@ -692,6 +767,7 @@ fn record(
         disks_sha256: Some(crate::io::sha256_hex(
             crate::io::disks_csv(&sys.disks).as_bytes(),
         )),
+        origin: None,
         version: crate::VERSION.into(),
     };
     Ok(Packing {

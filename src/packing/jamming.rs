@@ -13,6 +13,7 @@
 //! relaxations move the packing to another jamming point: at N = 700, Δφ = 0.003, pressures
 //! then scattered by a factor 3 between seeds.)
 
+use crate::minimise::Relaxer;
 use crate::minimise::{
     Criteria, Fire, FireParams, NoExternal, Observer, System, Termination, Tolerance,
 };

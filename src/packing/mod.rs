@@ -7,14 +7,14 @@ pub mod generate;
 pub mod initial;
 pub mod jamming;
 pub mod pressure;
-pub mod rattlers;
 
+/// Rattlers are a property of a contact network: see [`crate::observables::rattlers`].
+pub use crate::observables::rattlers;
 pub use generate::{
-    compress, generate, generate_series, jammed_state, JammedState, Packing, PackingMeta,
-    PackingSpec, Protocol, Target,
+    compress, generate, generate_series, jammed_state, pressure_start, JammedState, Packing,
+    PackingMeta, PackingSpec, Protocol, Target,
 };
 pub use jamming::{
     brackets, find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint,
     JammingSearch,
 };
-pub use rattlers::rattlers;

@@ -17,6 +17,7 @@
 
 use super::anneal::AnnealParams;
 use super::jamming::{packing_fraction, set_packing_fraction};
+use crate::minimise::Relaxer;
 use crate::minimise::{
     Criteria, Fire, FireParams, NoExternal, Observer, Relaxation, System, Termination, Tolerance,
 };

@@ -1,0 +1,164 @@
+//! `isojam import` and `isojam export`: packings to and from LAMMPS, OVITO and scripts.
+
+use anyhow::Context;
+use clap::Args;
+use isojam::contact::Law;
+use isojam::geometry::WallCurvature;
+use isojam::interchange::{export, import, ExportFormat, ImportSource, ImportSpec, PerDisk};
+use isojam::packing::Protocol;
+use std::path::PathBuf;
+
+/// Build a packing folder (disks.csv + packing.json) from a LAMMPS data file or dump; every
+/// measured field of the record is recomputed from the disks.
+#[derive(Debug, Args)]
+#[command(group = clap::ArgGroup::new("source").required(true))]
+pub struct ImportArgs {
+    /// LAMMPS/LIGGGHTS data file (atom_style sphere or granular; an isojam-written one records
+    /// its arena radius, law, wall, protocol and seed).
+    #[arg(long, group = "source")]
+    pub lammps_data: Option<PathBuf>,
+    /// LAMMPS dump (`dump custom` with id, x, y and radius, diameter or type; last snapshot).
+    #[arg(long, group = "source")]
+    pub lammps_dump: Option<PathBuf>,
+    /// A file with an isojam-packing tag line (the `final.tag` of `decks --generate`): the
+    /// arena radius, law, wall, protocol and seed the flags leave unset.
+    #[arg(long)]
+    pub tag: Option<PathBuf>,
+    /// Arena radius r_a in units of D (required when the file does not record it).
+    #[arg(long, allow_hyphen_values = true)]
+    pub arena_radius: Option<f64>,
+    /// Wall R_eff convention: lammps, concave or flat (default: the file's, else lammps).
+    #[arg(long, value_parser = super::args::wall)]
+    pub wall: Option<WallCurvature>,
+    /// Contact law: hertz or harmonic (default: the file's, else hertz).
+    #[arg(long, value_parser = super::args::law)]
+    pub law: Option<Law>,
+    /// How the disks were made, recorded only: quench or anneal (default: the file's, else
+    /// quench).
+    #[arg(long, value_parser = super::args::protocol)]
+    pub protocol: Option<Protocol>,
+    /// Seed recorded (default: the file's, else 0).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Radius of atom types 1, 2, … for a dump without a radius or diameter column
+    /// (comma-separated, units of D).
+    #[arg(long, value_delimiter = ',')]
+    pub type_radii: Option<Vec<f64>>,
+    /// Output packing folder.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `isojam import`.
+pub fn run_import(a: &ImportArgs, json: bool) -> anyhow::Result<()> {
+    let source = match (&a.lammps_data, &a.lammps_dump) {
+        (Some(p), _) => ImportSource::LammpsData(p.clone()),
+        (_, Some(p)) => ImportSource::LammpsDump(p.clone()),
+        _ => unreachable!("clap requires one source"),
+    };
+    let spec = ImportSpec {
+        arena_radius: a.arena_radius,
+        wall: a.wall,
+        law: a.law,
+        protocol: a.protocol,
+        seed: a.seed,
+        type_radii: a.type_radii.clone(),
+    };
+    let spec = match &a.tag {
+        Some(t) => spec.with_tag_file(t)?,
+        None => spec,
+    };
+    let packing = import(&source, &spec)?;
+    let m = &packing.meta;
+    let relative = m.max_force / m.mean_contact_force;
+    // the balance a generated packing has (pack --ftol default 1e-9, relative)
+    super::args::warn_regime(
+        "out",
+        relative <= 1e-6,
+        &format!(
+            "the imported disks are not balanced: max|F| = {:.2e} is {relative:.1e} of the mean contact force (isojam's packings: 1e-9); relax them before measuring responses",
+            m.max_force
+        ),
+    );
+    isojam::io::write_packing(&a.out, &packing)
+        .with_context(|| format!("writing the packing to {}", a.out.display()))?;
+    if json {
+        println!("{}", serde_json::to_string(m)?);
+    } else {
+        println!(
+            "N = {}, phi = {:.5}, P = {:.4e}, Z = {:.3}, Z_nr = {:.3}, rattlers = {}, max|F| = {:.2e}\n\
+             dphi from P = {}, from Z = {}\nfrom {} -> {}",
+            m.n,
+            m.phi,
+            m.pressure,
+            m.z,
+            m.z_nonrattler,
+            m.n_rattlers,
+            m.max_force,
+            super::pack::fmt_opt(m.dphi_from_pressure),
+            super::pack::fmt_opt(m.dphi_from_z),
+            m.origin.as_deref().unwrap_or(""),
+            a.out.display()
+        );
+    }
+    Ok(())
+}
+
+/// Write a packing with its per-disk stress σ^μ, contact count, rattler and ring flags as a
+/// LAMMPS dump or extended XYZ (OVITO reads both).
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// Packing folder (disks.csv + packing.json).
+    #[arg(long)]
+    pub packing: PathBuf,
+    /// lammps-dump or extxyz.
+    #[arg(long, value_parser = format)]
+    pub format: ExportFormat,
+    /// Ring radius r_in: flag the disks the ring forcing of Eq. A1 acts on (column `ring`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub r_in: Option<f64>,
+    /// Output file (default: stdout).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+fn format(s: &str) -> Result<ExportFormat, String> {
+    ExportFormat::parse(s).map_err(|e| e.to_string())
+}
+
+/// Runs `isojam export`.
+pub fn run_export(a: &ExportArgs, json: bool) -> anyhow::Result<()> {
+    let p = isojam::io::read_packing(&a.packing)?;
+    let per = PerDisk::of(&p, a.r_in)?;
+    let text = export(&p, &per, a.format);
+    match &a.out {
+        Some(out) => {
+            isojam::io::write_atomic(out, text.as_bytes())?;
+            let reimport = format!(
+                "isojam import --lammps-dump {} --arena-radius {:?} --law {} --wall {} --out DIR",
+                out.display(),
+                p.arena.radius,
+                p.meta.law.name(),
+                p.meta.wall.name()
+            );
+            if json {
+                println!(
+                    "{}",
+                    serde_json::json!({"out": out.display().to_string(), "n": p.disks.len(), "arena_radius": p.arena.radius, "import": reimport})
+                );
+            } else {
+                println!(
+                    "wrote {} disks to {} (arena radius {:?}; back: {reimport})",
+                    p.disks.len(),
+                    out.display(),
+                    p.arena.radius
+                );
+            }
+        }
+        None => {
+            use std::io::Write;
+            std::io::stdout().write_all(text.as_bytes())?;
+        }
+    }
+    Ok(())
+}
