@@ -246,7 +246,9 @@ fn deck_title_stays_short_under_a_long_path() {
         let kept: String = text
             .lines()
             .skip(1)
-            .take_while(|l| l.starts_with('#'))
+            .take_while(|l| {
+                l.starts_with('#') && !l.starts_with(isojam::decks::lammps::PACKING_TAG)
+            })
             .map(|l| {
                 l.trim_start_matches("# command: ")
                     .trim_start_matches("#   ")
