@@ -113,6 +113,17 @@ pub struct OwnModuliAlpha {
     pub alpha: f64,
 }
 
+/// Why a scene's result is not available to the claims.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SceneFailure {
+    /// The scene belongs to another variant of the audit.
+    #[error("the {scene} scene is not part of this audit (run `isojam audit --full`)")]
+    NotInThisAudit { scene: String },
+    /// The scene ran and failed.
+    #[error("the {scene} scene did not run: {why}")]
+    Failed { scene: String, why: String },
+}
+
 /// What an audit run measured (inputs of the claims, the plots and the findings).
 pub struct AuditData {
     pub variant: Variant,
@@ -147,13 +158,14 @@ pub struct AuditData {
 
 impl AuditData {
     /// The result of scene `name`, or why there is none.
-    pub fn scene(&self, name: &str) -> std::result::Result<&SceneResult, String> {
+    pub fn scene(&self, name: &str) -> std::result::Result<&SceneResult, SceneFailure> {
         match self.scenes.get(name) {
             Some(Ok(s)) => Ok(s),
-            Some(Err(why)) => Err(format!("the {name} scene did not run: {why}")),
-            None => Err(format!(
-                "the {name} scene is not part of this audit (run `isojam audit --full`)"
-            )),
+            Some(Err(why)) => Err(SceneFailure::Failed {
+                scene: name.into(),
+                why: why.clone(),
+            }),
+            None => Err(SceneFailure::NotInThisAudit { scene: name.into() }),
         }
     }
 }

@@ -9,7 +9,7 @@
 //! quadrature to the fit's standard error.
 
 use super::claims::Measured;
-use super::measure::{Measure, Outcome};
+use super::measure::{err_text, Measure, Outcome, Unmeasured};
 use crate::experiments::fit::least_squares;
 use crate::theory::hebraud_lequeux::closed_form::a_c;
 use crate::theory::hebraud_lequeux::time_solver::{
@@ -34,7 +34,7 @@ fn steady(
     gdot: f64,
     initial: Initial,
     n: usize,
-) -> std::result::Result<TimeSolution, String> {
+) -> std::result::Result<TimeSolution, Unmeasured> {
     let opts = Options {
         initial,
         max_steps: 20_000,
@@ -44,17 +44,17 @@ fn steady(
         },
         ..Options::default()
     };
-    solve_steady(a, b, gdot, &opts, false).map_err(|e| e.to_string())
+    solve_steady(a, b, gdot, &opts, false).map_err(err_text)
 }
 
 /// Γ of the steady state reached from `initial` at (a, b, μγ̇ = [`GDOT`]).
-fn gamma(a: f64, b: f64, initial: Initial, n: usize) -> std::result::Result<f64, String> {
+fn gamma(a: f64, b: f64, initial: Initial, n: usize) -> std::result::Result<f64, Unmeasured> {
     steady(a, b, GDOT, initial, n).map(|s| s.gamma)
 }
 
 /// A solver measurement on the default grid with its discretisation error: `|f(n) − f(n/2)|/3`
 /// added in quadrature to the default grid's own standard error.
-fn with_grid_error(f: impl Fn(usize) -> std::result::Result<Measured, String>) -> Outcome {
+fn with_grid_error(f: impl Fn(usize) -> std::result::Result<Measured, Unmeasured>) -> Outcome {
     let fine = f(FINE)?;
     let coarse = f(FINE / 2)?;
     let grid = (fine.value - coarse.value).abs() / 3.0;
@@ -72,7 +72,7 @@ fn with_grid_error(f: impl Fn(usize) -> std::result::Result<Measured, String>) -
 fn quadratic_fit(
     x: &[f64],
     y: &[f64],
-) -> std::result::Result<crate::experiments::fit::LeastSquares, String> {
+) -> std::result::Result<crate::experiments::fit::LeastSquares, Unmeasured> {
     least_squares(
         &[
             vec![1.0; x.len()],
@@ -81,7 +81,7 @@ fn quadratic_fit(
         ],
         y,
     )
-    .map_err(|e| e.to_string())
+    .map_err(err_text)
 }
 
 /// The registry of the solver claims.
@@ -112,9 +112,9 @@ fn fluid_edge(b: f64, n: usize) -> Outcome {
     for &a in &a_values {
         let g = gamma(a, b, Initial::Fluidised, n)?;
         if g < FLUID_OVER_GDOT * GDOT {
-            return Err(format!(
+            return Err(Unmeasured::from(format!(
                 "the fluidised start jammed at a = {a}, b = {b} (Γ = {g:.3e})"
-            ));
+            )));
         }
         x.push((a * g).sqrt());
     }
@@ -136,13 +136,13 @@ fn fluid_edge(b: f64, n: usize) -> Outcome {
 /// jammed start (uniform on [−1/2, 1/2]) and a fluidised one, at the middle of
 /// (a_c(b), 1/2), and the same count at b = 0 for contrast.
 fn steady_states(b: f64) -> Outcome {
-    let count = |b: f64, a: f64| -> std::result::Result<(usize, f64, f64), String> {
+    let count = |b: f64, a: f64| -> std::result::Result<(usize, f64, f64), Unmeasured> {
         let jammed = gamma(a, b, Initial::Uniform(0.5), FINE)?;
         let fluid = gamma(a, b, Initial::Fluidised, FINE)?;
         let distinct = (fluid / jammed).ln().abs() > 1.0;
         Ok((1 + usize::from(distinct), jammed, fluid))
     };
-    let ac = a_c(b).map_err(|e| e.to_string())?;
+    let ac = a_c(b).map_err(err_text)?;
     let a = 0.5 * (ac + 0.5);
     let (n, j, f) = count(b, a)?;
     let (n0, j0, f0) = count(0.0, a)?;
@@ -169,12 +169,12 @@ const RHEOLOGY_GDOT: [f64; 5] = [1e-6, 4e-6, 1.6e-5, 6.4e-5, 2.56e-4];
 /// ends, so the state on the yield-stress branch is the one the supplement expands), mean
 /// stress ⟨σ⟩ at each μγ̇ of [`RHEOLOGY_GDOT`], and the least-squares fit
 /// ⟨σ⟩ = σ_Y + χ̃ s + c s² in s = √(μγ̇): intercept and slope, with standard errors.
-fn rheology_at_unjamming(b: f64, n: usize) -> std::result::Result<Rheology, String> {
-    let a = a_c(b).map_err(|e| e.to_string())?;
+fn rheology_at_unjamming(b: f64, n: usize) -> std::result::Result<Rheology, Unmeasured> {
+    let a = a_c(b).map_err(err_text)?;
     let stress = RHEOLOGY_GDOT
         .iter()
         .map(|&g| steady(a, b, g, Initial::Uniform(0.5), n).map(|s| s.mean_stress))
-        .collect::<std::result::Result<Vec<f64>, String>>()?;
+        .collect::<std::result::Result<Vec<f64>, Unmeasured>>()?;
     let s: Vec<f64> = RHEOLOGY_GDOT.iter().map(|g| g.sqrt()).collect();
     let fit = quadratic_fit(&s, &stress)?;
     let evidence = format!(

@@ -4,7 +4,7 @@
 //! written), whose uncertainty includes the scatter between packings.
 
 use super::claims::Measured;
-use super::data::{AuditData, Variant, SCALING_DPHI};
+use super::data::{AuditData, SceneFailure, Variant, SCALING_DPHI};
 use crate::experiments::fit::least_squares;
 pub(super) use crate::experiments::fit::mean_se;
 use crate::experiments::run::{Coefficients, Estimate, GroupFit, Kind, Row, SceneResult};
@@ -15,14 +15,38 @@ use crate::theory::hebraud_lequeux::closed_form::{a_c, chi_tilde, Branch};
 use crate::theory::hebraud_lequeux::flow::local_exponent_at;
 
 /// A measurement, or why there is none.
-pub type Outcome = std::result::Result<Measured, String>;
+pub type Outcome = std::result::Result<Measured, Unmeasured>;
+
+/// Why a claim has no honest measurement: its verdict is inconclusive and says this.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Unmeasured {
+    /// A scene the claim needs is not there.
+    #[error(transparent)]
+    Scene(#[from] SceneFailure),
+    /// The measurement itself could not be made or is not honest here (too few fits, a
+    /// theory solver that failed, the quick scenes, …).
+    #[error("{0}")]
+    Because(String),
+}
+
+impl From<&str> for Unmeasured {
+    fn from(why: &str) -> Self {
+        Unmeasured::Because(why.into())
+    }
+}
+
+impl From<String> for Unmeasured {
+    fn from(why: String) -> Self {
+        Unmeasured::Because(why)
+    }
+}
 
 /// The measurement of one claim.
 pub type Measure = fn(&AuditData) -> Outcome;
 
 /// An error as the text of an inconclusive verdict.
-pub(super) fn err_text<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
+pub(super) fn err_text<E: std::fmt::Display>(e: E) -> Unmeasured {
+    Unmeasured::Because(e.to_string())
 }
 
 /// A value with its uncertainty and evidence.
@@ -35,7 +59,7 @@ pub(super) fn measured(value: f64, uncertainty: f64, evidence: String) -> Outcom
 }
 
 /// Response claims are judged at the paper's sizes only.
-pub(super) fn paper_size(d: &AuditData) -> std::result::Result<(), String> {
+pub(super) fn paper_size(d: &AuditData) -> std::result::Result<(), Unmeasured> {
     if d.variant == Variant::Quick {
         Err("measured on the quick scenes (smaller N and ring than the paper's): run `isojam audit` for the paper's sizes".into())
     } else {
@@ -60,12 +84,12 @@ pub(super) fn describe(scene: &SceneResult, f: &GroupFit) -> String {
 }
 
 /// The group of `scene` whose ratio is nearest `ratio`.
-pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&GroupFit, String> {
+pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&GroupFit, Unmeasured> {
     scene
         .fits
         .iter()
         .min_by(|a, b| (a.ratio - ratio).abs().total_cmp(&(b.ratio - ratio).abs()))
-        .ok_or_else(|| format!("scene {} has no fit", scene.scene))
+        .ok_or_else(|| Unmeasured::from(format!("scene {} has no fit", scene.scene)))
 }
 
 /// A coefficient of the paper's reading of the group of `scene` nearest `ratio`.
@@ -75,7 +99,7 @@ pub(super) fn paper_estimate(
     ratio: f64,
     name: &str,
     pick: fn(&Coefficients) -> Option<Estimate>,
-) -> std::result::Result<(Estimate, String), String> {
+) -> std::result::Result<(Estimate, String), Unmeasured> {
     paper_size(d)?;
     let s = d.scene(scene)?;
     let f = group(s, ratio)?;
@@ -114,7 +138,7 @@ pub(super) fn converged_rows(
     scene: &SceneResult,
     ratio: f64,
     kind: Kind,
-) -> std::result::Result<Vec<&Row>, String> {
+) -> std::result::Result<Vec<&Row>, Unmeasured> {
     let f = group(scene, ratio)?;
     let rows: Vec<&Row> = scene
         .rows
@@ -122,10 +146,10 @@ pub(super) fn converged_rows(
         .filter(|r| r.kind == kind && r.converged && (r.ratio - f.ratio).abs() < 1e-6 * f.ratio)
         .collect();
     if rows.is_empty() {
-        return Err(format!(
+        return Err(Unmeasured::from(format!(
             "no converged {kind:?} relaxation in scene {} at r_out/r_in = {:.1}",
             scene.scene, f.ratio
-        ));
+        )));
     }
     Ok(rows)
 }
@@ -550,11 +574,11 @@ fn dilation_dominates(d: &AuditData) -> Outcome {
         .filter(|r| r.response.s_l.abs() > 2.0 / 4400.0)
         .collect();
     if beyond.is_empty() {
-        return Err(format!(
+        return Err(Unmeasured::from(format!(
             "no converged dipolar relaxation with |S_l| > 2/4400 = {:.1e} (the largest converged |S_l| is {:.1e})",
             2.0 / 4400.0,
             rows.iter().map(|r| r.response.s_l.abs()).fold(0.0, f64::max)
-        ));
+        )));
     }
     let n = beyond.len() as f64;
     let k = beyond
@@ -635,10 +659,10 @@ fn describes_data(d: &AuditData) -> Outcome {
         })
         .collect();
     if r2.len() < 2 {
-        return Err(format!(
+        return Err(Unmeasured::from(format!(
             "fewer than two packings with three converged relaxations where α |S_l| ≥ 1 ({} such relaxations); {why}",
             strong.len()
-        ));
+        )));
     }
     let (m, se) = mean_se(&r2);
     measured(
@@ -677,7 +701,9 @@ fn geometric_ratio(d: &AuditData, kind: Kind) -> Outcome {
         })
         .collect();
     if v.len() < 2 {
-        return Err(format!("fewer than two {kind:?} relaxations"));
+        return Err(Unmeasured::from(format!(
+            "fewer than two {kind:?} relaxations"
+        )));
     }
     let (m, se) = mean_se(&v);
     measured(

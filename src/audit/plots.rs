@@ -2,7 +2,7 @@
 
 use super::data::{AuditData, ChainSegment};
 use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
-use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
+use crate::theory::continuum::{alpha, log_space, PoissonMode, PowerLaw};
 use crate::theory::hebraud_lequeux::closed_form::{
     a_c, chi, chi_tilde, self_consistency_a, sigma_y,
 };
@@ -10,13 +10,93 @@ use crate::theory::hebraud_lequeux::flow::flow_curve;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
-fn err<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
+/// Why a figure was not drawn (the report shows it in the figure's place).
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// A scene the figure draws is not there.
+    #[error(transparent)]
+    Scene(#[from] super::data::SceneFailure),
+    /// The data the figure needs is not there (no fits, no converged relaxation, …).
+    #[error("{0}")]
+    NoData(String),
+    /// No point can be placed on the axes (non-finite, or ≤ 0 on a log axis).
+    #[error("nothing to plot")]
+    Empty,
+    /// The SVG backend failed.
+    #[error("drawing failed: {0}")]
+    Backend(String),
 }
 
-/// One plotted series: label, colour, points, drawn as a line (else as dots); a line with an
-/// empty label is an error bar (thin, no legend entry).
-type Series = (String, RGBColor, Vec<(f64, f64)>, bool);
+impl From<&str> for PlotError {
+    fn from(why: &str) -> Self {
+        PlotError::NoData(why.into())
+    }
+}
+
+impl From<super::measure::Unmeasured> for PlotError {
+    fn from(why: super::measure::Unmeasured) -> Self {
+        PlotError::NoData(why.to_string())
+    }
+}
+
+impl From<String> for PlotError {
+    fn from(why: String) -> Self {
+        PlotError::NoData(why)
+    }
+}
+
+fn err<E: std::fmt::Display>(e: E) -> PlotError {
+    PlotError::Backend(e.to_string())
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mark {
+    /// Filled dots, with a legend entry.
+    Points,
+    /// A thick line, with a legend entry.
+    Line,
+    /// A thin line without a legend entry (one error bar).
+    ErrorBar,
+}
+
+/// One plotted series.
+#[derive(Debug, Clone)]
+struct Series {
+    label: String,
+    colour: RGBColor,
+    points: Vec<(f64, f64)>,
+    mark: Mark,
+}
+
+impl Series {
+    fn points(label: impl Into<String>, colour: RGBColor, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            label: label.into(),
+            colour,
+            points,
+            mark: Mark::Points,
+        }
+    }
+
+    fn line(label: impl Into<String>, colour: RGBColor, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            label: label.into(),
+            colour,
+            points,
+            mark: Mark::Line,
+        }
+    }
+
+    fn error_bar(colour: RGBColor, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            label: String::new(),
+            colour,
+            points,
+            mark: Mark::ErrorBar,
+        }
+    }
+}
 
 /// How an axis maps values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -94,8 +174,8 @@ type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
 /// An SVG of `size` pixels on a white background, painted by `draw`.
 fn svg(
     size: (u32, u32),
-    draw: impl FnOnce(&Area<'_>) -> Result<(), String>,
-) -> Result<String, String> {
+    draw: impl FnOnce(&Area<'_>) -> Result<(), PlotError>,
+) -> Result<String, PlotError> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
@@ -112,7 +192,7 @@ fn axes<'a, 'b, X, Y>(
     title: &str,
     x: (&Axis<'_>, X),
     y: (&Axis<'_>, Y),
-) -> Result<Chart<'a, 'b, X::CoordDescType, Y::CoordDescType>, String>
+) -> Result<Chart<'a, 'b, X::CoordDescType, Y::CoordDescType>, PlotError>
 where
     X: AsRangedCoord<Value = f64>,
     Y: AsRangedCoord<Value = f64>,
@@ -145,30 +225,33 @@ fn draw_series<'a, 'b: 'a, X, Y>(
     chart: &mut Chart<'a, 'b, X, Y>,
     series: &[Series],
     legend: SeriesLabelPosition,
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    for (label, colour, pts, line) in series {
-        let c = *colour;
-        if *line && label.is_empty() {
-            // an error bar: a thin line without a legend entry
-            chart
-                .draw_series(LineSeries::new(pts.iter().cloned(), c.stroke_width(1)))
-                .map_err(err)?;
-        } else if *line {
-            chart
-                .draw_series(LineSeries::new(pts.iter().cloned(), c.stroke_width(2)))
-                .map_err(err)?
-                .label(label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
-        } else {
-            chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
-                .map_err(err)?
-                .label(label.clone())
-                .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+    for s in series {
+        let (c, pts) = (s.colour, &s.points);
+        match s.mark {
+            Mark::ErrorBar => {
+                chart
+                    .draw_series(LineSeries::new(pts.iter().cloned(), c.stroke_width(1)))
+                    .map_err(err)?;
+            }
+            Mark::Line => {
+                chart
+                    .draw_series(LineSeries::new(pts.iter().cloned(), c.stroke_width(2)))
+                    .map_err(err)?
+                    .label(s.label.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
+            }
+            Mark::Points => {
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                    .map_err(err)?
+                    .label(s.label.clone())
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+            }
         }
     }
     chart
@@ -188,22 +271,26 @@ fn plot(
     y: Axis<'_>,
     series: &[Series],
     legend: SeriesLabelPosition,
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     let series: Vec<Series> = series
         .iter()
-        .map(|(l, c, pts, line)| {
-            let kept: Vec<(f64, f64)> = pts
+        .map(|s| Series {
+            points: s
+                .points
                 .iter()
                 .cloned()
                 .filter(|&(a, b)| x.scale.shows(a) && y.scale.shows(b))
-                .collect();
-            (l.clone(), *c, kept, *line)
+                .collect(),
+            ..s.clone()
         })
-        .filter(|s| !s.2.is_empty())
+        .filter(|s| !s.points.is_empty())
         .collect();
-    let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.2.iter().cloned()).collect();
+    let all: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().cloned())
+        .collect();
     if all.is_empty() {
-        return Err("nothing to plot".into());
+        return Err(PlotError::Empty);
     }
     let bounds = |f: fn(&(f64, f64)) -> f64| {
         all.iter()
@@ -254,20 +341,14 @@ fn loglog(
     ylabel: &str,
     series: &[Series],
     legend: SeriesLabelPosition,
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     plot(title, Axis::log(xlabel), Axis::log(ylabel), series, legend)
 }
 
-fn logspace(a: f64, b: f64, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| (a.ln() + (b.ln() - a.ln()) * i as f64 / (n - 1) as f64).exp())
-        .collect()
-}
-
 /// Appendix A: initial pressure against Δφ with the paper's 0.27 Δφ^{3/2}.
-pub fn pressure_scaling(d: &AuditData) -> Result<String, String> {
+pub fn pressure_scaling(d: &AuditData) -> Result<String, PlotError> {
     let pts: Vec<(f64, f64)> = d.scaling.iter().map(|p| (p.dphi, p.pressure)).collect();
-    let line: Vec<(f64, f64)> = logspace(2e-3, 0.15, 20)
+    let line: Vec<(f64, f64)> = log_space(2e-3, 0.15, 20)
         .into_iter()
         .map(|x| (x, 0.27 * x.powf(1.5)))
         .collect();
@@ -276,22 +357,22 @@ pub fn pressure_scaling(d: &AuditData) -> Result<String, String> {
         "Δφ",
         "P_init / k",
         &[
-            (format!("isojam, N = {}", d.scaling_n), BLUE, pts, false),
-            ("paper: 0.27 Δφ^1.5".into(), RED, line, true),
+            Series::points(format!("isojam, N = {}", d.scaling_n), BLUE, pts),
+            Series::line("paper: 0.27 Δφ^1.5", RED, line),
         ],
         SeriesLabelPosition::UpperLeft,
     )
 }
 
 /// Appendix A: Z − 4 against Δφ with the paper's 3.3 √Δφ.
-pub fn contact_scaling(d: &AuditData) -> Result<String, String> {
+pub fn contact_scaling(d: &AuditData) -> Result<String, PlotError> {
     let pts: Vec<(f64, f64)> = d
         .scaling
         .iter()
         .filter(|p| p.z_nonrattler > 4.0)
         .map(|p| (p.dphi, p.z_nonrattler - 4.0))
         .collect();
-    let line: Vec<(f64, f64)> = logspace(2e-3, 0.15, 20)
+    let line: Vec<(f64, f64)> = log_space(2e-3, 0.15, 20)
         .into_iter()
         .map(|x| (x, 3.3 * x.sqrt()))
         .collect();
@@ -300,19 +381,19 @@ pub fn contact_scaling(d: &AuditData) -> Result<String, String> {
         "Δφ",
         "Z − 4 (non-rattlers)",
         &[
-            (format!("isojam, N = {}", d.scaling_n), BLUE, pts, false),
-            ("paper: 3.3 Δφ^0.5".into(), RED, line, true),
+            Series::points(format!("isojam, N = {}", d.scaling_n), BLUE, pts),
+            Series::line("paper: 3.3 Δφ^0.5", RED, line),
         ],
         SeriesLabelPosition::UpperLeft,
     )
 }
 
 /// Fig. 5: α of Eq. 4 against Δφ for several r_out/r_in (Hertz, exact ν).
-pub fn fig5() -> Result<String, String> {
+pub fn fig5() -> Result<String, PlotError> {
     let colours = [RED, BLUE, GREEN, MAGENTA, BLACK];
     let mut series = Vec::new();
     for (k, ratio) in [1.3f64, 2.0, 4.0, 8.0, 10.0].iter().enumerate() {
-        let pts: Vec<(f64, f64)> = logspace(1e-3, 1e-1, 40)
+        let pts: Vec<(f64, f64)> = log_space(1e-3, 1e-1, 40)
             .into_iter()
             .filter_map(|x| {
                 alpha(&PowerLaw::HERTZ, x, ratio * ratio, PoissonMode::Exact)
@@ -320,7 +401,11 @@ pub fn fig5() -> Result<String, String> {
                     .map(|a| (x, a.alpha))
             })
             .collect();
-        series.push((format!("r_out/r_in = {ratio}"), colours[k], pts, true));
+        series.push(Series::line(
+            format!("r_out/r_in = {ratio}"),
+            colours[k],
+            pts,
+        ));
     }
     loglog(
         "Fig. 5: theoretical α against Δφ (Eq. 4, Hertz)",
@@ -357,7 +442,7 @@ fn dipolar_response(
     ratio: f64,
     paper_alpha: f64,
     title: &str,
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     let (f, rows) = converged(scene, ratio, Kind::Dipolar)?;
     let pb: Vec<(f64, f64)> = rows
         .iter()
@@ -368,49 +453,45 @@ fn dipolar_response(
         .map(|r| (r.response.s_l.abs(), r.response.s_b.abs()))
         .collect();
     let mut series = vec![
-        ("|P_b|".to_string(), RED, pb, false),
-        ("|S_b|".to_string(), BLUE, sb, false),
+        Series::points("|P_b|", RED, pb),
+        Series::points("|S_b|", BLUE, sb),
     ];
     let s_l = rows.iter().map(|r| r.response.s_l.abs());
     let (lo, hi) = s_l.fold((f64::MAX, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
-    let xs = logspace(lo.max(1e-9), hi.max(2e-9), 20);
+    let xs = log_space(lo.max(1e-9), hi.max(2e-9), 20);
     let c = &f.paper.coefficients;
     if let Some(a) = c.alpha {
-        series.push((
+        series.push(Series::line(
             format!("α S_l², α = {:.0}", a.value),
             RED,
             xs.iter().map(|&x| (x, a.value.abs() * x * x)).collect(),
-            true,
         ));
     }
     if let Some(b) = c.b {
-        series.push((
+        series.push(Series::line(
             format!("(1 + B) S_l, B = {:.2}", b.value),
             BLUE,
             xs.iter().map(|&x| (x, (1.0 + b.value) * x)).collect(),
-            true,
         ));
     }
-    series.push((
+    series.push(Series::line(
         format!("paper: {paper_alpha:.0} S_l²"),
         BLACK,
         xs.iter().map(|&x| (x, paper_alpha * x * x)).collect(),
-        true,
     ));
     if let Some(h) = f.s_l_half {
         let ys: Vec<f64> = series
             .iter()
-            .flat_map(|s| s.2.iter().map(|p| p.1))
+            .flat_map(|s| s.points.iter().map(|p| p.1))
             .filter(|v| *v > 0.0)
             .collect();
         let (y0, y1) = ys
             .iter()
             .fold((f64::MAX, 0.0f64), |(l, u), &v| (l.min(v), u.max(v)));
-        series.push((
+        series.push(Series::line(
             format!("A = 1/2 at S_l = {h:.1e}"),
             RGBColor(120, 120, 120),
             vec![(h, y0), (h, y1)],
-            true,
         ));
     }
     loglog(
@@ -424,7 +505,7 @@ fn dipolar_response(
 
 /// Fig. 3b: P_b and S_b against S_l (absolute values, log–log), with the fits, as the paper
 /// draws it.
-pub fn fig3b(d: &AuditData) -> Result<String, String> {
+pub fn fig3b(d: &AuditData) -> Result<String, PlotError> {
     dipolar_response(
         d.scene("fig3b")?,
         8.0,
@@ -434,7 +515,7 @@ pub fn fig3b(d: &AuditData) -> Result<String, String> {
 }
 
 /// Fig. S4: the same at r_out/r_in = 2.
-pub fn fig_s4(d: &AuditData) -> Result<String, String> {
+pub fn fig_s4(d: &AuditData) -> Result<String, PlotError> {
     dipolar_response(
         d.scene("s4-s6")?,
         2.0,
@@ -451,7 +532,7 @@ const MEAN_FORCE_WIDTH: f64 = 2.0;
 /// between the two centres, its width ∝ the contact force (2 px at the unforced mean force,
 /// rounded to whole pixels, at least 1 px, at most 12 px) and its green darker with the force;
 /// the arena wall and the forcing ring r_in are drawn as circles.
-pub fn fig3a(d: &AuditData) -> Result<String, String> {
+pub fn fig3a(d: &AuditData) -> Result<String, PlotError> {
     let fc = d
         .force_chains
         .as_ref()
@@ -497,12 +578,11 @@ pub fn fig3a(d: &AuditData) -> Result<String, String> {
             draw_series(
                 &mut chart,
                 &[
-                    (format!("wall r_a = {r:.1}"), BLACK, circle(r), true),
-                    (
+                    Series::line(format!("wall r_a = {r:.1}"), BLACK, circle(r)),
+                    Series::line(
                         format!("ring r_in = {:.2}", fc.r_in),
                         RGBColor(150, 150, 150),
                         circle(fc.r_in),
-                        true,
                     ),
                 ],
                 SeriesLabelPosition::UpperLeft,
@@ -517,7 +597,7 @@ fn draw_chains<'a, 'b: 'a, X, Y>(
     chart: &mut Chart<'a, 'b, X, Y>,
     segs: &[ChainSegment],
     mean: f64,
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
@@ -546,17 +626,16 @@ where
 /// the Fig. 3b scene against |S_l|, the fitted A(S_l) = |(1+B) S_l| / (|(1+B) S_l| +
 /// |P_l + α S_l²|) of the paper's reading with the mean P_l of the relaxations, and the fitted
 /// S_l where A falls to 1/2 as a vertical line.
-pub fn fig3c(d: &AuditData) -> Result<String, String> {
+pub fn fig3c(d: &AuditData) -> Result<String, PlotError> {
     let (f, dip) = converged(d.scene("fig3b")?, 8.0, Kind::Dipolar)?;
     let point = |r: &&Row| {
         let (s, p) = (r.response.s_b.abs(), r.response.p_b.abs());
         (r.response.s_l.abs(), s / (s + p))
     };
-    let mut series: Vec<Series> = vec![(
-        "converged relaxation".into(),
+    let mut series: Vec<Series> = vec![Series::points(
+        "converged relaxation",
         BLUE,
         dip.iter().map(point).collect(),
-        false,
     )];
     let s_l: Vec<f64> = dip
         .iter()
@@ -570,26 +649,24 @@ pub fn fig3c(d: &AuditData) -> Result<String, String> {
     if let (Some(a), Some(b), false) = (c.alpha, c.b, s_l.is_empty()) {
         let p_l = dip.iter().map(|r| r.response.p_l).sum::<f64>() / dip.len() as f64;
         let top = f.s_l_half.map_or(hi, |h| hi.max(3.0 * h));
-        let curve = logspace(lo / 1.3, top, 40)
+        let curve = log_space(lo / 1.3, top, 40)
             .into_iter()
             .map(|x| {
                 let s = ((1.0 + b.value) * x).abs();
                 (x, s / (s + (p_l + a.value * x * x).abs()))
             })
             .collect();
-        series.push((
+        series.push(Series::line(
             format!("fit: α = {:.0}, B = {:.2}", a.value, b.value),
             RED,
             curve,
-            true,
         ));
     }
     if let Some(s) = f.s_l_half {
-        series.push((
+        series.push(Series::line(
             format!("A = 1/2 at S_l = (1+B)/α = {s:.1e}"),
             BLACK,
             vec![(s, 0.0), (s, 1.0)],
-            true,
         ));
     }
     plot(
@@ -609,7 +686,7 @@ const HL_COLOURS: [RGBColor; 4] = [BLACK, BLUE, GREEN, RED];
 
 /// Fig. S10a: the no-flow self-consistency a(x) at μγ̇ = 0 (y = −b) of the supplement, for
 /// several b; the fluid state x = √(aΓ) > 0 exists above a(0) = a_c(b) = tanh(b/2)/b.
-pub fn fig_s10a() -> Result<String, String> {
+pub fn fig_s10a() -> Result<String, PlotError> {
     let series: Vec<Series> = HL_B
         .iter()
         .zip(HL_COLOURS)
@@ -621,7 +698,7 @@ pub fn fig_s10a() -> Result<String, String> {
                 })
                 .collect();
             let ac = a_c(b).map_or("n/a".into(), |v| format!("{v:.3}"));
-            (format!("b = {b} (a_c = {ac})"), c, pts, true)
+            Series::line(format!("b = {b} (a_c = {ac})"), c, pts)
         })
         .collect();
     plot(
@@ -636,8 +713,8 @@ pub fn fig_s10a() -> Result<String, String> {
 /// Fig. S10d: yield stress σ_Y(ψ) and susceptibility χ(ψ) of the jammed branch, and
 /// χ̃(b) = χ(b)/√(2b) of the rheology at unjamming (supplement Eqs. yield_stress_susceptibility,
 /// critical_rheology), on log–log axes since χ and χ̃ diverge at 0.
-pub fn fig_s10d() -> Result<String, String> {
-    let grid = logspace(1e-2, 10.0, 60);
+pub fn fig_s10d() -> Result<String, PlotError> {
+    let grid = log_space(1e-2, 10.0, 60);
     let curve = |f: fn(f64) -> crate::theory::Result<f64>| -> Vec<(f64, f64)> {
         grid.iter()
             .filter_map(|&p| f(p).ok().map(|v| (p, v)))
@@ -648,9 +725,9 @@ pub fn fig_s10d() -> Result<String, String> {
         "ψ (χ̃: b)",
         "σ_Y, χ, χ̃",
         &[
-            ("σ_Y(ψ)".into(), BLUE, curve(sigma_y), true),
-            ("χ(ψ)".into(), RED, curve(chi), true),
-            ("χ̃(b)".into(), GREEN, curve(chi_tilde), true),
+            Series::line("σ_Y(ψ)", BLUE, curve(sigma_y)),
+            Series::line("χ(ψ)", RED, curve(chi)),
+            Series::line("χ̃(b)", GREEN, curve(chi_tilde)),
         ],
         SeriesLabelPosition::LowerRight,
     )
@@ -660,7 +737,7 @@ pub fn fig_s10d() -> Result<String, String> {
 /// ⟨σ⟩ − σ_Y(b) against μγ̇ (closed form, jammed branch; σ_Y(0) = 0), with the supplement's
 /// asymptote χ̃(b)√(μγ̇) of Eq. critical_rheology for b > 0 (Herschel–Bulkley exponent 1/2;
 /// 1/5 at b = 0, main text Eq. 7).
-pub fn hl_flow() -> Result<String, String> {
+pub fn hl_flow() -> Result<String, PlotError> {
     let mut series: Vec<Series> = Vec::new();
     for (&b, c) in HL_B.iter().zip(HL_COLOURS) {
         let Ok(curve) =
@@ -673,18 +750,17 @@ pub fn hl_flow() -> Result<String, String> {
             .iter()
             .map(|p| (p.gdot, p.excess_stress))
             .collect();
-        series.push((
+        series.push(Series::points(
             format!("b = {b}: slope {:.2} below μγ̇ = 1e-5", curve.fit.exponent),
             c,
             pts,
-            false,
         ));
         if let Ok(ct) = chi_tilde(b) {
             let asym = [1e-8f64, 1e-1]
                 .iter()
                 .map(|&g| (g, ct * g.sqrt()))
                 .collect();
-            series.push((format!("χ̃({b}) √(μγ̇)"), c, asym, true));
+            series.push(Series::line(format!("χ̃({b}) √(μγ̇)"), c, asym));
         }
     }
     loglog(
@@ -704,7 +780,7 @@ pub fn hl_flow() -> Result<String, String> {
 /// only in tolerance give the same α and cost, so their labels overlap.
 pub fn speed_accuracy(
     points: &[crate::experiments::speed_accuracy::Point],
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     use crate::experiments::response::Method;
     use crate::experiments::speed_accuracy::reference;
     use crate::experiments::speed_accuracy::Engine;
@@ -819,12 +895,7 @@ fn error_bars(points: &[(f64, Estimate)], colour: RGBColor, log_y: bool) -> Vec<
         .map(|&(x, e)| {
             let lo = e.value - e.stderr;
             let lo = if log_y { lo.max(e.value / 20.0) } else { lo };
-            (
-                String::new(),
-                colour,
-                vec![(x, lo), (x, e.value + e.stderr)],
-                true,
-            )
+            Series::error_bar(colour, vec![(x, lo), (x, e.value + e.stderr)])
         })
         .collect()
 }
@@ -845,12 +916,12 @@ fn estimates(label: &str, colour: RGBColor, values: &[(f64, Estimate)]) -> Serie
         format!("{label} ({hidden} ≤ 0 not shown)")
     };
     let pts = values.iter().map(|&(x, e)| (x, e.value)).collect();
-    (label, colour, pts, false)
+    Series::points(label, colour, pts)
 }
 
 /// Fig. 4a: fitted α and β (± standard error) against Δφ, log–log, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's ratio and, for β, the paper's β ≃ α/9 on that line.
-pub fn fig4a(d: &AuditData) -> Result<String, String> {
+pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
     let fits = &d.scene("fig4a")?.fits;
     let ratio = fits.first().map(|f| f.ratio).ok_or("no Fig. 4a fits")?;
     let pick = |g: fn(&GroupFit) -> Option<Estimate>| {
@@ -863,7 +934,7 @@ pub fn fig4a(d: &AuditData) -> Result<String, String> {
         pick(|f| f.paper.coefficients.beta),
     );
     let (lo, hi) = span(fits, |f| f.dphi);
-    let theory: Vec<(f64, f64)> = logspace(lo / 1.5, hi * 1.5, 30)
+    let theory: Vec<(f64, f64)> = log_space(lo / 1.5, hi * 1.5, 30)
         .into_iter()
         .filter_map(|x| {
             alpha(&PowerLaw::HERTZ, x, ratio * ratio, PoissonMode::Exact)
@@ -874,17 +945,11 @@ pub fn fig4a(d: &AuditData) -> Result<String, String> {
     let mut series: Vec<Series> = vec![
         estimates("α (fit)", RED, &a),
         estimates("β (fit)", BLUE, &b),
-        (
-            "Eq. 4 (O'Hern prefactors)".into(),
-            BLACK,
-            theory.clone(),
-            true,
-        ),
-        (
-            "Eq. 4 / 9 (paper: β ≃ α/9)".into(),
+        Series::line("Eq. 4 (O'Hern prefactors)", BLACK, theory.clone()),
+        Series::line(
+            "Eq. 4 / 9 (paper: β ≃ α/9)",
             RGBColor(150, 150, 150),
             theory.iter().map(|&(x, t)| (x, t / 9.0)).collect(),
-            true,
         ),
     ];
     series.extend(error_bars(&a, RED, true));
@@ -900,7 +965,7 @@ pub fn fig4a(d: &AuditData) -> Result<String, String> {
 
 /// Fig. 4b: fitted α (± standard error) against r_in at fixed r_out, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's mean Δφ and r_out.
-pub fn fig4b(d: &AuditData) -> Result<String, String> {
+pub fn fig4b(d: &AuditData) -> Result<String, PlotError> {
     let fits = &d.scene("fig4b")?.fits;
     let first = fits.first().ok_or("no Fig. 4b fits")?;
     let r_out = first.r_in * first.ratio;
@@ -922,7 +987,7 @@ pub fn fig4b(d: &AuditData) -> Result<String, String> {
         .collect();
     let mut series: Vec<Series> = vec![
         estimates("α (fit)", RED, &a),
-        ("Eq. 4 (O'Hern prefactors)".into(), BLACK, theory, true),
+        Series::line("Eq. 4 (O'Hern prefactors)", BLACK, theory),
     ];
     series.extend(error_bars(&a, RED, false));
     plot(
@@ -936,7 +1001,7 @@ pub fn fig4b(d: &AuditData) -> Result<String, String> {
 
 /// Fig. S9a: the quasistatic ramp — Z_cons and 4 × the fraction of initial contacts kept
 /// against |f2| (log x) for every packing, converged steps apart.
-pub fn fig_s9(d: &AuditData) -> Result<String, String> {
+pub fn fig_s9(d: &AuditData) -> Result<String, PlotError> {
     let s9 = d.scene("s9")?;
     let pts = |converged: bool, v: fn(&Row) -> f64| {
         s9.rows
@@ -950,23 +1015,20 @@ pub fn fig_s9(d: &AuditData) -> Result<String, String> {
         Axis::log("|f2|"),
         Axis::linear("Z_cons, 4 × kept fraction"),
         &[
-            (
-                "Z_cons (converged step)".into(),
+            Series::points(
+                "Z_cons (converged step)",
                 BLUE,
                 pts(true, |r| r.response.z_cons),
-                false,
             ),
-            (
-                "Z_cons (not converged)".into(),
+            Series::points(
+                "Z_cons (not converged)",
                 RED,
                 pts(false, |r| r.response.z_cons),
-                false,
             ),
-            (
-                "4 × kept fraction (converged)".into(),
+            Series::points(
+                "4 × kept fraction (converged)",
                 GREEN,
                 pts(true, |r| 4.0 * r.response.kept_fraction),
-                false,
             ),
         ],
         SeriesLabelPosition::LowerLeft,
@@ -975,7 +1037,7 @@ pub fn fig_s9(d: &AuditData) -> Result<String, String> {
 
 /// Packing cost: seconds of one annealed packing at the paper's P_init against N (log–log, at
 /// Δφ = 0.03, with its fitted slope) from the committed `reference/packing_cost.csv`.
-pub fn packing_cost(d: &AuditData) -> Result<String, String> {
+pub fn packing_cost(d: &AuditData) -> Result<String, PlotError> {
     use crate::experiments::packing_cost::n_slope;
     let pts: Vec<(f64, f64)> = d
         .packing_cost
@@ -994,8 +1056,8 @@ pub fn packing_cost(d: &AuditData) -> Result<String, String> {
         "N",
         "seconds",
         &[
-            ("measured".into(), BLUE, pts, false),
-            (format!("∝ N^{slope:.2}"), BLACK, line, true),
+            Series::points("measured", BLUE, pts),
+            Series::line(format!("∝ N^{slope:.2}"), BLACK, line),
         ],
         SeriesLabelPosition::UpperLeft,
     )
@@ -1003,21 +1065,20 @@ pub fn packing_cost(d: &AuditData) -> Result<String, String> {
 
 /// Annealing schedules: the share of elastic relaxations against the seconds per packing, one
 /// point per schedule, from the committed `reference/anneal_schedule.csv`.
-pub fn anneal_schedule(d: &AuditData) -> Result<String, String> {
+pub fn anneal_schedule(d: &AuditData) -> Result<String, PlotError> {
     let series: Vec<Series> = d
         .anneal_schedule
         .iter()
         .enumerate()
         .map(|(k, r)| {
             let colours = [BLACK, RED, BLUE, GREEN, MAGENTA, CYAN];
-            (
+            Series::points(
                 format!(
                     "{} cycles, hold {}, cool {}",
                     r.cycles, r.hold_steps, r.cool_steps
                 ),
                 colours[k % colours.len()],
                 vec![(r.seconds, r.elastic_fraction)],
-                false,
             )
         })
         .collect();

@@ -42,7 +42,7 @@ pub fn audit_rows(claims: &[Claim], d: &AuditData) -> Vec<AuditRow> {
                     claim: c.clone(),
                 },
                 Some(Err(why)) => AuditRow {
-                    verdict: Verdict::Inconclusive(why),
+                    verdict: Verdict::Inconclusive(why.to_string()),
                     measured: None,
                     claim: c.clone(),
                 },
@@ -474,7 +474,7 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
         &d.packing_cost,
         &d.anneal_schedule,
     ));
-    let figs: Vec<(&str, std::result::Result<String, String>)> = vec![
+    let figs: Vec<(&str, std::result::Result<String, super::plots::PlotError>)> = vec![
         ("pressure_scaling", plots::pressure_scaling(d)),
         ("contact_scaling", plots::contact_scaling(d)),
         ("fig3a", plots::fig3a(d)),
@@ -506,7 +506,7 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
                 md.push_str(&format!("- {name}: not drawn ({e})\n\n"));
                 html_figs.push_str(&format!(
                     "<p id=\"{name}\">{name}: not drawn ({})</p>\n",
-                    esc(e)
+                    esc(&e.to_string())
                 ));
             }
         }

@@ -5,8 +5,8 @@
 
 use super::data::AuditData;
 use super::measure::{
-    coefficient, converged_rows, describe, group, measured, paper_estimate, paper_size,
-    per_packing_mean, ratio_of, Measure, Outcome,
+    coefficient, converged_rows, describe, err_text, group, measured, paper_estimate, paper_size,
+    per_packing_mean, ratio_of, Measure, Outcome, Unmeasured,
 };
 use crate::experiments::fit::{least_squares, mean_se};
 use crate::experiments::run::{Coefficients, Estimate, GroupFit, Kind, Row, SceneResult};
@@ -214,14 +214,14 @@ fn additivity(d: &AuditData) -> Outcome {
 }
 
 /// The group of the S7 scene at `n` disks.
-fn s7_group(d: &AuditData, n: usize) -> std::result::Result<(&SceneResult, &GroupFit), String> {
+fn s7_group(d: &AuditData, n: usize) -> std::result::Result<(&SceneResult, &GroupFit), Unmeasured> {
     paper_size(d)?;
     let s = d.scene("s7")?;
     let f = s
         .fits
         .iter()
         .find(|f| f.key.n == n)
-        .ok_or_else(|| format!("scene s7 has no group at N = {n}"))?;
+        .ok_or_else(|| Unmeasured::from(format!("scene s7 has no group at N = {n}")))?;
     Ok((s, f))
 }
 
@@ -256,12 +256,13 @@ fn r_res_estimate(
     d: &AuditData,
     name: &str,
     pick: fn(&Coefficients) -> Option<Estimate>,
-) -> std::result::Result<(Estimate, String), String> {
+) -> std::result::Result<(Estimate, String), Unmeasured> {
     paper_size(d)?;
     let s = d.scene("fig3b")?;
     let f = group(s, 8.0)?;
     let fits = f.at_r_res.as_ref().ok_or("σ^b was not measured at r_res")?;
-    let e = pick(&fits.coefficients).ok_or_else(|| format!("{name} at r_res not fitted"))?;
+    let e = pick(&fits.coefficients)
+        .ok_or_else(|| Unmeasured::from(format!("{name} at r_res not fitted")))?;
     Ok((e, format!("σ^b at r_res = 4 r_in; {}", describe(s, f))))
 }
 
@@ -272,7 +273,7 @@ fn at_r_res(d: &AuditData, name: &str, pick: fn(&Coefficients) -> Option<Estimat
 }
 
 /// The ramp steps of Fig. S9 that converged, with a note.
-fn ramp_rows(d: &AuditData) -> std::result::Result<(Vec<&Row>, String), String> {
+fn ramp_rows(d: &AuditData) -> std::result::Result<(Vec<&Row>, String), Unmeasured> {
     paper_size(d)?;
     let s = d.scene("s9")?;
     let rows: Vec<&Row> = s.rows.iter().filter(|r| r.converged).collect();
@@ -285,10 +286,10 @@ fn ramp_rows(d: &AuditData) -> std::result::Result<(Vec<&Row>, String), String> 
         None => "Fig. S9 ramp: no fit".into(),
     };
     if seeds.len() < 3 {
-        return Err(format!(
+        return Err(Unmeasured::from(format!(
             "the ramp ran on {} packings (3 needed for a scatter); {note}",
             seeds.len()
-        ));
+        )));
     }
     Ok((rows, note))
 }
@@ -307,13 +308,13 @@ fn at_step_of_two<'a>(
     rows: &[&'a Row],
     f: f64,
     note: &str,
-) -> std::result::Result<Vec<&'a Row>, String> {
+) -> std::result::Result<Vec<&'a Row>, Unmeasured> {
     let at = at_step(rows, f);
     if at.len() < 2 {
-        return Err(format!(
+        return Err(Unmeasured::from(format!(
             "{} packing(s) have a converged ramp step at |f2| = {f:e} (two needed; a claim never rests on an unrelaxed state); {note}",
             at.len()
-        ));
+        )));
     }
     Ok(at)
 }
@@ -364,9 +365,9 @@ fn ramp_tails(d: &AuditData) -> Outcome {
 }
 
 /// Least-squares line `y = a + b x`: slope and its standard error.
-fn slope(x: &[f64], y: &[f64]) -> std::result::Result<Estimate, String> {
+fn slope(x: &[f64], y: &[f64]) -> std::result::Result<Estimate, Unmeasured> {
     let ones = vec![1.0; x.len()];
-    let f = least_squares(&[ones, x.to_vec()], y).map_err(|e| e.to_string())?;
+    let f = least_squares(&[ones, x.to_vec()], y).map_err(err_text)?;
     Ok(Estimate {
         value: f.coef[1],
         stderr: f.stderr[1],
@@ -380,7 +381,7 @@ type Points = Vec<(f64, Estimate)>;
 fn fig4a_points(
     d: &AuditData,
     pick: fn(&Coefficients) -> Option<Estimate>,
-) -> std::result::Result<(&SceneResult, Points), String> {
+) -> std::result::Result<(&SceneResult, Points), Unmeasured> {
     paper_size(d)?;
     let s = d.scene("fig4a")?;
     let pts = s
@@ -396,12 +397,12 @@ fn log_slope(d: &AuditData, name: &str, pick: fn(&Coefficients) -> Option<Estima
     let (s, pts) = fig4a_points(d, pick)?;
     let pos: Vec<&(f64, Estimate)> = pts.iter().filter(|(_, e)| e.value > 0.0).collect();
     if pos.len() < 3 {
-        return Err(format!(
+        return Err(Unmeasured::from(format!(
             "{name} > 0 at {} of {} Δφ: a power law needs three ({})",
             pos.len(),
             pts.len(),
             table(&pts)
-        ));
+        )));
     }
     let x: Vec<f64> = pos.iter().map(|(d, _)| d.ln()).collect();
     let y: Vec<f64> = pos.iter().map(|(_, e)| e.value.ln()).collect();
@@ -467,7 +468,10 @@ fn beta_over_alpha(d: &AuditData) -> Outcome {
 fn b_flat(d: &AuditData) -> Outcome {
     let (s, pts) = fig4a_points(d, |c| c.b)?;
     if pts.len() < 3 {
-        return Err(format!("B fitted at {} Δφ: needs 3", pts.len()));
+        return Err(Unmeasured::from(format!(
+            "B fitted at {} Δφ: needs 3",
+            pts.len()
+        )));
     }
     let x: Vec<f64> = pts.iter().map(|(d, _)| d.log10()).collect();
     let y: Vec<f64> = pts.iter().map(|(_, e)| e.value).collect();
@@ -526,10 +530,10 @@ fn alpha_decreases(d: &AuditData) -> Outcome {
         .filter_map(|f| f.paper.coefficients.alpha.map(|a| (f.ratio, a)))
         .collect();
     if pts.iter().any(|(_, e)| e.value <= 0.0) || pts.len() < 2 {
-        return Err(format!(
+        return Err(Unmeasured::from(format!(
             "α must be > 0 at two rings or more for a log slope: {}",
             table(&pts)
-        ));
+        )));
     }
     let x: Vec<f64> = pts.iter().map(|(r, _)| r.ln()).collect();
     let y: Vec<f64> = pts.iter().map(|(_, e)| e.value.ln()).collect();
@@ -569,7 +573,10 @@ fn b_heuristic(d: &AuditData) -> Outcome {
         .filter(|(_, b)| b.stderr > 0.0)
         .collect();
     if pts.len() < 2 {
-        return Err(format!("B fitted at {} rings: needs 2", pts.len()));
+        return Err(Unmeasured::from(format!(
+            "B fitted at {} rings: needs 2",
+            pts.len()
+        )));
     }
     let w = |b: &Estimate| 1.0 / (b.stderr * b.stderr);
     let sxx: f64 = pts.iter().map(|(x, b)| w(b) * x * x).sum();

@@ -1,6 +1,7 @@
 //! The stability map in the report: one sentence per scan giving its measured limit, the
 //! table of rows, and the "Stability map" figure (outcome against the scanned parameter).
 
+use super::plots::PlotError;
 use crate::experiments::stability_map::{Limit, MapRow, Scan, StabilityMap, SCANS};
 use plotters::prelude::*;
 
@@ -145,7 +146,7 @@ fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     scan: Scan,
     rows: &[&MapRow],
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let mut labels: Vec<&'static str> = rows.iter().map(|r| r.outcome.label()).collect();
     labels.sort();
     labels.dedup();
@@ -196,7 +197,7 @@ fn panel<DB: DrawingBackend>(
 }
 
 /// The "Stability map" figure: one panel per scan with rows.
-pub fn plot(m: &StabilityMap) -> Result<String, String> {
+pub fn plot(m: &StabilityMap) -> Result<String, PlotError> {
     let scans: Vec<(Scan, Vec<&MapRow>)> = SCANS
         .iter()
         .map(|&s| (s, m.rows_of(s)))

@@ -3,7 +3,8 @@
 
 use anyhow::{bail, Result};
 use clap::{Args, Subcommand, ValueEnum};
-use isojam::theory::continuum::{self, Law, PoissonMode, PowerLaw};
+use isojam::contact::Law;
+use isojam::theory::continuum::{self, PoissonMode, PowerLaw};
 use isojam::theory::hebraud_lequeux::{closed_form, flow, time_solver};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -13,24 +14,6 @@ use std::path::{Path, PathBuf};
 pub struct TheoryArgs {
     #[command(subcommand)]
     pub command: TheoryCommand,
-}
-
-/// Interaction law presets (Appendix B).
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum LawArg {
-    /// K = 0.3, s = 0.5, M = 0.2, t = 1, φc = 0.84.
-    Hertz,
-    /// K = 0.3, s = 0, M = 0.2, t = 0.5, φc = 0.84.
-    Harmonic,
-}
-
-impl LawArg {
-    fn law(self) -> Law {
-        match self {
-            LawArg::Hertz => Law::Hertz,
-            LawArg::Harmonic => Law::Harmonic,
-        }
-    }
 }
 
 /// Poisson's-ratio expression (Eq. B5).
@@ -82,8 +65,10 @@ pub enum TheoryCommand {
         /// Radius ratio r_out/r_in, > 1 (ρ = ratio²).
         #[arg(long)]
         ratio: f64,
-        #[arg(long, value_enum, default_value = "hertz")]
-        law: LawArg,
+        /// Interaction law (Appendix B presets): hertz (K = 0.3, s = 0.5, M = 0.2, t = 1,
+        /// φc = 0.84) or harmonic (K = 0.3, s = 0, M = 0.2, t = 0.5, φc = 0.84).
+        #[arg(long, default_value = "hertz", value_parser = super::args::law)]
+        law: Law,
         /// Report the asymptotic α⁽⁰⁾Δφ⁻² + α⁽¹⁾Δφ⁻³ᐟ² (Eq. B6) as `alpha`.
         #[arg(long)]
         asymptotic: bool,
@@ -104,8 +89,10 @@ pub enum TheoryCommand {
         dphi_max: f64,
         #[arg(long, default_value_t = 25)]
         points: usize,
-        #[arg(long, value_enum, default_value = "hertz")]
-        law: LawArg,
+        /// Interaction law (Appendix B presets): hertz (K = 0.3, s = 0.5, M = 0.2, t = 1,
+        /// φc = 0.84) or harmonic (K = 0.3, s = 0, M = 0.2, t = 0.5, φc = 0.84).
+        #[arg(long, default_value = "hertz", value_parser = super::args::law)]
+        law: Law,
         #[arg(long, value_enum, default_value = "exact")]
         nu: NuArg,
         /// Output CSV file (written atomically).
@@ -189,7 +176,7 @@ pub fn run(args: &TheoryArgs, json: bool) -> Result<()> {
             law,
             asymptotic,
             nu,
-        } => alpha(*dphi, *ratio, law.law(), *asymptotic, nu.mode(), json),
+        } => alpha(*dphi, *ratio, *law, *asymptotic, nu.mode(), json),
         TheoryCommand::AlphaTable {
             ratios,
             dphi_min,
@@ -203,7 +190,7 @@ pub fn run(args: &TheoryArgs, json: bool) -> Result<()> {
             *dphi_min,
             *dphi_max,
             *points,
-            law.law(),
+            *law,
             nu.mode(),
             out,
             json,
@@ -240,8 +227,8 @@ pub fn run(args: &TheoryArgs, json: bool) -> Result<()> {
 }
 
 fn law_json(law: Law) -> serde_json::Value {
-    let p: PowerLaw = law.params();
-    json!({"name": format!("{law:?}").to_lowercase(), "K": p.k, "s": p.s, "M": p.m, "t": p.t, "phi_c": p.phi_c})
+    let p = PowerLaw::of(law);
+    json!({"name": law.name(), "K": p.k, "s": p.s, "M": p.m, "t": p.t, "phi_c": p.phi_c})
 }
 
 /// Refuses to print non-finite numbers (JSON would turn them into null silently).
@@ -262,7 +249,7 @@ fn alpha(
     json_out: bool,
 ) -> Result<()> {
     let rho = continuum::rho_from_ratio(ratio)?;
-    let p = law.params();
+    let p = PowerLaw::of(law);
     let r = continuum::alpha(&p, dphi, rho, mode)?;
     warn_dphi_regime("dphi", dphi);
     let asym = continuum::alpha_asymptotic(&p, dphi, rho)?;
@@ -320,7 +307,7 @@ fn alpha_table(
     out: &Path,
     json_out: bool,
 ) -> Result<()> {
-    let p = law.params();
+    let p = PowerLaw::of(law);
     let rows = continuum::alpha_table(&p, ratios, dphi_min, dphi_max, points, mode)?;
     warn_dphi_regime("dphi-min", dphi_min);
     warn_dphi_regime("dphi-max", dphi_max);

@@ -10,10 +10,11 @@
 //! final.tag` reads back.
 //!
 //! Differences from isojam's generator, by construction of LAMMPS's script language:
-//! * the temperature of a cycle is set from the mean contact force `f̄ = 2 π r_a² P / N_c`
-//!   (`N_c` pair contacts, branch length ≈ D): `T = fraction × E(f̄)`, `E = (2/5) f̄^{5/3}
-//!   R̄^{−1/3}` (Hertz, `R̄ = D/4`) or `f̄²/2` (harmonic), where isojam averages the energy over
-//!   the contacts, wall contacts included;
+//! * granular pair styles report no energy, so the temperature of a cycle is set from the mean
+//!   disk–disk contact force f̄ (`compute pair/local force`, averaged): `T = fraction ×
+//!   ENERGY_SPREAD × E(f̄)`, `E = (2/5) f̄^{5/3} R̄^{−1/3}` (Hertz, `R̄ = D/4`) or `f̄²/2`
+//!   (harmonic, not calibrated), where isojam averages the energy over the contacts, wall
+//!   contacts included;
 //! * LAMMPS 29 Sep 2021 has no `ternary()` or `min()` in variable formulas: a choice between
 //!   two values is written `b*x + (1−b)*y` with `b` a 0/1 comparison;
 //! * the secant starts from a slope `c0` of this engine's packings (`P ≈ 0.17 Δφ^{3/2}`) until
@@ -39,6 +40,12 @@ fn initial_slope(law: Law) -> f64 {
         Law::Harmonic => 0.25,
     }
 }
+
+/// Mean energy per contact over the energy of the mean force, `⟨E⟩ / E(f̄)`, on isojam's annealed
+/// 6700-disk packing of seed 1 at the paper's P_init (9.48e-6 against 7.66e-6: forces and
+/// R_eff spread, E is convex in f): the deck's temperature estimate is multiplied by it so that
+/// its cycles run at isojam's temperature.
+const ENERGY_SPREAD: f64 = 1.24;
 
 /// `R_eff` of a disk of radius `r` against the wall, in terms of the deck's `v_ra`.
 fn reff_expression(wall: WallCurvature, r: f64) -> String {
@@ -76,9 +83,10 @@ pub fn generation_deck(
         .map(|(t, r)| format!("(type=={})*{}", t + 1, reff_expression(spec.wall, *r)))
         .collect();
     let energy_of_force = match law {
-        Law::Hertz => "0.4*v_fbar^(5.0/3.0)/0.25^(1.0/3.0)",
+        Law::Hertz => "ENERGY_SPREAD*0.4*v_fbar^(5.0/3.0)/0.25^(1.0/3.0)",
         Law::Harmonic => "0.5*v_fbar^2",
     };
+    let energy_of_force = energy_of_force.replace("ENERGY_SPREAD", &format!("{ENERGY_SPREAD:?}"));
     let mut input = header("#", command);
     input.push_str(&format!(
         "# pressure-targeted {protocol} packing of {n} {law} disks (wall {wall}, seed {seed}) at P_init = {p_target:e}\n\
@@ -102,9 +110,9 @@ timestep {dt:?}\n\
 min_style fire\n\
 min_modify norm max\n\
 compute vir all pressure NULL pair\n\
-compute nc all contact/atom\n\
-compute ncsum all reduce sum c_nc\n\
-thermo_style custom step c_vir c_ncsum\n\
+compute pl all pair/local force cutoff radius\n\
+compute fbar all reduce ave c_pl\n\
+thermo_style custom step c_vir c_fbar\n\
 thermo 1000\n\
 # the secant's model y = P^(1/a) = c (phi - phi0); S2 = sum of r^2, phi = S2/ra^2\n\
 variable pt equal {p_target:e}\n\
@@ -147,7 +155,7 @@ variable ra equal $(v_ra*v_s)\n\
 minimize 0.0 {probe_ftol:e} {max_it} {max_it}\n\
 run 0 post no\n\
 variable Pc equal $(c_vir*lx*ly/(PI*v_ra*v_ra))\n\
-variable fbar equal $(2.0*PI*v_ra*v_ra*v_Pc/(c_ncsum/2.0+(c_ncsum<1.0)))\n\
+variable fbar equal $(c_fbar)\n\
 variable T equal $({frac:?}*{energy_of_force})\n\
 print \"anneal cycle {cycle}: P = ${{Pc}}, T = ${{T}}\"\n\
 timestep {mddt:?}\n\

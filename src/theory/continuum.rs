@@ -70,22 +70,12 @@ impl PowerLaw {
     }
 }
 
-/// The two preset interaction laws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Law {
-    /// [`PowerLaw::HERTZ`].
-    Hertz,
-    /// [`PowerLaw::HARMONIC`].
-    Harmonic,
-}
-
-impl Law {
-    /// The parameters of this preset.
-    pub fn params(self) -> PowerLaw {
-        match self {
-            Law::Hertz => PowerLaw::HERTZ,
-            Law::Harmonic => PowerLaw::HARMONIC,
+impl PowerLaw {
+    /// The Appendix B preset of a contact law: [`PowerLaw::HERTZ`] or [`PowerLaw::HARMONIC`].
+    pub fn of(law: crate::contact::Law) -> PowerLaw {
+        match law {
+            crate::contact::Law::Hertz => PowerLaw::HERTZ,
+            crate::contact::Law::Harmonic => PowerLaw::HARMONIC,
         }
     }
 }
