@@ -19,6 +19,8 @@ struct Cli {
 enum Command {
     /// The paper-claim audit: verdicts, report.md, report.html, claims.csv (the main job).
     Audit(cli::audit::AuditArgs),
+    /// Redraw an audit's report from its output folder, judging its recorded measurements again.
+    Report(cli::audit::ReportArgs),
     /// Generate a jammed packing (writes disks.csv and packing.json).
     Pack(cli::pack::PackArgs),
     /// Write the contact table of a packing.
@@ -92,6 +94,7 @@ fn main() {
     };
     let result = match &cli.command {
         Command::Audit(args) => cli::audit::run(args, cli.json),
+        Command::Report(args) => cli::audit::report(args, cli.json),
         Command::Pack(args) => cli::pack::run(args, cli.json),
         Command::Contacts(args) => cli::contacts::run(args, cli.json),
         Command::Probe(args) => cli::probe::run(args, cli.json),

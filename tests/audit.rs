@@ -4,8 +4,8 @@
 //! renders every listed figure as an SVG.
 
 use isojam::audit::{
-    audit_rows, parse_claims, registry, write_report, AuditData, ClaimKind, ForceChains, Variant,
-    CLAIMS_TOML,
+    judge_all, measure_claims, parse_claims, registry, report_from, write_report, AuditData,
+    ClaimKind, Comparison, ForceChains, Variant, CLAIMS_TOML,
 };
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
@@ -151,7 +151,8 @@ fn report_has_every_claim_and_inline_figures() {
     let chains = data.force_chains.as_ref().unwrap();
     assert!(!chains.before.is_empty() && !chains.after.is_empty());
     let claims = parse_claims(CLAIMS_TOML).unwrap();
-    let rows = audit_rows(&claims, &data);
+    let measurements = measure_claims(&claims, &data);
+    let rows = judge_all(&claims, &measurements);
     assert_eq!(rows.len(), claims.len());
     for r in &rows {
         if r.claim.kind == ClaimKind::Formula {
@@ -163,7 +164,7 @@ fn report_has_every_claim_and_inline_figures() {
             );
         }
     }
-    write_report(dir.path(), &rows, &data, 1.0).unwrap();
+    write_report(dir.path(), &rows, &measurements, &data, 1.0).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("claims.csv")).unwrap();
     assert!(csv.starts_with(
         "id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind\n"
@@ -188,6 +189,37 @@ fn report_has_every_claim_and_inline_figures() {
     assert!(md.contains("## Findings") && md.contains("## Headline"));
     assert!(md.contains("reproductions reproduced"), "split counts");
     assert!(!md.contains("not drawn"), "{md}");
+
+    // report --from: the same claims give the same report, figures and claims.csv, without
+    // the data; a tighter tolerance is judged again from the recorded measurements
+    let again = tempfile::tempdir().unwrap();
+    report_from(dir.path(), again.path(), &claims).unwrap();
+    for f in ["report.md", "report.html", "claims.csv", "fig3b.svg"] {
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join(f)).unwrap(),
+            std::fs::read_to_string(again.path().join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let reproduced = rows
+        .iter()
+        .find(|r| r.label() == "reproduced" && r.claim.comparison == Comparison::Value)
+        .expect("a reproduced value claim in the mini audit");
+    let mut strict = claims.clone();
+    let c = strict
+        .iter_mut()
+        .find(|c| c.id == reproduced.claim.id)
+        .unwrap();
+    let m = reproduced.measured.as_ref().unwrap();
+    // the measurement's own 2σ can no longer fit inside the tolerance: inconclusive at best
+    c.tolerance = m.uncertainty;
+    c.absolute = true;
+    let rejudged = report_from(dir.path(), again.path(), &strict).unwrap();
+    let r = rejudged
+        .iter()
+        .find(|r| r.claim.id == reproduced.claim.id)
+        .unwrap();
+    assert_ne!(r.label(), "reproduced", "{r:?}");
 }
 
 /// A report whose data cannot be drawn says so instead of panicking.
@@ -217,7 +249,9 @@ fn empty_data_is_not_drawn() {
         own_moduli_alpha: None,
         failures: vec!["scene fig4a not run: a test".into()],
     };
-    let rows = audit_rows(&parse_claims(CLAIMS_TOML).unwrap(), &data);
+    let claims = parse_claims(CLAIMS_TOML).unwrap();
+    let measurements = measure_claims(&claims, &data);
+    let rows = judge_all(&claims, &measurements);
     // a scene that could not run leaves its claims inconclusive, with the reason
     let slope = rows
         .iter()
@@ -227,7 +261,7 @@ fn empty_data_is_not_drawn() {
         isojam::audit::Verdict::Inconclusive(why) => assert!(why.contains("a test"), "{why}"),
         v => panic!("{v:?}"),
     }
-    write_report(dir.path(), &rows, &data, 1.0).unwrap();
+    write_report(dir.path(), &rows, &measurements, &data, 1.0).unwrap();
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(md.contains("**Not measured.** scene fig4a not run: a test."));
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
@@ -285,8 +319,10 @@ fn chromium_renders_every_figure() {
     }
     let dir = tempfile::tempdir().unwrap();
     let data = mini_data(dir.path());
-    let rows = audit_rows(&parse_claims(CLAIMS_TOML).unwrap(), &data);
-    write_report(dir.path(), &rows, &data, 1.0).unwrap();
+    let claims = parse_claims(CLAIMS_TOML).unwrap();
+    let measurements = measure_claims(&claims, &data);
+    let rows = judge_all(&claims, &measurements);
+    write_report(dir.path(), &rows, &measurements, &data, 1.0).unwrap();
     let url = format!("file://{}", dir.path().join("report.html").display());
     let profile = tempfile::tempdir().unwrap();
     let out = chromium(profile.path())

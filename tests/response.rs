@@ -4,10 +4,9 @@
 //! errors naming the key.
 
 use isojam::contact::Law;
-use isojam::experiments::response::{
-    measure, respond, InitialState, ResponseSpec, ELASTIC_MIN_KEPT,
-};
+use isojam::experiments::response::{initial_state, respond, ResponseSpec, ELASTIC_MIN_KEPT};
 use isojam::minimise::Termination;
+use isojam::observables::ring_response::measure;
 use isojam::observables::rotation::rotate;
 use isojam::packing::{generate, Packing, PackingSpec, Target};
 use std::sync::OnceLock;
@@ -112,14 +111,13 @@ fn rotated_final_state_gives_the_same_boundary_stress() {
         .iter()
         .map(|&(i, f)| (i, rotate(f, 0.035)))
         .collect();
+    let contacts = turned.contacts();
     let m = measure(
-        &InitialState::of(p),
-        &mut turned,
+        &initial_state(p),
+        &turned.disks,
+        contacts,
         &applied,
-        spec.r_in,
-        p.arena.r_out(),
-        None,
-        0.0,
+        &spec.shells(p.arena.r_out()),
     );
     assert!((m.rotation - r.rotation - 0.035).abs() < 1e-9);
     for (a, b) in [

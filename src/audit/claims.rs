@@ -95,7 +95,7 @@ pub fn parse_claims(text: &str) -> Result<Vec<Claim>> {
 }
 
 /// A measured value with its standard uncertainty and where it comes from.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Measured {
     pub value: f64,
     pub uncertainty: f64,

@@ -26,4 +26,7 @@ pub fn registry() -> Vec<(&'static str, measure::Measure)> {
     all.extend(hl_claims::claims());
     all
 }
-pub use report::{audit_rows, write_report, AuditRow, Tally};
+pub use report::{
+    audit_rows, judge_all, measure_claims, report_from, write_report, AuditRow, MeasurementRecord,
+    RunRecord, Tally,
+};

@@ -10,7 +10,7 @@ use super::registry;
 use crate::experiments::run::{Estimate, Fits, GroupFit, SceneResult};
 use crate::io::write_atomic;
 use crate::Result;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// One judged claim.
@@ -28,35 +28,83 @@ impl AuditRow {
     }
 }
 
-/// Judges every claim on the collected data with its registered measurement.
-pub fn audit_rows(claims: &[Claim], d: &AuditData) -> Vec<AuditRow> {
+/// One claim's measurement as a run recorded it, or why there is none (`run.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeasurementRecord {
+    pub id: String,
+    pub measured: Option<Measured>,
+    pub why_not: Option<String>,
+}
+
+/// What a run leaves beside its figures for `isojam report --from` (`DIR/run.json`): the
+/// measurement of every claim, the findings (Markdown and HTML), the variant and the seconds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    pub version: String,
+    pub variant: String,
+    pub seconds: f64,
+    pub measurements: Vec<MeasurementRecord>,
+    pub findings_md: String,
+    pub findings_html: String,
+}
+
+/// Measures every claim on the collected data with its registered measurement.
+pub fn measure_claims(claims: &[Claim], d: &AuditData) -> Vec<MeasurementRecord> {
     let registry = registry();
     claims
         .iter()
         .map(|c| {
             let measure = registry.iter().find(|(id, _)| *id == c.id).map(|(_, f)| f);
-            match measure.map(|f| f(d)) {
-                Some(Ok(m)) => AuditRow {
-                    verdict: c.judge(&m),
-                    measured: Some(m),
-                    claim: c.clone(),
-                },
-                Some(Err(why)) => AuditRow {
-                    verdict: Verdict::Inconclusive(why.to_string()),
-                    measured: None,
-                    claim: c.clone(),
-                },
-                None => AuditRow {
-                    verdict: Verdict::Inconclusive(format!(
-                        "no measurement is registered for `{}`",
-                        c.id
-                    )),
-                    measured: None,
-                    claim: c.clone(),
-                },
+            let (measured, why_not) = match measure.map(|f| f(d)) {
+                Some(Ok(m)) => (Some(m), None),
+                Some(Err(why)) => (None, Some(why.to_string())),
+                None => (
+                    None,
+                    Some(format!("no measurement is registered for `{}`", c.id)),
+                ),
+            };
+            MeasurementRecord {
+                id: c.id.clone(),
+                measured,
+                why_not,
             }
         })
         .collect()
+}
+
+/// Judges every claim on its recorded measurement (a claim the run did not measure is
+/// inconclusive and says so).
+pub fn judge_all(claims: &[Claim], records: &[MeasurementRecord]) -> Vec<AuditRow> {
+    claims
+        .iter()
+        .map(|c| match records.iter().find(|r| r.id == c.id) {
+            Some(MeasurementRecord {
+                measured: Some(m), ..
+            }) => AuditRow {
+                verdict: c.judge(m),
+                measured: Some(m.clone()),
+                claim: c.clone(),
+            },
+            Some(r) => AuditRow {
+                verdict: Verdict::Inconclusive(r.why_not.clone().unwrap_or_default()),
+                measured: None,
+                claim: c.clone(),
+            },
+            None => AuditRow {
+                verdict: Verdict::Inconclusive(format!(
+                    "the run has no measurement of `{}` (a claim added after it)",
+                    c.id
+                )),
+                measured: None,
+                claim: c.clone(),
+            },
+        })
+        .collect()
+}
+
+/// Judges every claim on the collected data with its registered measurement.
+pub fn audit_rows(claims: &[Claim], d: &AuditData) -> Vec<AuditRow> {
+    judge_all(claims, &measure_claims(claims, d))
 }
 
 /// Verdict counts, reproductions apart from formula checks.
@@ -400,8 +448,155 @@ fn anchor(title: &str) -> String {
         .to_lowercase()
 }
 
-/// Writes `report.md`, `report.html` and `claims.csv` into `dir`.
-pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) -> Result<()> {
+/// Writes an audit run's report into `dir`: `claims.csv`, `report.md`, `report.html`, the
+/// figures, and `run.json` (what `report --from` redraws the report from).
+pub fn write_report(
+    dir: &Path,
+    rows: &[AuditRow],
+    measurements: &[MeasurementRecord],
+    d: &AuditData,
+    seconds: f64,
+) -> Result<()> {
+    let variant = match d.variant {
+        super::data::Variant::Paper => "paper-size (default)",
+        super::data::Variant::Full => "paper-size with Fig. 4a and S7 (--full)",
+        super::data::Variant::Quick => "quick (small scenes)",
+    };
+    let findings = findings(d);
+    let mut findings_md = String::new();
+    let mut findings_html = String::new();
+    for f in &findings {
+        findings_md.push_str(&format!("{f}\n\n"));
+        findings_html.push_str(&markdown_block_html(f));
+    }
+    let fire_step = super::speed::fire_step_markdown(&d.fire_step);
+    let packing = super::speed::packing_markdown(&d.packing_cost, &d.anneal_schedule);
+    for (md, html) in [
+        (
+            super::stability::markdown(&d.stability_map),
+            super::stability::html(&d.stability_map),
+        ),
+        (
+            super::speed::markdown(&d.speed_accuracy),
+            super::speed::html(&d.speed_accuracy),
+        ),
+        (fire_step.clone(), markdown_block_html(&fire_step)),
+        (packing.clone(), markdown_block_html(&packing)),
+    ] {
+        findings_md.push_str(&md);
+        findings_html.push_str(&html);
+    }
+    let run = RunRecord {
+        version: crate::VERSION.into(),
+        variant: variant.into(),
+        seconds,
+        measurements: measurements.to_vec(),
+        findings_md,
+        findings_html,
+    };
+    let json = serde_json::to_string_pretty(&run).map_err(|e| crate::IsojamError::BadInput {
+        path: dir.join("run.json"),
+        message: e.to_string(),
+    })?;
+    write_atomic(&dir.join("run.json"), json.as_bytes())?;
+    let figs: Vec<(&str, std::result::Result<String, String>)> = figures(d)
+        .into_iter()
+        .map(|(n, f)| (n, f.map_err(|e| e.to_string())))
+        .collect();
+    compose(dir, rows, &run, &figs)
+}
+
+/// Redraws the report of the run in `from` into `out` without recomputing anything: the
+/// measurements of its `run.json` judged again under `claims` (today's paper values,
+/// tolerances and rule), its findings and its figures (`NAME.svg`). Returns the judged rows.
+pub fn report_from(from: &Path, out: &Path, claims: &[Claim]) -> Result<Vec<AuditRow>> {
+    let path = from.join("run.json");
+    let text = std::fs::read_to_string(&path).map_err(|source| crate::IsojamError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    let run: RunRecord = serde_json::from_str(&text).map_err(|e| crate::IsojamError::BadInput {
+        path: path.clone(),
+        message: format!(
+            "{e} (written by `isojam audit`; rerun the audit if it predates run.json)"
+        ),
+    })?;
+    let rows = judge_all(claims, &run.measurements);
+    let figs: Vec<(&str, std::result::Result<String, String>)> = FIGURES
+        .iter()
+        .map(|&name| {
+            let svg = std::fs::read_to_string(from.join(format!("{name}.svg")))
+                .map_err(|_| "not drawn by the run".to_string());
+            (name, svg)
+        })
+        .collect();
+    compose(out, &rows, &run, &figs)?;
+    Ok(rows)
+}
+
+/// The report's figures, in order.
+const FIGURES: [&str; 17] = [
+    "pressure_scaling",
+    "contact_scaling",
+    "fig3a",
+    "fig3b",
+    "fig3c",
+    "fig_s4",
+    "fig4a",
+    "fig4b",
+    "fig_s9",
+    "fig5",
+    "stability_map",
+    "speed_accuracy",
+    "packing_cost",
+    "anneal_schedule",
+    "fig_s10a",
+    "fig_s10d",
+    "hl_flow",
+];
+
+/// Every figure of [`FIGURES`] drawn from the run's data.
+fn figures(
+    d: &AuditData,
+) -> Vec<(
+    &'static str,
+    std::result::Result<String, super::plots::PlotError>,
+)> {
+    let figs: Vec<(
+        &'static str,
+        std::result::Result<String, super::plots::PlotError>,
+    )> = vec![
+        ("pressure_scaling", plots::pressure_scaling(d)),
+        ("contact_scaling", plots::contact_scaling(d)),
+        ("fig3a", plots::fig3a(d)),
+        ("fig3b", plots::fig3b(d)),
+        ("fig3c", plots::fig3c(d)),
+        ("fig_s4", plots::fig_s4(d)),
+        ("fig4a", plots::fig4a(d)),
+        ("fig4b", plots::fig4b(d)),
+        ("fig_s9", plots::fig_s9(d)),
+        ("fig5", plots::fig5()),
+        ("stability_map", super::stability::plot(&d.stability_map)),
+        ("speed_accuracy", plots::speed_accuracy(&d.speed_accuracy)),
+        ("packing_cost", plots::packing_cost(d)),
+        ("anneal_schedule", plots::anneal_schedule(d)),
+        ("fig_s10a", plots::fig_s10a()),
+        ("fig_s10d", plots::fig_s10d()),
+        ("hl_flow", plots::hl_flow()),
+    ];
+    debug_assert!(figs.iter().map(|f| f.0).eq(FIGURES));
+    figs
+}
+
+/// Writes `claims.csv`, `report.md`, `report.html` and the figures of `rows` into `dir`, with
+/// the run's findings and figures (`Err`: why a figure was not drawn).
+fn compose(
+    dir: &Path,
+    rows: &[AuditRow],
+    run: &RunRecord,
+    figs: &[(&str, std::result::Result<String, String>)],
+) -> Result<()> {
+    let (variant, seconds) = (run.variant.as_str(), run.seconds);
     let records: Vec<CsvRow> = rows
         .iter()
         .map(|r| CsvRow {
@@ -422,11 +617,6 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
     )?;
 
     let tally = Tally::of(rows);
-    let variant = match d.variant {
-        super::data::Variant::Paper => "paper-size (default)",
-        super::data::Variant::Full => "paper-size with Fig. 4a and S7 (--full)",
-        super::data::Variant::Quick => "quick (small scenes)",
-    };
     let headline: Vec<&AuditRow> = HEADLINE
         .iter()
         .filter_map(|id| rows.iter().find(|r| r.claim.id == *id))
@@ -463,39 +653,10 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
         md.push('\n');
     }
     md.push_str("## Findings\n\n");
-    let findings = findings(d);
-    for f in &findings {
-        md.push_str(&format!("{f}\n\n"));
-    }
-    md.push_str(&super::stability::markdown(&d.stability_map));
-    md.push_str(&super::speed::markdown(&d.speed_accuracy));
-    md.push_str(&super::speed::fire_step_markdown(&d.fire_step));
-    md.push_str(&super::speed::packing_markdown(
-        &d.packing_cost,
-        &d.anneal_schedule,
-    ));
-    let figs: Vec<(&str, std::result::Result<String, super::plots::PlotError>)> = vec![
-        ("pressure_scaling", plots::pressure_scaling(d)),
-        ("contact_scaling", plots::contact_scaling(d)),
-        ("fig3a", plots::fig3a(d)),
-        ("fig3b", plots::fig3b(d)),
-        ("fig3c", plots::fig3c(d)),
-        ("fig_s4", plots::fig_s4(d)),
-        ("fig4a", plots::fig4a(d)),
-        ("fig4b", plots::fig4b(d)),
-        ("fig_s9", plots::fig_s9(d)),
-        ("fig5", plots::fig5()),
-        ("stability_map", super::stability::plot(&d.stability_map)),
-        ("speed_accuracy", plots::speed_accuracy(&d.speed_accuracy)),
-        ("packing_cost", plots::packing_cost(d)),
-        ("anneal_schedule", plots::anneal_schedule(d)),
-        ("fig_s10a", plots::fig_s10a()),
-        ("fig_s10d", plots::fig_s10d()),
-        ("hl_flow", plots::hl_flow()),
-    ];
+    md.push_str(&run.findings_md);
     md.push_str("\n## Figures\n\n");
     let mut html_figs = String::new();
-    for (name, svg) in &figs {
+    for (name, svg) in figs {
         match svg {
             Ok(svg) => {
                 write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
@@ -549,18 +710,7 @@ pub fn write_report(dir: &Path, rows: &[AuditRow], d: &AuditData, seconds: f64) 
         html.push_str(&claims_table_html(group));
     }
     html.push_str("<h2 id=\"findings\">Findings</h2>");
-    for f in &findings {
-        html.push_str(&markdown_block_html(f));
-    }
-    html.push_str(&super::stability::html(&d.stability_map));
-    html.push_str(&super::speed::html(&d.speed_accuracy));
-    html.push_str(&markdown_block_html(&super::speed::fire_step_markdown(
-        &d.fire_step,
-    )));
-    html.push_str(&markdown_block_html(&super::speed::packing_markdown(
-        &d.packing_cost,
-        &d.anneal_schedule,
-    )));
+    html.push_str(&run.findings_html);
     html.push_str("<h2 id=\"figures\">Figures</h2>\n");
     html.push_str(&html_figs);
     html.push_str("</body></html>\n");

@@ -10,6 +10,7 @@ use super::measure::{
 };
 use crate::experiments::fit::{least_squares, mean_se};
 use crate::experiments::run::{Coefficients, Estimate, GroupFit, Kind, Row, SceneResult};
+use crate::observables::ring_response::Tails;
 
 /// The registry of this module's claims.
 pub(super) fn claims() -> Vec<(&'static str, Measure)> {
@@ -92,7 +93,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 .filter(|r| {
                     r.response
                         .displacement_tails
-                        .is_some_and(|t| t.verdict == "gaussian-like")
+                        .is_some_and(|t| t.verdict == Tails::GaussianLike)
                 })
                 .count();
             measured(
@@ -345,7 +346,7 @@ fn ramp_tails(d: &AuditData) -> Outcome {
     let (rows, note) = ramp_rows(d)?;
     let mut matched = Vec::new();
     let mut parts = Vec::new();
-    for (f, paper) in [(1e-3, "gaussian-like"), (2e-3, "exponential")] {
+    for (f, paper) in [(1e-3, Tails::GaussianLike), (2e-3, Tails::Exponential)] {
         for r in at_step_of_two(&rows, f, &note)? {
             let t = r
                 .response

@@ -3,7 +3,10 @@
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::audit::report::pm;
-use isojam::audit::{audit_rows, collect, parse_claims, write_report, Tally, Variant, CLAIMS_TOML};
+use isojam::audit::{
+    collect, judge_all, measure_claims, parse_claims, report_from, write_report, AuditRow, Tally,
+    Variant, CLAIMS_TOML,
+};
 use std::path::PathBuf;
 use std::sync::Mutex;
 
@@ -53,15 +56,26 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
         b.finish_and_clear();
     }
     let data = data?;
-    let rows = audit_rows(&claims, &data);
+    let measurements = measure_claims(&claims, &data);
+    let rows = judge_all(&claims, &measurements);
     let seconds = start.elapsed().as_secs_f64();
-    write_report(&a.out, &rows, &data, seconds)?;
-    let tally = Tally::of(&rows);
+    write_report(&a.out, &rows, &measurements, &data, seconds)?;
+    print_verdicts(&rows, &a.out, Some(seconds), json)
+}
+
+/// Prints the judged claims (one line each) and the tally, or one JSON summary.
+fn print_verdicts(
+    rows: &[AuditRow],
+    out: &std::path::Path,
+    seconds: Option<f64>,
+    json: bool,
+) -> anyhow::Result<()> {
+    let tally = Tally::of(rows);
     if json {
         println!(
             "{}",
             serde_json::json!({
-                "out": a.out.display().to_string(),
+                "out": out.display().to_string(),
                 "claims": rows.len(),
                 "reproduced": tally.reproduced,
                 "not_reproduced": tally.not_reproduced,
@@ -71,7 +85,7 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
             })
         );
     } else {
-        for r in &rows {
+        for r in rows {
             let m = r
                 .measured
                 .as_ref()
@@ -84,11 +98,34 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
                 r.label()
             );
         }
+        let took = seconds.map_or(String::new(), |s| format!(" in {s:.0} s"));
         println!(
-            "{} in {seconds:.0} s -> {}/report.html",
+            "{}{took} -> {}/report.html",
             tally.sentence(),
-            a.out.display()
+            out.display()
         );
     }
     Ok(())
+}
+
+/// Redraw an audit's report from its output folder without recomputing: the recorded
+/// measurements (DIR/run.json) judged again under today's reference/paper_claims.toml and
+/// judging rule, with the run's findings and figures. Writes report.md, report.html,
+/// claims.csv and the figures into --out (default: DIR itself).
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// The audit's output folder (with run.json and the figures).
+    #[arg(long)]
+    pub from: PathBuf,
+    /// Where to write the redrawn report (default: --from).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `isojam report`.
+pub fn report(a: &ReportArgs, json: bool) -> anyhow::Result<()> {
+    let claims = parse_claims(CLAIMS_TOML)?;
+    let out = a.out.clone().unwrap_or_else(|| a.from.clone());
+    let rows = report_from(&a.from, &out, &claims)?;
+    print_verdicts(&rows, &out, None, json)
 }

@@ -40,6 +40,10 @@ pub struct ImportArgs {
     /// Seed recorded (default: the file's, else 0).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// The pressure the disks were generated for, recorded as the packing's target (default:
+    /// a generation deck's tag, else none): a scene's cache reuses a packing only at its target.
+    #[arg(long, allow_hyphen_values = true)]
+    pub target_pressure: Option<f64>,
     /// Radius of atom types 1, 2, … for a dump without a radius or diameter column
     /// (comma-separated, units of D).
     #[arg(long, value_delimiter = ',')]
@@ -63,6 +67,7 @@ pub fn run_import(a: &ImportArgs, json: bool) -> anyhow::Result<()> {
         protocol: a.protocol,
         seed: a.seed,
         type_radii: a.type_radii.clone(),
+        target_pressure: a.target_pressure,
     };
     let spec = match &a.tag {
         Some(t) => spec.with_tag_file(t)?,

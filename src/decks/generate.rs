@@ -25,7 +25,7 @@
 //! * the Langevin noise is LAMMPS's (`fix langevin`, drag `−γ v` as isojam's: damp `m/γ` per
 //!   type through `scale`).
 
-use super::lammps::{data_file, external_fix, pair_style, radius_types};
+use super::lammps::{data_file, external_fix, fire_setup, radius_types};
 use super::{header, Deck};
 use crate::contact::Law;
 use crate::geometry::WallCurvature;
@@ -90,18 +90,7 @@ pub fn generation_deck(
     let mut input = header("#", command);
     input.push_str(&format!(
         "# pressure-targeted {protocol} packing of {n} {law} disks (wall {wall}, seed {seed}) at P_init = {p_target:e}\n\
-units lj\n\
-dimension 2\n\
-atom_style sphere\n\
-boundary f f p\n\
-comm_modify vel yes\n\
-atom_modify map array\n\
-read_data data.start\n\
-set group all density/disc 1.0\n\
-{pair}\n\
-pair_coeff * *\n\
-neighbor 0.1 bin\n\
-neigh_modify every 1 delay 0 check yes\n\
+{setup}\
 {external}\
 # the arena changes size: R_eff against the wall follows v_ra\n\
 variable reff atom {reff}\n\
@@ -128,7 +117,7 @@ include in.seek\n",
         law = law.name(),
         wall = spec.wall.name(),
         seed = spec.seed,
-        pair = pair_style(law),
+        setup = fire_setup(law, "data.start"),
         external = external_fix(start, None),
         reff = reff.join("+"),
         dt = spec.fire.dt,
@@ -194,7 +183,7 @@ include in.seek\n",
         }
     }
     let tag = format!(
-        "{} arena_radius=${{ra}} wall={} law={} protocol={} seed={}",
+        "{} arena_radius=${{ra}} wall={} law={} protocol={} seed={} target_pressure={p_target:?}",
         super::lammps::PACKING_TAG,
         spec.wall.name(),
         law.name(),

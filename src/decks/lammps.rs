@@ -254,6 +254,26 @@ fix_modify wall energy yes\n"
     s
 }
 
+/// The opening of a FIRE deck: 2D granular disks read from `data`, the law's pair style, a
+/// neighbour list rebuilt whenever needed.
+pub(crate) fn fire_setup(law: Law, data: &str) -> String {
+    format!(
+        "units lj\n\
+dimension 2\n\
+atom_style sphere\n\
+boundary f f p\n\
+comm_modify vel yes\n\
+atom_modify map array\n\
+read_data {data}\n\
+set group all density/disc 1.0\n\
+{pair}\n\
+pair_coeff * *\n\
+neighbor 0.1 bin\n\
+neigh_modify every 1 delay 0 check yes\n",
+        pair = pair_style(law)
+    )
+}
+
 /// FIRE relaxation of a packing (its positions as the start state) in the arena, with the
 /// ring forcing when given, to `max|F| < ftol` (`min_modify norm max`; `etol 0` since granular
 /// pairs report no energy). Files: `in.NAME` and `data.packing`; LAMMPS writes the final state
@@ -274,18 +294,7 @@ pub fn fire_relax(p: &Packing, relax: &RelaxDeck, name: &str, command: &str) -> 
     let mut input = header("#", command);
     input.push_str(&format!(
         "# FIRE relaxation of a {n}-disk {law} packing (seed {seed}, wall {wall_name}){what} to max|F| < {ftol:e}\n\
-units lj\n\
-dimension 2\n\
-atom_style sphere\n\
-boundary f f p\n\
-comm_modify vel yes\n\
-atom_modify map array\n\
-read_data data.packing\n\
-set group all density/disc 1.0\n\
-{pair}\n\
-pair_coeff * *\n\
-neighbor 0.1 bin\n\
-neigh_modify every 1 delay 0 check yes\n\
+{setup}\
 {external}\
 fix e2d all enforce2d\n\
 timestep {dt:?}\n\
@@ -297,7 +306,7 @@ write_dump all custom {dump} id x y{member} modify format float %.17g sort id\n"
         dump = final_dump(name),
         n = p.disks.len(),
         law = p.meta.law.name(),
-        pair = pair_style(p.meta.law),
+        setup = fire_setup(p.meta.law, "data.packing"),
         external = external_fix(p, relax.ring.as_ref()),
         seed = p.meta.seed,
         wall_name = p.meta.wall.name(),

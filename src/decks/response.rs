@@ -6,10 +6,11 @@
 use super::lammps::{final_dump, fire_relax, RelaxDeck, RingDeck};
 use super::parse::{lammps_version, minimize_log, read_dump};
 use super::runner::run_lammps_ranks;
-use crate::experiments::response::{measure, InitialState, ResponseSpec};
+use crate::experiments::response::{initial_state, ResponseSpec};
 use crate::forcing::RingForcing;
 use crate::geometry::Vec2;
 use crate::minimise::System;
+use crate::observables::ring_response::measure;
 use crate::packing::Packing;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -113,14 +114,13 @@ pub fn lammps_response(
         .collect();
     let mut fin = System::new(packing.field(), packing.disks.clone());
     fin.disks.pos = pos;
+    let contacts = fin.contacts();
     let r = measure(
-        &InitialState::of(packing),
-        &mut fin,
+        &initial_state(packing),
+        &fin.disks,
+        contacts,
         &applied,
-        spec.r_in,
-        packing.arena.r_out(),
-        spec.r_res,
-        spec.theta0,
+        &spec.shells(packing.arena.r_out()),
     );
     Ok(EngineResponse {
         engine: lammps_version(&log).unwrap_or_else(|| "LAMMPS".into()),

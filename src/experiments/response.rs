@@ -16,22 +16,17 @@
 //!   non-rattler from its initial position (rotation removed) is the response's
 //!   `residual_displacement`. An elastic response returns; a plastic rearrangement does not.
 
-use crate::contact::Contact;
 use crate::forcing::{EdgeRule, RingForcing};
 use crate::geometry::Vec2;
 use crate::minimise::{
     Criteria, DampedDynamics, DampedParams, ExternalForce, Fire, FireParams, NoExternal,
     Relaxation, Relaxer, System, Termination, Tolerance,
 };
-use crate::observables::ring_stress::{
-    boundary_stress, decompose, eigenbasis, local_stress, PressureShear,
-};
-use crate::observables::rotation::{best_fit_angle, rotate};
-use crate::observables::{conserved_contacts, per_disk_stress, WallTerm};
-use crate::packing::{rattlers, Packing};
+use crate::observables::ring_response::{measure, BackRotated, InitialState, Shells, TailShape};
+use crate::observables::ring_stress::decompose;
+use crate::packing::Packing;
 use crate::units::MEAN_DIAMETER;
 use crate::{IsojamError, Result};
-use nalgebra::Matrix2;
 use serde::Serialize;
 
 /// The relaxation method of a response.
@@ -106,6 +101,16 @@ pub struct ResponseSpec {
 }
 
 impl ResponseSpec {
+    /// Where this response is measured, σ^b over the shell at `r_shell`.
+    pub fn shells(&self, r_shell: f64) -> Shells {
+        Shells {
+            r_in: self.r_in,
+            r_shell,
+            r_res: self.r_res,
+            axis: self.theta0,
+        }
+    }
+
     /// Defaults: dynamic-then-frozen membership, relative tolerance 1e-9, FIRE with dt 0.1.
     pub fn new(r_in: f64, f0: f64, f2: f64) -> Self {
         ResponseSpec {
@@ -329,6 +334,14 @@ pub fn respond(packing: &Packing, spec: &ResponseSpec) -> Result<(Response, Resp
     respond_from(packing, &packing.disks.pos, spec)
 }
 
+/// The unforced state of `packing` a response is measured against (contacts from the
+/// relaxer's own neighbour list, as the relaxation sees them).
+pub fn initial_state(packing: &Packing) -> InitialState {
+    let mut sys = System::new(packing.field(), packing.disks.clone());
+    let contacts = sys.contacts();
+    InitialState::of(&packing.disks, contacts)
+}
+
 /// Applies `spec` starting from positions `start` (a quasistatic ramp's previous state) and
 /// measures against `packing`, the unforced initial state.
 pub fn respond_from(
@@ -337,7 +350,7 @@ pub fn respond_from(
     spec: &ResponseSpec,
 ) -> Result<(Response, ResponseState)> {
     spec.validate(packing.arena.r_out())?;
-    let init = InitialState::of(packing);
+    let init = initial_state(packing);
     let mut sys = System::new(packing.field(), packing.disks.clone());
     sys.disks.pos = start.to_vec();
     let mut ring =
@@ -383,15 +396,8 @@ pub fn respond_from(
     }
     let applied = ring.applied(&sys.disks.pos);
     let r_shell = packing.arena.r_out();
-    let m = measure(
-        &init,
-        &mut sys,
-        &applied,
-        spec.r_in,
-        r_shell,
-        spec.r_res,
-        spec.theta0,
-    );
+    let contacts = sys.contacts();
+    let m = measure(&init, &sys.disks, contacts, &applied, &spec.shells(r_shell));
     let mut chattering: Vec<ChatteringDisk> = ring
         .flips()
         .iter()
@@ -422,7 +428,8 @@ pub fn respond_from(
         };
         relax(&mut unloaded, &mut NoExternal, anchored)?.into_result()?;
         // only the unloaded state's σ^b and positions are needed, not a full measurement
-        let u = BackRotated::of(&init, &mut unloaded, spec.r_in, r_shell);
+        let contacts = unloaded.contacts();
+        let u = BackRotated::of(&init, &unloaded.disks, contacts, spec.r_in, r_shell);
         let stress = decompose(&u.sigma_b, &m.basis);
         Some((u.farthest_from_home(&init), stress))
     } else {
@@ -470,269 +477,4 @@ pub fn respond_from(
             relaxation,
         },
     ))
-}
-
-/// The stresses of one final state, measured against its initial state.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Measurement {
-    /// P, S of σ^l.
-    pub local: PressureShear,
-    /// P, S of σ^b in the eigenbasis of σ^l.
-    pub boundary: PressureShear,
-    /// The same at the second shell `r_res`, when asked for.
-    pub boundary_res: Option<PressureShear>,
-    /// The eigenbasis of σ^l ([`eigenbasis`]) P and S are taken in.
-    pub basis: Matrix2<f64>,
-    /// Disks in the measurement shell.
-    pub n_b: usize,
-    /// Best-fit rotation removed (rad).
-    pub rotation: f64,
-    /// `2 (conserved contacts)/N`.
-    pub z_cons: f64,
-    /// Fraction of initial contacts kept.
-    pub kept_fraction: f64,
-    /// Per-disk displacement with the rotation removed.
-    pub displacement: Vec<Vec2>,
-    /// Excess kurtosis of the non-rattlers' displacement components.
-    pub displacement_kurtosis: f64,
-    /// Tail shape of the same components.
-    pub displacement_tails: Option<TailShape>,
-}
-
-/// The shape of a displacement distribution's tails (Fig. S9: "Gaussian-like" at small
-/// forcing, "exponential tails" beyond): the Kolmogorov–Smirnov distance of the sample to a
-/// Gaussian and to a Laplace law (exponential tails) of the same mean and variance (statrs
-/// distributions), and the nearer of the two.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct TailShape {
-    pub ks_gaussian: f64,
-    pub ks_laplace: f64,
-    /// `gaussian-like` or `exponential`.
-    pub verdict: &'static str,
-}
-
-/// [`TailShape`] of a sample (`None` for fewer than 8 values or no spread).
-pub fn tail_shape(v: &[f64]) -> Option<TailShape> {
-    use statrs::distribution::{ContinuousCDF, Laplace, Normal};
-    let n = v.len();
-    if n < 8 {
-        return None;
-    }
-    let mean = v.iter().sum::<f64>() / n as f64;
-    let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
-    if !(sd > 0.0 && sd.is_finite()) {
-        return None;
-    }
-    let gauss = Normal::new(mean, sd).ok()?;
-    // a Laplace law of scale b has variance 2 b²
-    let laplace = Laplace::new(mean, sd / std::f64::consts::SQRT_2).ok()?;
-    let mut sorted = v.to_vec();
-    sorted.sort_by(|a, b| a.total_cmp(b));
-    let ks = |cdf: &dyn Fn(f64) -> f64| {
-        sorted
-            .iter()
-            .enumerate()
-            .map(|(i, &x)| {
-                let c = cdf(x);
-                (c - i as f64 / n as f64)
-                    .abs()
-                    .max(((i + 1) as f64 / n as f64 - c).abs())
-            })
-            .fold(0.0, f64::max)
-    };
-    let ks_gaussian = ks(&|x| gauss.cdf(x));
-    let ks_laplace = ks(&|x| laplace.cdf(x));
-    Some(TailShape {
-        ks_gaussian,
-        ks_laplace,
-        verdict: if ks_gaussian <= ks_laplace {
-            "gaussian-like"
-        } else {
-            "exponential"
-        },
-    })
-}
-
-/// Excess kurtosis `m4/m2² − 3` of a sample (0 when it has no spread).
-pub fn excess_kurtosis(v: &[f64]) -> f64 {
-    let n = v.len() as f64;
-    if n < 4.0 {
-        return 0.0;
-    }
-    let mean = v.iter().sum::<f64>() / n;
-    let m2 = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
-    let m4 = v.iter().map(|x| (x - mean).powi(4)).sum::<f64>() / n;
-    if m2 > 0.0 {
-        m4 / (m2 * m2) - 3.0
-    } else {
-        0.0
-    }
-}
-
-/// The unforced state a response is measured against: positions, contacts, the per-disk
-/// stresses σ^{μ,init} of Eq. A3 (disk–disk contacts only) and its rattlers.
-#[derive(Debug, Clone, PartialEq)]
-pub struct InitialState {
-    pub pos: Vec<Vec2>,
-    pub contacts: Vec<Contact>,
-    pub sigma: Vec<Matrix2<f64>>,
-    /// Rattlers of the initial contact network ([`rattlers`]).
-    pub rattler: Vec<bool>,
-}
-
-impl InitialState {
-    /// The packing as given.
-    pub fn of(packing: &Packing) -> Self {
-        let mut sys = System::new(packing.field(), packing.disks.clone());
-        let contacts = sys.contacts();
-        let sigma = per_disk_stress(&sys.disks, &contacts, WallTerm::Exclude);
-        let rattler = rattlers(packing.disks.len(), &contacts);
-        InitialState {
-            pos: packing.disks.pos.clone(),
-            contacts,
-            sigma,
-            rattler,
-        }
-    }
-}
-
-/// A final state turned back into the initial frame by the best-fit rotation, with its σ^b.
-struct BackRotated {
-    /// Best-fit rotation removed (rad).
-    theta: f64,
-    /// Positions in the initial frame.
-    pos: Vec<Vec2>,
-    /// Contacts of the final state.
-    contacts: Vec<Contact>,
-    /// Per-disk stresses in the initial frame.
-    sigma: Vec<Matrix2<f64>>,
-    /// σ^b (Eq. A3) in the initial frame, and the disks of its shell.
-    sigma_b: Matrix2<f64>,
-    n_b: usize,
-}
-
-impl BackRotated {
-    /// Eq. A3's σ^b of `fin` against `init` over the shell at `r_shell`, in the initial frame.
-    fn of(init: &InitialState, fin: &mut System, r_in: f64, r_shell: f64) -> Self {
-        let contacts = fin.contacts();
-        let sigma = per_disk_stress(&fin.disks, &contacts, WallTerm::Exclude);
-        let theta = best_fit_angle(&init.pos, &fin.disks.pos);
-        let pos: Vec<Vec2> = fin.disks.pos.iter().map(|&x| rotate(x, -theta)).collect();
-        let (s, c) = (-theta).sin_cos();
-        let r = Matrix2::new(c, -s, s, c);
-        let sigma_back: Vec<Matrix2<f64>> = sigma.iter().map(|m| r * m * r.transpose()).collect();
-        let (sigma_b, n_b) = boundary_stress(&sigma_back, &init.sigma, &pos, r_shell, r_in);
-        BackRotated {
-            theta,
-            pos,
-            contacts,
-            sigma: sigma_back,
-            sigma_b,
-            n_b,
-        }
-    }
-
-    /// σ^b over another shell `r_shell`.
-    fn boundary_at(&self, init: &InitialState, r_shell: f64, r_in: f64) -> Matrix2<f64> {
-        boundary_stress(&self.sigma, &init.sigma, &self.pos, r_shell, r_in).0
-    }
-
-    /// The largest distance of an initial non-rattler from its initial position, rotation
-    /// removed (rattlers move freely and carry no stress): the residual displacement.
-    fn farthest_from_home(&self, init: &InitialState) -> f64 {
-        self.pos
-            .iter()
-            .zip(&init.pos)
-            .zip(&init.rattler)
-            .filter(|(_, &rattler)| !rattler)
-            .map(|((a, b), _)| (a - b).norm())
-            .fold(0.0, f64::max)
-    }
-}
-
-/// Measures Eqs. A2, A3 and Eq. 1 for the final state `fin` (the forces `applied` at its
-/// positions) against `init`, in the frame of the final state turned back by the best-fit
-/// rotation; σ^b over the shell at `r_shell`, and over `r_res` too when given; P and S in the
-/// eigenbasis of σ^l nearest the dipole's axis `axis` ([`eigenbasis`]).
-pub fn measure(
-    init: &InitialState,
-    fin: &mut System,
-    applied: &[(usize, Vec2)],
-    r_in: f64,
-    r_shell: f64,
-    r_res: Option<f64>,
-    axis: f64,
-) -> Measurement {
-    let (init_pos, init_contacts) = (&init.pos, &init.contacts);
-    let back = BackRotated::of(init, fin, r_in, r_shell);
-    let (theta, pos_back, sigma_b, n_b) = (back.theta, &back.pos, back.sigma_b, back.n_b);
-    let applied_back: Vec<(usize, Vec2)> = applied
-        .iter()
-        .map(|&(i, f)| (i, rotate(f, -theta)))
-        .collect();
-    let sigma_l = local_stress(&applied_back, pos_back, r_in);
-    let basis = eigenbasis(&sigma_l, axis);
-    let (dd, w) = conserved_contacts(init_contacts, &back.contacts);
-    let n = fin.disks.len();
-    let displacement: Vec<Vec2> = pos_back.iter().zip(init_pos).map(|(a, b)| a - b).collect();
-    let components: Vec<f64> = (0..n)
-        .filter(|&i| !init.rattler[i])
-        .flat_map(|i| [displacement[i].x, displacement[i].y])
-        .collect();
-    Measurement {
-        displacement_kurtosis: excess_kurtosis(&components),
-        displacement_tails: tail_shape(&components),
-        local: decompose(&sigma_l, &basis),
-        boundary: decompose(&sigma_b, &basis),
-        boundary_res: r_res.map(|r| decompose(&back.boundary_at(init, r, r_in), &basis)),
-        basis,
-        n_b,
-        rotation: theta,
-        z_cons: 2.0 * (dd + w) as f64 / n as f64,
-        kept_fraction: (dd + w) as f64 / init_contacts.len().max(1) as f64,
-        displacement,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{excess_kurtosis, tail_shape};
-    use statrs::distribution::{ContinuousCDF, Normal};
-
-    /// Quantile samples of a Gaussian and of a Laplace (exponential tails) law: excess
-    /// kurtosis 0 and 3 (the quantile grid truncates the tails slightly: ±0.1).
-    #[test]
-    fn kurtosis_tells_gaussian_from_exponential_tails() {
-        let n = 20_000;
-        let u: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) / n as f64).collect();
-        let g = Normal::new(0.0, 1.0).unwrap();
-        let gauss: Vec<f64> = u.iter().map(|&p| g.inverse_cdf(p)).collect();
-        let laplace: Vec<f64> = u
-            .iter()
-            .map(|&p| {
-                if p < 0.5 {
-                    (2.0 * p).ln()
-                } else {
-                    -(2.0 - 2.0 * p).ln()
-                }
-            })
-            .collect();
-        assert!(
-            excess_kurtosis(&gauss).abs() < 0.1,
-            "{}",
-            excess_kurtosis(&gauss)
-        );
-        assert!(
-            (excess_kurtosis(&laplace) - 3.0).abs() < 0.1,
-            "{}",
-            excess_kurtosis(&laplace)
-        );
-        let (g, l) = (tail_shape(&gauss).unwrap(), tail_shape(&laplace).unwrap());
-        assert_eq!(g.verdict, "gaussian-like", "{g:?}");
-        assert_eq!(l.verdict, "exponential", "{l:?}");
-        // each sample is (nearly) exactly its own law: KS ≤ 1/n-ish; the other law is ~0.05 off
-        assert!(g.ks_gaussian < 1e-3 && g.ks_laplace > 0.03, "{g:?}");
-        assert!(l.ks_laplace < 1e-3 && l.ks_gaussian > 0.03, "{l:?}");
-        assert!(tail_shape(&[1.0; 20]).is_none());
-    }
 }

@@ -18,6 +18,7 @@ use super::response::{respond, respond_from, Response, ResponseSpec};
 use super::scene::Scene;
 use crate::geometry::Vec2;
 use crate::minimise::{FireParams, Termination, Tolerance};
+use crate::observables::ring_response::Tails;
 use crate::packing::dphi::DphiConvention;
 use crate::packing::{generate, Packing, PackingSpec, Target};
 use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
@@ -880,7 +881,7 @@ fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
 /// One row of `relaxations.csv`: the columns first, then the scene's context (serde
 /// writes them in this order).
 #[derive(Debug, Serialize)]
-struct CsvRow<'a> {
+struct CsvRow {
     seed: u64,
     f0: f64,
     f2: f64,
@@ -905,7 +906,7 @@ struct CsvRow<'a> {
     elastic: bool,
     max_displacement: f64,
     displacement_kurtosis: f64,
-    displacement_tails: &'a str,
+    displacement_tails: Option<Tails>,
     ks_gaussian: Option<f64>,
     ks_laplace: Option<f64>,
     residual_displacement: Option<f64>,
@@ -949,7 +950,7 @@ pub fn rows_csv(rows: &[Row]) -> Result<String> {
                 elastic: r.elastic,
                 max_displacement: q.max_displacement,
                 displacement_kurtosis: q.displacement_kurtosis,
-                displacement_tails: q.displacement_tails.map_or("", |t| t.verdict),
+                displacement_tails: q.displacement_tails.map(|t| t.verdict),
                 ks_gaussian: q.displacement_tails.map(|t| t.ks_gaussian),
                 ks_laplace: q.displacement_tails.map(|t| t.ks_laplace),
                 residual_displacement: q.residual_displacement,

@@ -40,6 +40,9 @@ pub struct ImportSpec {
     pub protocol: Option<Protocol>,
     /// Seed recorded (default: the tag's, else 0).
     pub seed: Option<u64>,
+    /// The pressure the packing was generated for, recorded as its target (default: the
+    /// tag's — a generation deck's —, else none).
+    pub target_pressure: Option<f64>,
     /// Radius of atom type t at index t − 1, for dumps without a radius or diameter column.
     pub type_radii: Option<Vec<f64>>,
 }
@@ -65,6 +68,7 @@ impl ImportSpec {
         self.law = self.law.or(tag.law);
         self.protocol = self.protocol.or(tag.protocol);
         self.seed = self.seed.or(tag.seed);
+        self.target_pressure = self.target_pressure.or(tag.target_pressure);
         Ok(self)
     }
 }
@@ -77,6 +81,7 @@ struct Tag {
     law: Option<Law>,
     protocol: Option<Protocol>,
     seed: Option<u64>,
+    target_pressure: Option<f64>,
 }
 
 /// Reads `source` into a packing (not yet written anywhere).
@@ -121,14 +126,19 @@ pub fn import(source: &ImportSource, spec: &ImportSpec) -> Result<Packing> {
         path.display(),
         crate::io::sha256_hex(&bytes)
     );
-    Ok(Packing::from_disks(
+    let mut packing = Packing::from_disks(
         disks,
         arena,
         spec.law.or(tag.law).unwrap_or(Law::Hertz),
         spec.protocol.or(tag.protocol).unwrap_or_default(),
         spec.seed.or(tag.seed).unwrap_or(0),
         origin,
-    ))
+    );
+    packing.meta.target = spec
+        .target_pressure
+        .or(tag.target_pressure)
+        .map(crate::packing::Target::Pressure);
+    Ok(packing)
 }
 
 /// `(LAMMPS id, position, radius)` of one atom.

@@ -2,6 +2,7 @@
 
 pub mod network;
 pub mod rattlers;
+pub mod ring_response;
 pub mod ring_stress;
 pub mod rotation;
 pub mod stress;
