@@ -5,7 +5,7 @@
 
 use isojam::audit::{
     judge_all, measure_claims, parse_claims, registry, report_from, write_report, AuditData,
-    ClaimKind, Comparison, ForceChains, Variant, CLAIMS_TOML,
+    ClaimKind, Comparison, ForceChains, Variant, CLAIMS_TOML, FIGURES,
 };
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
@@ -20,27 +20,6 @@ use std::process::Command;
 
 mod common;
 use common::MINI;
-
-/// The figures `write_report` lists, in order.
-const FIGURES: [&str; 17] = [
-    "pressure_scaling",
-    "contact_scaling",
-    "fig3a",
-    "fig3b",
-    "fig3c",
-    "fig_s4",
-    "fig4a",
-    "fig4b",
-    "fig_s9",
-    "fig5",
-    "stability_map",
-    "speed_accuracy",
-    "packing_cost",
-    "anneal_schedule",
-    "fig_s10a",
-    "fig_s10d",
-    "hl_flow",
-];
 
 /// The MINI scene, a small scaling sweep and the force chains of the scene's packing under its
 /// largest dipolar forcing; `dir` caches the packing.

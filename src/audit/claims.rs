@@ -143,7 +143,7 @@ impl Claim {
             ));
         }
         let slack = 2.0 * m.uncertainty;
-        let interval = format!("{} ± {}", m.value, m.uncertainty);
+        let interval = super::rounding::pm(m.value, m.uncertainty);
         match self.comparison {
             Comparison::AtMost | Comparison::Below | Comparison::Above => {
                 let holds = |v: f64| match self.comparison {

@@ -121,7 +121,11 @@ pub(super) fn coefficient(
     pick: fn(&Coefficients) -> Option<Estimate>,
 ) -> Outcome {
     let (e, why) = paper_estimate(d, scene, ratio, name, pick)?;
-    measured(e.value, e.stderr, format!("{name} = {}; {why}", e.value))
+    measured(
+        e.value,
+        e.stderr,
+        format!("{name} = {}; {why}", super::rounding::pm(e.value, e.stderr)),
+    )
 }
 
 /// `a/b` with first-order error propagation.

@@ -12,6 +12,7 @@ pub mod hl_claims;
 pub mod measure;
 pub mod plots;
 pub mod report;
+pub mod rounding;
 pub mod scene_claims;
 pub mod speed;
 pub mod stability;
@@ -28,5 +29,5 @@ pub fn registry() -> Vec<(&'static str, measure::Measure)> {
 }
 pub use report::{
     audit_rows, judge_all, measure_claims, report_from, write_report, AuditRow, MeasurementRecord,
-    RunRecord, Tally,
+    RunRecord, Tally, FIGURES,
 };

@@ -7,6 +7,8 @@ use super::claims::{Claim, ClaimKind, Measured, Verdict};
 use super::data::AuditData;
 use super::plots;
 use super::registry;
+pub use super::rounding::pm;
+use super::rounding::sig;
 use crate::experiments::run::{Estimate, Fits, GroupFit, SceneResult};
 use crate::io::write_atomic;
 use crate::Result;
@@ -158,53 +160,6 @@ impl Tally {
             self.formula_inconclusive
         )
     }
-}
-
-/// `value ± uncertainty` rounded to the uncertainty's first two significant digits
-/// (`1290 ± 360`, `0.71 ± 0.12`, `3.9e-4 ± 4.1e-5`); a value without uncertainty to four.
-pub fn pm(value: f64, uncertainty: f64) -> String {
-    if !value.is_finite() {
-        return format!("{value}");
-    }
-    // no uncertainty, or one below the value's own rounding: the value alone
-    if !(uncertainty > 1e-9 * value.abs() && uncertainty.is_finite()) {
-        return sig(value, 4);
-    }
-    let e = uncertainty.log10().floor() as i32 - 1;
-    let big = value.abs().max(uncertainty);
-    if !(1e-3..1e5).contains(&big) {
-        let x = big.log10().floor() as i32;
-        let digits = (x - e).max(1) as usize;
-        return format!(
-            "{:.*e} ± {:.1e}",
-            digits.saturating_sub(1),
-            value,
-            uncertainty
-        );
-    }
-    let decimals = (-e).max(0) as usize;
-    let scale = 10f64.powi(e);
-    let round = |v: f64| (v / scale).round() * scale;
-    format!(
-        "{:.*} ± {:.*}",
-        decimals,
-        round(value),
-        decimals,
-        round(uncertainty)
-    )
-}
-
-/// `v` to `n` significant digits.
-fn sig(v: f64, n: i32) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let x = v.abs().log10().floor() as i32;
-    if !(-3..5).contains(&x) {
-        return format!("{:.*e}", (n - 1) as usize, v);
-    }
-    let decimals = (n - 1 - x).max(0) as usize;
-    format!("{v:.decimals$}")
 }
 
 /// The evidence of a row: the measurement's, with the reason first when inconclusive.
@@ -534,8 +489,8 @@ pub fn report_from(from: &Path, out: &Path, claims: &[Claim]) -> Result<Vec<Audi
     Ok(rows)
 }
 
-/// The report's figures, in order.
-const FIGURES: [&str; 17] = [
+/// The report's figures, in order (each `NAME.svg` in the output folder).
+pub const FIGURES: [&str; 17] = [
     "pressure_scaling",
     "contact_scaling",
     "fig3a",
