@@ -214,6 +214,8 @@ fn lammps_generation_deck_reaches_the_target_and_imports() {
             .unwrap();
         let p = import(&ImportSource::LammpsDump(dir.join("final.dump")), &spec_in).unwrap();
         assert_eq!(p.meta.protocol, protocol);
+        // the tag carries the target, so a scene's packing cache takes the packing
+        assert_eq!(p.meta.target, Some(Target::Pressure(p_target)));
         assert!(
             (p.meta.pressure / p_target - 1.0).abs() < 2e-3,
             "{protocol:?}: P = {:e}",

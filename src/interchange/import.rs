@@ -274,6 +274,13 @@ fn parse_tag(rest: &str, path: &Path) -> Result<Tag> {
                         bad(format!("{PACKING_TAG}: seed={value:?} is not an integer"))
                     })?)
             }
+            "target_pressure" => {
+                tag.target_pressure = Some(value.parse().map_err(|_| {
+                    bad(format!(
+                        "{PACKING_TAG}: target_pressure={value:?} is not a number"
+                    ))
+                })?)
+            }
             _ => {} // later keys are for later readers
         }
     }
