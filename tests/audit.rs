@@ -5,7 +5,7 @@
 
 use isojam::audit::{
     judge_all, measure_claims, parse_claims, registry, report_from, write_report, AuditData,
-    ClaimKind, Comparison, ForceChains, Variant, CLAIMS_TOML, FIGURES,
+    ClaimKind, Comparison, ForceChains, SceneId, Variant, CLAIMS_TOML, FIGURES,
 };
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
@@ -43,12 +43,12 @@ fn mini_data(dir: &Path) -> AuditData {
     let (_, mut state) = respond(&packing, &ResponseSpec::new(r_in, 0.0, f2)).unwrap();
     let chains = ForceChains::new(&packing, &mut state.system, r_in, f2);
     let mut scenes = std::collections::BTreeMap::new();
-    for name in ["s9", "s4-s6", "s7"] {
-        scenes.insert(name.to_string(), Ok(fig3b.clone()));
+    for id in [SceneId::S9, SceneId::S4S6, SceneId::S7] {
+        scenes.insert(id, Ok(fig3b.clone()));
     }
-    scenes.insert("fig4a".into(), Ok(groups(&fig3b, false)));
-    scenes.insert("fig4b".into(), Ok(groups(&fig3b, true)));
-    scenes.insert("fig3b".into(), Ok(fig3b));
+    scenes.insert(SceneId::Fig4a, Ok(groups(&fig3b, false)));
+    scenes.insert(SceneId::Fig4b, Ok(groups(&fig3b, true)));
+    scenes.insert(SceneId::Fig3b, Ok(fig3b));
     AuditData {
         variant: Variant::Paper,
         scaling,
@@ -210,8 +210,8 @@ fn empty_data_is_not_drawn() {
     fig3b.rows.clear();
     fig3b.fits.clear();
     let mut scenes = std::collections::BTreeMap::new();
-    scenes.insert("fig3b".to_string(), Ok(fig3b));
-    scenes.insert("fig4a".to_string(), Err("a test".to_string()));
+    scenes.insert(SceneId::Fig3b, Ok(fig3b));
+    scenes.insert(SceneId::Fig4a, Err("a test".to_string()));
     let data = AuditData {
         variant: Variant::Full,
         scaling: Vec::new(),

@@ -35,12 +35,50 @@ pub enum Variant {
     Quick,
 }
 
+/// The embedded scenes an audit runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum SceneId {
+    /// Figs. 3b, 3c, S5 (ratio 8) and S8.
+    Fig3b,
+    /// Figs. S4–S6 (ratio 2).
+    S4S6,
+    /// Fig. 4b (ratios 2, 4, 8).
+    Fig4b,
+    /// Fig. S9, the quasistatic ramp.
+    S9,
+    /// Fig. 4a, the Δφ series (`--full`).
+    Fig4a,
+    /// Fig. S7, the N series (`--full`).
+    S7,
+}
+
+impl SceneId {
+    /// The embedded scene's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            SceneId::Fig3b => "fig3b",
+            SceneId::S4S6 => "s4-s6",
+            SceneId::Fig4b => "fig4b",
+            SceneId::S9 => "s9",
+            SceneId::Fig4a => "fig4a",
+            SceneId::S7 => "s7",
+        }
+    }
+}
+
+impl std::fmt::Display for SceneId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl Variant {
     /// The scenes this variant runs, in report order.
-    pub fn scenes(self) -> &'static [&'static str] {
+    pub fn scenes(self) -> &'static [SceneId] {
+        use SceneId::*;
         match self {
-            Variant::Paper => &["fig3b", "s4-s6", "fig4b", "s9"],
-            Variant::Full | Variant::Quick => &["fig3b", "s4-s6", "fig4b", "s9", "fig4a", "s7"],
+            Variant::Paper => &[Fig3b, S4S6, Fig4b, S9],
+            Variant::Full | Variant::Quick => &[Fig3b, S4S6, Fig4b, S9, Fig4a, S7],
         }
     }
 
@@ -118,10 +156,10 @@ pub struct OwnModuliAlpha {
 pub enum SceneFailure {
     /// The scene belongs to another variant of the audit.
     #[error("the {scene} scene is not part of this audit (run `isojam audit --full`)")]
-    NotInThisAudit { scene: String },
+    NotInThisAudit { scene: SceneId },
     /// The scene ran and failed.
     #[error("the {scene} scene did not run: {why}")]
-    Failed { scene: String, why: String },
+    Failed { scene: SceneId, why: String },
 }
 
 /// What an audit run measured (inputs of the claims, the plots and the findings).
@@ -132,7 +170,7 @@ pub struct AuditData {
     /// N of the scaling sweep.
     pub scaling_n: usize,
     /// Every scene run, by name; a scene that could not run holds the reason.
-    pub scenes: BTreeMap<String, std::result::Result<SceneResult, String>>,
+    pub scenes: BTreeMap<SceneId, std::result::Result<SceneResult, String>>,
     /// The records of the Fig. 3b packings (shared by Figs. S4–S6, S8, S9 and 4b).
     pub packings: Vec<PackingMeta>,
     /// The largest converged-range dipolar forcing of Fig. 3b on its first packing under each
@@ -158,14 +196,14 @@ pub struct AuditData {
 
 impl AuditData {
     /// The result of scene `name`, or why there is none.
-    pub fn scene(&self, name: &str) -> std::result::Result<&SceneResult, SceneFailure> {
-        match self.scenes.get(name) {
+    pub fn scene(&self, id: SceneId) -> std::result::Result<&SceneResult, SceneFailure> {
+        match self.scenes.get(&id) {
             Some(Ok(s)) => Ok(s),
             Some(Err(why)) => Err(SceneFailure::Failed {
-                scene: name.into(),
+                scene: id,
                 why: why.clone(),
             }),
-            None => Err(SceneFailure::NotInThisAudit { scene: name.into() }),
+            None => Err(SceneFailure::NotInThisAudit { scene: id }),
         }
     }
 }
@@ -195,7 +233,7 @@ pub fn collect(
     let mut scenes: Vec<Scene> = variant
         .scenes()
         .iter()
-        .map(|n| Scene::load(n).map(|s| s.variant(variant.quick())))
+        .map(|id| Scene::load(id.name()).map(|s| s.variant(variant.quick())))
         .collect::<Result<_>>()?;
     if variant == Variant::Full {
         // the packing scatter of the first paper-size audit (α = 4120 ± 820 over three
@@ -228,11 +266,19 @@ pub fn collect(
             .iter()
             .any(|d| failed.iter().any(|(f, _)| f == d))
     });
-    let mut results: BTreeMap<String, std::result::Result<SceneResult, String>> = BTreeMap::new();
+    let mut results: BTreeMap<SceneId, std::result::Result<SceneResult, String>> = BTreeMap::new();
+    // every scene was loaded from its id's name
+    let id_of = |sc: &Scene| {
+        *variant
+            .scenes()
+            .iter()
+            .find(|id| id.name() == sc.name)
+            .expect("a scene of this variant")
+    };
     for sc in blocked {
         let why = "one of its packings could not be made".to_string();
         failures.push(format!("scene {} not run: {why}", sc.name));
-        results.insert(sc.name.clone(), Err(why));
+        results.insert(id_of(sc), Err(why));
     }
     let batch: Vec<Scene> = runnable.into_iter().cloned().collect();
     let progress = |done: usize, total: usize| step("relaxations", done, total);
@@ -264,11 +310,11 @@ pub fn collect(
                     &out.join(&sc.name).join("relaxations.csv"),
                     rows_csv(&r.rows)?.as_bytes(),
                 )?;
-                results.insert(sc.name.clone(), Ok(r));
+                results.insert(id_of(sc), Ok(r));
             }
             Err(e) => {
                 failures.push(format!("scene {} failed: {e}", sc.name));
-                results.insert(sc.name.clone(), Err(e.to_string()));
+                results.insert(id_of(sc), Err(e.to_string()));
             }
         }
     }

@@ -4,7 +4,7 @@
 //! written), whose uncertainty includes the scatter between packings.
 
 use super::claims::Measured;
-use super::data::{AuditData, SceneFailure, Variant, SCALING_DPHI};
+use super::data::{AuditData, SceneFailure, SceneId, Variant, SCALING_DPHI};
 use crate::experiments::fit::least_squares;
 pub(super) use crate::experiments::fit::mean_se;
 use crate::experiments::run::{Coefficients, Estimate, GroupFit, Kind, Row, SceneResult};
@@ -95,7 +95,7 @@ pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&Gro
 /// A coefficient of the paper's reading of the group of `scene` nearest `ratio`.
 pub(super) fn paper_estimate(
     d: &AuditData,
-    scene: &str,
+    scene: SceneId,
     ratio: f64,
     name: &str,
     pick: fn(&Coefficients) -> Option<Estimate>,
@@ -115,7 +115,7 @@ pub(super) fn paper_estimate(
 /// [`paper_estimate`] as a measurement.
 pub(super) fn coefficient(
     d: &AuditData,
-    scene: &str,
+    scene: SceneId,
     ratio: f64,
     name: &str,
     pick: fn(&Coefficients) -> Option<Estimate>,
@@ -447,20 +447,22 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
             )
         }),
         ("fig3b.alpha", |d| {
-            coefficient(d, "fig3b", 8.0, "α", |c| c.alpha)
+            coefficient(d, SceneId::Fig3b, 8.0, "α", |c| c.alpha)
         }),
-        ("fig3b.b", |d| coefficient(d, "fig3b", 8.0, "B", |c| c.b)),
+        ("fig3b.b", |d| {
+            coefficient(d, SceneId::Fig3b, 8.0, "B", |c| c.b)
+        }),
         ("fig3b.alpha_positive", |d| {
-            coefficient(d, "fig3b", 8.0, "α", |c| c.alpha)
+            coefficient(d, SceneId::Fig3b, 8.0, "α", |c| c.alpha)
         }),
         ("fig3b.b_positive", |d| {
-            coefficient(d, "fig3b", 8.0, "B", |c| c.b)
+            coefficient(d, SceneId::Fig3b, 8.0, "B", |c| c.b)
         }),
         ("fig3b.dilation_dominates", dilation_dominates),
         ("fig3c.anisotropy_falls", anisotropy_falls),
         ("fig3c.s_l_half", |d| {
-            let (a, why) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
-            let (b, _) = paper_estimate(d, "fig3b", 8.0, "B", |c| c.b)?;
+            let (a, why) = paper_estimate(d, SceneId::Fig3b, 8.0, "α", |c| c.alpha)?;
+            let (b, _) = paper_estimate(d, SceneId::Fig3b, 8.0, "B", |c| c.b)?;
             let one_b = Estimate {
                 value: 1.0 + b.value,
                 stderr: b.stderr,
@@ -477,7 +479,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         }),
         ("symmetry.offdiag_below_10pct", |d| {
             paper_size(d)?;
-            let s = d.scene("fig3b")?;
+            let s = d.scene(SceneId::Fig3b)?;
             let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
             let max = rows
                 .iter()
@@ -496,7 +498,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         }),
         ("symmetry.offdiag_average_vanishes", |d| {
             paper_size(d)?;
-            let s = d.scene("fig3b")?;
+            let s = d.scene(SceneId::Fig3b)?;
             let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
             let (m, se, k) = per_packing_mean(&rows, |r| {
                 r.response.q_b / r.response.s_b.abs().max(r.response.p_b.abs())
@@ -512,7 +514,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         }),
         ("symmetry.odd_term_vanishes", |d| {
             paper_size(d)?;
-            let s = d.scene("fig3b")?;
+            let s = d.scene(SceneId::Fig3b)?;
             let f = group(s, 8.0)?;
             let g = f
                 .odd_term
@@ -550,7 +552,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
             let own = d
                 .own_moduli_alpha
                 .ok_or("this engine's moduli could not be measured on the first Fig. 3b packing")?;
-            let (a, why) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
+            let (a, why) = paper_estimate(d, SceneId::Fig3b, 8.0, "α", |c| c.alpha)?;
             let r = Estimate {
                 value: a.value / own.alpha,
                 stderr: a.stderr / own.alpha,
@@ -571,7 +573,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
 /// fraction of the converged relaxations beyond `2/4400` in which it holds (binomial error).
 fn dilation_dominates(d: &AuditData) -> Outcome {
     paper_size(d)?;
-    let s = d.scene("fig3b")?;
+    let s = d.scene(SceneId::Fig3b)?;
     let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
     let beyond: Vec<&&Row> = rows
         .iter()
@@ -603,7 +605,7 @@ fn dilation_dominates(d: &AuditData) -> Outcome {
 /// converged dipolar relaxations (least squares; its standard error).
 fn anisotropy_falls(d: &AuditData) -> Outcome {
     paper_size(d)?;
-    let s = d.scene("fig3b")?;
+    let s = d.scene(SceneId::Fig3b)?;
     let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
     let x: Vec<f64> = rows.iter().map(|r| r.response.s_l.abs().log10()).collect();
     let y: Vec<f64> = rows
@@ -630,8 +632,8 @@ fn anisotropy_falls(d: &AuditData) -> Outcome {
 /// than the linear ones": the share of the variance of `P_b − P_l` that `α S_l²` explains
 /// over the converged dipolar relaxations with `α |S_l| ≥ 1`, packing by packing.
 fn describes_data(d: &AuditData) -> Outcome {
-    let (a, why) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
-    let s = d.scene("fig3b")?;
+    let (a, why) = paper_estimate(d, SceneId::Fig3b, 8.0, "α", |c| c.alpha)?;
+    let s = d.scene(SceneId::Fig3b)?;
     let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
     let strong: Vec<&Row> = rows
         .iter()
@@ -684,7 +686,7 @@ fn describes_data(d: &AuditData) -> Outcome {
 /// ring, a formula check, averaged over the converged relaxations of Fig. 3b at the smallest
 /// amplitude (where the ring has not moved).
 fn geometric_ratio(d: &AuditData, kind: Kind) -> Outcome {
-    let s = d.scene("fig3b")?;
+    let s = d.scene(SceneId::Fig3b)?;
     let amp = |r: &Row| r.f0.abs().max(r.f2.abs());
     let smallest = s
         .rows
@@ -724,7 +726,7 @@ fn geometric_ratio(d: &AuditData, kind: Kind) -> Outcome {
 /// amplitude up to P_init over `S_l/f2` at the smallest, per packing, averaged.
 fn linearity(d: &AuditData, kind: Kind) -> Outcome {
     paper_size(d)?;
-    let s = d.scene("fig3b")?;
+    let s = d.scene(SceneId::Fig3b)?;
     let rows = converged_rows(s, 8.0, kind)?;
     let p_init = d
         .packings

@@ -18,7 +18,7 @@ pub mod speed;
 pub mod stability;
 
 pub use claims::{parse_claims, Claim, ClaimKind, Comparison, Measured, Verdict, CLAIMS_TOML};
-pub use data::{collect, AuditData, ChainSegment, ForceChains, Variant};
+pub use data::{collect, AuditData, ChainSegment, ForceChains, SceneFailure, SceneId, Variant};
 
 /// Every claim id with its measurement: the registries of the claims modules.
 pub fn registry() -> Vec<(&'static str, measure::Measure)> {

@@ -1,6 +1,6 @@
 //! SVG plots of the audit (plotters), each titled with the figure it reproduces.
 
-use super::data::{AuditData, ChainSegment};
+use super::data::{AuditData, ChainSegment, SceneId};
 use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
 use crate::theory::continuum::{alpha, log_space, PoissonMode, PowerLaw};
 use crate::theory::hebraud_lequeux::closed_form::{
@@ -507,7 +507,7 @@ fn dipolar_response(
 /// draws it.
 pub fn fig3b(d: &AuditData) -> Result<String, PlotError> {
     dipolar_response(
-        d.scene("fig3b")?,
+        d.scene(SceneId::Fig3b)?,
         8.0,
         4400.0,
         "Fig. 3b: boundary response to dipolar forcing (r_out/r_in = 8)",
@@ -517,7 +517,7 @@ pub fn fig3b(d: &AuditData) -> Result<String, PlotError> {
 /// Fig. S4: the same at r_out/r_in = 2.
 pub fn fig_s4(d: &AuditData) -> Result<String, PlotError> {
     dipolar_response(
-        d.scene("s4-s6")?,
+        d.scene(SceneId::S4S6)?,
         2.0,
         910.0,
         "Fig. S4: boundary response to dipolar forcing (r_out/r_in = 2)",
@@ -627,7 +627,7 @@ where
 /// |P_l + α S_l²|) of the paper's reading with the mean P_l of the relaxations, and the fitted
 /// S_l where A falls to 1/2 as a vertical line.
 pub fn fig3c(d: &AuditData) -> Result<String, PlotError> {
-    let (f, dip) = converged(d.scene("fig3b")?, 8.0, Kind::Dipolar)?;
+    let (f, dip) = converged(d.scene(SceneId::Fig3b)?, 8.0, Kind::Dipolar)?;
     let point = |r: &&Row| {
         let (s, p) = (r.response.s_b.abs(), r.response.p_b.abs());
         (r.response.s_l.abs(), s / (s + p))
@@ -922,7 +922,7 @@ fn estimates(label: &str, colour: RGBColor, values: &[(f64, Estimate)]) -> Serie
 /// Fig. 4a: fitted α and β (± standard error) against Δφ, log–log, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's ratio and, for β, the paper's β ≃ α/9 on that line.
 pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
-    let fits = &d.scene("fig4a")?.fits;
+    let fits = &d.scene(SceneId::Fig4a)?.fits;
     let ratio = fits.first().map(|f| f.ratio).ok_or("no Fig. 4a fits")?;
     let pick = |g: fn(&GroupFit) -> Option<Estimate>| {
         fits.iter()
@@ -966,7 +966,7 @@ pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
 /// Fig. 4b: fitted α (± standard error) against r_in at fixed r_out, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's mean Δφ and r_out.
 pub fn fig4b(d: &AuditData) -> Result<String, PlotError> {
-    let fits = &d.scene("fig4b")?.fits;
+    let fits = &d.scene(SceneId::Fig4b)?.fits;
     let first = fits.first().ok_or("no Fig. 4b fits")?;
     let r_out = first.r_in * first.ratio;
     let dphi = fits.iter().map(|f| f.dphi).sum::<f64>() / fits.len() as f64;
@@ -1002,7 +1002,7 @@ pub fn fig4b(d: &AuditData) -> Result<String, PlotError> {
 /// Fig. S9a: the quasistatic ramp — Z_cons and 4 × the fraction of initial contacts kept
 /// against |f2| (log x) for every packing, converged steps apart.
 pub fn fig_s9(d: &AuditData) -> Result<String, PlotError> {
-    let s9 = d.scene("s9")?;
+    let s9 = d.scene(SceneId::S9)?;
     let pts = |converged: bool, v: fn(&Row) -> f64| {
         s9.rows
             .iter()

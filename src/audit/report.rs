@@ -4,7 +4,7 @@
 //! and prints every number rounded to its uncertainty.
 
 use super::claims::{Claim, ClaimKind, Measured, Verdict};
-use super::data::AuditData;
+use super::data::{AuditData, SceneId};
 use super::plots;
 use super::registry;
 pub use super::rounding::pm;
@@ -258,7 +258,7 @@ fn findings(d: &AuditData) -> Vec<String> {
         ));
     }
     out.push(conv);
-    if let Ok(s) = d.scene("fig3b") {
+    if let Ok(s) = d.scene(SceneId::Fig3b) {
         let mut scatter = String::from("**Scatter between packings.** A pooled fit's regression error treats every relaxation as independent; the verdicts' uncertainty is the larger of it and SD/√k of the packings fitted alone.\n\n| ring | pooled α | regression ± | per packing |\n|---|---|---|---|\n");
         for f in &s.fits {
             let each: Vec<String> = f

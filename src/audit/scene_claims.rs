@@ -3,7 +3,7 @@
 //! [`crate::experiments::run::pooled_uncertainty`] (the larger of the regression's standard
 //! error and the scatter between packings), propagated to first order through ratios.
 
-use super::data::AuditData;
+use super::data::{AuditData, SceneId};
 use super::measure::{
     coefficient, converged_rows, describe, err_text, group, measured, paper_estimate, paper_size,
     per_packing_mean, ratio_of, Measure, Outcome, Unmeasured,
@@ -18,21 +18,21 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         ("linear.s_b_over_s_l", |d| linear_ratio(d, Kind::Dipolar)),
         ("linear.p_b_over_p_l", |d| linear_ratio(d, Kind::Isotropic)),
         ("s4.alpha", |d| {
-            coefficient(d, "s4-s6", 2.0, "α", |c| c.alpha)
+            coefficient(d, SceneId::S4S6, 2.0, "α", |c| c.alpha)
         }),
-        ("s4.b", |d| coefficient(d, "s4-s6", 2.0, "B", |c| c.b)),
+        ("s4.b", |d| coefficient(d, SceneId::S4S6, 2.0, "B", |c| c.b)),
         ("s4.vertical_contractile", vertical),
         ("s5.beta_ratio8", |d| {
-            coefficient(d, "fig3b", 8.0, "β", |c| c.beta)
+            coefficient(d, SceneId::Fig3b, 8.0, "β", |c| c.beta)
         }),
         ("s5.beta_ratio2", |d| {
-            coefficient(d, "s4-s6", 2.0, "β", |c| c.beta)
+            coefficient(d, SceneId::S4S6, 2.0, "β", |c| c.beta)
         }),
         ("s5.beta_positive", |d| {
-            coefficient(d, "fig3b", 8.0, "β", |c| c.beta)
+            coefficient(d, SceneId::Fig3b, 8.0, "β", |c| c.beta)
         }),
         ("s6.alpha_combined", |d| {
-            coefficient(d, "s4-s6", 2.0, "α'", |c| c.alpha_combined)
+            coefficient(d, SceneId::S4S6, 2.0, "α'", |c| c.alpha_combined)
         }),
         ("s6.additivity", additivity),
         ("s7.alpha_n700", |d| alpha_at_n(d, 700)),
@@ -42,7 +42,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         ("s8.b", |d| at_r_res(d, "B", |c| c.b)),
         ("s8.alpha_below_r_out", |d| {
             let (res, why) = r_res_estimate(d, "α", |c| c.alpha)?;
-            let (out, _) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
+            let (out, _) = paper_estimate(d, SceneId::Fig3b, 8.0, "α", |c| c.alpha)?;
             let r = ratio_of(res, out);
             measured(
                 r.value,
@@ -103,7 +103,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
             )
         }),
         ("s9.p_b_follows_alpha", |d| {
-            let (a, _) = paper_estimate(d, "fig3b", 8.0, "α", |c| c.alpha)?;
+            let (a, _) = paper_estimate(d, SceneId::Fig3b, 8.0, "α", |c| c.alpha)?;
             let (rows, note) = ramp_rows(d)?;
             let small: Vec<&Row> = rows
                 .iter()
@@ -130,12 +130,12 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         ("fig4a.beta_slope", |d| log_slope(d, "β", |c| c.beta)),
         ("fig4a.beta_over_alpha", beta_over_alpha),
         ("fig4a.b_flat", b_flat),
-        ("fig4a.theory_worst", |d| theory_extreme(d, "fig4a")),
+        ("fig4a.theory_worst", |d| theory_extreme(d, SceneId::Fig4a)),
         ("fig4b.alpha_decreases", alpha_decreases),
         ("fig4b.b_heuristic", b_heuristic),
         ("fig4b.b_large_small_r_in", |d| {
-            let (b8, why) = paper_estimate(d, "fig4b", 8.0, "B", |c| c.b)?;
-            let (b2, _) = paper_estimate(d, "fig4b", 2.0, "B", |c| c.b)?;
+            let (b8, why) = paper_estimate(d, SceneId::Fig4b, 8.0, "B", |c| c.b)?;
+            let (b2, _) = paper_estimate(d, SceneId::Fig4b, 2.0, "B", |c| c.b)?;
             measured(
                 b8.value - b2.value,
                 (b8.stderr.powi(2) + b2.stderr.powi(2)).sqrt(),
@@ -155,7 +155,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
 /// the converged relaxations of both signs, packing by packing.
 fn linear_ratio(d: &AuditData, kind: Kind) -> Outcome {
     paper_size(d)?;
-    let s = d.scene("s4-s6")?;
+    let s = d.scene(SceneId::S4S6)?;
     let rows = converged_rows(s, 2.0, kind)?;
     let amp = |r: &Row| r.f0.abs().max(r.f2.abs());
     let smallest = rows.iter().map(|r| amp(r)).fold(f64::INFINITY, f64::min);
@@ -182,8 +182,8 @@ fn linear_ratio(d: &AuditData, kind: Kind) -> Outcome {
 /// Fig. S4: `P_b − |S_b| < 0` for moderate forcing, judged by the paper's fitted response at
 /// `|S_l| = P_init` (the top of "moderate", `f ≲ P_init`): `α P_init² − (1 + B) P_init`.
 fn vertical(d: &AuditData) -> Outcome {
-    let (a, why) = paper_estimate(d, "s4-s6", 2.0, "α", |c| c.alpha)?;
-    let (b, _) = paper_estimate(d, "s4-s6", 2.0, "B", |c| c.b)?;
+    let (a, why) = paper_estimate(d, SceneId::S4S6, 2.0, "α", |c| c.alpha)?;
+    let (b, _) = paper_estimate(d, SceneId::S4S6, 2.0, "B", |c| c.b)?;
     let p = d.packings.iter().map(|m| m.pressure).sum::<f64>() / d.packings.len().max(1) as f64;
     let v = a.value * p * p - (1.0 + b.value) * p;
     let se = ((a.stderr * p * p).powi(2) + (b.stderr * p).powi(2)).sqrt();
@@ -196,9 +196,9 @@ fn vertical(d: &AuditData) -> Outcome {
 
 /// Fig. S6: `α'/(α + β)` at ratio 2.
 fn additivity(d: &AuditData) -> Outcome {
-    let (c, why) = paper_estimate(d, "s4-s6", 2.0, "α'", |c| c.alpha_combined)?;
-    let (a, _) = paper_estimate(d, "s4-s6", 2.0, "α", |c| c.alpha)?;
-    let (b, _) = paper_estimate(d, "s4-s6", 2.0, "β", |c| c.beta)?;
+    let (c, why) = paper_estimate(d, SceneId::S4S6, 2.0, "α'", |c| c.alpha_combined)?;
+    let (a, _) = paper_estimate(d, SceneId::S4S6, 2.0, "α", |c| c.alpha)?;
+    let (b, _) = paper_estimate(d, SceneId::S4S6, 2.0, "β", |c| c.beta)?;
     let sum = Estimate {
         value: a.value + b.value,
         stderr: (a.stderr.powi(2) + b.stderr.powi(2)).sqrt(),
@@ -217,7 +217,7 @@ fn additivity(d: &AuditData) -> Outcome {
 /// The group of the S7 scene at `n` disks.
 fn s7_group(d: &AuditData, n: usize) -> std::result::Result<(&SceneResult, &GroupFit), Unmeasured> {
     paper_size(d)?;
-    let s = d.scene("s7")?;
+    let s = d.scene(SceneId::S7)?;
     let f = s
         .fits
         .iter()
@@ -259,7 +259,7 @@ fn r_res_estimate(
     pick: fn(&Coefficients) -> Option<Estimate>,
 ) -> std::result::Result<(Estimate, String), Unmeasured> {
     paper_size(d)?;
-    let s = d.scene("fig3b")?;
+    let s = d.scene(SceneId::Fig3b)?;
     let f = group(s, 8.0)?;
     let fits = f.at_r_res.as_ref().ok_or("σ^b was not measured at r_res")?;
     let e = pick(&fits.coefficients)
@@ -276,7 +276,7 @@ fn at_r_res(d: &AuditData, name: &str, pick: fn(&Coefficients) -> Option<Estimat
 /// The ramp steps of Fig. S9 that converged, with a note.
 fn ramp_rows(d: &AuditData) -> std::result::Result<(Vec<&Row>, String), Unmeasured> {
     paper_size(d)?;
-    let s = d.scene("s9")?;
+    let s = d.scene(SceneId::S9)?;
     let rows: Vec<&Row> = s.rows.iter().filter(|r| r.converged).collect();
     let seeds: std::collections::BTreeSet<u64> = s.rows.iter().map(|r| r.seed).collect();
     let note = match s.fits.first() {
@@ -323,7 +323,7 @@ fn at_step_of_two<'a>(
 /// Z_cons at the first or the last converged ramp step.
 fn ramp_z_cons(d: &AuditData, start: bool) -> Outcome {
     let (rows, note) = ramp_rows(d)?;
-    let s = d.scene("s9")?;
+    let s = d.scene(SceneId::S9)?;
     let f = if start {
         s.rows
             .iter()
@@ -384,7 +384,7 @@ fn fig4a_points(
     pick: fn(&Coefficients) -> Option<Estimate>,
 ) -> std::result::Result<(&SceneResult, Points), Unmeasured> {
     paper_size(d)?;
-    let s = d.scene("fig4a")?;
+    let s = d.scene(SceneId::Fig4a)?;
     let pts = s
         .fits
         .iter()
@@ -437,7 +437,7 @@ fn table(pts: &[(f64, Estimate)]) -> String {
 /// Fig. 4a: the mean of β/α over the Δφ where both were fitted.
 fn beta_over_alpha(d: &AuditData) -> Outcome {
     paper_size(d)?;
-    let s = d.scene("fig4a")?;
+    let s = d.scene(SceneId::Fig4a)?;
     let r: Vec<Estimate> = s
         .fits
         .iter()
@@ -486,7 +486,7 @@ fn b_flat(d: &AuditData) -> Outcome {
 
 /// α_fit/α_theory at the group where it lies farthest from 1 in ln (agreement "without
 /// adjustable parameters" must hold at every point), with the others in the evidence.
-fn theory_extreme(d: &AuditData, scene: &str) -> Outcome {
+fn theory_extreme(d: &AuditData, scene: SceneId) -> Outcome {
     paper_size(d)?;
     let s = d.scene(scene)?;
     let r: Vec<(f64, Estimate)> = s
@@ -524,7 +524,7 @@ fn theory_extreme(d: &AuditData, scene: &str) -> Outcome {
 /// ln(r_out/r_in) over the rings (weighted by each point's relative error).
 fn alpha_decreases(d: &AuditData) -> Outcome {
     paper_size(d)?;
-    let s = d.scene("fig4b")?;
+    let s = d.scene(SceneId::Fig4b)?;
     let pts: Vec<(f64, Estimate)> = s
         .fits
         .iter()
@@ -566,7 +566,7 @@ fn alpha_decreases(d: &AuditData) -> Outcome {
 /// Weighted least-squares slope of B on `ratio − 1` through the origin.
 fn b_heuristic(d: &AuditData) -> Outcome {
     paper_size(d)?;
-    let s = d.scene("fig4b")?;
+    let s = d.scene(SceneId::Fig4b)?;
     let pts: Vec<(f64, Estimate)> = s
         .fits
         .iter()
@@ -595,8 +595,8 @@ fn b_heuristic(d: &AuditData) -> Outcome {
 
 /// Fig. 4b: α_fit/α_theory at one ring.
 fn theory_ratio(d: &AuditData, ratio: f64) -> Outcome {
-    let (a, why) = paper_estimate(d, "fig4b", ratio, "α", |c| c.alpha)?;
-    let s = d.scene("fig4b")?;
+    let (a, why) = paper_estimate(d, SceneId::Fig4b, ratio, "α", |c| c.alpha)?;
+    let s = d.scene(SceneId::Fig4b)?;
     let f = group(s, ratio)?;
     let t = f.alpha_theory.ok_or("no theory value")?;
     let z = f.alpha_theory_z.map_or("n/a".into(), |v| format!("{v:.0}"));

@@ -1,4 +1,4 @@
-//! Normal contact laws of one overlap, kept apart from the loop over pairs (convention 2).
+//! Normal contact laws of one overlap, kept apart from the loop over pairs.
 //!
 //! Frictionless, undamped: the static problem of Appendix A. `δ > 0` is the overlap, `R_eff`
 //! the effective radius (`r1 r2/(r1 + r2)` between disks, see [`crate::geometry::WallCurvature`]

@@ -11,10 +11,13 @@
 //! * If FIRE stagnates (typically a disk chattering across the ring's edge under dynamic
 //!   membership), the final state is the last one reached; the response says so
 //!   (`termination`, `chattering`) rather than looping to the iteration limit.
-//! * Plasticity is told by reversibility ([`ResponseSpec::unload`]): the forcing is removed,
-//!   the final state relaxed again by the same method, and the largest distance of an initial
-//!   non-rattler from its initial position (rotation removed) is the response's
-//!   `residual_displacement`. An elastic response returns; a plastic rearrangement does not.
+//! * Reversibility ([`ResponseSpec::unload`]): the forcing is removed and the final state
+//!   relaxed again by the same method; the unloaded state's stress offsets (`residual_p_b`,
+//!   `residual_s_b`) and the largest distance of an initial non-rattler from its initial
+//!   position (rotation removed, `residual_displacement`) are recorded. The elastic rule of
+//!   the elastic-subset reading ([`Response::is_elastic`]) uses the contacts kept and the
+//!   stress offsets; the displacement is reported ([`Response::returned`]), not judged. The
+//!   paper's reading fits every converged relaxation.
 
 use crate::forcing::{EdgeRule, RingForcing};
 use crate::geometry::Vec2;

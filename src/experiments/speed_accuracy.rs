@@ -1,4 +1,4 @@
-//! Speed against accuracy of the α measurement (issue #6 §3): the Fig. 3b dipolar sweep (same
+//! Speed against accuracy of the α measurement: the Fig. 3b dipolar sweep (same
 //! amplitudes, ring ratio and Δφ) rerun over settings of N, relative force tolerance, number of
 //! packings and relaxation method; each point's CPU cost, its α and the error of that α
 //! against the most accurate setting, and the Pareto front of cost against error.

@@ -16,7 +16,7 @@ use serde::Serialize;
 #[serde(rename_all = "snake_case")]
 pub enum WallTerm {
     /// Disk–disk contacts only: the sum over neighbours ν of Appendix A runs over disks. Default:
-    /// it gives `σ^b = σ^l` in the linear regime (response issue: 0.98 against 1.44 with walls).
+    /// it gives `σ^b = σ^l` in the linear regime (measured: σ^b/σ^l = 0.98 without the wall term, 1.44 with it).
     #[default]
     Exclude,
     /// The wall as a mirror-image neighbour: branch vector `(2 r_i − δ) n`, force `F n` on it.
