@@ -65,13 +65,13 @@ fn reference_ring_responses_match_lammps() {
         let mut spec = response_spec(f0, f2);
         spec.ftol = Tolerance::Absolute(threshold);
         let (r, _) = respond(&p, &spec).unwrap();
-        let (ep, es) = (relative(r.p_b, pb), relative(r.s_b, sb));
+        let (ep, es) = (relative(r.stress.p_b, pb), relative(r.stress.s_b, sb));
         println!(
             "{kind} f0 {f0:e} f2 {f2:e}: isojam P_b {:.4e} S_b {:.4e} | LAMMPS P_b {pb:.4e} S_b {sb:.4e} | rel. diff P_b {ep:.1e} S_b {es:.1e}",
-            r.p_b, r.s_b
+            r.stress.p_b, r.stress.s_b
         );
         // the forcing side is the same function of the final positions
-        assert!(relative(r.p_l.max(r.s_l.abs()), pl.max(sl.abs())) < 0.05);
+        assert!(relative(r.stress.p_l.max(r.stress.s_l.abs()), pl.max(sl.abs())) < 0.05);
         let smallest = (f0 + f2).abs() == RESPONSE_AMPLITUDES[0];
         // the larger of P_b, S_b carries the test where the other is ~0 (S_b of isotropic
         // forcing, P_b of dipolar forcing is second order)
@@ -128,8 +128,18 @@ fn live_lammps_ring_response_agrees_on_a_fresh_packing() {
     println!("isojam {r:?}\nLAMMPS {l:?}");
     assert_eq!(l.stopping, "force tolerance");
     assert!(l.max_force < threshold * 1.0001);
-    assert!(relative(r.s_b, l.s_b) < 0.01, "{} vs {}", r.s_b, l.s_b);
-    assert!(relative(r.s_l, l.s_l) < 1e-6, "{} vs {}", r.s_l, l.s_l);
+    assert!(
+        relative(r.stress.s_b, l.stress.s_b) < 0.01,
+        "{} vs {}",
+        r.stress.s_b,
+        l.stress.s_b
+    );
+    assert!(
+        relative(r.stress.s_l, l.stress.s_l) < 1e-6,
+        "{} vs {}",
+        r.stress.s_l,
+        l.stress.s_l
+    );
 }
 
 /// Live: LIGGGHTS's damped dynamics (`nve/sphere` + `viscous`, the wall as atom-style

@@ -48,25 +48,38 @@ fn local_stress_is_the_analytic_sum_and_linear_in_the_amplitudes() {
     let s_direct = k * (((sxx - syy) / 2.0).powi(2) + sxy * sxy).sqrt();
     // the response rotates the frame by ~1e-7 rad at most: agreement to 1e-6 relative
     assert!(
-        (a.p_l - p_direct).abs() < 1e-6 * p_direct.abs(),
+        (a.stress.p_l - p_direct).abs() < 1e-6 * p_direct.abs(),
         "{} {}",
-        a.p_l,
+        a.stress.p_l,
         p_direct
     );
     assert!(
-        (a.s_l - s_direct).abs() < 1e-6 * s_direct.abs(),
+        (a.stress.s_l - s_direct).abs() < 1e-6 * s_direct.abs(),
         "{} {}",
-        a.s_l,
+        a.stress.s_l,
         s_direct
     );
     // doubling both amplitudes at this tiny forcing keeps the ring's membership: exact doubling
     let (b, _) = respond(p, &ratio2(4e-6, 2e-6)).unwrap();
-    assert_eq!(a.n_l, b.n_l);
-    assert!((b.p_l / a.p_l - 2.0).abs() < 1e-3, "{} {}", b.p_l, a.p_l);
-    assert!((b.s_l / a.s_l - 2.0).abs() < 1e-3, "{} {}", b.s_l, a.s_l);
+    assert_eq!(a.stress.n_l, b.stress.n_l);
+    assert!(
+        (b.stress.p_l / a.stress.p_l - 2.0).abs() < 1e-3,
+        "{} {}",
+        b.stress.p_l,
+        a.stress.p_l
+    );
+    assert!(
+        (b.stress.s_l / a.stress.s_l - 2.0).abs() < 1e-3,
+        "{} {}",
+        b.stress.s_l,
+        a.stress.s_l
+    );
     // the supplement's S_l ≈ (D N_l/A_l) f2 up to the angular discreteness of the ring
     let (c, _) = respond(p, &ratio2(0.0, 1e-6)).unwrap();
-    assert!((c.s_l / (c.dn_over_a * 1e-6) - 1.0).abs() < 0.2, "{c:?}");
+    assert!(
+        (c.stress.s_l / (c.stress.dn_over_a * 1e-6) - 1.0).abs() < 0.2,
+        "{c:?}"
+    );
 }
 
 #[test]
@@ -78,19 +91,22 @@ fn linear_regime_propagates_stress_unchanged() {
     // factor 4, a missing 2 a factor 2, a sign flip), not disorder; the values are the audit's.
     let p = packing();
     let (iso, _) = respond(p, &ratio2(1e-5, 0.0)).unwrap();
-    assert_eq!(iso.termination, Termination::Converged);
-    assert!((iso.p_b / iso.p_l - 1.0).abs() < 0.5, "{iso:?}");
+    assert_eq!(iso.relaxation.termination, Termination::Converged);
+    assert!(
+        (iso.stress.p_b / iso.stress.p_l - 1.0).abs() < 0.5,
+        "{iso:?}"
+    );
     let (dip, _) = respond(p, &ratio2(0.0, 1e-5)).unwrap();
-    let ratio = dip.s_b / dip.s_l;
+    let ratio = dip.stress.s_b / dip.stress.s_l;
     assert!(ratio > 0.5 && ratio < 2.2, "{dip:?}");
     // P_b stays below S_l under small dipolar forcing (the single-packing term γ S_l was at
     // most 0.47 S_l in the runs above)
-    assert!(dip.p_b.abs() < dip.s_l.abs(), "{dip:?}");
+    assert!(dip.stress.p_b.abs() < dip.stress.s_l.abs(), "{dip:?}");
     println!(
         "ratio 2: P_b/P_l = {:.3}, S_b/S_l = {:.3}, offdiag {:.3}",
-        iso.p_b / iso.p_l,
-        dip.s_b / dip.s_l,
-        dip.offdiag_ratio
+        iso.stress.p_b / iso.stress.p_l,
+        dip.stress.s_b / dip.stress.s_l,
+        dip.stress.offdiag_ratio
     );
 }
 
@@ -119,11 +135,11 @@ fn rotated_final_state_gives_the_same_boundary_stress() {
         &applied,
         &spec.shells(p.arena.r_out()),
     );
-    assert!((m.rotation - r.rotation - 0.035).abs() < 1e-9);
+    assert!((m.rotation - r.displacement.rotation - 0.035).abs() < 1e-9);
     for (a, b) in [
-        (m.boundary.p, r.p_b),
-        (m.boundary.s, r.s_b),
-        (m.local.s, r.s_l),
+        (m.boundary.p, r.stress.p_b),
+        (m.boundary.s, r.stress.s_b),
+        (m.local.s, r.stress.s_l),
     ] {
         assert!((a - b).abs() < 1e-9 * b.abs().max(1e-12), "{a} vs {b}");
     }
@@ -172,13 +188,15 @@ fn p_b_is_even_in_f2_on_average_over_packings() {
             let (minus, _) = respond(&p, &spec(-1e-5)).unwrap();
             println!(
                 "seed {seed}: kept {:.3}/{:.3}, max displacement {:.2e}/{:.2e}",
-                plus.kept_fraction,
-                minus.kept_fraction,
-                plus.max_displacement,
-                minus.max_displacement
+                plus.displacement.kept_fraction,
+                minus.displacement.kept_fraction,
+                plus.displacement.max_displacement,
+                minus.displacement.max_displacement
             );
             let elastic = plus.is_elastic(ELASTIC_MIN_KEPT) && minus.is_elastic(ELASTIC_MIN_KEPT);
-            elastic.then(|| (plus.p_b - minus.p_b) / (plus.s_l - minus.s_l))
+            elastic.then(|| {
+                (plus.stress.p_b - minus.stress.p_b) / (plus.stress.s_l - minus.stress.s_l)
+            })
         })
         .collect::<Vec<_>>()
         .into_iter()
@@ -206,10 +224,14 @@ fn rearrangement_keeping_most_contacts_is_seen_on_unloading() {
     use isojam::experiments::response::ELASTIC_MAX_STRESS_OFFSET;
     let p = packing();
     let (tiny, _) = respond(p, &ratio2(0.0, 1e-6)).unwrap();
-    let back = tiny.residual_displacement.expect("unloaded by default");
+    let back = tiny
+        .unloading
+        .residual_displacement
+        .expect("unloaded by default");
     assert!(back < 1e-5, "f2 = 1e-6 left a residual of {back} D");
     assert_eq!(tiny.returned(), Some(true));
-    let tiny_offset = tiny.residual_p_b.unwrap().abs() / (tiny.p_b - tiny.p_l).abs();
+    let tiny_offset =
+        tiny.unloading.residual_p_b.unwrap().abs() / (tiny.stress.p_b - tiny.stress.p_l).abs();
     assert!(
         tiny_offset < 1e-4,
         "f2 = 1e-6 left {tiny_offset} of its P_b signal"
@@ -221,16 +243,18 @@ fn rearrangement_keeping_most_contacts_is_seen_on_unloading() {
         .into_iter()
         .flat_map(|a| [a, -a])
         .map(|f2| (f2, respond(p, &ratio2(0.0, f2)).unwrap().0))
-        .find(|(_, r)| r.returned() == Some(false) && r.kept_fraction >= ELASTIC_MIN_KEPT);
+        .find(|(_, r)| {
+            r.returned() == Some(false) && r.displacement.kept_fraction >= ELASTIC_MIN_KEPT
+        });
     let (f2, r) = first_irreversible
         .expect("some amplitude up to 2e-4 rearranges the packing and keeps 95 % of its contacts");
-    let offset_p = r.residual_p_b.unwrap().abs() / (r.p_b - r.p_l).abs();
-    let offset_s = r.residual_s_b.unwrap().abs() / r.s_b.abs();
+    let offset_p = r.unloading.residual_p_b.unwrap().abs() / (r.stress.p_b - r.stress.p_l).abs();
+    let offset_s = r.unloading.residual_s_b.unwrap().abs() / r.stress.s_b.abs();
     println!(
         "first irreversible f2 = {f2:e}: kept {:.4}, residual {:.3e} D, stress offsets {offset_p:.3e} (P) {offset_s:.3e} (S), termination {}",
-        r.kept_fraction,
-        r.residual_displacement.unwrap(),
-        r.termination
+        r.displacement.kept_fraction,
+        r.unloading.residual_displacement.unwrap(),
+        r.relaxation.termination
     );
     assert!(offset_p.max(offset_s) > 1e-4, "{r:?}");
     let within = offset_p <= ELASTIC_MAX_STRESS_OFFSET && offset_s <= ELASTIC_MAX_STRESS_OFFSET;

@@ -105,13 +105,13 @@ fn damped_scene_agrees_with_fire() {
     let b = run_scene(&damped, false, dir.path(), &|_, _| {}).unwrap();
     assert_eq!(a.rows.len(), b.rows.len());
     for (x, y) in a.rows.iter().zip(&b.rows) {
-        assert_eq!(y.response.termination, Termination::Converged);
-        let scale = x.response.s_l.abs().max(x.response.p_l.abs());
+        assert_eq!(y.response.relaxation.termination, Termination::Converged);
+        let scale = x.response.stress.s_l.abs().max(x.response.stress.p_l.abs());
         assert!(
-            (x.response.p_b - y.response.p_b).abs() < 1e-3 * scale,
+            (x.response.stress.p_b - y.response.stress.p_b).abs() < 1e-3 * scale,
             "P_b fire {} damped {}",
-            x.response.p_b,
-            y.response.p_b
+            x.response.stress.p_b,
+            y.response.stress.p_b
         );
     }
 }
@@ -318,16 +318,16 @@ fn a_quarter_turn_of_the_dipole_flips_its_sign() {
     let (a, _) = respond(&p, &turned).unwrap();
     let (b, _) = respond(&p, &ResponseSpec::new(r_in, 0.0, -1e-5)).unwrap();
     assert!(
-        (a.s_l + b.s_l).abs() < 1e-9 * b.s_l.abs(),
+        (a.stress.s_l + b.stress.s_l).abs() < 1e-9 * b.stress.s_l.abs(),
         "{} {}",
-        a.s_l,
-        b.s_l
+        a.stress.s_l,
+        b.stress.s_l
     );
     assert!(
-        (a.p_b - b.p_b).abs() < 1e-6 * b.s_l.abs(),
+        (a.stress.p_b - b.stress.p_b).abs() < 1e-6 * b.stress.s_l.abs(),
         "{} {}",
-        a.p_b,
-        b.p_b
+        a.stress.p_b,
+        b.stress.p_b
     );
 }
 

@@ -168,7 +168,10 @@ fn plastic_forcing_is_flagged_and_tiny_forcing_is_not() {
     assert!(tiny.is_elastic(ELASTIC_MIN_KEPT), "{tiny:?}");
     let large = run(1e-3);
     assert!(!large.is_elastic(ELASTIC_MIN_KEPT), "{large:?}");
-    assert!(large.kept_fraction < 0.8 && large.z_cons < tiny.z_cons - 1.0);
+    assert!(
+        large.displacement.kept_fraction < 0.8
+            && large.displacement.z_cons < tiny.displacement.z_cons - 1.0
+    );
 }
 
 /// α of Eq. 4 as r_out/r_in → 1: finite and linear in ρ − 1, with the slope of

@@ -483,9 +483,9 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
             let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
             let max = rows
                 .iter()
-                .map(|r| r.response.offdiag_ratio)
+                .map(|r| r.response.stress.offdiag_ratio)
                 .fold(0.0, f64::max);
-            let (m, _, _) = per_packing_mean(&rows, |r| r.response.offdiag_ratio);
+            let (m, _, _) = per_packing_mean(&rows, |r| r.response.stress.offdiag_ratio);
             measured(
                 max,
                 0.0,
@@ -501,7 +501,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
             let s = d.scene(SceneId::Fig3b)?;
             let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
             let (m, se, k) = per_packing_mean(&rows, |r| {
-                r.response.q_b / r.response.s_b.abs().max(r.response.p_b.abs())
+                r.response.stress.q_b / r.response.stress.s_b.abs().max(r.response.stress.p_b.abs())
             });
             measured(
                 m,
@@ -577,19 +577,19 @@ fn dilation_dominates(d: &AuditData) -> Outcome {
     let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
     let beyond: Vec<&&Row> = rows
         .iter()
-        .filter(|r| r.response.s_l.abs() > 2.0 / 4400.0)
+        .filter(|r| r.response.stress.s_l.abs() > 2.0 / 4400.0)
         .collect();
     if beyond.is_empty() {
         return Err(Unmeasured::from(format!(
             "no converged dipolar relaxation with |S_l| > 2/4400 = {:.1e} (the largest converged |S_l| is {:.1e})",
             2.0 / 4400.0,
-            rows.iter().map(|r| r.response.s_l.abs()).fold(0.0, f64::max)
+            rows.iter().map(|r| r.response.stress.s_l.abs()).fold(0.0, f64::max)
         )));
     }
     let n = beyond.len() as f64;
     let k = beyond
         .iter()
-        .filter(|r| r.response.p_b > r.response.s_b.abs())
+        .filter(|r| r.response.stress.p_b > r.response.stress.s_b.abs())
         .count() as f64;
     let p = k / n;
     measured(
@@ -607,11 +607,14 @@ fn anisotropy_falls(d: &AuditData) -> Outcome {
     paper_size(d)?;
     let s = d.scene(SceneId::Fig3b)?;
     let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
-    let x: Vec<f64> = rows.iter().map(|r| r.response.s_l.abs().log10()).collect();
+    let x: Vec<f64> = rows
+        .iter()
+        .map(|r| r.response.stress.s_l.abs().log10())
+        .collect();
     let y: Vec<f64> = rows
         .iter()
         .map(|r| {
-            let (p, q) = (r.response.p_b.abs(), r.response.s_b.abs());
+            let (p, q) = (r.response.stress.p_b.abs(), r.response.stress.s_b.abs());
             q / (p + q)
         })
         .collect();
@@ -638,7 +641,7 @@ fn describes_data(d: &AuditData) -> Outcome {
     let strong: Vec<&Row> = rows
         .iter()
         .copied()
-        .filter(|r| a.value * r.response.s_l.abs() >= 1.0)
+        .filter(|r| a.value * r.response.stress.s_l.abs() >= 1.0)
         .collect();
     let mut seeds: Vec<u64> = strong.iter().map(|r| r.seed).collect();
     seeds.sort_unstable();
@@ -649,7 +652,7 @@ fn describes_data(d: &AuditData) -> Outcome {
             let own: Vec<&Row> = strong.iter().copied().filter(|r| r.seed == seed).collect();
             let y: Vec<f64> = own
                 .iter()
-                .map(|r| r.response.p_b - r.response.p_l)
+                .map(|r| r.response.stress.p_b - r.response.stress.p_l)
                 .collect();
             if y.len() < 3 {
                 return None;
@@ -659,7 +662,7 @@ fn describes_data(d: &AuditData) -> Outcome {
             let res: f64 = own
                 .iter()
                 .zip(&y)
-                .map(|(r, v)| (v - a.value * r.response.s_l.powi(2)).powi(2))
+                .map(|(r, v)| (v - a.value * r.response.stress.s_l.powi(2)).powi(2))
                 .sum();
             (tot > 0.0).then(|| 1.0 - res / tot)
         })
@@ -697,12 +700,14 @@ fn geometric_ratio(d: &AuditData, kind: Kind) -> Outcome {
     let v: Vec<f64> = s
         .rows
         .iter()
-        .filter(|r| r.kind == kind && r.converged && amp(r) == smallest && r.response.n_l > 0)
+        .filter(|r| {
+            r.kind == kind && r.converged && amp(r) == smallest && r.response.stress.n_l > 0
+        })
         .map(|r| {
-            let dn_a = r.response.n_l as f64 / (std::f64::consts::TAU * r.r_in);
+            let dn_a = r.response.stress.n_l as f64 / (std::f64::consts::TAU * r.r_in);
             match kind {
-                Kind::Isotropic => r.response.p_l / (dn_a * r.f0),
-                _ => r.response.s_l / (dn_a * r.f2),
+                Kind::Isotropic => r.response.stress.p_l / (dn_a * r.f0),
+                _ => r.response.stress.s_l / (dn_a * r.f2),
             }
         })
         .collect();
@@ -736,9 +741,9 @@ fn linearity(d: &AuditData, kind: Kind) -> Outcome {
     let amp = |r: &Row| if kind == Kind::Isotropic { r.f0 } else { r.f2 };
     let per = |r: &Row| {
         if kind == Kind::Isotropic {
-            r.response.p_l / r.f0
+            r.response.stress.p_l / r.f0
         } else {
-            r.response.s_l / r.f2
+            r.response.stress.s_l / r.f2
         }
     };
     let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();

@@ -446,17 +446,17 @@ fn dipolar_response(
     let (f, rows) = converged(scene, ratio, Kind::Dipolar)?;
     let pb: Vec<(f64, f64)> = rows
         .iter()
-        .map(|r| (r.response.s_l.abs(), r.response.p_b.abs()))
+        .map(|r| (r.response.stress.s_l.abs(), r.response.stress.p_b.abs()))
         .collect();
     let sb: Vec<(f64, f64)> = rows
         .iter()
-        .map(|r| (r.response.s_l.abs(), r.response.s_b.abs()))
+        .map(|r| (r.response.stress.s_l.abs(), r.response.stress.s_b.abs()))
         .collect();
     let mut series = vec![
         Series::points("|P_b|", RED, pb),
         Series::points("|S_b|", BLUE, sb),
     ];
-    let s_l = rows.iter().map(|r| r.response.s_l.abs());
+    let s_l = rows.iter().map(|r| r.response.stress.s_l.abs());
     let (lo, hi) = s_l.fold((f64::MAX, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
     let xs = log_space(lo.max(1e-9), hi.max(2e-9), 20);
     let c = &f.paper.coefficients;
@@ -629,8 +629,8 @@ where
 pub fn fig3c(d: &AuditData) -> Result<String, PlotError> {
     let (f, dip) = converged(d.scene(SceneId::Fig3b)?, 8.0, Kind::Dipolar)?;
     let point = |r: &&Row| {
-        let (s, p) = (r.response.s_b.abs(), r.response.p_b.abs());
-        (r.response.s_l.abs(), s / (s + p))
+        let (s, p) = (r.response.stress.s_b.abs(), r.response.stress.p_b.abs());
+        (r.response.stress.s_l.abs(), s / (s + p))
     };
     let mut series: Vec<Series> = vec![Series::points(
         "converged relaxation",
@@ -639,7 +639,7 @@ pub fn fig3c(d: &AuditData) -> Result<String, PlotError> {
     )];
     let s_l: Vec<f64> = dip
         .iter()
-        .map(|r| r.response.s_l.abs())
+        .map(|r| r.response.stress.s_l.abs())
         .filter(|v| Scale::Log.shows(*v))
         .collect();
     let (lo, hi) = s_l
@@ -647,7 +647,7 @@ pub fn fig3c(d: &AuditData) -> Result<String, PlotError> {
         .fold((f64::MAX, f64::MIN), |a, &v| (a.0.min(v), a.1.max(v)));
     let c = &f.paper.coefficients;
     if let (Some(a), Some(b), false) = (c.alpha, c.b, s_l.is_empty()) {
-        let p_l = dip.iter().map(|r| r.response.p_l).sum::<f64>() / dip.len() as f64;
+        let p_l = dip.iter().map(|r| r.response.stress.p_l).sum::<f64>() / dip.len() as f64;
         let top = f.s_l_half.map_or(hi, |h| hi.max(3.0 * h));
         let curve = log_space(lo / 1.3, top, 40)
             .into_iter()
@@ -1018,17 +1018,17 @@ pub fn fig_s9(d: &AuditData) -> Result<String, PlotError> {
             Series::points(
                 "Z_cons (converged step)",
                 BLUE,
-                pts(true, |r| r.response.z_cons),
+                pts(true, |r| r.response.displacement.z_cons),
             ),
             Series::points(
                 "Z_cons (not converged)",
                 RED,
-                pts(false, |r| r.response.z_cons),
+                pts(false, |r| r.response.displacement.z_cons),
             ),
             Series::points(
                 "4 × kept fraction (converged)",
                 GREEN,
-                pts(true, |r| 4.0 * r.response.kept_fraction),
+                pts(true, |r| 4.0 * r.response.displacement.kept_fraction),
             ),
         ],
         SeriesLabelPosition::LowerLeft,

@@ -298,7 +298,7 @@ fn findings(d: &AuditData) -> Vec<String> {
         let rot = s
             .rows
             .iter()
-            .map(|r| r.response.rotation.abs())
+            .map(|r| r.response.displacement.rotation.abs())
             .fold(0.0, f64::max);
         out.push(format!(
             "**Rotation mode.** The frictionless circular arena has a rigid-rotation zero mode: relaxations turned the packing by up to {rot:.2e} rad; σ^b is measured after turning the state back by the best-fit angle."
@@ -312,10 +312,10 @@ fn findings(d: &AuditData) -> Vec<String> {
         for (rule, r) in &d.edge_rules {
             t.push_str(&format!(
                 "| {rule} | {} | {} | {} | {} | {} |\n",
-                sig(r.p_b, 3),
-                sig(r.s_b, 3),
-                r.termination,
-                r.iterations,
+                sig(r.stress.p_b, 3),
+                sig(r.stress.s_b, 3),
+                r.relaxation.termination,
+                r.relaxation.iterations,
                 r.chattering.len()
             ));
         }

@@ -58,7 +58,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         ("s9.s_l_at_f2_1e-3", |d| {
             let (rows, note) = ramp_rows(d)?;
             let (m, se, k) = per_packing_mean(&at_step_of_two(&rows, 1e-3, &note)?, |r| {
-                r.response.s_l.abs()
+                r.response.stress.s_l.abs()
             });
             measured(
                 m,
@@ -78,7 +78,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 .iter()
                 .filter_map(|h| {
                     let l = lo.iter().find(|l| l.seed == h.seed)?;
-                    Some((h.response.s_l / h.f2) / (l.response.s_l / l.f2))
+                    Some((h.response.stress.s_l / h.f2) / (l.response.stress.s_l / l.f2))
                 })
                 .collect();
             let (m, se) = mean_se(&ratios);
@@ -92,6 +92,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 .iter()
                 .filter(|r| {
                     r.response
+                        .displacement
                         .displacement_tails
                         .is_some_and(|t| t.verdict == Tails::GaussianLike)
                 })
@@ -111,7 +112,7 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 .filter(|r| r.f2.abs() <= 1e-3 * 1.001 && r.f2.abs() >= 2e-4)
                 .collect();
             let (m, se, k) = per_packing_mean(&small, |r| {
-                (r.response.p_b - r.response.p_l) / r.response.s_l.powi(2)
+                (r.response.stress.p_b - r.response.stress.p_l) / r.response.stress.s_l.powi(2)
             });
             let r = ratio_of(
                 Estimate {
@@ -165,8 +166,8 @@ fn linear_ratio(d: &AuditData, kind: Kind) -> Outcome {
         .filter(|r| amp(r) == smallest)
         .collect();
     let (m, se, k) = per_packing_mean(&at, |r| match kind {
-        Kind::Isotropic => r.response.p_b / r.response.p_l,
-        _ => r.response.s_b / r.response.s_l,
+        Kind::Isotropic => r.response.stress.p_b / r.response.stress.p_l,
+        _ => r.response.stress.s_b / r.response.stress.s_l,
     });
     measured(
         m,
@@ -332,7 +333,9 @@ fn ramp_z_cons(d: &AuditData, start: bool) -> Outcome {
     } else {
         s.rows.iter().map(|r| r.f2.abs()).fold(0.0, f64::max)
     };
-    let (m, se, k) = per_packing_mean(&at_step_of_two(&rows, f, &note)?, |r| r.response.z_cons);
+    let (m, se, k) = per_packing_mean(&at_step_of_two(&rows, f, &note)?, |r| {
+        r.response.displacement.z_cons
+    });
     measured(
         m,
         se,
@@ -350,6 +353,7 @@ fn ramp_tails(d: &AuditData) -> Outcome {
         for r in at_step_of_two(&rows, f, &note)? {
             let t = r
                 .response
+                .displacement
                 .displacement_tails
                 .ok_or("no displacement distribution")?;
             matched.push(f64::from(u8::from(t.verdict == paper)));

@@ -66,14 +66,14 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
         }
         isojam::io::write_atomic(&dir.join("forces.csv"), csv.as_bytes())?;
     }
-    if r.termination != isojam::minimise::Termination::Converged {
+    if r.relaxation.termination != isojam::minimise::Termination::Converged {
         eprintln!(
             "warning: relaxation {} after {} iterations at max|F| = {:.3e} (threshold {:.3e}); \
              the state reported is the last one reached; {} disks chattered across the ring edge",
-            r.termination,
-            r.iterations,
-            r.max_force,
-            r.threshold,
+            r.relaxation.termination,
+            r.relaxation.iterations,
+            r.relaxation.max_force,
+            r.relaxation.threshold,
             r.chattering.len()
         );
     }
@@ -86,17 +86,17 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
             "P_l = {:.4e}, S_l = {:.4e}, P_b = {:.4e}, S_b = {:.4e}, offdiag = {:.3}\n\
              N_l = {}, D N_l/A_l = {:.4}, Z_cons = {:.3}, rotation = {:.2e} rad, \
              {} iterations ({}), {:.2} s",
-            r.p_l,
-            r.s_l,
-            r.p_b,
-            r.s_b,
-            r.offdiag_ratio,
-            r.n_l,
-            r.dn_over_a,
-            r.z_cons,
-            r.rotation,
-            r.iterations,
-            r.termination,
+            r.stress.p_l,
+            r.stress.s_l,
+            r.stress.p_b,
+            r.stress.s_b,
+            r.stress.offdiag_ratio,
+            r.stress.n_l,
+            r.stress.dn_over_a,
+            r.displacement.z_cons,
+            r.displacement.rotation,
+            r.relaxation.iterations,
+            r.relaxation.termination,
             seconds
         );
     }

@@ -257,10 +257,10 @@ fn ring_runs(p: &Packing, ranks: &[usize], dir: &Path) -> Result<Vec<EngineRun>>
     let mut out = vec![EngineRun {
         engine: format!("isojam {} (fire, ring)", crate::VERSION),
         ranks: 1,
-        iterations: r.iterations,
+        iterations: r.relaxation.iterations,
         seconds: t0.elapsed().as_secs_f64(),
-        final_max_force: r.max_force,
-        stopping: r.termination.name().into(),
+        final_max_force: r.relaxation.max_force,
+        stopping: r.relaxation.termination.name().into(),
         modify_seconds: None,
         ns_per_disk_step: 0.0,
     }

@@ -211,7 +211,14 @@ fn regenerate_response(
         let r = lammps_response(packing, &response_spec(f0, f2), threshold, 1, &dir, &name)?;
         csv.push_str(&format!(
             "{kind},{f0:?},{f2:?},{:?},{:?},{:?},{:?},{:?},{},{},{:?}\n",
-            r.p_l, r.s_l, r.p_b, r.s_b, r.offdiag_ratio, r.n_l, r.iterations, r.max_force
+            r.stress.p_l,
+            r.stress.s_l,
+            r.stress.p_b,
+            r.stress.s_b,
+            r.stress.offdiag_ratio,
+            r.stress.n_l,
+            r.iterations,
+            r.max_force
         ));
         let _ = std::fs::remove_file(dir.join(crate::decks::lammps::final_dump(&name)));
     }

@@ -10,7 +10,7 @@ use crate::experiments::response::{initial_state, ResponseSpec};
 use crate::forcing::RingForcing;
 use crate::geometry::Vec2;
 use crate::minimise::System;
-use crate::observables::ring_response::measure;
+use crate::observables::ring_response::{measure, StressResponse};
 use crate::packing::Packing;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -22,12 +22,9 @@ pub struct EngineResponse {
     /// Engine and version.
     pub engine: String,
     pub ranks: usize,
-    pub p_l: f64,
-    pub s_l: f64,
-    pub p_b: f64,
-    pub s_b: f64,
-    pub offdiag_ratio: f64,
-    pub n_l: usize,
+    /// σ^l and σ^b of the engine's final state, measured by isojam as for its own responses.
+    #[serde(flatten)]
+    pub stress: StressResponse,
     /// Fraction of the initial contacts still closed in the final state.
     pub kept_fraction: f64,
     pub iterations: usize,
@@ -125,12 +122,7 @@ pub fn lammps_response(
     Ok(EngineResponse {
         engine: lammps_version(&log).unwrap_or_else(|| "LAMMPS".into()),
         ranks: m.procs,
-        p_l: r.local.p,
-        s_l: r.local.s,
-        p_b: r.boundary.p,
-        s_b: r.boundary.s,
-        offdiag_ratio: r.boundary.offdiag_ratio,
-        n_l: applied.len(),
+        stress: StressResponse::of(&r, applied.len(), spec.r_in),
         kept_fraction: r.kept_fraction,
         iterations: m.iterations,
         max_force: m.final_max_force,

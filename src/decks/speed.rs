@@ -78,8 +78,8 @@ impl ExternalEngine for LammpsEngine {
                             work.join(crate::decks::lammps::final_dump(&name)),
                         );
                         if r.stopping == CONVERGED {
-                            s_l.push(r.s_l);
-                            dp.push(r.p_b - r.p_l);
+                            s_l.push(r.stress.s_l);
+                            dp.push(r.stress.p_b - r.stress.p_l);
                         }
                     }
                 }

@@ -120,9 +120,9 @@ pub fn scan(packing: &Packing) -> Result<Vec<FireStepRow>> {
             packing,
             (dt, dt_max),
             state.relaxation.termination,
-            resp.iterations,
+            resp.relaxation.iterations,
             seconds,
-            (resp.p_b, resp.s_b),
+            (resp.stress.p_b, resp.stress.s_b),
             &state.system.disks.pos,
             &mut reference[1],
         ));

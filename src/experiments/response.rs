@@ -25,7 +25,9 @@ use crate::minimise::{
     Criteria, DampedDynamics, DampedParams, ExternalForce, Fire, FireParams, NoExternal,
     Relaxation, Relaxer, System, Termination, Tolerance,
 };
-use crate::observables::ring_response::{measure, BackRotated, InitialState, Shells, TailShape};
+use crate::observables::ring_response::{
+    measure, BackRotated, DisplacementStats, InitialState, Shells, StressResponse,
+};
 use crate::observables::ring_stress::decompose;
 use crate::packing::Packing;
 use crate::units::MEAN_DIAMETER;
@@ -184,25 +186,32 @@ pub struct ChatteringDisk {
 /// The measured response (CLI `respond --json` keys first).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Response {
-    pub p_l: f64,
-    pub s_l: f64,
-    pub p_b: f64,
-    pub s_b: f64,
-    /// Off-diagonal weight of σ^b in the eigenbasis of σ^l.
-    pub offdiag_ratio: f64,
-    /// The signed off-diagonal part `Q_b` of σ^b in that basis.
-    pub q_b: f64,
-    /// `P_b`, `S_b` at the second shell `r_res` ([`ResponseSpec::r_res`]).
-    pub p_b_res: Option<f64>,
-    pub s_b_res: Option<f64>,
+    /// Isotropic and dipolar amplitudes applied (Eq. A1).
+    pub f0: f64,
+    pub f2: f64,
     /// Orientation of the dipole θ0 (rad).
     pub theta0: f64,
-    /// Disks in the ring at the end.
-    pub n_l: usize,
-    /// `Z_cons = 2 (conserved contacts)/N`, contacts present initially and finally.
-    pub z_cons: f64,
-    /// Fraction of the initial contacts still present.
-    pub kept_fraction: f64,
+    /// Edge rule used.
+    pub edge: EdgeRule,
+    /// σ^l and σ^b (Eqs. A2, A3, Eq. 1).
+    #[serde(flatten)]
+    pub stress: StressResponse,
+    /// How the relaxation ended.
+    #[serde(flatten)]
+    pub relaxation: RelaxationRecord,
+    /// How the disks moved and which contacts survived.
+    #[serde(flatten)]
+    pub displacement: DisplacementStats,
+    /// The unloaded state ([`ResponseSpec::unload`]); every field `None` when not unloaded.
+    #[serde(flatten)]
+    pub unloading: Unloading,
+    /// Disks that flipped membership at least twice, most flips first (at most 20).
+    pub chattering: Vec<ChatteringDisk>,
+}
+
+/// How a response's relaxation ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RelaxationRecord {
     pub iterations: usize,
     pub max_force: f64,
     /// Force threshold of the relaxation.
@@ -212,35 +221,19 @@ pub struct Response {
     /// Whether every forced disk ended within `D` of `r_in`: the forcing is still the ring of
     /// Eq. A1 (false when a frozen membership let the ring flow).
     pub ring_intact: bool,
-    /// Disks in the measurement shell.
-    pub n_b: usize,
-    /// `D N_l/A_l`: the supplement's `S_l ≈ (k D N_l/A_l) f2`.
-    pub dn_over_a: f64,
-    /// Best-fit rigid rotation removed (rad).
-    pub rotation: f64,
-    /// Largest displacement of a disk (rotation removed).
-    pub max_displacement: f64,
-    /// Excess kurtosis of the displacement components of the initial non-rattlers (0 for a
-    /// Gaussian, 3 for exponential tails; Fig. S9).
-    pub displacement_kurtosis: f64,
-    /// Tail shape of the same components (Kolmogorov–Smirnov against Gaussian and Laplace).
-    pub displacement_tails: Option<TailShape>,
-    /// After unloading ([`ResponseSpec::unload`]): the largest distance of an initial
-    /// non-rattler from its initial position, rotation removed (`None` when not unloaded).
+}
+
+/// After unloading ([`ResponseSpec::unload`]), `None` each when not unloaded.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Unloading {
+    /// The largest distance of an initial non-rattler from its initial position, rotation
+    /// removed.
     pub residual_displacement: Option<f64>,
-    /// After unloading: `P_b` of the unloaded state (σ^b of Eq. A3 against the initial
-    /// state, in the loaded eigenbasis of σ^l), the offset an irreversible change leaves in
-    /// the measured `P_b` (`None` when not unloaded).
+    /// `P_b` of the unloaded state (σ^b of Eq. A3 against the initial state, in the loaded
+    /// eigenbasis of σ^l): the offset an irreversible change leaves in the measured `P_b`.
     pub residual_p_b: Option<f64>,
-    /// After unloading: `S_b` of the unloaded state, in the same basis.
+    /// `S_b` of the unloaded state, in the same basis.
     pub residual_s_b: Option<f64>,
-    /// Disks that flipped membership at least twice, most flips first (at most 20).
-    pub chattering: Vec<ChatteringDisk>,
-    /// Edge rule used.
-    pub edge: EdgeRule,
-    /// Isotropic and dipolar amplitudes applied (Eq. A1).
-    pub f0: f64,
-    pub f2: f64,
 }
 
 /// Default of the elastic rule: at least 95 % of the initial contacts kept. A weakly jammed
@@ -296,26 +289,30 @@ impl Response {
             offset.is_none_or(|o| o.abs() <= ELASTIC_MAX_STRESS_OFFSET * signal.abs())
         };
         self.holds_contacts(min_kept)
-            && within(self.residual_p_b, self.p_b - self.p_l)
-            && (self.f2 == 0.0 || within(self.residual_s_b, self.s_b))
+            && within(
+                self.unloading.residual_p_b,
+                self.stress.p_b - self.stress.p_l,
+            )
+            && (self.f2 == 0.0 || within(self.unloading.residual_s_b, self.stress.s_b))
     }
 
     /// The contact part of the elastic rule alone: converged and kept at least `min_kept` of
     /// the initial contacts.
     pub fn holds_contacts(&self, min_kept: f64) -> bool {
-        self.converged() && self.kept_fraction >= min_kept
+        self.converged() && self.displacement.kept_fraction >= min_kept
     }
 
     /// A converged state of the ring experiment: forces balanced, and the forced disks still
     /// the ring of Eq. A1 ([`Response::ring_intact`]). The paper's reading fits every one.
     pub fn converged(&self) -> bool {
-        self.termination == Termination::Converged && self.ring_intact
+        self.relaxation.termination == Termination::Converged && self.relaxation.ring_intact
     }
 
     /// Whether every initial non-rattler came back to within [`ELASTIC_MAX_RESIDUAL`] once
     /// the forcing was removed (`None` when not unloaded).
     pub fn returned(&self) -> Option<bool> {
-        self.residual_displacement
+        self.unloading
+            .residual_displacement
             .map(|d| d <= ELASTIC_MAX_RESIDUAL)
     }
 }
@@ -441,35 +438,23 @@ pub fn respond_from(
     let response = Response {
         f0: spec.f0,
         f2: spec.f2,
-        p_l: m.local.p,
-        s_l: m.local.s,
-        p_b: m.boundary.p,
-        s_b: m.boundary.s,
-        offdiag_ratio: m.boundary.offdiag_ratio,
-        q_b: m.boundary.q,
-        p_b_res: m.boundary_res.map(|b| b.p),
-        s_b_res: m.boundary_res.map(|b| b.s),
         theta0: spec.theta0,
-        n_l: applied.len(),
-        z_cons: m.z_cons,
-        kept_fraction: m.kept_fraction,
-        iterations: relaxation.iterations,
-        max_force: relaxation.max_force,
-        threshold: relaxation.threshold,
-        termination: relaxation.termination,
-        ring_intact,
-        n_b: m.n_b,
-        dn_over_a: MEAN_DIAMETER * applied.len() as f64
-            / (std::f64::consts::TAU * spec.r_in * MEAN_DIAMETER),
-        rotation: m.rotation,
-        max_displacement: m.displacement.iter().map(|d| d.norm()).fold(0.0, f64::max),
-        displacement_kurtosis: m.displacement_kurtosis,
-        displacement_tails: m.displacement_tails,
-        residual_displacement: residual.map(|r| r.0),
-        residual_p_b: residual.map(|r| r.1.p),
-        residual_s_b: residual.map(|r| r.1.s),
-        chattering,
         edge: spec.edge,
+        stress: StressResponse::of(&m, applied.len(), spec.r_in),
+        relaxation: RelaxationRecord {
+            iterations: relaxation.iterations,
+            max_force: relaxation.max_force,
+            threshold: relaxation.threshold,
+            termination: relaxation.termination,
+            ring_intact,
+        },
+        displacement: DisplacementStats::of(&m),
+        unloading: Unloading {
+            residual_displacement: residual.map(|r| r.0),
+            residual_p_b: residual.map(|r| r.1.p),
+            residual_s_b: residual.map(|r| r.1.s),
+        },
+        chattering,
     };
     Ok((
         response,

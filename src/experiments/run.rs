@@ -694,8 +694,8 @@ enum Shell {
 /// `(P_b, S_b)` of a row at `shell`.
 fn shell_stress(r: &Row, shell: Shell) -> Option<(f64, f64)> {
     match shell {
-        Shell::Boundary => Some((r.response.p_b, r.response.s_b)),
-        Shell::Res => Some((r.response.p_b_res?, r.response.s_b_res?)),
+        Shell::Boundary => Some((r.response.stress.p_b, r.response.stress.s_b)),
+        Shell::Res => Some((r.response.stress.p_b_res?, r.response.stress.s_b_res?)),
     }
 }
 
@@ -727,20 +727,20 @@ fn coefficients(rows: &[&Row], odd: bool, shell: Shell) -> Coefficients {
         for r in rows.iter().filter(|r| r.kind == k) {
             if let Some((p_b, s_b)) = shell_stress(r, shell) {
                 out.0.push(x(r));
-                out.1.push(p_b - r.response.p_l);
+                out.1.push(p_b - r.response.stress.p_l);
                 out.2.push(s_b);
             }
         }
         out
     };
-    let (s_l, dp, s_b) = data(Kind::Dipolar, |r| r.response.s_l);
+    let (s_l, dp, s_b) = data(Kind::Dipolar, |r| r.response.stress.s_l);
     let (gamma, alpha) = quadratic(&s_l, &dp, odd).unzip();
     let b = least_squares(std::slice::from_ref(&s_l), &s_b)
         .ok()
         .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]));
-    let (p_l, dp_iso, _) = data(Kind::Isotropic, |r| r.response.p_l);
+    let (p_l, dp_iso, _) = data(Kind::Isotropic, |r| r.response.stress.p_l);
     let (c_iso, beta) = quadratic(&p_l, &dp_iso, odd).unzip();
-    let (s_c, dp_c, _) = data(Kind::Combined, |r| r.response.s_l);
+    let (s_c, dp_c, _) = data(Kind::Combined, |r| r.response.stress.s_l);
     let alpha_combined = quadratic(&s_c, &dp_c, odd).map(|x| x.1);
     Coefficients {
         alpha,
@@ -929,38 +929,38 @@ pub fn rows_csv(rows: &[Row]) -> Result<String> {
                 seed: r.seed,
                 f0: r.f0,
                 f2: r.f2,
-                p_l: q.p_l,
-                s_l: q.s_l,
-                p_b: q.p_b,
-                s_b: q.s_b,
-                offdiag_ratio: q.offdiag_ratio,
-                n_l: q.n_l,
-                z_cons: q.z_cons,
-                iterations: q.iterations,
-                max_force: q.max_force,
+                p_l: q.stress.p_l,
+                s_l: q.stress.s_l,
+                p_b: q.stress.p_b,
+                s_b: q.stress.s_b,
+                offdiag_ratio: q.stress.offdiag_ratio,
+                n_l: q.stress.n_l,
+                z_cons: q.displacement.z_cons,
+                iterations: q.relaxation.iterations,
+                max_force: q.relaxation.max_force,
                 seconds: r.seconds,
                 n: r.n,
                 dphi: r.dphi,
                 r_in: r.r_in,
                 ratio: r.ratio,
                 kind: r.kind,
-                kept_fraction: q.kept_fraction,
-                termination: q.termination,
-                rotation: q.rotation,
+                kept_fraction: q.displacement.kept_fraction,
+                termination: q.relaxation.termination,
+                rotation: q.displacement.rotation,
                 elastic: r.elastic,
-                max_displacement: q.max_displacement,
-                displacement_kurtosis: q.displacement_kurtosis,
-                displacement_tails: q.displacement_tails.map(|t| t.verdict),
-                ks_gaussian: q.displacement_tails.map(|t| t.ks_gaussian),
-                ks_laplace: q.displacement_tails.map(|t| t.ks_laplace),
-                residual_displacement: q.residual_displacement,
-                residual_p_b: q.residual_p_b,
-                residual_s_b: q.residual_s_b,
+                max_displacement: q.displacement.max_displacement,
+                displacement_kurtosis: q.displacement.displacement_kurtosis,
+                displacement_tails: q.displacement.displacement_tails.map(|t| t.verdict),
+                ks_gaussian: q.displacement.displacement_tails.map(|t| t.ks_gaussian),
+                ks_laplace: q.displacement.displacement_tails.map(|t| t.ks_laplace),
+                residual_displacement: q.unloading.residual_displacement,
+                residual_p_b: q.unloading.residual_p_b,
+                residual_s_b: q.unloading.residual_s_b,
                 theta0: r.theta0,
                 dphi_z: r.dphi_z,
                 converged: r.converged,
-                p_b_res: q.p_b_res,
-                s_b_res: q.s_b_res,
+                p_b_res: q.stress.p_b_res,
+                s_b_res: q.stress.s_b_res,
             }
         })
         .collect();

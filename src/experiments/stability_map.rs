@@ -587,7 +587,7 @@ fn ring_scan(packing: &Packing, spec: &MapSpec) -> Result<Vec<MapRow>> {
     let smallest = spec.f2.iter().copied().fold(f64::INFINITY, f64::min);
     let linear = if smallest.is_finite() {
         let r = respond_at(smallest)?;
-        r.max_displacement / smallest
+        r.displacement.max_displacement / smallest
     } else {
         0.0
     };
@@ -598,13 +598,13 @@ fn ring_scan(packing: &Packing, spec: &MapSpec) -> Result<Vec<MapRow>> {
             } else {
                 Outcome::PlasticFlagged
             },
-            r.max_displacement / f2 > AVALANCHE_JUMP * linear,
+            r.displacement.max_displacement / f2 > AVALANCHE_JUMP * linear,
             format!(
                 "{}, kept {:.3}, Z_cons {:.3}, max displacement/f2 {:.0}, {} chattering",
-                r.termination,
-                r.kept_fraction,
-                r.z_cons,
-                r.max_displacement / f2,
+                r.relaxation.termination,
+                r.displacement.kept_fraction,
+                r.displacement.z_cons,
+                r.displacement.max_displacement / f2,
                 r.chattering.len()
             ),
         ),

@@ -11,6 +11,7 @@ use super::rotation::{best_fit_angle, rotate};
 use super::stress::{per_disk_stress, WallTerm};
 use crate::contact::Contact;
 use crate::geometry::{Disks, Vec2};
+use crate::units::MEAN_DIAMETER;
 use nalgebra::Matrix2;
 use serde::Serialize;
 
@@ -39,6 +40,81 @@ pub struct Measurement {
     pub displacement_kurtosis: f64,
     /// Tail shape of the same components.
     pub displacement_tails: Option<TailShape>,
+}
+
+/// The stresses of one response as the ring experiment reports them: P and S of σ^l and σ^b
+/// (Eqs. A2, A3) in σ^l's eigenbasis (Eq. 1), σ^b's off-diagonal part, σ^b at the second shell,
+/// and the disk counts they rest on. The same for every engine ([`StressResponse::of`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StressResponse {
+    pub p_l: f64,
+    pub s_l: f64,
+    pub p_b: f64,
+    pub s_b: f64,
+    /// Off-diagonal weight of σ^b in the eigenbasis of σ^l.
+    pub offdiag_ratio: f64,
+    /// The signed off-diagonal part `Q_b` of σ^b in that basis.
+    pub q_b: f64,
+    /// `P_b`, `S_b` at the second shell `r_res`, when measured.
+    pub p_b_res: Option<f64>,
+    pub s_b_res: Option<f64>,
+    /// Disks in the ring at the end.
+    pub n_l: usize,
+    /// Disks in the measurement shell.
+    pub n_b: usize,
+    /// `D N_l/A_l`, `A_l = 2π r_in D` the ring's area: the supplement's `S_l ≈ (k D N_l/A_l) f2`.
+    pub dn_over_a: f64,
+}
+
+impl StressResponse {
+    /// The stresses of measurement `m` of a ring of `n_l` forced disks at `r_in`.
+    pub fn of(m: &Measurement, n_l: usize, r_in: f64) -> Self {
+        StressResponse {
+            p_l: m.local.p,
+            s_l: m.local.s,
+            p_b: m.boundary.p,
+            s_b: m.boundary.s,
+            offdiag_ratio: m.boundary.offdiag_ratio,
+            q_b: m.boundary.q,
+            p_b_res: m.boundary_res.map(|b| b.p),
+            s_b_res: m.boundary_res.map(|b| b.s),
+            n_l,
+            n_b: m.n_b,
+            dn_over_a: MEAN_DIAMETER * n_l as f64 / (std::f64::consts::TAU * r_in * MEAN_DIAMETER),
+        }
+    }
+}
+
+/// How the disks of a response moved and which contacts survived (Fig. S9).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DisplacementStats {
+    /// `Z_cons = 2 (conserved contacts)/N`, contacts present initially and finally.
+    pub z_cons: f64,
+    /// Fraction of the initial contacts still present.
+    pub kept_fraction: f64,
+    /// Best-fit rigid rotation removed (rad).
+    pub rotation: f64,
+    /// Largest displacement of a disk (rotation removed).
+    pub max_displacement: f64,
+    /// Excess kurtosis of the displacement components of the initial non-rattlers (0 for a
+    /// Gaussian, 3 for exponential tails).
+    pub displacement_kurtosis: f64,
+    /// Tail shape of the same components (Kolmogorov–Smirnov against Gaussian and Laplace).
+    pub displacement_tails: Option<TailShape>,
+}
+
+impl DisplacementStats {
+    /// The statistics of measurement `m`.
+    pub fn of(m: &Measurement) -> Self {
+        DisplacementStats {
+            z_cons: m.z_cons,
+            kept_fraction: m.kept_fraction,
+            rotation: m.rotation,
+            max_displacement: m.displacement.iter().map(|d| d.norm()).fold(0.0, f64::max),
+            displacement_kurtosis: m.displacement_kurtosis,
+            displacement_tails: m.displacement_tails,
+        }
+    }
 }
 
 /// Which law a displacement distribution's tails are nearer to.
