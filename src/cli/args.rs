@@ -95,3 +95,13 @@ pub fn warn_regime(flag: &str, inside: bool, why: &str) {
         eprintln!("warning: --{flag}: {why}; computed anyway");
     }
 }
+
+/// Warns when Δφ leaves [1e-3, 0.1], the range of the paper's Fig. 4 (its simulations span
+/// 0.006 to 0.1).
+pub fn warn_dphi_regime(flag: &str, dphi: f64) {
+    warn_regime(
+        flag,
+        (1e-3..=0.1).contains(&dphi),
+        &format!("Δφ = {dphi:e} is outside [1e-3, 0.1], the range of the paper's Fig. 4 and simulations (0.006 to 0.1)"),
+    );
+}

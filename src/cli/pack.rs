@@ -62,11 +62,7 @@ pub struct PackArgs {
 /// Runs `isojam pack`.
 pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
     let dphi = a.dphi.unwrap_or(0.03);
-    super::args::warn_regime(
-        "dphi",
-        (1e-3..=0.1).contains(&dphi),
-        &format!("Δφ = {dphi:e} is outside [1e-3, 0.1], the range of the paper's Fig. 4 and simulations (0.006 to 0.1)"),
-    );
+    super::args::warn_dphi_regime("dphi", dphi);
     let target = match (a.pressure, a.own_jamming_point) {
         (Some(p), _) => Target::Pressure(p),
         (None, true) => Target::Dphi(dphi),

@@ -251,7 +251,7 @@ fn alpha(
     let rho = continuum::rho_from_ratio(ratio)?;
     let p = PowerLaw::of(law);
     let r = continuum::alpha(&p, dphi, rho, mode)?;
-    warn_dphi_regime("dphi", dphi);
+    super::args::warn_dphi_regime("dphi", dphi);
     let asym = continuum::alpha_asymptotic(&p, dphi, rho)?;
     let (a0, a1) = continuum::alpha_asymptotic_coefficients(&p, rho)?;
     let shown = finite("alpha", if asymptotic { asym } else { r.alpha })?;
@@ -309,8 +309,8 @@ fn alpha_table(
 ) -> Result<()> {
     let p = PowerLaw::of(law);
     let rows = continuum::alpha_table(&p, ratios, dphi_min, dphi_max, points, mode)?;
-    warn_dphi_regime("dphi-min", dphi_min);
-    warn_dphi_regime("dphi-max", dphi_max);
+    super::args::warn_dphi_regime("dphi-min", dphi_min);
+    super::args::warn_dphi_regime("dphi-max", dphi_max);
     isojam::io::write_atomic(out, isojam::io::csv_string(&rows)?.as_bytes())?;
     let mut summary = Vec::new();
     for &ratio in ratios {
@@ -495,14 +495,4 @@ fn hl_time(a: f64, b: f64, gdot: f64, n: usize, richardson: bool, json_out: bool
         }
     }
     Ok(())
-}
-
-/// Warns when Δφ leaves the range in which the paper states its scalings (Δφ ≲ 0.2, Fig. 4 on
-/// Δφ ∈ [1e-3, 1e-1]).
-fn warn_dphi_regime(flag: &str, dphi: f64) {
-    super::args::warn_regime(
-        flag,
-        (1e-3..=0.1).contains(&dphi),
-        &format!("Δφ = {dphi:e} is outside [1e-3, 0.1], the range of the paper's Fig. 4 and simulations (0.006 to 0.1)"),
-    );
 }

@@ -83,10 +83,9 @@ pub fn generation_deck(
         .map(|(t, r)| format!("(type=={})*{}", t + 1, reff_expression(spec.wall, *r)))
         .collect();
     let energy_of_force = match law {
-        Law::Hertz => "ENERGY_SPREAD*0.4*v_fbar^(5.0/3.0)/0.25^(1.0/3.0)",
-        Law::Harmonic => "0.5*v_fbar^2",
+        Law::Hertz => format!("{ENERGY_SPREAD:?}*0.4*v_fbar^(5.0/3.0)/0.25^(1.0/3.0)"),
+        Law::Harmonic => "0.5*v_fbar^2".to_string(),
     };
-    let energy_of_force = energy_of_force.replace("ENERGY_SPREAD", &format!("{ENERGY_SPREAD:?}"));
     let mut input = header("#", command);
     input.push_str(&format!(
         "# pressure-targeted {protocol} packing of {n} {law} disks (wall {wall}, seed {seed}) at P_init = {p_target:e}\n\

@@ -186,7 +186,7 @@ impl PackingSpec {
 }
 
 /// The record of a generated (or loaded) packing: the `packing.json` of the CLI.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct PackingMeta {
     pub n: usize,
     pub law: Law,
@@ -320,6 +320,7 @@ impl Packing {
         seed: u64,
         origin: String,
     ) -> Packing {
+        // the measured fields are filled by refresh_record below
         let meta = PackingMeta {
             n: disks.len(),
             law,
@@ -327,35 +328,12 @@ impl Packing {
             wall: arena.wall,
             protocol,
             seed,
-            target: None,
             arena_radius: arena.radius,
             r_out: arena.r_out(),
-            phi: 0.0,
-            phi_j: None,
-            phi_j_checks: 0,
-            phi_j_shift: 0.0,
-            dphi: None,
-            dphi_from_pressure: None,
-            dphi_from_z: None,
-            pressure: 0.0,
-            wall_pressure: 0.0,
-            energy: 0.0,
-            z: 0.0,
-            z_nonrattler: 0.0,
-            n_rattlers: 0,
-            n_contacts: 0,
-            n_wall_contacts: 0,
             z_convention: Z_CONVENTION.into(),
-            max_force: 0.0,
-            mean_contact_force: 0.0,
-            force_threshold: 0.0,
-            iterations: 0,
-            langevin_steps: 0,
-            jamming_probes: 0,
-            seconds: 0.0,
-            disks_sha256: None,
             origin: Some(origin),
             version: crate::VERSION.into(),
+            ..PackingMeta::default()
         };
         let mut packing = Packing { disks, arena, meta };
         packing.refresh_record();
