@@ -25,7 +25,9 @@
 //! * the Langevin noise is LAMMPS's (`fix langevin`, drag `−γ v` as isojam's: damp `m/γ` per
 //!   type through `scale`).
 
-use super::lammps::{data_file, external_fix, fire_setup, radius_types};
+use super::lammps::{
+    data_file, external_fix, fire_setup, pair_style, radius_types, unfix_walls, wall_fixes,
+};
 use super::{header, Deck};
 use crate::contact::Law;
 use crate::geometry::WallCurvature;
@@ -56,6 +58,48 @@ fn reff_expression(wall: WallCurvature, r: f64) -> String {
     }
 }
 
+/// The wall during the Langevin runs. `fix wall/gran/region` on a cylinder (`side in`) acts in
+/// `run` (not in `minimize`) and computes, for Hertz, `√R_eff δ^{3/2}` with R_eff of a concave
+/// wall of curvature radius 2 r_a — the `lammps` wall convention — and for the harmonic law
+/// `δ`: where it is the same force, it replaces the atom-style fixes for the run (equal to
+/// round-off: 3.5e-16 at most on the 245 wall contacts of a relaxed 6700-disk state; the
+/// Langevin runs then follow another trajectory of the same protocol). Elsewhere the
+/// atom-style fixes stay. With the inline wall of [`external_fix`], the 6700-disk anneal deck
+/// of seed 1 ran in 138 s on one rank (was 292 s).
+struct MdWall {
+    region: String,
+    on: String,
+    off: String,
+}
+
+impl MdWall {
+    fn of(start: &Packing, law: Law, wall: WallCurvature) -> Self {
+        let native = match (law, wall) {
+            (Law::Hertz, WallCurvature::Lammps) | (Law::Harmonic, _) => {
+                pair_style(law).strip_prefix("pair_style gran/")
+            }
+            _ => None,
+        };
+        match native {
+            Some(model) => MdWall {
+                region: "# the wall as a granular region during the Langevin runs (v_ra: the current arena)\n\
+region arena cylinder z 0.0 0.0 v_ra INF INF side in units box\n"
+                    .to_string(),
+                on: format!(
+                    "{}fix gwall all wall/gran/region {model} region arena\n",
+                    unfix_walls(start)
+                ),
+                off: format!("unfix gwall\n{}", wall_fixes(start)),
+            },
+            None => MdWall {
+                region: String::new(),
+                on: String::new(),
+                off: String::new(),
+            },
+        }
+    }
+}
+
 /// The deck generating a packing of `spec` at pressure `p_target`, from `start` (the state of
 /// [`crate::packing::pressure_start`]). Files: `in.generate`, `in.seek` (the secant, included
 /// once per approach), `data.start`.
@@ -77,11 +121,6 @@ pub fn generation_deck(
     let mean_force = 0.8 * p_target; // the mean contact force at P (≈ 0.8 P D)
     let final_ftol = spec.ftol.threshold(mean_force);
     let probe_ftol = search.probe_tolerance * mean_force;
-    let reff: Vec<String> = radii
-        .iter()
-        .enumerate()
-        .map(|(t, r)| format!("(type=={})*{}", t + 1, reff_expression(spec.wall, *r)))
-        .collect();
     let energy_of_force = match law {
         Law::Hertz => format!("{ENERGY_SPREAD:?}*0.4*v_fbar^(5.0/3.0)/0.25^(1.0/3.0)"),
         Law::Harmonic => "0.5*v_fbar^2".to_string(),
@@ -91,8 +130,6 @@ pub fn generation_deck(
         "# pressure-targeted {protocol} packing of {n} {law} disks (wall {wall}, seed {seed}) at P_init = {p_target:e}\n\
 {setup}\
 {external}\
-# the arena changes size: R_eff against the wall follows v_ra\n\
-variable reff atom {reff}\n\
 fix e2d all enforce2d\n\
 timestep {dt:?}\n\
 min_style fire\n\
@@ -117,14 +154,15 @@ include in.seek\n",
         wall = spec.wall.name(),
         seed = spec.seed,
         setup = fire_setup(law, "data.start"),
-        external = external_fix(start, None),
-        reff = reff.join("+"),
+        external = external_fix(start, None, |r| reff_expression(spec.wall, r)),
         dt = spec.fire.dt,
         yt = p_target.powf(1.0 / a),
         c0 = initial_slope(law),
     ));
     if spec.protocol == Protocol::Anneal {
         let an = &spec.anneal;
+        let md_wall = MdWall::of(start, law, spec.wall);
+        input.push_str(&md_wall.region);
         let gamma = an.dynamics.gamma;
         let scale: Vec<String> = radii
             .iter()
@@ -148,6 +186,7 @@ variable T equal $({frac:?}*{energy_of_force})\n\
 print \"anneal cycle {cycle}: P = ${{Pc}}, T = ${{T}}\"\n\
 timestep {mddt:?}\n\
 velocity all set 0.0 0.0 0.0\n\
+{md_wall_on}\
 fix nve all nve\n\
 unfix e2d\n\
 fix lang all langevin ${{T}} ${{T}} {damp:?} {lseed} {scale}\n\
@@ -160,6 +199,7 @@ fix e2d all enforce2d\n\
 run {cool}\n\
 unfix lang\n\
 unfix nve\n\
+{md_wall_off}\
 velocity all set 0.0 0.0 0.0\n\
 set group all z 0.0\n\
 timestep {dt:?}\n\
@@ -178,6 +218,8 @@ include in.seek\n",
                 hold = an.hold_steps,
                 cool = an.cool_steps,
                 dt = spec.fire.dt,
+                md_wall_on = md_wall.on,
+                md_wall_off = md_wall.off,
             ));
         }
     }

@@ -189,42 +189,30 @@ pub struct RelaxDeck {
 /// during `minimize` in LAMMPS, and `fix addforce` under `minimize` needs an `energy`
 /// variable. The ring force has no potential; its `energy` entry `−f_r ρ` is only reported
 /// (`etol 0`: FIRE stops on forces).
-pub(crate) fn external_fix(p: &Packing, ring: Option<&RingDeck>) -> String {
-    let radii = radius_types(p);
-    let r_expr: Vec<String> = radii
-        .iter()
-        .enumerate()
-        .map(|(t, r)| format!("(type=={})*{r:?}", t + 1))
-        .collect();
-    let reff_expr: Vec<String> = radii
-        .iter()
-        .enumerate()
-        .map(|(t, r)| format!("(type=={})*{:?}", t + 1, p.arena.wall_reff(*r)))
-        .collect();
-    let (k_force, k_energy) = match p.meta.law {
-        Law::Hertz => ("sqrt(v_reff)*v_dp^1.5", "0.4*sqrt(v_reff)*v_dp^2.5"),
-        Law::Harmonic => ("v_dp", "0.5*v_dp^2"),
-    };
+///
+/// One fix per atom type (group `tT`), its radius and `R_eff` written into the formulas:
+/// LAMMPS evaluates every `v_` reference to an atom-style variable as a whole pass over the
+/// atoms, so the earlier chain of named variables (ρ, r, R_eff, δ, …) cost ~6× the pair forces
+/// at N = 6700; inline, the wall costs 1.8× less and gives the same bits (the type selects
+/// `(type==1)*a+(type==2)*b` were exact). `reff(r)` is the `R_eff` expression of a disk of
+/// radius `r` against the wall (a number, or a formula in `v_ra` when the arena changes size).
+pub(crate) fn external_fix(
+    p: &Packing,
+    ring: Option<&RingDeck>,
+    reff: impl Fn(f64) -> String,
+) -> String {
     let mut s = format!(
-        "# circular wall of radius r_a = {ra:?} ({wall} R_eff), as atom-style forces\n\
-variable ra equal {ra:?}\n\
-variable r atom {r}\n\
-variable reff atom {reff}\n\
-variable rho atom sqrt(x*x+y*y)\n\
-variable d atom v_rho+v_r-v_ra\n\
-variable dp atom (v_d>0)*v_d\n\
-variable fw atom -({kf})\n",
+        "# circular wall of radius r_a = {ra:?} ({wall} R_eff), as atom-style forces, one fix per type\n\
+variable ra equal {ra:?}\n",
         ra = p.arena.radius,
         wall = p.meta.wall.name(),
-        r = r_expr.join("+"),
-        reff = reff_expr.join("+"),
-        kf = k_force,
     );
-    let (radial, energy) = match ring {
-        None => ("v_fw", k_energy.to_string()),
+    let ring_energy = match ring {
+        None => "",
         Some(g) => {
             s.push_str(&format!(
                 "# ring forcing (Eq. A1): r_in = {r_in:?}, f0 = {f0:?}, f2 = {f2:?}, edge {edge}\n\
+variable rho atom sqrt(x*x+y*y)\n\
 variable inring atom abs(v_rho-{r_in:?})<=0.5\n",
                 r_in = g.r_in,
                 f0 = g.f0,
@@ -241,17 +229,58 @@ variable inring atom abs(v_rho-{r_in:?})<=0.5\n",
                 f0 = g.f0,
                 f2 = g.f2
             ));
-            ("(v_fw+v_fr)", format!("{k_energy}-v_fr*v_rho"))
+            "-v_fr*sqrt(x*x+y*y)"
         }
     };
-    s.push_str(&format!(
-        "variable fx atom {radial}*x/v_rho\n\
-variable fy atom {radial}*y/v_rho\n\
-variable ew atom {energy}\n\
-fix wall all addforce v_fx v_fy 0.0 energy v_ew\n\
-fix_modify wall energy yes\n"
-    ));
+    for (i, r) in radius_types(p).iter().enumerate() {
+        let t = i + 1;
+        // δ₊ = max(ρ + r − r_a, 0), written as (δ>0)*δ
+        let d = format!("(sqrt(x*x+y*y)+{r:?}-v_ra)");
+        let dp = format!("(({d}>0)*{d})");
+        let (force, energy) = match p.meta.law {
+            Law::Hertz => {
+                let k = format!("sqrt({})", reff(*r));
+                (format!("(-({k}*{dp}^1.5))"), format!("0.4*{k}*{dp}^2.5"))
+            }
+            Law::Harmonic => (format!("(-{dp})"), format!("0.5*{dp}^2")),
+        };
+        let radial = match ring {
+            None => force,
+            Some(_) => format!("({force}+v_fr)"),
+        };
+        s.push_str(&format!(
+            "group t{t} type {t}\n\
+variable fx{t} atom {radial}*x/sqrt(x*x+y*y)\n\
+variable fy{t} atom {radial}*y/sqrt(x*x+y*y)\n\
+variable ew{t} atom {energy}{ring_energy}\n"
+        ));
+    }
+    s.push_str(&wall_fixes(p));
     s
+}
+
+/// The `fix addforce` lines of [`external_fix`]'s wall (its variables defined), one per type.
+pub(crate) fn wall_fixes(p: &Packing) -> String {
+    (1..=radius_types(p).len())
+        .map(|t| {
+            format!(
+                "fix wall{t} t{t} addforce v_fx{t} v_fy{t} 0.0 energy v_ew{t}\n\
+fix_modify wall{t} energy yes\n"
+            )
+        })
+        .collect()
+}
+
+/// Removes [`wall_fixes`].
+pub(crate) fn unfix_walls(p: &Packing) -> String {
+    (1..=radius_types(p).len())
+        .map(|t| format!("unfix wall{t}\n"))
+        .collect()
+}
+
+/// [`external_fix`] for a packing's fixed arena (`R_eff` numbers from [`crate::geometry::Arena::wall_reff`]).
+pub(crate) fn packing_wall(p: &Packing, ring: Option<&RingDeck>) -> String {
+    external_fix(p, ring, |r| format!("{:?}", p.arena.wall_reff(r)))
 }
 
 /// The opening of a FIRE deck: 2D granular disks read from `data`, the law's pair style, a
@@ -307,7 +336,7 @@ write_dump all custom {dump} id x y{member} modify format float %.17g sort id\n"
         n = p.disks.len(),
         law = p.meta.law.name(),
         setup = fire_setup(p.meta.law, "data.packing"),
-        external = external_fix(p, relax.ring.as_ref()),
+        external = packing_wall(p, relax.ring.as_ref()),
         seed = p.meta.seed,
         wall_name = p.meta.wall.name(),
         dt = relax.dt,

@@ -11,7 +11,7 @@
 //! * LIGGGHTS's harmonic model derives its stiffness from Y and the overlap history; only the
 //!   Hertz law is mapped.
 
-use super::lammps::{external_fix, final_dump, member_column, radius_types, staged, RingDeck};
+use super::lammps::{final_dump, member_column, packing_wall, radius_types, staged, RingDeck};
 use super::{header, Deck};
 use crate::contact::Law;
 use crate::minimise::DampedParams;
@@ -162,7 +162,7 @@ write_dump all custom {dump} id x y{member} modify format \"{format}\" sort id\n
         n = p.disks.len(),
         seed = p.meta.seed,
         pre = preamble(p)?,
-        external = external_fix(p, relax.ring.as_ref()),
+        external = packing_wall(p, relax.ring.as_ref()),
         dump = final_dump(name),
     ));
     Ok(Deck {
