@@ -235,3 +235,54 @@ fn lammps_generation_deck_reaches_the_target_and_imports() {
         );
     }
 }
+
+/// Regression: `fix wall/gran/region` does not act during `minimize` (a relaxation with it alone
+/// lost a disk through the wall), so the generation deck may use it only in its Langevin runs.
+/// Walks the anneal deck: every `minimize` runs with the atom-style wall fixes, every `run` of
+/// steps with the granular wall (Hertz, `lammps` wall) or the atom-style one (other walls).
+#[test]
+fn generation_deck_minimizes_with_the_atom_style_wall_only() {
+    use isojam::geometry::WallCurvature;
+    for wall in [WallCurvature::Lammps, WallCurvature::Concave] {
+        let mut spec = PackingSpec::new(60, isojam::contact::Law::Hertz, Target::Pressure(1.4e-3));
+        spec.protocol = Protocol::Anneal;
+        spec.wall = wall;
+        let start = isojam::packing::pressure_start(&spec).unwrap();
+        let deck = isojam::decks::generate::generation_deck(&start, &spec, 1.4e-3, "test").unwrap();
+        let text: String = deck.files.iter().map(|(_, t)| t.as_str()).collect();
+        let (mut atom_style, mut granular) = (false, false);
+        let (mut minimizes, mut runs) = (0, 0);
+        for line in text.lines() {
+            match line.split_whitespace().collect::<Vec<_>>().as_slice() {
+                ["fix", "wall1", ..] => atom_style = true,
+                ["unfix", "wall1"] => atom_style = false,
+                ["fix", "gwall", ..] => granular = true,
+                ["unfix", "gwall"] => granular = false,
+                ["minimize", ..] => {
+                    minimizes += 1;
+                    assert!(
+                        atom_style && !granular,
+                        "{wall:?}: minimize without the wall fixes"
+                    );
+                }
+                ["run", steps, ..] if *steps != "0" => {
+                    runs += 1;
+                    assert!(
+                        atom_style != granular,
+                        "{wall:?}: run with two walls or none"
+                    );
+                    assert_eq!(
+                        granular,
+                        wall == WallCurvature::Lammps,
+                        "{wall:?}: run's wall"
+                    );
+                }
+                _ => {}
+            }
+        }
+        assert!(
+            minimizes >= 3 && runs == 2 * spec.anneal.cycles,
+            "{wall:?}: {minimizes} minimize, {runs} runs"
+        );
+    }
+}

@@ -58,14 +58,12 @@ fn reff_expression(wall: WallCurvature, r: f64) -> String {
     }
 }
 
-/// The wall during the Langevin runs. `fix wall/gran/region` on a cylinder (`side in`) acts in
-/// `run` (not in `minimize`) and computes, for Hertz, `√R_eff δ^{3/2}` with R_eff of a concave
-/// wall of curvature radius 2 r_a — the `lammps` wall convention — and for the harmonic law
-/// `δ`: where it is the same force, it replaces the atom-style fixes for the run (equal to
-/// round-off: 3.5e-16 at most on the 245 wall contacts of a relaxed 6700-disk state; the
-/// Langevin runs then follow another trajectory of the same protocol). Elsewhere the
-/// atom-style fixes stay. With the inline wall of [`external_fix`], the 6700-disk anneal deck
-/// of seed 1 ran in 138 s on one rank (was 292 s).
+/// The wall during the Langevin runs. `fix wall/gran/region hertz/history` on a cylinder
+/// (`side in`) acts in `run` (not in `minimize`) and computes `√R_eff δ^{3/2}` with R_eff of a
+/// concave wall of curvature radius 2 r_a: the `lammps` wall convention. For a Hertz packing
+/// with that wall it replaces the atom-style fixes during the runs (the same force to
+/// round-off, compared on a relaxed 6700-disk state; the Langevin runs then follow another
+/// trajectory of the same protocol); otherwise the atom-style fixes stay.
 struct MdWall {
     region: String,
     on: String,
@@ -74,28 +72,23 @@ struct MdWall {
 
 impl MdWall {
     fn of(start: &Packing, law: Law, wall: WallCurvature) -> Self {
-        let native = match (law, wall) {
-            (Law::Hertz, WallCurvature::Lammps) | (Law::Harmonic, _) => {
-                pair_style(law).strip_prefix("pair_style gran/")
-            }
-            _ => None,
-        };
-        match native {
-            Some(model) => MdWall {
-                region: "# the wall as a granular region during the Langevin runs (v_ra: the current arena)\n\
-region arena cylinder z 0.0 0.0 v_ra INF INF side in units box\n"
-                    .to_string(),
-                on: format!(
-                    "{}fix gwall all wall/gran/region {model} region arena\n",
-                    unfix_walls(start)
-                ),
-                off: format!("unfix gwall\n{}", wall_fixes(start)),
-            },
-            None => MdWall {
+        if (law, wall) != (Law::Hertz, WallCurvature::Lammps) {
+            return MdWall {
                 region: String::new(),
                 on: String::new(),
                 off: String::new(),
-            },
+            };
+        }
+        let model = pair_style(law).trim_start_matches("pair_style gran/");
+        MdWall {
+            region: "# the wall as a granular region during the Langevin runs (v_ra: the current arena)\n\
+region arena cylinder z 0.0 0.0 v_ra INF INF side in units box\n"
+                .to_string(),
+            on: format!(
+                "{}fix gwall all wall/gran/region {model} region arena\n",
+                unfix_walls(start)
+            ),
+            off: format!("unfix gwall\n{}", wall_fixes(start)),
         }
     }
 }

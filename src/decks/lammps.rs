@@ -191,11 +191,11 @@ pub struct RelaxDeck {
 /// (`etol 0`: FIRE stops on forces).
 ///
 /// One fix per atom type (group `tT`), its radius and `R_eff` written into the formulas:
-/// LAMMPS evaluates every `v_` reference to an atom-style variable as a whole pass over the
-/// atoms, so the earlier chain of named variables (ρ, r, R_eff, δ, …) cost ~6× the pair forces
-/// at N = 6700; inline, the wall costs 1.8× less and gives the same bits (the type selects
-/// `(type==1)*a+(type==2)*b` were exact). `reff(r)` is the `R_eff` expression of a disk of
-/// radius `r` against the wall (a number, or a formula in `v_ra` when the arena changes size).
+/// LAMMPS evaluates every `v_` reference to another atom-style variable as a whole pass over
+/// the atoms, so the formulas are written out rather than chained through named variables
+/// (the same arithmetic in the same order: the same bits). `reff(r)` is the `R_eff`
+/// expression of a disk of radius `r` against the wall (a number, or a formula in `v_ra` when
+/// the arena changes size).
 pub(crate) fn external_fix(
     p: &Packing,
     ring: Option<&RingDeck>,
