@@ -26,7 +26,7 @@
 //!   type through `scale`).
 
 use super::lammps::{
-    data_file, external_fix, fire_setup, pair_style, radius_types, unfix_walls, wall_fixes,
+    data_file, external_fix, fire_setup, granular_model, radius_types, unfix_walls, wall_fixes,
 };
 use super::{header, Deck};
 use crate::contact::Law;
@@ -64,6 +64,7 @@ fn reff_expression(wall: WallCurvature, r: f64) -> String {
 /// with that wall it replaces the atom-style fixes during the runs (the same force to
 /// round-off, compared on a relaxed 6700-disk state; the Langevin runs then follow another
 /// trajectory of the same protocol); otherwise the atom-style fixes stay.
+#[derive(Default)]
 struct MdWall {
     region: String,
     on: String,
@@ -73,13 +74,9 @@ struct MdWall {
 impl MdWall {
     fn of(start: &Packing, law: Law, wall: WallCurvature) -> Self {
         if (law, wall) != (Law::Hertz, WallCurvature::Lammps) {
-            return MdWall {
-                region: String::new(),
-                on: String::new(),
-                off: String::new(),
-            };
+            return MdWall::default();
         }
-        let model = pair_style(law).trim_start_matches("pair_style gran/");
+        let model = granular_model(law);
         MdWall {
             region: "# the wall as a granular region during the Langevin runs (v_ra: the current arena)\n\
 region arena cylinder z 0.0 0.0 v_ra INF INF side in units box\n"

@@ -73,10 +73,16 @@ pub fn data_file(p: &Packing, command: &str) -> String {
 }
 
 /// `pair_style` line of a law with stiffness 1, frictionless and undamped.
-pub fn pair_style(law: Law) -> &'static str {
+pub fn pair_style(law: Law) -> String {
+    format!("pair_style gran/{}", granular_model(law))
+}
+
+/// The granular contact model and its arguments (`kn kt γn γt μ dampflag`: k = 1, no damping,
+/// no friction), shared by the pair style and `fix wall/gran`.
+pub(crate) fn granular_model(law: Law) -> &'static str {
     match law {
-        Law::Hertz => "pair_style gran/hertz/history 1.0 NULL 0.0 NULL 0.0 0",
-        Law::Harmonic => "pair_style gran/hooke/history 1.0 NULL 0.0 NULL 0.0 0",
+        Law::Hertz => "hertz/history 1.0 NULL 0.0 NULL 0.0 0",
+        Law::Harmonic => "hooke/history 1.0 NULL 0.0 NULL 0.0 0",
     }
 }
 
