@@ -5,7 +5,7 @@
 
 use isojam::audit::{
     judge_all, measure_claims, parse_claims, registry, report_from, write_report, AuditData,
-    ClaimKind, Comparison, ForceChains, SceneId, Variant, CLAIMS_TOML, FIGURES,
+    ClaimKind, ClaimTest, ForceChains, SceneId, Variant, CLAIMS_TOML, FIGURES,
 };
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
@@ -48,7 +48,7 @@ fn mini_data(dir: &Path) -> AuditData {
     }
     scenes.insert(SceneId::Fig4a, Ok(groups(&fig3b, false)));
     scenes.insert(SceneId::Fig4b, Ok(groups(&fig3b, true)));
-    scenes.insert(SceneId::Fig3b, Ok(fig3b));
+    scenes.insert(SceneId::Fig3b, Ok(at_ratio(fig3b, 8.0)));
     AuditData {
         variant: Variant::Paper,
         scaling,
@@ -77,6 +77,19 @@ fn mini_data(dir: &Path) -> AuditData {
         own_moduli_alpha: None,
         failures: Vec::new(),
     }
+}
+
+/// The MINI scene's relaxations relabelled as measured at r_out/r_in = `ratio` (claims read
+/// their ring exactly, and Fig. 3b's is 8).
+fn at_ratio(mut s: SceneResult, ratio: f64) -> SceneResult {
+    for r in &mut s.rows {
+        r.ratio = ratio;
+    }
+    for f in &mut s.fits {
+        f.ratio = ratio;
+        f.key.ring = ratio;
+    }
+    s
 }
 
 /// Synthetic groups for the sweep figures: the MINI scene's fit repeated at three Δφ (or
@@ -139,14 +152,14 @@ fn report_has_every_claim_and_inline_figures() {
                 r.measured.is_some(),
                 "{} must be computed exactly: {:?}",
                 r.claim.id,
-                r.verdict
+                r.verdict()
             );
         }
     }
     write_report(dir.path(), &rows, &measurements, &data, 1.0).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("claims.csv")).unwrap();
     assert!(csv.starts_with(
-        "id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind\n"
+        "id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind,test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide\n"
     ));
     let parsed: Vec<csv::StringRecord> = csv::Reader::from_reader(csv.as_bytes())
         .records()
@@ -180,25 +193,35 @@ fn report_has_every_claim_and_inline_figures() {
             "{f}"
         );
     }
-    let reproduced = rows
+    // an exact claim that agrees, off the paper's value by more than its own 2σ
+    let agreeing = rows
         .iter()
-        .find(|r| r.label() == "reproduced" && r.claim.comparison == Comparison::Value)
-        .expect("a reproduced value claim in the mini audit");
+        .find(|r| {
+            r.claim.test == ClaimTest::Exact
+                && matches!(r.verdict(), isojam::audit::Verdict::Reproduced)
+                && r.measured
+                    .as_ref()
+                    .is_some_and(|m| (m.value - r.claim.paper_value).abs() > 4.0 * m.uncertainty)
+        })
+        .expect("an agreeing exact claim in the mini audit");
     let mut strict = claims.clone();
     let c = strict
         .iter_mut()
-        .find(|c| c.id == reproduced.claim.id)
+        .find(|c| c.id == agreeing.claim.id)
         .unwrap();
-    let m = reproduced.measured.as_ref().unwrap();
-    // the measurement's own 2σ can no longer fit inside the tolerance: inconclusive at best
-    c.tolerance = m.uncertainty;
+    let m = agreeing.measured.as_ref().unwrap();
+    // half the distance to the paper's value: beyond tolerance + 2σ now
+    c.tolerance = 0.5 * ((m.value - c.paper_value).abs() - 2.0 * m.uncertainty);
     c.absolute = true;
     let rejudged = report_from(dir.path(), again.path(), &strict).unwrap();
     let r = rejudged
         .iter()
-        .find(|r| r.claim.id == reproduced.claim.id)
+        .find(|r| r.claim.id == agreeing.claim.id)
         .unwrap();
-    assert_ne!(r.label(), "reproduced", "{r:?}");
+    assert!(
+        matches!(r.verdict(), isojam::audit::Verdict::NotReproduced),
+        "{r:?}"
+    );
 }
 
 /// A report whose data cannot be drawn says so instead of panicking.
@@ -236,7 +259,7 @@ fn empty_data_is_not_drawn() {
         .iter()
         .find(|r| r.claim.id == "fig4a.alpha_slope")
         .unwrap();
-    match &slope.verdict {
+    match slope.verdict() {
         isojam::audit::Verdict::Inconclusive(why) => assert!(why.contains("a test"), "{why}"),
         v => panic!("{v:?}"),
     }

@@ -8,7 +8,7 @@ use crate::experiments::moduli::{measure_moduli, ModuliSpec};
 use crate::experiments::packing_cost::{self, CostRow, ScheduleRow};
 use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::{
-    first_packing, packing_dirs, prepare_packings, rows_csv, run_scenes, SceneResult,
+    first_packing, packing_dirs, prepare_packings, rows_csv, run_scenes, GroupFit, SceneResult,
 };
 use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
@@ -194,7 +194,31 @@ pub struct AuditData {
     pub failures: Vec<String>,
 }
 
+/// The rings of Fig. 4b and the scene whose relaxation set is each one's estimand: ratios 2 and
+/// 8 are Fig. S4's and Fig. 3b's (the same packings and relaxations, one α and one B each);
+/// ratio 4 is the Fig. 4b scene's own.
+pub const FIG4B_RINGS: [(f64, SceneId); 3] = [
+    (2.0, SceneId::S4S6),
+    (4.0, SceneId::Fig4b),
+    (8.0, SceneId::Fig3b),
+];
+
 impl AuditData {
+    /// The Fig. 4b groups, one per ring of [`FIG4B_RINGS`] that its scene measured.
+    pub fn fig4b_rings(&self) -> Vec<(&SceneResult, &GroupFit)> {
+        FIG4B_RINGS
+            .iter()
+            .filter_map(|&(ratio, id)| {
+                let s = self.scene(id).ok()?;
+                let f = s
+                    .fits
+                    .iter()
+                    .find(|f| (f.ratio - ratio).abs() <= 1e-6 * ratio)?;
+                Some((s, f))
+            })
+            .collect()
+    }
+
     /// The result of scene `name`, or why there is none.
     pub fn scene(&self, id: SceneId) -> std::result::Result<&SceneResult, SceneFailure> {
         match self.scenes.get(&id) {

@@ -3,10 +3,11 @@
 //! whether the transition is first order (two steady states from two starts), and the
 //! yield-stress rheology at unjamming (σ_Y(b) and χ̃(b) of the supplement's critical rheology).
 //!
-//! The uncertainty of a solver value includes its discretisation error: each is measured on the
-//! default grid (n nodes per unit stress) and on one twice as coarse, and with the scheme's
-//! O(h²) error the default grid's error is about a third of their difference, added in
-//! quadrature to the fit's standard error.
+//! The uncertainty of a solver value bounds its own error: the fit's standard error, the model
+//! error of its truncated expansion (the change when the next power is fitted too), and the
+//! discretisation error by Richardson extrapolation over a grid sequence (n/4, n/2, n nodes per
+//! unit stress), added in quadrature; the test below checks it against the closed forms at
+//! several grids.
 
 use super::claims::Measured;
 use super::measure::{err_text, Measure, Outcome, Unmeasured};
@@ -52,36 +53,75 @@ fn gamma(a: f64, b: f64, initial: Initial, n: usize) -> std::result::Result<f64,
     steady(a, b, GDOT, initial, n).map(|s| s.gamma)
 }
 
-/// A solver measurement on the default grid with its discretisation error: `|f(n) − f(n/2)|/3`
-/// added in quadrature to the default grid's own standard error.
-fn with_grid_error(f: impl Fn(usize) -> std::result::Result<Measured, Unmeasured>) -> Outcome {
-    let fine = f(FINE)?;
-    let coarse = f(FINE / 2)?;
-    let grid = (fine.value - coarse.value).abs() / 3.0;
+/// A solver measurement on the grid of `n` nodes per unit stress with its discretisation error
+/// from a grid sequence (`n/4`, `n/2`, `n`): with `d1 = f(n/2) − f(n/4)` and `d2 = f(n) − f(n/2)`
+/// the observed order is `p = log2(d1/d2)` and Richardson's estimate of the error left at `n` is
+/// `|d2|/(2^p − 1)`. Where the sequence does not converge monotonically (`d1 d2 ≤ 0`) or its
+/// order is below 1, the error is taken as `|d2|` itself, as if first order at best. The error
+/// is added in quadrature to the measurement's own uncertainty (fit and model error).
+fn with_grid_error_at(
+    n: usize,
+    f: impl Fn(usize) -> std::result::Result<Measured, Unmeasured>,
+) -> Outcome {
+    let fine = f(n)?;
+    let mid = f(n / 2)?;
+    let coarse = f(n / 4)?;
+    let (d1, d2) = (mid.value - coarse.value, fine.value - mid.value);
+    let order = (d1 / d2).abs().log2();
+    let grid = if d1 * d2 > 0.0 && order >= 1.0 {
+        d2.abs() / (2f64.powf(order) - 1.0)
+    } else {
+        d2.abs()
+    };
     Ok(Measured {
         uncertainty: fine.uncertainty.hypot(grid),
         evidence: format!(
-            "{}; discretisation error {grid:.1e} from the grid twice as coarse ({:.6})",
-            fine.evidence, coarse.value
+            "{}; discretisation error {grid:.1e} by Richardson over n = {}, {}, {n} ({:.7}, {:.7}, {:.7}; observed order {order:.2})",
+            fine.evidence,
+            n / 4,
+            n / 2,
+            coarse.value,
+            mid.value,
+            fine.value
         ),
-        value: fine.value,
+        ..fine
     })
 }
 
-/// Least squares of `y = c0 + c1 x + c2 x²` (coefficients and standard errors in that order).
+/// [`with_grid_error_at`] on the default grid.
+fn with_grid_error(f: impl Fn(usize) -> std::result::Result<Measured, Unmeasured>) -> Outcome {
+    with_grid_error_at(FINE, f)
+}
+
+/// An intercept with its standard error and the model error of a truncated polynomial: the
+/// change of the intercept when the next power is added (`fit` and `next` the two fits).
+fn intercept_with_model_error(
+    fit: &crate::experiments::fit::LeastSquares,
+    next: &crate::experiments::fit::LeastSquares,
+) -> (f64, f64, f64) {
+    let model = (fit.coef[0] - next.coef[0]).abs();
+    (fit.coef[0], fit.stderr[0].hypot(model), model)
+}
+
+/// Least squares of the polynomial `y = c0 + c1 x + … + c_d x^d` (coefficients and standard
+/// errors in that order).
+fn polynomial_fit(
+    x: &[f64],
+    y: &[f64],
+    degree: i32,
+) -> std::result::Result<crate::experiments::fit::LeastSquares, Unmeasured> {
+    let columns: Vec<Vec<f64>> = (0..=degree)
+        .map(|k| x.iter().map(|v| v.powi(k)).collect())
+        .collect();
+    least_squares(&columns, y).map_err(err_text)
+}
+
+/// Least squares of `y = c0 + c1 x + c2 x²`.
 fn quadratic_fit(
     x: &[f64],
     y: &[f64],
 ) -> std::result::Result<crate::experiments::fit::LeastSquares, Unmeasured> {
-    least_squares(
-        &[
-            vec![1.0; x.len()],
-            x.to_vec(),
-            x.iter().map(|v| v * v).collect(),
-        ],
-        y,
-    )
-    .map_err(err_text)
+    polynomial_fit(x, y, 2)
 }
 
 /// The registry of the solver claims.
@@ -119,16 +159,19 @@ fn fluid_edge(b: f64, n: usize) -> Outcome {
         x.push((a * g).sqrt());
     }
     let fit = quadratic_fit(&x, &a_values)?;
+    let (value, uncertainty, model) =
+        intercept_with_model_error(&fit, &polynomial_fit(&x, &a_values, 3)?);
     Ok(Measured {
-        value: fit.coef[0],
-        uncertainty: fit.stderr[0],
+        value,
+        uncertainty,
         evidence: format!(
-            "time solver of Eq. 6 (implicit, {n} nodes per unit stress), fluidised start, b = {b}, μγ̇ = {GDOT:e}: x = √(aΓ) from {:.4} to {:.4} over a ∈ [{}, {}]; intercept of a = a_c + p x + q x² (least squares, 6 points)",
+            "time solver of Eq. 6 (implicit, {n} nodes per unit stress), fluidised start, b = {b}, μγ̇ = {GDOT:e}: x = √(aΓ) from {:.4} to {:.4} over a ∈ [{}, {}]; intercept of a = a_c + p x + q x² (least squares, 6 points), model error {model:.1e} (the change with a cubic term)",
             x[0],
             x[x.len() - 1],
             a_values[0],
             a_values[a_values.len() - 1]
         ),
+        spread: None,
     })
 }
 
@@ -152,6 +195,7 @@ fn steady_states(b: f64) -> Outcome {
         evidence: format!(
             "time solver of Eq. 6 at a = {a:.4}, μγ̇ = {GDOT:e}: b = {b}: Γ = {j:.3e} from a jammed start, {f:.3e} from a fluidised one ({n} steady state(s)); b = 0: Γ = {j0:.3e} and {f0:.3e} ({n0})"
         ),
+        spread: None,
     })
 }
 
@@ -177,8 +221,11 @@ fn rheology_at_unjamming(b: f64, n: usize) -> std::result::Result<Rheology, Unme
         .collect::<std::result::Result<Vec<f64>, Unmeasured>>()?;
     let s: Vec<f64> = RHEOLOGY_GDOT.iter().map(|g| g.sqrt()).collect();
     let fit = quadratic_fit(&s, &stress)?;
+    let next = polynomial_fit(&s, &stress, 3)?;
+    let (sigma_y, sigma_y_error, _) = intercept_with_model_error(&fit, &next);
+    let chi_model = (fit.coef[1] - next.coef[1]).abs();
     let evidence = format!(
-        "time solver of Eq. 6 (implicit, {n} nodes per unit stress), jammed start, a = a_c({b}) = {a:.6}: ⟨σ⟩ = {:.6} … {:.6} at μγ̇ = {:e} … {:e}; fit ⟨σ⟩ = σ_Y + χ̃ √(μγ̇) + c μγ̇ (least squares, {} points): σ_Y = {:.5} ± {:.1e}, χ̃ = {:.4} ± {:.1e}, c = {:.3}",
+        "time solver of Eq. 6 (implicit, {n} nodes per unit stress), jammed start, a = a_c({b}) = {a:.6}: ⟨σ⟩ = {:.6} … {:.6} at μγ̇ = {:e} … {:e}; fit ⟨σ⟩ = σ_Y + χ̃ √(μγ̇) + c μγ̇ (least squares, {} points): σ_Y = {:.5} ± {:.1e}, χ̃ = {:.4} ± {:.1e}, c = {:.3}; model errors (the change with a cubic term) {:.1e} and {chi_model:.1e}",
         stress[0],
         stress[stress.len() - 1],
         RHEOLOGY_GDOT[0],
@@ -189,17 +236,20 @@ fn rheology_at_unjamming(b: f64, n: usize) -> std::result::Result<Rheology, Unme
         fit.coef[1],
         fit.stderr[1],
         fit.coef[2],
+        (fit.coef[0] - next.coef[0]).abs(),
     );
     Ok(Rheology {
         sigma_y: Measured {
-            value: fit.coef[0],
-            uncertainty: fit.stderr[0],
+            value: sigma_y,
+            uncertainty: sigma_y_error,
             evidence: evidence.clone(),
+            spread: None,
         },
         chi_tilde: Measured {
             value: fit.coef[1],
-            uncertainty: fit.stderr[1],
+            uncertainty: fit.stderr[1].hypot(chi_model),
             evidence,
+            spread: None,
         },
     })
 }
@@ -207,40 +257,42 @@ fn rheology_at_unjamming(b: f64, n: usize) -> std::result::Result<Rheology, Unme
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::theory::hebraud_lequeux::closed_form::{chi_tilde, sigma_y};
 
-    /// The time solver finds the closed form's a_c(1) = tanh(1/2) within the claim's
-    /// tolerance, and two coexisting steady states inside (a_c(1), 1/2).
-    #[test]
-    fn time_solver_finds_a_c_and_coexistence() {
-        let edge = fluid_edge(1.0, FINE).unwrap();
-        println!(
-            "{} → {:.6} ± {:.1e}",
-            edge.evidence, edge.value, edge.uncertainty
+    /// The stated σ of each solver claim bounds its actual error against the closed form
+    /// (|m − exact| ≤ 2σ) on a sequence of grids: the regression test of the audit that called
+    /// the paper's a_c(1) = tanh(1/2) "not reproduced" (0.462162 ± 9.6e-6 against 0.462117: a
+    /// bias of 5 stated σ, the truncated expansion's error left out of σ).
+    #[rstest::rstest]
+    #[case(400)]
+    #[case(FINE)]
+    fn solver_sigma_bounds_its_error_against_the_closed_form(#[case] n: usize) {
+        let edge = with_grid_error_at(n, |n| fluid_edge(1.0, n)).unwrap();
+        let exact = a_c(1.0).unwrap();
+        println!("n = {n}: a_c = {:.7} ± {:.1e} (exact {exact:.7})", edge.value, edge.uncertainty);
+        assert!(
+            (edge.value - exact).abs() <= 2.0 * edge.uncertainty,
+            "a_c at n = {n}: {edge:?}"
         );
-        assert!((edge.value - 0.5f64.tanh()).abs() < 1e-4, "{edge:?}");
+        let (sy, ct) = (sigma_y(1.0).unwrap(), chi_tilde(1.0).unwrap());
+        for (name, exact, pick) in [
+            ("σ_Y", sy, (|r: Rheology| r.sigma_y) as fn(Rheology) -> Measured),
+            ("χ̃", ct, |r: Rheology| r.chi_tilde),
+        ] {
+            let m = with_grid_error_at(n, |n| rheology_at_unjamming(1.0, n).map(pick)).unwrap();
+            println!("n = {n}: {name} = {:.7} ± {:.1e} (exact {exact:.7})", m.value, m.uncertainty);
+            assert!(
+                (m.value - exact).abs() <= 2.0 * m.uncertainty,
+                "{name} at n = {n}: {m:?}"
+            );
+        }
+    }
+
+    /// Two coexisting steady states inside (a_c(1), 1/2): the first-order transition.
+    #[test]
+    fn time_solver_finds_coexistence() {
         let states = steady_states(1.0).unwrap();
         println!("{}", states.evidence);
         assert_eq!(states.value, 2.0, "{states:?}");
-    }
-
-    /// The time solver's rheology at unjamming (b = 1) against the closed forms σ_Y(1) and
-    /// χ̃(1), within the claims' tolerances.
-    #[test]
-    fn time_solver_rheology_matches_sigma_y_and_chi_tilde() {
-        use crate::theory::hebraud_lequeux::closed_form::{chi_tilde, sigma_y};
-        let r = rheology_at_unjamming(1.0, FINE).unwrap();
-        println!("{}", r.sigma_y.evidence);
-        let (sy, ct) = (sigma_y(1.0).unwrap(), chi_tilde(1.0).unwrap());
-        println!("closed form: σ_Y = {sy:.6}, χ̃ = {ct:.5}");
-        assert!(
-            (r.sigma_y.value - sy).abs() < 1e-4,
-            "σ_Y {:?}",
-            r.sigma_y.value
-        );
-        assert!(
-            (r.chi_tilde.value - ct).abs() < 0.02 * ct,
-            "χ̃ {:?}",
-            r.chi_tilde.value
-        );
     }
 }

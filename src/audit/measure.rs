@@ -3,7 +3,7 @@
 //! paper's reading ([`crate::experiments::run::Fits`]: every converged relaxation, Eq. 2 as
 //! written), whose uncertainty includes the scatter between packings.
 
-use super::claims::Measured;
+use super::claims::{Measured, Spread};
 use super::data::{AuditData, SceneFailure, SceneId, Variant, SCALING_DPHI};
 use crate::experiments::fit::least_squares;
 pub(super) use crate::experiments::fit::mean_se;
@@ -55,7 +55,52 @@ pub(super) fn measured(value: f64, uncertainty: f64, evidence: String) -> Outcom
         value,
         uncertainty,
         evidence,
+        spread: None,
     })
+}
+
+/// A value resting on packings: with the scatter between them (`spread`).
+pub(super) fn measured_over(
+    value: f64,
+    uncertainty: f64,
+    evidence: String,
+    spread: Option<Spread>,
+) -> Outcome {
+    Ok(Measured {
+        value,
+        uncertainty,
+        evidence,
+        spread,
+    })
+}
+
+/// CPU seconds per packing of one group of `scene`: its packings' generation and its
+/// relaxations, as this run spent them, shared evenly between the scene's groups.
+pub(super) fn cost_per_packing(scene: &SceneResult) -> f64 {
+    let seeds: std::collections::BTreeSet<u64> = scene.rows.iter().map(|r| r.seed).collect();
+    let shares = (seeds.len() * scene.fits.len()).max(1) as f64;
+    (scene.seconds + scene.packing_seconds) / shares
+}
+
+/// The scatter of `values`, one per packing of `scene` (`None` below two).
+pub(super) fn spread_of(scene: &SceneResult, values: &[f64]) -> Option<Spread> {
+    (values.len() >= 2).then(|| Spread {
+        sd: mean_se(values).1 * (values.len() as f64).sqrt(),
+        packings: values.len(),
+        cpu_seconds_per_packing: cost_per_packing(scene),
+    })
+}
+
+/// `pick` of each packing of `f` fitted alone (the paper's reading).
+pub(super) fn per_packing_values(
+    f: &GroupFit,
+    pick: fn(&Coefficients) -> Option<Estimate>,
+) -> Vec<f64> {
+    f.paper
+        .per_packing
+        .iter()
+        .filter_map(|p| pick(&p.coefficients).map(|e| e.value))
+        .collect()
 }
 
 /// Response claims are judged at the paper's sizes only.
@@ -83,16 +128,24 @@ pub(super) fn describe(scene: &SceneResult, f: &GroupFit) -> String {
     )
 }
 
-/// The group of `scene` whose ratio is nearest `ratio`.
+/// The group of `scene` at r_out/r_in = `ratio` exactly (to 1e-6), or why there is none: a
+/// claim never measures at another ring than it names.
 pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&GroupFit, Unmeasured> {
     scene
         .fits
         .iter()
-        .min_by(|a, b| (a.ratio - ratio).abs().total_cmp(&(b.ratio - ratio).abs()))
-        .ok_or_else(|| Unmeasured::from(format!("scene {} has no fit", scene.scene)))
+        .find(|f| (f.ratio - ratio).abs() <= 1e-6 * ratio)
+        .ok_or_else(|| {
+            let have: Vec<String> = scene.fits.iter().map(|f| format!("{:.3}", f.ratio)).collect();
+            Unmeasured::from(format!(
+                "scene {} has no group at r_out/r_in = {ratio} (its groups: {})",
+                scene.scene,
+                have.join(", ")
+            ))
+        })
 }
 
-/// A coefficient of the paper's reading of the group of `scene` nearest `ratio`.
+/// A coefficient of the paper's reading of the group of `scene` at `ratio`.
 pub(super) fn paper_estimate(
     d: &AuditData,
     scene: SceneId,
@@ -112,7 +165,7 @@ pub(super) fn paper_estimate(
     Ok((e, describe(s, f)))
 }
 
-/// [`paper_estimate`] as a measurement.
+/// [`paper_estimate`] as a measurement, with the scatter of the packings fitted alone.
 pub(super) fn coefficient(
     d: &AuditData,
     scene: SceneId,
@@ -121,10 +174,20 @@ pub(super) fn coefficient(
     pick: fn(&Coefficients) -> Option<Estimate>,
 ) -> Outcome {
     let (e, why) = paper_estimate(d, scene, ratio, name, pick)?;
-    measured(
+    let s = d.scene(scene)?;
+    let each = per_packing_values(group(s, ratio)?, pick);
+    measured_over(
         e.value,
         e.stderr,
-        format!("{name} = {}; {why}", super::rounding::pm(e.value, e.stderr)),
+        format!(
+            "{name} = {} (packings alone: {}); {why}",
+            super::rounding::pm(e.value, e.stderr),
+            each.iter()
+                .map(|v| super::rounding::sig(*v, 3))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        spread_of(s, &each),
     )
 }
 
@@ -161,18 +224,33 @@ pub(super) fn converged_rows(
 /// Mean and standard error of `f` over the packings, each packing's mean taken first (the
 /// packings are the independent samples).
 pub(super) fn per_packing_mean(rows: &[&Row], f: impl Fn(&Row) -> f64) -> (f64, f64, usize) {
-    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
-    seeds.sort_unstable();
-    seeds.dedup();
-    let means: Vec<f64> = seeds
+    let means = packing_means(rows, f);
+    let (m, se) = mean_se(&means);
+    (m, se, means.len())
+}
+
+/// The mean of `f` over each packing's rows, packing by packing (by seed).
+pub(super) fn packing_means(rows: &[&Row], f: impl Fn(&Row) -> f64) -> Vec<f64> {
+    let seeds: std::collections::BTreeSet<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds
         .iter()
         .map(|&s| {
             let v: Vec<f64> = rows.iter().filter(|r| r.seed == s).map(|r| f(r)).collect();
             v.iter().sum::<f64>() / v.len() as f64
         })
-        .collect();
+        .collect()
+}
+
+/// [`per_packing_mean`] of the rows of `scene` as a measurement with its scatter.
+pub(super) fn packing_mean_measured(
+    scene: &SceneResult,
+    rows: &[&Row],
+    f: impl Fn(&Row) -> f64,
+    evidence: impl FnOnce(usize) -> String,
+) -> Outcome {
+    let means = packing_means(rows, f);
     let (m, se) = mean_se(&means);
-    (m, se, seeds.len())
+    measured_over(m, se, evidence(means.len()), spread_of(scene, &means))
 }
 
 /// Prefactor `A` of `y = A x^e` with the exponent fixed: mean of `ln y − e ln x`.
@@ -468,13 +546,24 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 stderr: b.stderr,
             };
             let s = ratio_of(one_b, a);
-            measured(
+            let scene = d.scene(SceneId::Fig3b)?;
+            let each: Vec<f64> = group(scene, 8.0)?
+                .paper
+                .per_packing
+                .iter()
+                .filter_map(|p| {
+                    let (a, b) = (p.coefficients.alpha?, p.coefficients.b?);
+                    Some((1.0 + b.value) / a.value)
+                })
+                .collect();
+            measured_over(
                 s.value,
                 s.stderr,
                 format!(
                     "(1 + B)/α of the paper's fit (α = {:.0}, B = {:.2}); {why}",
                     a.value, b.value
                 ),
+                spread_of(scene, &each),
             )
         }),
         ("symmetry.offdiag_below_10pct", |d| {
@@ -500,13 +589,14 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
             paper_size(d)?;
             let s = d.scene(SceneId::Fig3b)?;
             let rows = converged_rows(s, 8.0, Kind::Dipolar)?;
-            let (m, se, k) = per_packing_mean(&rows, |r| {
-                r.response.stress.q_b / r.response.stress.s_b.abs().max(r.response.stress.p_b.abs())
-            });
-            measured(
-                m,
-                se,
-                format!(
+            packing_mean_measured(
+                s,
+                &rows,
+                |r| {
+                    r.response.stress.q_b
+                        / r.response.stress.s_b.abs().max(r.response.stress.p_b.abs())
+                },
+                |k| format!(
                     "off-diagonal Q_b of σ^b over the larger of |P_b|, |S_b|, averaged over {} converged dipolar relaxations (both signs, all orientations), packing by packing (SE over {k} packings)",
                     rows.len()
                 ),
@@ -529,16 +619,18 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 .map(|e| e.value)
                 .collect::<Vec<_>>();
             let (_, se) = mean_se(&spread);
-            measured(
+            measured_over(
                 g.value,
                 g.stderr.max(se),
                 format!(
                     "γ of P_b − P_l = γ S_l + α S_l² pooled over both signs and every orientation (each packing alone: {spread:.3?}); {}",
                     describe(s, f)
                 ),
+                spread_of(s, &spread),
             )
         }),
         ("eq2.describes_data", describes_data),
+        ("eq2.alpha_range_independent", alpha_range_independent),
         ("response.s_l_over_f2", |d| {
             geometric_ratio(d, Kind::Dipolar)
         }),
@@ -557,13 +649,19 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 value: a.value / own.alpha,
                 stderr: a.stderr / own.alpha,
             };
-            measured(
+            let scene = d.scene(SceneId::Fig3b)?;
+            let each: Vec<f64> = per_packing_values(group(scene, 8.0)?, |c| c.alpha)
+                .iter()
+                .map(|v| v / own.alpha)
+                .collect();
+            measured_over(
                 r.value,
                 r.stderr,
                 format!(
                     "α_fit / α of Eq. 4 from this engine's measured κ0, μ0, κ1, μ1 (packing seed {}, r_out/r_in = {}: {:.0}); {why}",
                     own.seed, own.ratio, own.alpha
                 ),
+                spread_of(scene, &each),
             )
         }),
     ]
@@ -674,7 +772,7 @@ fn describes_data(d: &AuditData) -> Outcome {
         )));
     }
     let (m, se) = mean_se(&r2);
-    measured(
+    measured_over(
         m,
         se,
         format!(
@@ -682,6 +780,7 @@ fn describes_data(d: &AuditData) -> Outcome {
             a.value,
             strong.len()
         ),
+        spread_of(s, &r2),
     )
 }
 
@@ -776,11 +875,55 @@ fn linearity(d: &AuditData, kind: Kind) -> Outcome {
         );
     }
     let (m, se) = mean_se(&ratios);
-    measured(
+    measured_over(
         m,
         se,
         format!(
             "local stress per unit amplitude at the largest converged amplitude ≤ P_init (up to {top:.1e}) over that at the smallest, per packing {ratios:.3?}"
         ),
+        spread_of(s, &ratios),
+    )
+}
+
+/// α fitted up to the largest forcing over α up to the smallest forcing that resolves it
+/// ([`crate::experiments::forcing_range`]), on Fig. 3b's converged dipolar relaxations; the
+/// evidence lists the whole ladder beside Eq. 4's small-forcing α.
+fn alpha_range_independent(d: &AuditData) -> Outcome {
+    paper_size(d)?;
+    let s = d.scene(SceneId::Fig3b)?;
+    let f = group(s, 8.0)?;
+    let rungs = crate::experiments::forcing_range::ladder(s, f);
+    let (r, each, low, top) = crate::experiments::forcing_range::range_ratio(&rungs)
+        .ok_or_else(|| {
+            Unmeasured::from(format!(
+                "fewer than two forcing ranges with a resolved α (α ≥ 2σ); {}",
+                describe(s, f)
+            ))
+        })?;
+    let ladder: Vec<String> = rungs
+        .iter()
+        .map(|g| {
+            format!(
+                "|f2| ≤ {:.0e} (S_max = {:.1e}, {} relaxations): {}",
+                g.amplitude,
+                g.s_max,
+                g.fits.relaxations,
+                g.alpha()
+                    .map_or("n/a".into(), |a| super::rounding::pm(a.value, a.stderr))
+            )
+        })
+        .collect();
+    measured_over(
+        r.value,
+        r.stderr,
+        format!(
+            "α up to |f2| = {:.0e} over α up to {:.0e}; ladder {}; Eq. 4 (the small-forcing limit of a weakly nonlinear expansion) at this Δφ and ring: {}; {}",
+            top.amplitude,
+            low.amplitude,
+            ladder.join("; "),
+            f.alpha_theory.map_or("n/a".into(), |t| format!("{t:.0}")),
+            describe(s, f)
+        ),
+        spread_of(s, &each),
     )
 }

@@ -17,7 +17,10 @@ pub mod scene_claims;
 pub mod speed;
 pub mod stability;
 
-pub use claims::{parse_claims, Claim, ClaimKind, Comparison, Measured, Verdict, CLAIMS_TOML};
+pub use claims::{
+    parse_claims, Claim, ClaimKind, ClaimTest, Comparison, Judgement, Measured, Spread, Verdict,
+    CLAIMS_TOML,
+};
 pub use data::{collect, AuditData, ChainSegment, ForceChains, SceneFailure, SceneId, Variant};
 
 /// Every claim id with its measurement: the registries of the claims modules.

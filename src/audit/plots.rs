@@ -10,6 +10,9 @@ use crate::theory::hebraud_lequeux::flow::flow_curve;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
+mod range;
+pub use range::{fig3b_range_alpha, fig3b_range_b};
+
 /// Why a figure was not drawn (the report shows it in the figure's place).
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
@@ -966,7 +969,8 @@ pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
 /// Fig. 4b: fitted α (± standard error) against r_in at fixed r_out, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's mean Δφ and r_out.
 pub fn fig4b(d: &AuditData) -> Result<String, PlotError> {
-    let fits = &d.scene(SceneId::Fig4b)?.fits;
+    let fits: Vec<GroupFit> = d.fig4b_rings().into_iter().map(|(_, f)| f.clone()).collect();
+    let fits = &fits;
     let first = fits.first().ok_or("no Fig. 4b fits")?;
     let r_out = first.r_in * first.ratio;
     let dphi = fits.iter().map(|f| f.dphi).sum::<f64>() / fits.len() as f64;

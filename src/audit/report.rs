@@ -1,9 +1,10 @@
 //! The audit report: `report.md`, a self-contained `report.html` (plots inline as SVG) and
-//! `claims.csv` (`id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind`).
+//! `claims.csv` (`id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind,
+//! test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide`).
 //! It opens with the paper's headline claims, counts reproductions apart from formula checks,
 //! and prints every number rounded to its uncertainty.
 
-use super::claims::{Claim, ClaimKind, Measured, Verdict};
+use super::claims::{Claim, ClaimKind, ClaimTest, Judgement, Measured, Verdict};
 use super::data::{AuditData, SceneId};
 use super::plots;
 use super::registry;
@@ -20,13 +21,26 @@ use std::path::Path;
 pub struct AuditRow {
     pub claim: Claim,
     pub measured: Option<Measured>,
-    pub verdict: Verdict,
+    pub judgement: Judgement,
 }
 
 impl AuditRow {
+    /// The verdict.
+    pub fn verdict(&self) -> &Verdict {
+        &self.judgement.verdict
+    }
+
     /// The verdict's label for this claim's kind.
     pub fn label(&self) -> &'static str {
-        self.verdict.label(self.claim.kind)
+        self.verdict().label(self.claim.kind)
+    }
+
+    /// Projected CPU seconds of the packings that would decide it (inconclusive sampled and
+    /// band claims), from this run's cost per packing.
+    pub fn seconds_to_decide(&self) -> Option<f64> {
+        let k = self.judgement.packings_to_decide?;
+        let spread = self.measured.as_ref()?.spread?;
+        Some(k as f64 * spread.cpu_seconds_per_packing)
     }
 }
 
@@ -83,17 +97,17 @@ pub fn judge_all(claims: &[Claim], records: &[MeasurementRecord]) -> Vec<AuditRo
             Some(MeasurementRecord {
                 measured: Some(m), ..
             }) => AuditRow {
-                verdict: c.judge(m),
+                judgement: c.judge(m),
                 measured: Some(m.clone()),
                 claim: c.clone(),
             },
             Some(r) => AuditRow {
-                verdict: Verdict::Inconclusive(r.why_not.clone().unwrap_or_default()),
+                judgement: Judgement::unmeasured(r.why_not.clone().unwrap_or_default()),
                 measured: None,
                 claim: c.clone(),
             },
             None => AuditRow {
-                verdict: Verdict::Inconclusive(format!(
+                judgement: Judgement::unmeasured(format!(
                     "the run has no measurement of `{}` (a claim added after it)",
                     c.id
                 )),
@@ -128,7 +142,7 @@ impl Tally {
         let mut t = Tally::default();
         for r in rows {
             let reproduction = r.claim.kind == ClaimKind::Reproduction;
-            let slot = match (&r.verdict, reproduction) {
+            let slot = match (r.verdict(), reproduction) {
                 (Verdict::Reproduced, true) => &mut t.reproduced,
                 (Verdict::NotReproduced, true) => &mut t.not_reproduced,
                 (Verdict::Inconclusive(_), true) => &mut t.inconclusive,
@@ -164,7 +178,7 @@ impl Tally {
 
 /// The evidence of a row: the measurement's, with the reason first when inconclusive.
 fn evidence(r: &AuditRow) -> String {
-    match (&r.measured, &r.verdict) {
+    match (&r.measured, r.verdict()) {
         (Some(m), Verdict::Inconclusive(why)) => format!("{why}. {}", m.evidence),
         (None, Verdict::Inconclusive(why)) => why.clone(),
         (Some(m), _) => m.evidence.clone(),
@@ -177,6 +191,7 @@ fn figure_of(id: &str) -> Option<&'static str> {
     let prefix = id.split('.').next()?;
     Some(match prefix {
         "packing" => "pressure_scaling",
+        _ if id == "eq2.alpha_range_independent" => "fig3b_range_alpha",
         "fig3b" | "symmetry" | "eq2" | "response" => "fig3b",
         "fig3c" => "fig3c",
         "fig4a" => "fig4a",
@@ -188,6 +203,21 @@ fn figure_of(id: &str) -> Option<&'static str> {
         _ => return None,
     })
 }
+
+/// How the verdicts are reached, as the report states it.
+const RULE: &str = "Each claim is judged by its test (README, \"Reading a verdict\"). *Sampled* \
+     (a number the paper measured on its own packings): the 95 % prediction interval m ± \
+     [2√(σ_m² + σ_paper²) + half the last printed digit], with σ_paper = this run's SD between \
+     packings / √paper_n; *not reproduced* when the paper's value lies outside it, *reproduced* \
+     when inside and σ_m ≤ σ_paper. *Band* (agreement within a margin): *reproduced* when the \
+     whole m ± 2σ_m lies inside the band, *not reproduced* when wholly outside. *Bound*: the \
+     whole m ± 2σ_m on the paper's side. *Exact* (the paper's own formulae): within the \
+     printed rounding + 2σ_m, with 2σ_m ≤ the rounding. Anything else is *inconclusive*. \
+     Tolerances, margins and sample sizes are justified in `reference/paper_claims.toml`; \
+     *formula* claims evaluate the paper's own formulae and are counted apart.";
+
+/// What the "packings to decide" table projects.
+const DECIDE_NOTE: &str = "Every inconclusive sampled or band claim: the number of packings k at which its uncertainty, falling as 1/√k from the scatter between this run's packings, would decide it (the measured value unchanged), and the CPU time of k packings at this run's cost per packing (generation and relaxations). `isojam audit --decide` runs such a second stage on fresh packings.";
 
 /// The headline claims opening the report.
 const HEADLINE: [&str; 6] = [
@@ -324,7 +354,7 @@ fn findings(d: &AuditData) -> Vec<String> {
     out
 }
 
-/// One row of `claims.csv` (the eight historical columns, then `kind`).
+/// One row of `claims.csv`: the eight historical columns, `kind`, then the test's numbers.
 #[derive(Serialize)]
 struct CsvRow<'a> {
     id: &'a str,
@@ -336,29 +366,108 @@ struct CsvRow<'a> {
     verdict: &'a str,
     evidence: String,
     kind: &'a str,
+    test: &'a str,
+    paper_n: Option<u32>,
+    sigma_paper: Option<f64>,
+    interval_low: Option<f64>,
+    interval_high: Option<f64>,
+    packings_to_decide: Option<usize>,
 }
 
 fn claims_table_md(rows: &[&AuditRow]) -> String {
     let mut md = String::from(
-        "| claim | source | paper | measured | tolerance | verdict |\n|---|---|---|---|---|---|\n",
+        "| claim | source | test | paper | measured | interval | verdict |\n|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
-        let m = r
-            .measured
-            .as_ref()
-            .map_or("—".into(), |m| pm(m.value, m.uncertainty));
         let link = figure_of(&r.claim.id).map_or(String::new(), |f| format!(" [plot](#{f})"));
         md.push_str(&format!(
-            "| `{}` {}{link} | {} | {} | {m} | {} | **{}** |\n",
+            "| `{}` {}{link} | {} | {} | {} | {} | {} | **{}** |\n",
             r.claim.id,
             r.claim.wording,
             r.claim.source,
+            test_cell(r),
             sig(r.claim.paper_value, 4),
-            sig(r.claim.absolute_tolerance(), 2),
+            measured_cell(r),
+            interval_cell(r),
             r.label()
         ));
     }
     md
+}
+
+/// The test, with the paper's sample size or the band's margin.
+fn test_cell(r: &AuditRow) -> String {
+    let c = &r.claim;
+    match c.test {
+        ClaimTest::Sampled => format!("sampled, n = {}", c.paper_n.unwrap_or(0)),
+        ClaimTest::Band => format!("band ± {}", sig(c.absolute_tolerance(), 2)),
+        ClaimTest::Exact => format!("exact ± {}", sig(c.absolute_tolerance(), 2)),
+        ClaimTest::Bound => "bound".into(),
+    }
+}
+
+fn measured_cell(r: &AuditRow) -> String {
+    r.measured
+        .as_ref()
+        .map_or("—".into(), |m| pm(m.value, m.uncertainty))
+}
+
+/// The interval the test compared, rounded like the measurement.
+fn interval_cell(r: &AuditRow) -> String {
+    match (r.judgement.interval, &r.measured) {
+        (Some((lo, hi)), Some(m)) => {
+            let round = |v: f64| pm(v, m.uncertainty.max((hi - lo) / 20.0));
+            let bare = |t: String| t.split(" ± ").next().unwrap_or_default().to_string();
+            format!("[{}, {}]", bare(round(lo)), bare(round(hi)))
+        }
+        _ => "—".into(),
+    }
+}
+
+/// Every inconclusive sampled or band claim with the packings that would decide it and their
+/// projected CPU time.
+fn decide_table_md(rows: &[AuditRow]) -> String {
+    let mut md = String::from(
+        "| claim | test | measured | σ_paper | packings now | packings to decide | projected CPU |\n|---|---|---|---|---|---|---|\n",
+    );
+    for r in undecided(rows) {
+        let (k, now, cpu) = decide_cells(r);
+        md.push_str(&format!(
+            "| `{}` | {} | {} | {} | {now} | {k} | {cpu} |\n",
+            r.claim.id,
+            test_cell(r),
+            measured_cell(r),
+            r.judgement
+                .sigma_paper
+                .map_or("—".into(), |s| sig(s, 2)),
+        ));
+    }
+    md
+}
+
+/// The inconclusive sampled and band claims.
+fn undecided(rows: &[AuditRow]) -> impl Iterator<Item = &AuditRow> {
+    rows.iter().filter(|r| {
+        matches!(r.claim.test, ClaimTest::Sampled | ClaimTest::Band)
+            && matches!(r.verdict(), Verdict::Inconclusive(_))
+    })
+}
+
+/// (packings to decide, packings now, projected CPU) of an undecided claim, as text.
+fn decide_cells(r: &AuditRow) -> (String, String, String) {
+    let now = r
+        .measured
+        .as_ref()
+        .and_then(|m| m.spread)
+        .map_or("—".into(), |s| s.packings.to_string());
+    match (r.judgement.packings_to_decide, r.seconds_to_decide()) {
+        (Some(k), Some(cpu)) => (k.to_string(), now, format!("{:.0} min", cpu / 60.0)),
+        _ => (
+            "not projected (no scatter between packings, or no measurement)".into(),
+            now,
+            "—".into(),
+        ),
+    }
 }
 
 /// The report's groups of claims, by figure.
@@ -490,11 +599,13 @@ pub fn report_from(from: &Path, out: &Path, claims: &[Claim]) -> Result<Vec<Audi
 }
 
 /// The report's figures, in order (each `NAME.svg` in the output folder).
-pub const FIGURES: [&str; 17] = [
+pub const FIGURES: [&str; 19] = [
     "pressure_scaling",
     "contact_scaling",
     "fig3a",
     "fig3b",
+    "fig3b_range_alpha",
+    "fig3b_range_b",
     "fig3c",
     "fig_s4",
     "fig4a",
@@ -525,6 +636,8 @@ fn figures(
         ("contact_scaling", plots::contact_scaling(d)),
         ("fig3a", plots::fig3a(d)),
         ("fig3b", plots::fig3b(d)),
+        ("fig3b_range_alpha", plots::fig3b_range_alpha(d)),
+        ("fig3b_range_b", plots::fig3b_range_b(d)),
         ("fig3c", plots::fig3c(d)),
         ("fig_s4", plots::fig_s4(d)),
         ("fig4a", plots::fig4a(d)),
@@ -564,6 +677,12 @@ fn compose(
             verdict: r.label(),
             evidence: evidence(r),
             kind: r.claim.kind.name(),
+            test: r.claim.test.name(),
+            paper_n: r.claim.paper_n,
+            sigma_paper: r.judgement.sigma_paper,
+            interval_low: r.judgement.interval.map(|i| i.0),
+            interval_high: r.judgement.interval.map(|i| i.1),
+            packings_to_decide: r.judgement.packings_to_decide,
         })
         .collect();
     write_atomic(
@@ -580,15 +699,12 @@ fn compose(
     let mut md = format!(
         "# isojam audit of \"Stress Isotropization in Weakly Jammed Granular Packings\"\n\n\
          isojam {} — {variant} — {:.0} s. **{}.**\n\n\
-         A claim is *reproduced* when |measured − paper| ≤ tolerance + 2σ **and** 2σ ≤ tolerance \
-         (the measurement could have rejected a wrong value); *not reproduced* when \
-         |measured − paper| > tolerance + 2σ; *inconclusive* otherwise. Tolerances come from \
-         the paper's stated precision and are justified in `reference/paper_claims.toml`. \
-         *Formula* claims evaluate the paper's own formulae and are counted apart.\n\n\
+         {}\n\n\
          ## Headline\n\n{}\n![fig3b](fig3b.svg)\n\n## Contents\n\n",
         crate::VERSION,
         seconds,
         tally.sentence(),
+        RULE,
         claims_table_md(&headline),
     );
     for (title, group) in &sections {
@@ -596,7 +712,7 @@ fn compose(
             md.push_str(&format!("- [{title}](#{})\n", anchor(title)));
         }
     }
-    md.push_str("- [Findings](#findings)\n- [Figures](#figures)\n\n");
+    md.push_str("- [Packings to decide](#packings-to-decide)\n- [Findings](#findings)\n- [Figures](#figures)\n\n");
     for (title, group) in &sections {
         if group.is_empty() {
             continue;
@@ -607,6 +723,10 @@ fn compose(
         }
         md.push('\n');
     }
+    md.push_str(&format!(
+        "## Packings to decide\n\n{DECIDE_NOTE}\n\n{}\n",
+        decide_table_md(rows)
+    ));
     md.push_str("## Findings\n\n");
     md.push_str(&run.findings_md);
     md.push_str("\n## Figures\n\n");
@@ -656,7 +776,7 @@ fn compose(
             ));
         }
     }
-    html.push_str("<li><a href=\"#findings\">Findings</a></li><li><a href=\"#figures\">Figures</a></li></ul></nav>\n");
+    html.push_str("<li><a href=\"#packings-to-decide\">Packings to decide</a></li><li><a href=\"#findings\">Findings</a></li><li><a href=\"#figures\">Figures</a></li></ul></nav>\n");
     for (title, group) in &sections {
         if group.is_empty() {
             continue;
@@ -664,6 +784,11 @@ fn compose(
         html.push_str(&format!("<h2 id=\"{}\">{}</h2>", anchor(title), esc(title)));
         html.push_str(&claims_table_html(group));
     }
+    html.push_str(&format!(
+        "<h2 id=\"packings-to-decide\">Packings to decide</h2><p>{}</p>",
+        esc(DECIDE_NOTE)
+    ));
+    html.push_str(&markdown_block_html(&decide_table_md(rows)));
     html.push_str("<h2 id=\"findings\">Findings</h2>");
     html.push_str(&run.findings_html);
     html.push_str("<h2 id=\"figures\">Figures</h2>\n");
@@ -673,28 +798,25 @@ fn compose(
 }
 
 fn claims_table_html(rows: &[&AuditRow]) -> String {
-    let mut html = String::from("<table><tr><th>claim</th><th>source</th><th>paper</th><th>measured</th><th>tolerance</th><th>verdict</th><th>evidence</th></tr>\n");
+    let mut html = String::from("<table><tr><th>claim</th><th>source</th><th>test</th><th>paper</th><th>measured</th><th>interval</th><th>verdict</th><th>evidence</th></tr>\n");
     for r in rows {
-        let class = match (&r.verdict, r.claim.kind) {
+        let class = match (r.verdict(), r.claim.kind) {
             (Verdict::Inconclusive(_), _) => "inconclusive",
             (_, ClaimKind::Formula) => "formula",
             (Verdict::Reproduced, _) => "reproduced",
             (Verdict::NotReproduced, _) => "not",
         };
-        let m = r
-            .measured
-            .as_ref()
-            .map_or("—".into(), |m| pm(m.value, m.uncertainty));
         let link =
             figure_of(&r.claim.id).map_or(String::new(), |f| format!(" <a href=\"#{f}\">plot</a>"));
         html.push_str(&format!(
-            "<tr class=\"{class}\"><td><code>{}</code><br>{}{link}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr class=\"{class}\"><td><code>{}</code><br>{}{link}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             esc(&r.claim.id),
             esc(&r.claim.wording),
             esc(&r.claim.source),
+            esc(&test_cell(r)),
             sig(r.claim.paper_value, 4),
-            esc(&m),
-            sig(r.claim.absolute_tolerance(), 2),
+            esc(&measured_cell(r)),
+            esc(&interval_cell(r)),
             r.label(),
             esc(&evidence(r))
         ));

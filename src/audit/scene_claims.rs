@@ -3,10 +3,11 @@
 //! [`crate::experiments::run::pooled_uncertainty`] (the larger of the regression's standard
 //! error and the scatter between packings), propagated to first order through ratios.
 
-use super::data::{AuditData, SceneId};
+use super::data::{AuditData, SceneId, FIG4B_RINGS};
 use super::measure::{
-    coefficient, converged_rows, describe, err_text, group, measured, paper_estimate, paper_size,
-    per_packing_mean, ratio_of, Measure, Outcome, Unmeasured,
+    coefficient, converged_rows, describe, err_text, group, measured, measured_over,
+    packing_mean_measured, packing_means, paper_estimate, paper_size, per_packing_values,
+    ratio_of, spread_of, Measure, Outcome, Unmeasured,
 };
 use crate::experiments::fit::{least_squares, mean_se};
 use crate::experiments::run::{Coefficients, Estimate, GroupFit, Kind, Row, SceneResult};
@@ -57,13 +58,11 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         ("s9.z_cons_end", |d| ramp_z_cons(d, false)),
         ("s9.s_l_at_f2_1e-3", |d| {
             let (rows, note) = ramp_rows(d)?;
-            let (m, se, k) = per_packing_mean(&at_step_of_two(&rows, 1e-3, &note)?, |r| {
-                r.response.stress.s_l.abs()
-            });
-            measured(
-                m,
-                se,
-                format!("|S_l| at the step nearest |f2| = 1e-3, mean over {k} packings; {note}"),
+            packing_mean_measured(
+                d.scene(SceneId::S9)?,
+                &at_step_of_two(&rows, 1e-3, &note)?,
+                |r| r.response.stress.s_l.abs(),
+                |k| format!("|S_l| at the step nearest |f2| = 1e-3, mean over {k} packings; {note}"),
             )
         }),
         ("s9.s_l_linear", |d| {
@@ -82,7 +81,12 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 })
                 .collect();
             let (m, se) = mean_se(&ratios);
-            measured(m, se, format!("(S_l/f2 at |f2| ≈ 1e-3)/(S_l/f2 at {first:e}) per packing {ratios:.3?}; {note}"))
+            measured_over(
+                m,
+                se,
+                format!("(S_l/f2 at |f2| ≈ 1e-3)/(S_l/f2 at {first:e}) per packing {ratios:.3?}; {note}"),
+                spread_of(d.scene(SceneId::S9)?, &ratios),
+            )
         }),
         ("s9.displacement_tails", ramp_tails),
         ("s9.avalanches_only_large", |d| {
@@ -111,9 +115,10 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 .copied()
                 .filter(|r| r.f2.abs() <= 1e-3 * 1.001 && r.f2.abs() >= 2e-4)
                 .collect();
-            let (m, se, k) = per_packing_mean(&small, |r| {
+            let means = packing_means(&small, |r| {
                 (r.response.stress.p_b - r.response.stress.p_l) / r.response.stress.s_l.powi(2)
             });
+            let (m, se) = mean_se(&means);
             let r = ratio_of(
                 Estimate {
                     value: m,
@@ -121,10 +126,12 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 },
                 a,
             );
-            measured(
+            let each: Vec<f64> = means.iter().map(|v| v / a.value).collect();
+            measured_over(
                 r.value,
                 r.stderr,
-                format!("(P_b − P_l)/S_l² over ramp steps with 2e-4 ≤ |f2| ≤ 1e-3 ({} steps, {k} packings) over Fig. 3b's α = {:.0}; {note}", small.len(), a.value),
+                format!("(P_b − P_l)/S_l² over ramp steps with 2e-4 ≤ |f2| ≤ 1e-3 ({} steps, {} packings) over Fig. 3b's α = {:.0}; {note}", small.len(), means.len(), a.value),
+                spread_of(d.scene(SceneId::S9)?, &each),
             )
         }),
         ("fig4a.alpha_slope", |d| log_slope(d, "α", |c| c.alpha)),
@@ -135,8 +142,8 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
         ("fig4b.alpha_decreases", alpha_decreases),
         ("fig4b.b_heuristic", b_heuristic),
         ("fig4b.b_large_small_r_in", |d| {
-            let (b8, why) = paper_estimate(d, SceneId::Fig4b, 8.0, "B", |c| c.b)?;
-            let (b2, _) = paper_estimate(d, SceneId::Fig4b, 2.0, "B", |c| c.b)?;
+            let (b8, why) = paper_estimate(d, ring_scene(8.0)?, 8.0, "B", |c| c.b)?;
+            let (b2, _) = paper_estimate(d, ring_scene(2.0)?, 2.0, "B", |c| c.b)?;
             measured(
                 b8.value - b2.value,
                 (b8.stderr.powi(2) + b2.stderr.powi(2)).sqrt(),
@@ -165,18 +172,20 @@ fn linear_ratio(d: &AuditData, kind: Kind) -> Outcome {
         .copied()
         .filter(|r| amp(r) == smallest)
         .collect();
-    let (m, se, k) = per_packing_mean(&at, |r| match kind {
-        Kind::Isotropic => r.response.stress.p_b / r.response.stress.p_l,
-        _ => r.response.stress.s_b / r.response.stress.s_l,
-    });
-    measured(
-        m,
-        se,
-        format!(
-            "mean over {} converged relaxations at the smallest amplitude {smallest:e} ({k} packings); {}",
-            at.len(),
-            describe(s, group(s, 2.0)?)
-        ),
+    let why = describe(s, group(s, 2.0)?);
+    packing_mean_measured(
+        s,
+        &at,
+        |r| match kind {
+            Kind::Isotropic => r.response.stress.p_b / r.response.stress.p_l,
+            _ => r.response.stress.s_b / r.response.stress.s_l,
+        },
+        |k| {
+            format!(
+                "mean over {} converged relaxations at the smallest amplitude {smallest:e} ({k} packings); {why}",
+                at.len()
+            )
+        },
     )
 }
 
@@ -231,7 +240,8 @@ fn s7_group(d: &AuditData, n: usize) -> std::result::Result<(&SceneResult, &Grou
 fn alpha_at_n(d: &AuditData, n: usize) -> Outcome {
     let (s, f) = s7_group(d, n)?;
     let a = f.paper.coefficients.alpha.ok_or("α not fitted")?;
-    measured(a.value, a.stderr, describe(s, f))
+    let each = per_packing_values(f, |c| c.alpha);
+    measured_over(a.value, a.stderr, describe(s, f), spread_of(s, &each))
 }
 
 /// B at the largest N minus B at the smallest.
@@ -271,7 +281,14 @@ fn r_res_estimate(
 /// Fig. S8: a coefficient of the paper's fit with σ^b measured at `r_res = 4 r_in`.
 fn at_r_res(d: &AuditData, name: &str, pick: fn(&Coefficients) -> Option<Estimate>) -> Outcome {
     let (e, why) = r_res_estimate(d, name, pick)?;
-    measured(e.value, e.stderr, why)
+    let s = d.scene(SceneId::Fig3b)?;
+    let each: Vec<f64> = group(s, 8.0)?
+        .at_r_res
+        .iter()
+        .flat_map(|f| &f.per_packing)
+        .filter_map(|p| pick(&p.coefficients).map(|e| e.value))
+        .collect();
+    measured_over(e.value, e.stderr, why, spread_of(s, &each))
 }
 
 /// The ramp steps of Fig. S9 that converged, with a note.
@@ -333,13 +350,11 @@ fn ramp_z_cons(d: &AuditData, start: bool) -> Outcome {
     } else {
         s.rows.iter().map(|r| r.f2.abs()).fold(0.0, f64::max)
     };
-    let (m, se, k) = per_packing_mean(&at_step_of_two(&rows, f, &note)?, |r| {
-        r.response.displacement.z_cons
-    });
-    measured(
-        m,
-        se,
-        format!("Z_cons at the step nearest |f2| = {f:.1e}, mean over {k} packings; {note}"),
+    packing_mean_measured(
+        s,
+        &at_step_of_two(&rows, f, &note)?,
+        |r| r.response.displacement.z_cons,
+        |k| format!("Z_cons at the step nearest |f2| = {f:.1e}, mean over {k} packings; {note}"),
     )
 }
 
@@ -524,16 +539,32 @@ fn theory_extreme(d: &AuditData, scene: SceneId) -> Outcome {
     )
 }
 
+/// The scene whose relaxation set is Fig. 4b's estimand at `ratio` ([`FIG4B_RINGS`]).
+fn ring_scene(ratio: f64) -> std::result::Result<SceneId, Unmeasured> {
+    FIG4B_RINGS
+        .iter()
+        .find(|(r, _)| *r == ratio)
+        .map(|&(_, id)| id)
+        .ok_or_else(|| Unmeasured::from(format!("Fig. 4b has no ring at r_out/r_in = {ratio}")))
+}
+
+/// `pick` of the paper's fit at each Fig. 4b ring, against `x` of the group.
+fn ring_points(
+    d: &AuditData,
+    x: fn(&GroupFit) -> f64,
+    pick: fn(&Coefficients) -> Option<Estimate>,
+) -> std::result::Result<Points, Unmeasured> {
+    paper_size(d)?;
+    Ok(d.fig4b_rings()
+        .into_iter()
+        .filter_map(|(_, f)| pick(&f.paper.coefficients).map(|e| (x(f), e)))
+        .collect())
+}
+
 /// Fig. 4b: α decreases with r_in, i.e. grows with r_out/r_in: the slope of ln α against
 /// ln(r_out/r_in) over the rings (weighted by each point's relative error).
 fn alpha_decreases(d: &AuditData) -> Outcome {
-    paper_size(d)?;
-    let s = d.scene(SceneId::Fig4b)?;
-    let pts: Vec<(f64, Estimate)> = s
-        .fits
-        .iter()
-        .filter_map(|f| f.paper.coefficients.alpha.map(|a| (f.ratio, a)))
-        .collect();
+    let pts = ring_points(d, |f| f.ratio, |c| c.alpha)?;
     if pts.iter().any(|(_, e)| e.value <= 0.0) || pts.len() < 2 {
         return Err(Unmeasured::from(format!(
             "α must be > 0 at two rings or more for a log slope: {}",
@@ -560,21 +591,26 @@ fn alpha_decreases(d: &AuditData) -> Outcome {
         sxy / sxx,
         1.0 / sxx.sqrt(),
         format!(
-            "weighted slope of ln α against ln(r_out/r_in): {}; scene {}",
+            "weighted slope of ln α against ln(r_out/r_in): {}; rings {}",
             table(&pts),
-            s.scene
+            rings_note()
         ),
     )
 }
 
+/// Which scene each Fig. 4b ring reads.
+fn rings_note() -> String {
+    FIG4B_RINGS
+        .iter()
+        .map(|(r, id)| format!("{r} from {id}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Weighted least-squares slope of B on `ratio − 1` through the origin.
 fn b_heuristic(d: &AuditData) -> Outcome {
-    paper_size(d)?;
-    let s = d.scene(SceneId::Fig4b)?;
-    let pts: Vec<(f64, Estimate)> = s
-        .fits
-        .iter()
-        .filter_map(|f| f.paper.coefficients.b.map(|b| (f.ratio - 1.0, b)))
+    let pts: Vec<(f64, Estimate)> = ring_points(d, |f| f.ratio - 1.0, |c| c.b)?
+        .into_iter()
         .filter(|(_, b)| b.stderr > 0.0)
         .collect();
     if pts.len() < 2 {
@@ -586,30 +622,58 @@ fn b_heuristic(d: &AuditData) -> Outcome {
     let w = |b: &Estimate| 1.0 / (b.stderr * b.stderr);
     let sxx: f64 = pts.iter().map(|(x, b)| w(b) * x * x).sum();
     let sxy: f64 = pts.iter().map(|(x, b)| w(b) * x * b.value).sum();
-    measured(
+    // the same slope on each packing alone (its B at every ring, the pooled weights): the
+    // scatter between packings
+    let rings = d.fig4b_rings();
+    let seeds: std::collections::BTreeSet<u64> = rings
+        .iter()
+        .flat_map(|(_, f)| f.paper.per_packing.iter().map(|p| p.seed))
+        .collect();
+    let each: Vec<f64> = seeds
+        .iter()
+        .filter_map(|&seed| {
+            let mut num = 0.0;
+            for (x, b) in &pts {
+                let (_, f) = rings.iter().find(|(_, f)| (f.ratio - 1.0 - x).abs() < 1e-9)?;
+                let own = f.paper.per_packing.iter().find(|p| p.seed == seed)?;
+                num += w(b) * x * own.coefficients.b?.value;
+            }
+            Some(num / sxx)
+        })
+        .collect();
+    let first = rings.first().map(|(s, _)| *s).ok_or("no Fig. 4b ring")?;
+    measured_over(
         sxy / sxx,
         1.0 / sxx.sqrt(),
         format!(
-            "B against r_out/r_in − 1: {}; weights 1/SE²; scene {}",
+            "B against r_out/r_in − 1: {}; weights 1/SE²; rings {}",
             table(&pts),
-            s.scene
+            rings_note()
         ),
+        spread_of(first, &each),
     )
 }
 
-/// Fig. 4b: α_fit/α_theory at one ring.
+/// Fig. 4b: α_fit/α_theory at one ring, α read from that ring's estimand
+/// ([`FIG4B_RINGS`]).
 fn theory_ratio(d: &AuditData, ratio: f64) -> Outcome {
-    let (a, why) = paper_estimate(d, SceneId::Fig4b, ratio, "α", |c| c.alpha)?;
-    let s = d.scene(SceneId::Fig4b)?;
+    let id = ring_scene(ratio)?;
+    let (a, why) = paper_estimate(d, id, ratio, "α", |c| c.alpha)?;
+    let s = d.scene(id)?;
     let f = group(s, ratio)?;
     let t = f.alpha_theory.ok_or("no theory value")?;
     let z = f.alpha_theory_z.map_or("n/a".into(), |v| format!("{v:.0}"));
-    measured(
+    let each: Vec<f64> = per_packing_values(f, |c| c.alpha)
+        .iter()
+        .map(|v| v / t)
+        .collect();
+    measured_over(
         a.value / t,
         a.stderr / t,
         format!(
             "α = {:.0} ± {:.0} over Eq. 4 = {t:.0} at Δφ from P_init (at Δφ from Z: {z}); {why}",
             a.value, a.stderr
         ),
+        spread_of(s, &each),
     )
 }

@@ -2,6 +2,7 @@
 
 pub mod fire_step;
 pub mod fit;
+pub mod forcing_range;
 pub mod moduli;
 pub mod packing_cost;
 pub mod response;

@@ -966,3 +966,9 @@ pub fn rows_csv(rows: &[Row]) -> Result<String> {
         .collect();
     crate::io::csv_string(&records)
 }
+
+/// The paper's reading of `rows` (Eq. 2 as written on every row given): pooled over `seeds`
+/// with [`pooled_uncertainty`], and each packing alone.
+pub fn paper_fits(rows: &[&Row], seeds: &std::collections::BTreeSet<u64>) -> Fits {
+    fits(rows, seeds, false, Shell::Boundary)
+}
