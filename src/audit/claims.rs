@@ -510,12 +510,10 @@ mod tests {
     fn packings_to_decide_scale_as_one_over_root_k() {
         let band = claim(ClaimTest::Band, Comparison::Value).judge(&m(108.0, 2.0, Some(4.0)));
         assert_eq!(band.packings_to_decide, Some(16));
-        let sampled =
-            claim(ClaimTest::Sampled, Comparison::Value).judge(&m(104.0, 6.0, Some(8.0)));
+        let sampled = claim(ClaimTest::Sampled, Comparison::Value).judge(&m(104.0, 6.0, Some(8.0)));
         assert_eq!(sampled.sigma_paper, Some(4.0));
         assert_eq!(sampled.packings_to_decide, Some(9));
-        let decided =
-            claim(ClaimTest::Band, Comparison::Value).judge(&m(100.0, 1.0, Some(4.0)));
+        let decided = claim(ClaimTest::Band, Comparison::Value).judge(&m(100.0, 1.0, Some(4.0)));
         assert_eq!(decided.packings_to_decide, None);
     }
 

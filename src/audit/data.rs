@@ -82,6 +82,15 @@ impl Variant {
         }
     }
 
+    /// The variant as a run records it (`run.json`).
+    pub fn label(self) -> &'static str {
+        match self {
+            Variant::Paper => "paper-size (default)",
+            Variant::Full => "paper-size with Fig. 4a and S7 (--full)",
+            Variant::Quick => "quick (small scenes)",
+        }
+    }
+
     /// Whether scenes run their `[quick]` variant.
     pub fn quick(self) -> bool {
         self == Variant::Quick

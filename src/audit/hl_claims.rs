@@ -269,18 +269,28 @@ mod tests {
     fn solver_sigma_bounds_its_error_against_the_closed_form(#[case] n: usize) {
         let edge = with_grid_error_at(n, |n| fluid_edge(1.0, n)).unwrap();
         let exact = a_c(1.0).unwrap();
-        println!("n = {n}: a_c = {:.7} ± {:.1e} (exact {exact:.7})", edge.value, edge.uncertainty);
+        println!(
+            "n = {n}: a_c = {:.7} ± {:.1e} (exact {exact:.7})",
+            edge.value, edge.uncertainty
+        );
         assert!(
             (edge.value - exact).abs() <= 2.0 * edge.uncertainty,
             "a_c at n = {n}: {edge:?}"
         );
         let (sy, ct) = (sigma_y(1.0).unwrap(), chi_tilde(1.0).unwrap());
         for (name, exact, pick) in [
-            ("σ_Y", sy, (|r: Rheology| r.sigma_y) as fn(Rheology) -> Measured),
+            (
+                "σ_Y",
+                sy,
+                (|r: Rheology| r.sigma_y) as fn(Rheology) -> Measured,
+            ),
             ("χ̃", ct, |r: Rheology| r.chi_tilde),
         ] {
             let m = with_grid_error_at(n, |n| rheology_at_unjamming(1.0, n).map(pick)).unwrap();
-            println!("n = {n}: {name} = {:.7} ± {:.1e} (exact {exact:.7})", m.value, m.uncertainty);
+            println!(
+                "n = {n}: {name} = {:.7} ± {:.1e} (exact {exact:.7})",
+                m.value, m.uncertainty
+            );
             assert!(
                 (m.value - exact).abs() <= 2.0 * m.uncertainty,
                 "{name} at n = {n}: {m:?}"

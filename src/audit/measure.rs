@@ -136,7 +136,11 @@ pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&Gro
         .iter()
         .find(|f| (f.ratio - ratio).abs() <= 1e-6 * ratio)
         .ok_or_else(|| {
-            let have: Vec<String> = scene.fits.iter().map(|f| format!("{:.3}", f.ratio)).collect();
+            let have: Vec<String> = scene
+                .fits
+                .iter()
+                .map(|f| format!("{:.3}", f.ratio))
+                .collect();
             Unmeasured::from(format!(
                 "scene {} has no group at r_out/r_in = {ratio} (its groups: {})",
                 scene.scene,
@@ -596,10 +600,12 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                     r.response.stress.q_b
                         / r.response.stress.s_b.abs().max(r.response.stress.p_b.abs())
                 },
-                |k| format!(
+                |k| {
+                    format!(
                     "off-diagonal Q_b of σ^b over the larger of |P_b|, |S_b|, averaged over {} converged dipolar relaxations (both signs, all orientations), packing by packing (SE over {k} packings)",
                     rows.len()
-                ),
+                )
+                },
             )
         }),
         ("symmetry.odd_term_vanishes", |d| {
@@ -893,8 +899,8 @@ fn alpha_range_independent(d: &AuditData) -> Outcome {
     let s = d.scene(SceneId::Fig3b)?;
     let f = group(s, 8.0)?;
     let rungs = crate::experiments::forcing_range::ladder(s, f);
-    let (r, each, low, top) = crate::experiments::forcing_range::range_ratio(&rungs)
-        .ok_or_else(|| {
+    let (r, each, low, top) =
+        crate::experiments::forcing_range::range_ratio(&rungs).ok_or_else(|| {
             Unmeasured::from(format!(
                 "fewer than two forcing ranges with a resolved α (α ≥ 2σ); {}",
                 describe(s, f)

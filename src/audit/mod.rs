@@ -8,6 +8,7 @@
 
 pub mod claims;
 pub mod data;
+pub mod decide;
 pub mod hl_claims;
 pub mod measure;
 pub mod plots;

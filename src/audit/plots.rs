@@ -969,7 +969,11 @@ pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
 /// Fig. 4b: fitted α (± standard error) against r_in at fixed r_out, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's mean Δφ and r_out.
 pub fn fig4b(d: &AuditData) -> Result<String, PlotError> {
-    let fits: Vec<GroupFit> = d.fig4b_rings().into_iter().map(|(_, f)| f.clone()).collect();
+    let fits: Vec<GroupFit> = d
+        .fig4b_rings()
+        .into_iter()
+        .map(|(_, f)| f.clone())
+        .collect();
     let fits = &fits;
     let first = fits.first().ok_or("no Fig. 4b fits")?;
     let r_out = first.r_in * first.ratio;

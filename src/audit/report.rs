@@ -437,9 +437,7 @@ fn decide_table_md(rows: &[AuditRow]) -> String {
             r.claim.id,
             test_cell(r),
             measured_cell(r),
-            r.judgement
-                .sigma_paper
-                .map_or("—".into(), |s| sig(s, 2)),
+            r.judgement.sigma_paper.map_or("—".into(), |s| sig(s, 2)),
         ));
     }
     md
@@ -521,11 +519,7 @@ pub fn write_report(
     d: &AuditData,
     seconds: f64,
 ) -> Result<()> {
-    let variant = match d.variant {
-        super::data::Variant::Paper => "paper-size (default)",
-        super::data::Variant::Full => "paper-size with Fig. 4a and S7 (--full)",
-        super::data::Variant::Quick => "quick (small scenes)",
-    };
+    let variant = d.variant.label();
     let findings = findings(d);
     let mut findings_md = String::new();
     let mut findings_html = String::new();

@@ -6,8 +6,8 @@
 use super::data::{AuditData, SceneId, FIG4B_RINGS};
 use super::measure::{
     coefficient, converged_rows, describe, err_text, group, measured, measured_over,
-    packing_mean_measured, packing_means, paper_estimate, paper_size, per_packing_values,
-    ratio_of, spread_of, Measure, Outcome, Unmeasured,
+    packing_mean_measured, packing_means, paper_estimate, paper_size, per_packing_values, ratio_of,
+    spread_of, Measure, Outcome, Unmeasured,
 };
 use crate::experiments::fit::{least_squares, mean_se};
 use crate::experiments::run::{Coefficients, Estimate, GroupFit, Kind, Row, SceneResult};
@@ -62,7 +62,9 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
                 d.scene(SceneId::S9)?,
                 &at_step_of_two(&rows, 1e-3, &note)?,
                 |r| r.response.stress.s_l.abs(),
-                |k| format!("|S_l| at the step nearest |f2| = 1e-3, mean over {k} packings; {note}"),
+                |k| {
+                    format!("|S_l| at the step nearest |f2| = 1e-3, mean over {k} packings; {note}")
+                },
             )
         }),
         ("s9.s_l_linear", |d| {
@@ -634,7 +636,9 @@ fn b_heuristic(d: &AuditData) -> Outcome {
         .filter_map(|&seed| {
             let mut num = 0.0;
             for (x, b) in &pts {
-                let (_, f) = rings.iter().find(|(_, f)| (f.ratio - 1.0 - x).abs() < 1e-9)?;
+                let (_, f) = rings
+                    .iter()
+                    .find(|(_, f)| (f.ratio - 1.0 - x).abs() < 1e-9)?;
                 let own = f.paper.per_packing.iter().find(|p| p.seed == seed)?;
                 num += w(b) * x * own.coefficients.b?.value;
             }

@@ -4,8 +4,8 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::audit::report::pm;
 use isojam::audit::{
-    collect, judge_all, measure_claims, parse_claims, report_from, write_report, AuditRow, Tally,
-    Variant, CLAIMS_TOML,
+    collect, decide, judge_all, measure_claims, parse_claims, report_from, write_report, AuditRow,
+    RunRecord, Tally, Variant, CLAIMS_TOML,
 };
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -25,6 +25,35 @@ pub struct AuditArgs {
     /// Output folder.
     #[arg(long, default_value = "out/audit")]
     pub out: PathBuf,
+    /// After the default audit (the pilot; reused from --out when it holds one), run a second
+    /// stage on fresh packings sized to decide the headline claims, judged on its own
+    /// (DIR/decide/).
+    #[arg(long, conflicts_with_all = ["quick", "full"])]
+    pub decide: bool,
+    /// Wall-time budget of --decide's second stage, e.g. 20m, 900s, 1h.
+    #[arg(long, default_value = "20m", value_parser = parse_duration, requires = "decide")]
+    pub budget: f64,
+}
+
+/// A duration in seconds from `900`, `900s`, `20m` or `1h`.
+fn parse_duration(text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let (number, unit) = match t.char_indices().find(|(_, c)| c.is_ascii_alphabetic()) {
+        Some((i, _)) => t.split_at(i),
+        None => (t, "s"),
+    };
+    let scale = match unit {
+        "s" => 1.0,
+        "m" | "min" => 60.0,
+        "h" => 3600.0,
+        _ => return Err(format!("unit `{unit}`: use s, m or h (e.g. 20m)")),
+    };
+    match number.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v * scale),
+        _ => Err(format!(
+            "`{text}`: a positive duration such as 900s, 20m or 1h"
+        )),
+    }
 }
 
 /// Runs `isojam audit`.
@@ -51,16 +80,147 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
             b.set_position(done as u64);
         }
     };
-    let data = collect(variant, &a.out, &step);
+    let pilot = if a.decide {
+        pilot(&a.out, &claims)
+    } else {
+        None
+    };
+    let rows = match pilot {
+        Some(rows) => rows,
+        None => {
+            let data = collect(variant, &a.out, &step);
+            let data = data?;
+            let measurements = measure_claims(&claims, &data);
+            let rows = judge_all(&claims, &measurements);
+            let seconds = start.elapsed().as_secs_f64();
+            write_report(&a.out, &rows, &measurements, &data, seconds)?;
+            rows
+        }
+    };
+    if !a.decide {
+        if let Ok(b) = bar.lock() {
+            b.finish_and_clear();
+        }
+        return print_verdicts(&rows, &a.out, Some(start.elapsed().as_secs_f64()), json);
+    }
+    let decided = decide(a, &claims, &rows, &step);
     if let Ok(b) = bar.lock() {
         b.finish_and_clear();
     }
-    let data = data?;
-    let measurements = measure_claims(&claims, &data);
-    let rows = judge_all(&claims, &measurements);
-    let seconds = start.elapsed().as_secs_f64();
-    write_report(&a.out, &rows, &measurements, &data, seconds)?;
-    print_verdicts(&rows, &a.out, Some(seconds), json)
+    let (plan, second) = decided?;
+    print_decision(
+        &plan,
+        &second,
+        &a.out.join("decide"),
+        start.elapsed().as_secs_f64(),
+        json,
+    )
+}
+
+/// The pilot's judged claims, when `out` holds a default (paper-size) run.
+fn pilot(out: &std::path::Path, claims: &[isojam::audit::Claim]) -> Option<Vec<AuditRow>> {
+    let text = std::fs::read_to_string(out.join("run.json")).ok()?;
+    let run: RunRecord = serde_json::from_str(&text).ok()?;
+    (run.variant == Variant::Paper.label()).then(|| judge_all(claims, &run.measurements))
+}
+
+/// The second stage of `--decide`: planned from the pilot's rows, run on fresh packings under
+/// `OUT/decide`, and judged on its own (only the decide claims).
+fn decide(
+    a: &AuditArgs,
+    claims: &[isojam::audit::Claim],
+    pilot: &[AuditRow],
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> anyhow::Result<(decide::Plan, Vec<AuditRow>)> {
+    let cores = rayon::current_num_threads();
+    let plan = decide::plan(pilot, a.budget, cores);
+    let dir = a.out.join("decide");
+    if plan.packings == 0 {
+        return Ok((plan, Vec::new()));
+    }
+    let started = std::time::Instant::now();
+    let data = decide::second_stage(plan.packings, &dir, step)?;
+    let chosen: Vec<isojam::audit::Claim> = claims
+        .iter()
+        .filter(|c| decide::DECIDE_CLAIMS.contains(&c.id.as_str()))
+        .cloned()
+        .collect();
+    let measurements = measure_claims(&chosen, &data);
+    let rows = judge_all(&chosen, &measurements);
+    write_report(
+        &dir,
+        &rows,
+        &measurements,
+        &data,
+        started.elapsed().as_secs_f64(),
+    )?;
+    Ok((plan, rows))
+}
+
+/// Prints the second stage's plan and verdicts, or one JSON summary.
+fn print_decision(
+    plan: &decide::Plan,
+    rows: &[AuditRow],
+    dir: &std::path::Path,
+    seconds: f64,
+    json: bool,
+) -> anyhow::Result<()> {
+    let verdicts: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "id": r.claim.id,
+                "verdict": r.label(),
+                "measured": r.measured.as_ref().map(|m| m.value),
+                "uncertainty": r.measured.as_ref().map(|m| m.uncertainty),
+            })
+        })
+        .collect();
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "out": dir.display().to_string(),
+                "packings": plan.packings,
+                "cpu_seconds_per_packing": plan.cpu_seconds_per_packing,
+                "wanted": plan.wanted,
+                "unreachable": plan.unreachable,
+                "verdicts": verdicts,
+                "seconds": seconds,
+            })
+        );
+        return Ok(());
+    }
+    for (id, k) in &plan.wanted {
+        let k = k.map_or("decided by the pilot or not projectable".into(), |k| {
+            format!("k = {k}")
+        });
+        println!("pilot  {id:32} {k}");
+    }
+    for (id, k) in &plan.unreachable {
+        println!("budget too small for {id}: it needs {k} packings");
+    }
+    println!(
+        "second stage: {} fresh packings (seeds from {}) at {:.0} CPU-s each",
+        plan.packings,
+        decide::SECOND_STAGE_SEED,
+        plan.cpu_seconds_per_packing
+    );
+    for r in rows {
+        let m = r
+            .measured
+            .as_ref()
+            .map_or("—".to_string(), |m| pm(m.value, m.uncertainty));
+        println!(
+            "{:34} paper {:>10}  measured {:26} {}",
+            r.claim.id,
+            format!("{}", r.claim.paper_value),
+            m,
+            r.label()
+        );
+    }
+    println!("in {seconds:.0} s -> {}/report.html", dir.display());
+    Ok(())
 }
 
 /// Prints the judged claims (one line each) and the tally, or one JSON summary.
