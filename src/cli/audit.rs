@@ -109,9 +109,10 @@ fn print_verdicts(
 }
 
 /// Redraw an audit's report from its output folder without recomputing: the recorded
-/// measurements (DIR/run.json) judged again under today's reference/paper_claims.toml and
-/// judging rule, with the run's findings and figures. Writes report.md, report.html,
-/// claims.csv and the figures into --out (default: DIR itself).
+/// measurements (DIR/run.json) judged again under a claims file (--claims, default the
+/// reference/paper_claims.toml compiled into this binary) and today's judging rule, with the
+/// run's findings and figures. Writes report.md, report.html, claims.csv and the figures into
+/// --out (default: DIR itself).
 #[derive(Debug, Args)]
 pub struct ReportArgs {
     /// The audit's output folder (with run.json and the figures).
@@ -120,11 +121,28 @@ pub struct ReportArgs {
     /// Where to write the redrawn report (default: --from).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Claims file to judge under (the format of reference/paper_claims.toml; default: the copy
+    /// compiled into this binary, so an edited file counts without a rebuild).
+    #[arg(long)]
+    pub claims: Option<PathBuf>,
 }
 
 /// Runs `isojam report`.
 pub fn report(a: &ReportArgs, json: bool) -> anyhow::Result<()> {
-    let claims = parse_claims(CLAIMS_TOML)?;
+    let claims = match &a.claims {
+        None => parse_claims(CLAIMS_TOML)?,
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                anyhow::anyhow!("invalid parameter `claims` = {}: {e}", path.display())
+            })?;
+            parse_claims(&text).map_err(|e| {
+                anyhow::anyhow!(
+                    "invalid parameter `claims` = {}: not a claims file ({e})",
+                    path.display()
+                )
+            })?
+        }
+    };
     let out = a.out.clone().unwrap_or_else(|| a.from.clone());
     let rows = report_from(&a.from, &out, &claims)?;
     print_verdicts(&rows, &out, None, json)

@@ -78,8 +78,8 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
     };
     let mut command = format!(
         "isojam decks --packing {} --engine {name} --out {}",
-        packing.display(),
-        a.out.display()
+        shown(packing),
+        shown(&a.out)
     );
     if a.r_in.is_none() && (a.ring.f0 != 0.0 || a.ring.f2 != 0.0) {
         return Err(isojam::IsojamError::invalid(
@@ -160,6 +160,13 @@ pub enum ReferenceCommand {
         #[arg(long, default_value = ".")]
         root: PathBuf,
     },
+    /// Rewrite the committed decks of lammps_inputs/ (static_700/, response_700/) from
+    /// reference/packing_700 as the generator writes them today, without running LAMMPS.
+    Decks {
+        /// Repository root.
+        #[arg(long, default_value = ".")]
+        root: PathBuf,
+    },
 }
 
 /// Runs `isojam reference …`.
@@ -171,6 +178,19 @@ pub fn reference(a: &ReferenceArgs, json: bool) -> anyhow::Result<()> {
                 println!("{prov}");
             } else {
                 println!("reference regenerated with {}", prov["engine"]);
+            }
+        }
+        ReferenceCommand::Decks { root } => {
+            let written = isojam::decks::reference::write_committed_decks(
+                root,
+                isojam::decks::reference::DECKS_COMMAND,
+            )?;
+            if json {
+                println!("{}", serde_json::json!({ "written": written }));
+            } else {
+                for (folder, files) in written {
+                    println!("wrote {}/{folder} ({files} files)", root.display());
+                }
             }
         }
     }
@@ -201,7 +221,7 @@ fn generate(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
         a.n,
         a.protocol.name(),
         a.seed,
-        a.out.display()
+        shown(&a.out)
     );
     let start = isojam::packing::pressure_start(&spec)?;
     let deck = isojam::decks::generate::generation_deck(&start, &spec, p_target, &command)?;
@@ -224,4 +244,26 @@ fn generate(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// A path as a generated file's header names it: relative to the working folder when under
+/// it, else only its last component after `…/` — a header names no absolute path of the
+/// machine that wrote it.
+fn shown(path: &std::path::Path) -> String {
+    if !path.is_absolute() {
+        return path.display().to_string();
+    }
+    if let Some(rel) = std::env::current_dir()
+        .ok()
+        .and_then(|cwd| path.strip_prefix(cwd).ok().map(|r| r.to_path_buf()))
+    {
+        if rel.as_os_str().is_empty() {
+            return ".".into();
+        }
+        return rel.display().to_string();
+    }
+    match path.file_name() {
+        Some(f) => format!("…/{}", f.to_string_lossy()),
+        None => "…".into(),
+    }
 }

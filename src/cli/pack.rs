@@ -11,9 +11,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Generate a mechanically stable jammed packing and write DIR/disks.csv and DIR/packing.json.
-/// By default the paper's protocol: grown to the target pressure (--pressure, or the paper's
-/// P_init = 0.27 Δφ^{3/2} for --dphi), no jamming-point search; --own-jamming-point places it
-/// at Δφ above its own jamming point instead (bisection, slower).
+/// By default the paper's protocol (Appendix A): grown to the target pressure (--pressure, or
+/// the paper's P_init = 0.27 Δφ^{3/2} for --dphi) and annealed there (--protocol anneal; quench
+/// is ~4x faster and skips the annealing), no jamming-point search; --own-jamming-point places
+/// it at Δφ above its own jamming point instead (bisection, slower).
 #[derive(Debug, Args)]
 pub struct PackArgs {
     /// Number of disks (>= 2), 50:50 bidisperse, diameter ratio 1.4, mean diameter 1.
@@ -36,8 +37,9 @@ pub struct PackArgs {
     /// Wall R_eff convention: lammps (default), concave or flat.
     #[arg(long, default_value = "lammps", value_parser = super::args::wall)]
     pub wall: WallCurvature,
-    /// Generation protocol: quench or anneal.
-    #[arg(long, default_value = "quench", value_parser = super::args::protocol)]
+    /// Generation protocol: anneal (the paper's, Appendix A: thermal annealing at P_init) or
+    /// quench (FIRE from the random start only; faster, measured 3.6-4.9x at N = 700-6700).
+    #[arg(long, default_value = "anneal", value_parser = super::args::protocol)]
     pub protocol: Protocol,
     /// Seed of the initial state (ChaCha8).
     #[arg(long, default_value_t = 1)]

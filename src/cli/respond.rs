@@ -29,6 +29,12 @@ pub struct RespondArgs {
     /// input packing's folder.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Measure instead of relaxing: the final dump of a LAMMPS (or LIGGGHTS) ring relaxation
+    /// of --packing (the `final_relax.dump` of an `isojam decks --r-in` deck, columns `id type
+    /// x y radius v_member`), measured with the same observables and JSON keys as isojam's own
+    /// relaxation; --r-in, --f0, --f2 and --forcing must be the deck's.
+    #[arg(long, conflicts_with = "out")]
+    pub from_lammps_dump: Option<PathBuf>,
 }
 
 /// Runs `isojam respond`.
@@ -50,6 +56,9 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
     let mut spec = a.ring.spec(a.r_in, packing.meta.law);
     spec.r_res = a.r_res;
     spec.theta0 = a.theta0.to_radians();
+    if let Some(dump) = &a.from_lammps_dump {
+        return measure_dump(&packing, &spec, dump, json);
+    }
     let start = std::time::Instant::now();
     let (r, state) = respond(&packing, &spec)?;
     let seconds = start.elapsed().as_secs_f64();
@@ -98,6 +107,58 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
             r.relaxation.iterations,
             r.relaxation.termination,
             seconds
+        );
+    }
+    Ok(())
+}
+
+/// `respond --from-lammps-dump`: the final state of another engine's relaxation measured.
+fn measure_dump(
+    packing: &isojam::packing::Packing,
+    spec: &isojam::experiments::response::ResponseSpec,
+    dump: &std::path::Path,
+    json: bool,
+) -> anyhow::Result<()> {
+    use isojam::decks::response::{measure_final_state, read_final_state};
+    let start = std::time::Instant::now();
+    let state = read_final_state(packing, dump)?;
+    let m = measure_final_state(packing, spec, &state)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let threshold = spec.ftol.threshold(packing.mean_contact_force());
+    if !(m.max_force < threshold) {
+        eprintln!(
+            "warning: --from-lammps-dump: the dumped state has max|F| = {:.3e} as isojam evaluates it, above the threshold {threshold:.3e} of --ftol/--ftol-abs: the other engine stopped short of force balance (or the deck's forcing differs from --f0/--f2/--forcing)",
+            m.max_force
+        );
+    }
+    if json {
+        let mut v = serde_json::to_value(&m)?;
+        v["engine"] = "lammps-dump".into();
+        v["dump"] = dump.display().to_string().into();
+        v["f0"] = spec.f0.into();
+        v["f2"] = spec.f2.into();
+        v["theta0"] = spec.theta0.into();
+        v["edge"] = serde_json::to_value(spec.edge)?;
+        v["threshold"] = threshold.into();
+        v["seconds"] = seconds.into();
+        println!("{v}");
+    } else {
+        let r = &m.stress;
+        println!(
+            "P_l = {:.4e}, S_l = {:.4e}, P_b = {:.4e}, S_b = {:.4e}, offdiag = {:.3}\n\
+             N_l = {}, D N_l/A_l = {:.4}, Z_cons = {:.3}, rotation = {:.2e} rad, \
+             max|F| = {:.2e} (threshold {threshold:.2e}), measured from {}",
+            r.p_l,
+            r.s_l,
+            r.p_b,
+            r.s_b,
+            r.offdiag_ratio,
+            r.n_l,
+            r.dn_over_a,
+            m.displacement.z_cons,
+            m.displacement.rotation,
+            m.max_force,
+            dump.display()
         );
     }
     Ok(())

@@ -4,7 +4,7 @@
 use super::lammps::{final_dump, fire_relax, RelaxDeck};
 use super::liggghts::{damped_relax, DampedDeck};
 use super::parse::{loop_time, minimize_log, read_dump, MinimizeLog};
-use super::runner::{on_path, run_lammps_ranks, run_liggghts};
+use super::runner::{mpirun_available, run_lammps_ranks, run_liggghts};
 use crate::geometry::Vec2;
 use crate::minimise::Relaxer;
 use crate::minimise::{
@@ -201,7 +201,7 @@ pub fn versus_lammps(
     let deck = fire_relax(&start, &relax, "relax", "isojam bench --vs lammps");
     deck.write(dir)?;
     for &k in ranks {
-        if k > 1 && !on_path("mpirun") {
+        if k > 1 && !mpirun_available() {
             continue;
         }
         let log = run_lammps_ranks(dir, deck.input(), k)?;
@@ -266,7 +266,7 @@ fn ring_runs(p: &Packing, ranks: &[usize], dir: &Path) -> Result<Vec<EngineRun>>
     }
     .per_disk_step(p.disks.len())];
     for &k in ranks {
-        if k > 1 && !on_path("mpirun") {
+        if k > 1 && !mpirun_available() {
             continue;
         }
         let l = super::response::lammps_response(p, &spec, threshold, k, dir, "ring")?;

@@ -160,6 +160,13 @@ pub(crate) fn member_column(ring: Option<&RingDeck>) -> &'static str {
     }
 }
 
+/// The columns of a relaxation deck's final dump: `id type x y radius` (what `isojam import
+/// --lammps-dump` reads back into a packing), plus `v_member` (1 for a disk the ring forces)
+/// with a ring (what `isojam respond --from-lammps-dump` needs to rebuild the applied forces).
+pub fn final_columns(ring: Option<&RingDeck>) -> String {
+    format!("id type x y radius{}", member_column(ring))
+}
+
 /// The final-state dump of relaxation deck `name`.
 pub fn final_dump(name: &str) -> String {
     format!("final_{name}.dump")
@@ -312,14 +319,14 @@ neigh_modify every 1 delay 0 check yes\n",
 /// FIRE relaxation of a packing (its positions as the start state) in the arena, with the
 /// ring forcing when given, to `max|F| < ftol` (`min_modify norm max`; `etol 0` since granular
 /// pairs report no energy). Files: `in.NAME` and `data.packing`; LAMMPS writes the final state
-/// to [`final_dump`]`(NAME)` (`id x y`, plus `v_member` with a ring).
+/// to [`final_dump`]`(NAME)` ([`final_columns`]: `id type x y radius`, plus `v_member` with a
+/// ring: what `isojam import --lammps-dump` and `isojam respond --from-lammps-dump` read).
 pub fn fire_relax(p: &Packing, relax: &RelaxDeck, name: &str, command: &str) -> Deck {
     let ftol = relax.ftol;
     let max = relax.max_iterations;
     let minimise = staged(relax.ring.as_ref(), max, |k| {
         format!("minimize 0.0 {ftol:e} {k} {k}\n")
     });
-    let member = member_column(relax.ring.as_ref());
     let what = relax.ring.map_or(String::new(), |g| {
         format!(
             ", ring r_in = {} f0 = {:e} f2 = {:e} ({})",
@@ -337,8 +344,9 @@ min_style fire\n\
 min_modify norm max\n\
 thermo 1000\n\
 {minimise}\
-write_dump all custom {dump} id x y{member} modify format float %.17g sort id\n",
+write_dump all custom {dump} {columns} modify format float %.17g sort id\n",
         dump = final_dump(name),
+        columns = final_columns(relax.ring.as_ref()),
         n = p.disks.len(),
         law = p.meta.law.name(),
         setup = fire_setup(p.meta.law, "data.packing"),

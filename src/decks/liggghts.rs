@@ -11,7 +11,7 @@
 //! * LIGGGHTS's harmonic model derives its stiffness from Y and the overlap history; only the
 //!   Hertz law is mapped.
 
-use super::lammps::{final_dump, member_column, packing_wall, radius_types, staged, RingDeck};
+use super::lammps::{final_columns, final_dump, packing_wall, radius_types, staged, RingDeck};
 use super::{header, Deck};
 use crate::contact::Law;
 use crate::minimise::DampedParams;
@@ -141,11 +141,11 @@ pub fn damped_relax(p: &Packing, relax: &DampedDeck, name: &str, command: &str) 
     relax.params.validate()?;
     let steps = relax.steps;
     let run = staged(relax.ring.as_ref(), steps, |k| format!("run {k}\n"));
-    let member = member_column(relax.ring.as_ref());
+    let columns = final_columns(relax.ring.as_ref());
     let format = if relax.ring.is_some() {
-        "%d %.17g %.17g %g"
+        "%d %d %.17g %.17g %.17g %g"
     } else {
-        "%d %.17g %.17g"
+        "%d %d %.17g %.17g %.17g"
     };
     let mut input = header("#", command);
     input.push_str(&format!(
@@ -156,7 +156,7 @@ fix drag all viscous {g:?}\n\
 timestep {dt:?}\n\
 thermo 1000\n\
 {run}\
-write_dump all custom {dump} id x y{member} modify format \"{format}\" sort id\n",
+write_dump all custom {dump} {columns} modify format \"{format}\" sort id\n",
         dt = relax.params.dt,
         g = relax.params.gamma,
         n = p.disks.len(),

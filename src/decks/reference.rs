@@ -89,6 +89,11 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
     }
     let set_b = regenerate_scaling(root, command)?;
     let set_c = regenerate_response(root, &packing)?;
+    // the response runs wrote their decks with a run-internal command line: write the
+    // committed decks once more, as `isojam reference decks` does (header aside, the same bytes)
+    for (folder, deck) in committed_decks(&packing, command) {
+        deck.write(&root.join(folder))?;
+    }
     let provenance = serde_json::json!({
         "sets": {
             "b": set_b,
@@ -235,6 +240,54 @@ fn regenerate_response(
         "max_force_threshold": threshold,
         "tolerance": "S_b within 1 % and P_b within 5 % of isojam's relaxation of the same spec (both stop at max|F| < 1e-9 of the mean contact force; see tests/decks.rs)",
     }))
+}
+
+/// The command that rewrites `lammps_inputs/` from `reference/packing_700` (no LAMMPS run).
+pub const DECKS_COMMAND: &str = "isojam reference decks";
+
+/// The committed decks of `lammps_inputs/`, as the generator writes them today for the
+/// reference packing: `(folder under the repository root, deck)`. `static_700/`: the set-(a)
+/// `run 0` scene ([`static_contacts`]); `response_700/`: the set-(c) ring relaxations of
+/// [`response_sweep`], one `in.<kind>_<amplitude>` each ([`ring_deck`] at
+/// [`RESPONSE_FTOL`] of the packing's mean contact force) sharing one `data.packing`.
+///
+/// [`ring_deck`]: super::response::ring_deck
+pub fn committed_decks(
+    packing: &crate::packing::Packing,
+    command: &str,
+) -> Vec<(&'static str, super::Deck)> {
+    let threshold = RESPONSE_FTOL * packing.mean_contact_force();
+    let mut response = super::Deck { files: Vec::new() };
+    for (kind, f0, f2) in response_sweep() {
+        let name = format!("{kind}_{:e}", f0 + f2);
+        let deck =
+            super::response::ring_deck(packing, &response_spec(f0, f2), threshold, &name, command);
+        for (file, text) in deck.files {
+            if !response.files.iter().any(|(f, _)| *f == file) {
+                response.files.push((file, text));
+            }
+        }
+    }
+    vec![
+        (
+            "lammps_inputs/static_700",
+            static_contacts(packing, command),
+        ),
+        ("lammps_inputs/response_700", response),
+    ]
+}
+
+/// `isojam reference decks`: rewrites [`committed_decks`] under `root` from
+/// `root/reference/packing_700`; returns the folders written and their file counts.
+pub fn write_committed_decks(root: &Path, command: &str) -> Result<Vec<(String, usize)>> {
+    let packing = crate::io::read_packing(&root.join("reference/packing_700"))?;
+    committed_decks(&packing, command)
+        .into_iter()
+        .map(|(folder, deck)| {
+            deck.write(&root.join(folder))?;
+            Ok((folder.to_string(), deck.files.len()))
+        })
+        .collect()
 }
 
 /// A scratch folder for one LAMMPS run under `root/target/` (removed after use).

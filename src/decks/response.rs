@@ -9,8 +9,8 @@ use super::runner::run_lammps_ranks;
 use crate::experiments::response::{initial_state, ResponseSpec};
 use crate::forcing::RingForcing;
 use crate::geometry::Vec2;
-use crate::minimise::System;
-use crate::observables::ring_response::{measure, StressResponse};
+use crate::minimise::{ExternalForce, System};
+use crate::observables::ring_response::{measure, DisplacementStats, StressResponse};
 use crate::packing::Packing;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -82,51 +82,170 @@ pub fn lammps_response(
     deck.write(dir)?;
     let log = run_lammps_ranks(dir, deck.input(), ranks)?;
     let dump_path = dir.join(final_dump(name));
-    let bad = |message: String| IsojamError::BadInput {
+    let m = minimize_log(&log).ok_or_else(|| IsojamError::BadInput {
         path: dump_path.clone(),
+        message: "no minimisation summary in the log".into(),
+    })?;
+    let state = read_final_state(packing, &dump_path)?;
+    let r = measure_final_state(packing, spec, &state)?;
+    Ok(EngineResponse {
+        engine: lammps_version(&log).unwrap_or_else(|| "LAMMPS".into()),
+        ranks: m.procs,
+        stress: r.stress,
+        kept_fraction: r.displacement.kept_fraction,
+        iterations: m.iterations,
+        max_force: m.final_max_force,
+        stopping: m.stopping,
+        seconds: m.loop_seconds,
+    })
+}
+
+/// The final state of another engine's ring relaxation of a packing, read from its final dump
+/// ([`super::lammps::final_columns`]): positions by isojam id, and ring membership.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinalState {
+    pub pos: Vec<Vec2>,
+    /// `v_member > 0.5`: the disks the ring forced at the end.
+    pub member: Vec<bool>,
+}
+
+/// Reads the final dump at `path` of a ring relaxation of `packing` (a deck of
+/// [`ring_deck`]): one row per disk, ids 1..=N in order (isojam ids + 1, `sort id`), columns
+/// `x`, `y`, `v_member`; a `radius` (or else `type`) column, when present, must give each
+/// disk the packing's radius — a dump of another packing is refused.
+pub fn read_final_state(packing: &Packing, path: &Path) -> Result<FinalState> {
+    let bad = |message: String| IsojamError::BadInput {
+        path: path.to_path_buf(),
         message,
     };
-    let m = minimize_log(&log).ok_or_else(|| bad("no minimisation summary in the log".into()))?;
-    let dump = read_dump(&dump_path)?;
-    let (cx, cy, cm) = (
-        dump.column("x")?,
-        dump.column("y")?,
-        dump.column("v_member")?,
-    );
-    if dump.rows.len() != packing.disks.len() {
+    let dump = read_dump(path)?;
+    let n = packing.disks.len();
+    if dump.rows.len() != n {
         return Err(bad(format!(
-            "{} atoms, the packing has {}",
-            dump.rows.len(),
-            packing.disks.len()
+            "{} atoms, the packing has {n}",
+            dump.rows.len()
         )));
     }
-    let pos: Vec<Vec2> = dump.rows.iter().map(|r| Vec2::new(r[cx], r[cy])).collect();
+    let named = |c: &str| dump.columns.iter().position(|x| x == c);
+    let need = |c: &str| {
+        named(c).ok_or_else(|| {
+            bad(format!(
+                "no `{c}` column (has {:?}; a ring deck of `isojam decks --r-in` dumps {})",
+                dump.columns,
+                super::lammps::final_columns(Some(&RingDeck {
+                    r_in: 0.0,
+                    f0: 0.0,
+                    f2: 0.0,
+                    edge: crate::forcing::EdgeRule::Dynamic,
+                }))
+            ))
+        })
+    };
+    let (cid, cx, cy, cm) = (need("id")?, need("x")?, need("y")?, need("v_member")?);
+    let radii = super::lammps::radius_types(packing);
+    for (i, row) in dump.rows.iter().enumerate() {
+        if row[cid] != (i + 1) as f64 {
+            return Err(bad(format!(
+                "row {} has id {}: expected ids 1..={n} in order (`sort id`, isojam id + 1)",
+                i + 1,
+                row[cid]
+            )));
+        }
+        let r = packing.disks.radius[i];
+        // the deck writes diameters at full precision and LAMMPS halves them: the same
+        // radius to round-off (1e-12 relative leaves room for a %.17g round trip)
+        let dumped = match (named("radius"), named("type")) {
+            (Some(c), _) => Some(row[c]),
+            (None, Some(c)) => radii.get(row[c] as usize - 1).copied(),
+            (None, None) => None,
+        };
+        if let Some(d) = dumped {
+            if !((d - r).abs() <= 1e-12 * r) {
+                return Err(bad(format!(
+                    "atom {} has radius {d}, disk {i} of the packing {r}: the dump is not of this packing",
+                    i + 1
+                )));
+            }
+        }
+    }
+    Ok(FinalState {
+        pos: dump.rows.iter().map(|r| Vec2::new(r[cx], r[cy])).collect(),
+        member: dump.rows.iter().map(|r| r[cm] > 0.5).collect(),
+    })
+}
+
+/// A final state measured as isojam measures its own responses.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredState {
+    /// σ^l and σ^b (Eqs. A2, A3, Eq. 1): the keys of `isojam respond --json`.
+    #[serde(flatten)]
+    pub stress: StressResponse,
+    /// How the disks moved and which contacts survived (as `respond --json`).
+    #[serde(flatten)]
+    pub displacement: DisplacementStats,
+    /// `max_i |F_i|` of the state as isojam evaluates it (contacts, wall, the ring's forces
+    /// on its members): how close to force balance the other engine stopped.
+    pub max_force: f64,
+}
+
+/// The ring forces on the members of `state` (Eq. A1 at their final positions).
+fn applied_forces(
+    spec: &ResponseSpec,
+    packing: &Packing,
+    state: &FinalState,
+) -> Result<Vec<(usize, Vec2)>> {
     let ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, &packing.disks.pos)?;
-    let applied: Vec<(usize, Vec2)> = dump
-        .rows
+    Ok(state
+        .member
         .iter()
         .enumerate()
-        .filter(|(_, r)| r[cm] > 0.5)
-        .map(|(i, _)| (i, ring.force_at(pos[i])))
-        .collect();
+        .filter(|(_, &m)| m)
+        .map(|(i, _)| (i, ring.force_at(state.pos[i])))
+        .collect())
+}
+
+/// Fixed forces on given disks.
+struct Applied<'a>(&'a [(usize, Vec2)]);
+
+impl ExternalForce for Applied<'_> {
+    fn add_forces(&mut self, _pos: &[Vec2], forces: &mut [Vec2]) {
+        for &(i, f) in self.0 {
+            forces[i] += f;
+        }
+    }
+}
+
+/// Measures `state`, a final state of `spec` on `packing`, with the observables of isojam's
+/// own responses (the same initial state, shells and eigenbasis): what `isojam respond
+/// --from-lammps-dump` reports. The dipole's axis must be θ0 = 0 (the decks force along x).
+pub fn measure_final_state(
+    packing: &Packing,
+    spec: &ResponseSpec,
+    state: &FinalState,
+) -> Result<MeasuredState> {
+    spec.validate(packing.arena.r_out())?;
+    if spec.theta0 != 0.0 {
+        return Err(IsojamError::invalid(
+            "theta0",
+            spec.theta0,
+            "0 (the decks' forcing is f0 + 2 f2 cos 2θ, its dipole along x)",
+        ));
+    }
+    let applied = applied_forces(spec, packing, state)?;
     let mut fin = System::new(packing.field(), packing.disks.clone());
-    fin.disks.pos = pos;
+    fin.disks.pos = state.pos.clone();
+    let max_force = fin.evaluate(&mut Applied(&applied)).max_force;
     let contacts = fin.contacts();
-    let r = measure(
+    let m = measure(
         &initial_state(packing),
         &fin.disks,
         contacts,
         &applied,
         &spec.shells(packing.arena.r_out()),
     );
-    Ok(EngineResponse {
-        engine: lammps_version(&log).unwrap_or_else(|| "LAMMPS".into()),
-        ranks: m.procs,
-        stress: StressResponse::of(&r, applied.len(), spec.r_in),
-        kept_fraction: r.kept_fraction,
-        iterations: m.iterations,
-        max_force: m.final_max_force,
-        stopping: m.stopping,
-        seconds: m.loop_seconds,
+    Ok(MeasuredState {
+        stress: StressResponse::of(&m, applied.len(), spec.r_in),
+        displacement: DisplacementStats::of(&m),
+        max_force,
     })
 }

@@ -37,7 +37,7 @@ fn run_engine(mut cmd: Command, dir: &Path, log: &str, what: &str) -> Result<Str
 }
 
 fn require(exe: &str, what: &str, package: &str) -> Result<()> {
-    if on_path(exe) {
+    if on_path(exe) || (exe.contains('/') && Path::new(exe).is_file()) {
         Ok(())
     } else {
         Err(IsojamError::NotConverged {
@@ -47,28 +47,120 @@ fn require(exe: &str, what: &str, package: &str) -> Result<()> {
     }
 }
 
+/// Environment variable naming the LAMMPS executable (default `lmp`; e.g. `lmp_mpi`).
+pub const LMP_ENV: &str = "ISOJAM_LMP";
+/// Environment variable naming the MPI launcher, words split on whitespace (default `mpirun`;
+/// e.g. `srun` or `srun --mpi=pmix`).
+pub const MPIRUN_ENV: &str = "ISOJAM_MPIRUN";
+
+/// How LAMMPS is launched: the executable and, for several ranks, the MPI launcher.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Launcher {
+    /// LAMMPS executable ([`LMP_ENV`], default `lmp`).
+    pub lmp: String,
+    /// MPI launcher and its own arguments ([`MPIRUN_ENV`], default `mpirun`).
+    pub mpirun: Vec<String>,
+    /// Whether the process runs as root (Open MPI's `mpirun` then needs
+    /// `--allow-run-as-root`).
+    pub root: bool,
+}
+
+impl Launcher {
+    /// The launcher of this environment: [`LMP_ENV`], [`MPIRUN_ENV`], the effective user.
+    pub fn from_env() -> Self {
+        let var = |k: &str, d: &str| {
+            std::env::var(k)
+                .ok()
+                .filter(|v| !v.trim().is_empty())
+                .unwrap_or_else(|| d.to_string())
+        };
+        Launcher {
+            lmp: var(LMP_ENV, "lmp"),
+            mpirun: var(MPIRUN_ENV, "mpirun")
+                .split_whitespace()
+                .map(String::from)
+                .collect(),
+            root: running_as_root(),
+        }
+    }
+
+    /// The command line (program first) running `input` on `ranks` ranks: `lmp -in INPUT …`
+    /// serially, `MPIRUN [root flags] -n K lmp -in INPUT …` otherwise. `-n K` is understood by
+    /// Open MPI's and MPICH's `mpirun`/`mpiexec` and by Slurm's `srun`; Open MPI's root-only
+    /// flags (`--allow-run-as-root --oversubscribe`) are added only when running as root and
+    /// only for an `mpirun`/`mpiexec` launcher (`srun` has no such flags).
+    pub fn command_line(&self, input: &str, log: &str, ranks: usize) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        if ranks > 1 {
+            out.extend(self.mpirun.iter().cloned());
+            let name = self
+                .mpirun
+                .first()
+                .map(|m| {
+                    Path::new(m)
+                        .file_name()
+                        .map_or(m.clone(), |f| f.to_string_lossy().into_owned())
+                })
+                .unwrap_or_default();
+            if self.root && (name.starts_with("mpirun") || name.starts_with("mpiexec")) {
+                out.extend(["--allow-run-as-root".into(), "--oversubscribe".into()]);
+            }
+            out.extend(["-n".into(), ranks.to_string()]);
+        }
+        out.push(self.lmp.clone());
+        out.extend(
+            ["-in", input, "-log", log, "-screen", "none"]
+                .iter()
+                .map(|s| s.to_string()),
+        );
+        out
+    }
+}
+
+/// Whether the effective user is root (uid 0), read from `/proc/self/status` (false where
+/// that cannot be read).
+pub fn running_as_root() -> bool {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("Uid:"))
+                .and_then(|l| l.split_whitespace().nth(1).map(|e| e == "0"))
+        })
+        .unwrap_or(false)
+}
+
 /// Runs `lmp -in INPUT -log log.lammps` in `dir` (serial); returns the log text.
 pub fn run_lammps(dir: &Path, input: &str) -> Result<String> {
     run_lammps_ranks(dir, input, 1)
 }
 
-/// Runs LAMMPS on `ranks` MPI ranks (`mpirun -np K lmp …` when K > 1).
+/// Whether the LAMMPS executable of [`Launcher::from_env`] is on PATH (or an existing path).
+pub fn lammps_available() -> bool {
+    let lmp = Launcher::from_env().lmp;
+    on_path(&lmp) || (lmp.contains('/') && Path::new(&lmp).is_file())
+}
+
+/// Whether the MPI launcher of [`Launcher::from_env`] is on PATH (or an existing path).
+pub fn mpirun_available() -> bool {
+    Launcher::from_env()
+        .mpirun
+        .first()
+        .is_some_and(|m| on_path(m) || (m.contains('/') && Path::new(m).is_file()))
+}
+
+/// Runs LAMMPS on `ranks` MPI ranks through [`Launcher::from_env`] (`mpirun -n K lmp …` when
+/// K > 1).
 pub fn run_lammps_ranks(dir: &Path, input: &str, ranks: usize) -> Result<String> {
-    require("lmp", "LAMMPS run", "lammps")?;
-    let mut cmd = if ranks > 1 {
-        let mut c = Command::new("mpirun");
-        c.args([
-            "--allow-run-as-root",
-            "--oversubscribe",
-            "-np",
-            &ranks.to_string(),
-            "lmp",
-        ]);
-        c
-    } else {
-        Command::new("lmp")
-    };
-    cmd.args(["-in", input, "-log", "log.lammps", "-screen", "none"]);
+    let launcher = Launcher::from_env();
+    require(&launcher.lmp, "LAMMPS run", "lammps")?;
+    if ranks > 1 {
+        let m = launcher.mpirun.first().map_or("", String::as_str);
+        require(m, "LAMMPS run", "openmpi-bin")?;
+    }
+    let line = launcher.command_line(input, "log.lammps", ranks);
+    let mut cmd = Command::new(&line[0]);
+    cmd.args(&line[1..]);
     run_engine(cmd, dir, "log.lammps", "LAMMPS run")
 }
 

@@ -25,7 +25,7 @@ pub struct LammpsEngine;
 /// [`crate::experiments::speed_accuracy::run_grid`].
 pub fn installed_engines() -> Vec<&'static dyn ExternalEngine> {
     static LAMMPS: LammpsEngine = LammpsEngine;
-    if super::runner::on_path("lmp") {
+    if super::runner::lammps_available() {
         vec![&LAMMPS]
     } else {
         Vec::new()
