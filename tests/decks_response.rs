@@ -225,20 +225,29 @@ fn live_liggghts_deck_under_a_long_path_runs() {
         return;
     }
     let base = tempfile::tempdir().unwrap();
-    let mut dir = base.path().to_path_buf();
+    // a relative --out under the working folder goes into the header whole (an absolute one
+    // outside it would be shortened to `…/NAME`), so the header's lines stay long
+    let mut rel = std::path::PathBuf::new();
     for k in 0..14 {
-        dir.push(format!("very_long_folder_name_{k}"));
+        rel.push(format!("very_long_folder_name_{k}"));
     }
+    let dir = base.path().join(&rel);
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_isojam"))
+        .current_dir(base.path())
         .args(["decks", "--packing"])
         .arg(root().join("reference/packing_700"))
         .args([
             "--engine", "liggghts", "--r-in", "7", "--f2", "1e-5", "--steps", "100", "--out",
         ])
-        .arg(&dir)
+        .arg(&rel)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let data = std::fs::read_to_string(dir.join("data.packing")).unwrap();
+    assert!(
+        data.contains("very_long_folder_name_13"),
+        "the long path is in the header"
+    );
     let run = std::process::Command::new("liggghts")
         .args(["-in", "in.relax"])
         .current_dir(&dir)

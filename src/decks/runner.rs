@@ -171,3 +171,65 @@ pub fn run_liggghts(dir: &Path, input: &str) -> Result<String> {
     cmd.args(["-in", input, "-log", "log.liggghts", "-screen", "none"]);
     run_engine(cmd, dir, "log.liggghts", "LIGGGHTS run")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn launcher(mpirun: &str, root: bool) -> Launcher {
+        Launcher {
+            lmp: "lmp_mpi".into(),
+            mpirun: mpirun.split_whitespace().map(String::from).collect(),
+            root,
+        }
+    }
+
+    #[test]
+    fn root_flags_only_as_root_and_only_for_open_mpi_style_launchers() {
+        let tail = [
+            "lmp_mpi",
+            "-in",
+            "in.relax",
+            "-log",
+            "log.lammps",
+            "-screen",
+            "none",
+        ];
+        let line = |m: &str, root: bool, k: usize| {
+            launcher(m, root).command_line("in.relax", "log.lammps", k)
+        };
+        assert_eq!(line("mpirun", true, 1), tail);
+        let mut want = vec![
+            "mpirun",
+            "--allow-run-as-root",
+            "--oversubscribe",
+            "-n",
+            "2",
+        ];
+        want.extend(tail);
+        assert_eq!(line("mpirun", true, 2), want);
+        let mut want = vec![
+            "/usr/bin/mpiexec",
+            "--allow-run-as-root",
+            "--oversubscribe",
+            "-n",
+            "4",
+        ];
+        want.extend(tail);
+        assert_eq!(line("/usr/bin/mpiexec", true, 4), want);
+        let mut want = vec!["mpirun", "-n", "2"];
+        want.extend(tail);
+        assert_eq!(line("mpirun", false, 2), want);
+        let mut want = vec!["srun", "--mpi=pmix", "-n", "8"];
+        want.extend(tail);
+        assert_eq!(line("srun --mpi=pmix", true, 8), want);
+    }
+
+    #[test]
+    fn root_is_read_from_proc() {
+        // this process's effective uid, as `id -u` reports it
+        let uid = Command::new("id").arg("-u").output().unwrap();
+        let uid = String::from_utf8_lossy(&uid.stdout).trim().to_string();
+        assert_eq!(running_as_root(), uid == "0");
+    }
+}

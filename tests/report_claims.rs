@@ -1,0 +1,122 @@
+//! `isojam report --from DIR --claims FILE` judges a run's recorded measurements under an
+//! edited claims file, the compiled-in reference/paper_claims.toml staying the default.
+
+use isojam::audit::{
+    parse_claims, ClaimKind, Comparison, Measured, MeasurementRecord, RunRecord, CLAIMS_TOML,
+};
+use std::path::Path;
+use std::process::Command;
+
+fn report(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_isojam"))
+        .arg("report")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The verdict of claim `id` in DIR/claims.csv.
+fn verdict(dir: &Path, id: &str) -> String {
+    let mut rdr = csv::Reader::from_path(dir.join("claims.csv")).unwrap();
+    let h = rdr.headers().unwrap().clone();
+    let (ci, cv) = (
+        h.iter().position(|x| x == "id").unwrap(),
+        h.iter().position(|x| x == "verdict").unwrap(),
+    );
+    rdr.records()
+        .map(|r| r.unwrap())
+        .find(|r| &r[ci] == id)
+        .map(|r| r[cv].to_string())
+        .unwrap_or_else(|| panic!("{id} not in claims.csv"))
+}
+
+#[test]
+fn report_judges_under_an_edited_claims_file() {
+    let claims = parse_claims(CLAIMS_TOML).unwrap();
+    let c = claims
+        .iter()
+        .find(|c| {
+            c.comparison == Comparison::Value
+                && c.kind == ClaimKind::Reproduction
+                && CLAIMS_TOML.contains(&format!("id = \"{}\"", c.id))
+        })
+        .expect("a value claim");
+    let tol = c.absolute_tolerance();
+    // measured half a tolerance off the paper with σ = tol/20: reproduced under the file's
+    // tolerance (|m − p| = tol/2 ≤ tol + 2σ and 2σ ≤ tol), not reproduced under tol/10
+    // (tol/2 > tol/10 + 2σ = 0.2 tol)
+    let run = RunRecord {
+        version: isojam::VERSION.into(),
+        variant: "paper".into(),
+        seconds: 1.0,
+        measurements: vec![MeasurementRecord {
+            id: c.id.clone(),
+            measured: Some(Measured {
+                value: c.paper_value + 0.5 * tol,
+                uncertainty: tol / 20.0,
+                evidence: "tests/report_claims.rs".into(),
+            }),
+            why_not: None,
+        }],
+        findings_md: String::new(),
+        findings_html: String::new(),
+    };
+    let from = tempfile::tempdir().unwrap();
+    std::fs::write(
+        from.path().join("run.json"),
+        serde_json::to_string(&run).unwrap(),
+    )
+    .unwrap();
+    let from_s = from.path().to_str().unwrap();
+
+    let default = tempfile::tempdir().unwrap();
+    let o = report(&["--from", from_s, "--out", default.path().to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(verdict(default.path(), &c.id), "reproduced");
+
+    // the same file with this claim's tolerance divided by ten
+    let at = CLAIMS_TOML.find(&format!("id = \"{}\"", c.id)).unwrap();
+    let line = at + CLAIMS_TOML[at..].find("\ntolerance = ").unwrap() + 1;
+    let end = line + CLAIMS_TOML[line..].find('\n').unwrap();
+    let old: f64 = CLAIMS_TOML[line + "tolerance = ".len()..end]
+        .trim()
+        .parse()
+        .unwrap();
+    let edited = format!(
+        "{}tolerance = {:e}{}",
+        &CLAIMS_TOML[..line],
+        old / 10.0,
+        &CLAIMS_TOML[end..]
+    );
+    let file = from.path().join("claims.toml");
+    std::fs::write(&file, edited).unwrap();
+    let strict = tempfile::tempdir().unwrap();
+    let o = report(&[
+        "--from",
+        from_s,
+        "--out",
+        strict.path().to_str().unwrap(),
+        "--claims",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(verdict(strict.path(), &c.id), "not reproduced");
+
+    // a missing or malformed claims file is an error naming the parameter
+    for bad in [
+        "/nonexistent/claims.toml",
+        from.path().join("run.json").to_str().unwrap(),
+    ] {
+        let o = report(&[
+            "--from",
+            from_s,
+            "--out",
+            strict.path().to_str().unwrap(),
+            "--claims",
+            bad,
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success());
+        assert!(err.contains("`claims`") && err.contains(bad), "{err}");
+    }
+}
