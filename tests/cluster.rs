@@ -82,7 +82,15 @@ fn live_cluster_loop_agrees_with_isojam() {
     let mut args = vec!["decks"];
     args.extend(forcing);
     args.extend(["--out", deck_s]);
-    isojam(&args);
+    let written = isojam(&args);
+    // the measure step as `decks` prints it
+    let printed: Vec<String> = written["measure"]
+        .as_str()
+        .expect("decks --r-in prints the measure step")
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    assert_eq!(printed[0], "isojam");
     // 2. the Slurm script, run outside Slurm on 2 Open MPI ranks as the doc shows
     std::fs::write(deck.join("relax.slurm"), slurm_script()).unwrap();
     let launch = if running_as_root() {
@@ -107,10 +115,8 @@ fn live_cluster_loop_agrees_with_isojam() {
     assert!(log.contains("on 2 procs"), "ran on 2 ranks: {log}");
     println!("{}", String::from_utf8_lossy(&run.stdout).trim());
     // 3. the measure step, 4. isojam's own relaxation
-    let dump = deck.join("final_relax.dump");
-    let mut args = vec!["respond"];
-    args.extend(forcing);
-    args.extend(["--from-lammps-dump", dump.to_str().unwrap()]);
+    let args: Vec<&str> = printed[1..].iter().map(String::as_str).collect();
+    assert!(args.contains(&"--from-lammps-dump"), "{args:?}");
     let l = isojam(&args);
     let mut args = vec!["respond"];
     args.extend(forcing);

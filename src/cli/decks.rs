@@ -126,18 +126,34 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
         }
     };
     deck.write(&a.out)?;
+    // the step that closes the loop: the final state measured as isojam measures its own
+    let measure = a.r_in.map(|r_in| {
+        format!(
+            "isojam respond --packing {} --r-in {r_in} --f0 {} --f2 {} --forcing {} --from-lammps-dump {}",
+            packing.display(),
+            a.ring.f0,
+            a.ring.f2,
+            a.ring.forcing,
+            a.out.join(isojam::decks::lammps::final_dump("relax")).display()
+        ) + &match a.ring.ftol_abs {
+            Some(f) => format!(" --ftol-abs {f:e}"),
+            None if a.ring.ftol != 1e-9 => format!(" --ftol {:e}", a.ring.ftol),
+            None => String::new(),
+        }
+    });
     if json {
         let files: Vec<&str> = deck.files.iter().map(|f| f.0.as_str()).collect();
         println!(
             "{}",
-            serde_json::json!({"engine": name, "out": a.out.display().to_string(), "files": files})
+            serde_json::json!({"engine": name, "out": a.out.display().to_string(), "files": files, "measure": measure})
         );
     } else {
         println!(
-            "wrote {} (run: cd {} && {exe} -in {})",
+            "wrote {} (run: cd {} && {exe} -in {}{})",
             a.out.display(),
             a.out.display(),
-            deck.input()
+            deck.input(),
+            measure.map_or(String::new(), |m| format!("; then {m}"))
         );
     }
     Ok(())

@@ -13,7 +13,7 @@ use std::time::Instant;
 /// Generate a mechanically stable jammed packing and write DIR/disks.csv and DIR/packing.json.
 /// By default the paper's protocol (Appendix A): grown to the target pressure (--pressure, or
 /// the paper's P_init = 0.27 Δφ^{3/2} for --dphi) and annealed there (--protocol anneal; quench
-/// is ~4x faster and skips the annealing), no jamming-point search; --own-jamming-point places
+/// is 3-6x faster and skips the annealing), no jamming-point search; --own-jamming-point places
 /// it at Δφ above its own jamming point instead (bisection, slower).
 #[derive(Debug, Args)]
 pub struct PackArgs {
@@ -38,7 +38,7 @@ pub struct PackArgs {
     #[arg(long, default_value = "lammps", value_parser = super::args::wall)]
     pub wall: WallCurvature,
     /// Generation protocol: anneal (the paper's, Appendix A: thermal annealing at P_init) or
-    /// quench (FIRE from the random start only; faster, measured 3.6-4.9x at N = 700-6700).
+    /// quench (FIRE from the random start only; 3.4-5.5x faster, measured at N = 700 and 6700).
     #[arg(long, default_value = "anneal", value_parser = super::args::protocol)]
     pub protocol: Protocol,
     /// Seed of the initial state (ChaCha8).
