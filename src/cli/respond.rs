@@ -125,7 +125,7 @@ fn measure_dump(
     let m = measure_final_state(packing, spec, &state)?;
     let seconds = start.elapsed().as_secs_f64();
     let threshold = spec.ftol.threshold(packing.mean_contact_force());
-    if !(m.max_force < threshold) {
+    if m.max_force.is_nan() || m.max_force >= threshold {
         eprintln!(
             "warning: --from-lammps-dump: the dumped state has max|F| = {:.3e} as isojam evaluates it, above the threshold {threshold:.3e} of --ftol/--ftol-abs: the other engine stopped short of force balance (or the deck's forcing differs from --f0/--f2/--forcing)",
             m.max_force

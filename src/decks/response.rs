@@ -160,7 +160,8 @@ pub fn read_final_state(packing: &Packing, path: &Path) -> Result<FinalState> {
             (None, None) => None,
         };
         if let Some(d) = dumped {
-            if !((d - r).abs() <= 1e-12 * r) {
+            let same = (d - r).abs() <= 1e-12 * r;
+            if !same {
                 return Err(bad(format!(
                     "atom {} has radius {d}, disk {i} of the packing {r}: the dump is not of this packing",
                     i + 1
