@@ -35,10 +35,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         WRITER.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     ));
     let tmp = PathBuf::from(tmp);
+    // every error names the file being written (a full disk shows as "I/O error on
+    // DIR/claims.csv: No space left on device"), not only its temporary sibling
     let written = (|| {
-        let mut f = std::fs::File::create(&tmp).map_err(io_err(&tmp))?;
-        f.write_all(bytes).map_err(io_err(&tmp))?;
-        f.sync_all().map_err(io_err(&tmp))?;
+        let mut f = std::fs::File::create(&tmp).map_err(io_err(path))?;
+        f.write_all(bytes).map_err(io_err(path))?;
+        f.sync_all().map_err(io_err(path))?;
         std::fs::rename(&tmp, path).map_err(io_err(path))
     })();
     if written.is_err() {
@@ -52,6 +54,79 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Checks, before any work starts, that `dir` can hold the command's output: creates it (and
+/// its parents) and writes and removes a probe file there. The error names `dir` and the OS
+/// reason (`/proc/forbidden`: "No such file or directory"; a read-only folder: "Permission
+/// denied").
+pub fn check_writable_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+    let probe = dir.join(format!(".isojam-probe-{}", std::process::id()));
+    let made = std::fs::File::create(&probe)
+        .and_then(|mut f| f.write_all(b"probe"))
+        .map_err(io_err(dir));
+    let _ = std::fs::remove_file(&probe);
+    made
+}
+
+/// The lock file of an output folder (see [`DirLock`]).
+pub const LOCK_FILE: &str = ".isojam.lock";
+
+/// An exclusive lock on an output folder, held while a command writes there, so that two
+/// commands never interleave their files in one folder. It is an OS advisory lock
+/// (`flock`) on `DIR/.isojam.lock`: the kernel releases it when the process ends however it
+/// ends (SIGKILL, power loss), so a lock file left behind never blocks a later run. The file
+/// holds the pid and command of the holder, for the refusal's message.
+#[derive(Debug)]
+pub struct DirLock {
+    // the lock lives as long as the open file
+    _file: std::fs::File,
+    path: PathBuf,
+}
+
+impl DirLock {
+    /// Takes the lock of `dir` (created if missing) for `command`, or refuses at once when
+    /// another process holds it: a typed error naming the folder and the holder.
+    pub fn acquire(dir: &Path, command: &str) -> Result<DirLock> {
+        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+        let path = dir.join(LOCK_FILE);
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(io_err(&path))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let holder = std::fs::read_to_string(&path).unwrap_or_default();
+                let holder = holder.trim();
+                return Err(IsojamError::BadInput {
+                    path: dir.to_path_buf(),
+                    message: format!(
+                        "in use by another isojam process ({}): two runs in one folder would interleave their files; wait for it or choose another --out",
+                        if holder.is_empty() { "holder unknown" } else { holder }
+                    ),
+                });
+            }
+            Err(std::fs::TryLockError::Error(source)) => {
+                return Err(IsojamError::Io { path, source });
+            }
+        }
+        // the holder's note: written only once the lock is ours
+        let note = format!("pid {} running `{command}`\n", std::process::id());
+        file.set_len(0)
+            .and_then(|()| file.write_all(note.as_bytes()))
+            .map_err(io_err(&path))?;
+        Ok(DirLock { _file: file, path })
+    }
+
+    /// The lock file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
 }
 
 /// Serialises `rows` as CSV with a header from the record's field names (serde).

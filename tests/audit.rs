@@ -268,11 +268,6 @@ fn empty_data_is_not_drawn() {
     }
 }
 
-fn on_path(cmd: &str) -> bool {
-    std::env::var_os("PATH")
-        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(cmd).is_file()))
-}
-
 /// Headless Chromium with no network, first-run or sync activity, profile in `profile`.
 fn chromium(profile: &Path) -> Command {
     let mut c = Command::new("chromium");
@@ -292,8 +287,7 @@ fn chromium(profile: &Path) -> Command {
 
 #[test]
 fn chromium_renders_every_figure() {
-    if !on_path("chromium") {
-        println!("skipped: `chromium` not on PATH (apt-get install chromium)");
+    if !common::live(&["chromium"]) {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

@@ -439,3 +439,222 @@ fn io_error_reason_printed_once() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.matches("os error").count(), 1, "{err}");
 }
+
+/// Like [`rejects`], and under `--json` the error's `parameter` is `parameter`.
+fn rejects_parameter(args: &[&str], parameter: &str, names: &[&str]) {
+    rejects(args, names, None);
+    let mut with_json: Vec<&str> = args.to_vec();
+    with_json.push("--json");
+    let o = isojam(&with_json);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["parameter"], parameter, "{with_json:?}: {v}");
+}
+
+/// Regression (`isojam contacts --packing P --out P/disks.csv` replaced the packing's disks
+/// with its contact table and exited 0: the packing was lost): an output path that is an input
+/// of the same command, or a file an input folder is read from, is refused before anything is
+/// read, whatever the spelling (trailing `/`, `.`, a symbolic link to the folder, a hard link
+/// to the file), and the input is left byte for byte as it was.
+#[test]
+fn outputs_that_are_inputs_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = corrupt("over-input", |_| {});
+    let ps = p.to_str().unwrap().to_string();
+    let before: Vec<Vec<u8>> = ["disks.csv", "packing.json"]
+        .iter()
+        .map(|f| std::fs::read(p.join(f)).unwrap())
+        .collect();
+    let link = dir.path().join("link");
+    std::os::unix::fs::symlink(&p, &link).unwrap();
+    let hard = dir.path().join("hard.csv");
+    std::fs::hard_link(p.join("disks.csv"), &hard).unwrap();
+    let (link, hard) = (link.to_str().unwrap(), hard.to_str().unwrap());
+    let disks = format!("{ps}/disks.csv");
+    let json = format!("{ps}/packing.json");
+    let slash = format!("{ps}/");
+    let dot = format!("{ps}/.");
+    let linked_disks = format!("{link}/disks.csv");
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["contacts", "--packing", &ps, "--out", &disks],
+        vec!["contacts", "--packing", &ps, "--out", &json],
+        vec!["contacts", "--packing", link, "--out", &disks],
+        vec!["contacts", "--packing", &ps, "--out", &linked_disks],
+        vec!["contacts", "--packing", &ps, "--out", hard],
+        vec!["respond", "--packing", &ps, "--r-in", "2", "--out", &slash],
+        vec!["respond", "--packing", &ps, "--r-in", "2", "--out", link],
+        vec![
+            "export",
+            "--packing",
+            &ps,
+            "--format",
+            "extxyz",
+            "--out",
+            &disks,
+        ],
+        vec!["fire-step", "--packing", &ps, "--out", &json],
+        vec![
+            "decks",
+            "--packing",
+            &ps,
+            "--engine",
+            "lammps",
+            "--out",
+            &dot,
+        ],
+        vec!["bench", "--packing", &ps, "--out", &ps],
+        vec![
+            "import",
+            "--lammps-dump",
+            &disks,
+            "--arena-radius",
+            "9",
+            "--out",
+            &ps,
+        ],
+    ];
+    for args in &cases {
+        rejects_parameter(args, "out", &["`out`", "--", "destroy"]);
+    }
+    for (f, b) in ["disks.csv", "packing.json"].iter().zip(&before) {
+        assert_eq!(&std::fs::read(p.join(f)).unwrap(), b, "{f} changed");
+    }
+    // beside the packing's own files is fine: a contact table in the packing folder
+    let o = isojam(&[
+        "contacts",
+        "--packing",
+        &ps,
+        "--out",
+        &format!("{ps}/c.csv"),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// `report --out` equal to `--from` (the default used to be exactly that) would write the
+/// redrawn claims.csv and report over the run's own; refused, and the default is FROM/report.
+#[test]
+fn report_out_equal_to_from_is_refused() {
+    let from = tempfile::tempdir().unwrap();
+    std::fs::write(from.path().join("run.json"), "{}").unwrap();
+    std::fs::write(from.path().join("claims.csv"), "the run's own\n").unwrap();
+    let f = from.path().to_str().unwrap();
+    let slash = format!("{f}/");
+    for out in [f, slash.as_str()] {
+        rejects_parameter(
+            &["report", "--from", f, "--out", out],
+            "out",
+            &["`out`", "--from"],
+        );
+    }
+    // the default --out is not --from: it fails on the (empty) run.json, not on the folder
+    let o = isojam(&["report", "--from", f]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("run.json") && !err.contains("`out`"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(from.path().join("claims.csv")).unwrap(),
+        "the run's own\n"
+    );
+}
+
+/// Regression (a scene with `[ring] r_in = [500.0]` on a 300-disk packing ran "0 relaxations
+/// in -0.0 s" and exited 0): a plan with a ring no packing can hold is refused before any
+/// packing is made, naming `ring.r_in` (or `ring.ratio`) and the reason; a ring that passes
+/// that bound but misses the actual packings (r_in = 8.5 against r_out − D = 7.9) ends with
+/// an error saying no relaxation ran, and writes no result.
+#[test]
+fn a_scene_that_runs_no_relaxation_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = |ring: &str, n: usize| {
+        format!(
+            "version = 2\nname = \"far\"\npaper = \"t\"\ndescription = \"t\"\n[packing]\nn = [{n}]\n\
+             dphi = [0.04]\nprotocol = \"quench\"\nseeds = [1]\n[ring]\n{ring}\n[forcing]\ndipolar = [1e-5]\n"
+        )
+    };
+    let cases = [
+        (
+            scene("r_in = [500.0]", 300),
+            "ring.r_in",
+            "beyond the arena",
+        ),
+        (scene("r_in = [3.0, 500.0]", 300), "ring.r_in", "N = 300"),
+        (
+            scene("ratio = [2.0]", 4),
+            "ring.ratio",
+            "cannot lie D inside",
+        ),
+    ];
+    for (k, (text, key, why)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("far{k}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = dir.path().join(format!("out{k}"));
+        let t0 = std::time::Instant::now();
+        rejects_parameter(
+            &[
+                "run",
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            key,
+            &[key, why],
+        );
+        // found before any packing is made: nothing at all under --out
+        assert!(!out.exists(), "{k}: {} was created", out.display());
+        assert!(
+            t0.elapsed().as_secs_f64() < 10.0,
+            "{k}: not refused at once"
+        );
+    }
+    let path = dir.path().join("near.toml");
+    std::fs::write(&path, scene("r_in = [8.5]", 300)).unwrap();
+    let out = dir.path().join("near");
+    rejects(
+        &[
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["ran no relaxation", "`r_in` = 8.5"],
+        Some(&out),
+    );
+    assert!(!out.join("relaxations.csv").exists());
+    assert!(!out.join("summary.json").exists());
+}
+
+/// Regression (`isojam run NAME` with an unknown name said only "I/O error on NAME: No such
+/// file or directory"): the error names the parameter and every embedded scene.
+#[test]
+fn an_unknown_scene_names_the_embedded_scenes() {
+    let out = tempfile::tempdir().unwrap();
+    let mut names = vec!["nosuchscene", "`scene`"];
+    names.extend(isojam::experiments::scene::EMBEDDED.iter().map(|(n, _)| *n));
+    rejects_parameter(
+        &["run", "nosuchscene", "--out", out.path().to_str().unwrap()],
+        "scene",
+        &names,
+    );
+}
+
+/// Regression (`audit --quick --out /proc/forbidden` computed silently for minutes before
+/// failing to write): an output folder that cannot be written is refused at once, naming it.
+#[test]
+fn an_unwritable_out_is_refused_before_any_work() {
+    let file = tempfile::NamedTempFile::new().unwrap();
+    let under_a_file = file.path().join("sub");
+    for out in [Path::new("/proc/forbidden"), under_a_file.as_path()] {
+        let o = out.to_str().unwrap();
+        let t0 = std::time::Instant::now();
+        rejects(&["audit", "--quick", "--out", o], &[o, "--out"], None);
+        assert!(
+            t0.elapsed().as_secs_f64() < 10.0,
+            "{o}: refused only after {:?}",
+            t0.elapsed()
+        );
+        rejects(
+            &["run", "fig3b", "--quick", "--out", o],
+            &[o, "--out"],
+            None,
+        );
+    }
+}

@@ -10,11 +10,13 @@ use isojam::decks::compare::{compare_contacts, EngineContact};
 use isojam::decks::lammps::static_contacts;
 use isojam::decks::parse::read_dump;
 use isojam::decks::reference::read_reference_contacts;
-use isojam::decks::runner::{on_path, run_lammps};
+use isojam::decks::runner::run_lammps;
 use isojam::geometry::{Candidates, Vec2, VerletList};
 use isojam::observables::{per_disk_stress, WallTerm};
 use isojam::packing::Packing;
 use std::path::Path;
+
+mod common;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -89,8 +91,7 @@ fn reference_per_atom_stress_is_half_the_papers() {
 
 #[test]
 fn live_lammps_agrees_on_a_fresh_packing() {
-    if !on_path("lmp") {
-        println!("skipped: `lmp` not on PATH (apt-get install lammps)");
+    if !common::live(&["lmp"]) {
         return;
     }
     let mut spec = isojam::packing::PackingSpec::new(
@@ -156,8 +157,7 @@ fn generated_deck_is_reviewed() {
 fn live_liggghts_hertz_forces_match_with_the_youngs_modulus_mapping() {
     use isojam::decks::liggghts::static_forces;
     use isojam::decks::runner::run_liggghts;
-    if !on_path("liggghts") {
-        println!("skipped: `liggghts` not on PATH (apt-get install liggghts)");
+    if !common::live(&["liggghts"]) {
         return;
     }
     let mut spec = isojam::packing::PackingSpec::new(

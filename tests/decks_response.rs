@@ -13,12 +13,13 @@
 
 use isojam::decks::reference::{response_spec, response_sweep, RESPONSE_AMPLITUDES, RESPONSE_FTOL};
 use isojam::decks::response::{lammps_response, ring_deck};
-use isojam::decks::runner::on_path;
 use isojam::experiments::response::respond;
 use isojam::minimise::Relaxer;
 use isojam::minimise::Tolerance;
 use isojam::packing::Packing;
 use std::path::Path;
+
+mod common;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -106,8 +107,7 @@ fn ring_deck_is_reviewed() {
 /// Live: a fresh 300-disk packing, ratio ≈ 2, dipolar 1e-5, through a deck to LAMMPS and back.
 #[test]
 fn live_lammps_ring_response_agrees_on_a_fresh_packing() {
-    if !on_path("lmp") {
-        println!("skipped: `lmp` is not on PATH (apt-get install lammps)");
+    if !common::live(&["lmp"]) {
         return;
     }
     let mut pspec = isojam::packing::PackingSpec::new(
@@ -156,8 +156,7 @@ fn live_liggghts_damped_dynamics_follows_isojam() {
     use isojam::decks::runner::run_liggghts;
     use isojam::forcing::{EdgeRule, RingForcing};
     use isojam::minimise::{Criteria, DampedDynamics, DampedParams, NoExternal, System};
-    if !on_path("liggghts") {
-        println!("skipped: `liggghts` is not on PATH (apt-get install liggghts)");
+    if !common::live(&["liggghts"]) {
         return;
     }
     let p = perturbed(&reference_packing(), 0.002);
@@ -220,8 +219,7 @@ fn live_liggghts_damped_dynamics_follows_isojam() {
 /// a damped-dynamics ring deck written by the CLI under a 340-character path runs to its end.
 #[test]
 fn live_liggghts_deck_under_a_long_path_runs() {
-    if !on_path("liggghts") {
-        println!("skipped: `liggghts` is not on PATH (apt-get install liggghts)");
+    if !common::live(&["liggghts"]) {
         return;
     }
     let base = tempfile::tempdir().unwrap();

@@ -3,10 +3,12 @@
 //! protocol and seed, and LAMMPS itself reads the exported dump (`read_dump`, live).
 
 use isojam::decks::lammps::static_contacts;
-use isojam::decks::runner::{on_path, run_lammps};
+use isojam::decks::runner::run_lammps;
 use isojam::interchange::{export, import, ExportFormat, ImportSource, ImportSpec, PerDisk};
 use isojam::packing::{generate, PackingSpec, Protocol, Target};
 use std::path::PathBuf;
+
+mod common;
 
 fn packing() -> isojam::packing::Packing {
     let mut spec = PackingSpec::new(150, isojam::contact::Law::Hertz, Target::Pressure(1.4e-3));
@@ -128,8 +130,7 @@ fn extxyz_has_one_line_per_disk_and_the_properties_header() {
 
 #[test]
 fn lammps_reads_the_exported_dump() {
-    if !on_path("lmp") {
-        eprintln!("lmp not on PATH: live read_dump test skipped");
+    if !common::live(&["lmp"]) {
         return;
     }
     let p = packing();
@@ -193,8 +194,7 @@ fn lammps_reads_the_exported_dump() {
 /// measured 2026-12-16) — the two engines' annealing noise differs, so the packings do.
 #[test]
 fn lammps_generation_deck_reaches_the_target_and_imports() {
-    if !on_path("lmp") {
-        eprintln!("lmp not on PATH: live generation-deck test skipped");
+    if !common::live(&["lmp"]) {
         return;
     }
     for protocol in [Protocol::Quench, Protocol::Anneal] {

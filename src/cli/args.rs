@@ -7,6 +7,7 @@ use isojam::forcing::EdgeRule;
 use isojam::geometry::WallCurvature;
 use isojam::minimise::{FireParams, Tolerance};
 use isojam::packing::Protocol;
+use std::path::{Path, PathBuf};
 
 /// `--law hertz|harmonic`.
 pub fn law(s: &str) -> Result<Law, String> {
@@ -104,4 +105,90 @@ pub fn warn_dphi_regime(flag: &str, dphi: f64) {
         (1e-3..=0.1).contains(&dphi),
         &format!("Δφ = {dphi:e} is outside [1e-3, 0.1], the range of the paper's Fig. 4 and simulations (0.006 to 0.1)"),
     );
+}
+
+/// A path a command reads or writes, for [`refuse_output_over_input`]: a file, or a folder
+/// and the files in it that the command reads or writes (a packing folder: `disks.csv` and
+/// `packing.json`).
+pub enum Place<'a> {
+    File(&'static str, &'a Path),
+    Folder(&'static str, &'a Path, &'static [&'static str]),
+}
+
+/// The files of a packing folder.
+pub const PACKING_FILES: &[&str] = &["disks.csv", "packing.json"];
+
+impl Place<'_> {
+    fn flag(&self) -> &'static str {
+        match self {
+            Place::File(f, _) | Place::Folder(f, _, _) => f,
+        }
+    }
+
+    fn path(&self) -> &Path {
+        match self {
+            Place::File(_, p) | Place::Folder(_, p, _) => p,
+        }
+    }
+
+    /// The path itself and every file named in it.
+    fn paths(&self) -> Vec<PathBuf> {
+        match self {
+            Place::File(_, p) => vec![p.to_path_buf()],
+            Place::Folder(_, p, files) => std::iter::once(p.to_path_buf())
+                .chain(files.iter().map(|f| p.join(f)))
+                .collect(),
+        }
+    }
+}
+
+/// Whether two paths name the same file or folder: the same inode when both exist (hard and
+/// symbolic links, `./` and `..` detours), else the same path once its existing parent is
+/// resolved.
+fn same_place(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+        return x.dev() == y.dev() && x.ino() == y.ino();
+    }
+    let resolve = |p: &Path| -> Option<PathBuf> {
+        let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
+        let parent = parent.unwrap_or(Path::new(".")).canonicalize().ok()?;
+        Some(parent.join(p.file_name()?))
+    };
+    match (resolve(a), resolve(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Refuses, before anything is read or computed, a command whose output would replace one of
+/// its own inputs (`contacts --packing P --out P/disks.csv` overwrote the packing with its
+/// contact table and exited 0): an output path, or a file an output folder receives, that is
+/// an input path or a file an input folder is read from. The error names the output's flag,
+/// the input's flag and the file.
+pub fn refuse_output_over_input(outputs: &[Place], inputs: &[Place]) -> anyhow::Result<()> {
+    for out in outputs {
+        for input in inputs {
+            for o in out.paths() {
+                if let Some(i) = input.paths().iter().find(|i| same_place(&o, i)) {
+                    let what = if i.as_path() == input.path() {
+                        format!("--{}", input.flag())
+                    } else {
+                        let name = i.file_name().unwrap_or_default().to_string_lossy();
+                        format!("{name} of --{} {}", input.flag(), input.path().display())
+                    };
+                    return Err(isojam::IsojamError::invalid(
+                        out.flag(),
+                        out.path().display(),
+                        format!(
+                            "a path that is none of the command's inputs: {} is {what}, which the command reads (writing it would destroy the input)",
+                            o.display()
+                        ),
+                    )
+                    .into());
+                }
+            }
+        }
+    }
+    Ok(())
 }

@@ -1,5 +1,6 @@
 //! `isojam audit`: the paper-claim audit report.
 
+use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::audit::report::pm;
@@ -31,6 +32,11 @@ pub struct AuditArgs {
 pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let claims = parse_claims(CLAIMS_TOML)?;
+    // before any work starts (an unwritable --out used to compute for minutes first): the
+    // folder can be written, and no other audit or run is using it
+    isojam::io::check_writable_dir(&a.out)
+        .with_context(|| format!("--out {} cannot hold the audit", a.out.display()))?;
+    let _lock = isojam::io::DirLock::acquire(&a.out, "isojam audit")?;
     let variant = match (a.full, a.quick) {
         (true, _) => Variant::Full,
         (_, true) => Variant::Quick,
@@ -117,7 +123,8 @@ pub struct ReportArgs {
     /// The audit's output folder (with run.json and the figures).
     #[arg(long)]
     pub from: PathBuf,
-    /// Where to write the redrawn report (default: --from).
+    /// Where to write the redrawn report (default: FROM/report); not --from itself, whose
+    /// claims.csv and report are the run's own.
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -125,7 +132,20 @@ pub struct ReportArgs {
 /// Runs `isojam report`.
 pub fn report(a: &ReportArgs, json: bool) -> anyhow::Result<()> {
     let claims = parse_claims(CLAIMS_TOML)?;
-    let out = a.out.clone().unwrap_or_else(|| a.from.clone());
+    let out = a.out.clone().unwrap_or_else(|| a.from.join("report"));
+    // the redrawn claims.csv and report would replace the run's own, which `report` reads
+    // beside run.json (and an interleaved audit would be read half-written)
+    use super::args::{refuse_output_over_input, Place};
+    refuse_output_over_input(
+        &[Place::Folder(
+            "out",
+            &out,
+            &["claims.csv", "report.md", "report.html"],
+        )],
+        &[Place::Folder("from", &a.from, &["run.json"])],
+    )?;
+    isojam::io::check_writable_dir(&out)?;
+    let _lock = isojam::io::DirLock::acquire(&out, "isojam report")?;
     let rows = report_from(&a.from, &out, &claims)?;
     print_verdicts(&rows, &out, None, json)
 }

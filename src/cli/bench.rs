@@ -47,6 +47,12 @@ pub struct BenchArgs {
 
 /// Runs `isojam bench`.
 pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
+    use super::args::{refuse_output_over_input, Place, PACKING_FILES};
+    // the engines' decks, dumps and logs go to --out: never into the packing's own folder
+    refuse_output_over_input(
+        &[Place::Folder("out", &a.out, &[])],
+        &[Place::Folder("packing", &a.packing, PACKING_FILES)],
+    )?;
     let p = isojam::io::read_packing(&a.packing)?;
     let r = match a.versus {
         Versus::Lammps => versus_lammps(&p, a.perturb, a.ftol, &a.ranks, &a.out)?,

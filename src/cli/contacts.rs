@@ -16,6 +16,11 @@ pub struct ContactsArgs {
 
 /// Runs `isojam contacts`.
 pub fn run(a: &ContactsArgs, json: bool) -> anyhow::Result<()> {
+    use super::args::{refuse_output_over_input, Place, PACKING_FILES};
+    refuse_output_over_input(
+        &[Place::File("out", &a.out)],
+        &[Place::Folder("packing", &a.packing, PACKING_FILES)],
+    )?;
     let p = isojam::io::read_packing(&a.packing)?;
     let contacts = p.contacts();
     isojam::io::write_atomic(&a.out, isojam::io::contacts_csv(&contacts).as_bytes())?;

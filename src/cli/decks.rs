@@ -71,6 +71,12 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
     let Some(packing) = &a.packing else {
         return generate(a, json);
     };
+    use super::args::{refuse_output_over_input, Place, PACKING_FILES};
+    // a deck and the engine's dumps and logs go to --out: never into the packing's own folder
+    refuse_output_over_input(
+        &[Place::Folder("out", &a.out, &[])],
+        &[Place::Folder("packing", packing, PACKING_FILES)],
+    )?;
     let p = isojam::io::read_packing(packing)?;
     let (name, exe) = match a.engine {
         Engine::Lammps => ("lammps", "lmp"),

@@ -19,6 +19,11 @@ pub struct FireStepArgs {
 
 /// Runs `isojam fire-step`.
 pub fn run(a: &FireStepArgs, json: bool) -> anyhow::Result<()> {
+    use super::args::{refuse_output_over_input, Place, PACKING_FILES};
+    refuse_output_over_input(
+        &[Place::File("out", &a.out)],
+        &[Place::Folder("packing", &a.packing, PACKING_FILES)],
+    )?;
     let p = isojam::io::read_packing(&a.packing)?;
     let rows = scan(&p)?;
     isojam::io::write_atomic(&a.out, to_csv(&rows)?.as_bytes())?;

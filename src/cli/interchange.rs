@@ -55,6 +55,18 @@ pub struct ImportArgs {
 
 /// Runs `isojam import`.
 pub fn run_import(a: &ImportArgs, json: bool) -> anyhow::Result<()> {
+    use super::args::{refuse_output_over_input, Place, PACKING_FILES};
+    let mut inputs = Vec::new();
+    for (flag, file) in [
+        ("lammps-data", &a.lammps_data),
+        ("lammps-dump", &a.lammps_dump),
+        ("tag", &a.tag),
+    ] {
+        if let Some(f) = file {
+            inputs.push(Place::File(flag, f));
+        }
+    }
+    refuse_output_over_input(&[Place::Folder("out", &a.out, PACKING_FILES)], &inputs)?;
     let source = match (&a.lammps_data, &a.lammps_dump) {
         (Some(p), _) => ImportSource::LammpsData(p.clone()),
         (_, Some(p)) => ImportSource::LammpsDump(p.clone()),
@@ -133,6 +145,13 @@ fn format(s: &str) -> Result<ExportFormat, String> {
 
 /// Runs `isojam export`.
 pub fn run_export(a: &ExportArgs, json: bool) -> anyhow::Result<()> {
+    if let Some(out) = &a.out {
+        use super::args::{refuse_output_over_input, Place, PACKING_FILES};
+        refuse_output_over_input(
+            &[Place::File("out", out)],
+            &[Place::Folder("packing", &a.packing, PACKING_FILES)],
+        )?;
+    }
     let p = isojam::io::read_packing(&a.packing)?;
     let per = PerDisk::of(&p, a.r_in)?;
     let text = export(&p, &per, a.format);

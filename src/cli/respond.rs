@@ -34,16 +34,16 @@ pub struct RespondArgs {
 /// Runs `isojam respond`.
 pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
     if let Some(out) = &a.out {
-        let same = match (out.canonicalize(), a.packing.canonicalize()) {
-            (Ok(o), Ok(p)) => o == p,
-            _ => false,
-        };
-        if same {
-            anyhow::bail!(
-                "invalid parameter `out` = {}: allowed a folder other than --packing (the relaxed state would overwrite the packing it is measured against)",
-                out.display()
-            );
-        }
+        // the relaxed state would overwrite the packing it is measured against
+        use super::args::{refuse_output_over_input, Place, PACKING_FILES};
+        refuse_output_over_input(
+            &[Place::Folder(
+                "out",
+                out,
+                &["disks.csv", "packing.json", "forces.csv"],
+            )],
+            &[Place::Folder("packing", &a.packing, PACKING_FILES)],
+        )?;
     }
     let packing = isojam::io::read_packing(&a.packing)?;
     a.ring.check_against(&packing)?;

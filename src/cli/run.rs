@@ -1,5 +1,6 @@
 //! `isojam run` and `isojam scenes`: experiments as data.
 
+use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::experiments::run::{rows_csv, run_scene_cached};
@@ -29,7 +30,25 @@ pub struct RunArgs {
 
 /// Runs `isojam run`.
 pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
+    use super::args::{refuse_output_over_input, Place};
     let scene = Scene::load(&a.scene)?;
+    let cache = a.packings.clone().unwrap_or_else(|| a.out.join("packings"));
+    if !EMBEDDED.iter().any(|(n, _)| *n == a.scene) {
+        refuse_output_over_input(
+            &[Place::Folder(
+                "out",
+                &a.out,
+                &["relaxations.csv", "summary.json"],
+            )],
+            &[Place::File("scene", std::path::Path::new(&a.scene))],
+        )?;
+    }
+    // before any packing is made: the folders can be written, and no other run uses --out
+    isojam::io::check_writable_dir(&a.out)
+        .with_context(|| format!("--out {} cannot hold the run", a.out.display()))?;
+    isojam::io::check_writable_dir(&cache)
+        .with_context(|| format!("the packing cache {} cannot be written", cache.display()))?;
+    let _lock = isojam::io::DirLock::acquire(&a.out, &format!("isojam run {}", a.scene))?;
     let bar = ProgressBar::new(0);
     bar.set_style(
         ProgressStyle::with_template(
@@ -42,10 +61,27 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let cache = a.packings.clone().unwrap_or_else(|| a.out.join("packings"));
     let result = run_scene_cached(&scene, a.quick, &cache, &progress);
     bar.finish_and_clear();
     let result = result?;
+    if result.rows.is_empty() {
+        // a plan that ran nothing is no result: say why instead of "0 relaxations", exit 2
+        let why = result
+            .failed
+            .first()
+            .map_or("the scene asked for none".to_string(), |f| {
+                format!(
+                    "the first (seed {}, r_in = {}): {}",
+                    f.seed, f.r_in, f.error
+                )
+            });
+        anyhow::bail!(
+            "scene {} ran no relaxation ({} failed; {why}); nothing written to {}",
+            result.scene,
+            result.failed.len(),
+            a.out.display()
+        );
+    }
     isojam::io::write_atomic(
         &a.out.join("relaxations.csv"),
         rows_csv(&result.rows)?.as_bytes(),

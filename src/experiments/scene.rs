@@ -24,6 +24,23 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("s9", include_str!("../scenes/s9.toml")),
 ];
 
+/// A packing fraction below that of any jammed packing a scene makes: 50:50 bidisperse disks
+/// (ratio 1.4) jam near φ_J ≈ 0.84, a few percent lower in a small arena whose wall leaves a
+/// looser layer, and scenes make them above φ_J (Δφ > 0). 0.7 leaves a wide margin, so the
+/// ring check built on it never refuses a ring that a packing could hold.
+pub const PHI_LOWEST: f64 = 0.7;
+
+/// An upper bound on the measurement radius r_out = r_a − D/2 of a jammed packing of `n`
+/// disks: the arena `r_a = sqrt(Σ r²/φ)` (as [`crate::packing::initial::random_state`] sizes
+/// it) at φ = [`PHI_LOWEST`].
+pub fn r_out_bound(n: usize) -> f64 {
+    let r2: f64 = crate::packing::initial::bidisperse_radii(n)
+        .iter()
+        .map(|r| r * r)
+        .sum();
+    (r2 / PHI_LOWEST).sqrt() - crate::units::MEAN_DIAMETER / 2.0
+}
+
 /// Packings of a scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -238,9 +255,24 @@ impl Scene {
             return Scene::parse(text, name_or_path);
         }
         let path = std::path::Path::new(name_or_path);
-        let text = std::fs::read_to_string(path).map_err(|source| IsojamError::Io {
-            path: path.to_path_buf(),
-            source,
+        let text = std::fs::read_to_string(path).map_err(|source| {
+            if source.kind() == std::io::ErrorKind::NotFound {
+                // neither a scene of the binary nor a file: say which names exist
+                let names: Vec<&str> = EMBEDDED.iter().map(|(n, _)| *n).collect();
+                IsojamError::invalid(
+                    "scene",
+                    name_or_path,
+                    format!(
+                        "an embedded scene ({}; see `isojam scenes`) or the path of a scene TOML file (no file {name_or_path} here)",
+                        names.join(", ")
+                    ),
+                )
+            } else {
+                IsojamError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            }
         })?;
         Scene::parse(&text, name_or_path)
     }
@@ -280,6 +312,42 @@ impl Scene {
             s.forcing.per_pressure = v;
         }
         s
+    }
+
+    /// Refuses a plan with a ring no packing of the scene can hold, before any packing is made
+    /// (`r_in = [500.0]` on 300 disks ran "0 relaxations" and exited 0): every relaxation
+    /// needs `r_in < r_out − D` ([`super::response::ResponseSpec::validate`]), and r_out is
+    /// bounded above by the arena of N disks at the lowest packing fraction a jammed packing
+    /// can have, [`PHI_LOWEST`]. A ring that fails against this bound fails against every
+    /// packing of that N; one that passes may still miss a packing by a little, which the run
+    /// then reports as failed relaxations.
+    pub fn check_rings_fit(&self) -> Result<()> {
+        for &n in &self.packing.n {
+            let r_out = r_out_bound(n);
+            for &r_in in &self.ring.r_in {
+                if r_in >= r_out - crate::units::MEAN_DIAMETER {
+                    return Err(IsojamError::invalid(
+                        "ring.r_in",
+                        r_in,
+                        format!(
+                            "< r_out − D for every packing: the ring lies beyond the arena of N = {n} disks (r_out < {r_out:.2} at any jammed φ ≥ {PHI_LOWEST}), so the scene would run no relaxation"
+                        ),
+                    ));
+                }
+            }
+            for &q in &self.ring.ratio {
+                if r_out / q >= r_out - crate::units::MEAN_DIAMETER {
+                    return Err(IsojamError::invalid(
+                        "ring.ratio",
+                        q,
+                        format!(
+                            "> r_out/(r_out − D): at N = {n} disks (r_out < {r_out:.2} at any jammed φ ≥ {PHI_LOWEST}) the ring r_in = r_out/{q} cannot lie D inside the arena, so the scene would run no relaxation"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The ring-edge rule.
@@ -410,6 +478,7 @@ impl Scene {
                 "distinct seeds (a repeated seed is the same packing counted twice)",
             ));
         }
+        self.check_rings_fit()?;
         self.edge()?;
         self.method()?;
         if !(self.relax.ftol > 0.0 && self.relax.ftol.is_finite()) {

@@ -1,4 +1,7 @@
-//! Shared test inputs.
+//! Shared test inputs and the live-test gate.
+
+// each test crate includes this module and uses only part of it
+#![allow(dead_code)]
 
 /// A tiny scene: one 300-disk quenched packing, ratio 2, dipolar and isotropic sweeps.
 pub const MINI: &str = r#"
@@ -17,3 +20,43 @@ ratio = [2.0]
 dipolar = [1e-5, 2e-5]
 isotropic = [1e-5, 2e-5]
 "#;
+
+/// The variable that turns a missing program of a live test into a failure (`.ci/run` sets
+/// it to 1): a CI machine without LAMMPS must not pass while every cross-engine check skips.
+pub const REQUIRE_LIVE: &str = "ISOJAM_REQUIRE_LIVE";
+
+/// Whether a live test that runs `programs` can run here. Every program on PATH: true. One
+/// missing: under `ISOJAM_REQUIRE_LIVE=1` the test fails naming the program; otherwise it
+/// prints one visible `skipped: PROGRAM not found` line and the caller returns. The line is
+/// written to the stderr handle itself, not through `eprintln!`, which the test harness
+/// captures and shows only for failing tests.
+///
+/// Every live test starts with `if !common::live(&["lmp"]) { return; }`.
+#[track_caller]
+pub fn live(programs: &[&str]) -> bool {
+    let Some(missing) = programs.iter().find(|p| !isojam::decks::runner::on_path(p)) else {
+        return true;
+    };
+    let required = std::env::var(REQUIRE_LIVE).is_ok_and(|v| v == "1");
+    assert!(
+        !required,
+        "{missing} not found on PATH, and {REQUIRE_LIVE}=1 requires every live test to run \
+         (install it: apt-get install {})",
+        package(missing)
+    );
+    use std::io::Write;
+    let _ = writeln!(
+        std::io::stderr(),
+        "skipped: {missing} not found (set {REQUIRE_LIVE}=1 to make this a failure)"
+    );
+    false
+}
+
+/// The Debian package of a live test's program.
+fn package(program: &str) -> &str {
+    match program {
+        "lmp" => "lammps",
+        "mpirun" => "openmpi-bin",
+        other => other,
+    }
+}
