@@ -4,6 +4,8 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+mod common;
+
 fn isojam(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_isojam"))
         .args(args)
@@ -46,8 +48,6 @@ fn pack_writes_contract_files_and_json() {
         "arena_radius",
         "r_out",
         "phi",
-        "phi_j",
-        "dphi",
         "dphi_from_pressure",
         "dphi_from_z",
         "pressure",
@@ -61,7 +61,19 @@ fn pack_writes_contract_files_and_json() {
         "version",
         "wall",
     ] {
-        assert!(v.get(key).is_some(), "packing JSON lacks {key}");
+        common::non_null(&v, key);
+    }
+    // without --own-jamming-point no jamming point is searched: φ_J and φ − φ_J are recorded
+    // as null (and a reader must not take them for 0)
+    for key in ["phi_j", "dphi"] {
+        common::null(&v, key);
+    }
+    for key in ["phi", "pressure", "z", "dphi_from_z", "max_force"] {
+        assert!(
+            v[key].as_f64().is_some_and(f64::is_finite),
+            "{key} = {}",
+            v[key]
+        );
     }
     assert_eq!(v["n"], 80);
     assert_eq!(v["law"], "hertz");

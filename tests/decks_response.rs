@@ -4,12 +4,17 @@
 //! stopped at max|F| < 1e-9 × the mean contact force, final states measured with the same
 //! observables.
 //!
-//! Tolerances (issue #5): at the smallest forcing, S_b within 1 % and P_b within 5 %. Both
-//! relaxations stop within ~1e-12 of force balance on a response of ~1e-5, so in a shared
-//! minimum the states agree far better than that; what the tolerance admits is the two FIRE
-//! trajectories ending in minima that differ by a small rearrangement. At 3e-5 this quenched
-//! packing rearranges (plastic events, the issue's 2e-5–5e-5 onset): there the engines may
-//! settle in different minima, which the test counts and prints rather than asserting.
+//! Tolerances (issue #5): S_b within 1 % and P_b within 5 % (the larger of the two carries
+//! the test: S_b for dipolar forcing, P_b for isotropic). Both relaxations stop within ~1e-12
+//! of force balance on a response of ~1e-5, so in a shared minimum the states agree far
+//! better than that; what the tolerance admits is the two FIRE trajectories ending in minima
+//! that differ by a small rearrangement. At 3e-5 this quenched packing rearranges (plastic
+//! events, the issue's 2e-5–5e-5 onset: S_b of f2 = +3e-5 has the opposite sign of f2's), and
+//! the engines were once expected to part there; the reference shows they do not (all eight
+//! relative differences ≤ 5e-6, measured 2026-12-21), so the 3e-5 rows are held to the same
+//! tolerances (they used to be counted and printed only, a check that could not fail). A
+//! failure there means isojam's trajectory through the rearrangement changed: compare with a
+//! fresh `isojam reference regenerate` before loosening anything.
 
 use isojam::decks::reference::{response_spec, response_sweep, RESPONSE_AMPLITUDES, RESPONSE_FTOL};
 use isojam::decks::response::{lammps_response, ring_deck};
@@ -61,7 +66,6 @@ fn reference_ring_responses_match_lammps() {
     let threshold = RESPONSE_FTOL * p.mean_contact_force();
     let rows = reference_rows();
     assert_eq!(rows.len(), response_sweep().len());
-    let mut different_minima = 0;
     for (kind, f0, f2, pb, sb, pl, sl) in rows {
         let mut spec = response_spec(f0, f2);
         spec.ftol = Tolerance::Absolute(threshold);
@@ -73,27 +77,19 @@ fn reference_ring_responses_match_lammps() {
         );
         // the forcing side is the same function of the final positions
         assert!(relative(r.stress.p_l.max(r.stress.s_l.abs()), pl.max(sl.abs())) < 0.05);
-        let smallest = (f0 + f2).abs() == RESPONSE_AMPLITUDES[0];
+        assert!(
+            RESPONSE_AMPLITUDES.contains(&(f0 + f2).abs()),
+            "{kind} {f0:e} {f2:e}: not an amplitude of the sweep"
+        );
         // the larger of P_b, S_b carries the test where the other is ~0 (S_b of isotropic
-        // forcing, P_b of dipolar forcing is second order)
-        let (main, err) = if kind == "dipolar" {
-            (sb, es)
+        // forcing; P_b of dipolar forcing is second order, held to 5 %)
+        if kind == "dipolar" {
+            assert!(es < 0.01, "S_b of dipolar f2 = {f2:e}: {es}");
+            assert!(ep < 0.05, "P_b of dipolar f2 = {f2:e}: {ep}");
         } else {
-            (pb, ep)
-        };
-        if smallest {
-            assert!(
-                err < if kind == "dipolar" { 0.01 } else { 0.05 },
-                "{kind} {main:e}: {err}"
-            );
-            if kind == "dipolar" {
-                assert!(ep < 0.05, "P_b of dipolar {f2:e}: {ep}");
-            }
-        } else if err > 0.05 {
-            different_minima += 1;
+            assert!(ep < 0.05, "P_b of isotropic f0 = {f0:e}: {ep}");
         }
     }
-    println!("relaxations at 3e-5 ending in different minima: {different_minima} of 4");
 }
 
 #[test]

@@ -116,23 +116,26 @@ fn damped_scene_agrees_with_fire() {
     }
 }
 
+/// `isojam run SCENE --out OUT --json`.
+fn run_cli(scene: &std::path::Path, out: &std::path::Path) {
+    let o = Command::new(env!("CARGO_BIN_EXE_isojam"))
+        .arg("run")
+        .arg(scene)
+        .arg("--out")
+        .arg(out)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 #[test]
 fn a_tiny_scene_runs_and_writes_its_files() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("mini.toml");
     std::fs::write(&path, MINI).unwrap();
     let out = dir.path().join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_isojam"))
-        .args([
-            "run",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    run_cli(&path, &out);
     let csv = std::fs::read_to_string(out.join("relaxations.csv")).unwrap();
     assert!(csv.starts_with(
         "seed,f0,f2,p_l,s_l,p_b,s_b,offdiag_ratio,n_l,z_cons,iterations,max_force,seconds"
@@ -145,23 +148,76 @@ fn a_tiny_scene_runs_and_writes_its_files() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let fit = &v["fits"][0];
-    for key in [
-        "paper",
-        "odd_term",
-        "elastic_subset",
-        "alpha_theory",
-        "alpha_theory_z",
-        "converged",
-        "elastic",
-        "relaxations",
-    ] {
-        assert!(fit.get(key).is_some(), "summary lacks {key}");
+    for key in ["paper", "odd_term", "elastic_subset"] {
+        assert!(common::non_null(fit, key).is_object(), "{key}");
     }
-    for key in ["alpha", "gamma", "b", "beta", "alpha_combined"] {
-        assert!(fit["paper"]["coefficients"].get(key).is_some(), "no {key}");
+    for key in ["alpha_theory", "alpha_theory_z"] {
+        assert!(
+            common::non_null(fit, key).as_f64().is_some_and(|a| a > 0.0),
+            "{key} = {}",
+            fit[key]
+        );
     }
-    // the packing is cached and reused on a second run
-    assert!(out.join("packings").read_dir().unwrap().count() == 1);
+    // 2 kinds × 2 amplitudes × 2 signs, every one counted
+    assert_eq!(fit["relaxations"], 8);
+    // |f| ≤ 2e-5 is 1 % of this packing's P_init (2.2e-3): every relaxation converges
+    assert_eq!(fit["converged"], 8);
+    let elastic = common::non_null(fit, "elastic").as_u64().unwrap();
+    assert!(elastic <= 8, "elastic = {elastic}");
+    // the paper's reading fits α, B (dipolar) and β (isotropic); it has no odd term (γ, the
+    // odd-term reading's) and this scene no combined sweep (α'), so those are null
+    let paper = &fit["paper"]["coefficients"];
+    for key in ["alpha", "b", "beta"] {
+        let value = common::non_null(common::non_null(paper, key), "value");
+        assert!(value.as_f64().is_some_and(f64::is_finite), "{key}");
+    }
+    for key in ["gamma", "alpha_combined"] {
+        common::null(paper, key);
+    }
+    common::non_null(&fit["odd_term"]["coefficients"], "gamma");
+    // Regression (this test said "reused on a second run" but ran once): the packing is
+    // cached, and a second run reuses it instead of making it again. Every write replaces a
+    // file by a new one (write_atomic renames a temporary file over it), so unchanged inodes
+    // show that neither file of the cached packing was rewritten; the relaxations are the same
+    // (their wall times aside).
+    use std::os::unix::fs::MetadataExt;
+    let cached: Vec<_> = out
+        .join("packings")
+        .read_dir()
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(cached.len(), 1, "{cached:?}");
+    let inodes = || {
+        ["disks.csv", "packing.json"].map(|f| std::fs::metadata(cached[0].join(f)).unwrap().ino())
+    };
+    let before = inodes();
+    let rows_before = std::fs::read_to_string(out.join("relaxations.csv")).unwrap();
+    let csv_inode = std::fs::metadata(out.join("relaxations.csv"))
+        .unwrap()
+        .ino();
+    run_cli(&path, &out);
+    assert_eq!(inodes(), before, "the cached packing was made again");
+    assert_ne!(
+        std::fs::metadata(out.join("relaxations.csv"))
+            .unwrap()
+            .ino(),
+        csv_inode,
+        "the second run did not write its relaxations"
+    );
+    let without_seconds = |text: &str| -> Vec<String> {
+        text.lines()
+            .map(|l| {
+                let mut f: Vec<&str> = l.split(',').collect();
+                f.remove(12); // `seconds`, the header's 13th column
+                f.join(",")
+            })
+            .collect()
+    };
+    assert_eq!(
+        without_seconds(&std::fs::read_to_string(out.join("relaxations.csv")).unwrap()),
+        without_seconds(&rows_before)
+    );
 }
 
 /// Two quenched 300-disk packings at Δφ = 0.04 with the given `[ring]` line and the text

@@ -60,3 +60,24 @@ fn package(program: &str) -> &str {
         other => other,
     }
 }
+
+/// `v[key]`, failing when the key is missing or its value is JSON null (`v.get(key).is_some()`
+/// passes on a null, so a field that stopped being computed went unnoticed).
+#[track_caller]
+pub fn non_null<'a>(v: &'a serde_json::Value, key: &str) -> &'a serde_json::Value {
+    match v.get(key) {
+        None => panic!("no key {key} in {v}"),
+        Some(serde_json::Value::Null) => panic!("{key} is null in {v}"),
+        Some(x) => x,
+    }
+}
+
+/// Fails unless `v` holds `key` with the value null (a field of the contract that this input
+/// leaves undefined).
+#[track_caller]
+pub fn null(v: &serde_json::Value, key: &str) {
+    assert!(
+        v.get(key).is_some_and(serde_json::Value::is_null),
+        "{key} should be present and null in {v}"
+    );
+}
