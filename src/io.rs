@@ -70,6 +70,45 @@ pub fn check_writable_dir(dir: &Path) -> Result<()> {
     made
 }
 
+/// Removes, under `dir` (and its sub-folders, two levels down: the packing cache), the
+/// temporary files of [`write_atomic`] left by writers that were killed between creating and
+/// renaming them (`NAME.tmpPID-K` whose process PID no longer runs). They are never read,
+/// only left behind; a temporary of a live process (a shared packing cache) is kept. Returns
+/// how many were removed.
+pub fn remove_stale_temporaries(dir: &Path) -> usize {
+    fn stale(name: &str) -> bool {
+        let Some((_, tail)) = name.rsplit_once(".tmp") else {
+            return false;
+        };
+        let Some((pid, k)) = tail.split_once('-') else {
+            return false;
+        };
+        let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+        digits(pid)
+            && digits(k)
+            && pid != std::process::id().to_string()
+            && !Path::new("/proc").join(pid).exists()
+    }
+    fn walk(dir: &Path, depth: usize) -> usize {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return 0;
+        };
+        let mut removed = 0;
+        for e in entries.flatten() {
+            let path = e.path();
+            match e.file_type() {
+                Ok(t) if t.is_dir() && depth > 0 => removed += walk(&path, depth - 1),
+                Ok(t) if t.is_file() && stale(&e.file_name().to_string_lossy()) => {
+                    removed += usize::from(std::fs::remove_file(&path).is_ok());
+                }
+                _ => {}
+            }
+        }
+        removed
+    }
+    walk(dir, 2)
+}
+
 /// The lock file of an output folder (see [`DirLock`]).
 pub const LOCK_FILE: &str = ".isojam.lock";
 
@@ -87,7 +126,9 @@ pub struct DirLock {
 
 impl DirLock {
     /// Takes the lock of `dir` (created if missing) for `command`, or refuses at once when
-    /// another process holds it: a typed error naming the folder and the holder.
+    /// another process holds it: a typed error naming the folder and the holder. Once taken,
+    /// the temporary files killed writers left under `dir` are removed
+    /// ([`remove_stale_temporaries`]).
     pub fn acquire(dir: &Path, command: &str) -> Result<DirLock> {
         std::fs::create_dir_all(dir).map_err(io_err(dir))?;
         let path = dir.join(LOCK_FILE);
@@ -120,6 +161,8 @@ impl DirLock {
         file.set_len(0)
             .and_then(|()| file.write_all(note.as_bytes()))
             .map_err(io_err(&path))?;
+        // the folder is ours now: what a killed writer left half-made goes
+        remove_stale_temporaries(dir);
         Ok(DirLock { _file: file, path })
     }
 

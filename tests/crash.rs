@@ -190,7 +190,48 @@ fn a_killed_run_resumes_to_the_uninterrupted_result() {
                 "{name}"
             );
         }
+        assert_eq!(
+            temporaries(&out),
+            Vec::<PathBuf>::new(),
+            "kill {k}: left behind"
+        );
     }
+}
+
+/// The temporary files of `write_atomic` under `dir` (two levels down).
+fn temporaries(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut stack = vec![(dir.to_path_buf(), 2)];
+    while let Some((d, depth)) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let p = e.path();
+            if p.is_dir() && depth > 0 {
+                stack.push((p, depth - 1));
+            } else if e.file_name().to_string_lossy().contains(".tmp") {
+                found.push(p);
+            }
+        }
+    }
+    found
+}
+
+/// A temporary file a killed writer left (its pid no longer runs) is removed by the next run
+/// that takes the folder; one of a live process (here this test's own pid, as a writer to a
+/// shared packing cache would be) is kept.
+#[test]
+fn temporaries_of_killed_writers_are_removed() {
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("packings").join("p");
+    std::fs::create_dir_all(&cache).unwrap();
+    // a pid above the kernel's limit (pid_max <= 2^22) never runs
+    let dead = cache.join("disks.csv.tmp4999999-0");
+    let live = cache.join(format!("disks.csv.tmp{}-3", std::process::id()));
+    let other = cache.join("notes.tmp-file");
+    for f in [&dead, &live, &other] {
+        std::fs::write(f, "half").unwrap();
+    }
+    assert_eq!(isojam::io::remove_stale_temporaries(dir.path()), 1);
+    assert!(!dead.exists() && live.exists() && other.exists());
 }
 
 /// Waits until `out`'s lock file names `pid` (the holder writes its pid once it has the lock).
