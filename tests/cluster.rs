@@ -3,7 +3,8 @@
 //! (r_out/r_in ≈ 2), f2 = 1e-5, run by that script on 2 MPI ranks and measured by `respond
 //! --from-lammps-dump`, agrees with isojam's own `respond`.
 
-use isojam::decks::runner::{lammps_available, mpirun_available, running_as_root};
+mod common;
+use isojam::decks::runner::running_as_root;
 use std::path::Path;
 use std::process::Command;
 
@@ -63,8 +64,7 @@ fn relative(a: f64, b: f64) -> f64 {
 
 #[test]
 fn live_cluster_loop_agrees_with_isojam() {
-    if !lammps_available() || !mpirun_available() {
-        println!("skipped: `lmp` or `mpirun` is not on PATH (apt-get install lammps openmpi-bin)");
+    if !common::live(&["lmp", "mpirun"]) {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();

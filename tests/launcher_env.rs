@@ -1,10 +1,9 @@
 //! The LAMMPS launcher follows `ISOJAM_LMP` and `ISOJAM_MPIRUN` (one test in its own binary:
 //! it sets process environment variables, which no other test may see).
 
+mod common;
 use isojam::decks::lammps::static_contacts;
-use isojam::decks::runner::{
-    lammps_available, mpirun_available, run_lammps_ranks, LMP_ENV, MPIRUN_ENV,
-};
+use isojam::decks::runner::{lammps_available, run_lammps_ranks, LMP_ENV, MPIRUN_ENV};
 use std::path::Path;
 
 #[test]
@@ -34,8 +33,7 @@ fn launcher_follows_the_environment() {
         assert!(e.contains("mpirun_not_installed_here"), "{e}");
     }
     std::env::remove_var(MPIRUN_ENV);
-    if !lammps_available() || !mpirun_available() {
-        println!("skipped the live part: `lmp` or `mpirun` is not on PATH");
+    if !common::live(&["lmp", "mpirun"]) {
         return;
     }
     // an absolute path to LAMMPS, the default launcher on 2 ranks (root flags added when root)

@@ -2,7 +2,7 @@
 //! edited claims file, the compiled-in reference/paper_claims.toml staying the default.
 
 use isojam::audit::{
-    parse_claims, ClaimKind, Comparison, Measured, MeasurementRecord, RunRecord, CLAIMS_TOML,
+    parse_claims, ClaimKind, ClaimTest, Measured, MeasurementRecord, RunRecord, CLAIMS_TOML,
 };
 use std::path::Path;
 use std::process::Command;
@@ -36,11 +36,11 @@ fn report_judges_under_an_edited_claims_file() {
     let c = claims
         .iter()
         .find(|c| {
-            c.comparison == Comparison::Value
+            c.test == ClaimTest::Exact
                 && c.kind == ClaimKind::Reproduction
                 && CLAIMS_TOML.contains(&format!("id = \"{}\"", c.id))
         })
-        .expect("a value claim");
+        .expect("an exact reproduction claim");
     let tol = c.absolute_tolerance();
     // measured half a tolerance off the paper with σ = tol/20: reproduced under the file's
     // tolerance (|m − p| = tol/2 ≤ tol + 2σ and 2σ ≤ tol), not reproduced under tol/10
@@ -55,6 +55,7 @@ fn report_judges_under_an_edited_claims_file() {
                 value: c.paper_value + 0.5 * tol,
                 uncertainty: tol / 20.0,
                 evidence: "tests/report_claims.rs".into(),
+                spread: None,
             }),
             why_not: None,
         }],

@@ -1,5 +1,6 @@
 //! `isojam audit`: the paper-claim audit report.
 
+use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::audit::report::pm;
@@ -60,6 +61,11 @@ fn parse_duration(text: &str) -> Result<f64, String> {
 pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let claims = parse_claims(CLAIMS_TOML)?;
+    // before any work starts (an unwritable --out used to compute for minutes first): the
+    // folder can be written, and no other audit or run is using it
+    isojam::io::check_writable_dir(&a.out)
+        .with_context(|| format!("--out {} cannot hold the audit", a.out.display()))?;
+    let _lock = isojam::io::DirLock::acquire(&a.out, "isojam audit")?;
     let variant = match (a.full, a.quick) {
         (true, _) => Variant::Full,
         (_, true) => Variant::Quick,
@@ -278,7 +284,8 @@ pub struct ReportArgs {
     /// The audit's output folder (with run.json and the figures).
     #[arg(long)]
     pub from: PathBuf,
-    /// Where to write the redrawn report (default: --from).
+    /// Where to write the redrawn report (default: FROM/report); not --from itself, whose
+    /// claims.csv and report are the run's own.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Claims file to judge under (the format of reference/paper_claims.toml; default: the copy
@@ -303,7 +310,20 @@ pub fn report(a: &ReportArgs, json: bool) -> anyhow::Result<()> {
             })?
         }
     };
-    let out = a.out.clone().unwrap_or_else(|| a.from.clone());
+    let out = a.out.clone().unwrap_or_else(|| a.from.join("report"));
+    // the redrawn claims.csv and report would replace the run's own, which `report` reads
+    // beside run.json (and an interleaved audit would be read half-written)
+    use super::args::{refuse_output_over_input, Place};
+    refuse_output_over_input(
+        &[Place::Folder(
+            "out",
+            &out,
+            &["claims.csv", "report.md", "report.html"],
+        )],
+        &[Place::Folder("from", &a.from, &["run.json"])],
+    )?;
+    isojam::io::check_writable_dir(&out)?;
+    let _lock = isojam::io::DirLock::acquire(&out, "isojam report")?;
     let rows = report_from(&a.from, &out, &claims)?;
     print_verdicts(&rows, &out, None, json)
 }

@@ -1,4 +1,7 @@
-//! Shared test inputs.
+//! Shared test inputs and the live-test gate.
+
+// each test crate includes this module and uses only part of it
+#![allow(dead_code)]
 
 /// A tiny scene: one 300-disk quenched packing, ratio 2, dipolar and isotropic sweeps.
 pub const MINI: &str = r#"
@@ -17,3 +20,64 @@ ratio = [2.0]
 dipolar = [1e-5, 2e-5]
 isotropic = [1e-5, 2e-5]
 "#;
+
+/// The variable that turns a missing program of a live test into a failure (`.ci/run` sets
+/// it to 1): a CI machine without LAMMPS must not pass while every cross-engine check skips.
+pub const REQUIRE_LIVE: &str = "ISOJAM_REQUIRE_LIVE";
+
+/// Whether a live test that runs `programs` can run here. Every program on PATH: true. One
+/// missing: under `ISOJAM_REQUIRE_LIVE=1` the test fails naming the program; otherwise it
+/// prints one visible `skipped: PROGRAM not found` line and the caller returns. The line is
+/// written to the stderr handle itself, not through `eprintln!`, which the test harness
+/// captures and shows only for failing tests.
+///
+/// Every live test starts with `if !common::live(&["lmp"]) { return; }`.
+#[track_caller]
+pub fn live(programs: &[&str]) -> bool {
+    let Some(missing) = programs.iter().find(|p| !isojam::decks::runner::on_path(p)) else {
+        return true;
+    };
+    let required = std::env::var(REQUIRE_LIVE).is_ok_and(|v| v == "1");
+    assert!(
+        !required,
+        "{missing} not found on PATH, and {REQUIRE_LIVE}=1 requires every live test to run \
+         (install it: apt-get install {})",
+        package(missing)
+    );
+    use std::io::Write;
+    let _ = writeln!(
+        std::io::stderr(),
+        "skipped: {missing} not found (set {REQUIRE_LIVE}=1 to make this a failure)"
+    );
+    false
+}
+
+/// The Debian package of a live test's program.
+fn package(program: &str) -> &str {
+    match program {
+        "lmp" => "lammps",
+        "mpirun" => "openmpi-bin",
+        other => other,
+    }
+}
+
+/// `v[key]`, failing when the key is missing or its value is JSON null (`v.get(key).is_some()`
+/// passes on a null, so a field that stopped being computed went unnoticed).
+#[track_caller]
+pub fn non_null<'a>(v: &'a serde_json::Value, key: &str) -> &'a serde_json::Value {
+    match v.get(key) {
+        None => panic!("no key {key} in {v}"),
+        Some(serde_json::Value::Null) => panic!("{key} is null in {v}"),
+        Some(x) => x,
+    }
+}
+
+/// Fails unless `v` holds `key` with the value null (a field of the contract that this input
+/// leaves undefined).
+#[track_caller]
+pub fn null(v: &serde_json::Value, key: &str) {
+    assert!(
+        v.get(key).is_some_and(serde_json::Value::is_null),
+        "{key} should be present and null in {v}"
+    );
+}
