@@ -392,3 +392,30 @@ fn every_claim_has_exactly_one_measurement() {
     }
     assert!(claims.len() >= 60, "{} claims", claims.len());
 }
+
+/// One estimand per quantity: Fig. 4b's rings 8 and 2 are Fig. 3b's and Fig. S4's fits (the
+/// same relaxations), so the α behind `fig4b.theory_ratio8` is `fig3b.alpha`'s, to the bit. The
+/// bug it pins: the report quoted α = 4180 ± 950 at ratio 8 in Fig. 3b and 2140 ± 790 in
+/// Fig. 4b from the same packings, Fig. 4b fitting only four of Fig. 3b's eight amplitudes.
+#[test]
+fn fig4b_reads_the_fig3b_and_s4_fits_at_their_rings() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = mini_data(dir.path());
+    let rings = data.fig4b_rings();
+    let ratios: Vec<f64> = rings.iter().map(|(_, f)| f.ratio).collect();
+    assert_eq!(ratios, vec![2.0, 4.0, 8.0]);
+    let fig3b = data.scene(SceneId::Fig3b).unwrap();
+    let (_, at8) = rings.iter().find(|(_, f)| f.ratio == 8.0).unwrap();
+    assert_eq!(*at8, &fig3b.fits[0]);
+    let measure = |id: &str| {
+        let (_, f) = registry().into_iter().find(|(i, _)| *i == id).unwrap();
+        f(&data).unwrap()
+    };
+    let (ratio8, alpha) = (measure("fig4b.theory_ratio8"), measure("fig3b.alpha"));
+    let theory = at8.alpha_theory.unwrap();
+    // the same α: (α/t)·t returns α to rounding
+    assert!(
+        ((ratio8.value * theory) / alpha.value - 1.0).abs() < 1e-12,
+        "{ratio8:?} against {alpha:?}"
+    );
+}
