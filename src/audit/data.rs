@@ -223,10 +223,12 @@ pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
 pub const CHAINS_F2: f64 = 4e-4;
 
 /// Runs the simulations the claims need; `step(label, done, total)` reports progress (`total`
-/// 0 for a step without a count).
+/// 0 for a step without a count). `early_stop` sets every scene's `relax.early_stop` (stop a
+/// relaxation once it can no longer count; off: the paper as written).
 pub fn collect(
     variant: Variant,
     out: &Path,
+    early_stop: bool,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<AuditData> {
     let scaling_n = 700;
@@ -235,6 +237,9 @@ pub fn collect(
         .iter()
         .map(|id| Scene::load(id.name()).map(|s| s.variant(variant.quick())))
         .collect::<Result<_>>()?;
+    for sc in &mut scenes {
+        sc.relax.early_stop = early_stop;
+    }
     if variant == Variant::Full {
         // the packing scatter of the first paper-size audit (α = 4120 ± 820 over three
         // packings, two orientations each) puts α's 15 % target at six packings

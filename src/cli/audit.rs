@@ -7,6 +7,7 @@ use isojam::audit::{
     collect, judge_all, measure_claims, parse_claims, report_from, write_report, AuditRow, Tally,
     Variant, CLAIMS_TOML,
 };
+use isojam::experiments::run::RelaxationTime;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
@@ -25,6 +26,10 @@ pub struct AuditArgs {
     /// Output folder.
     #[arg(long, default_value = "out/audit")]
     pub out: PathBuf,
+    /// Run every relaxation to its own end (the paper as written), not stopping the ones that
+    /// can no longer count (a forced disk more than D from r_in): for comparing verdicts.
+    #[arg(long)]
+    pub no_early_stop: bool,
 }
 
 /// Runs `isojam audit`.
@@ -51,11 +56,23 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
             b.set_position(done as u64);
         }
     };
-    let data = collect(variant, &a.out, &step);
+    let data = collect(variant, &a.out, !a.no_early_stop, &step);
     if let Ok(b) = bar.lock() {
         b.finish_and_clear();
     }
     let data = data?;
+    // where the relaxation seconds went (the early stop's target): one line, and its record
+    let time = RelaxationTime::of(
+        data.scenes
+            .values()
+            .filter_map(|s| s.as_ref().ok())
+            .flat_map(|s| &s.rows),
+    );
+    eprintln!("{time}");
+    isojam::io::write_atomic(
+        &a.out.join("relaxation_time.json"),
+        serde_json::to_string_pretty(&time)?.as_bytes(),
+    )?;
     let measurements = measure_claims(&claims, &data);
     let rows = judge_all(&claims, &measurements);
     let seconds = start.elapsed().as_secs_f64();

@@ -25,11 +25,19 @@ pub struct RunArgs {
     /// same packings at Δφ = 0.03); default DIR/packings.
     #[arg(long)]
     pub packings: Option<PathBuf>,
+    /// Run every relaxation to its own end (the paper as written), not stopping the ones that
+    /// can no longer count (a forced disk more than D from r_in); sets the scene's
+    /// `relax.early_stop = false`.
+    #[arg(long)]
+    pub no_early_stop: bool,
 }
 
 /// Runs `isojam run`.
 pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
-    let scene = Scene::load(&a.scene)?;
+    let mut scene = Scene::load(&a.scene)?;
+    if a.no_early_stop {
+        scene.relax.early_stop = false;
+    }
     let bar = ProgressBar::new(0);
     bar.set_style(
         ProgressStyle::with_template(
@@ -74,6 +82,10 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
             result.rows.len(),
             result.seconds,
             a.out.display()
+        );
+        println!(
+            "  {}",
+            isojam::experiments::run::RelaxationTime::of(&result.rows)
         );
         for f in &result.fits {
             let e = |x: Option<isojam::experiments::run::Estimate>| {

@@ -103,6 +103,13 @@ pub struct ResponseSpec {
     /// Relax once more without the forcing and measure how far the packing stays from its
     /// initial state (the reversibility test of the elastic rule).
     pub unload: bool,
+    /// Stop the relaxation as soon as it can no longer count ([`Response::converged`]): a
+    /// forced disk more than `D` from `r_in` fails the `ring_intact` rule, so it ends as
+    /// [`Termination::RingFlowed`] (checked every 100 iterations, [`RingForcing::flowed`]).
+    /// Off here (the relaxation as the paper writes it); scenes turn it on by default
+    /// ([`super::scene::RelaxTable::early_stop`]). A relaxation it does not stop is bit for
+    /// bit the same either way.
+    pub early_stop: bool,
 }
 
 impl ResponseSpec {
@@ -131,6 +138,7 @@ impl ResponseSpec {
             max_iterations: 1_000_000,
             stagnation_window: 50_000,
             unload: true,
+            early_stop: false,
         }
     }
 
@@ -353,8 +361,9 @@ pub fn respond_from(
     let init = initial_state(packing);
     let mut sys = System::new(packing.field(), packing.disks.clone());
     sys.disks.pos = start.to_vec();
-    let mut ring =
-        RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?.oriented(spec.theta0)?;
+    let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?
+        .oriented(spec.theta0)?
+        .with_early_stop(spec.early_stop);
     let criteria = Criteria {
         tolerance: spec.ftol,
         max_iterations: spec.max_iterations,
@@ -374,7 +383,8 @@ pub fn respond_from(
     // edge rule's count freezes the membership (seen from |f2| = 1e-4 at ratio 2, 6700 disks):
     // the membership is frozen there and the relaxation goes on. A frozen ring can flow under
     // strong forcing (47 D, to the wall, at |f2| = 1e-3): `ring_intact` records whether the
-    // forced disks still form the ring of Eq. A1 at the end.
+    // forced disks still form the ring of Eq. A1 at the end; with `early_stop` the relaxation
+    // ends as soon as they do not (`RingFlowed`), since it can no longer count.
     let mut relaxation = relax(&mut sys, &mut ring, criteria)?;
     if relaxation.termination == Termination::Stagnated && ring.freeze() {
         // the iteration limit holds for the whole relaxation, both stages

@@ -540,7 +540,8 @@ fn ramp(
 }
 
 /// The response spec of one relaxation of `sc` on a packing of `law`: ring, amplitudes,
-/// second shell, edge rule, relative tolerance, method, unloading, and the law's FIRE step.
+/// second shell, edge rule, relative tolerance, method, unloading, the law's FIRE step and the
+/// early stop.
 pub fn response_spec(
     sc: &Scene,
     law: crate::contact::Law,
@@ -556,6 +557,7 @@ pub fn response_spec(
     s.unload = sc.relax.unload;
     s.fire = FireParams::with_dt(FireParams::default_dt(law));
     s.max_iterations = sc.relax.iteration_limit(s.method);
+    s.early_stop = sc.relax.early_stop;
     Ok(s)
 }
 
@@ -965,4 +967,86 @@ pub fn rows_csv(rows: &[Row]) -> Result<String> {
         })
         .collect();
     crate::io::csv_string(&records)
+}
+
+/// Where the relaxation seconds of a run went: over its distinct relaxations (one shared by
+/// several scenes counted once), the seconds of those that count ([`Row::converged`]: they
+/// enter the fits) and of those that do not, by [`Termination`].
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct RelaxationTime {
+    /// Distinct relaxations.
+    pub relaxations: usize,
+    /// Their seconds (summed over relaxations run side by side: CPU seconds).
+    pub seconds: f64,
+    /// Relaxations that do not count and their seconds.
+    pub not_counting: usize,
+    pub not_counting_seconds: f64,
+    /// `(termination, relaxations, seconds)`, by termination name; a converged relaxation
+    /// whose ring flowed is listed as `converged` and counted as not counting.
+    pub by_termination: Vec<(String, usize, f64)>,
+}
+
+impl RelaxationTime {
+    /// Of `rows` (of one or several scenes): rows with the same packing, ring, amplitudes,
+    /// orientation and seconds are one relaxation shared by several scenes.
+    pub fn of<'a>(rows: impl IntoIterator<Item = &'a Row>) -> RelaxationTime {
+        let mut seen = std::collections::BTreeSet::new();
+        let mut by: BTreeMap<&'static str, (usize, f64)> = BTreeMap::new();
+        let mut t = RelaxationTime::default();
+        for r in rows {
+            let key = (
+                r.seed,
+                r.n,
+                [r.r_in, r.f0, r.f2, r.theta0, r.seconds, r.dphi].map(f64::to_bits),
+            );
+            if !seen.insert(key) {
+                continue;
+            }
+            t.relaxations += 1;
+            t.seconds += r.seconds;
+            if !r.converged {
+                t.not_counting += 1;
+                t.not_counting_seconds += r.seconds;
+            }
+            let e = by
+                .entry(r.response.relaxation.termination.name())
+                .or_default();
+            e.0 += 1;
+            e.1 += r.seconds;
+        }
+        t.by_termination = by
+            .into_iter()
+            .map(|(k, (n, s))| (k.to_string(), n, s))
+            .collect();
+        t
+    }
+
+    /// Fraction of the seconds spent on relaxations that do not count (0 without any).
+    pub fn not_counting_fraction(&self) -> f64 {
+        if self.seconds > 0.0 {
+            self.not_counting_seconds / self.seconds
+        } else {
+            0.0
+        }
+    }
+}
+
+impl std::fmt::Display for RelaxationTime {
+    /// One line: `relaxation time: 192 distinct, 799.0 s; 411.0 s (51.4 %) on 80 that do not
+    /// count; by termination: converged 150 (500.0 s), ...`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "relaxation time: {} distinct, {:.1} s; {:.1} s ({:.1} %) on {} that do not count; by termination:",
+            self.relaxations,
+            self.seconds,
+            self.not_counting_seconds,
+            100.0 * self.not_counting_fraction(),
+            self.not_counting
+        )?;
+        for (k, n, s) in &self.by_termination {
+            write!(f, " {k} {n} ({s:.1} s)")?;
+        }
+        Ok(())
+    }
 }

@@ -144,6 +144,14 @@ pub struct RelaxTable {
     /// to the wall) and 1e6 for damped dynamics (which needs 10–50 times FIRE's iterations).
     #[serde(default)]
     pub max_iterations: Option<usize>,
+    /// End a relaxation as soon as it can no longer count toward the fits (default on): a
+    /// disk forced by the ring of Eq. A1 more than D from r_in fails `ring_intact`
+    /// ([`super::response::Response::converged`]), so the relaxation stops there as
+    /// `ring_flowed` instead of running to the iteration limit. It enters no fit either way;
+    /// relaxations it does not stop are bit for bit the same. `false` (CLI `--no-early-stop`)
+    /// runs every relaxation as the paper writes it, for comparison.
+    #[serde(default = "default_early_stop")]
+    pub early_stop: bool,
 }
 
 impl RelaxTable {
@@ -157,6 +165,10 @@ impl RelaxTable {
 }
 
 fn default_unload() -> bool {
+    true
+}
+
+fn default_early_stop() -> bool {
     true
 }
 
@@ -180,6 +192,7 @@ impl Default for RelaxTable {
             elastic_min_kept: default_kept(),
             unload: default_unload(),
             max_iterations: None,
+            early_stop: default_early_stop(),
         }
     }
 }

@@ -119,7 +119,10 @@ impl Outcome {
             Termination::EnergyFloor => Outcome::Unjammed,
             Termination::Diverged => Outcome::Diverged,
             Termination::NonFinite => Outcome::NonFinite,
-            Termination::MaxIterations | Termination::Stagnated => unfinished,
+            // the ring's early stop is off in the map's relaxations (`ResponseSpec::new`)
+            Termination::MaxIterations | Termination::Stagnated | Termination::RingFlowed => {
+                unfinished
+            }
         }
     }
 }

@@ -10,7 +10,7 @@
 //! no restoring torque: the packing would turn as a whole).
 
 use crate::geometry::Vec2;
-use crate::minimise::ExternalForce;
+use crate::minimise::{ExternalForce, Termination};
 use crate::units::MEAN_DIAMETER;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -90,6 +90,9 @@ pub struct RingForcing {
     evaluations: usize,
     members: Vec<bool>,
     flips: Vec<u32>,
+    early_stop: bool,
+    /// The forced disks once membership is frozen (filled at the first early-stop check).
+    frozen: Option<Vec<usize>>,
 }
 
 /// `r ∈ [r_in − D/2, r_in + D/2]`.
@@ -118,7 +121,39 @@ impl RingForcing {
             evaluations: 0,
             members: initial.iter().map(|x| in_ring(x.norm(), r_in)).collect(),
             flips: vec![0; initial.len()],
+            early_stop: false,
+            frozen: None,
         })
+    }
+
+    /// The same forcing with the early stop on or off (off by default): a relaxer asking
+    /// [`ExternalForce::abandon`] is told [`Termination::RingFlowed`] as soon as a forced disk
+    /// lies more than `D` from `r_in` ([`RingForcing::flowed`]).
+    pub fn with_early_stop(self, on: bool) -> Self {
+        RingForcing {
+            early_stop: on,
+            ..self
+        }
+    }
+
+    /// Whether a forced disk lies more than `D` from `r_in` at positions `pos`: the ring of
+    /// Eq. A1 has flowed, and the relaxation can no longer count (it fails the `ring_intact`
+    /// rule of the ring experiment, `spread(pos) <= D`, at these positions). Only frozen
+    /// memberships are read: a membership still re-evaluated has every forced disk within
+    /// `D/2` of `r_in` at the last evaluation, and no step moves a disk by `D/2` (FIRE's
+    /// `dmax` is 0.1 D). Reads only the forced disks.
+    pub fn flowed(&mut self, pos: &[Vec2]) -> bool {
+        if self.is_dynamic() {
+            return false;
+        }
+        let members = &self.members;
+        let forced = self
+            .frozen
+            .get_or_insert_with(|| (0..members.len()).filter(|&i| members[i]).collect());
+        let r_in = self.r_in;
+        forced
+            .iter()
+            .any(|&i| (pos[i].norm() - r_in).abs() > MEAN_DIAMETER)
     }
 
     /// The same forcing with its dipole turned to `theta0` (rad, finite).
@@ -202,6 +237,13 @@ impl RingForcing {
 }
 
 impl ExternalForce for RingForcing {
+    /// With the early stop on ([`RingForcing::with_early_stop`]): [`Termination::RingFlowed`]
+    /// once [`RingForcing::flowed`]. Reads positions only, so a relaxation it does not stop
+    /// is bit for bit the same with it off.
+    fn abandon(&mut self, pos: &[Vec2]) -> Option<Termination> {
+        (self.early_stop && self.flowed(pos)).then_some(Termination::RingFlowed)
+    }
+
     fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
         if self.is_dynamic() {
             for (i, x) in pos.iter().enumerate() {

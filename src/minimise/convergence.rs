@@ -46,6 +46,9 @@ impl Tolerance {
     }
 }
 
+/// Default cadence of [`Criteria::check_every`].
+pub const DEFAULT_CHECK_EVERY: usize = 100;
+
 /// When a relaxation stops.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Criteria {
@@ -63,6 +66,11 @@ pub struct Criteria {
     /// Diverged when `max|F|` exceeds this factor times its initial value (an unstable step
     /// grows exponentially and passes any such factor within a few dozen steps).
     pub divergence_factor: f64,
+    /// Every this many iterations the relaxers ask the external force whether the relaxation
+    /// can still count ([`super::ExternalForce::abandon`]; the ring forcing's early stop). 100
+    /// keeps the check off the hot loop: it reads only the forced disks, once per 100 force
+    /// evaluations of every disk.
+    pub check_every: usize,
 }
 
 impl Default for Criteria {
@@ -73,6 +81,7 @@ impl Default for Criteria {
             energy_floor: None,
             stagnation_window: 200_000,
             divergence_factor: 1e6,
+            check_every: DEFAULT_CHECK_EVERY,
         }
     }
 }
@@ -86,6 +95,9 @@ impl Criteria {
         }
         if self.stagnation_window == 0 {
             return Err(IsojamError::invalid("stagnation_window", 0, ">= 1"));
+        }
+        if self.check_every == 0 {
+            return Err(IsojamError::invalid("check_every", 0, ">= 1"));
         }
         if self.divergence_factor.is_nan() || self.divergence_factor <= 1.0 {
             return Err(IsojamError::invalid(
@@ -114,6 +126,11 @@ pub enum Termination {
     NonFinite,
     /// No progress over the stagnation window (e.g. chattering across a force discontinuity).
     Stagnated,
+    /// Stopped early because it can no longer count: a disk forced by the ring of Eq. A1 left
+    /// `[r_in − D, r_in + D]` (the `ring_intact` rule of the ring experiment, Appendix A), so
+    /// the forcing is no longer the paper's ring and the relaxation enters no fit whatever it
+    /// does next ([`super::ExternalForce::abandon`]).
+    RingFlowed,
 }
 
 impl std::fmt::Display for Termination {
@@ -132,6 +149,7 @@ impl Termination {
             Termination::Diverged => "diverged",
             Termination::NonFinite => "non_finite",
             Termination::Stagnated => "stagnated",
+            Termination::RingFlowed => "ring_flowed",
         }
     }
 

@@ -224,6 +224,11 @@ impl Relaxer for Fire {
             if let Some(t) = monitor.check(iter, &e) {
                 return monitor.finish(Algorithm::Fire, t, iter, &e);
             }
+            if iter % self.criteria.check_every == 0 {
+                if let Some(t) = external.abandon(&sys.disks.pos) {
+                    return monitor.finish(Algorithm::Fire, t, iter, &e);
+                }
+            }
         }
         unreachable!("the iteration limit ends the loop")
     }

@@ -1,6 +1,7 @@
 //! The system the integrators move: disks in a force field, their neighbour list, the force
 //! buffer, and a hook for external per-disk forces.
 
+use super::convergence::Termination;
 use crate::contact::{ForceField, ForceSummary};
 use crate::geometry::{Disks, Vec2, VerletList};
 
@@ -9,6 +10,15 @@ use crate::geometry::{Disks, Vec2, VerletList};
 pub trait ExternalForce {
     /// Adds the external forces at positions `pos` to `forces`.
     fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]);
+
+    /// Why a relaxation under this force can no longer count at positions `pos`, if it cannot
+    /// (the relaxers then stop it with that [`Termination`]); asked every
+    /// [`super::Criteria::check_every`] iterations, after the convergence test. `None` (the
+    /// default): never. It must not change the force, so a relaxation it does not stop is
+    /// bit for bit the one without it.
+    fn abandon(&mut self, _pos: &[Vec2]) -> Option<Termination> {
+        None
+    }
 }
 
 /// No external force.

@@ -1,0 +1,90 @@
+//! The early stop of the ring experiment (`ResponseSpec::early_stop`, a scene's
+//! `relax.early_stop`): a relaxation whose forced disks leave `[r_in − D, r_in + D]` can no
+//! longer count (the `ring_intact` rule, Eq. A1), so it ends there as `RingFlowed`, well
+//! before the iteration limit; with the switch off it runs on as before; a relaxation the
+//! stop does not end is bit for bit the same either way.
+
+use isojam::experiments::response::{respond, Response, ResponseSpec};
+use isojam::experiments::scene::Scene;
+use isojam::minimise::Termination;
+use isojam::packing::Packing;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+/// The 700-disk reference packing (Δφ ≈ 0.03, P ≈ 9e-4).
+fn packing() -> &'static Packing {
+    static P: OnceLock<Packing> = OnceLock::new();
+    P.get_or_init(|| {
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        isojam::io::read_packing(&root.join("reference/packing_700")).unwrap()
+    })
+}
+
+/// Ratio 2 under the scenes' FIRE iteration limit (4e4), dipolar `f2`.
+fn run(f2: f64, early_stop: bool) -> Response {
+    let p = packing();
+    let mut s = ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, f2);
+    s.max_iterations = Scene::parse(
+        "version = 2\nname = \"x\"\npaper = \"x\"\ndescription = \"x\"\n\
+         [packing]\nn = [700]\ndphi = [0.03]\nseeds = [1]\n[ring]\nratio = [2.0]\n\
+         [forcing]\ndipolar = [1e-5]\n",
+        "inline",
+    )
+    .unwrap()
+    .relax
+    .iteration_limit(s.method);
+    s.early_stop = early_stop;
+    respond(p, &s).unwrap().0
+}
+
+/// f2 = 1e-2 (11 P_init) makes the ring flow: a disk chatters on the ring's edge, FIRE
+/// stagnates, the membership is frozen and the frozen ring flows (19.7 D by the end with the
+/// switch off). With the early stop, the relaxation ends as `RingFlowed` within a few thousand
+/// iterations of the 4e4 limit, not counting (`converged()` false) as before.
+#[test]
+fn a_flowing_ring_ends_early_as_ring_flowed() {
+    let early = run(1e-2, true);
+    let paper = run(1e-2, false);
+    assert_eq!(early.relaxation.termination, Termination::RingFlowed);
+    assert!(!early.relaxation.ring_intact, "{:?}", early.relaxation);
+    assert!(!early.converged());
+    assert!(
+        early.relaxation.iterations <= 5_000,
+        "stopped at {} iterations",
+        early.relaxation.iterations
+    );
+    // the same relaxation without the stop does not count either
+    assert!(!paper.converged(), "{:?}", paper.relaxation);
+    assert!(!paper.relaxation.ring_intact);
+    assert!(paper.relaxation.iterations > early.relaxation.iterations);
+    // nothing was tested for reversibility: only relaxations that count are unloaded
+    assert_eq!(early.unloading.residual_displacement, None);
+}
+
+/// With the switch off, the flowing relaxation of f2 = 1e-3 (1.1 P_init) runs to the
+/// iteration limit as before the early stop existed; with it on, it ends as `RingFlowed` as
+/// soon as the membership freezes (2e4 evaluations) and a forced disk is found beyond D.
+#[test]
+fn the_switch_off_runs_to_the_old_end() {
+    let paper = run(1e-3, false);
+    assert_eq!(paper.relaxation.termination, Termination::MaxIterations);
+    assert_eq!(paper.relaxation.iterations, 40_000);
+    assert!(!paper.relaxation.ring_intact);
+    let early = run(1e-3, true);
+    assert_eq!(early.relaxation.termination, Termination::RingFlowed);
+    assert!(
+        early.relaxation.iterations < 25_000,
+        "{:?}",
+        early.relaxation
+    );
+}
+
+/// A relaxation the stop does not end (f2 = 1e-5, converged with its ring intact) is the
+/// same to the last bit with the switch on and off.
+#[test]
+fn a_relaxation_that_counts_is_bit_identical() {
+    let on = run(1e-5, true);
+    let off = run(1e-5, false);
+    assert!(on.converged(), "{:?}", on.relaxation);
+    assert_eq!(on, off);
+}
