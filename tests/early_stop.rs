@@ -61,30 +61,35 @@ fn a_flowing_ring_ends_early_as_ring_flowed() {
     assert_eq!(early.unloading.residual_displacement, None);
 }
 
-/// With the switch off, the flowing relaxation of f2 = 1e-3 (1.1 P_init) runs to the
-/// iteration limit as before the early stop existed; with it on, it ends as `RingFlowed` as
-/// soon as the membership freezes (2e4 evaluations) and a forced disk is found beyond D.
+/// f2 = 1e-3 (1.1 P_init) makes the packing stream through the ring under dynamic
+/// membership: with the switch off the relaxation runs to the 4e4 limit (the old end, 24 D of
+/// displacement, ring flowed); with it on, it ends as `RingStreaming` once a forced disk is
+/// 5 D from its start, about 2000 iterations in.
 #[test]
-fn the_switch_off_runs_to_the_old_end() {
+fn a_streaming_ring_ends_early_and_the_switch_off_runs_to_the_old_end() {
     let paper = run(1e-3, false);
     assert_eq!(paper.relaxation.termination, Termination::MaxIterations);
     assert_eq!(paper.relaxation.iterations, 40_000);
     assert!(!paper.relaxation.ring_intact);
     let early = run(1e-3, true);
-    assert_eq!(early.relaxation.termination, Termination::RingFlowed);
+    assert_eq!(early.relaxation.termination, Termination::RingStreaming);
     assert!(
-        early.relaxation.iterations < 25_000,
+        early.relaxation.iterations <= 3_000,
         "{:?}",
         early.relaxation
     );
+    assert!(!early.converged());
+    assert!(early.displacement.max_displacement > 5.0);
 }
 
-/// A relaxation the stop does not end (f2 = 1e-5, converged with its ring intact) is the
-/// same to the last bit with the switch on and off.
+/// A relaxation the stop does not end is the same to the last bit with the switch on and off:
+/// f2 = 3e-4 converges with its ring intact after 1.4e4 iterations, although it moves a disk
+/// by about 1 D (the largest displacement of a relaxation that counts seen here).
 #[test]
 fn a_relaxation_that_counts_is_bit_identical() {
-    let on = run(1e-5, true);
-    let off = run(1e-5, false);
+    let on = run(3e-4, true);
+    let off = run(3e-4, false);
     assert!(on.converged(), "{:?}", on.relaxation);
+    assert!(on.displacement.max_displacement > 0.5);
     assert_eq!(on, off);
 }

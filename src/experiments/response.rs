@@ -105,7 +105,9 @@ pub struct ResponseSpec {
     pub unload: bool,
     /// Stop the relaxation as soon as it can no longer count ([`Response::converged`]): a
     /// forced disk more than `D` from `r_in` fails the `ring_intact` rule, so it ends as
-    /// [`Termination::RingFlowed`] (checked every 100 iterations, [`RingForcing::flowed`]).
+    /// [`Termination::RingFlowed`] (checked every 100 iterations, [`RingForcing::flowed`]); a
+    /// forced disk more than 5 D from its start ends it as [`Termination::RingStreaming`]
+    /// (measured not to count, [`RingForcing::streaming`]).
     /// Off here (the relaxation as the paper writes it); scenes turn it on by default
     /// ([`super::scene::RelaxTable::early_stop`]). A relaxation it does not stop is bit for
     /// bit the same either way.
@@ -384,7 +386,8 @@ pub fn respond_from(
     // the membership is frozen there and the relaxation goes on. A frozen ring can flow under
     // strong forcing (47 D, to the wall, at |f2| = 1e-3): `ring_intact` records whether the
     // forced disks still form the ring of Eq. A1 at the end; with `early_stop` the relaxation
-    // ends as soon as they do not (`RingFlowed`), since it can no longer count.
+    // ends as soon as they do not (`RingFlowed`), since it can no longer count, or as soon as a
+    // forced disk is 5 D from its start (`RingStreaming`, measured not to count).
     let mut relaxation = relax(&mut sys, &mut ring, criteria)?;
     if relaxation.termination == Termination::Stagnated && ring.freeze() {
         // the iteration limit holds for the whole relaxation, both stages

@@ -505,7 +505,8 @@ fn job_spec(sc: &Scene, p: &Packing, j: &Job) -> Result<ResponseSpec> {
 }
 
 /// One quasistatic ramp: the dipolar amplitudes of `chain` in order on one packing and ring,
-/// each relaxation from the last state (converged or not: the ramp is one trajectory).
+/// each relaxation from the last state (converged or not: the ramp is one trajectory), without
+/// the early stop ([`ResponseSpec::early_stop`]).
 fn ramp(
     sc: &Scene,
     chain: &[Job],
@@ -523,7 +524,16 @@ fn ramp(
             break;
         }
         let t0 = std::time::Instant::now();
-        let got = job_spec(sc, p, j).and_then(|spec| respond_from(p, &state, &spec));
+        // each step starts from the last one's final state, so a step stopped early would
+        // change every later step: the early stop stays off in a ramp (at most two steps that
+        // do not count run to their end before the ramp stops)
+        let got = job_spec(sc, p, j).and_then(|spec| {
+            let spec = ResponseSpec {
+                early_stop: false,
+                ..spec
+            };
+            respond_from(p, &state, &spec)
+        });
         tick();
         match got {
             Ok((r, st)) => {

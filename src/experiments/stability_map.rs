@@ -120,9 +120,10 @@ impl Outcome {
             Termination::Diverged => Outcome::Diverged,
             Termination::NonFinite => Outcome::NonFinite,
             // the ring's early stop is off in the map's relaxations (`ResponseSpec::new`)
-            Termination::MaxIterations | Termination::Stagnated | Termination::RingFlowed => {
-                unfinished
-            }
+            Termination::MaxIterations
+            | Termination::Stagnated
+            | Termination::RingFlowed
+            | Termination::RingStreaming => unfinished,
         }
     }
 }

@@ -93,7 +93,24 @@ pub struct RingForcing {
     early_stop: bool,
     /// The forced disks once membership is frozen (filled at the first early-stop check).
     frozen: Option<Vec<usize>>,
+    /// Positions at the start (the early stop's [`RingForcing::streaming`]).
+    initial: Vec<Vec2>,
 }
+
+/// Displacement from its start (units of D) beyond which a forced disk shows the packing
+/// streaming through the ring ([`RingForcing::streaming`]). Measured: relaxations that count
+/// (converged, ring intact) moved a disk by at most 1.04 D over the whole relaxation
+/// (two of them on the first 6700-disk annealed Fig. 3b packing at Δφ = 0.03: ratio 2 with
+/// f2 = 3e-4 and with f0 = 1e-3, 0.94 D and 0.72 D; 1.04 D on the 700-disk reference packing
+/// at ratio 2 with f2 = 3e-4; irreversible rearrangements at paper sizes
+/// leave 0.015–0.71 D, see [`crate::experiments::response::ELASTIC_MAX_RESIDUAL`]); of three
+/// relaxations there whose ring flowed (ratio 8 with f2 = 1e-3 and 7e-4, ratio 4 with
+/// f2 = −1e-3), two moved one by 3.6–3.9 D within 2000 iterations and 4.4–5.7 D within 3000,
+/// under dynamic membership, long before it freezes (2e4 evaluations); the third moved 1.3 D
+/// and was caught by [`RingForcing::flowed`] once frozen. 5 D lies nearly five times above the
+/// largest displacement of a relaxation that counts; the default audit's row-by-row
+/// comparison with `--no-early-stop` checks that no relaxation that counts is stopped.
+pub const STREAM_DISPLACEMENT: f64 = 5.0 * MEAN_DIAMETER;
 
 /// `r ∈ [r_in − D/2, r_in + D/2]`.
 #[inline]
@@ -123,12 +140,15 @@ impl RingForcing {
             flips: vec![0; initial.len()],
             early_stop: false,
             frozen: None,
+            initial: initial.to_vec(),
         })
     }
 
     /// The same forcing with the early stop on or off (off by default): a relaxer asking
     /// [`ExternalForce::abandon`] is told [`Termination::RingFlowed`] as soon as a forced disk
-    /// lies more than `D` from `r_in` ([`RingForcing::flowed`]).
+    /// lies more than `D` from `r_in` ([`RingForcing::flowed`]), or
+    /// [`Termination::RingStreaming`] as soon as one lies more than [`STREAM_DISPLACEMENT`]
+    /// from where it started ([`RingForcing::streaming`]).
     pub fn with_early_stop(self, on: bool) -> Self {
         RingForcing {
             early_stop: on,
@@ -218,6 +238,19 @@ impl RingForcing {
             .fold(0.0, f64::max)
     }
 
+    /// Whether a disk forced now lies more than [`STREAM_DISPLACEMENT`] from its position at
+    /// the start: the packing streams through the ring, and (measured, see the constant) such
+    /// a relaxation does not end with the ring intact. Under dynamic membership this is seen
+    /// thousands of iterations before [`RingForcing::flowed`] can be (only once frozen). Reads
+    /// only the forced disks' positions.
+    pub fn streaming(&self, pos: &[Vec2]) -> bool {
+        let far = |i: usize| (pos[i] - self.initial[i]).norm() > STREAM_DISPLACEMENT;
+        match &self.frozen {
+            Some(forced) => forced.iter().any(|&i| far(i)),
+            None => (0..pos.len()).any(|i| self.members[i] && far(i)),
+        }
+    }
+
     /// Whether membership is still re-evaluated.
     fn is_dynamic(&self) -> bool {
         match self.rule {
@@ -238,10 +271,19 @@ impl RingForcing {
 
 impl ExternalForce for RingForcing {
     /// With the early stop on ([`RingForcing::with_early_stop`]): [`Termination::RingFlowed`]
-    /// once [`RingForcing::flowed`]. Reads positions only, so a relaxation it does not stop
+    /// once [`RingForcing::flowed`], else [`Termination::RingStreaming`] once
+    /// [`RingForcing::streaming`]. Reads positions only, so a relaxation it does not stop
     /// is bit for bit the same with it off.
     fn abandon(&mut self, pos: &[Vec2]) -> Option<Termination> {
-        (self.early_stop && self.flowed(pos)).then_some(Termination::RingFlowed)
+        if !self.early_stop {
+            None
+        } else if self.flowed(pos) {
+            Some(Termination::RingFlowed)
+        } else if self.streaming(pos) {
+            Some(Termination::RingStreaming)
+        } else {
+            None
+        }
     }
 
     fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {

@@ -131,6 +131,11 @@ pub enum Termination {
     /// the forcing is no longer the paper's ring and the relaxation enters no fit whatever it
     /// does next ([`super::ExternalForce::abandon`]).
     RingFlowed,
+    /// Stopped early because it will not count: a disk forced by the ring of Eq. A1 lies
+    /// several diameters from where it started, the packing streaming through the ring
+    /// (measured: such relaxations end with the ring flowed;
+    /// [`crate::forcing::ring::STREAM_DISPLACEMENT`]).
+    RingStreaming,
 }
 
 impl std::fmt::Display for Termination {
@@ -150,6 +155,7 @@ impl Termination {
             Termination::NonFinite => "non_finite",
             Termination::Stagnated => "stagnated",
             Termination::RingFlowed => "ring_flowed",
+            Termination::RingStreaming => "ring_streaming",
         }
     }
 
