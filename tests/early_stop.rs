@@ -4,7 +4,9 @@
 //! before the iteration limit; with the switch off it runs on as before; a relaxation the
 //! stop does not end is bit for bit the same either way.
 
+use isojam::contact::Law;
 use isojam::experiments::response::{respond, Response, ResponseSpec};
+use isojam::experiments::run::response_spec;
 use isojam::experiments::scene::Scene;
 use isojam::minimise::Termination;
 use isojam::packing::Packing;
@@ -20,19 +22,19 @@ fn packing() -> &'static Packing {
     })
 }
 
+/// A minimal scene, relaxation settings at their defaults.
+const SCENE: &str = "version = 2\nname = \"x\"\npaper = \"x\"\ndescription = \"x\"\n\
+    [packing]\nn = [700]\ndphi = [0.03]\nseeds = [1]\n[ring]\nratio = [2.0]\n\
+    [forcing]\ndipolar = [1e-5]\n";
+
 /// Ratio 2 under the scenes' FIRE iteration limit (4e4), dipolar `f2`.
 fn run(f2: f64, early_stop: bool) -> Response {
     let p = packing();
     let mut s = ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, f2);
-    s.max_iterations = Scene::parse(
-        "version = 2\nname = \"x\"\npaper = \"x\"\ndescription = \"x\"\n\
-         [packing]\nn = [700]\ndphi = [0.03]\nseeds = [1]\n[ring]\nratio = [2.0]\n\
-         [forcing]\ndipolar = [1e-5]\n",
-        "inline",
-    )
-    .unwrap()
-    .relax
-    .iteration_limit(s.method);
+    s.max_iterations = Scene::parse(SCENE, "inline")
+        .unwrap()
+        .relax
+        .iteration_limit(s.method);
     s.early_stop = early_stop;
     respond(p, &s).unwrap().0
 }
@@ -92,4 +94,33 @@ fn a_relaxation_that_counts_is_bit_identical() {
     assert!(on.converged(), "{:?}", on.relaxation);
     assert!(on.displacement.max_displacement > 0.5);
     assert_eq!(on, off);
+}
+
+/// Scenes stop early by default and `[relax] early_stop = false` turns it off (what
+/// `--no-early-stop` sets); a bare `ResponseSpec` runs as the paper writes it; both CLI
+/// commands take the switch.
+#[test]
+fn scenes_stop_early_unless_told_not_to() {
+    let on = Scene::parse(SCENE, "inline").unwrap();
+    assert!(on.relax.early_stop);
+    assert!(
+        response_spec(&on, Law::Hertz, 5.0, 0.0, 1e-5)
+            .unwrap()
+            .early_stop
+    );
+    let off = Scene::parse(&format!("{SCENE}[relax]\nearly_stop = false\n"), "inline").unwrap();
+    assert!(
+        !response_spec(&off, Law::Hertz, 5.0, 0.0, 1e-5)
+            .unwrap()
+            .early_stop
+    );
+    assert!(!ResponseSpec::new(5.0, 0.0, 1e-5).early_stop);
+    for cmd in ["audit", "run"] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_isojam"))
+            .args([cmd, "--help"])
+            .output()
+            .unwrap();
+        let help = String::from_utf8_lossy(&out.stdout);
+        assert!(help.contains("--no-early-stop"), "{cmd}: {help}");
+    }
 }

@@ -319,6 +319,44 @@ mod tests {
         assert!((f - expect).norm() < 1e-18);
     }
 
+    /// The early stop's two checks on one frozen forced disk: none while it is within D of
+    /// r_in and within 5 D of its start; `RingFlowed` once it is 1.2 D out (the `ring_intact`
+    /// rule); `RingStreaming` for a disk 6 D along the ring from its start but still on it;
+    /// nothing with the switch off, and never under a membership still re-evaluated.
+    #[test]
+    fn early_stop_checks() {
+        let start = [Vec2::new(5.0, 0.0), Vec2::new(0.0, 9.0)];
+        let frozen = || {
+            RingForcing::new(5.0, 1e-3, 0.0, EdgeRule::Frozen, &start)
+                .unwrap()
+                .with_early_stop(true)
+        };
+        let mut r = frozen();
+        assert_eq!(r.abandon(&start), None);
+        assert_eq!(
+            r.abandon(&[Vec2::new(5.9, 0.0), start[1]]),
+            None,
+            "within D of r_in"
+        );
+        let out = [Vec2::new(6.2, 0.0), start[1]];
+        assert_eq!(r.abandon(&out), Some(Termination::RingFlowed));
+        // the far unforced disk does not count: only the forced ones are read
+        let mut r = frozen();
+        assert_eq!(r.abandon(&[start[0], Vec2::new(0.0, -9.0)]), None);
+        let along = 6.0f64 / 5.0; // an arc of 6 D on the ring
+        let moved = [Vec2::new(5.0 * along.cos(), 5.0 * along.sin()), start[1]];
+        assert_eq!(r.abandon(&moved), Some(Termination::RingStreaming));
+        let mut off = RingForcing::new(5.0, 1e-3, 0.0, EdgeRule::Frozen, &start).unwrap();
+        assert_eq!(off.abandon(&out), None);
+        assert_eq!(off.abandon(&moved), None);
+        // a dynamic membership never flows (it follows the disks), but can stream
+        let mut dynamic = RingForcing::new(5.0, 1e-3, 0.0, EdgeRule::Dynamic, &start)
+            .unwrap()
+            .with_early_stop(true);
+        assert!(!dynamic.flowed(&out));
+        assert_eq!(dynamic.abandon(&moved), Some(Termination::RingStreaming));
+    }
+
     #[test]
     fn membership_rules() {
         let inside = Vec2::new(5.2, 0.0);
