@@ -8,6 +8,7 @@ use isojam::audit::{
     collect, decide, judge_all, measure_claims, parse_claims, report_from, write_report, AuditRow,
     RunRecord, Tally, Variant, CLAIMS_TOML,
 };
+use isojam::experiments::run::RelaxationTime;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
@@ -26,6 +27,10 @@ pub struct AuditArgs {
     /// Output folder.
     #[arg(long, default_value = "out/audit")]
     pub out: PathBuf,
+    /// Run every relaxation to its own end (the paper as written), not stopping the ones that
+    /// can no longer count (a forced disk more than D from r_in): for comparing verdicts.
+    #[arg(long)]
+    pub no_early_stop: bool,
     /// After the default audit (the pilot; reused from --out when it holds one), run a second
     /// stage on fresh packings sized to decide the headline claims, judged on its own
     /// (DIR/decide/).
@@ -94,8 +99,20 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let rows = match pilot {
         Some(rows) => rows,
         None => {
-            let data = collect(variant, &a.out, &step);
-            let data = data?;
+            let data = collect(variant, &a.out, !a.no_early_stop, &step)?;
+            // where the relaxation seconds went (the early stop's target): one line, and its
+            // record
+            let time = RelaxationTime::of(
+                data.scenes
+                    .values()
+                    .filter_map(|s| s.as_ref().ok())
+                    .flat_map(|s| &s.rows),
+            );
+            eprintln!("{time}");
+            isojam::io::write_atomic(
+                &a.out.join("relaxation_time.json"),
+                serde_json::to_string_pretty(&time)?.as_bytes(),
+            )?;
             let measurements = measure_claims(&claims, &data);
             let rows = judge_all(&claims, &measurements);
             let seconds = start.elapsed().as_secs_f64();

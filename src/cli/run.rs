@@ -26,12 +26,20 @@ pub struct RunArgs {
     /// same packings at Δφ = 0.03); default DIR/packings.
     #[arg(long)]
     pub packings: Option<PathBuf>,
+    /// Run every relaxation to its own end (the paper as written), not stopping the ones that
+    /// can no longer count (a forced disk more than D from r_in); sets the scene's
+    /// `relax.early_stop = false`.
+    #[arg(long)]
+    pub no_early_stop: bool,
 }
 
 /// Runs `isojam run`.
 pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
     use super::args::{refuse_output_over_input, Place};
-    let scene = Scene::load(&a.scene)?;
+    let mut scene = Scene::load(&a.scene)?;
+    if a.no_early_stop {
+        scene.relax.early_stop = false;
+    }
     let cache = a.packings.clone().unwrap_or_else(|| a.out.join("packings"));
     if !EMBEDDED.iter().any(|(n, _)| *n == a.scene) {
         refuse_output_over_input(
@@ -110,6 +118,10 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
             result.rows.len(),
             result.seconds,
             a.out.display()
+        );
+        println!(
+            "  {}",
+            isojam::experiments::run::RelaxationTime::of(&result.rows)
         );
         for f in &result.fits {
             let e = |x: Option<isojam::experiments::run::Estimate>| {

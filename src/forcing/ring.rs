@@ -10,7 +10,7 @@
 //! no restoring torque: the packing would turn as a whole).
 
 use crate::geometry::Vec2;
-use crate::minimise::ExternalForce;
+use crate::minimise::{ExternalForce, Termination};
 use crate::units::MEAN_DIAMETER;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -90,7 +90,27 @@ pub struct RingForcing {
     evaluations: usize,
     members: Vec<bool>,
     flips: Vec<u32>,
+    early_stop: bool,
+    /// The forced disks once membership is frozen (filled at the first early-stop check).
+    frozen: Option<Vec<usize>>,
+    /// Positions at the start (the early stop's [`RingForcing::streaming`]).
+    initial: Vec<Vec2>,
 }
+
+/// Displacement from its start (units of D) beyond which a forced disk shows the packing
+/// streaming through the ring ([`RingForcing::streaming`]). Measured: relaxations that count
+/// (converged, ring intact) moved a disk by at most 1.04 D over the whole relaxation
+/// (two of them on the first 6700-disk annealed Fig. 3b packing at Δφ = 0.03: ratio 2 with
+/// f2 = 3e-4 and with f0 = 1e-3, 0.94 D and 0.72 D; 1.04 D on the 700-disk reference packing
+/// at ratio 2 with f2 = 3e-4; irreversible rearrangements at paper sizes
+/// leave 0.015–0.71 D, see [`crate::experiments::response::ELASTIC_MAX_RESIDUAL`]); of three
+/// relaxations there whose ring flowed (ratio 8 with f2 = 1e-3 and 7e-4, ratio 4 with
+/// f2 = −1e-3), two moved one by 3.6–3.9 D within 2000 iterations and 4.4–5.7 D within 3000,
+/// under dynamic membership, long before it freezes (2e4 evaluations); the third moved 1.3 D
+/// and was caught by [`RingForcing::flowed`] once frozen. 5 D lies nearly five times above the
+/// largest displacement of a relaxation that counts; the default audit's row-by-row
+/// comparison with `--no-early-stop` checks that no relaxation that counts is stopped.
+pub const STREAM_DISPLACEMENT: f64 = 5.0 * MEAN_DIAMETER;
 
 /// `r ∈ [r_in − D/2, r_in + D/2]`.
 #[inline]
@@ -118,7 +138,42 @@ impl RingForcing {
             evaluations: 0,
             members: initial.iter().map(|x| in_ring(x.norm(), r_in)).collect(),
             flips: vec![0; initial.len()],
+            early_stop: false,
+            frozen: None,
+            initial: initial.to_vec(),
         })
+    }
+
+    /// The same forcing with the early stop on or off (off by default): a relaxer asking
+    /// [`ExternalForce::abandon`] is told [`Termination::RingFlowed`] as soon as a forced disk
+    /// lies more than `D` from `r_in` ([`RingForcing::flowed`]), or
+    /// [`Termination::RingStreaming`] as soon as one lies more than [`STREAM_DISPLACEMENT`]
+    /// from where it started ([`RingForcing::streaming`]).
+    pub fn with_early_stop(self, on: bool) -> Self {
+        RingForcing {
+            early_stop: on,
+            ..self
+        }
+    }
+
+    /// Whether a forced disk lies more than `D` from `r_in` at positions `pos`: the ring of
+    /// Eq. A1 has flowed, and the relaxation can no longer count (it fails the `ring_intact`
+    /// rule of the ring experiment, `spread(pos) <= D`, at these positions). Only frozen
+    /// memberships are read: a membership still re-evaluated has every forced disk within
+    /// `D/2` of `r_in` at the last evaluation, and no step moves a disk by `D/2` (FIRE's
+    /// `dmax` is 0.1 D). Reads only the forced disks.
+    pub fn flowed(&mut self, pos: &[Vec2]) -> bool {
+        if self.is_dynamic() {
+            return false;
+        }
+        let members = &self.members;
+        let forced = self
+            .frozen
+            .get_or_insert_with(|| (0..members.len()).filter(|&i| members[i]).collect());
+        let r_in = self.r_in;
+        forced
+            .iter()
+            .any(|&i| (pos[i].norm() - r_in).abs() > MEAN_DIAMETER)
     }
 
     /// The same forcing with its dipole turned to `theta0` (rad, finite).
@@ -183,6 +238,19 @@ impl RingForcing {
             .fold(0.0, f64::max)
     }
 
+    /// Whether a disk forced now lies more than [`STREAM_DISPLACEMENT`] from its position at
+    /// the start: the packing streams through the ring, and (measured, see the constant) such
+    /// a relaxation does not end with the ring intact. Under dynamic membership this is seen
+    /// thousands of iterations before [`RingForcing::flowed`] can be (only once frozen). Reads
+    /// only the forced disks' positions.
+    pub fn streaming(&self, pos: &[Vec2]) -> bool {
+        let far = |i: usize| (pos[i] - self.initial[i]).norm() > STREAM_DISPLACEMENT;
+        match &self.frozen {
+            Some(forced) => forced.iter().any(|&i| far(i)),
+            None => (0..pos.len()).any(|i| self.members[i] && far(i)),
+        }
+    }
+
     /// Whether membership is still re-evaluated.
     fn is_dynamic(&self) -> bool {
         match self.rule {
@@ -202,6 +270,22 @@ impl RingForcing {
 }
 
 impl ExternalForce for RingForcing {
+    /// With the early stop on ([`RingForcing::with_early_stop`]): [`Termination::RingFlowed`]
+    /// once [`RingForcing::flowed`], else [`Termination::RingStreaming`] once
+    /// [`RingForcing::streaming`]. Reads positions only, so a relaxation it does not stop
+    /// is bit for bit the same with it off.
+    fn abandon(&mut self, pos: &[Vec2]) -> Option<Termination> {
+        if !self.early_stop {
+            None
+        } else if self.flowed(pos) {
+            Some(Termination::RingFlowed)
+        } else if self.streaming(pos) {
+            Some(Termination::RingStreaming)
+        } else {
+            None
+        }
+    }
+
     fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
         if self.is_dynamic() {
             for (i, x) in pos.iter().enumerate() {
@@ -233,6 +317,44 @@ mod tests {
         let f = r.force_at(x);
         let expect = (1e-4 + 2.0 * 2e-4 * (2.0 * th).cos()) * x / 5.0;
         assert!((f - expect).norm() < 1e-18);
+    }
+
+    /// The early stop's two checks on one frozen forced disk: none while it is within D of
+    /// r_in and within 5 D of its start; `RingFlowed` once it is 1.2 D out (the `ring_intact`
+    /// rule); `RingStreaming` for a disk 6 D along the ring from its start but still on it;
+    /// nothing with the switch off, and never under a membership still re-evaluated.
+    #[test]
+    fn early_stop_checks() {
+        let start = [Vec2::new(5.0, 0.0), Vec2::new(0.0, 9.0)];
+        let frozen = || {
+            RingForcing::new(5.0, 1e-3, 0.0, EdgeRule::Frozen, &start)
+                .unwrap()
+                .with_early_stop(true)
+        };
+        let mut r = frozen();
+        assert_eq!(r.abandon(&start), None);
+        assert_eq!(
+            r.abandon(&[Vec2::new(5.9, 0.0), start[1]]),
+            None,
+            "within D of r_in"
+        );
+        let out = [Vec2::new(6.2, 0.0), start[1]];
+        assert_eq!(r.abandon(&out), Some(Termination::RingFlowed));
+        // the far unforced disk does not count: only the forced ones are read
+        let mut r = frozen();
+        assert_eq!(r.abandon(&[start[0], Vec2::new(0.0, -9.0)]), None);
+        let along = 6.0f64 / 5.0; // an arc of 6 D on the ring
+        let moved = [Vec2::new(5.0 * along.cos(), 5.0 * along.sin()), start[1]];
+        assert_eq!(r.abandon(&moved), Some(Termination::RingStreaming));
+        let mut off = RingForcing::new(5.0, 1e-3, 0.0, EdgeRule::Frozen, &start).unwrap();
+        assert_eq!(off.abandon(&out), None);
+        assert_eq!(off.abandon(&moved), None);
+        // a dynamic membership never flows (it follows the disks), but can stream
+        let mut dynamic = RingForcing::new(5.0, 1e-3, 0.0, EdgeRule::Dynamic, &start)
+            .unwrap()
+            .with_early_stop(true);
+        assert!(!dynamic.flowed(&out));
+        assert_eq!(dynamic.abandon(&moved), Some(Termination::RingStreaming));
     }
 
     #[test]
