@@ -92,6 +92,12 @@ fn main() {
             std::process::exit(2);
         }
     };
+    // `ISOJAM_PARSE_ONLY=1`: stop after clap has accepted the command line (tests/docs.rs
+    // checks every command line of the docs with this parser); nothing runs, nothing is written
+    if std::env::var_os("ISOJAM_PARSE_ONLY").is_some() {
+        println!("parsed: {:?}", cli.command);
+        return;
+    }
     let result = match &cli.command {
         Command::Audit(args) => cli::audit::run(args, cli.json),
         Command::Report(args) => cli::audit::report(args, cli.json),

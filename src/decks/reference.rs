@@ -238,7 +238,7 @@ fn regenerate_response(
         "deck": "lammps_inputs/response_700/ (in.<kind>_<amplitude>)",
         "r_in": RESPONSE_R_IN,
         "max_force_threshold": threshold,
-        "tolerance": "S_b within 1 % and P_b within 5 % of isojam's relaxation of the same spec (both stop at max|F| < 1e-9 of the mean contact force; see tests/decks.rs)",
+        "tolerance": "S_b within 1 % and P_b within 5 % of isojam's relaxation of the same spec (both stop at max|F| < 1e-9 of the mean contact force; see tests/decks_response.rs)",
     }))
 }
 
