@@ -110,7 +110,11 @@ fn invocations(line: &str) -> Vec<Vec<String>> {
     }
     let line = line.trim_start().strip_prefix("$ ").unwrap_or(line);
     let mut out = Vec::new();
-    for seg in line.split("&&").flat_map(|s| s.split(';')).flat_map(|s| s.split('|')) {
+    for seg in line
+        .split("&&")
+        .flat_map(|s| s.split(';'))
+        .flat_map(|s| s.split('|'))
+    {
         // redirections end the command's arguments
         let seg = seg.split(['>', '<']).next().unwrap_or("");
         let mut w = words(seg);
@@ -314,11 +318,7 @@ fn files_the_docs_say_the_quick_audit_writes_are_written() {
         findings_md: String::new(),
         findings_html: String::new(),
     };
-    std::fs::write(
-        from.join("run.json"),
-        serde_json::to_string(&run).unwrap(),
-    )
-    .unwrap();
+    std::fs::write(from.join("run.json"), serde_json::to_string(&run).unwrap()).unwrap();
     let out = dir.path().join("out");
     let status = Command::new(bin())
         .args(["report", "--from"])
@@ -357,7 +357,10 @@ fn files_the_docs_say_the_quick_audit_writes_are_written() {
                 svg.is_some_and(|n| isojam::audit::FIGURES.contains(&n))
             }
         };
-        assert!(ok, "docs/cli.md says `audit --quick` writes DIR/{f}; it does not");
+        assert!(
+            ok,
+            "docs/cli.md says `audit --quick` writes DIR/{f}; it does not"
+        );
     }
 }
 
