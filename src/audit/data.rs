@@ -342,19 +342,7 @@ pub fn collect(
             r.quick = variant.quick();
             r
         });
-        match r {
-            Ok(r) => {
-                crate::io::write_atomic(
-                    &out.join(&sc.name).join("relaxations.csv"),
-                    rows_csv(&r.rows)?.as_bytes(),
-                )?;
-                results.insert(id_of(sc), Ok(r));
-            }
-            Err(e) => {
-                failures.push(format!("scene {} failed: {e}", sc.name));
-                results.insert(id_of(sc), Err(e.to_string()));
-            }
-        }
+        file_scene(out, sc, id_of(sc), r, &mut results, &mut failures)?;
     }
     let packings: Vec<PackingMeta> = packing_dirs(fig3b, &cache)
         .iter()
@@ -383,6 +371,32 @@ pub fn collect(
         own_moduli_alpha,
         failures,
     })
+}
+
+/// Files the result of scene `sc` under `id`: its `relaxations.csv` written under `out`, or its
+/// failure noted in `failures`.
+pub(super) fn file_scene(
+    out: &Path,
+    sc: &Scene,
+    id: SceneId,
+    result: Result<SceneResult>,
+    results: &mut BTreeMap<SceneId, std::result::Result<SceneResult, String>>,
+    failures: &mut Vec<String>,
+) -> Result<()> {
+    match result {
+        Ok(r) => {
+            crate::io::write_atomic(
+                &out.join(&sc.name).join("relaxations.csv"),
+                rows_csv(&r.rows)?.as_bytes(),
+            )?;
+            results.insert(id, Ok(r));
+        }
+        Err(e) => {
+            failures.push(format!("scene {} failed: {e}", sc.name));
+            results.insert(id, Err(e.to_string()));
+        }
+    }
+    Ok(())
 }
 
 /// Fig. 3b's ring on `packing` at [`CHAINS_F2`] under each edge rule, and the force chains

@@ -10,7 +10,7 @@
 
 use super::data::{AuditData, SceneId, Variant};
 use super::report::AuditRow;
-use crate::experiments::run::{packing_dirs, prepare_packings, rows_csv, run_scenes};
+use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes};
 use crate::experiments::scene::Scene;
 use crate::Result;
 use std::collections::BTreeMap;
@@ -120,19 +120,7 @@ pub fn second_stage(
     let results = run_scenes(&scenes, &cache, &progress);
     let mut scene_results = BTreeMap::new();
     for ((id, _), (sc, r)) in SECOND_STAGE_SCENES.iter().zip(scenes.iter().zip(results)) {
-        match r {
-            Ok(r) => {
-                crate::io::write_atomic(
-                    &out.join(&sc.name).join("relaxations.csv"),
-                    rows_csv(&r.rows)?.as_bytes(),
-                )?;
-                scene_results.insert(*id, Ok(r));
-            }
-            Err(e) => {
-                failures.push(format!("scene {} failed: {e}", sc.name));
-                scene_results.insert(*id, Err(e.to_string()));
-            }
-        }
+        super::data::file_scene(out, sc, *id, r, &mut scene_results, &mut failures)?;
     }
     let packings = packing_dirs(&scenes[0], &cache)
         .iter()

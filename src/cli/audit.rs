@@ -230,20 +230,26 @@ fn print_decision(
         plan.cpu_seconds_per_packing
     );
     for r in rows {
-        let m = r
-            .measured
-            .as_ref()
-            .map_or("—".to_string(), |m| pm(m.value, m.uncertainty));
-        println!(
-            "{:34} paper {:>10}  measured {:26} {}",
-            r.claim.id,
-            format!("{}", r.claim.paper_value),
-            m,
-            r.label()
-        );
+        println!("{}", claim_line(r));
     }
     println!("in {seconds:.0} s -> {}/report.html", dir.display());
     Ok(())
+}
+
+/// One judged claim as a line: id, the paper's value, the measurement rounded to its σ, the
+/// verdict.
+fn claim_line(r: &AuditRow) -> String {
+    let m = r
+        .measured
+        .as_ref()
+        .map_or("—".to_string(), |m| pm(m.value, m.uncertainty));
+    format!(
+        "{:34} paper {:>10}  measured {:26} {}",
+        r.claim.id,
+        format!("{}", r.claim.paper_value),
+        m,
+        r.label()
+    )
 }
 
 /// Prints the judged claims (one line each) and the tally, or one JSON summary.
@@ -269,17 +275,7 @@ fn print_verdicts(
         );
     } else {
         for r in rows {
-            let m = r
-                .measured
-                .as_ref()
-                .map_or("—".to_string(), |m| pm(m.value, m.uncertainty));
-            println!(
-                "{:34} paper {:>10}  measured {:26} {}",
-                r.claim.id,
-                format!("{}", r.claim.paper_value),
-                m,
-                r.label()
-            );
+            println!("{}", claim_line(r));
         }
         let took = seconds.map_or(String::new(), |s| format!(" in {s:.0} s"));
         println!(
