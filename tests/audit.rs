@@ -235,22 +235,12 @@ fn empty_data_is_not_drawn() {
     let mut scenes = std::collections::BTreeMap::new();
     scenes.insert(SceneId::Fig3b, Ok(fig3b));
     scenes.insert(SceneId::Fig4a, Err("a test".to_string()));
-    let data = AuditData {
-        variant: Variant::Full,
-        scaling: Vec::new(),
-        scaling_n: 0,
+    let data = AuditData::of_scenes(
+        Variant::Full,
         scenes,
-        packings: Vec::new(),
-        edge_rules: Vec::new(),
-        stability_map: Default::default(),
-        speed_accuracy: Vec::new(),
-        fire_step: Vec::new(),
-        packing_cost: Vec::new(),
-        anneal_schedule: Vec::new(),
-        force_chains: None,
-        own_moduli_alpha: None,
-        failures: vec!["scene fig4a not run: a test".into()],
-    };
+        Vec::new(),
+        vec!["scene fig4a not run: a test".into()],
+    );
     let claims = parse_claims(CLAIMS_TOML).unwrap();
     let measurements = measure_claims(&claims, &data);
     let rows = judge_all(&claims, &measurements);

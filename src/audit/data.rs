@@ -213,6 +213,32 @@ pub const FIG4B_RINGS: [(f64, SceneId); 3] = [
 ];
 
 impl AuditData {
+    /// Data holding scenes and their packings only (no scaling sweep, stability map, reference
+    /// tables or force chains): what a run of scenes alone measured.
+    pub fn of_scenes(
+        variant: Variant,
+        scenes: BTreeMap<SceneId, std::result::Result<SceneResult, String>>,
+        packings: Vec<PackingMeta>,
+        failures: Vec<String>,
+    ) -> AuditData {
+        AuditData {
+            variant,
+            scaling: Vec::new(),
+            scaling_n: 0,
+            scenes,
+            packings,
+            edge_rules: Vec::new(),
+            stability_map: Default::default(),
+            speed_accuracy: Vec::new(),
+            fire_step: Vec::new(),
+            packing_cost: Vec::new(),
+            anneal_schedule: Vec::new(),
+            force_chains: None,
+            own_moduli_alpha: None,
+            failures,
+        }
+    }
+
     /// The Fig. 4b groups, one per ring of [`FIG4B_RINGS`] that its scene measured.
     pub fn fig4b_rings(&self) -> Vec<(&SceneResult, &GroupFit)> {
         FIG4B_RINGS

@@ -127,22 +127,12 @@ pub fn second_stage(
         .filter_map(|d| crate::io::read_packing(d).ok())
         .map(|p| p.meta)
         .collect();
-    Ok(AuditData {
-        variant: Variant::Paper,
-        scaling: Vec::new(),
-        scaling_n: 0,
-        scenes: scene_results,
+    Ok(AuditData::of_scenes(
+        Variant::Paper,
+        scene_results,
         packings,
-        edge_rules: Vec::new(),
-        stability_map: Default::default(),
-        speed_accuracy: Vec::new(),
-        fire_step: Vec::new(),
-        packing_cost: Vec::new(),
-        anneal_schedule: Vec::new(),
-        force_chains: None,
-        own_moduli_alpha: None,
         failures,
-    })
+    ))
 }
 
 #[cfg(test)]

@@ -267,26 +267,18 @@ mod tests {
     #[case(400)]
     #[case(FINE)]
     fn solver_sigma_bounds_its_error_against_the_closed_form(#[case] n: usize) {
-        let edge = with_grid_error_at(n, |n| fluid_edge(1.0, n)).unwrap();
-        let exact = a_c(1.0).unwrap();
-        println!(
-            "n = {n}: a_c = {:.7} ± {:.1e} (exact {exact:.7})",
-            edge.value, edge.uncertainty
-        );
-        assert!(
-            (edge.value - exact).abs() <= 2.0 * edge.uncertainty,
-            "a_c at n = {n}: {edge:?}"
-        );
-        let (sy, ct) = (sigma_y(1.0).unwrap(), chi_tilde(1.0).unwrap());
-        for (name, exact, pick) in [
-            (
-                "σ_Y",
-                sy,
-                (|r: Rheology| r.sigma_y) as fn(Rheology) -> Measured,
-            ),
-            ("χ̃", ct, |r: Rheology| r.chi_tilde),
-        ] {
-            let m = with_grid_error_at(n, |n| rheology_at_unjamming(1.0, n).map(pick)).unwrap();
+        type Solve = fn(usize) -> std::result::Result<Measured, Unmeasured>;
+        let cases: [(&str, f64, Solve); 3] = [
+            ("a_c", a_c(1.0).unwrap(), |n| fluid_edge(1.0, n)),
+            ("σ_Y", sigma_y(1.0).unwrap(), |n| {
+                rheology_at_unjamming(1.0, n).map(|r| r.sigma_y)
+            }),
+            ("χ̃", chi_tilde(1.0).unwrap(), |n| {
+                rheology_at_unjamming(1.0, n).map(|r| r.chi_tilde)
+            }),
+        ];
+        for (name, exact, solve) in cases {
+            let m = with_grid_error_at(n, solve).unwrap();
             println!(
                 "n = {n}: {name} = {:.7} ± {:.1e} (exact {exact:.7})",
                 m.value, m.uncertainty
