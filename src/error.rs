@@ -32,6 +32,10 @@ pub enum IsojamError {
         threshold: f64,
     },
     /// I/O failure.
+    #[error("packing {dir} could not be had: {why}")]
+    PackingUnavailable { dir: PathBuf, why: String },
+    #[error("scene {scene}: {missing} of its relaxations have no outcome (a shard of the batch is missing)")]
+    MissingOutcomes { scene: String, missing: usize },
     #[error("I/O error on {path}: {source}")]
     Io {
         path: PathBuf,

@@ -8,7 +8,7 @@ use crate::experiments::moduli::{measure_moduli, ModuliSpec};
 use crate::experiments::packing_cost::{self, CostRow, ScheduleRow};
 use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::{
-    first_packing, packing_dirs, prepare_packings, rows_csv, run_scenes, GroupFit, SceneResult,
+    assemble, execute, make_packings, rows_csv, GroupFit, Outcome, Packings, Plan, SceneResult,
 };
 use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
@@ -73,6 +73,9 @@ impl std::fmt::Display for SceneId {
 }
 
 impl Variant {
+    /// Every variant.
+    pub const ALL: [Variant; 3] = [Variant::Paper, Variant::Full, Variant::Quick];
+
     /// The scenes this variant runs, in report order.
     pub fn scenes(self) -> &'static [SceneId] {
         use SceneId::*;
@@ -281,6 +284,59 @@ pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
 /// Fig. 3b's relaxations converge (with LAMMPS too, |f2| ≤ 5e-4 at ratio 8).
 pub const CHAINS_F2: f64 = 4e-4;
 
+/// The scenes of `variant` with their ids, as the audit runs them: each its variant, with
+/// `relax.early_stop` set to `early_stop`, and `--full`'s wider Fig. 3b.
+pub(super) fn audit_scenes(variant: Variant, early_stop: bool) -> Result<Vec<(SceneId, Scene)>> {
+    variant
+        .scenes()
+        .iter()
+        .map(|&id| {
+            let mut sc = Scene::load(id.name())?.variant(variant.quick());
+            sc.relax.early_stop = early_stop;
+            if variant == Variant::Full && id == SceneId::Fig3b {
+                // the packing scatter of the first paper-size audit (α = 4120 ± 820 over
+                // three packings, two orientations each) puts α's 15 % target at six packings
+                sc.packing.seeds = FULL_FIG3B_SEEDS.to_vec();
+                sc.forcing.orientations = FULL_FIG3B_ORIENTATIONS.to_vec();
+            }
+            Ok((id, sc))
+        })
+        .collect()
+}
+
+/// N of the scaling sweep.
+const SCALING_N: usize = 700;
+
+/// The measurements beside the batch that need no scene packing: the Appendix A scaling
+/// sweep and the stability map.
+pub(super) fn sweeps() -> Result<(Vec<ScalingPoint>, StabilityMap)> {
+    let spec = PackingSpec::new(SCALING_N, Law::Hertz, Target::Dphi(0.01));
+    Ok((
+        sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?,
+        stability_map(&MapSpec::default())?,
+    ))
+}
+
+/// The measurements on the first Fig. 3b packing beside the batch: the edge rules, Fig. 3a's
+/// force chains and α from the engine's own moduli.
+pub(super) type FirstPackingStudies = (
+    EdgeRuleResponses,
+    Option<ForceChains>,
+    Option<OwnModuliAlpha>,
+);
+
+/// [`FirstPackingStudies`] on `first` (none without it).
+pub(super) fn first_packing_studies(
+    first: Option<&Packing>,
+    fig3b: &Scene,
+) -> Result<FirstPackingStudies> {
+    let Some(p) = first else {
+        return Ok((Vec::new(), None, None));
+    };
+    let (edge_rules, force_chains) = edge_rule_comparison(p, fig3b)?;
+    Ok((edge_rules, force_chains, own_alpha(p, fig3b)))
+}
+
 /// Runs the simulations the claims need; `step(label, done, total)` reports progress (`total`
 /// 0 for a step without a count). `early_stop` sets every scene's `relax.early_stop` (stop a
 /// relaxation once it can no longer count; off: the paper as written).
@@ -290,96 +346,113 @@ pub fn collect(
     early_stop: bool,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<AuditData> {
-    let scaling_n = 700;
-    let mut scenes: Vec<Scene> = variant
-        .scenes()
-        .iter()
-        .map(|id| Scene::load(id.name()).map(|s| s.variant(variant.quick())))
-        .collect::<Result<_>>()?;
-    for sc in &mut scenes {
-        sc.relax.early_stop = early_stop;
-    }
-    if variant == Variant::Full {
-        // the packing scatter of the first paper-size audit (α = 4120 ± 820 over three
-        // packings, two orientations each) puts α's 15 % target at six packings
-        scenes[0].packing.seeds = FULL_FIG3B_SEEDS.to_vec();
-        scenes[0].forcing.orientations = FULL_FIG3B_ORIENTATIONS.to_vec();
-    }
-    let cache = out.join("packings");
+    let scenes = audit_scenes(variant, early_stop)?;
+    let batch: Vec<Scene> = scenes.iter().map(|(_, s)| s.clone()).collect();
+    let plan = Plan::of(&batch, &out.join("packings"));
     // independent stages side by side, so that both cores stay busy
     step("scaling sweep, stability map and packings", 0, 0);
-    let (side, failed) = rayon::join(
-        || -> Result<_> {
-            let spec = PackingSpec::new(scaling_n, Law::Hertz, Target::Dphi(0.01));
-            Ok((
-                sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?,
-                stability_map(&MapSpec::default())?,
-            ))
-        },
-        || prepare_packings(&scenes, &cache),
+    let all: Vec<usize> = (0..plan.packings.len()).collect();
+    let (side, made) = rayon::join(sweeps, || make_packings(&batch, &plan.packings, &all));
+    let packings = Packings::made(made);
+    let tasks: Vec<usize> = (0..plan.tasks.len())
+        .filter(|&t| packings.have[plan.tasks[t].packing()].is_some())
+        .collect();
+    let progress = |done: usize, total: usize| step("relaxations", done, total);
+    let fig3b = fig3b_index(&scenes)?;
+    let first = first_of(&plan, &packings, fig3b);
+    let (outcomes, studies) = rayon::join(
+        || execute(&plan, &batch, &tasks, &packings.have, &progress),
+        || first_packing_studies(first, &batch[fig3b]),
     );
-    let (scaling, stability_map) = side?;
-    let failed = failed?;
-    let mut failures: Vec<String> = failed
+    let metas = scene_metas(&plan, fig3b, |k| {
+        crate::io::read_packing(&plan.packings[k].dir).ok()
+    });
+    finish(
+        variant,
+        out,
+        &scenes,
+        Batch {
+            plan,
+            packings,
+            outcomes,
+        },
+        metas,
+        side?,
+        studies?,
+    )
+}
+
+/// The position of Fig. 3b among an audit's scenes.
+pub(super) fn fig3b_index(scenes: &[(SceneId, Scene)]) -> Result<usize> {
+    scenes
         .iter()
+        .position(|(id, _)| *id == SceneId::Fig3b)
+        .ok_or_else(|| {
+            crate::IsojamError::invalid("audit scenes", "without fig3b", "fig3b among them")
+        })
+}
+
+/// The first packing of scene `i` of `plan`, when it is had.
+pub(super) fn first_of<'a>(plan: &Plan, packings: &'a Packings, i: usize) -> Option<&'a Packing> {
+    let share = plan.scenes.get(i)?.as_ref().ok()?;
+    packings.have.get(*share.packings.first()?)?.as_ref()
+}
+
+/// The records of scene `i`'s packings, each as `read(k)` gives packing `k` of the plan.
+pub(super) fn scene_metas(
+    plan: &Plan,
+    i: usize,
+    read: impl Fn(usize) -> Option<Packing>,
+) -> Vec<PackingMeta> {
+    let Some(Ok(share)) = plan.scenes.get(i) else {
+        return Vec::new();
+    };
+    share
+        .packings
+        .iter()
+        .filter_map(|&k| read(k))
+        .map(|p| p.meta)
+        .collect()
+}
+
+/// A batch as run (or merged from shards): its plan, its packings and the outcomes of its tasks.
+pub(super) struct Batch {
+    pub plan: Plan,
+    pub packings: Packings,
+    pub outcomes: Vec<(usize, Outcome)>,
+}
+
+/// The audit's data from a batch and the measurements beside it: every scene assembled and
+/// filed (its relaxations.csv under `out`), the reference tables read.
+pub(super) fn finish(
+    variant: Variant,
+    out: &Path,
+    scenes: &[(SceneId, Scene)],
+    batch: Batch,
+    packings: Vec<PackingMeta>,
+    (scaling, stability_map): (Vec<ScalingPoint>, StabilityMap),
+    (edge_rules, force_chains, own_moduli_alpha): FirstPackingStudies,
+) -> Result<AuditData> {
+    let mut failures: Vec<String> = batch
+        .packings
+        .failures(&batch.plan)
         .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
         .collect();
-    // scenes whose packings all exist run in one batch
-    let (runnable, blocked): (Vec<&Scene>, Vec<&Scene>) = scenes.iter().partition(|sc| {
-        !packing_dirs(sc, &cache)
-            .iter()
-            .any(|d| failed.iter().any(|(f, _)| f == d))
-    });
-    let mut results: BTreeMap<SceneId, std::result::Result<SceneResult, String>> = BTreeMap::new();
-    // every scene was loaded from its id's name
-    let id_of = |sc: &Scene| {
-        *variant
-            .scenes()
-            .iter()
-            .find(|id| id.name() == sc.name)
-            .expect("a scene of this variant")
-    };
-    for sc in blocked {
-        let why = "one of its packings could not be made".to_string();
-        failures.push(format!("scene {} not run: {why}", sc.name));
-        results.insert(id_of(sc), Err(why));
-    }
-    let batch: Vec<Scene> = runnable.into_iter().cloned().collect();
-    let progress = |done: usize, total: usize| step("relaxations", done, total);
-    let fig3b = &scenes[0];
-    let first = first_packing(fig3b, &cache).ok().flatten();
-    let (batch_results, side) = rayon::join(
-        || run_scenes(&batch, &cache, &progress),
-        || -> Result<_> {
-            let (edge_rules, force_chains) = match &first {
-                Some(p) => edge_rule_comparison(p, fig3b)?,
-                None => (Vec::new(), None),
-            };
-            Ok((
-                edge_rules,
-                force_chains,
-                first.as_ref().and_then(|p| own_alpha(p, fig3b)),
-            ))
-        },
-    );
-    let (edge_rules, force_chains, own_moduli_alpha) = side?;
-    for (sc, r) in batch.iter().zip(batch_results) {
+    let batch_scenes: Vec<Scene> = scenes.iter().map(|(_, s)| s.clone()).collect();
+    let results = assemble(batch.plan, &batch_scenes, batch.packings, batch.outcomes);
+    let mut filed: BTreeMap<SceneId, std::result::Result<SceneResult, String>> = BTreeMap::new();
+    for ((id, sc), r) in scenes.iter().zip(results) {
         let r = r.map(|mut r| {
             r.quick = variant.quick();
             r
         });
-        file_scene(out, sc, id_of(sc), r, &mut results, &mut failures)?;
+        file_scene(out, sc, *id, r, &mut filed, &mut failures)?;
     }
-    let packings: Vec<PackingMeta> = packing_dirs(fig3b, &cache)
-        .iter()
-        .filter_map(|d| crate::io::read_packing(d).ok())
-        .map(|p| p.meta)
-        .collect();
     Ok(AuditData {
         variant,
         scaling,
-        scaling_n,
-        scenes: results,
+        scaling_n: SCALING_N,
+        scenes: filed,
         packings,
         edge_rules,
         stability_map,

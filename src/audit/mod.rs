@@ -15,6 +15,7 @@ pub mod plots;
 pub mod report;
 pub mod rounding;
 pub mod scene_claims;
+pub mod shard;
 pub mod speed;
 pub mod stability;
 

@@ -4,6 +4,8 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::audit::report::pm;
+use isojam::audit::shard::{is_shard, merge_shards, run_shard, ShardOf};
+use isojam::audit::AuditData;
 use isojam::audit::{
     collect, decide, judge_all, measure_claims, parse_claims, report_from, write_report, AuditRow,
     RunRecord, Tally, Variant, CLAIMS_TOML,
@@ -39,6 +41,11 @@ pub struct AuditArgs {
     /// Wall-time budget of --decide's second stage, e.g. 20m, 900s, 1h.
     #[arg(long, default_value = "20m", value_parser = parse_duration, requires = "decide")]
     pub budget: f64,
+    /// Run only the K-th of N deterministic slices of the relaxation batch (and the packings
+    /// it needs), writing DIR/shard.json; merge and judge the N shards with
+    /// `isojam report --from DIR1 DIR2 … --out DIR`.
+    #[arg(long, value_name = "K/N", conflicts_with = "decide")]
+    pub shard: Option<ShardOf>,
 }
 
 /// A duration in seconds from `900`, `900s`, `20m` or `1h`.
@@ -96,28 +103,26 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     } else {
         None
     };
+    if let Some(shard) = a.shard {
+        let record = run_shard(variant, &a.out, !a.no_early_stop, shard, &step)?;
+        if let Ok(b) = bar.lock() {
+            b.finish_and_clear();
+        }
+        let relaxations: usize = record.outcomes.len();
+        println!(
+            "shard {shard}: {relaxations} of {} tasks in {:.0} s -> {}; merge all {} shards with `isojam report --from DIR1 DIR2 … --out DIR`",
+            record.plan.tasks,
+            record.seconds,
+            a.out.join(isojam::audit::shard::SHARD_FILE).display(),
+            shard.n
+        );
+        return Ok(());
+    }
     let rows = match pilot {
         Some(rows) => rows,
         None => {
             let data = collect(variant, &a.out, !a.no_early_stop, &step)?;
-            // where the relaxation seconds went (the early stop's target): one line, and its
-            // record
-            let time = RelaxationTime::of(
-                data.scenes
-                    .values()
-                    .filter_map(|s| s.as_ref().ok())
-                    .flat_map(|s| &s.rows),
-            );
-            eprintln!("{time}");
-            isojam::io::write_atomic(
-                &a.out.join("relaxation_time.json"),
-                serde_json::to_string_pretty(&time)?.as_bytes(),
-            )?;
-            let measurements = measure_claims(&claims, &data);
-            let rows = judge_all(&claims, &measurements);
-            let seconds = start.elapsed().as_secs_f64();
-            write_report(&a.out, &rows, &measurements, &data, seconds)?;
-            rows
+            judge_and_write(&claims, &data, &a.out, start)?
         }
     };
     if !a.decide {
@@ -138,6 +143,37 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
         start.elapsed().as_secs_f64(),
         json,
     )
+}
+
+/// Judges every claim on `data` and writes the report, claims.csv, run.json and where the
+/// relaxation seconds went (relaxation_time.json, also printed: the early stop's target).
+fn judge_and_write(
+    claims: &[isojam::audit::Claim],
+    data: &AuditData,
+    out: &std::path::Path,
+    start: std::time::Instant,
+) -> anyhow::Result<Vec<AuditRow>> {
+    let time = RelaxationTime::of(
+        data.scenes
+            .values()
+            .filter_map(|s| s.as_ref().ok())
+            .flat_map(|s| &s.rows),
+    );
+    eprintln!("{time}");
+    isojam::io::write_atomic(
+        &out.join("relaxation_time.json"),
+        serde_json::to_string_pretty(&time)?.as_bytes(),
+    )?;
+    let measurements = measure_claims(claims, data);
+    let rows = judge_all(claims, &measurements);
+    write_report(
+        out,
+        &rows,
+        &measurements,
+        data,
+        start.elapsed().as_secs_f64(),
+    )?;
+    Ok(rows)
 }
 
 /// The pilot's judged claims, when `out` holds a default (paper-size) run.
@@ -291,12 +327,14 @@ fn print_verdicts(
 /// measurements (DIR/run.json) judged again under a claims file (--claims, default the
 /// reference/paper_claims.toml compiled into this binary) and today's judging rule, with the
 /// run's findings and figures. Writes report.md, report.html, claims.csv and the figures into
-/// --out (default: DIR itself).
+/// --out (default: DIR itself). Given the folders of the N shards of one audit (`isojam audit
+/// --shard K/N`), merges them and judges them as one run (--out needed).
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// The audit's output folder (with run.json and the figures).
-    #[arg(long)]
-    pub from: PathBuf,
+    /// The audit's output folder (with run.json and the figures), or the folders of every
+    /// shard of one audit (each with shard.json).
+    #[arg(long, num_args = 1.., required = true)]
+    pub from: Vec<PathBuf>,
     /// Where to write the redrawn report (default: FROM/report); not --from itself, whose
     /// claims.csv and report are the run's own.
     #[arg(long)]
@@ -323,7 +361,17 @@ pub fn report(a: &ReportArgs, json: bool) -> anyhow::Result<()> {
             })?
         }
     };
-    let out = a.out.clone().unwrap_or_else(|| a.from.join("report"));
+    let shards = a.from.iter().filter(|d| is_shard(d)).count();
+    if shards > 0 {
+        return merge(a, &claims, json);
+    }
+    let [from] = a.from.as_slice() else {
+        anyhow::bail!(
+            "invalid parameter `from` = {:?}: one audit folder (with run.json), or the folders of every shard of one audit (with shard.json)",
+            a.from
+        );
+    };
+    let out = a.out.clone().unwrap_or_else(|| from.join("report"));
     // the redrawn claims.csv and report would replace the run's own, which `report` reads
     // beside run.json (and an interleaved audit would be read half-written)
     use super::args::{refuse_output_over_input, Place};
@@ -333,10 +381,37 @@ pub fn report(a: &ReportArgs, json: bool) -> anyhow::Result<()> {
             &out,
             &["claims.csv", "report.md", "report.html"],
         )],
-        &[Place::Folder("from", &a.from, &["run.json"])],
+        &[Place::Folder("from", from, &["run.json"])],
     )?;
     isojam::io::check_writable_dir(&out)?;
     let _lock = isojam::io::DirLock::acquire(&out, "isojam report")?;
-    let rows = report_from(&a.from, &out, &claims)?;
+    let rows = report_from(from, &out, &claims)?;
     print_verdicts(&rows, &out, None, json)
+}
+
+/// `isojam report --from SHARD1 SHARD2 … --out DIR`: the shards merged and judged as one run.
+fn merge(a: &ReportArgs, claims: &[isojam::audit::Claim], json: bool) -> anyhow::Result<()> {
+    let start = std::time::Instant::now();
+    if let Some(d) = a.from.iter().find(|d| !is_shard(d)) {
+        anyhow::bail!(
+            "invalid parameter `from` = {}: holds no {}; give the folders of every shard of one audit",
+            d.display(),
+            isojam::audit::shard::SHARD_FILE
+        );
+    }
+    let Some(out) = &a.out else {
+        anyhow::bail!("merging shards needs --out DIR (a folder that is none of the shards)");
+    };
+    use super::args::{refuse_output_over_input, Place};
+    let inputs: Vec<Place> = a
+        .from
+        .iter()
+        .map(|d| Place::Folder("from", d, &[isojam::audit::shard::SHARD_FILE, "packings"]))
+        .collect();
+    refuse_output_over_input(&[Place::Folder("out", out, &["claims.csv"])], &inputs)?;
+    isojam::io::check_writable_dir(out)?;
+    let _lock = isojam::io::DirLock::acquire(out, "isojam report")?;
+    let data = merge_shards(&a.from, out, &|_: &str, _, _| {})?;
+    let rows = judge_and_write(claims, &data, out, start)?;
+    print_verdicts(&rows, out, Some(start.elapsed().as_secs_f64()), json)
 }

@@ -67,7 +67,7 @@ impl ExternalEngine for LammpsEngine {
                     .map(|n| n.to_string_lossy().into_owned())
                     .unwrap_or_default(),
             );
-            for (r_in, _) in rings(&sc, p.arena.r_out()) {
+            for (r_in, _) in rings(&sc).into_iter().map(|r| r.on(p.arena.r_out())) {
                 for sign in [1.0, -1.0] {
                     for &a in &sc.forcing.dipolar {
                         let spec = response_spec(&sc, p.meta.law, r_in, 0.0, sign * a)?;

@@ -32,7 +32,7 @@ use crate::observables::ring_stress::decompose;
 use crate::packing::Packing;
 use crate::units::MEAN_DIAMETER;
 use crate::{IsojamError, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The relaxation method of a response.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -182,7 +182,7 @@ impl ResponseSpec {
 }
 
 /// A disk that kept crossing the ring's edge.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ChatteringDisk {
     pub id: usize,
     /// Times it entered or left the ring.
@@ -194,7 +194,7 @@ pub struct ChatteringDisk {
 }
 
 /// The measured response (CLI `respond --json` keys first).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Response {
     /// Isotropic and dipolar amplitudes applied (Eq. A1).
     pub f0: f64,
@@ -220,7 +220,7 @@ pub struct Response {
 }
 
 /// How a response's relaxation ended.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RelaxationRecord {
     pub iterations: usize,
     pub max_force: f64,
@@ -234,7 +234,7 @@ pub struct RelaxationRecord {
 }
 
 /// After unloading ([`ResponseSpec::unload`]), `None` each when not unloaded.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct Unloading {
     /// The largest distance of an initial non-rattler from its initial position, rotation
     /// removed.

@@ -16,7 +16,7 @@ use crate::{IsojamError, Result};
 use serde::Serialize;
 
 /// How ring membership is decided during a relaxation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case", tag = "kind", content = "evaluations")]
 pub enum EdgeRule {
     /// Membership at the current positions at every evaluation (Fig. 2b: disks enter and leave

@@ -13,7 +13,7 @@ use crate::contact::Contact;
 use crate::geometry::{Disks, Vec2};
 use crate::units::MEAN_DIAMETER;
 use nalgebra::Matrix2;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The stresses of one final state, measured against its initial state.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,7 +45,7 @@ pub struct Measurement {
 /// The stresses of one response as the ring experiment reports them: P and S of σ^l and σ^b
 /// (Eqs. A2, A3) in σ^l's eigenbasis (Eq. 1), σ^b's off-diagonal part, σ^b at the second shell,
 /// and the disk counts they rest on. The same for every engine ([`StressResponse::of`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StressResponse {
     pub p_l: f64,
     pub s_l: f64,
@@ -86,7 +86,7 @@ impl StressResponse {
 }
 
 /// How the disks of a response moved and which contacts survived (Fig. S9).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DisplacementStats {
     /// `Z_cons = 2 (conserved contacts)/N`, contacts present initially and finally.
     pub z_cons: f64,
@@ -118,7 +118,7 @@ impl DisplacementStats {
 }
 
 /// Which law a displacement distribution's tails are nearer to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Tails {
     /// Nearer a Gaussian (Fig. S9's small forcing).
     #[serde(rename = "gaussian-like")]
@@ -141,7 +141,7 @@ impl std::fmt::Display for Tails {
 /// forcing, "exponential tails" beyond): the Kolmogorov–Smirnov distance of the sample to a
 /// Gaussian and to a Laplace law (exponential tails) of the same mean and variance (statrs
 /// distributions), and the nearer of the two.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TailShape {
     pub ks_gaussian: f64,
     pub ks_laplace: f64,

@@ -1,0 +1,244 @@
+//! Shards of an audit for a cluster: `isojam audit --shard K/N` runs the K-th of N
+//! deterministic slices of the relaxation batch ([`Plan::shard`]) and only the packings that
+//! slice needs, writing `DIR/shard.json`; `isojam report --from DIR1 DIR2 …` merges the shards
+//! (every one of 1..N exactly once, of the same plan) and judges them as one run. The
+//! measurements beside the batch (scaling sweep, stability map, the first Fig. 3b packing's
+//! studies) run in the merge, on the packings the shards made.
+
+use super::data::{
+    audit_scenes, fig3b_index, finish, first_of, first_packing_studies, scene_metas, sweeps,
+    AuditData, Batch, Variant,
+};
+use crate::experiments::run::{execute, make_packings, Outcome, Packings, Plan};
+use crate::{IsojamError, Result};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The file a shard writes in its folder.
+pub const SHARD_FILE: &str = "shard.json";
+
+/// Which slice of a batch: the K-th (1-based) of N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardOf {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl std::str::FromStr for ShardOf {
+    type Err = String;
+
+    /// `K/N` with 1 ≤ K ≤ N.
+    fn from_str(text: &str) -> std::result::Result<ShardOf, String> {
+        let bad = || format!("`{text}`: K/N with integers 1 ≤ K ≤ N (e.g. 2/8)");
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let (k, n): (usize, usize) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if k == 0 || k > n {
+            return Err(bad());
+        }
+        Ok(ShardOf { k, n })
+    }
+}
+
+impl std::fmt::Display for ShardOf {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.k, self.n)
+    }
+}
+
+/// What identifies the plan a shard belongs to: the audit's variant and early-stop switch,
+/// and the plan's packings (by folder name) and task count, so that shards of different
+/// audits, or of different versions of the scenes, are never merged.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanId {
+    pub variant: String,
+    pub early_stop: bool,
+    pub packings: Vec<String>,
+    pub tasks: usize,
+}
+
+impl PlanId {
+    fn of(variant: Variant, early_stop: bool, plan: &Plan) -> PlanId {
+        PlanId {
+            variant: variant.label().into(),
+            early_stop,
+            packings: plan.packings.iter().map(|k| folder_name(&k.dir)).collect(),
+            tasks: plan.tasks.len(),
+        }
+    }
+}
+
+fn folder_name(dir: &Path) -> String {
+    dir.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// `DIR/shard.json`: one shard's outcomes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShardRecord {
+    pub version: String,
+    pub shard: ShardOf,
+    pub plan: PlanId,
+    /// `(task, outcome)` for every task of the slice whose packing could be made.
+    pub outcomes: Vec<(usize, Outcome)>,
+    /// Wall-clock seconds of the shard.
+    pub seconds: f64,
+}
+
+/// Runs shard `shard` of the audit `variant` into `out` (packings under `out/packings`) and
+/// writes `out/shard.json`.
+pub fn run_shard(
+    variant: Variant,
+    out: &Path,
+    early_stop: bool,
+    shard: ShardOf,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<ShardRecord> {
+    let t0 = std::time::Instant::now();
+    let scenes: Vec<_> = audit_scenes(variant, early_stop)?
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect();
+    let plan = Plan::of(&scenes, &out.join("packings"));
+    let tasks = plan.shard(shard.k, shard.n);
+    step(&format!("shard {shard}: packings"), 0, 0);
+    let packings = Packings::made(make_packings(
+        &scenes,
+        &plan.packings,
+        &plan.packings_for(&tasks),
+    ));
+    let runnable: Vec<usize> = tasks
+        .into_iter()
+        .filter(|&t| packings.have[plan.tasks[t].packing()].is_some())
+        .collect();
+    let progress =
+        |done: usize, total: usize| step(&format!("shard {shard}: relaxations"), done, total);
+    let outcomes = execute(&plan, &scenes, &runnable, &packings.have, &progress);
+    let record = ShardRecord {
+        version: crate::VERSION.into(),
+        shard,
+        plan: PlanId::of(variant, early_stop, &plan),
+        outcomes,
+        seconds: t0.elapsed().as_secs_f64(),
+    };
+    let json = serde_json::to_string(&record).map_err(|e| IsojamError::BadInput {
+        path: out.join(SHARD_FILE),
+        message: e.to_string(),
+    })?;
+    crate::io::write_atomic(&out.join(SHARD_FILE), json.as_bytes())?;
+    Ok(record)
+}
+
+/// Whether `dir` holds a shard.
+pub fn is_shard(dir: &Path) -> bool {
+    dir.join(SHARD_FILE).is_file()
+}
+
+/// Reads a shard record.
+fn read_record(dir: &Path) -> Result<ShardRecord> {
+    let path = dir.join(SHARD_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|e| IsojamError::Io {
+        path: path.clone(),
+        source: e,
+    })?;
+    serde_json::from_str(&text).map_err(|e| IsojamError::BadInput {
+        path,
+        message: format!("not a shard record: {e}"),
+    })
+}
+
+/// The audit's data merged from the shards in `dirs` (each `isojam audit --shard K/N`, every K
+/// of 1..N exactly once, of one plan), with the measurements beside the batch run here; every
+/// scene's relaxations.csv is written under `out`.
+pub fn merge_shards(
+    dirs: &[PathBuf],
+    out: &Path,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<AuditData> {
+    let records: Vec<ShardRecord> = dirs.iter().map(|d| read_record(d)).collect::<Result<_>>()?;
+    let first = &records[0];
+    let variant = Variant::ALL
+        .into_iter()
+        .find(|v| v.label() == first.plan.variant)
+        .ok_or_else(|| {
+            IsojamError::invalid(
+                "from",
+                &first.plan.variant,
+                "a shard of a known audit variant",
+            )
+        })?;
+    let n = first.shard.n;
+    for (d, r) in dirs.iter().zip(&records) {
+        if r.plan != first.plan || r.shard.n != n {
+            return Err(IsojamError::invalid(
+                "from",
+                d.display(),
+                format!(
+                    "shards of one audit: {} is shard {} of another plan than {}",
+                    d.display(),
+                    r.shard,
+                    dirs[0].display()
+                ),
+            ));
+        }
+    }
+    for k in 1..=n {
+        let holders: Vec<String> = dirs
+            .iter()
+            .zip(&records)
+            .filter(|(_, r)| r.shard.k == k)
+            .map(|(d, _)| d.display().to_string())
+            .collect();
+        if holders.len() != 1 {
+            return Err(IsojamError::invalid(
+                "from",
+                format!("shard {k}/{n} in {holders:?}"),
+                format!("every shard of 1..{n} exactly once"),
+            ));
+        }
+    }
+    let scenes = audit_scenes(variant, first.plan.early_stop)?;
+    let batch: Vec<_> = scenes.iter().map(|(_, s)| s.clone()).collect();
+    let plan = Plan::of(&batch, &out.join("packings"));
+    if PlanId::of(variant, first.plan.early_stop, &plan) != first.plan {
+        return Err(IsojamError::invalid(
+            "from",
+            dirs[0].display(),
+            "shards of this version's scenes (the plan they record differs from today's)",
+        ));
+    }
+    // each packing from the first shard that made it
+    let read = |k: usize| {
+        let name = folder_name(&plan.packings[k].dir);
+        dirs.iter()
+            .find_map(|d| crate::io::read_packing(&d.join("packings").join(&name)).ok())
+    };
+    let packings = Packings::read((0..plan.packings.len()).map(read).collect());
+    let fig3b = fig3b_index(&scenes)?;
+    step(
+        "scaling sweep, stability map and the first packing's studies",
+        0,
+        0,
+    );
+    let (side, studies) = rayon::join(sweeps, || {
+        first_packing_studies(first_of(&plan, &packings, fig3b), &batch[fig3b])
+    });
+    let metas = scene_metas(&plan, fig3b, |k| packings.have[k].clone());
+    let outcomes = records.into_iter().flat_map(|r| r.outcomes).collect();
+    finish(
+        variant,
+        out,
+        &scenes,
+        Batch {
+            plan,
+            packings,
+            outcomes,
+        },
+        metas,
+        side?,
+        studies?,
+    )
+}

@@ -1,0 +1,126 @@
+//! Executing a plan's tasks: each distinct relaxation once, each quasistatic chain as one task,
+//! side by side across the cores.
+
+use super::super::response::{respond, respond_from, Response, ResponseSpec};
+use super::super::scene::Scene;
+use super::plan::{Job, Plan, Task};
+use crate::geometry::Vec2;
+use crate::packing::Packing;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// What one relaxation gave: its response, or why it could not be measured at all, and its
+/// wall-clock seconds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Step {
+    pub response: std::result::Result<Response, String>,
+    pub seconds: f64,
+}
+
+/// What one task gave: a relaxation, or the steps of a chain in order (a chain stops at its
+/// first failure, or after two steps in a row that did not converge).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Outcome {
+    Single(Box<Step>),
+    Chain(Vec<Step>),
+}
+
+/// Runs `tasks` (indices of `plan.tasks`) on `packings` (indexed as `plan.packings`; every
+/// packing of the tasks present), in parallel; `progress(done, total)` after each relaxation.
+pub fn execute(
+    plan: &Plan,
+    scenes: &[Scene],
+    tasks: &[usize],
+    packings: &[Option<Packing>],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<(usize, Outcome)> {
+    let total: usize = tasks.iter().map(|&t| plan.tasks[t].relaxations()).sum();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let tick = || {
+        progress(
+            done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+            total,
+        )
+    };
+    tasks
+        .par_iter()
+        .map(|&t| {
+            let task = &plan.tasks[t];
+            let p = packings[task.packing()]
+                .as_ref()
+                .expect("the packings of the executed tasks are given");
+            let outcome = match task {
+                Task::Single { scene, job } => {
+                    let step = single(&scenes[*scene], p, job);
+                    tick();
+                    Outcome::Single(Box::new(step))
+                }
+                Task::Chain { scene, jobs } => {
+                    Outcome::Chain(ramp(&scenes[*scene], jobs, p, &tick))
+                }
+            };
+            (t, outcome)
+        })
+        .collect()
+}
+
+/// One relaxation from the packing's own state.
+fn single(sc: &Scene, p: &Packing, job: &Job) -> Step {
+    let t0 = std::time::Instant::now();
+    let response = job
+        .spec(sc, p)
+        .and_then(|spec| respond(p, &spec))
+        .map(|(r, _)| r)
+        .map_err(|e| e.to_string());
+    Step {
+        response,
+        seconds: t0.elapsed().as_secs_f64(),
+    }
+}
+
+/// One quasistatic ramp: the dipolar amplitudes of `chain` in order on one packing and ring,
+/// each relaxation from the last state (converged or not: the ramp is one trajectory), without
+/// the early stop ([`ResponseSpec::early_stop`]).
+fn ramp(sc: &Scene, chain: &[Job], p: &Packing, tick: &(dyn Fn() + Sync)) -> Vec<Step> {
+    let mut state: Vec<Vec2> = p.disks.pos.clone();
+    let mut steps: Vec<Step> = Vec::new();
+    for (k, j) in chain.iter().enumerate() {
+        // two steps in a row without a converged state: the ramp has left the regime where
+        // its states mean anything (no claim rests on an unrelaxed state), stop it
+        let unconverged = |s: &Step| !matches!(&s.response, Ok(r) if r.converged());
+        if steps.len() >= 2 && steps[steps.len() - 2..].iter().all(unconverged) {
+            (k..chain.len()).for_each(|_| tick());
+            break;
+        }
+        let t0 = std::time::Instant::now();
+        // each step starts from the last one's final state, so a step stopped early would
+        // change every later step: the early stop stays off in a ramp (at most two steps that
+        // do not count run to their end before the ramp stops)
+        let got = j.spec(sc, p).and_then(|spec| {
+            let spec = ResponseSpec {
+                early_stop: false,
+                ..spec
+            };
+            respond_from(p, &state, &spec)
+        });
+        tick();
+        let seconds = t0.elapsed().as_secs_f64();
+        match got {
+            Ok((r, st)) => {
+                state = st.system.disks.pos;
+                steps.push(Step {
+                    response: Ok(r),
+                    seconds,
+                });
+            }
+            Err(e) => {
+                steps.push(Step {
+                    response: Err(e.to_string()),
+                    seconds,
+                });
+                break;
+            }
+        }
+    }
+    steps
+}

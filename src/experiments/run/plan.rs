@@ -1,0 +1,429 @@
+//! The plan of a batch: the scenes' packings and the distinct relaxations they ask for, known
+//! before any packing is made, so that a shard of the batch ([`Plan::shard`]) makes only the
+//! packings its own relaxations need.
+
+use super::super::response::ResponseSpec;
+use super::super::scene::Scene;
+use super::cache::{packing_dir, packing_keys, PackingKey};
+use super::Kind;
+use crate::minimise::{FireParams, Tolerance};
+use crate::packing::Packing;
+use crate::{IsojamError, Result};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The ring of a job as its scene gives it: by `r_out/r_in` (exact for every packing) or by
+/// `r_in`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Ring {
+    Ratio(f64),
+    RIn(f64),
+}
+
+impl Ring {
+    /// `(r_in, r_out/r_in)` in an arena of measurement radius `r_out`.
+    pub fn on(self, r_out: f64) -> (f64, f64) {
+        match self {
+            Ring::Ratio(q) => (r_out / q, q),
+            Ring::RIn(r) => (r, r_out / r),
+        }
+    }
+
+    /// The number as the scene gives it (a ratio or an `r_in`): what groups a scene's rows.
+    pub fn given(self) -> f64 {
+        match self {
+            Ring::Ratio(q) | Ring::RIn(q) => q,
+        }
+    }
+}
+
+/// The scene's rings, in its order.
+pub fn rings(sc: &Scene) -> Vec<Ring> {
+    if sc.ring.ratio.is_empty() {
+        sc.ring.r_in.iter().map(|&r| Ring::RIn(r)).collect()
+    } else {
+        sc.ring.ratio.iter().map(|&q| Ring::Ratio(q)).collect()
+    }
+}
+
+/// One relaxation a scene asks for, before its packing is known: the packing (an index of
+/// [`Plan::packings`]), the ring as the scene gives it, and the amplitudes in the scene's units
+/// (per unit of the packing's pressure when `forcing.per_pressure`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Job {
+    pub packing: usize,
+    pub ring: Ring,
+    pub kind: Kind,
+    pub f0: f64,
+    pub f2: f64,
+    /// Dipole orientation θ0 (degrees, as scenes give it).
+    pub theta0_deg: f64,
+}
+
+/// A job on its packing: the ring radius, the ratio and the amplitudes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placed {
+    pub r_in: f64,
+    pub ratio: f64,
+    pub f0: f64,
+    pub f2: f64,
+}
+
+impl Job {
+    /// The job on packing `p` of scene `sc`.
+    pub fn place(&self, sc: &Scene, p: &Packing) -> Placed {
+        let unit = if sc.forcing.per_pressure {
+            p.meta.pressure
+        } else {
+            1.0
+        };
+        let (r_in, ratio) = self.ring.on(p.arena.r_out());
+        Placed {
+            r_in,
+            ratio,
+            f0: unit * self.f0,
+            f2: unit * self.f2,
+        }
+    }
+
+    /// The response spec of the job on packing `p` of scene `sc`.
+    pub fn spec(&self, sc: &Scene, p: &Packing) -> Result<ResponseSpec> {
+        let at = self.place(sc, p);
+        let mut s = response_spec(sc, p.meta.law, at.r_in, at.f0, at.f2)?;
+        s.theta0 = self.theta0_deg.to_radians();
+        Ok(s)
+    }
+}
+
+/// The response spec of one relaxation of `sc` on a packing of `law`: ring, amplitudes,
+/// second shell, edge rule, relative tolerance, method, unloading, the law's FIRE step and the
+/// early stop.
+pub fn response_spec(
+    sc: &Scene,
+    law: crate::contact::Law,
+    r_in: f64,
+    f0: f64,
+    f2: f64,
+) -> Result<ResponseSpec> {
+    let mut s = ResponseSpec::new(r_in, f0, f2);
+    s.r_res = sc.ring.r_res_over_r_in.map(|q| q * r_in);
+    s.edge = sc.edge()?;
+    s.ftol = Tolerance::Relative(sc.relax.ftol);
+    s.method = sc.method()?;
+    s.unload = sc.relax.unload;
+    s.fire = FireParams::with_dt(FireParams::default_dt(law));
+    s.max_iterations = sc.relax.iteration_limit(s.method);
+    s.early_stop = sc.relax.early_stop;
+    Ok(s)
+}
+
+/// What makes two jobs one relaxation: the same packing, the same relaxation settings (an index
+/// of the plan's distinct settings: the spec of the scene without its ring, amplitudes and
+/// second shell) and the same ring, units and amplitudes. The second shell is a measurement,
+/// not a different relaxation: jobs that differ only in it run once, measured at every shell
+/// asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+struct RelaxationKey {
+    packing: usize,
+    settings: usize,
+    by_ratio: bool,
+    per_pressure: bool,
+    /// Bits of the ring's number, f0, f2 and θ0.
+    numbers: [u64; 4],
+}
+
+/// One task of a batch: a distinct relaxation (run with the spec of `scene`, the asker whose
+/// spec measures every shell asked for), or a whole quasistatic chain of one scene on one
+/// packing and ring.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Task {
+    Single { scene: usize, job: Job },
+    Chain { scene: usize, jobs: Vec<Job> },
+}
+
+impl Task {
+    /// The packing the task runs on.
+    pub fn packing(&self) -> usize {
+        match self {
+            Task::Single { job, .. } => job.packing,
+            Task::Chain { jobs, .. } => jobs[0].packing,
+        }
+    }
+
+    /// Relaxations in the task.
+    pub fn relaxations(&self) -> usize {
+        match self {
+            Task::Single { .. } => 1,
+            Task::Chain { jobs, .. } => jobs.len(),
+        }
+    }
+}
+
+/// A scene's share of the plan: its packings and which task measures each of its jobs (its
+/// chains for a quasistatic ramp, whose jobs are the chain's own).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenePlan {
+    pub packings: Vec<usize>,
+    pub jobs: Vec<(Job, usize)>,
+    pub chains: Vec<usize>,
+}
+
+/// The plan of a batch of scenes (already variants).
+#[derive(Debug)]
+pub struct Plan {
+    /// Every distinct packing, in the order scenes first ask for them.
+    pub packings: Vec<PackingKey>,
+    /// Every distinct relaxation, in execution order: the chains first, then the strongest
+    /// forcing first (they take longest).
+    pub tasks: Vec<Task>,
+    /// Per scene, its share (or why the scene cannot run).
+    pub scenes: Vec<std::result::Result<ScenePlan, IsojamError>>,
+}
+
+impl Plan {
+    /// The plan of `scenes` with packings cached under `cache`. A scene that fails validation
+    /// has no share; the others plan as usual.
+    pub fn of(scenes: &[Scene], cache: &Path) -> Plan {
+        let mut plan = Plan {
+            packings: Vec::new(),
+            tasks: Vec::new(),
+            scenes: Vec::new(),
+        };
+        let mut settings: Vec<ResponseSpec> = Vec::new();
+        let mut index: BTreeMap<RelaxationKey, usize> = BTreeMap::new();
+        let mut chains: Vec<Task> = Vec::new();
+        for (i, sc) in scenes.iter().enumerate() {
+            let share = sc.validate().and_then(|()| {
+                let packings = plan.packings_of(i, sc, cache);
+                let setting = scene_settings(sc)?;
+                let s = match settings.iter().position(|s| *s == setting) {
+                    Some(s) => s,
+                    None => {
+                        settings.push(setting);
+                        settings.len() - 1
+                    }
+                };
+                let mut share = ScenePlan {
+                    packings: packings.clone(),
+                    jobs: Vec::new(),
+                    chains: Vec::new(),
+                };
+                for job in jobs_of(sc, &packings) {
+                    if sc.forcing.ramp {
+                        match chains.last_mut() {
+                            Some(Task::Chain { scene, jobs })
+                                if *scene == i
+                                    && jobs[0].packing == job.packing
+                                    && jobs[0].ring == job.ring =>
+                            {
+                                jobs.push(job)
+                            }
+                            _ => {
+                                share.chains.push(chains.len());
+                                chains.push(Task::Chain {
+                                    scene: i,
+                                    jobs: vec![job],
+                                })
+                            }
+                        }
+                        continue;
+                    }
+                    let key = RelaxationKey {
+                        packing: job.packing,
+                        settings: s,
+                        by_ratio: matches!(job.ring, Ring::Ratio(_)),
+                        per_pressure: sc.forcing.per_pressure,
+                        numbers: [job.ring.given(), job.f0, job.f2, job.theta0_deg]
+                            .map(f64::to_bits),
+                    };
+                    let k = *index.entry(key).or_insert_with(|| {
+                        plan.tasks.push(Task::Single { scene: i, job });
+                        plan.tasks.len() - 1
+                    });
+                    if let Task::Single { scene, .. } = &mut plan.tasks[k] {
+                        if sc.ring.r_res_over_r_in.is_some() {
+                            *scene = i;
+                        }
+                    }
+                    share.jobs.push((job, k));
+                }
+                Ok(share)
+            });
+            plan.scenes.push(share);
+        }
+        plan.order(chains);
+        plan
+    }
+
+    /// Registers the packings of scene `i` and returns their indices.
+    fn packings_of(&mut self, i: usize, sc: &Scene, cache: &Path) -> Vec<usize> {
+        packing_keys(sc)
+            .into_iter()
+            .map(|(n, dphi, seed)| {
+                let dir = packing_dir(sc, n, dphi, seed, cache);
+                match self.packings.iter().position(|k| k.dir == dir) {
+                    Some(k) => k,
+                    None => {
+                        self.packings.push(PackingKey {
+                            scene: i,
+                            n,
+                            dphi,
+                            seed,
+                            dir,
+                        });
+                        self.packings.len() - 1
+                    }
+                }
+            })
+            .collect()
+    }
+
+    /// Puts the chains first and the single relaxations strongest first, renumbering every
+    /// scene's references to its tasks.
+    fn order(&mut self, chains: Vec<Task>) {
+        let size = |t: &Task| match t {
+            Task::Single { job, .. } => job.f0.abs() + job.f2.abs(),
+            Task::Chain { .. } => f64::INFINITY,
+        };
+        let mut order: Vec<usize> = (0..self.tasks.len()).collect();
+        order.sort_by(|&a, &b| size(&self.tasks[b]).total_cmp(&size(&self.tasks[a])));
+        let mut new_index = vec![0; self.tasks.len()];
+        for (new, &old) in order.iter().enumerate() {
+            new_index[old] = chains.len() + new;
+        }
+        let singles = std::mem::take(&mut self.tasks);
+        let mut slots: Vec<Option<Task>> = singles.into_iter().map(Some).collect();
+        self.tasks = chains;
+        self.tasks
+            .extend(order.iter().filter_map(|&old| slots[old].take()));
+        for share in self.scenes.iter_mut().flatten() {
+            for (_, k) in &mut share.jobs {
+                *k = new_index[*k];
+            }
+        }
+    }
+
+    /// The tasks of shard `k` of `n` (1-based `k`): every n-th task of the execution order from
+    /// the k-th, so that each shard gets a like share of the long and the short ones.
+    pub fn shard(&self, k: usize, n: usize) -> Vec<usize> {
+        (0..self.tasks.len()).filter(|i| i % n == k - 1).collect()
+    }
+
+    /// The packings `tasks` run on, in the plan's order.
+    pub fn packings_for(&self, tasks: &[usize]) -> Vec<usize> {
+        let set: std::collections::BTreeSet<usize> =
+            tasks.iter().map(|&t| self.tasks[t].packing()).collect();
+        set.into_iter().collect()
+    }
+}
+
+/// The relaxation settings of a scene: its spec without ring, amplitudes and second shell.
+fn scene_settings(sc: &Scene) -> Result<ResponseSpec> {
+    let mut s = response_spec(sc, sc.packing.law, 0.0, 0.0, 0.0)?;
+    s.r_res = None;
+    Ok(s)
+}
+
+/// The relaxations a scene asks for on its packings `ks`, in the scene's order: per packing,
+/// ring and sign, the dipolar and combined amplitudes at every orientation, then the isotropic
+/// ones.
+fn jobs_of(sc: &Scene, ks: &[usize]) -> Vec<Job> {
+    let signs: &[f64] = if sc.forcing.positive_only {
+        &[1.0]
+    } else {
+        &[1.0, -1.0]
+    };
+    let mut jobs = Vec::new();
+    for &packing in ks {
+        for ring in rings(sc) {
+            for &s in signs {
+                let mut push = |kind, f0: f64, f2: f64, theta0_deg: f64| {
+                    jobs.push(Job {
+                        packing,
+                        ring,
+                        kind,
+                        f0,
+                        f2,
+                        theta0_deg,
+                    })
+                };
+                for &theta in &sc.forcing.orientations {
+                    for &a in &sc.forcing.dipolar {
+                        push(Kind::Dipolar, 0.0, s * a, theta);
+                    }
+                    for &a in &sc.forcing.combined {
+                        push(Kind::Combined, s * a, s * a, theta);
+                    }
+                }
+                for &a in &sc.forcing.isotropic {
+                    push(Kind::Isotropic, s * a, 0.0, 0.0);
+                }
+            }
+        }
+    }
+    jobs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenes() -> Vec<Scene> {
+        ["fig3b", "s4-s6", "s9"]
+            .iter()
+            .map(|n| Scene::load(n).unwrap().variant(true))
+            .collect()
+    }
+
+    #[test]
+    fn shards_partition_the_tasks() {
+        let plan = Plan::of(&scenes(), Path::new("cache"));
+        assert!(plan.tasks.len() > 10);
+        for n in 1..=5 {
+            let mut all: Vec<usize> = (1..=n).flat_map(|k| plan.shard(k, n)).collect();
+            all.sort_unstable();
+            assert_eq!(all, (0..plan.tasks.len()).collect::<Vec<_>>(), "{n} shards");
+            for k in 1..=n {
+                let tasks = plan.shard(k, n);
+                let packings = plan.packings_for(&tasks);
+                assert!(tasks
+                    .iter()
+                    .all(|&t| packings.contains(&plan.tasks[t].packing())));
+            }
+        }
+    }
+
+    #[test]
+    fn a_relaxation_two_scenes_ask_for_is_one_task() {
+        let once = Plan::of(&scenes()[..1], Path::new("cache"));
+        let twice = Plan::of(
+            &[scenes()[0].clone(), scenes()[0].clone()],
+            Path::new("cache"),
+        );
+        assert_eq!(once.tasks.len(), twice.tasks.len());
+        let (a, b) = match (&twice.scenes[0], &twice.scenes[1]) {
+            (Ok(a), Ok(b)) => (a, b),
+            _ => panic!("both scenes plan"),
+        };
+        assert_eq!(a.jobs, b.jobs);
+    }
+
+    #[test]
+    fn chains_come_first_and_singles_strongest_first() {
+        let plan = Plan::of(&scenes(), Path::new("cache"));
+        let chains = plan
+            .tasks
+            .iter()
+            .take_while(|t| matches!(t, Task::Chain { .. }))
+            .count();
+        assert!(chains > 0);
+        let sizes: Vec<f64> = plan.tasks[chains..]
+            .iter()
+            .map(|t| match t {
+                Task::Single { job, .. } => job.f0.abs() + job.f2.abs(),
+                Task::Chain { .. } => panic!("a chain after the singles"),
+            })
+            .collect();
+        assert!(sizes.windows(2).all(|w| w[0] >= w[1]));
+    }
+}
