@@ -12,7 +12,7 @@ use super::data::{AuditData, SceneId, Variant};
 use super::report::AuditRow;
 use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes};
 use crate::experiments::scene::Scene;
-use crate::Result;
+use crate::{IsojamError, Result};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -28,13 +28,88 @@ pub const DECIDE_CLAIMS: [&str; 8] = [
     "eq2.alpha_range_independent",
 ];
 
-/// The scenes the second stage runs, with the claim whose spread records each one's cost per
-/// packing in the pilot.
-const SECOND_STAGE_SCENES: [(SceneId, &str); 3] = [
-    (SceneId::Fig3b, "fig3b.alpha"),
-    (SceneId::S4S6, "s4.alpha"),
-    (SceneId::Fig4b, "fig4b.theory_ratio4"),
-];
+/// The scenes the second stage runs: the relaxation sets the decide claims read (Fig. 3b at
+/// ratio 8, Fig. S4 at ratio 2, Fig. 4b's own ratio 4).
+const SECOND_STAGE_SCENES: [SceneId; 3] = [SceneId::Fig3b, SceneId::S4S6, SceneId::Fig4b];
+
+/// The second stage's design: on each fresh packing, the dipolar relaxations of its scenes
+/// only, every amplitude with both signs at the scenes' orientation. Every decide claim reads
+/// α and B of the dipolar fits (`P_b − P_l = α S_l²`, `S_b = (1 + B) S_l`), which no
+/// isotropic or combined relaxation enters, so dropping those leaves each estimand as the
+/// pilot's and saves their seconds.
+pub fn second_stage_scene(id: SceneId, seeds: &[u64]) -> Result<Scene> {
+    let mut s = Scene::load(id.name())?.variant(false);
+    s.packing.seeds = seeds.to_vec();
+    s.forcing.isotropic.clear();
+    s.forcing.combined.clear();
+    Ok(s)
+}
+
+/// CPU seconds a second stage spent: its distinct relaxations' seconds and the generation
+/// seconds of its packings (each once: every scene of the stage relaxes the same packings).
+pub fn stage_cpu_seconds(data: &AuditData) -> f64 {
+    let scenes: Vec<&crate::experiments::run::SceneResult> = data
+        .scenes
+        .values()
+        .filter_map(|s| s.as_ref().ok())
+        .collect();
+    let relaxations =
+        crate::experiments::run::RelaxationTime::of(scenes.iter().flat_map(|s| &s.rows)).seconds;
+    relaxations + data.packings.iter().map(|m| m.seconds).sum::<f64>()
+}
+
+/// One relaxation of the pilot as [`pilot_cost`] reads it from a relaxations.csv.
+#[derive(Debug, serde::Deserialize)]
+struct CostRow {
+    seed: u64,
+    kind: String,
+    seconds: f64,
+}
+
+/// CPU seconds per fresh packing of the second stage, from the pilot's folder `out`: the mean
+/// over the pilot's Fig. 3b packings of each one's generation seconds (its meta.json) plus the
+/// seconds of its dipolar relaxations in the second stage's scenes (their relaxations.csv,
+/// which hold each scene's own relaxations once). The pilot ran the same relaxations on
+/// packings of the same protocol, so this is what the second stage costs per packing on a
+/// machine loaded as the pilot's was.
+pub fn pilot_cost(out: &Path) -> Result<f64> {
+    let fig3b = Scene::load(SceneId::Fig3b.name())?.variant(false);
+    let mut per_seed: BTreeMap<u64, f64> = BTreeMap::new();
+    for dir in packing_dirs(&fig3b, &out.join("packings")) {
+        let path = dir.join("meta.json");
+        let text = std::fs::read_to_string(&path).map_err(|e| IsojamError::Io {
+            path: path.clone(),
+            source: e,
+        })?;
+        let meta: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| IsojamError::BadInput {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+        let field = |k: &str| meta.get(k).and_then(|v| v.as_f64());
+        let (Some(seed), Some(seconds)) = (field("seed"), field("seconds")) else {
+            return Err(IsojamError::BadInput {
+                path,
+                message: "no seed or seconds".into(),
+            });
+        };
+        per_seed.insert(seed as u64, seconds);
+    }
+    for id in SECOND_STAGE_SCENES {
+        let path = out.join(id.name()).join("relaxations.csv");
+        let text = std::fs::read_to_string(&path).map_err(|e| IsojamError::Io {
+            path: path.clone(),
+            source: e,
+        })?;
+        let rows: Vec<CostRow> = crate::io::csv_rows(&text, &path.display().to_string())?;
+        for r in rows.iter().filter(|r| r.kind == "dipolar") {
+            if let Some(s) = per_seed.get_mut(&r.seed) {
+                *s += r.seconds;
+            }
+        }
+    }
+    Ok(per_seed.values().sum::<f64>() / per_seed.len().max(1) as f64)
+}
 
 /// The first seed of the second stage's packings (the pilot's are 1–3, `--full`'s 1–6).
 pub const SECOND_STAGE_SEED: u64 = 1001;
@@ -54,14 +129,15 @@ pub struct Plan {
 }
 
 /// The second stage's size: the largest `k` any undecided decide claim needs, within
-/// `budget_seconds` of wall time on `cores` cores at the pilot's cost per packing.
-pub fn plan(pilot: &[AuditRow], budget_seconds: f64, cores: usize) -> Plan {
+/// `budget_seconds` of wall time on `cores` cores at `cpu_seconds_per_packing` (see
+/// [`pilot_cost`]).
+pub fn plan(
+    pilot: &[AuditRow],
+    cpu_seconds_per_packing: f64,
+    budget_seconds: f64,
+    cores: usize,
+) -> Plan {
     let find = |id: &str| pilot.iter().find(|r| r.claim.id == id);
-    let cpu_seconds_per_packing: f64 = SECOND_STAGE_SCENES
-        .iter()
-        .filter_map(|(_, id)| find(id)?.measured.as_ref()?.spread)
-        .map(|s| s.cpu_seconds_per_packing)
-        .sum();
     let wanted: Vec<(String, Option<usize>)> = DECIDE_CLAIMS
         .iter()
         .map(|id| {
@@ -101,13 +177,7 @@ pub fn second_stage(
     let seeds: Vec<u64> = (SECOND_STAGE_SEED..SECOND_STAGE_SEED + k as u64).collect();
     let scenes: Vec<Scene> = SECOND_STAGE_SCENES
         .iter()
-        .map(|(id, _)| {
-            Scene::load(id.name()).map(|s| {
-                let mut s = s.variant(false);
-                s.packing.seeds = seeds.clone();
-                s
-            })
-        })
+        .map(|&id| second_stage_scene(id, &seeds))
         .collect::<Result<_>>()?;
     let cache = out.join("packings");
     step("second-stage packings", 0, 0);
@@ -119,7 +189,7 @@ pub fn second_stage(
     let progress = |done: usize, total: usize| step("second-stage relaxations", done, total);
     let results = run_scenes(&scenes, &cache, &progress);
     let mut scene_results = BTreeMap::new();
-    for ((id, _), (sc, r)) in SECOND_STAGE_SCENES.iter().zip(scenes.iter().zip(results)) {
+    for (id, (sc, r)) in SECOND_STAGE_SCENES.iter().zip(scenes.iter().zip(results)) {
         super::data::file_scene(out, sc, *id, r, &mut scene_results, &mut failures)?;
     }
     let packings = packing_dirs(&scenes[0], &cache)
@@ -174,11 +244,53 @@ mod tests {
             row("fig4b.theory_ratio4", None, 10.0),
         ];
         // 100 CPU-s per packing; 1000 s on 2 cores buys 20 packings
-        let p = plan(&pilot, 1000.0, 2);
+        let p = plan(&pilot, 100.0, 1000.0, 2);
         assert_eq!(p.cpu_seconds_per_packing, 100.0);
         assert_eq!(p.packings, 20);
         assert_eq!(p.unreachable, vec![("s4.alpha".to_string(), 40)]);
-        let all = plan(&pilot, 10_000.0, 2);
+        let all = plan(&pilot, 100.0, 10_000.0, 2);
         assert_eq!((all.packings, all.unreachable.len()), (40, 0));
+    }
+
+    /// Regression (the pilot's cost was the sum of three scenes' costs per packing, each with
+    /// the shared packing's generation seconds, isotropic and combined relaxations included:
+    /// 1340 CPU-s projected against 186 measured): one generation per packing, the dipolar
+    /// relaxations of the second stage's scenes only.
+    #[test]
+    fn pilot_cost_counts_each_packing_once_and_dipolar_relaxations_only() {
+        let dir = tempfile::tempdir().unwrap();
+        let fig3b = Scene::load("fig3b").unwrap().variant(false);
+        for (k, d) in packing_dirs(&fig3b, &dir.path().join("packings"))
+            .iter()
+            .enumerate()
+        {
+            std::fs::create_dir_all(d).unwrap();
+            let meta = serde_json::json!({"seed": fig3b.packing.seeds[k], "seconds": 40.0});
+            std::fs::write(d.join("meta.json"), meta.to_string()).unwrap();
+        }
+        for id in SECOND_STAGE_SCENES {
+            let d = dir.path().join(id.name());
+            std::fs::create_dir_all(&d).unwrap();
+            let mut csv = String::from("seed,kind,seconds\n");
+            for seed in &fig3b.packing.seeds {
+                csv.push_str(&format!("{seed},dipolar,2.5\n{seed},isotropic,100\n"));
+            }
+            std::fs::write(d.join("relaxations.csv"), csv).unwrap();
+        }
+        // 40 s of generation and 3 × 2.5 s of dipolar relaxations per packing
+        assert_eq!(pilot_cost(dir.path()).unwrap(), 47.5);
+    }
+
+    /// The second stage relaxes only what the decide claims read.
+    #[test]
+    fn second_stage_scenes_are_dipolar_only() {
+        for id in SECOND_STAGE_SCENES {
+            let s = second_stage_scene(id, &[1001, 1002]).unwrap();
+            let full = Scene::load(id.name()).unwrap();
+            assert_eq!(s.forcing.dipolar, full.forcing.dipolar);
+            assert!(s.forcing.isotropic.is_empty() && s.forcing.combined.is_empty());
+            assert_eq!(s.packing.seeds, vec![1001, 1002]);
+            s.validate().unwrap();
+        }
     }
 }

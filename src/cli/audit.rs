@@ -135,10 +135,11 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     if let Ok(b) = bar.lock() {
         b.finish_and_clear();
     }
-    let (plan, second) = decided?;
+    let (plan, second, cpu_seconds) = decided?;
     print_decision(
         &plan,
         &second,
+        cpu_seconds,
         &a.out.join("decide"),
         start.elapsed().as_secs_f64(),
         json,
@@ -190,15 +191,17 @@ fn decide(
     claims: &[isojam::audit::Claim],
     pilot: &[AuditRow],
     step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> anyhow::Result<(decide::Plan, Vec<AuditRow>)> {
+) -> anyhow::Result<(decide::Plan, Vec<AuditRow>, f64)> {
     let cores = rayon::current_num_threads();
-    let plan = decide::plan(pilot, a.budget, cores);
+    let cost = decide::pilot_cost(&a.out)?;
+    let plan = decide::plan(pilot, cost, a.budget, cores);
     let dir = a.out.join("decide");
     if plan.packings == 0 {
-        return Ok((plan, Vec::new()));
+        return Ok((plan, Vec::new(), 0.0));
     }
     let started = std::time::Instant::now();
     let data = decide::second_stage(plan.packings, &dir, step)?;
+    let cpu_seconds = decide::stage_cpu_seconds(&data);
     let chosen: Vec<isojam::audit::Claim> = claims
         .iter()
         .filter(|c| decide::DECIDE_CLAIMS.contains(&c.id.as_str()))
@@ -213,17 +216,24 @@ fn decide(
         &data,
         started.elapsed().as_secs_f64(),
     )?;
-    Ok((plan, rows))
+    Ok((plan, rows, cpu_seconds))
 }
 
 /// Prints the second stage's plan and verdicts, or one JSON summary.
 fn print_decision(
     plan: &decide::Plan,
     rows: &[AuditRow],
+    cpu_seconds: f64,
     dir: &std::path::Path,
     seconds: f64,
     json: bool,
 ) -> anyhow::Result<()> {
+    // σ·√(CPU-s): what a design costs per unit of precision (σ falls as 1/√k packings)
+    let merit = |r: &AuditRow| {
+        r.measured
+            .as_ref()
+            .map(|m| m.uncertainty * cpu_seconds.sqrt())
+    };
     let verdicts: Vec<serde_json::Value> = rows
         .iter()
         .map(|r| {
@@ -232,6 +242,7 @@ fn print_decision(
                 "verdict": r.label(),
                 "measured": r.measured.as_ref().map(|m| m.value),
                 "uncertainty": r.measured.as_ref().map(|m| m.uncertainty),
+                "sigma_sqrt_cpu_seconds": merit(r),
             })
         })
         .collect();
@@ -242,6 +253,7 @@ fn print_decision(
                 "out": dir.display().to_string(),
                 "packings": plan.packings,
                 "cpu_seconds_per_packing": plan.cpu_seconds_per_packing,
+                "cpu_seconds": cpu_seconds,
                 "wanted": plan.wanted,
                 "unreachable": plan.unreachable,
                 "verdicts": verdicts,
@@ -266,9 +278,14 @@ fn print_decision(
         plan.cpu_seconds_per_packing
     );
     for r in rows {
-        println!("{}", claim_line(r));
+        let m = merit(r).map_or(String::new(), |m| format!("  σ·√CPU-s {m:.3}"));
+        println!("{}{m}", claim_line(r));
     }
-    println!("in {seconds:.0} s -> {}/report.html", dir.display());
+    println!(
+        "second stage: {cpu_seconds:.0} CPU-s ({:.0} per packing); in {seconds:.0} s -> {}/report.html",
+        cpu_seconds / plan.packings.max(1) as f64,
+        dir.display()
+    );
     Ok(())
 }
 
