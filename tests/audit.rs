@@ -4,8 +4,9 @@
 //! renders every listed figure as an SVG.
 
 use isojam::audit::{
-    judge_all, measure_claims, parse_claims, registry, report_from, write_report, AuditData,
-    ClaimKind, ClaimTest, ForceChains, SceneId, Variant, CLAIMS_TOML, FIGURES,
+    judge_all, measure_claims, parse_claims, record, report_from, write_report, AuditData,
+    ClaimKind, ClaimTest, ForceChains, MeasurementRecord, RunRecord, SceneId, Section, Variant,
+    CLAIMS_TOML, FIGURES,
 };
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
@@ -367,20 +368,58 @@ fn chromium_renders_every_figure() {
     }
 }
 
-/// Every claim of the shipped file has exactly one registered measurement, and every
-/// registered measurement a claim.
+/// Every claim of the shipped file is shown in the section of its record: a row of that
+/// section's table and an evidence line under its heading, in the rendered report.md; and a
+/// claim of an edited claims file that the table lacks still gets a section.
 #[test]
-fn every_claim_has_exactly_one_measurement() {
-    let claims = parse_claims(CLAIMS_TOML).unwrap();
-    let reg = registry();
-    for c in &claims {
-        let n = reg.iter().filter(|(id, _)| *id == c.id).count();
-        assert_eq!(n, 1, "{}: {n} measurements", c.id);
-    }
-    for (id, _) in &reg {
-        assert!(claims.iter().any(|c| c.id == *id), "{id} has no claim");
-    }
+fn every_claim_is_shown_in_its_section() {
+    let mut claims = parse_claims(CLAIMS_TOML).unwrap();
     assert!(claims.len() >= 60, "{} claims", claims.len());
+    let mut extra = claims[0].clone();
+    extra.id = "added.after_the_build".into();
+    claims.push(extra);
+    let run = RunRecord {
+        version: isojam::VERSION.into(),
+        variant: Variant::Paper.label().into(),
+        seconds: 1.0,
+        measurements: Vec::<MeasurementRecord>::new(),
+        findings_md: String::new(),
+        findings_html: String::new(),
+    };
+    let from = tempfile::tempdir().unwrap();
+    std::fs::write(
+        from.path().join("run.json"),
+        serde_json::to_string(&run).unwrap(),
+    )
+    .unwrap();
+    let out = tempfile::tempdir().unwrap();
+    report_from(from.path(), out.path(), &claims).unwrap();
+    let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+    // the body of each "## heading" up to the next one
+    let body = |title: &str| -> &str {
+        let at = md
+            .find(&format!("\n## {title}\n"))
+            .unwrap_or_else(|| panic!("no section `{title}` in report.md"));
+        let rest = &md[at + title.len() + 4..];
+        &rest[..rest.find("\n## ").unwrap_or(rest.len())]
+    };
+    for c in &claims {
+        let title = record(&c.id).map_or("Claims without a record in the claim table", |r| {
+            r.section.title()
+        });
+        let section = body(title);
+        assert!(
+            section.contains(&format!("| `{}` ", c.id))
+                && section.contains(&format!("- `{}`: ", c.id)),
+            "`{}` is not shown in its section `{title}`",
+            c.id
+        );
+    }
+    let shown: Vec<&str> = Section::ALL.iter().map(|s| s.title()).collect();
+    assert!(
+        shown.iter().all(|t| md.contains(&format!("- [{t}](#"))),
+        "contents"
+    );
 }
 
 /// One estimand per quantity: Fig. 4b's rings 8 and 2 are Fig. 3b's and Fig. S4's fits (the
@@ -397,10 +436,9 @@ fn fig4b_reads_the_fig3b_and_s4_fits_at_their_rings() {
     let fig3b = data.scene(SceneId::Fig3b).unwrap();
     let (_, at8) = rings.iter().find(|(_, f)| f.ratio == 8.0).unwrap();
     assert_eq!(*at8, &fig3b.fits[0]);
-    let measure = |id: &str| {
-        let (_, f) = registry().into_iter().find(|(i, _)| *i == id).unwrap();
-        f(&data).unwrap()
-    };
+    let claims = parse_claims(CLAIMS_TOML).unwrap();
+    let measure =
+        |id: &str| isojam::audit::measure::measure(record(id).unwrap(), &data, &claims).unwrap();
     let (ratio8, alpha) = (measure("fig4b.theory_ratio8"), measure("fig3b.alpha"));
     let theory = at8.alpha_theory.unwrap();
     // the same α: (α/t)·t returns α to rounding

@@ -1,40 +1,43 @@
 //! `isojam audit --decide`: a two-stage design (Stein 1945) for the headline claims.
 //!
 //! The default audit is the pilot. From its between-packing scatter each undecided headline
-//! claim ([`DECIDE_CLAIMS`]) has a number of packings `k` that would decide it
-//! ([`super::Judgement::packings_to_decide`]); the second stage runs the largest such `k` the
-//! budget allows on **fresh** packings (seeds from [`SECOND_STAGE_SEED`], never the pilot's, so
-//! that no claim is decided by optional stopping), relaxes the scenes those claims read (Fig.
-//! 3b, Figs. S4–S6 and Fig. 4b's ratio 4) on them, and judges the claims on the second stage
-//! alone. A claim whose `k` exceeds the budget is named with the `k` it would need.
+//! claim (the records marked `decide` in [`super::table`], [`decide_claims`]) has a number of
+//! packings `k` that would decide it ([`super::Judgement::packings_to_decide`]); the second
+//! stage runs the largest such `k` the budget allows on **fresh** packings (seeds from
+//! [`SECOND_STAGE_SEED`], never the pilot's, so that no claim is decided by optional
+//! stopping), relaxes the scenes those claims read ([`second_stage_scenes`]: Fig. 3b, Figs.
+//! S4–S6 and Fig. 4b's ratio 4) on them, and judges the claims on the second stage alone. A
+//! claim whose `k` exceeds the budget is named with the `k` it would need.
 
 use super::data::{AuditData, SceneId, Variant};
 use super::report::AuditRow;
+use super::table::{Record, RECORDS};
 use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes};
 use crate::experiments::scene::Scene;
 use crate::Result;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The headline claims the second stage decides.
-pub const DECIDE_CLAIMS: [&str; 8] = [
-    "fig3b.alpha",
-    "fig3b.b",
-    "s4.alpha",
-    "s4.b",
-    "fig4b.theory_ratio2",
-    "fig4b.theory_ratio4",
-    "fig4b.theory_ratio8",
-    "eq2.alpha_range_independent",
-];
+/// The claims the second stage decides, in the table's order.
+pub fn decide_claims() -> impl Iterator<Item = &'static Record> {
+    RECORDS.iter().filter(|r| r.decide)
+}
 
-/// The scenes the second stage runs, with the claim whose spread records each one's cost per
-/// packing in the pilot.
-const SECOND_STAGE_SCENES: [(SceneId, &str); 3] = [
-    (SceneId::Fig3b, "fig3b.alpha"),
-    (SceneId::S4S6, "s4.alpha"),
-    (SceneId::Fig4b, "fig4b.theory_ratio4"),
-];
+/// The scenes the second stage runs (every scene a decide claim reads, in order of first
+/// reading; the first is Fig. 3b, whose packings the claims' records read), each with the
+/// first decide claim reading it, whose spread records the scene's cost per packing in the
+/// pilot.
+pub fn second_stage_scenes() -> Vec<(SceneId, &'static str)> {
+    let mut out: Vec<(SceneId, &'static str)> = Vec::new();
+    for r in decide_claims() {
+        for e in r.reads {
+            if !out.iter().any(|(s, _)| *s == e.scene) {
+                out.push((e.scene, r.id));
+            }
+        }
+    }
+    out
+}
 
 /// The first seed of the second stage's packings (the pilot's are 1–3, `--full`'s 1–6).
 pub const SECOND_STAGE_SEED: u64 = 1001;
@@ -57,17 +60,16 @@ pub struct Plan {
 /// `budget_seconds` of wall time on `cores` cores at the pilot's cost per packing.
 pub fn plan(pilot: &[AuditRow], budget_seconds: f64, cores: usize) -> Plan {
     let find = |id: &str| pilot.iter().find(|r| r.claim.id == id);
-    let cpu_seconds_per_packing: f64 = SECOND_STAGE_SCENES
+    let cpu_seconds_per_packing: f64 = second_stage_scenes()
         .iter()
         .filter_map(|(_, id)| find(id)?.measured.as_ref()?.spread)
         .map(|s| s.cpu_seconds_per_packing)
         .sum();
-    let wanted: Vec<(String, Option<usize>)> = DECIDE_CLAIMS
-        .iter()
-        .map(|id| {
+    let wanted: Vec<(String, Option<usize>)> = decide_claims()
+        .map(|c| {
             (
-                id.to_string(),
-                find(id).and_then(|r| r.judgement.packings_to_decide),
+                c.id.to_string(),
+                find(c.id).and_then(|r| r.judgement.packings_to_decide),
             )
         })
         .collect();
@@ -99,7 +101,8 @@ pub fn second_stage(
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<AuditData> {
     let seeds: Vec<u64> = (SECOND_STAGE_SEED..SECOND_STAGE_SEED + k as u64).collect();
-    let scenes: Vec<Scene> = SECOND_STAGE_SCENES
+    let stage = second_stage_scenes();
+    let scenes: Vec<Scene> = stage
         .iter()
         .map(|(id, _)| {
             Scene::load(id.name()).map(|s| {
@@ -119,7 +122,7 @@ pub fn second_stage(
     let progress = |done: usize, total: usize| step("second-stage relaxations", done, total);
     let results = run_scenes(&scenes, &cache, &progress);
     let mut scene_results = BTreeMap::new();
-    for ((id, _), (sc, r)) in SECOND_STAGE_SCENES.iter().zip(scenes.iter().zip(results)) {
+    for ((id, _), (sc, r)) in stage.iter().zip(scenes.iter().zip(results)) {
         super::data::file_scene(out, sc, *id, r, &mut scene_results, &mut failures)?;
     }
     let packings = packing_dirs(&scenes[0], &cache)
@@ -165,19 +168,29 @@ mod tests {
         }
     }
 
+    /// The second stage relaxes Fig. 3b first (its packings are the ones the claims' records
+    /// read), then Figs. S4–S6 and Fig. 4b's ring 4.
+    #[test]
+    fn the_second_stage_runs_the_scenes_its_claims_read() {
+        let scenes: Vec<SceneId> = second_stage_scenes().iter().map(|(s, _)| *s).collect();
+        assert_eq!(scenes, [SceneId::Fig3b, SceneId::S4S6, SceneId::Fig4b]);
+    }
+
     /// The largest k the claims need, capped by the budget; claims beyond it named.
     #[test]
     fn plan_takes_the_largest_k_within_the_budget() {
+        let stage = second_stage_scenes();
+        let (fig3b, s4, fig4b) = (stage[0].1, stage[1].1, stage[2].1);
         let pilot = vec![
-            row("fig3b.alpha", Some(12), 60.0),
-            row("s4.alpha", Some(40), 30.0),
-            row("fig4b.theory_ratio4", None, 10.0),
+            row(fig3b, Some(12), 60.0),
+            row(s4, Some(40), 30.0),
+            row(fig4b, None, 10.0),
         ];
         // 100 CPU-s per packing; 1000 s on 2 cores buys 20 packings
         let p = plan(&pilot, 1000.0, 2);
         assert_eq!(p.cpu_seconds_per_packing, 100.0);
         assert_eq!(p.packings, 20);
-        assert_eq!(p.unreachable, vec![("s4.alpha".to_string(), 40)]);
+        assert_eq!(p.unreachable, vec![(s4.to_string(), 40)]);
         let all = plan(&pilot, 10_000.0, 2);
         assert_eq!((all.packings, all.unreachable.len()), (40, 0));
     }

@@ -10,7 +10,7 @@
 //! several grids.
 
 use super::claims::Measured;
-use super::measure::{err_text, Measure, Outcome, Unmeasured};
+use super::measure::{err_text, Outcome, Unmeasured};
 use crate::experiments::fit::least_squares;
 use crate::theory::hebraud_lequeux::closed_form::a_c;
 use crate::theory::hebraud_lequeux::time_solver::{
@@ -124,21 +124,19 @@ fn quadratic_fit(
     polynomial_fit(x, y, 2)
 }
 
-/// The registry of the solver claims.
-pub(super) fn claims() -> Vec<(&'static str, Measure)> {
-    vec![
-        ("hl.a_c_b1", |_| with_grid_error(|n| fluid_edge(1.0, n))),
-        ("hl.a_c_below_half", |_| {
-            with_grid_error(|n| fluid_edge(1.0, n))
-        }),
-        ("hl.first_order_b1", |_| steady_states(1.0)),
-        ("hl.sigma_y_b1", |_| {
-            with_grid_error(|n| rheology_at_unjamming(1.0, n).map(|r| r.sigma_y))
-        }),
-        ("hl.chi_tilde_b1", |_| {
-            with_grid_error(|n| rheology_at_unjamming(1.0, n).map(|r| r.chi_tilde))
-        }),
-    ]
+/// a_c(b) by the solver: where the fluid branch ends, with its grid error.
+pub(super) fn a_c_by_solver(b: f64) -> Outcome {
+    with_grid_error(|n| fluid_edge(b, n))
+}
+
+/// σ_Y(b) of the rheology at a = a_c(b) by the solver, with its grid error.
+pub(super) fn sigma_y_by_solver(b: f64) -> Outcome {
+    with_grid_error(|n| rheology_at_unjamming(b, n).map(|r| r.sigma_y))
+}
+
+/// χ̃(b) of the rheology at a = a_c(b) by the solver, with its grid error.
+pub(super) fn chi_tilde_by_solver(b: f64) -> Outcome {
+    with_grid_error(|n| rheology_at_unjamming(b, n).map(|r| r.chi_tilde))
 }
 
 /// Where the fluid branch ends: fluid steady states (fluidised start) at a ∈ [a_lo, 0.49],
@@ -178,7 +176,7 @@ fn fluid_edge(b: f64, n: usize) -> Outcome {
 /// The number of distinct steady states (Γ apart by more than a factor e) reached from a
 /// jammed start (uniform on [−1/2, 1/2]) and a fluidised one, at the middle of
 /// (a_c(b), 1/2), and the same count at b = 0 for contrast.
-fn steady_states(b: f64) -> Outcome {
+pub(super) fn steady_states(b: f64) -> Outcome {
     let count = |b: f64, a: f64| -> std::result::Result<(usize, f64, f64), Unmeasured> {
         let jammed = gamma(a, b, Initial::Uniform(0.5), FINE)?;
         let fluid = gamma(a, b, Initial::Fluidised, FINE)?;

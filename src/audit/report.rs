@@ -6,10 +6,10 @@
 
 use super::claims::{Claim, ClaimKind, ClaimTest, Judgement, Measured, Verdict};
 use super::data::{AuditData, SceneId};
-use super::plots;
-use super::registry;
+use super::figures::{draw_all, FIGURES};
 pub use super::rounding::pm;
 use super::rounding::sig;
+use super::table::{record, Section};
 use crate::experiments::run::{Estimate, Fits, GroupFit, SceneResult};
 use crate::io::write_atomic;
 use crate::Result;
@@ -64,14 +64,14 @@ pub struct RunRecord {
     pub findings_html: String,
 }
 
-/// Measures every claim on the collected data with its registered measurement.
+/// Measures every claim on the collected data with the measurement of its record in the claim
+/// table.
 pub fn measure_claims(claims: &[Claim], d: &AuditData) -> Vec<MeasurementRecord> {
-    let registry = registry();
     claims
         .iter()
         .map(|c| {
-            let measure = registry.iter().find(|(id, _)| *id == c.id).map(|(_, f)| f);
-            let (measured, why_not) = match measure.map(|f| f(d)) {
+            let outcome = record(&c.id).map(|r| super::measure::measure(r, d, claims));
+            let (measured, why_not) = match outcome {
                 Some(Ok(m)) => (Some(m), None),
                 Some(Err(why)) => (None, Some(why.to_string())),
                 None => (
@@ -186,22 +186,9 @@ fn evidence(r: &AuditRow) -> String {
     }
 }
 
-/// The figure a claim is drawn in (anchor of its plot in the report).
+/// The figure a claim is drawn in (anchor of its plot in the report), from its record.
 fn figure_of(id: &str) -> Option<&'static str> {
-    let prefix = id.split('.').next()?;
-    Some(match prefix {
-        "packing" => "pressure_scaling",
-        _ if id == "eq2.alpha_range_independent" => "fig3b_range_alpha",
-        "fig3b" | "symmetry" | "eq2" | "response" => "fig3b",
-        "fig3c" => "fig3c",
-        "fig4a" => "fig4a",
-        "fig4b" => "fig4b",
-        "s9" => "fig_s9",
-        "theory" => "fig5",
-        "hl" => "fig_s10a",
-        "s4" | "s5" | "s6" | "linear" => "fig_s4",
-        _ => return None,
-    })
+    record(id)?.figure.map(|f| f.name)
 }
 
 /// How the verdicts are reached, as the report states it.
@@ -218,16 +205,6 @@ const RULE: &str = "Each claim is judged by its test (README, \"Reading a verdic
 
 /// What the "packings to decide" table projects.
 const DECIDE_NOTE: &str = "Every inconclusive sampled or band claim: the number of packings k at which its uncertainty, falling as 1/√k from the scatter between this run's packings, would decide it (the measured value unchanged), and the CPU time of k packings at this run's cost per packing (generation and relaxations). `isojam audit --decide` runs such a second stage on fresh packings.";
-
-/// The headline claims opening the report.
-const HEADLINE: [&str; 6] = [
-    "fig3b.alpha",
-    "fig3b.b",
-    "fig3c.s_l_half",
-    "fig4b.theory_ratio8",
-    "fig4a.alpha_slope",
-    "fig4a.theory_worst",
-];
 
 /// One readings line of a group: the paper's fit beside the odd-term and elastic-subset fits.
 fn readings(scene: &SceneResult, f: &GroupFit) -> String {
@@ -468,35 +445,34 @@ fn decide_cells(r: &AuditRow) -> (String, String, String) {
     }
 }
 
-/// The report's groups of claims, by figure.
+/// The heading of the claims a claims file holds but the claim table does not (`report
+/// --claims` with a claim added after the build): shown, judged inconclusive.
+const UNTABLED: &str = "Claims without a record in the claim table";
+
+/// The report's groups of claims, by the sections of their records (in the claims' order),
+/// and last the claims without a record.
 fn sections(rows: &[AuditRow]) -> Vec<(&'static str, Vec<&AuditRow>)> {
-    let groups: [(&str, &[&str]); 9] = [
-        ("Appendix A: packings", &["packing"]),
-        (
-            "Fig. 3: dipolar forcing at r_out/r_in = 8",
-            &["fig3b", "fig3c", "symmetry", "eq2", "response"],
-        ),
-        (
-            "Linear limit and Figs. S4–S6 (r_out/r_in = 2)",
-            &["linear", "s4", "s5", "s6"],
-        ),
-        ("Fig. S7: system size", &["s7"]),
-        ("Fig. S8: measurement radius", &["s8"]),
-        ("Fig. S9: quasistatic ramp", &["s9"]),
-        ("Fig. 4: Δφ and r_in", &["fig4a", "fig4b"]),
-        ("Appendix B and Fig. 5: theory", &["theory"]),
-        ("Hébraud–Lequeux (Eq. 6, Fig. S10)", &["hl"]),
-    ];
-    groups
+    let section = |r: &AuditRow| record(&r.claim.id).map(|t| t.section);
+    let mut out: Vec<(&'static str, Vec<&AuditRow>)> = Section::ALL
         .iter()
-        .map(|(title, prefixes)| {
+        .map(|&s| {
             (
-                *title,
-                rows.iter()
-                    .filter(|r| prefixes.contains(&r.claim.id.split('.').next().unwrap_or("")))
-                    .collect(),
+                s.title(),
+                rows.iter().filter(|r| section(r) == Some(s)).collect(),
             )
         })
+        .collect();
+    out.push((
+        UNTABLED,
+        rows.iter().filter(|r| section(r).is_none()).collect(),
+    ));
+    out
+}
+
+/// The headline claims opening the report, from their records.
+fn headline(rows: &[AuditRow]) -> Vec<&AuditRow> {
+    rows.iter()
+        .filter(|r| record(&r.claim.id).is_some_and(|t| t.headline))
         .collect()
 }
 
@@ -557,11 +533,7 @@ pub fn write_report(
         message: e.to_string(),
     })?;
     write_atomic(&dir.join("run.json"), json.as_bytes())?;
-    let figs: Vec<(&str, std::result::Result<String, String>)> = figures(d)
-        .into_iter()
-        .map(|(n, f)| (n, f.map_err(|e| e.to_string())))
-        .collect();
-    compose(dir, rows, &run, &figs)
+    compose(dir, rows, &run, &draw_all(d))
 }
 
 /// Redraws the report of the run in `from` into `out` without recomputing anything: the
@@ -590,64 +562,6 @@ pub fn report_from(from: &Path, out: &Path, claims: &[Claim]) -> Result<Vec<Audi
         .collect();
     compose(out, &rows, &run, &figs)?;
     Ok(rows)
-}
-
-/// The report's figures, in order (each `NAME.svg` in the output folder).
-pub const FIGURES: [&str; 19] = [
-    "pressure_scaling",
-    "contact_scaling",
-    "fig3a",
-    "fig3b",
-    "fig3b_range_alpha",
-    "fig3b_range_b",
-    "fig3c",
-    "fig_s4",
-    "fig4a",
-    "fig4b",
-    "fig_s9",
-    "fig5",
-    "stability_map",
-    "speed_accuracy",
-    "packing_cost",
-    "anneal_schedule",
-    "fig_s10a",
-    "fig_s10d",
-    "hl_flow",
-];
-
-/// Every figure of [`FIGURES`] drawn from the run's data.
-fn figures(
-    d: &AuditData,
-) -> Vec<(
-    &'static str,
-    std::result::Result<String, super::plots::PlotError>,
-)> {
-    let figs: Vec<(
-        &'static str,
-        std::result::Result<String, super::plots::PlotError>,
-    )> = vec![
-        ("pressure_scaling", plots::pressure_scaling(d)),
-        ("contact_scaling", plots::contact_scaling(d)),
-        ("fig3a", plots::fig3a(d)),
-        ("fig3b", plots::fig3b(d)),
-        ("fig3b_range_alpha", plots::fig3b_range_alpha(d)),
-        ("fig3b_range_b", plots::fig3b_range_b(d)),
-        ("fig3c", plots::fig3c(d)),
-        ("fig_s4", plots::fig_s4(d)),
-        ("fig4a", plots::fig4a(d)),
-        ("fig4b", plots::fig4b(d)),
-        ("fig_s9", plots::fig_s9(d)),
-        ("fig5", plots::fig5()),
-        ("stability_map", super::stability::plot(&d.stability_map)),
-        ("speed_accuracy", plots::speed_accuracy(&d.speed_accuracy)),
-        ("packing_cost", plots::packing_cost(d)),
-        ("anneal_schedule", plots::anneal_schedule(d)),
-        ("fig_s10a", plots::fig_s10a()),
-        ("fig_s10d", plots::fig_s10d()),
-        ("hl_flow", plots::hl_flow()),
-    ];
-    debug_assert!(figs.iter().map(|f| f.0).eq(FIGURES));
-    figs
 }
 
 /// Writes `claims.csv`, `report.md`, `report.html` and the figures of `rows` into `dir`, with
@@ -685,10 +599,7 @@ fn compose(
     )?;
 
     let tally = Tally::of(rows);
-    let headline: Vec<&AuditRow> = HEADLINE
-        .iter()
-        .filter_map(|id| rows.iter().find(|r| r.claim.id == *id))
-        .collect();
+    let headline = headline(rows);
     let sections = sections(rows);
     let mut md = format!(
         "# isojam audit of \"Stress Isotropization in Weakly Jammed Granular Packings\"\n\n\
@@ -757,7 +668,7 @@ fn compose(
     ));
     html.push_str("<section id=\"headline\"><h2>Headline</h2>");
     html.push_str(&claims_table_html(&headline));
-    if let Some((_, Ok(svg))) = figs.iter().find(|(n, _)| *n == "fig3b") {
+    if let Some((_, Ok(svg))) = figs.iter().find(|(n, _)| *n == super::figures::FIG3B.name) {
         html.push_str(&format!("<figure>{svg}</figure>"));
     }
     html.push_str("</section>\n<nav id=\"contents\"><h2>Contents</h2><ul>");

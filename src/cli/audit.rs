@@ -165,7 +165,7 @@ fn decide(
     let data = decide::second_stage(plan.packings, &dir, step)?;
     let chosen: Vec<isojam::audit::Claim> = claims
         .iter()
-        .filter(|c| decide::DECIDE_CLAIMS.contains(&c.id.as_str()))
+        .filter(|c| decide::decide_claims().any(|r| r.id == c.id))
         .cloned()
         .collect();
     let measurements = measure_claims(&chosen, &data);

@@ -1,0 +1,288 @@
+//! Measurements of the Appendix A claims (the scaling sweep and the Fig. 3b packings), the
+//! Appendix B formula checks and the Hébraud–Lequeux closed form.
+
+use super::data::{AuditData, SCALING_DPHI};
+use super::measure::{err_text, mean_se, measured, Input, Outcome, Unmeasured};
+use crate::theory::continuum::{
+    alpha, alpha1, alpha2, local_slope, moduli, poisson_exact, window_slope, PoissonMode, PowerLaw,
+};
+use crate::theory::hebraud_lequeux::closed_form::{a_c, chi_tilde, Branch};
+use crate::theory::hebraud_lequeux::flow::local_exponent_at;
+
+/// Prefactor `A` of `y = A x^e` with the exponent fixed: mean of `ln y − e ln x`.
+fn prefactor(points: &[(f64, f64)], e: f64) -> (f64, f64) {
+    let logs: Vec<f64> = points.iter().map(|(x, y)| y.ln() - e * x.ln()).collect();
+    let (m, se) = mean_se(&logs);
+    (m.exp(), m.exp() * se)
+}
+
+fn sweep_note(d: &AuditData) -> String {
+    format!(
+        "{} Hertz packings, N = {}, seeds 1–3, own Δφ = φ − φ_J ∈ {:?} (quench, φ_J by bisection)",
+        d.scaling.len(),
+        d.scaling_n,
+        SCALING_DPHI
+    )
+}
+
+/// `P = A Δφ^1.5`: the prefactor over the sweep.
+pub(super) fn pressure_prefactor(i: &Input) -> Outcome {
+    let d = i.data;
+    let points: Vec<(f64, f64)> = d.scaling.iter().map(|p| (p.dphi, p.pressure)).collect();
+    let (a, se) = prefactor(&points, 1.5);
+    measured(
+        a,
+        se,
+        format!("mean of ln P − 1.5 ln Δφ over {}", sweep_note(d)),
+    )
+}
+
+/// The exponent of `P ∝ Δφ^e` by a log–log fit over the sweep.
+pub(super) fn pressure_exponent(i: &Input) -> Outcome {
+    let d = i.data;
+    let f = crate::experiments::scaling::fit(&d.scaling).map_err(err_text)?;
+    measured(
+        f.pressure.exponent,
+        f.pressure.exponent_stderr,
+        format!("log–log fit over {}", sweep_note(d)),
+    )
+}
+
+/// `Z_nr − 4 = A Δφ^0.5`: the prefactor over the sweep.
+pub(super) fn contact_prefactor(i: &Input) -> Outcome {
+    let d = i.data;
+    let points: Vec<(f64, f64)> = d
+        .scaling
+        .iter()
+        .filter(|p| p.z_nonrattler > 4.0)
+        .map(|p| (p.dphi, p.z_nonrattler - 4.0))
+        .collect();
+    let (a, se) = prefactor(&points, 0.5);
+    measured(
+        a,
+        se,
+        format!(
+            "mean of ln(Z_nr − 4) − 0.5 ln Δφ over {}; Z = 2(N_dd + N_wall)/N over non-rattlers",
+            sweep_note(d)
+        ),
+    )
+}
+
+/// The exponent of `Z_nr − 4 ∝ Δφ^e` by a log–log fit over the sweep.
+pub(super) fn contact_exponent(i: &Input) -> Outcome {
+    let d = i.data;
+    let f = crate::experiments::scaling::fit(&d.scaling).map_err(err_text)?;
+    measured(
+        f.contacts.exponent,
+        f.contacts.exponent_stderr,
+        format!("log–log fit of Z_nr − 4 over {}", sweep_note(d)),
+    )
+}
+
+/// The mean own jamming point φ_J of the sweep.
+pub(super) fn phi_c(i: &Input) -> Outcome {
+    let d = i.data;
+    let phi_j: Vec<f64> = d.scaling.iter().map(|p| p.phi_j).collect();
+    let (m, se) = mean_se(&phi_j);
+    measured(
+        m,
+        se,
+        format!("mean own jamming point φ_J over {}", sweep_note(d)),
+    )
+}
+
+/// Δφ of the Fig. 3b packings by `reading`: mean and standard error over the packings.
+fn dphi_of(d: &AuditData, reading: fn(&crate::packing::PackingMeta) -> Option<f64>) -> (f64, f64) {
+    let v: Vec<f64> = d.packings.iter().filter_map(reading).collect();
+    mean_se(&v)
+}
+
+/// Δφ from Z over Δφ from P_init, on the Fig. 3b packings.
+pub(super) fn dphi_readings_agree(i: &Input) -> Outcome {
+    let d = i.data;
+    let ratios: Vec<f64> = d
+        .packings
+        .iter()
+        .filter_map(|m| Some(m.dphi_from_z? / m.dphi_from_pressure?))
+        .collect();
+    if ratios.len() < 2 {
+        return Err("fewer than two Fig. 3b packings with both readings".into());
+    }
+    let (m, se) = mean_se(&ratios);
+    let (p, _) = dphi_of(d, |m| m.dphi_from_pressure);
+    let (z, _) = dphi_of(d, |m| m.dphi_from_z);
+    measured(
+        m,
+        se,
+        format!(
+            "Δφ from Z over Δφ from P_init on the {} Fig. 3b packings (N = {}): Δφ_P = {p:.4}, Δφ_Z = {z:.4}",
+            ratios.len(),
+            d.packings.first().map_or(0, |m| m.n)
+        ),
+    )
+}
+
+/// Eq. B4's κ1 or μ1 at Δφ (formula check).
+pub(super) fn b4(dphi: f64, kappa: bool) -> Outcome {
+    let m = moduli(&PowerLaw::HERTZ, dphi).map_err(err_text)?;
+    measured(
+        if kappa { m.kappa1 } else { m.mu1 },
+        0.0,
+        format!("Eq. B4 with s = 0.5, t = 1, φ_c = 0.84 at Δφ = {dphi}"),
+    )
+}
+
+/// The Fig. 5 window slope of Eq. 4 at `ratio` (formula check).
+pub(super) fn fig5_slope(ratio: f64) -> Outcome {
+    let s = window_slope(
+        &PowerLaw::HERTZ,
+        1e-3,
+        1e-1,
+        ratio * ratio,
+        PoissonMode::Exact,
+    )
+    .map_err(err_text)?;
+    measured(
+        s,
+        0.0,
+        format!("ln α(0.1)/α(0.001) / ln 100 from Eq. 4 with exact ν, r_out/r_in = {ratio}"),
+    )
+}
+
+/// α of harmonic over Hertzian contacts at Δφ = 0.01, r_out/r_in = 8.
+pub(super) fn harmonic_weaker(_: &Input) -> Outcome {
+    let h = alpha(&PowerLaw::HERTZ, 0.01, 64.0, PoissonMode::Exact)
+        .map_err(err_text)?
+        .alpha;
+    let g = alpha(&PowerLaw::HARMONIC, 0.01, 64.0, PoissonMode::Exact)
+        .map_err(err_text)?
+        .alpha;
+    measured(
+        g / h,
+        0.0,
+        format!("α_harmonic = {g:.4e}, α_Hertz = {h:.4e} at Δφ = 0.01, r_out/r_in = 8"),
+    )
+}
+
+/// The exponent of `1 − ν` over Δφ ∈ [0.001, 0.1].
+pub(super) fn one_minus_nu_exponent(_: &Input) -> Outcome {
+    let nu = |d: f64| {
+        let m = moduli(&PowerLaw::HERTZ, d).map_err(err_text)?;
+        poisson_exact(m.kappa0, m.mu0).map_err(err_text)
+    };
+    let slope = ((1.0 - nu(0.1)?) / (1.0 - nu(0.001)?)).ln() / 100f64.ln();
+    measured(
+        slope,
+        0.0,
+        "ln[(1 − ν(0.1))/(1 − ν(0.001))]/ln 100 with ν = (κ0 − μ0)/(κ0 + μ0), κ0 = 0.3 Δφ^0.5, μ0 = 0.2 Δφ (Eq. B5)".into(),
+    )
+}
+
+/// The small-Δφ slope of Eq. 4 for harmonic contacts.
+pub(super) fn harmonic_exponent(_: &Input) -> Outcome {
+    let s = local_slope(&PowerLaw::HARMONIC, 1e-6, 64.0, PoissonMode::Exact).map_err(err_text)?;
+    measured(
+        s,
+        0.0,
+        "local slope d ln α/d ln Δφ of Eq. 4 for harmonic contacts (s = 0, t = 0.5) at Δφ = 1e-6, r_out/r_in = 8".into(),
+    )
+}
+
+/// The small-Δφ slope of Eq. 4 for Hertzian contacts at r_out/r_in = 2.
+pub(super) fn slope_small_dphi(_: &Input) -> Outcome {
+    let s = local_slope(&PowerLaw::HERTZ, 1e-6, 4.0, PoissonMode::Exact).map_err(err_text)?;
+    measured(
+        s,
+        0.0,
+        "local slope d ln α/d ln Δφ of Eq. 4 (Hertz) at Δφ = 1e-6, r_out/r_in = 2".into(),
+    )
+}
+
+/// The smallest α1, α2 of Appendix B over a grid of rings and Poisson ratios.
+pub(super) fn alpha12_positive(_: &Input) -> Outcome {
+    let mut low = f64::INFINITY;
+    for ratio in [1.3, 2.0, 4.0, 8.0, 10.0] {
+        for nu in [0.0, 0.5, 0.9, 0.99] {
+            let rho = ratio * ratio;
+            low = low
+                .min(alpha1(rho, nu).map_err(err_text)?)
+                .min(alpha2(rho, nu).map_err(err_text)?);
+        }
+    }
+    measured(
+        low,
+        0.0,
+        "smallest of α1, α2 (Appendix B) over r_out/r_in ∈ {1.3, 2, 4, 8, 10}, ν ∈ {0, 0.5, 0.9, 0.99}".into(),
+    )
+}
+
+/// The largest κ1, μ1 of Eq. B4 over a grid of Δφ.
+pub(super) fn corrections_negative(_: &Input) -> Outcome {
+    let mut high = f64::NEG_INFINITY;
+    for dphi in [1e-3, 1e-2, 0.03, 0.1] {
+        let m = moduli(&PowerLaw::HERTZ, dphi).map_err(err_text)?;
+        high = high.max(m.kappa1).max(m.mu1);
+    }
+    measured(
+        high,
+        0.0,
+        "largest of κ1, μ1 (Eq. B4) over Δφ ∈ {1e-3, 1e-2, 0.03, 0.1}".into(),
+    )
+}
+
+/// The closed form's local flow exponent on the physical branch at (a, b, γ̇).
+fn local_exponent(a: f64, b: f64, gdot: f64) -> std::result::Result<f64, Unmeasured> {
+    local_exponent_at(a, b, gdot, Branch::physical(a, b).map_err(err_text)?).map_err(err_text)
+}
+
+/// The flow exponent at the fluid edge a = 1/2 without memory (b = 0).
+pub(super) fn hl_exponent_b0(_: &Input) -> Outcome {
+    measured(
+        local_exponent(0.5, 0.0, 1e-12)?,
+        0.0,
+        "local exponent d ln⟨σ⟩/d ln γ̇ of the closed form at a = 1/2, b = 0, γ̇ = 1e-12".into(),
+    )
+}
+
+/// The closed form's local exponent at a = a_c(1), b = 1.
+pub(super) fn hl_exponent_b1(_: &Input) -> Outcome {
+    let a = a_c(1.0).map_err(err_text)?;
+    measured(
+        local_exponent(a, 1.0, 1e-12)?,
+        0.0,
+        "local exponent of ⟨σ⟩ − σ_Y at a = a_c(1), γ̇ = 1e-12 (closed form)".into(),
+    )
+}
+
+/// The flow exponent in the jammed state a = 0.3 < 1/2, b = 0.
+pub(super) fn hl_exponent_jammed_b0(_: &Input) -> Outcome {
+    measured(
+        local_exponent(0.3, 0.0, 1e-12)?,
+        0.0,
+        "local exponent of ⟨σ⟩ − σ_Y at a = 0.3 (jammed, below a_c = 1/2), b = 0, γ̇ = 1e-12 (closed form)".into(),
+    )
+}
+
+/// The flow exponent above a_c(1) (fluid: Newtonian).
+pub(super) fn hl_newtonian_above_ac(_: &Input) -> Outcome {
+    // at γ̇ = 1e-6: ⟨σ⟩ − ⟨σ(0)⟩ is then ~1e-6 of ⟨σ(0)⟩, far above double-precision
+    // cancellation (at 1e-12 it is 1e-11 of it and the exponent carries 1 % of noise)
+    measured(
+        local_exponent(0.6, 1.0, 1e-6)?,
+        0.0,
+        "local exponent d ln(⟨σ⟩ − ⟨σ(0)⟩)/d ln γ̇ at a = 0.6 > a_c(1), b = 1, γ̇ = 1e-6 (closed form)".into(),
+    )
+}
+
+/// χ̃(0.01)/χ̃(1) of the closed form.
+pub(super) fn chi_tilde_diverges(_: &Input) -> Outcome {
+    let (small, one) = (
+        chi_tilde(0.01).map_err(err_text)?,
+        chi_tilde(1.0).map_err(err_text)?,
+    );
+    measured(
+        small / one,
+        0.0,
+        format!("χ̃(0.01)/χ̃(1) = {small:.4}/{one:.4} (closed form)"),
+    )
+}
