@@ -4,15 +4,19 @@
 //! [`data`] collects the measurements once; [`table`] holds one record per claim (its section,
 //! figure, estimands and measurement: the packing and theory claims in [`theory_claims`], Fig.
 //! 3 in [`fig3_claims`], the supplementary scenes and Fig. 4 in [`scene_claims`], the
-//! Hébraud–Lequeux solver in [`hl_claims`]); [`report`] judges and writes, drawing
-//! [`figures`].
+//! Hébraud–Lequeux solver in [`hl_claims`]); [`report`] judges and writes: the report is a
+//! [`document`] of blocks ([`layout`], with the run's [`findings`] and [`figures`]) rendered
+//! to Markdown and to HTML.
 
 pub mod claims;
 pub mod data;
 pub mod decide;
+pub mod document;
 pub mod fig3_claims;
 pub mod figures;
+pub mod findings;
 pub mod hl_claims;
+pub mod layout;
 pub mod measure;
 pub mod plots;
 pub mod report;

@@ -2,6 +2,9 @@
 //! noise, how many errors are below that noise, the Pareto front, the default chosen from it
 //! and whether the shipped scenes use it.
 
+use super::document::{subheading, text, Block, Table};
+use crate::experiments::fire_step::{FireStepRow, SETTINGS};
+use crate::experiments::packing_cost::{n_slope, CostRow, ScheduleRow};
 use crate::experiments::scene::{Scene, EMBEDDED};
 use crate::experiments::speed_accuracy::{chosen_default, describe, reference, Point, Setting};
 
@@ -113,86 +116,178 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
     out
 }
 
-/// The section in Markdown.
-pub fn markdown(points: &[Point]) -> String {
-    let mut s = String::from("\n## Speed against accuracy\n\n");
-    for line in sentences(points) {
-        s.push_str(&format!("{line}\n\n"));
-    }
-    s
+/// The "Speed against accuracy" section of the report's findings.
+pub fn section(points: &[Point]) -> Vec<Block> {
+    let mut out = vec![subheading("Speed against accuracy")];
+    out.extend(
+        sentences(points)
+            .into_iter()
+            .map(|s| Block::Paragraph(vec![text(s)])),
+    );
+    out
 }
 
-/// The section in HTML.
-pub fn html(points: &[Point]) -> String {
-    let mut s = String::from("<h2>Speed against accuracy</h2>");
-    for line in sentences(points) {
-        s.push_str(&format!(
-            "<p>{}</p>",
-            line.replace('&', "&amp;")
-                .replace('<', "&lt;")
-                .replace('>', "&gt;")
-        ));
+/// What the FIRE time-step scan shows, from its rows: whether a cap other than the default's
+/// relaxes the ring in fewer iterations within the stable range (caps below the smallest that
+/// ends the ring in another minimum), and the range of the iteration counts at or above that
+/// cap relative to the default's on the same relaxation.
+fn fire_step_conclusion(rows: &[FireStepRow]) -> String {
+    let (dt, dt_max) = SETTINGS[0];
+    let is_default = |r: &FireStepRow| r.dt == dt && r.dt_max == dt_max;
+    let default_of = |case: &str| rows.iter().find(|r| is_default(r) && r.case == case);
+    let unstable = rows
+        .iter()
+        .filter(|r| r.case == "ring" && !r.same_minimum)
+        .map(|r| r.dt_max)
+        .fold(f64::INFINITY, f64::min);
+    let faster: Vec<String> = rows
+        .iter()
+        .filter(|r| r.case == "ring" && r.dt_max != dt_max && r.dt_max < unstable)
+        .filter(|r| default_of("ring").is_some_and(|d| r.iterations < d.iterations))
+        .map(|r| format!("dt_max = {}", r.dt_max))
+        .collect();
+    let kept = if faster.is_empty() {
+        "the default is kept because no cap within the stable range is faster on ring relaxations"
+            .to_string()
+    } else {
+        format!(
+            "within the stable range, {} relax the ring in fewer iterations than the default",
+            faster.join(", ")
+        )
+    };
+    let ratios: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.dt_max >= unstable)
+        .filter_map(|r| Some(r.iterations as f64 / default_of(&r.case)?.iterations as f64))
+        .collect();
+    if ratios.is_empty() {
+        return format!("{kept}.");
     }
-    s
+    let lo = ratios.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = ratios.iter().cloned().fold(0.0, f64::max);
+    format!(
+        "{kept}, and caps of {unstable} or more cost {lo:.0}–{hi:.0} times the iterations and end the ring in another minimum."
+    )
 }
 
 /// The FIRE time-step scan (`reference/fire_step.csv`) as a section with its table.
-pub fn fire_step_markdown(rows: &[crate::experiments::fire_step::FireStepRow]) -> String {
-    let mut s = String::from(
-        "\n## FIRE time step\n\nThe same two relaxations of an annealed 6700-disk packing at the paper's P_init (perturbed by 0.002 D; the Fig. 3b ring at f2 = 1e-4) with several initial steps dt and caps dt_max, each against the default (dt = 0.1, dt_max = 1): the default is kept because no cap within the stable range is faster on ring relaxations, and caps of 2 or more cost 25–60 times the iterations and end the ring in another minimum.\n\n| case | dt | dt_max | end | iterations | seconds | same minimum | max |Δx| (D) |\n|---|---|---|---|---|---|---|---|\n",
-    );
+pub fn fire_step_section(rows: &[FireStepRow]) -> Vec<Block> {
+    let mut t = Table::new(&[
+        "case",
+        "dt",
+        "dt_max",
+        "end",
+        "iterations",
+        "seconds",
+        "same minimum",
+        "max |Δx| (D)",
+    ]);
     for r in rows {
-        s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {:.2} | {} | {:.1e} |\n",
-            r.case,
-            r.dt,
-            r.dt_max,
-            r.termination,
-            r.iterations,
-            r.seconds,
-            r.same_minimum,
-            r.max_position_change
-        ));
+        t.row([
+            r.case.clone(),
+            r.dt.to_string(),
+            r.dt_max.to_string(),
+            r.termination.to_string(),
+            r.iterations.to_string(),
+            format!("{:.2}", r.seconds),
+            r.same_minimum.to_string(),
+            format!("{:.1e}", r.max_position_change),
+        ]);
     }
-    s
+    let (dt, dt_max) = SETTINGS[0];
+    vec![
+        subheading("FIRE time step"),
+        Block::Paragraph(vec![text(format!(
+            "The same two relaxations of an annealed 6700-disk packing at the paper's P_init (perturbed by 0.002 D; the Fig. 3b ring at f2 = 1e-4) with several initial steps dt and caps dt_max, each against the default (dt = {dt}, dt_max = {dt_max}): {}",
+            fire_step_conclusion(rows)
+        ))]),
+        Block::Table(t),
+    ]
 }
 
 /// The packing-cost scan and the annealing-schedule comparison as a section with tables.
-pub fn packing_markdown(
-    cost: &[crate::experiments::packing_cost::CostRow],
-    schedules: &[crate::experiments::packing_cost::ScheduleRow],
-) -> String {
-    use crate::experiments::packing_cost::n_slope;
-    let mut s = String::from("\n## Packing cost\n\n");
+pub fn packing_section(cost: &[CostRow], schedules: &[ScheduleRow]) -> Vec<Block> {
+    let mut out = vec![subheading("Packing cost")];
     if let Some(k) = n_slope(cost) {
-        s.push_str(&format!(
-            "One annealed packing at the paper's P_init, seed 1, one core (`isojam pack-cost`, `reference/packing_cost.csv`): seconds grow as N^{k:.2} at Δφ = 0.03.\n\n"
-        ));
+        out.push(Block::Paragraph(vec![text(format!(
+            "One annealed packing at the paper's P_init, seed 1, one core (`isojam pack-cost`, `reference/packing_cost.csv`): seconds grow as N^{k:.2} at Δφ = 0.03."
+        ))]));
     }
-    s.push_str("| N | Δφ (paper) | P_init | seconds | FIRE iterations | Langevin steps | E/N |\n|---|---|---|---|---|---|---|\n");
+    let mut t = Table::new(&[
+        "N",
+        "Δφ (paper)",
+        "P_init",
+        "seconds",
+        "FIRE iterations",
+        "Langevin steps",
+        "E/N",
+    ]);
     for r in cost {
-        s.push_str(&format!(
-            "| {} | {} | {:.3e} | {:.1} | {} | {} | {:.3e} |\n",
-            r.n, r.dphi, r.pressure, r.seconds, r.iterations, r.langevin_steps, r.energy_per_disk
-        ));
+        t.row([
+            r.n.to_string(),
+            r.dphi.to_string(),
+            format!("{:.3e}", r.pressure),
+            format!("{:.1}", r.seconds),
+            r.iterations.to_string(),
+            r.langevin_steps.to_string(),
+            format!("{:.3e}", r.energy_per_disk),
+        ]);
     }
+    out.push(Block::Table(t));
     if !schedules.is_empty() {
-        s.push_str("\nAnnealing schedules against what they change downstream (`isojam anneal-schedule`, `reference/anneal_schedule.csv`: the quick Fig. 3b scene, N = 1700, three packings per schedule; 0 cycles is a quench):\n\n| cycles | hold | cool | seconds per packing | E/N | elastic share of converged | α |\n|---|---|---|---|---|---|---|\n");
+        out.push(Block::Paragraph(vec![text("Annealing schedules against what they change downstream (`isojam anneal-schedule`, `reference/anneal_schedule.csv`: the quick Fig. 3b scene, N = 1700, three packings per schedule; 0 cycles is a quench):")]));
+        let mut t = Table::new(&[
+            "cycles",
+            "hold",
+            "cool",
+            "seconds per packing",
+            "E/N",
+            "elastic share of converged",
+            "α",
+        ]);
         for r in schedules {
             let a = match (r.alpha, r.alpha_stderr) {
-                (Some(v), Some(e)) => super::report::pm(v, e),
+                (Some(v), Some(e)) => super::rounding::pm(v, e),
                 _ => "n/a".into(),
             };
-            s.push_str(&format!(
-                "| {} | {} | {} | {:.1} | {:.3e} | {:.0} % | {a} |\n",
-                r.cycles,
-                r.hold_steps,
-                r.cool_steps,
-                r.seconds,
-                r.energy_per_disk,
-                100.0 * r.elastic_fraction
-            ));
+            t.row([
+                r.cycles.to_string(),
+                r.hold_steps.to_string(),
+                r.cool_steps.to_string(),
+                format!("{:.1}", r.seconds),
+                format!("{:.3e}", r.energy_per_disk),
+                format!("{:.0} %", 100.0 * r.elastic_fraction),
+                a,
+            ]);
         }
+        out.push(Block::Table(t));
     }
-    s
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed scan's conclusion, from its rows: no stable cap is faster on the ring;
+    /// caps of 2 or more take 28 (ring) to 56 (perturbed) times the default's iterations.
+    #[test]
+    fn the_fire_step_conclusion_comes_from_the_scan() {
+        let rows = crate::experiments::fire_step::from_csv(
+            crate::experiments::fire_step::REFERENCE_CSV,
+            "reference/fire_step.csv",
+        )
+        .unwrap();
+        assert_eq!(
+            fire_step_conclusion(&rows),
+            "the default is kept because no cap within the stable range is faster on ring relaxations, and caps of 2 or more cost 28–56 times the iterations and end the ring in another minimum."
+        );
+        let mut faster = rows.clone();
+        for r in &mut faster {
+            if r.case == "ring" && r.dt_max == 1.3 {
+                r.iterations = 10;
+            }
+        }
+        assert!(fire_step_conclusion(&faster).contains("dt_max = 1.3 relax the ring in fewer"));
+    }
 }

@@ -1,6 +1,7 @@
 //! The stability map in the report: one sentence per scan giving its measured limit, the
 //! table of rows, and the "Stability map" figure (outcome against the scanned parameter).
 
+use super::document::{code, emph, strong, subheading, text, Block, Spans, Table, TableRow};
 use super::plots::PlotError;
 use crate::experiments::stability_map::{Limit, MapRow, Scan, StabilityMap, SCANS};
 use plotters::prelude::*;
@@ -16,8 +17,8 @@ fn value(v: f64) -> String {
     }
 }
 
-/// The sentence of one scan's limit.
-fn sentence(m: &StabilityMap, l: &Limit) -> String {
+/// The sentence of one scan's limit: the method in bold, then its limit.
+fn sentence(m: &StabilityMap, l: &Limit) -> Spans {
     let s = l.scan;
     let side = if s.fails_above { "up to" } else { "down to" };
     let ok = l
@@ -53,14 +54,14 @@ fn sentence(m: &StabilityMap, l: &Limit) -> String {
         }
         _ => String::new(),
     };
-    format!(
-        "**{}** ({}): {ok}; {fail}{estimate}.",
-        s.method, s.parameter
-    )
+    vec![
+        strong(s.method),
+        text(format!(" ({}): {ok}; {fail}{estimate}.", s.parameter)),
+    ]
 }
 
 /// The sentences of every scan that has rows.
-fn sentences(m: &StabilityMap) -> Vec<String> {
+fn sentences(m: &StabilityMap) -> Vec<Spans> {
     m.limits()
         .iter()
         .filter(|l| l.last_ok.is_some() || l.first_failure.is_some())
@@ -68,15 +69,21 @@ fn sentences(m: &StabilityMap) -> Vec<String> {
         .collect()
 }
 
-fn preamble(m: &StabilityMap) -> String {
-    format!(
-        "Each method pushed past its limit on cheap inputs (N = {} Hertz packing, Δφ = {:.4}; {:.1} s). A row is *detected* unless the method reported success on a result an independent check finds broken; criteria in `experiments::stability_map`. {} of {} rows detected.",
-        m.packing_n,
-        m.packing_dphi,
-        m.seconds,
-        m.rows.iter().filter(|r| r.detected).count(),
-        m.rows.len()
-    )
+fn preamble(m: &StabilityMap) -> Spans {
+    vec![
+        text(format!(
+            "Each method pushed past its limit on cheap inputs (N = {} Hertz packing, Δφ = {:.4}; {:.1} s). A row is ",
+            m.packing_n, m.packing_dphi, m.seconds
+        )),
+        emph("detected"),
+        text(" unless the method reported success on a result an independent check finds broken; criteria in "),
+        code("experiments::stability_map"),
+        text(format!(
+            ". {} of {} rows detected.",
+            m.rows.iter().filter(|r| r.detected).count(),
+            m.rows.len()
+        )),
+    ]
 }
 
 /// The outcome with a typed error's text.
@@ -87,53 +94,39 @@ fn outcome_text(r: &MapRow) -> String {
     }
 }
 
-/// The `## Stability map` section of `report.md`.
-pub fn markdown(m: &StabilityMap) -> String {
-    let mut md = format!("\n## Stability map\n\n{}\n\n", preamble(m));
-    for s in sentences(m) {
-        md.push_str(&format!("- {s}\n"));
-    }
-    md.push_str("\n| method | parameter | value | outcome | detected | detail |\n|---|---|---|---|---|---|\n");
+/// The "Stability map" section of the report's findings: the preamble, one sentence per scan
+/// and the table of rows (a detected row coloured as reproduced, an undetected one as not).
+pub fn section(m: &StabilityMap) -> Vec<Block> {
+    let mut t = Table::new(&[
+        "method",
+        "parameter",
+        "value",
+        "outcome",
+        "detected",
+        "detail",
+    ]);
     for r in &m.rows {
-        md.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} |\n",
-            r.method,
-            r.parameter,
-            value(r.value),
-            outcome_text(r).replace('|', "/"),
-            r.detected,
-            r.detail.replace('|', "/")
-        ));
+        t.rows.push(TableRow {
+            class: Some(if r.detected { "reproduced" } else { "not" }),
+            cells: [
+                r.method.to_string(),
+                r.parameter.to_string(),
+                value(r.value),
+                outcome_text(r),
+                r.detected.to_string(),
+                r.detail.clone(),
+            ]
+            .into_iter()
+            .map(|c| vec![text(c)])
+            .collect(),
+        });
     }
-    md
-}
-
-/// The stability-map section of `report.html`.
-pub fn html(m: &StabilityMap) -> String {
-    let esc = |s: &str| {
-        s.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-    };
-    let mut h = format!("<h2>Stability map</h2><p>{}</p><ul>", esc(&preamble(m)));
-    for s in sentences(m) {
-        h.push_str(&format!("<li>{}</li>", esc(&s.replace("**", ""))));
-    }
-    h.push_str("</ul><table><tr><th>method</th><th>parameter</th><th>value</th><th>outcome</th><th>detected</th><th>detail</th></tr>\n");
-    for r in &m.rows {
-        h.push_str(&format!(
-            "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            if r.detected { "reproduced" } else { "not" },
-            r.method,
-            esc(r.parameter),
-            value(r.value),
-            esc(&outcome_text(r)),
-            r.detected,
-            esc(&r.detail)
-        ));
-    }
-    h.push_str("</table>\n");
-    h
+    vec![
+        subheading("Stability map"),
+        Block::Paragraph(preamble(m)),
+        Block::List(sentences(m)),
+        Block::Table(t),
+    ]
 }
 
 fn err<E: std::fmt::Display>(e: E) -> String {

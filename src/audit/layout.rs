@@ -1,0 +1,325 @@
+//! The report as document blocks ([`super::document`]): the title and tally, the rule, the
+//! headline claims, the contents, one section per [`Section`] of the claim table (its claims'
+//! table and evidence), the packings that would decide the undecided claims, the run's
+//! findings and the figures. Rendered to `report.md` and `report.html` by the report.
+
+use super::claims::{ClaimKind, ClaimTest, Verdict};
+use super::document::{
+    anchor, code, emph, heading, link, number, strong, text, Block, Rendered, Spans, Table,
+    TableRow,
+};
+use super::figures::FIG3B;
+use super::report::{AuditRow, RunRecord, Tally};
+use super::rounding::{pm, sig};
+use super::table::{record, Section};
+
+/// How the verdicts are reached, as the report states it.
+fn rule() -> Spans {
+    vec![
+        text("Each claim is judged by its test (README, \"Reading a verdict\"). "),
+        emph("Sampled"),
+        text(" (a number the paper measured on its own packings): the 95 % prediction interval m ± [2√(σ_m² + σ_paper²) + half the last printed digit], with σ_paper = this run's SD between packings / √paper_n; "),
+        emph("not reproduced"),
+        text(" when the paper's value lies outside it, "),
+        emph("reproduced"),
+        text(" when inside and σ_m ≤ σ_paper. "),
+        emph("Band"),
+        text(" (agreement within a margin): "),
+        emph("reproduced"),
+        text(" when the whole m ± 2σ_m lies inside the band, "),
+        emph("not reproduced"),
+        text(" when wholly outside. "),
+        emph("Bound"),
+        text(": the whole m ± 2σ_m on the paper's side. "),
+        emph("Exact"),
+        text(" (the paper's own formulae): within the printed rounding + 2σ_m, with 2σ_m ≤ the rounding. Anything else is "),
+        emph("inconclusive"),
+        text(". Tolerances, margins and sample sizes are justified in "),
+        code("reference/paper_claims.toml"),
+        text("; "),
+        emph("formula"),
+        text(" claims evaluate the paper's own formulae and are counted apart."),
+    ]
+}
+
+/// What the "packings to decide" table projects.
+fn decide_note() -> Spans {
+    vec![
+        text("Every inconclusive sampled or band claim: the number of packings k at which its uncertainty, falling as 1/√k from the scatter between this run's packings, would decide it (the measured value unchanged), and the CPU time of k packings at this run's cost per packing (generation and relaxations). "),
+        code("isojam audit --decide"),
+        text(" runs such a second stage on fresh packings."),
+    ]
+}
+
+/// The heading of the claims a claims file holds but the claim table does not (`report
+/// --claims` with a claim added after the build): shown, judged inconclusive.
+const UNTABLED: &str = "Claims without a record in the claim table";
+
+/// The report's groups of claims, by the sections of their records (in the claims' order),
+/// and last the claims without a record.
+fn sections(rows: &[AuditRow]) -> Vec<(&'static str, Vec<&AuditRow>)> {
+    let section = |r: &AuditRow| record(&r.claim.id).map(|t| t.section);
+    let mut out: Vec<(&'static str, Vec<&AuditRow>)> = Section::ALL
+        .iter()
+        .map(|&s| {
+            (
+                s.title(),
+                rows.iter().filter(|r| section(r) == Some(s)).collect(),
+            )
+        })
+        .collect();
+    out.push((
+        UNTABLED,
+        rows.iter().filter(|r| section(r).is_none()).collect(),
+    ));
+    out
+}
+
+/// The evidence of a row: the measurement's, with the reason first when inconclusive.
+pub fn evidence(r: &AuditRow) -> String {
+    match (&r.measured, r.verdict()) {
+        (Some(m), Verdict::Inconclusive(why)) => format!("{why}. {}", m.evidence),
+        (None, Verdict::Inconclusive(why)) => why.clone(),
+        (Some(m), _) => m.evidence.clone(),
+        (None, _) => String::new(),
+    }
+}
+
+/// The test, with the paper's sample size or the band's margin.
+fn test_cell(r: &AuditRow) -> String {
+    let c = &r.claim;
+    match c.test {
+        ClaimTest::Sampled => format!("sampled, n = {}", c.paper_n.unwrap_or(0)),
+        ClaimTest::Band => format!("band ± {}", sig(c.absolute_tolerance(), 2)),
+        ClaimTest::Exact => format!("exact ± {}", sig(c.absolute_tolerance(), 2)),
+        ClaimTest::Bound => "bound".into(),
+    }
+}
+
+fn measured_cell(r: &AuditRow) -> Spans {
+    vec![r
+        .measured
+        .as_ref()
+        .map_or(text("—"), |m| number(m.value, m.uncertainty))]
+}
+
+/// The interval the test compared, rounded like the measurement.
+fn interval_cell(r: &AuditRow) -> String {
+    match (r.judgement.interval, &r.measured) {
+        (Some((lo, hi)), Some(m)) => {
+            let round = |v: f64| pm(v, m.uncertainty.max((hi - lo) / 20.0));
+            let bare = |t: String| t.split(" ± ").next().unwrap_or_default().to_string();
+            format!("[{}, {}]", bare(round(lo)), bare(round(hi)))
+        }
+        _ => "—".into(),
+    }
+}
+
+/// The colour class of a verdict in HTML.
+fn class(r: &AuditRow) -> &'static str {
+    match (r.verdict(), r.claim.kind) {
+        (Verdict::Inconclusive(_), _) => "inconclusive",
+        (_, ClaimKind::Formula) => "formula",
+        (Verdict::Reproduced, _) => "reproduced",
+        (Verdict::NotReproduced, _) => "not",
+    }
+}
+
+/// The table of judged claims: the claim with its wording and a link to its figure, the
+/// test, the paper's value, the measurement, the interval compared and the verdict.
+fn claims_table(rows: &[&AuditRow]) -> Block {
+    let mut t = Table::new(&[
+        "claim", "source", "test", "paper", "measured", "interval", "verdict",
+    ]);
+    for r in rows {
+        let mut claim = vec![code(&r.claim.id), text(format!(" {}", r.claim.wording))];
+        if let Some(f) = record(&r.claim.id).and_then(|t| t.figure) {
+            claim.push(text(" "));
+            claim.push(link("plot", format!("#{}", f.name)));
+        }
+        t.rows.push(TableRow {
+            class: Some(class(r)),
+            cells: vec![
+                claim,
+                vec![text(&r.claim.source)],
+                vec![text(test_cell(r))],
+                vec![text(sig(r.claim.paper_value, 4))],
+                measured_cell(r),
+                vec![text(interval_cell(r))],
+                vec![strong(r.label())],
+            ],
+        });
+    }
+    Block::Table(t)
+}
+
+/// The evidence of each claim, one item each.
+fn evidence_list(rows: &[&AuditRow]) -> Block {
+    Block::List(
+        rows.iter()
+            .map(|r| vec![code(&r.claim.id), text(format!(": {}", evidence(r)))])
+            .collect(),
+    )
+}
+
+/// The inconclusive sampled and band claims.
+fn undecided(rows: &[AuditRow]) -> impl Iterator<Item = &AuditRow> {
+    rows.iter().filter(|r| {
+        matches!(r.claim.test, ClaimTest::Sampled | ClaimTest::Band)
+            && matches!(r.verdict(), Verdict::Inconclusive(_))
+    })
+}
+
+/// Every inconclusive sampled or band claim with the packings that would decide it and their
+/// projected CPU time.
+fn decide_table(rows: &[AuditRow]) -> Block {
+    let mut t = Table::new(&[
+        "claim",
+        "test",
+        "measured",
+        "σ_paper",
+        "packings now",
+        "packings to decide",
+        "projected CPU",
+    ]);
+    for r in undecided(rows) {
+        let now = r
+            .measured
+            .as_ref()
+            .and_then(|m| m.spread)
+            .map_or("—".into(), |s| s.packings.to_string());
+        let (k, cpu) = match (r.judgement.packings_to_decide, r.seconds_to_decide()) {
+            (Some(k), Some(cpu)) => (k.to_string(), format!("{:.0} min", cpu / 60.0)),
+            _ => (
+                "not projected (no scatter between packings, or no measurement)".into(),
+                "—".into(),
+            ),
+        };
+        t.rows.push(TableRow {
+            class: None,
+            cells: vec![
+                vec![code(&r.claim.id)],
+                vec![text(test_cell(r))],
+                measured_cell(r),
+                vec![text(
+                    r.judgement.sigma_paper.map_or("—".into(), |s| sig(s, 2)),
+                )],
+                vec![text(now)],
+                vec![text(k)],
+                vec![text(cpu)],
+            ],
+        });
+    }
+    Block::Table(t)
+}
+
+/// The headline block: the headline claims (from their records) and Fig. 3b.
+fn headline(rows: &[AuditRow], figs: &[(&str, Result<String, String>)]) -> Block {
+    let claims: Vec<&AuditRow> = rows
+        .iter()
+        .filter(|r| record(&r.claim.id).is_some_and(|t| t.headline))
+        .collect();
+    let mut blocks = vec![
+        Block::Heading {
+            level: 2,
+            anchor: None,
+            text: "Headline".into(),
+        },
+        claims_table(&claims),
+    ];
+    if let Some((name, svg)) = figs.iter().find(|(n, _)| *n == FIG3B.name) {
+        blocks.push(Block::Figure {
+            name: name.to_string(),
+            svg: svg.clone(),
+            anchor: false,
+        });
+    }
+    Block::Group {
+        tag: "section",
+        id: "headline",
+        blocks,
+    }
+}
+
+const PACKINGS_TO_DECIDE: &str = "Packings to decide";
+const FINDINGS: &str = "Findings";
+const FIGURES: &str = "Figures";
+
+/// The whole report: `rows` judged, with the run's findings and figures (`Err`: why a figure
+/// was not drawn).
+pub fn document(
+    rows: &[AuditRow],
+    run: &RunRecord,
+    figs: &[(&str, Result<String, String>)],
+) -> Vec<Block> {
+    let sections: Vec<(&str, Vec<&AuditRow>)> = sections(rows)
+        .into_iter()
+        .filter(|(_, group)| !group.is_empty())
+        .collect();
+    let entry = |title: &str| vec![link(title, format!("#{}", anchor(title)))];
+    let mut contents: Vec<Spans> = sections.iter().map(|(t, _)| entry(t)).collect();
+    contents.extend([PACKINGS_TO_DECIDE, FINDINGS, FIGURES].map(entry));
+    let mut doc = vec![
+        Block::Heading {
+            level: 1,
+            anchor: None,
+            text: "isojam audit of \"Stress Isotropization in Weakly Jammed Granular Packings\""
+                .into(),
+        },
+        Block::Paragraph(vec![
+            text(format!(
+                "isojam {} — {} — {:.0} s. ",
+                crate::VERSION,
+                run.variant,
+                run.seconds
+            )),
+            strong(format!("{}.", Tally::of(rows).sentence())),
+        ]),
+        Block::Paragraph(rule()),
+        headline(rows, figs),
+        Block::Group {
+            tag: "nav",
+            id: "contents",
+            blocks: vec![
+                Block::Heading {
+                    level: 2,
+                    anchor: None,
+                    text: "Contents".into(),
+                },
+                Block::List(contents),
+            ],
+        },
+    ];
+    for (title, group) in &sections {
+        doc.extend([heading(title), claims_table(group), evidence_list(group)]);
+    }
+    doc.extend([
+        heading(PACKINGS_TO_DECIDE),
+        Block::Paragraph(decide_note()),
+        decide_table(rows),
+        heading(FINDINGS),
+        Block::Rendered(Rendered {
+            markdown: run.findings_md.clone(),
+            html: run.findings_html.clone(),
+        }),
+        heading(FIGURES),
+    ]);
+    doc.extend(figs.iter().map(|(name, svg)| Block::Figure {
+        name: name.to_string(),
+        svg: svg.clone(),
+        anchor: true,
+    }));
+    doc
+}
+
+/// The report as a self-contained HTML page.
+pub fn page(doc: &[Block]) -> String {
+    format!(
+        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>isojam audit</title>\
+         <style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}\
+         td,th{{border:1px solid #999;padding:3px 6px;font-size:13px}}.reproduced{{background:#dfd}}\
+         .not{{background:#fdd}}.inconclusive{{background:#ffd}}.formula{{background:#eef}}\
+         #headline{{border:2px solid #333;padding:8px;margin:12px 0}}</style></head><body>\n{}</body></html>\n",
+        super::document::html(doc)
+    )
+}
