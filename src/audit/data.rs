@@ -1,6 +1,6 @@
 //! What an audit run measures: the scenes (keyed by name), the packings behind them, the
 //! scaling sweep, and the method studies the report draws. Collected once; every claim is a
-//! function of it ([`super::registry`]).
+//! function of it (its record's measurement in [`super::table`]).
 
 use crate::contact::Law;
 use crate::experiments::fire_step::{self, FireStepRow};
