@@ -1,36 +1,41 @@
 //! `isojam audit --decide`: a two-stage design (Stein 1945) for the headline claims.
 //!
 //! The default audit is the pilot. From its between-packing scatter each undecided headline
-//! claim ([`DECIDE_CLAIMS`]) has a number of packings `k` that would decide it
-//! ([`super::Judgement::packings_to_decide`]); the second stage runs the largest such `k` the
-//! budget allows on **fresh** packings (seeds from [`SECOND_STAGE_SEED`], never the pilot's, so
-//! that no claim is decided by optional stopping), relaxes the scenes those claims read (Fig.
-//! 3b, Figs. S4–S6 and Fig. 4b's ratio 4) on them, and judges the claims on the second stage
-//! alone. A claim whose `k` exceeds the budget is named with the `k` it would need.
+//! claim (the records marked `decide` in [`super::table`], [`decide_claims`]) has a number of
+//! packings `k` that would decide it ([`super::Judgement::packings_to_decide`]); the second
+//! stage runs the largest such `k` the budget allows on **fresh** packings (seeds from
+//! [`SECOND_STAGE_SEED`], never the pilot's, so that no claim is decided by optional
+//! stopping), relaxes the scenes those claims read ([`second_stage_scenes`]: Fig. 3b, Figs.
+//! S4–S6 and Fig. 4b's ratio 4) on them, and judges the claims on the second stage alone. A
+//! claim whose `k` exceeds the budget is named with the `k` it would need.
 
 use super::data::{AuditData, SceneId, Variant};
 use super::report::AuditRow;
+use super::table::{Record, RECORDS};
 use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes};
 use crate::experiments::scene::Scene;
 use crate::{IsojamError, Result};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The headline claims the second stage decides.
-pub const DECIDE_CLAIMS: [&str; 8] = [
-    "fig3b.alpha",
-    "fig3b.b",
-    "s4.alpha",
-    "s4.b",
-    "fig4b.theory_ratio2",
-    "fig4b.theory_ratio4",
-    "fig4b.theory_ratio8",
-    "eq2.alpha_range_independent",
-];
+/// The claims the second stage decides, in the table's order.
+pub fn decide_claims() -> impl Iterator<Item = &'static Record> {
+    RECORDS.iter().filter(|r| r.decide)
+}
 
-/// The scenes the second stage runs: the relaxation sets the decide claims read (Fig. 3b at
-/// ratio 8, Fig. S4 at ratio 2, Fig. 4b's own ratio 4).
-const SECOND_STAGE_SCENES: [SceneId; 3] = [SceneId::Fig3b, SceneId::S4S6, SceneId::Fig4b];
+/// The scenes the second stage runs: every scene a decide claim reads, in order of first
+/// reading (the first is Fig. 3b, whose packings the claims' records read).
+pub fn second_stage_scenes() -> Vec<SceneId> {
+    let mut out: Vec<SceneId> = Vec::new();
+    for r in decide_claims() {
+        for e in r.reads {
+            if !out.contains(&e.scene) {
+                out.push(e.scene);
+            }
+        }
+    }
+    out
+}
 
 /// The second stage's design: on each fresh packing, the dipolar relaxations of its scenes
 /// only, every amplitude with both signs at the scenes' orientation. Every decide claim reads
@@ -95,7 +100,7 @@ pub fn pilot_cost(out: &Path) -> Result<f64> {
         };
         per_seed.insert(seed as u64, seconds);
     }
-    for id in SECOND_STAGE_SCENES {
+    for id in second_stage_scenes() {
         let path = out.join(id.name()).join("relaxations.csv");
         let text = std::fs::read_to_string(&path).map_err(|e| IsojamError::Io {
             path: path.clone(),
@@ -138,12 +143,11 @@ pub fn plan(
     cores: usize,
 ) -> Plan {
     let find = |id: &str| pilot.iter().find(|r| r.claim.id == id);
-    let wanted: Vec<(String, Option<usize>)> = DECIDE_CLAIMS
-        .iter()
-        .map(|id| {
+    let wanted: Vec<(String, Option<usize>)> = decide_claims()
+        .map(|c| {
             (
-                id.to_string(),
-                find(id).and_then(|r| r.judgement.packings_to_decide),
+                c.id.to_string(),
+                find(c.id).and_then(|r| r.judgement.packings_to_decide),
             )
         })
         .collect();
@@ -175,7 +179,8 @@ pub fn second_stage(
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<AuditData> {
     let seeds: Vec<u64> = (SECOND_STAGE_SEED..SECOND_STAGE_SEED + k as u64).collect();
-    let scenes: Vec<Scene> = SECOND_STAGE_SCENES
+    let stage = second_stage_scenes();
+    let scenes: Vec<Scene> = stage
         .iter()
         .map(|&id| second_stage_scene(id, &seeds))
         .collect::<Result<_>>()?;
@@ -189,7 +194,7 @@ pub fn second_stage(
     let progress = |done: usize, total: usize| step("second-stage relaxations", done, total);
     let results = run_scenes(&scenes, &cache, &progress);
     let mut scene_results = BTreeMap::new();
-    for (id, (sc, r)) in SECOND_STAGE_SCENES.iter().zip(scenes.iter().zip(results)) {
+    for (id, (sc, r)) in stage.iter().zip(scenes.iter().zip(results)) {
         super::data::file_scene(out, sc, *id, r, &mut scene_results, &mut failures)?;
     }
     let packings = packing_dirs(&scenes[0], &cache)
@@ -235,19 +240,30 @@ mod tests {
         }
     }
 
+    /// The second stage relaxes Fig. 3b first (its packings are the ones the claims' records
+    /// read), then Figs. S4–S6 and Fig. 4b's ring 4.
+    #[test]
+    fn the_second_stage_runs_the_scenes_its_claims_read() {
+        assert_eq!(
+            second_stage_scenes(),
+            [SceneId::Fig3b, SceneId::S4S6, SceneId::Fig4b]
+        );
+    }
+
     /// The largest k the claims need, capped by the budget; claims beyond it named.
     #[test]
     fn plan_takes_the_largest_k_within_the_budget() {
+        let (fig3b, s4, fig4b) = ("fig3b.alpha", "s4.alpha", "fig4b.theory_ratio4");
         let pilot = vec![
-            row("fig3b.alpha", Some(12), 60.0),
-            row("s4.alpha", Some(40), 30.0),
-            row("fig4b.theory_ratio4", None, 10.0),
+            row(fig3b, Some(12), 60.0),
+            row(s4, Some(40), 30.0),
+            row(fig4b, None, 10.0),
         ];
         // 100 CPU-s per packing; 1000 s on 2 cores buys 20 packings
         let p = plan(&pilot, 100.0, 1000.0, 2);
         assert_eq!(p.cpu_seconds_per_packing, 100.0);
         assert_eq!(p.packings, 20);
-        assert_eq!(p.unreachable, vec![("s4.alpha".to_string(), 40)]);
+        assert_eq!(p.unreachable, vec![(s4.to_string(), 40)]);
         let all = plan(&pilot, 100.0, 10_000.0, 2);
         assert_eq!((all.packings, all.unreachable.len()), (40, 0));
     }
@@ -268,7 +284,7 @@ mod tests {
             let meta = serde_json::json!({"seed": fig3b.packing.seeds[k], "seconds": 40.0});
             std::fs::write(d.join("meta.json"), meta.to_string()).unwrap();
         }
-        for id in SECOND_STAGE_SCENES {
+        for id in second_stage_scenes() {
             let d = dir.path().join(id.name());
             std::fs::create_dir_all(&d).unwrap();
             let mut csv = String::from("seed,kind,seconds\n");
@@ -284,7 +300,7 @@ mod tests {
     /// The second stage relaxes only what the decide claims read.
     #[test]
     fn second_stage_scenes_are_dipolar_only() {
-        for id in SECOND_STAGE_SCENES {
+        for id in second_stage_scenes() {
             let s = second_stage_scene(id, &[1001, 1002]).unwrap();
             let full = Scene::load(id.name()).unwrap();
             assert_eq!(s.forcing.dipolar, full.forcing.dipolar);
