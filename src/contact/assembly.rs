@@ -67,63 +67,126 @@ pub struct ForceField {
 
 /// Lanes of the pair loop: four pairs at a time, so that the square roots and divisions of
 /// independent pairs overlap (and vectorise).
-const LANES: usize = 4;
+pub(super) const LANES: usize = 4;
 
-/// The forces of every pair added to its disks, and their sums (kept per lane, added in lane
-/// order). Branch-free: a pair out of contact gets δ = 0, hence F = U = 0, and adds exact
-/// zeros (a mispredicted branch per pair cost more than the arithmetic it skips).
+/// Per-lane sums of the pair loop: lane `l` sums the pairs `k ≡ l (mod LANES)` in pair order,
+/// and the lanes are added in lane order at the end (a fixed order, hence fixed bits).
+#[derive(Default)]
+pub(super) struct LaneSums {
+    pub(super) energy: [f64; LANES],
+    pub(super) count: [f64; LANES],
+    pub(super) sum_f: [f64; LANES],
+    pub(super) virial: [f64; LANES],
+}
+
+impl LaneSums {
+    /// The totals, lanes added in lane order.
+    fn total(&self) -> ForceSummary {
+        let mut out = ForceSummary::default();
+        for l in 0..LANES {
+            out.energy += self.energy[l];
+            out.n_contacts += self.count[l] as usize;
+            out.sum_contact_force += self.sum_f[l];
+            out.pair_virial += self.virial[l];
+        }
+        out
+    }
+}
+
+/// One block of `LANES` pairs, of which the first `m` are real (a short last block is padded
+/// with copies of its first pair, weighted 0 and not scattered). Branch-free: a pair out of
+/// contact gets δ = 0, hence F = U = 0, and adds exact zeros (a mispredicted branch per pair
+/// cost more than the arithmetic it skips).
+#[inline(always)]
+fn pair_block<L: ContactLaw>(
+    law: &L,
+    pos: &[Vec2],
+    ids: &[(u32, u32); LANES],
+    radii: &[[f64; 2]; LANES],
+    m: usize,
+    forces: &mut [Vec2],
+    s: &mut LaneSums,
+) {
+    let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
+    for l in 0..LANES {
+        let (i, j) = ids[l];
+        // SAFETY: every id is below `layout.bound() <= pos.len()` (checked in scatter_pairs)
+        let d = unsafe { pos.get_unchecked(j as usize) - pos.get_unchecked(i as usize) };
+        dx[l] = d.x;
+        dy[l] = d.y;
+    }
+    let mut g = [0.0; LANES];
+    for l in 0..LANES {
+        let [sr, re] = radii[l];
+        let dist = (dx[l] * dx[l] + dy[l] * dy[l]).sqrt();
+        let delta = (sr - dist).max(0.0);
+        let f = law.force(delta, re);
+        g[l] = f / dist;
+        let w = if l < m { 1.0 } else { 0.0 };
+        s.energy[l] += w * law.energy_from_force(f, delta);
+        s.count[l] += if delta > 0.0 { w } else { 0.0 };
+        s.sum_f[l] += w * f;
+        s.virial[l] += w * f * dist;
+    }
+    for l in 0..m {
+        let (i, j) = ids[l];
+        let fv = Vec2::new(dx[l] * g[l], dy[l] * g[l]);
+        // SAFETY: every id is below `layout.bound() <= forces.len()` (checked in scatter_pairs)
+        unsafe {
+            *forces.get_unchecked_mut(j as usize) += fv;
+            *forces.get_unchecked_mut(i as usize) -= fv;
+        }
+    }
+}
+
+/// The forces of every pair of `layout` added to its disks, and their sums.
 #[inline(always)]
 fn scatter_pairs<L: ContactLaw>(
     law: &L,
     pos: &[Vec2],
-    near: &Candidates,
     layout: &PairLayout,
     forces: &mut [Vec2],
 ) -> ForceSummary {
-    let pairs = &near.pairs[..];
-    let radii = layout.radii();
-    let (mut energy, mut count, mut sum_f, mut virial) =
-        ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-    for b in 0..pairs.len().div_ceil(LANES) {
-        // a short last block is padded with a copy of its first pair, weighted 0
-        let m = (pairs.len() - b * LANES).min(LANES);
-        let (mut dx, mut dy, mut sr, mut re) =
-            ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        for l in 0..LANES {
-            let k = b * LANES + if l < m { l } else { 0 };
-            let (i, j) = pairs[k];
-            let d = pos[j as usize] - pos[i as usize];
-            dx[l] = d.x;
-            dy[l] = d.y;
-            (sr[l], re[l]) = radii[k];
-        }
-        let mut g = [0.0; LANES];
-        for l in 0..LANES {
-            let dist = (dx[l] * dx[l] + dy[l] * dy[l]).sqrt();
-            let delta = (sr[l] - dist).max(0.0);
-            let f = law.force(delta, re[l]);
-            g[l] = f / dist;
-            let w = if l < m { 1.0 } else { 0.0 };
-            energy[l] += w * law.energy_from_force(f, delta);
-            count[l] += if delta > 0.0 { w } else { 0.0 };
-            sum_f[l] += w * f;
-            virial[l] += w * f * dist;
-        }
-        for l in 0..m {
-            let (i, j) = pairs[b * LANES + l];
-            let fv = Vec2::new(dx[l] * g[l], dy[l] * g[l]);
-            forces[j as usize] += fv;
-            forces[i as usize] -= fv;
-        }
+    check_bound(pos, layout, forces);
+    let (ids, ids_rest) = layout.ids().as_chunks::<LANES>();
+    let (radii, radii_rest) = layout.radii().as_chunks::<LANES>();
+    let mut s = LaneSums::default();
+    for (ids, radii) in ids.iter().zip(radii) {
+        pair_block(law, pos, ids, radii, LANES, forces, &mut s);
     }
-    let mut s = ForceSummary::default();
-    for l in 0..LANES {
-        s.energy += energy[l];
-        s.n_contacts += count[l] as usize;
-        s.sum_contact_force += sum_f[l];
-        s.pair_virial += virial[l];
+    if !ids_rest.is_empty() {
+        let m = ids_rest.len();
+        let pad = |l: usize| if l < m { l } else { 0 };
+        let ids = std::array::from_fn(|l| ids_rest[pad(l)]);
+        let radii = std::array::from_fn(|l| radii_rest[pad(l)]);
+        pair_block(law, pos, &ids, &radii, m, forces, &mut s);
     }
-    s
+    s.total()
+}
+
+/// The Hertz pair loop: in AVX registers when the processor has AVX2 (the same bits, see
+/// [`super::avx`]), else [`scatter_pairs`].
+fn hertz_pairs(
+    law: &Hertz,
+    pos: &[Vec2],
+    layout: &PairLayout,
+    forces: &mut [Vec2],
+) -> ForceSummary {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        check_bound(pos, layout, forces);
+        // SAFETY: the processor has AVX2 and the ids are within both slices (checked above)
+        return unsafe { super::avx::hertz_pairs(pos, layout, forces) }.total();
+    }
+    scatter_pairs(law, pos, layout, forces)
+}
+
+/// Every pair id indexes `pos` and `forces` (what makes the loops' unchecked indexing sound).
+fn check_bound(pos: &[Vec2], layout: &PairLayout, forces: &[Vec2]) {
+    assert!(
+        layout.bound() <= pos.len() && layout.bound() <= forces.len(),
+        "pair ids beyond the disks"
+    );
 }
 
 impl ForceField {
@@ -152,8 +215,10 @@ impl ForceField {
         forces: &mut [Vec2],
     ) -> ForceSummary {
         match self.law {
-            Law::Hertz => self.compute_with(&Hertz, disks, near, layout, forces),
-            Law::Harmonic => self.compute_with(&Harmonic, disks, near, layout, forces),
+            Law::Hertz => self.compute_with(&Hertz, disks, near, layout, forces, hertz_pairs),
+            Law::Harmonic => {
+                self.compute_with(&Harmonic, disks, near, layout, forces, scatter_pairs)
+            }
         }
     }
 
@@ -164,6 +229,7 @@ impl ForceField {
         near: &Candidates,
         layout: &PairLayout,
         forces: &mut [Vec2],
+        pairs: fn(&L, &[Vec2], &PairLayout, &mut [Vec2]) -> ForceSummary,
     ) -> ForceSummary {
         assert_eq!(
             layout.radii().len(),
@@ -172,7 +238,7 @@ impl ForceField {
         );
         forces.iter_mut().for_each(|f| *f = Vec2::zeros());
         let pos = &disks.pos;
-        let mut s = scatter_pairs(law, pos, near, layout, forces);
+        let mut s = pairs(law, pos, layout, forces);
         for &i in &near.wall {
             let i = i as usize;
             if let Some((delta, n)) = self.arena.wall_overlap(pos[i], disks.radius[i]) {

@@ -133,6 +133,38 @@ impl Fire {
     }
 }
 
+/// The semi-implicit Euler step of every disk, `v ← v + dt F/m`, then the FIRE mixing
+/// `v ← s1 v + s2 F` when `mix = Some((s1, s2))`, then `x ← x + dt v` (one loop per case, so
+/// that neither tests `mix` per disk).
+fn euler_step(
+    pos: &mut [Vec2],
+    v: &mut [Vec2],
+    forces: &[Vec2],
+    inv_mass: &[f64],
+    dt: f64,
+    mix: Option<(f64, f64)>,
+) {
+    let disks = pos
+        .iter_mut()
+        .zip(v.iter_mut())
+        .zip(forces.iter().zip(inv_mass));
+    match mix {
+        Some((s1, s2)) => {
+            for ((x, v), (f, im)) in disks {
+                *v += f * (dt * im);
+                *v = *v * s1 + f * s2;
+                *x += *v * dt;
+            }
+        }
+        None => {
+            for ((x, v), (f, im)) in disks {
+                *v += f * (dt * im);
+                *x += *v * dt;
+            }
+        }
+    }
+}
+
 impl Relaxer for Fire {
     fn criteria(&self) -> &Criteria {
         &self.criteria
@@ -158,15 +190,16 @@ impl Relaxer for Fire {
         let (mut dt, mut alpha) = (p.dt, p.alpha0);
         let (mut last_uphill, mut uphill_run) = (0usize, 0usize);
         for iter in 1.. {
-            // one pass for the power, the norms and the largest velocity component (the
-            // displacement cap of a step that does not start from rest)
-            let (mut power, mut vv, mut ff, mut vmax) = (0.0, 0.0, 0.0, 0.0f64);
+            // one pass for the power, |v|² and the largest velocity component (the
+            // displacement cap of a step that does not start from rest); |F|² is the
+            // evaluation's
+            let (mut power, mut vv, mut vmax) = (0.0, 0.0, 0.0f64);
             for (v, f) in v.iter().zip(&sys.forces) {
                 power += v.dot(f);
                 vv += v.norm_squared();
-                ff += f.norm_squared();
                 vmax = vmax.max(v.x.abs().max(v.y.abs()));
             }
+            let ff = e.sum_squares;
             let mut mix = None;
             if power > 0.0 {
                 uphill_run = 0;
@@ -212,13 +245,7 @@ impl Relaxer for Fire {
             } else {
                 dt
             };
-            for i in 0..n {
-                v[i] += sys.forces[i] * (dtv * inv_mass[i]);
-                if let Some((s1, s2)) = mix {
-                    v[i] = v[i] * s1 + sys.forces[i] * s2;
-                }
-                sys.disks.pos[i] += v[i] * dtv;
-            }
+            euler_step(&mut sys.disks.pos, &mut v, &sys.forces, &inv_mass, dtv, mix);
             e = sys.evaluate(external);
             observer.observe(iter, &e, dtv);
             if let Some(t) = monitor.check(iter, &e) {

@@ -38,6 +38,8 @@ pub struct Evaluation {
     pub max_force: f64,
     /// `sqrt(Σ|F_i|²/N)`.
     pub rms_force: f64,
+    /// `Σ|F_i|²`, summed in disk order (FIRE's `F·F`).
+    pub sum_squares: f64,
 }
 
 /// Disks in a force field with their neighbour list and force buffer.
@@ -93,6 +95,7 @@ impl System {
             summary,
             max_force: max2.sqrt(),
             rms_force: (sum2 / self.forces.len().max(1) as f64).sqrt(),
+            sum_squares: sum2,
         }
     }
 
