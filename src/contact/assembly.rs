@@ -310,3 +310,62 @@ impl ForceField {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::brute_force_candidates;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use rstest::rstest;
+
+    /// A dense random state of `n` bidisperse disks: many overlaps, some listed pairs apart.
+    fn random_disks(n: usize, seed: u64) -> Disks {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let side = (n as f64).sqrt() * 0.8;
+        let pos = (0..n)
+            .map(|_| Vec2::new(rng.random::<f64>() * side, rng.random::<f64>() * side))
+            .collect();
+        let radius = (0..n)
+            .map(|i| if i % 2 == 0 { 5.0 / 12.0 } else { 7.0 / 12.0 })
+            .collect();
+        Disks::new(pos, radius).unwrap()
+    }
+
+    /// The AVX Hertz loop gives the portable loop's bits: every force component and every
+    /// sum, for pair counts of each residue mod 4 (full blocks and each padded last block).
+    #[rstest]
+    fn avx_hertz_pairs_are_the_portable_bits(#[values(1, 2, 3, 4, 5, 6)] seed: u64) {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let disks = random_disks(40 + seed as usize, seed);
+        let mut near = brute_force_candidates(&disks, 0.1);
+        let mut residues = [false; LANES];
+        while !near.pairs.is_empty() {
+            let layout = PairLayout::new(&near, &disks);
+            let mut portable = vec![Vec2::zeros(); disks.len()];
+            let p = scatter_pairs(&Hertz, &disks.pos, &layout, &mut portable);
+            let mut avx = vec![Vec2::zeros(); disks.len()];
+            // SAFETY: AVX2 detected above; the layout's ids index these disks
+            let a = unsafe { super::super::avx::hertz_pairs(&disks.pos, &layout, &mut avx) };
+            let a = a.total();
+            let bits = |f: &[Vec2]| -> Vec<(u64, u64)> {
+                f.iter().map(|v| (v.x.to_bits(), v.y.to_bits())).collect()
+            };
+            assert_eq!(bits(&portable), bits(&avx), "{} pairs", near.pairs.len());
+            assert_eq!(p.n_contacts, a.n_contacts);
+            for (x, y) in [
+                (p.energy, a.energy),
+                (p.sum_contact_force, a.sum_contact_force),
+                (p.pair_virial, a.pair_virial),
+            ] {
+                assert_eq!(x.to_bits(), y.to_bits(), "{} pairs", near.pairs.len());
+            }
+            assert!(p.n_contacts > 0 || near.pairs.len() < 8);
+            residues[near.pairs.len() % LANES] = true;
+            near.pairs.pop();
+        }
+        assert_eq!(residues, [true; LANES]);
+    }
+}
