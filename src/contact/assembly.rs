@@ -93,6 +93,31 @@ impl LaneSums {
     }
 }
 
+/// The ids and `[r_i + r_j, R_eff]` of `LANES` pairs.
+pub(super) type Block = ([(u32, u32); LANES], [[f64; 2]; LANES]);
+
+/// A full block, borrowed from the layout.
+pub(super) type BlockRef<'a> = (&'a [(u32, u32); LANES], &'a [[f64; 2]; LANES]);
+
+/// The pairs of `layout` as full blocks, and the short last block if any, padded with copies
+/// of its first pair, with its number of real pairs.
+pub(super) fn blocks(
+    layout: &PairLayout,
+) -> (impl Iterator<Item = BlockRef<'_>>, Option<(Block, usize)>) {
+    let (ids, ids_rest) = layout.ids().as_chunks::<LANES>();
+    let (radii, radii_rest) = layout.radii().as_chunks::<LANES>();
+    let m = ids_rest.len();
+    let pad = |l: usize| if l < m { l } else { 0 };
+    let last = (m > 0).then(|| {
+        let block = (
+            std::array::from_fn(|l| ids_rest[pad(l)]),
+            std::array::from_fn(|l| radii_rest[pad(l)]),
+        );
+        (block, m)
+    });
+    (ids.iter().zip(radii), last)
+}
+
 /// One block of `LANES` pairs, of which the first `m` are real (a short last block is padded
 /// with copies of its first pair, weighted 0 and not scattered). Branch-free: a pair out of
 /// contact gets δ = 0, hence F = U = 0, and adds exact zeros (a mispredicted branch per pair
@@ -148,17 +173,12 @@ fn scatter_pairs<L: ContactLaw>(
     forces: &mut [Vec2],
 ) -> ForceSummary {
     check_bound(pos, layout, forces);
-    let (ids, ids_rest) = layout.ids().as_chunks::<LANES>();
-    let (radii, radii_rest) = layout.radii().as_chunks::<LANES>();
+    let (full, last) = blocks(layout);
     let mut s = LaneSums::default();
-    for (ids, radii) in ids.iter().zip(radii) {
+    for (ids, radii) in full {
         pair_block(law, pos, ids, radii, LANES, forces, &mut s);
     }
-    if !ids_rest.is_empty() {
-        let m = ids_rest.len();
-        let pad = |l: usize| if l < m { l } else { 0 };
-        let ids = std::array::from_fn(|l| ids_rest[pad(l)]);
-        let radii = std::array::from_fn(|l| radii_rest[pad(l)]);
+    if let Some(((ids, radii), m)) = last {
         pair_block(law, pos, &ids, &radii, m, forces, &mut s);
     }
     s.total()

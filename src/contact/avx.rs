@@ -11,7 +11,7 @@
 //! `vunpckhpd` give when they turn (x, y) pairs into x and y rows; the sums are put back in
 //! pair order at the end.
 
-use super::assembly::{LaneSums, LANES};
+use super::assembly::{blocks, LaneSums, LANES};
 use crate::geometry::{PairLayout, Vec2};
 use std::arch::x86_64::*;
 
@@ -38,8 +38,7 @@ pub(super) unsafe fn hertz_pairs(
     layout: &PairLayout,
     forces: &mut [Vec2],
 ) -> LaneSums {
-    let (ids, ids_rest) = layout.ids().as_chunks::<LANES>();
-    let (radii, radii_rest) = layout.radii().as_chunks::<LANES>();
+    let (full, last) = blocks(layout);
     let zero = _mm256_setzero_pd();
     let mut acc = Acc {
         energy: zero,
@@ -48,16 +47,12 @@ pub(super) unsafe fn hertz_pairs(
         virial: zero,
     };
     let one = _mm256_set1_pd(1.0);
-    for (ids, radii) in ids.iter().zip(radii) {
+    for (ids, radii) in full {
         // SAFETY: forwarded from the caller
         unsafe { block(pos, forces, ids, radii, one, LANES, &mut acc) };
     }
-    if !ids_rest.is_empty() {
-        // a short last block is padded with copies of its first pair, weighted 0
-        let m = ids_rest.len();
-        let pad = |l: usize| if l < m { l } else { 0 };
-        let ids = std::array::from_fn(|l| ids_rest[pad(l)]);
-        let radii = std::array::from_fn(|l| radii_rest[pad(l)]);
+    if let Some(((ids, radii), m)) = last {
+        // padded lanes weigh 0
         let w = |l: usize| if l < m { 1.0 } else { 0.0 };
         let w = _mm256_setr_pd(w(0), w(2), w(1), w(3));
         // SAFETY: forwarded from the caller
