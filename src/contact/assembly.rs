@@ -67,63 +67,146 @@ pub struct ForceField {
 
 /// Lanes of the pair loop: four pairs at a time, so that the square roots and divisions of
 /// independent pairs overlap (and vectorise).
-const LANES: usize = 4;
+pub(super) const LANES: usize = 4;
 
-/// The forces of every pair added to its disks, and their sums (kept per lane, added in lane
-/// order). Branch-free: a pair out of contact gets δ = 0, hence F = U = 0, and adds exact
-/// zeros (a mispredicted branch per pair cost more than the arithmetic it skips).
+/// Per-lane sums of the pair loop: lane `l` sums the pairs `k ≡ l (mod LANES)` in pair order,
+/// and the lanes are added in lane order at the end (a fixed order, hence fixed bits).
+#[derive(Default)]
+pub(super) struct LaneSums {
+    pub(super) energy: [f64; LANES],
+    pub(super) count: [f64; LANES],
+    pub(super) sum_f: [f64; LANES],
+    pub(super) virial: [f64; LANES],
+}
+
+impl LaneSums {
+    /// The totals, lanes added in lane order.
+    fn total(&self) -> ForceSummary {
+        let mut out = ForceSummary::default();
+        for l in 0..LANES {
+            out.energy += self.energy[l];
+            out.n_contacts += self.count[l] as usize;
+            out.sum_contact_force += self.sum_f[l];
+            out.pair_virial += self.virial[l];
+        }
+        out
+    }
+}
+
+/// The ids and `[r_i + r_j, R_eff]` of `LANES` pairs.
+pub(super) type Block = ([(u32, u32); LANES], [[f64; 2]; LANES]);
+
+/// A full block, borrowed from the layout.
+pub(super) type BlockRef<'a> = (&'a [(u32, u32); LANES], &'a [[f64; 2]; LANES]);
+
+/// The pairs of `layout` as full blocks, and the short last block if any, padded with copies
+/// of its first pair, with its number of real pairs.
+pub(super) fn blocks(
+    layout: &PairLayout,
+) -> (impl Iterator<Item = BlockRef<'_>>, Option<(Block, usize)>) {
+    let (ids, ids_rest) = layout.ids().as_chunks::<LANES>();
+    let (radii, radii_rest) = layout.radii().as_chunks::<LANES>();
+    let m = ids_rest.len();
+    let pad = |l: usize| if l < m { l } else { 0 };
+    let last = (m > 0).then(|| {
+        let block = (
+            std::array::from_fn(|l| ids_rest[pad(l)]),
+            std::array::from_fn(|l| radii_rest[pad(l)]),
+        );
+        (block, m)
+    });
+    (ids.iter().zip(radii), last)
+}
+
+/// One block of `LANES` pairs, of which the first `m` are real (a short last block is padded
+/// with copies of its first pair, weighted 0 and not scattered). Branch-free: a pair out of
+/// contact gets δ = 0, hence F = U = 0, and adds exact zeros (a mispredicted branch per pair
+/// cost more than the arithmetic it skips).
+#[inline(always)]
+fn pair_block<L: ContactLaw>(
+    law: &L,
+    pos: &[Vec2],
+    ids: &[(u32, u32); LANES],
+    radii: &[[f64; 2]; LANES],
+    m: usize,
+    forces: &mut [Vec2],
+    s: &mut LaneSums,
+) {
+    let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
+    for l in 0..LANES {
+        let (i, j) = ids[l];
+        // SAFETY: every id is below `layout.bound() <= pos.len()` (checked in scatter_pairs)
+        let d = unsafe { pos.get_unchecked(j as usize) - pos.get_unchecked(i as usize) };
+        dx[l] = d.x;
+        dy[l] = d.y;
+    }
+    let mut g = [0.0; LANES];
+    for l in 0..LANES {
+        let [sr, re] = radii[l];
+        let dist = (dx[l] * dx[l] + dy[l] * dy[l]).sqrt();
+        let delta = (sr - dist).max(0.0);
+        let f = law.force(delta, re);
+        g[l] = f / dist;
+        let w = if l < m { 1.0 } else { 0.0 };
+        s.energy[l] += w * law.energy_from_force(f, delta);
+        s.count[l] += if delta > 0.0 { w } else { 0.0 };
+        s.sum_f[l] += w * f;
+        s.virial[l] += w * f * dist;
+    }
+    for l in 0..m {
+        let (i, j) = ids[l];
+        let fv = Vec2::new(dx[l] * g[l], dy[l] * g[l]);
+        // SAFETY: every id is below `layout.bound() <= forces.len()` (checked in scatter_pairs)
+        unsafe {
+            *forces.get_unchecked_mut(j as usize) += fv;
+            *forces.get_unchecked_mut(i as usize) -= fv;
+        }
+    }
+}
+
+/// The forces of every pair of `layout` added to its disks, and their sums.
 #[inline(always)]
 fn scatter_pairs<L: ContactLaw>(
     law: &L,
     pos: &[Vec2],
-    near: &Candidates,
     layout: &PairLayout,
     forces: &mut [Vec2],
 ) -> ForceSummary {
-    let pairs = &near.pairs[..];
-    let radii = layout.radii();
-    let (mut energy, mut count, mut sum_f, mut virial) =
-        ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-    for b in 0..pairs.len().div_ceil(LANES) {
-        // a short last block is padded with a copy of its first pair, weighted 0
-        let m = (pairs.len() - b * LANES).min(LANES);
-        let (mut dx, mut dy, mut sr, mut re) =
-            ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        for l in 0..LANES {
-            let k = b * LANES + if l < m { l } else { 0 };
-            let (i, j) = pairs[k];
-            let d = pos[j as usize] - pos[i as usize];
-            dx[l] = d.x;
-            dy[l] = d.y;
-            (sr[l], re[l]) = radii[k];
-        }
-        let mut g = [0.0; LANES];
-        for l in 0..LANES {
-            let dist = (dx[l] * dx[l] + dy[l] * dy[l]).sqrt();
-            let delta = (sr[l] - dist).max(0.0);
-            let f = law.force(delta, re[l]);
-            g[l] = f / dist;
-            let w = if l < m { 1.0 } else { 0.0 };
-            energy[l] += w * law.energy_from_force(f, delta);
-            count[l] += if delta > 0.0 { w } else { 0.0 };
-            sum_f[l] += w * f;
-            virial[l] += w * f * dist;
-        }
-        for l in 0..m {
-            let (i, j) = pairs[b * LANES + l];
-            let fv = Vec2::new(dx[l] * g[l], dy[l] * g[l]);
-            forces[j as usize] += fv;
-            forces[i as usize] -= fv;
-        }
+    check_bound(pos, layout, forces);
+    let (full, last) = blocks(layout);
+    let mut s = LaneSums::default();
+    for (ids, radii) in full {
+        pair_block(law, pos, ids, radii, LANES, forces, &mut s);
     }
-    let mut s = ForceSummary::default();
-    for l in 0..LANES {
-        s.energy += energy[l];
-        s.n_contacts += count[l] as usize;
-        s.sum_contact_force += sum_f[l];
-        s.pair_virial += virial[l];
+    if let Some(((ids, radii), m)) = last {
+        pair_block(law, pos, &ids, &radii, m, forces, &mut s);
     }
-    s
+    s.total()
+}
+
+/// The Hertz pair loop: in AVX registers when the processor has AVX2 (the same bits, see
+/// [`super::avx`]), else [`scatter_pairs`].
+fn hertz_pairs(
+    law: &Hertz,
+    pos: &[Vec2],
+    layout: &PairLayout,
+    forces: &mut [Vec2],
+) -> ForceSummary {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        check_bound(pos, layout, forces);
+        // SAFETY: the processor has AVX2 and the ids are within both slices (checked above)
+        return unsafe { super::avx::hertz_pairs(pos, layout, forces) }.total();
+    }
+    scatter_pairs(law, pos, layout, forces)
+}
+
+/// Every pair id indexes `pos` and `forces` (what makes the loops' unchecked indexing sound).
+fn check_bound(pos: &[Vec2], layout: &PairLayout, forces: &[Vec2]) {
+    assert!(
+        layout.bound() <= pos.len() && layout.bound() <= forces.len(),
+        "pair ids beyond the disks"
+    );
 }
 
 impl ForceField {
@@ -152,8 +235,10 @@ impl ForceField {
         forces: &mut [Vec2],
     ) -> ForceSummary {
         match self.law {
-            Law::Hertz => self.compute_with(&Hertz, disks, near, layout, forces),
-            Law::Harmonic => self.compute_with(&Harmonic, disks, near, layout, forces),
+            Law::Hertz => self.compute_with(&Hertz, disks, near, layout, forces, hertz_pairs),
+            Law::Harmonic => {
+                self.compute_with(&Harmonic, disks, near, layout, forces, scatter_pairs)
+            }
         }
     }
 
@@ -164,6 +249,7 @@ impl ForceField {
         near: &Candidates,
         layout: &PairLayout,
         forces: &mut [Vec2],
+        pairs: fn(&L, &[Vec2], &PairLayout, &mut [Vec2]) -> ForceSummary,
     ) -> ForceSummary {
         assert_eq!(
             layout.radii().len(),
@@ -172,7 +258,7 @@ impl ForceField {
         );
         forces.iter_mut().for_each(|f| *f = Vec2::zeros());
         let pos = &disks.pos;
-        let mut s = scatter_pairs(law, pos, near, layout, forces);
+        let mut s = pairs(law, pos, layout, forces);
         for &i in &near.wall {
             let i = i as usize;
             if let Some((delta, n)) = self.arena.wall_overlap(pos[i], disks.radius[i]) {
@@ -242,5 +328,64 @@ impl ForceField {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::brute_force_candidates;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use rstest::rstest;
+
+    /// A dense random state of `n` bidisperse disks: many overlaps, some listed pairs apart.
+    fn random_disks(n: usize, seed: u64) -> Disks {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let side = (n as f64).sqrt() * 0.8;
+        let pos = (0..n)
+            .map(|_| Vec2::new(rng.random::<f64>() * side, rng.random::<f64>() * side))
+            .collect();
+        let radius = (0..n)
+            .map(|i| if i % 2 == 0 { 5.0 / 12.0 } else { 7.0 / 12.0 })
+            .collect();
+        Disks::new(pos, radius).unwrap()
+    }
+
+    /// The AVX Hertz loop gives the portable loop's bits: every force component and every
+    /// sum, for pair counts of each residue mod 4 (full blocks and each padded last block).
+    #[rstest]
+    fn avx_hertz_pairs_are_the_portable_bits(#[values(1, 2, 3, 4, 5, 6)] seed: u64) {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let disks = random_disks(40 + seed as usize, seed);
+        let mut near = brute_force_candidates(&disks, 0.1);
+        let mut residues = [false; LANES];
+        while !near.pairs.is_empty() {
+            let layout = PairLayout::new(&near, &disks);
+            let mut portable = vec![Vec2::zeros(); disks.len()];
+            let p = scatter_pairs(&Hertz, &disks.pos, &layout, &mut portable);
+            let mut avx = vec![Vec2::zeros(); disks.len()];
+            // SAFETY: AVX2 detected above; the layout's ids index these disks
+            let a = unsafe { super::super::avx::hertz_pairs(&disks.pos, &layout, &mut avx) };
+            let a = a.total();
+            let bits = |f: &[Vec2]| -> Vec<(u64, u64)> {
+                f.iter().map(|v| (v.x.to_bits(), v.y.to_bits())).collect()
+            };
+            assert_eq!(bits(&portable), bits(&avx), "{} pairs", near.pairs.len());
+            assert_eq!(p.n_contacts, a.n_contacts);
+            for (x, y) in [
+                (p.energy, a.energy),
+                (p.sum_contact_force, a.sum_contact_force),
+                (p.pair_virial, a.pair_virial),
+            ] {
+                assert_eq!(x.to_bits(), y.to_bits(), "{} pairs", near.pairs.len());
+            }
+            assert!(p.n_contacts > 0 || near.pairs.len() < 8);
+            residues[near.pairs.len() % LANES] = true;
+            near.pairs.pop();
+        }
+        assert_eq!(residues, [true; LANES]);
     }
 }
