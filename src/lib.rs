@@ -4,8 +4,9 @@
 //! Layers, each knowing only those below it:
 //! [`geometry`] → [`contact`] → [`observables`] (pure functions of a state's contacts) →
 //! [`minimise`] → [`packing`] → [`forcing`] → [`experiments`] → [`audit`]; beside them
-//! [`theory`] (continuum α, Hébraud–Lequeux), [`decks`] (other engines' inputs and outputs) and
-//! [`interchange`] (packing files in and out, on top of [`decks`]). Units: see [`units`].
+//! [`theory`] (continuum α, Hébraud–Lequeux), [`decks`] (other engines' inputs and outputs),
+//! [`interchange`] (packing files in and out, on top of [`decks`]) and [`provenance`] (where each
+//! file of `reference/` came from). Units: see [`units`].
 
 pub mod audit;
 pub mod contact;
@@ -19,6 +20,7 @@ pub mod io;
 pub mod minimise;
 pub mod observables;
 pub mod packing;
+pub mod provenance;
 pub mod theory;
 pub mod units;
 

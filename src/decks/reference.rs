@@ -17,7 +17,7 @@ use crate::contact::Law;
 use crate::experiments::response::ResponseSpec;
 use crate::io::write_atomic;
 use crate::minimise::FireParams;
-use crate::packing::{generate, PackingSpec, Target};
+use crate::packing::{generate, Packing, PackingSpec, Target};
 use crate::{IsojamError, Result};
 use std::path::Path;
 
@@ -30,19 +30,30 @@ fn sha256(text: &str) -> String {
     crate::io::sha256_hex(text.as_bytes())
 }
 
-/// Regenerates set (a) under `root` (the repository: `reference/`, `lammps_inputs/`).
-pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
+/// The set-(a) reference packing as today's code makes it: [`REFERENCE_N`] Hertz disks,
+/// quenched to Δφ = 0.03 above its own φ_J, seed [`REFERENCE_SEED`].
+pub fn reference_packing() -> Result<Packing> {
     let mut spec = PackingSpec::new(REFERENCE_N, Law::Hertz, Target::Dphi(0.03));
     spec.seed = REFERENCE_SEED;
-    let packing = generate(&spec, &mut ())?;
-    let pdir = root.join("reference/packing_700");
-    crate::io::write_packing(&pdir, &packing)?;
-    let deck = static_contacts(&packing, command);
-    let ddir = root.join("lammps_inputs/static_700");
-    deck.write(&ddir)?;
-    let log = run_lammps(&ddir, deck.input())?;
-    let contacts = read_dump(&ddir.join("contacts.dump"))?;
-    let atoms = read_dump(&ddir.join("atoms.dump"))?;
+    generate(&spec, &mut ())
+}
+
+/// The LAMMPS `run 0` tables of set (a) for one packing: `lammps_contacts_700.csv` and
+/// `lammps_atoms_700.csv` as written, and the LAMMPS log.
+pub struct StaticTables {
+    pub contacts_csv: String,
+    pub atoms_csv: String,
+    pub log: String,
+}
+
+/// Writes the `run 0` deck of `packing` into `dir`, runs LAMMPS there and reads its dumps
+/// into [`StaticTables`] (0-based ids; the dumps and log removed after).
+pub fn static_tables(packing: &Packing, dir: &Path, command: &str) -> Result<StaticTables> {
+    let deck = static_contacts(packing, command);
+    deck.write(dir)?;
+    let log = run_lammps(dir, deck.input())?;
+    let contacts = read_dump(&dir.join("contacts.dump"))?;
+    let atoms = read_dump(&dir.join("atoms.dump"))?;
     let (ci, cj, cd, cf) = (
         contacts.column("c_pp[1]")?,
         contacts.column("c_pp[2]")?,
@@ -59,10 +70,6 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
             r[cf]
         ));
     }
-    write_atomic(
-        &root.join("reference/lammps_contacts_700.csv"),
-        csv.as_bytes(),
-    )?;
     let cols: Vec<usize> = ["id", "fx", "fy", "c_st[1]", "c_st[2]", "c_st[4]"]
         .iter()
         .map(|c| atoms.column(c))
@@ -79,14 +86,33 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
             r[cols[5]]
         ));
     }
+    // the dumps are outputs, not deck files: keep a committed deck folder to the inputs
+    for f in ["contacts.dump", "atoms.dump", "log.lammps"] {
+        let _ = std::fs::remove_file(dir.join(f));
+    }
+    Ok(StaticTables {
+        contacts_csv: csv,
+        atoms_csv: acsv,
+        log,
+    })
+}
+
+/// Regenerates sets (a), (b), (c) under `root` (the repository: `reference/`,
+/// `lammps_inputs/`) and their records in `reference/PROVENANCE.json`.
+pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
+    let packing = reference_packing()?;
+    crate::io::write_packing(&root.join("reference/packing_700"), &packing)?;
+    let tables = static_tables(&packing, &root.join("lammps_inputs/static_700"), command)?;
+    write_atomic(
+        &root.join("reference/lammps_contacts_700.csv"),
+        tables.contacts_csv.as_bytes(),
+    )?;
     write_atomic(
         &root.join("reference/lammps_atoms_700.csv"),
-        acsv.as_bytes(),
+        tables.atoms_csv.as_bytes(),
     )?;
-    // the dumps are outputs, not deck files: keep the committed deck to the inputs
-    for f in ["contacts.dump", "atoms.dump", "log.lammps"] {
-        let _ = std::fs::remove_file(ddir.join(f));
-    }
+    let log = tables.log;
+    let deck = static_contacts(&packing, command);
     let set_b = regenerate_scaling(root, command)?;
     let set_c = regenerate_response(root, &packing)?;
     // the response runs wrote their decks with a run-internal command line: write the
@@ -114,15 +140,57 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
         "deck_sha256": sha256(&deck.files[0].1),
         "data_sha256": sha256(&deck.files[1].1),
     });
-    write_atomic(
-        &root.join("reference/PROVENANCE.json"),
-        serde_json::to_string_pretty(&provenance)
-            .map_err(|e| IsojamError::NonFinite {
-                what: e.to_string(),
-            })?
-            .as_bytes(),
-    )?;
+    crate::provenance::record_files(root, Some(provenance.clone()), file_records(root, command)?)?;
     Ok(provenance)
+}
+
+/// The protocol of each file `regenerate` writes, by set: `(files, protocol)`.
+fn set_protocols() -> Vec<(Vec<String>, String)> {
+    let packing = format!(
+        "isojam packing: N = {REFERENCE_N}, Hertz, quench, target Δφ = 0.03 from its own searched φ_J, seed {REFERENCE_SEED}"
+    );
+    let scaling: Vec<String> = (0..SCALING_DPHI.len())
+        .flat_map(|k| {
+            ["disks.csv", "packing.json"].map(|f| format!("reference/scaling_700/dphi_{k}/{f}"))
+        })
+        .collect();
+    vec![
+        (
+            vec![
+                "reference/packing_700/disks.csv".into(),
+                "reference/packing_700/packing.json".into(),
+            ],
+            format!("set (a) packing: {packing}"),
+        ),
+        (
+            vec![
+                "reference/lammps_contacts_700.csv".into(),
+                "reference/lammps_atoms_700.csv".into(),
+            ],
+            format!("set (a): LAMMPS run 0 (lammps_inputs/static_700/) on reference/packing_700 ({packing}): per-contact forces, per-atom stress/atom pair part"),
+        ),
+        (
+            scaling,
+            format!("set (b) packings: one {REFERENCE_N}-disk Hertz jammed state (seed {REFERENCE_SEED}) compressed to Δφ = {SCALING_DPHI:?}"),
+        ),
+        (
+            vec!["reference/lammps_scaling_700.csv".into()],
+            format!("set (b): LAMMPS run 0 on reference/scaling_700/dphi_<k> (Δφ = {SCALING_DPHI:?}): pressure from per-atom stresses over the arena's area, disk-disk contact count"),
+        ),
+        (
+            vec!["reference/lammps_response_700.csv".into()],
+            format!("set (c): reference/packing_700 under ring forcing r_in = {RESPONSE_R_IN}, dipolar and isotropic, ±{RESPONSE_AMPLITUDES:?}, LAMMPS min_style fire to max|F| < {RESPONSE_FTOL:e} × mean contact force (lammps_inputs/response_700/), final states measured with isojam's Eqs. A2–A3"),
+        ),
+    ]
+}
+
+/// The provenance records of every file `regenerate` wrote under `root`.
+fn file_records(root: &Path, command: &str) -> Result<Vec<crate::provenance::FileRecord>> {
+    set_protocols()
+        .into_iter()
+        .flat_map(|(files, protocol)| files.into_iter().map(move |f| (f, protocol.clone())))
+        .map(|(f, protocol)| crate::provenance::record_of(root, &f, &protocol, command))
+        .collect()
 }
 
 /// Δφ of reference set (b).
@@ -134,27 +202,12 @@ pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
 /// `reference/lammps_scaling_700.csv` (`dphi,pressure,n_contacts`, Δφ as measured), packings in
 /// `reference/scaling_700/dphi_<k>/`.
 fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
-    let mut spec = PackingSpec::new(REFERENCE_N, Law::Hertz, Target::Dphi(0.01));
-    spec.seed = REFERENCE_SEED;
-    let packings = crate::packing::generate_series(&spec, &SCALING_DPHI, &mut ())?;
+    let packings = scaling_packings(&SCALING_DPHI)?;
     let mut csv = String::from("dphi,pressure,n_contacts\n");
     for (k, p) in packings.iter().enumerate() {
         crate::io::write_packing(&root.join(format!("reference/scaling_700/dphi_{k}")), p)?;
         let dir = scratch_dir(root, k)?;
-        let deck = static_contacts(p, command);
-        deck.write(&dir)?;
-        run_lammps(&dir, deck.input())?;
-        let atoms = read_dump(&dir.join("atoms.dump"))?;
-        let contacts = read_dump(&dir.join("contacts.dump"))?;
-        let (sx, sy) = (atoms.column("c_st[1]")?, atoms.column("c_st[2]")?);
-        let trace: f64 = atoms.rows.iter().map(|r| r[sx] + r[sy]).sum();
-        let pressure = -trace / (2.0 * p.arena.area());
-        csv.push_str(&format!(
-            "{:?},{:?},{}\n",
-            p.meta.dphi,
-            pressure,
-            contacts.rows.len()
-        ));
+        csv.push_str(&scaling_row(p, &dir, command)?);
         let _ = std::fs::remove_dir_all(&dir);
     }
     write_atomic(
@@ -167,6 +220,36 @@ fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
         "tolerance": "pressure within 1e-10 relative and equal contact counts: the same sums of the same closed form",
         "dphi": SCALING_DPHI,
     }))
+}
+
+/// The set-(b) packings at `dphis` as today's code makes them: one [`REFERENCE_N`]-disk Hertz
+/// jammed state (seed [`REFERENCE_SEED`], φ_J resolution of a Δφ = 0.01 target) compressed to
+/// each Δφ (each compression from the same state, so any subset gives the same packings).
+pub fn scaling_packings(dphis: &[f64]) -> Result<Vec<Packing>> {
+    let mut spec = PackingSpec::new(REFERENCE_N, Law::Hertz, Target::Dphi(0.01));
+    spec.seed = REFERENCE_SEED;
+    crate::packing::generate_series(&spec, dphis, &mut ())
+}
+
+/// One line of `lammps_scaling_700.csv` (`dphi,pressure,n_contacts`, newline-terminated): the
+/// `run 0` deck of `p` run by LAMMPS in `dir`; pressure `P = −Σ_i (S_xx + S_yy)/(2 π r_a²)`
+/// from the per-atom stresses over the arena's area (not LAMMPS's box), disk–disk contacts.
+pub fn scaling_row(p: &Packing, dir: &Path, command: &str) -> Result<String> {
+    let deck = static_contacts(p, command);
+    deck.write(dir)?;
+    run_lammps(dir, deck.input())?;
+    let atoms = read_dump(&dir.join("atoms.dump"))?;
+    let contacts = read_dump(&dir.join("contacts.dump"))?;
+    let (sx, sy) = (atoms.column("c_st[1]")?, atoms.column("c_st[2]")?);
+    let trace: f64 = atoms.rows.iter().map(|r| r[sx] + r[sy]).sum();
+    let pressure = -trace / (2.0 * p.arena.area());
+    // the measured Δφ (φ_J searched by the series), as a bare number (`{:?}` of the Option
+    // wrote `Some(0.003…)`, which no reader of the CSV parses)
+    let dphi = p.meta.dphi.ok_or_else(|| IsojamError::NotConverged {
+        what: "reference scaling packing".into(),
+        detail: "no measured Δφ (φ_J was not searched)".into(),
+    })?;
+    Ok(format!("{dphi:?},{pressure:?},{}\n", contacts.rows.len()))
 }
 
 /// Ring radius of set (c): r_out/r_in ≈ 2 on the reference packing (r_out ≈ 13.95).
@@ -212,20 +295,7 @@ fn regenerate_response(
     );
     let dir = root.join("lammps_inputs/response_700");
     for (kind, f0, f2) in response_sweep() {
-        let name = format!("{kind}_{:e}", f0 + f2);
-        let r = lammps_response(packing, &response_spec(f0, f2), threshold, 1, &dir, &name)?;
-        csv.push_str(&format!(
-            "{kind},{f0:?},{f2:?},{:?},{:?},{:?},{:?},{:?},{},{},{:?}\n",
-            r.stress.p_l,
-            r.stress.s_l,
-            r.stress.p_b,
-            r.stress.s_b,
-            r.stress.offdiag_ratio,
-            r.stress.n_l,
-            r.iterations,
-            r.max_force
-        ));
-        let _ = std::fs::remove_file(dir.join(crate::decks::lammps::final_dump(&name)));
+        csv.push_str(&response_row(packing, (kind, f0, f2), threshold, &dir)?);
     }
     let _ = std::fs::remove_file(dir.join("log.lammps"));
     write_atomic(
@@ -240,6 +310,31 @@ fn regenerate_response(
         "max_force_threshold": threshold,
         "tolerance": "S_b within 1 % and P_b within 5 % of isojam's relaxation of the same spec (both stop at max|F| < 1e-9 of the mean contact force; see tests/decks_response.rs)",
     }))
+}
+
+/// One line of `lammps_response_700.csv` (newline-terminated): the ring relaxation `(kind,
+/// f0, f2)` of `packing` by LAMMPS FIRE to `max|F| < threshold`, its deck `in.<kind>_<f>` in
+/// `dir` (the final dump removed after), the final state measured with isojam's Eqs. A2–A3.
+pub fn response_row(
+    packing: &Packing,
+    (kind, f0, f2): (&str, f64, f64),
+    threshold: f64,
+    dir: &Path,
+) -> Result<String> {
+    let name = format!("{kind}_{:e}", f0 + f2);
+    let r = lammps_response(packing, &response_spec(f0, f2), threshold, 1, dir, &name)?;
+    let _ = std::fs::remove_file(dir.join(crate::decks::lammps::final_dump(&name)));
+    Ok(format!(
+        "{kind},{f0:?},{f2:?},{:?},{:?},{:?},{:?},{:?},{},{},{:?}\n",
+        r.stress.p_l,
+        r.stress.s_l,
+        r.stress.p_b,
+        r.stress.s_b,
+        r.stress.offdiag_ratio,
+        r.stress.n_l,
+        r.iterations,
+        r.max_force
+    ))
 }
 
 /// The command that rewrites `lammps_inputs/` from `reference/packing_700` (no LAMMPS run).

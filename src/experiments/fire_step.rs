@@ -79,9 +79,15 @@ fn max_change(a: &[Vec2], b: &[Vec2]) -> f64 {
 
 /// Runs the scan on `packing` (relative tolerance 1e-9, as the scenes).
 pub fn scan(packing: &Packing) -> Result<Vec<FireStepRow>> {
+    scan_settings(packing, &SETTINGS)
+}
+
+/// The scan over `settings` only, the first the reference of "same minimum" (`&SETTINGS[..1]`:
+/// the default's two rows, as `fire_step.csv` holds them first).
+pub fn scan_settings(packing: &Packing, settings: &[(f64, f64)]) -> Result<Vec<FireStepRow>> {
     let mut rows = Vec::new();
     let mut reference: [Option<(Vec<Vec2>, f64, f64)>; 2] = [None, None];
-    for (dt, dt_max) in SETTINGS {
+    for &(dt, dt_max) in settings {
         let fire = params(dt, dt_max);
         fire.validate()?;
         // the perturbed packing

@@ -115,47 +115,55 @@ pub fn schedules() -> Vec<(usize, usize, usize)> {
 
 /// Runs the quick Fig. 3b scene (N = 1700, three packings) on packings made by each schedule.
 pub fn schedule_scan(out: &Path) -> Result<Vec<ScheduleRow>> {
-    let base = Scene::load("fig3b")?.variant(true);
-    let mut rows = Vec::new();
-    for (cycles, hold, cool) in schedules() {
-        let mut sc = base.clone();
-        sc.forcing.isotropic.clear();
-        sc.ring.r_res_over_r_in = None;
-        if cycles == 0 {
-            sc.packing.protocol = Protocol::Quench;
-        } else {
-            sc.packing.anneal = Some(AnnealTable {
-                cycles,
-                hold_steps: hold,
-                cool_steps: cool,
-            });
-        }
-        let dir = out.join(format!("cycles{cycles}_hold{hold}_cool{cool}"));
-        let r: SceneResult = run_scene(&sc, false, &dir, &|_, _| {})?;
-        let converged = r.rows.iter().filter(|r| r.converged).count();
-        let elastic = r.rows.iter().filter(|r| r.elastic).count();
-        let metas: Vec<_> = std::fs::read_dir(dir.join("packings"))
-            .map_err(|source| crate::IsojamError::Io {
-                path: dir.clone(),
-                source,
-            })?
-            .filter_map(|e| crate::io::read_packing(&e.ok()?.path()).ok())
-            .map(|p| p.meta)
-            .collect();
-        let k = metas.len().max(1) as f64;
-        let alpha = r.fits.first().and_then(|f| f.paper.coefficients.alpha);
-        rows.push(ScheduleRow {
+    schedules()
+        .into_iter()
+        .map(|schedule| schedule_row(schedule, out))
+        .collect()
+}
+
+/// One row of [`schedule_scan`]: the quick Fig. 3b scene (isotropic sweep and second shell
+/// off) on packings annealed by `(cycles, hold_steps, cool_steps)` (0 cycles: quenched),
+/// cached under `out/cycles<c>_hold<h>_cool<k>/`.
+pub fn schedule_row(
+    (cycles, hold, cool): (usize, usize, usize),
+    out: &Path,
+) -> Result<ScheduleRow> {
+    let mut sc = Scene::load("fig3b")?.variant(true);
+    sc.forcing.isotropic.clear();
+    sc.ring.r_res_over_r_in = None;
+    if cycles == 0 {
+        sc.packing.protocol = Protocol::Quench;
+    } else {
+        sc.packing.anneal = Some(AnnealTable {
             cycles,
             hold_steps: hold,
             cool_steps: cool,
-            seconds: metas.iter().map(|m| m.seconds).sum::<f64>() / k,
-            energy_per_disk: metas.iter().map(|m| m.energy / m.n as f64).sum::<f64>() / k,
-            elastic_fraction: elastic as f64 / converged.max(1) as f64,
-            alpha: alpha.map(|a| a.value),
-            alpha_stderr: alpha.map(|a| a.stderr),
         });
     }
-    Ok(rows)
+    let dir = out.join(format!("cycles{cycles}_hold{hold}_cool{cool}"));
+    let r: SceneResult = run_scene(&sc, false, &dir, &|_, _| {})?;
+    let converged = r.rows.iter().filter(|r| r.converged).count();
+    let elastic = r.rows.iter().filter(|r| r.elastic).count();
+    let metas: Vec<_> = std::fs::read_dir(dir.join("packings"))
+        .map_err(|source| crate::IsojamError::Io {
+            path: dir.clone(),
+            source,
+        })?
+        .filter_map(|e| crate::io::read_packing(&e.ok()?.path()).ok())
+        .map(|p| p.meta)
+        .collect();
+    let k = metas.len().max(1) as f64;
+    let alpha = r.fits.first().and_then(|f| f.paper.coefficients.alpha);
+    Ok(ScheduleRow {
+        cycles,
+        hold_steps: hold,
+        cool_steps: cool,
+        seconds: metas.iter().map(|m| m.seconds).sum::<f64>() / k,
+        energy_per_disk: metas.iter().map(|m| m.energy / m.n as f64).sum::<f64>() / k,
+        elastic_fraction: elastic as f64 / converged.max(1) as f64,
+        alpha: alpha.map(|a| a.value),
+        alpha_stderr: alpha.map(|a| a.stderr),
+    })
 }
 
 /// The committed cost scan (`reference/packing_cost.csv`, `isojam pack-cost`).

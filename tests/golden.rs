@@ -1,0 +1,180 @@
+//! Golden snapshots (insta, `snapshots/golden__*.snap`): the verdicts of `audit --quick` and
+//! the trajectories of one tiny scene. Any change of a verdict, a measured value or a
+//! trajectory shows as a snapshot diff, accepted only through `cargo insta review`.
+//!
+//! Under CI (`CI=true`, which `.ci/run` runs with; it also exports `INSTA_UPDATE=no`) insta
+//! writes nothing and a mismatched or missing snapshot fails the test.
+
+use std::process::Command;
+
+mod common;
+
+/// `x` to two significant digits as `{:.1e}` writes it (Rust's own exact decimal formatting of
+/// the binary value, the same on every platform for the same bits), with one exception: a
+/// value within 1e-12 (relative) of a rounding tie (its 16-digit expansion reads
+/// `d.d5000000000…` or `d.d4999999999…`) is rounded up in magnitude. Such a value is one that
+/// is a tie in exact arithmetic (a ratio of counts, a decimal input) reached through rounded
+/// operations whose last bits may differ between compilers or libm versions (fused
+/// multiply-add, `ln`, `powf`); `{:.1e}` alone would print it either side of the tie. Values
+/// this close to a tie by chance are rarer than 1 in 10^10, so the snap moves no genuine value.
+fn two_digits(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    let wide = format!("{:.15e}", x.abs());
+    let digits: String = wide
+        .split('e')
+        .next()
+        .unwrap()
+        .chars()
+        .filter(char::is_ascii_digit)
+        .collect();
+    let tail = &digits[2..];
+    let near_tie = tail.starts_with("5000000000") || tail.starts_with("4999999999");
+    // 1e-11 past a point within 1e-12 of the tie is above it, far below the next boundary
+    let v = if near_tie { x * (1.0 + 1e-11) } else { x };
+    format!("{v:.1e}")
+}
+
+#[test]
+fn two_digit_rounding_is_stable_at_ties() {
+    // an exact binary tie and the same tie a few ulps either side print alike
+    let tie = 0.125_f64;
+    for x in [
+        tie,
+        f64::from_bits(tie.to_bits() - 3),
+        f64::from_bits(tie.to_bits() + 3),
+    ] {
+        assert_eq!(two_digits(x), "1.3e-1", "{x:e}");
+        assert_eq!(two_digits(-x), "-1.3e-1", "{x:e}");
+    }
+    // 3 × 0.1 is 0.30000000000000004: not a tie, ordinary rounding
+    assert_eq!(two_digits(3.0 * 0.1), "3.0e-1");
+    assert_eq!(two_digits(0.1234), "1.2e-1");
+    assert_eq!(two_digits(9.96), "1.0e1");
+    assert_eq!(two_digits(0.0), "0.0e0");
+    assert_eq!(two_digits(f64::NAN), "NaN");
+}
+
+/// A field of claims.csv at two significant digits, `—` when empty (not measured).
+fn rounded(field: &str) -> String {
+    if field.is_empty() {
+        return "—".into();
+    }
+    match field.parse::<f64>() {
+        Ok(v) => two_digits(v),
+        Err(_) => panic!("claims.csv holds a non-number {field:?}"),
+    }
+}
+
+/// Guards the verdicts of `isojam audit --quick` (≈ 210 CPU-seconds, this suite's largest
+/// test): per claim its id, test, verdict, measured value and σ at two significant digits
+/// ([`two_digits`]). The quick audit is deterministic (same seeds, same bits), so on one
+/// platform this snapshot changes only when the code changes what a claim measures or how it
+/// is judged. A changed snapshot is a changed result: review it with `cargo insta review`
+/// and say in the commit which claims moved and why.
+#[test]
+fn quick_audit_claims_change_only_by_review() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("quick");
+    let o = Command::new(env!("CARGO_BIN_EXE_isojam"))
+        .args(["audit", "--quick", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut rdr = csv::Reader::from_path(out.join("claims.csv")).unwrap();
+    let header = rdr.headers().unwrap().clone();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("claims.csv has no column {name}"))
+    };
+    let cols = ["id", "test", "verdict", "measured", "uncertainty"].map(col);
+    let mut lines = vec!["id | test | verdict | measured | σ".to_string()];
+    for rec in rdr.records() {
+        let rec = rec.unwrap();
+        let f = cols.map(|c| rec.get(c).unwrap());
+        lines.push(format!(
+            "{} | {} | {} | {} | {}",
+            f[0],
+            f[1],
+            f[2],
+            rounded(f[3]),
+            rounded(f[4])
+        ));
+    }
+    assert!(lines.len() > 60, "claims.csv has {} rows", lines.len() - 1);
+    insta::assert_snapshot!("quick_audit_claims", lines.join("\n"));
+}
+
+/// SHA-256 of the positions' f64 bits (x then y of each disk, little-endian).
+fn positions_hash(pos: &[isojam::geometry::disks::Vec2]) -> String {
+    let bytes: Vec<u8> = pos
+        .iter()
+        .flat_map(|p| [p.x.to_le_bytes(), p.y.to_le_bytes()])
+        .flatten()
+        .collect();
+    isojam::io::sha256_hex(&bytes)
+}
+
+/// Guards the trajectories of the tiny scene `common::MINI` (one 300-disk quenched packing,
+/// eight ring relaxations): the packing's positions hash, then per relaxation its kind and
+/// amplitudes, the SHA-256 of its final positions' f64 bits, its iterations, P_b and S_b at
+/// full precision (bit-determinism is a project rule: same seed, same bits). Each relaxation
+/// is the scene runner's (its iterations, P_b and S_b are checked bit for bit against
+/// `run_scene`'s rows) redone by `respond` to reach its final positions. A changed snapshot
+/// means a changed trajectory (packing generation, contact law, FIRE, forcing): review it
+/// with `cargo insta review` and name the change in the commit.
+#[test]
+fn tiny_scene_trajectories_change_only_by_review() {
+    use isojam::experiments::response::respond;
+    use isojam::experiments::run::{first_packing, response_spec, run_scene};
+    let dir = tempfile::tempdir().unwrap();
+    let scene = isojam::experiments::scene::Scene::parse(common::MINI, "mini").unwrap();
+    let result = run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
+    assert!(result.failed.is_empty(), "{:?}", result.failed);
+    let packing = first_packing(&scene, &dir.path().join("packings"))
+        .unwrap()
+        .unwrap();
+    let mut lines = vec![
+        format!(
+            "packing n {} seed {} positions {}",
+            packing.meta.n,
+            packing.meta.seed,
+            positions_hash(&packing.disks.pos)
+        ),
+        "kind | f0 | f2 | positions sha256 | iterations | P_b | S_b".into(),
+    ];
+    assert_eq!(result.rows.len(), 8);
+    for row in &result.rows {
+        let mut spec = response_spec(&scene, packing.meta.law, row.r_in, row.f0, row.f2).unwrap();
+        spec.theta0 = row.theta0.to_radians();
+        let (r, state) = respond(&packing, &spec).unwrap();
+        let (s, t) = (&r.stress, &row.response.stress);
+        assert_eq!(
+            (r.relaxation.iterations, s.p_b.to_bits(), s.s_b.to_bits()),
+            (
+                row.response.relaxation.iterations,
+                t.p_b.to_bits(),
+                t.s_b.to_bits()
+            ),
+            "respond and the scene runner disagree on {:?} f0 {} f2 {}",
+            row.kind,
+            row.f0,
+            row.f2
+        );
+        lines.push(format!(
+            "{:?} | {:?} | {:?} | {} | {} | {:?} | {:?}",
+            row.kind,
+            row.f0,
+            row.f2,
+            positions_hash(&state.system.disks.pos),
+            r.relaxation.iterations,
+            s.p_b,
+            s.s_b
+        ));
+    }
+    insta::assert_snapshot!("tiny_scene_trajectories", lines.join("\n"));
+}

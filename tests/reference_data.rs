@@ -1,0 +1,369 @@
+//! `reference/` tied to the code that made it (issue 25 item 4). Every data file has a record
+//! in `reference/PROVENANCE.json` (`files`: sha256, isojam version and commit, date, protocol,
+//! command, see `isojam::provenance`), and its bytes match the recorded hash. One cheap row of
+//! each file (smallest N, loosest setting) is re-measured with today's code; a failure names
+//! the command that regenerates the file.
+//!
+//! Tolerances: the generators are deterministic (same seed, same bits), so every computed
+//! quantity is compared bit for bit (f64 parsed from the file against the recomputed f64; the
+//! LAMMPS rows as the exact text the generator writes). Timing columns (`seconds`) cannot be
+//! re-measured: they are checked for presence and positivity only, in every row. LAMMPS-made
+//! rows need `lmp` (`common::live`: skipped visibly, or failed under ISOJAM_REQUIRE_LIVE=1).
+
+use isojam::provenance::{read_records, FileRecord};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+mod common;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Hand-written files of `reference/`, not generated data (no record).
+const HAND_WRITTEN: [&str; 3] = [
+    "reference/README.md",
+    "reference/PROVENANCE.json",
+    "reference/paper_claims.toml",
+];
+
+/// Every file under `reference/`, as a path from the repository root, sorted.
+fn reference_files() -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![root().join("reference")];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let rel = p.strip_prefix(root()).unwrap().to_string_lossy();
+                out.push(rel.into_owned());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn record(file: &str) -> FileRecord {
+    read_records(root())
+        .unwrap()
+        .into_iter()
+        .find(|r| r.file == file)
+        .unwrap_or_else(|| panic!("{file} has no record in reference/PROVENANCE.json"))
+}
+
+/// The message of a file that today's code no longer remakes.
+fn stale(file: &str, what: &str) -> String {
+    let r = record(file);
+    format!(
+        "{file} no longer matches today's code ({what}); it was made by isojam {} at {} \
+         ({}). Regenerate it with `{}` and update its record in reference/PROVENANCE.json \
+         (the test every_reference_file_matches_its_record prints the new sha256)",
+        r.isojam_version, r.commit, r.date, r.command
+    )
+}
+
+#[test]
+fn every_reference_file_matches_its_record() {
+    let records = read_records(root()).unwrap();
+    let files = reference_files();
+    for f in files.iter().filter(|f| !HAND_WRITTEN.contains(&f.as_str())) {
+        let r = records
+            .iter()
+            .find(|r| &r.file == f)
+            .unwrap_or_else(|| panic!("{f} has no record in reference/PROVENANCE.json (files)"));
+        let sha = isojam::io::sha256_hex(&std::fs::read(root().join(f)).unwrap());
+        assert_eq!(
+            sha, r.sha256,
+            "{f} changed since its record (made by `{}`): if it was regenerated on purpose, \
+             set its record's sha256 to {sha}, with the commit, date and command that made it",
+            r.command
+        );
+        for (key, v) in [
+            ("isojam_version", &r.isojam_version),
+            ("commit", &r.commit),
+            ("date", &r.date),
+            ("protocol", &r.protocol),
+            ("command", &r.command),
+        ] {
+            assert!(!v.trim().is_empty(), "{f}: empty {key} in its record");
+        }
+        assert!(r.command.starts_with("isojam "), "{f}: {}", r.command);
+    }
+    for r in &records {
+        assert!(
+            files.contains(&r.file),
+            "record of a missing file {}",
+            r.file
+        );
+    }
+}
+
+/// The rows of a CSV as header → field maps.
+fn rows(file: &str) -> Vec<HashMap<String, String>> {
+    let mut rdr = csv::Reader::from_path(root().join(file)).unwrap();
+    let h = rdr.headers().unwrap().clone();
+    rdr.records()
+        .map(|r| {
+            let r = r.unwrap();
+            h.iter()
+                .zip(r.iter())
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+fn num(row: &HashMap<String, String>, key: &str) -> f64 {
+    row[key]
+        .parse()
+        .unwrap_or_else(|_| panic!("{key} = {:?}", row[key]))
+}
+
+/// Every row's timing column present, finite and positive (a wall time cannot be remade).
+fn timings_positive(file: &str, key: &str) {
+    for (k, r) in rows(file).iter().enumerate() {
+        let t = num(r, key);
+        assert!(t.is_finite() && t > 0.0, "{file} row {k}: {key} = {t}");
+    }
+}
+
+/// `fields` of `got` equal (f64 bits) those of the committed row `want`.
+fn same_bits(file: &str, want: &HashMap<String, String>, got: &[(&str, f64)]) {
+    for &(key, v) in got {
+        let w = num(want, key);
+        assert!(
+            w.to_bits() == v.to_bits(),
+            "{}",
+            stale(file, &format!("{key}: committed {w:?}, today {v:?}"))
+        );
+    }
+}
+
+#[test]
+fn packing_cost_smallest_row_is_remade() {
+    use isojam::experiments::packing_cost::cost_scan;
+    let file = "reference/packing_cost.csv";
+    timings_positive(file, "seconds");
+    let want = &rows(file)[0];
+    let (n, dphi) = (num(want, "n") as usize, num(want, "dphi"));
+    assert_eq!((n, dphi), (700, 0.03), "the smallest N comes first");
+    let got = &cost_scan(&[(n, dphi)]).unwrap()[0];
+    same_bits(
+        file,
+        want,
+        &[
+            ("pressure", got.pressure),
+            ("iterations", got.iterations as f64),
+            ("langevin_steps", got.langevin_steps as f64),
+            ("energy_per_disk", got.energy_per_disk),
+        ],
+    );
+}
+
+#[test]
+fn anneal_schedule_quench_row_is_remade() {
+    use isojam::experiments::packing_cost::schedule_row;
+    let file = "reference/anneal_schedule.csv";
+    timings_positive(file, "seconds");
+    let want = &rows(file)[0];
+    assert_eq!(
+        num(want, "cycles"),
+        0.0,
+        "the quench (cheapest) row comes first"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let got = schedule_row((0, 0, 0), dir.path()).unwrap();
+    same_bits(
+        file,
+        want,
+        &[
+            ("energy_per_disk", got.energy_per_disk),
+            ("elastic_fraction", got.elastic_fraction),
+            ("alpha", got.alpha.unwrap_or(f64::NAN)),
+            ("alpha_stderr", got.alpha_stderr.unwrap_or(f64::NAN)),
+        ],
+    );
+}
+
+#[test]
+fn fire_step_default_rows_are_remade() {
+    use isojam::experiments::fire_step::{scan_settings, SETTINGS};
+    use isojam::packing::{dphi::pressure_for, generate, PackingSpec, Protocol, Target};
+    let file = "reference/fire_step.csv";
+    timings_positive(file, "seconds");
+    // the packing of the committed run: the first annealed 6700-disk packing at the paper's
+    // P_init for Δφ = 0.03, seed 1 (its protocol in the record)
+    let law = isojam::contact::Law::Hertz;
+    let mut spec = PackingSpec::new(
+        6700,
+        law,
+        Target::Pressure(pressure_for(law, 0.03).unwrap()),
+    );
+    spec.protocol = Protocol::Anneal;
+    let packing = generate(&spec, &mut ()).unwrap();
+    let got = scan_settings(&packing, &SETTINGS[..1]).unwrap();
+    for (want, got) in rows(file).iter().zip(&got) {
+        assert_eq!(want["case"], got.case);
+        assert_eq!(
+            want["termination"],
+            serde_json::to_value(got.termination)
+                .unwrap()
+                .as_str()
+                .unwrap()
+        );
+        same_bits(
+            file,
+            want,
+            &[
+                ("dt", got.dt),
+                ("dt_max", got.dt_max),
+                ("iterations", got.iterations as f64),
+                ("p", got.p),
+                ("s", got.s),
+                ("max_position_change", got.max_position_change),
+            ],
+        );
+    }
+}
+
+#[test]
+fn speed_accuracy_timings_are_present() {
+    // Not re-measured: the committed file predates the paper's protocol (own-φ_J packings of
+    // an `audit --full` run, 2026-12-15, its record's protocol); today's `isojam
+    // speed-accuracy` measures on other packings, and the file is to be regenerated (issue 23
+    // item 4). Its bytes are held by every_reference_file_matches_its_record.
+    let file = "reference/speed_accuracy.csv";
+    timings_positive(file, "seconds");
+    assert!(record(file).protocol.contains("predates"));
+    use std::io::Write;
+    let _ = writeln!(
+        std::io::stderr(),
+        "not re-measured: {file} predates the paper's protocol (see its record)"
+    );
+}
+
+/// Bytes of `disks.csv` and `packing.json` of `p` as `write_packing` writes them.
+fn packing_files(p: &isojam::packing::Packing) -> [(String, Vec<u8>); 2] {
+    let dir = tempfile::tempdir().unwrap();
+    isojam::io::write_packing(dir.path(), p).unwrap();
+    ["disks.csv", "packing.json"]
+        .map(|f| (f.to_string(), std::fs::read(dir.path().join(f)).unwrap()))
+}
+
+fn same_packing(folder: &str, p: &isojam::packing::Packing) {
+    for (f, bytes) in packing_files(p) {
+        let file = format!("{folder}/{f}");
+        let committed = std::fs::read(root().join(&file)).unwrap();
+        assert!(
+            committed == bytes,
+            "{}",
+            stale(&file, "a different packing")
+        );
+    }
+}
+
+#[test]
+fn reference_packing_700_is_remade() {
+    let p = isojam::decks::reference::reference_packing().unwrap();
+    same_packing("reference/packing_700", &p);
+}
+
+#[test]
+fn scaling_700_smallest_dphi_packing_is_remade() {
+    use isojam::decks::reference::{scaling_packings, SCALING_DPHI};
+    let p = scaling_packings(&SCALING_DPHI[..1]).unwrap();
+    same_packing("reference/scaling_700/dphi_0", &p[0]);
+}
+
+/// A scratch folder for one LAMMPS run.
+fn scratch() -> (tempfile::TempDir, PathBuf) {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path().join("run");
+    std::fs::create_dir_all(&d).unwrap();
+    (t, d)
+}
+
+fn committed_packing(folder: &str) -> isojam::packing::Packing {
+    isojam::io::read_packing(&root().join(folder)).unwrap()
+}
+
+/// The committed text of `file` equals `got` (whole files or their first data row).
+fn same_text(file: &str, got: &str, rows: Option<usize>) {
+    let text = std::fs::read_to_string(root().join(file)).unwrap();
+    let cut = |t: &str| match rows {
+        Some(k) => t.lines().take(1 + k).collect::<Vec<_>>().join("\n"),
+        None => t.to_string(),
+    };
+    let (want, got) = (cut(&text), cut(got));
+    if want != got {
+        let line = want
+            .lines()
+            .zip(got.lines())
+            .position(|(a, b)| a != b)
+            .unwrap_or(want.lines().count().min(got.lines().count()));
+        panic!(
+            "{}",
+            stale(
+                file,
+                &format!(
+                    "first difference at line {}: committed {:?}, today {:?}",
+                    line + 1,
+                    want.lines().nth(line),
+                    got.lines().nth(line)
+                )
+            )
+        );
+    }
+}
+
+#[test]
+fn lammps_static_700_tables_are_remade() {
+    if !common::live(&["lmp"]) {
+        return;
+    }
+    let (_t, dir) = scratch();
+    let p = committed_packing("reference/packing_700");
+    let tables = isojam::decks::reference::static_tables(&p, &dir, "test").unwrap();
+    same_text(
+        "reference/lammps_contacts_700.csv",
+        &tables.contacts_csv,
+        None,
+    );
+    same_text("reference/lammps_atoms_700.csv", &tables.atoms_csv, None);
+}
+
+#[test]
+fn lammps_scaling_700_smallest_dphi_row_is_remade() {
+    if !common::live(&["lmp"]) {
+        return;
+    }
+    let (_t, dir) = scratch();
+    let p = committed_packing("reference/scaling_700/dphi_0");
+    let row = isojam::decks::reference::scaling_row(&p, &dir, "test").unwrap();
+    same_text(
+        "reference/lammps_scaling_700.csv",
+        &format!("dphi,pressure,n_contacts\n{row}"),
+        Some(1),
+    );
+}
+
+#[test]
+fn lammps_response_700_first_row_is_remade() {
+    use isojam::decks::reference::{response_row, response_sweep, RESPONSE_FTOL};
+    if !common::live(&["lmp"]) {
+        return;
+    }
+    let (_t, dir) = scratch();
+    let p = committed_packing("reference/packing_700");
+    let file = "reference/lammps_response_700.csv";
+    let header = std::fs::read_to_string(root().join(file)).unwrap();
+    let header = header.lines().next().unwrap();
+    // the first relaxation of the sweep (smallest amplitude), as the file holds it first
+    let first = response_sweep()[0];
+    let threshold = RESPONSE_FTOL * p.mean_contact_force();
+    let row = response_row(&p, first, threshold, &dir).unwrap();
+    same_text(file, &format!("{header}\n{row}"), Some(1));
+}
