@@ -77,7 +77,8 @@ fn committed_decks_equal_the_generator() {
 #[test]
 fn a_changed_deck_line_is_caught_and_the_header_is_not() {
     let a = std::fs::read_to_string(root().join("lammps_inputs/static_700/in.static")).unwrap();
-    let other_header = a.replacen(DECKS_COMMAND, "isojam something else", 1);
+    // whichever command wrote it (`reference decks` or `reference regenerate`)
+    let other_header = a.replacen("# command: isojam", "# command: isojam something else;", 1);
     assert_ne!(a, other_header);
     assert_eq!(strip_header(&a), strip_header(&other_header));
     let changed = a.replace("neighbor 0.2 bin", "neighbor 0.3 bin");
