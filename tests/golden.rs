@@ -11,12 +11,13 @@ mod common;
 
 /// `x` to two significant digits as `{:.1e}` writes it (Rust's own exact decimal formatting of
 /// the binary value, the same on every platform for the same bits), with one exception: a
-/// value within 1e-12 (relative) of a rounding tie (its 16-digit expansion reads
-/// `d.d5000000000…` or `d.d4999999999…`) is rounded up in magnitude. Such a value is one that
+/// value within 1e-10 of the second digit's unit of a rounding tie (1e-12 to 1e-11 relative:
+/// its 16-digit expansion reads `d.d5000000000…` or `d.d4999999999…`) is rounded up in
+/// magnitude. Such a value is one that
 /// is a tie in exact arithmetic (a ratio of counts, a decimal input) reached through rounded
 /// operations whose last bits may differ between compilers or libm versions (fused
 /// multiply-add, `ln`, `powf`); `{:.1e}` alone would print it either side of the tie. Values
-/// this close to a tie by chance are rarer than 1 in 10^10, so the snap moves no genuine value.
+/// this close to a tie by chance are about 1 in 10^10, so the snap moves no genuine value.
 fn two_digits(x: f64) -> String {
     if !x.is_finite() {
         return x.to_string();
@@ -31,7 +32,7 @@ fn two_digits(x: f64) -> String {
         .collect();
     let tail = &digits[2..];
     let near_tie = tail.starts_with("5000000000") || tail.starts_with("4999999999");
-    // 1e-11 past a point within 1e-12 of the tie is above it, far below the next boundary
+    // x·1e-11 ≥ 1e-10 of the unit (x ≥ 10 units): past the tie, far below the next boundary
     let v = if near_tie { x * (1.0 + 1e-11) } else { x };
     format!("{v:.1e}")
 }
