@@ -5,7 +5,9 @@
 //! Under CI (`CI=true`, which `.ci/run` runs with; it also exports `INSTA_UPDATE=no`) insta
 //! writes nothing and a mismatched or missing snapshot fails the test.
 
+use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::OnceLock;
 
 mod common;
 
@@ -76,14 +78,7 @@ fn rounded(field: &str) -> String {
 /// and say in the commit which claims moved and why.
 #[test]
 fn quick_audit_claims_change_only_by_review() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("quick");
-    let o = Command::new(env!("CARGO_BIN_EXE_isojam"))
-        .args(["audit", "--quick", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = quick_audit();
     let mut rdr = csv::Reader::from_path(out.join("claims.csv")).unwrap();
     let header = rdr.headers().unwrap().clone();
     let col = |name: &str| {
@@ -108,6 +103,120 @@ fn quick_audit_claims_change_only_by_review() {
     }
     assert!(lines.len() > 60, "claims.csv has {} rows", lines.len() - 1);
     insta::assert_snapshot!("quick_audit_claims", lines.join("\n"));
+}
+
+/// The folder of one `isojam audit --quick` shared by the tests of this file (≈ 210
+/// CPU-seconds, the suite's largest cost, paid once), under cargo's test scratch folder.
+fn quick_audit() -> &'static Path {
+    static RUN: OnceLock<PathBuf> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("golden-quick-audit");
+        let _ = std::fs::remove_dir_all(&out);
+        let o = Command::new(env!("CARGO_BIN_EXE_isojam"))
+            .args(["audit", "--quick", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    })
+}
+
+const SHARD_SCRIPT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/cluster/audit-shards.sh");
+
+/// A relaxations.csv without its `seconds` column.
+fn without_seconds(path: &Path) -> Vec<Vec<String>> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let headers = r.headers().unwrap().clone();
+    let col = headers.iter().position(|h| h == "seconds").unwrap();
+    let mut rows = vec![headers.iter().map(String::from).collect::<Vec<_>>()];
+    for rec in r.records() {
+        rows.push(
+            rec.unwrap()
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != col)
+                .map(|(_, v)| v.to_string())
+                .collect(),
+        );
+    }
+    rows
+}
+
+#[test]
+fn shard_script_is_valid_bash() {
+    let o = Command::new("bash")
+        .args(["-n", SHARD_SCRIPT])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Shards (`isojam audit --shard K/N`, merged by `isojam report --from DIR1 DIR2 …`): the quick
+/// audit in two shards, run as two processes through the committed Slurm script's local mode,
+/// merges to the unsharded run's claims.csv byte for byte and to the same relaxations (every
+/// column but `seconds`); a merge missing a shard, or given one twice, is refused naming it.
+#[test]
+fn quick_audit_in_two_shards_merges_to_the_unsharded_claims() {
+    let root = Path::new(env!("CARGO_TARGET_TMPDIR")).join("golden-quick-shards");
+    let _ = std::fs::remove_dir_all(&root);
+    // the two shards side by side with the unsharded run
+    let script = Command::new("bash")
+        .arg(SHARD_SCRIPT)
+        .arg("2")
+        .arg(&root)
+        .arg("--quick")
+        .env("LOCAL", "1")
+        .env("ISOJAM", env!("CARGO_BIN_EXE_isojam"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let whole = quick_audit();
+    let merged = script.wait_with_output().unwrap();
+    let text = String::from_utf8_lossy(&merged.stdout);
+    assert!(
+        merged.status.success() && text.contains("reproductions"),
+        "{text}{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    let m = root.join("merged");
+    assert_eq!(
+        std::fs::read(m.join("claims.csv")).unwrap(),
+        std::fs::read(whole.join("claims.csv")).unwrap(),
+        "the merged claims.csv differs from the unsharded run's"
+    );
+    let mut scenes = 0;
+    for e in std::fs::read_dir(whole).unwrap() {
+        let csv = e.unwrap().path().join("relaxations.csv");
+        if csv.is_file() {
+            let name = csv.parent().unwrap().file_name().unwrap().to_owned();
+            assert_eq!(
+                without_seconds(&csv),
+                without_seconds(&m.join(&name).join("relaxations.csv")),
+                "{name:?}: relaxations differ"
+            );
+            scenes += 1;
+        }
+    }
+    assert!(scenes >= 4, "{scenes} scenes compared");
+    let s1 = root.join("shard-1");
+    for from in [vec![&s1], vec![&s1, &s1]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_isojam"))
+            .arg("report")
+            .arg("--from")
+            .args(&from)
+            .arg("--out")
+            .arg(root.join("bad"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success());
+        assert!(
+            err.contains("exactly once") && err.contains("/2"),
+            "{from:?}: {err}"
+        );
+    }
 }
 
 /// SHA-256 of the positions' f64 bits (x then y of each disk, little-endian).
