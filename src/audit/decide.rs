@@ -72,7 +72,7 @@ struct CostRow {
 }
 
 /// CPU seconds per fresh packing of the second stage, from the pilot's folder `out`: the mean
-/// over the pilot's Fig. 3b packings of each one's generation seconds (its meta.json) plus the
+/// over the pilot's Fig. 3b packings of each one's generation seconds (its record) plus the
 /// seconds of its dipolar relaxations in the second stage's scenes (their relaxations.csv,
 /// which hold each scene's own relaxations once). The pilot ran the same relaxations on
 /// packings of the same protocol, so this is what the second stage costs per packing on a
@@ -81,24 +81,8 @@ pub fn pilot_cost(out: &Path) -> Result<f64> {
     let fig3b = Scene::load(SceneId::Fig3b.name())?.variant(false);
     let mut per_seed: BTreeMap<u64, f64> = BTreeMap::new();
     for dir in packing_dirs(&fig3b, &out.join("packings")) {
-        let path = dir.join("meta.json");
-        let text = std::fs::read_to_string(&path).map_err(|e| IsojamError::Io {
-            path: path.clone(),
-            source: e,
-        })?;
-        let meta: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| IsojamError::BadInput {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-        let field = |k: &str| meta.get(k).and_then(|v| v.as_f64());
-        let (Some(seed), Some(seconds)) = (field("seed"), field("seconds")) else {
-            return Err(IsojamError::BadInput {
-                path,
-                message: "no seed or seconds".into(),
-            });
-        };
-        per_seed.insert(seed as u64, seconds);
+        let meta = crate::io::read_packing(&dir)?.meta;
+        per_seed.insert(meta.seed, meta.seconds);
     }
     for id in second_stage_scenes() {
         let path = out.join(id.name()).join("relaxations.csv");
@@ -276,13 +260,20 @@ mod tests {
     fn pilot_cost_counts_each_packing_once_and_dipolar_relaxations_only() {
         let dir = tempfile::tempdir().unwrap();
         let fig3b = Scene::load("fig3b").unwrap().variant(false);
+        // a small packing stands in for each pilot packing: only its record is read
+        let spec = crate::packing::PackingSpec::new(
+            30,
+            crate::contact::Law::Hertz,
+            crate::packing::Target::Pressure(1e-3),
+        );
+        let mut p = crate::packing::generate(&spec, &mut ()).unwrap();
         for (k, d) in packing_dirs(&fig3b, &dir.path().join("packings"))
             .iter()
             .enumerate()
         {
-            std::fs::create_dir_all(d).unwrap();
-            let meta = serde_json::json!({"seed": fig3b.packing.seeds[k], "seconds": 40.0});
-            std::fs::write(d.join("meta.json"), meta.to_string()).unwrap();
+            p.meta.seed = fig3b.packing.seeds[k];
+            p.meta.seconds = 40.0;
+            crate::io::write_packing(d, &p).unwrap();
         }
         for id in second_stage_scenes() {
             let d = dir.path().join(id.name());
