@@ -13,7 +13,7 @@ use std::path::PathBuf;
 
 fn fixture(n: usize) -> Packing {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("target/bench-fixtures/N{n}"));
-    if let Ok(p) = isojam::io::read_packing(&dir) {
+    if let Ok(p) = isojam::packing::read_packing(&dir) {
         return p;
     }
     let p = generate(
@@ -25,7 +25,7 @@ fn fixture(n: usize) -> Packing {
         &mut (),
     )
     .unwrap();
-    isojam::io::write_packing(&dir, &p).unwrap();
+    isojam::packing::write_packing(&dir, &p).unwrap();
     p
 }
 

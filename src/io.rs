@@ -1,17 +1,15 @@
-//! Reading and writing packings: `disks.csv` (`id,x,y,radius`, shortest round-trip f64),
-//! `packing.json` ([`PackingMeta`]) and contact tables. Every file is written atomically
-//! (a temporary file in the same folder, then a rename), so an interrupted run loses nothing
-//! that was there before.
+//! Files, independent of what they hold: atomic writes (a temporary file in the same folder,
+//! then a rename, so an interrupted run loses nothing that was there before), output-folder
+//! locks, reading with the path in the error, CSV rows through serde, SHA-256. The formats
+//! themselves belong to their modules (`disks.csv` and `packing.json` to
+//! [`crate::packing::files`]).
 
-use crate::contact::Contact;
-use crate::geometry::{Arena, Disks, Vec2};
-use crate::packing::{Packing, PackingMeta};
 use crate::{IsojamError, Result};
-use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> IsojamError + '_ {
+/// The [`IsojamError::Io`] of an operation on `path`.
+pub fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> IsojamError + '_ {
     move |source| IsojamError::Io {
         path: path.to_path_buf(),
         source,
@@ -205,29 +203,6 @@ pub fn csv_rows<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Res
         .collect()
 }
 
-/// `disks.csv` text: header `id,x,y,radius`, one row per disk, f64 in Rust's shortest
-/// round-trip form (parsing gives back the same bits).
-pub fn disks_csv(disks: &Disks) -> String {
-    let mut s = String::from("id,x,y,radius\n");
-    for i in 0..disks.len() {
-        let p = disks.pos[i];
-        s.push_str(&format!("{i},{:?},{:?},{:?}\n", p.x, p.y, disks.radius[i]));
-    }
-    s
-}
-
-/// Contact table text: header `i,j,nx,ny,overlap,force`, `j = -1` for the wall.
-pub fn contacts_csv(contacts: &[Contact]) -> String {
-    let mut s = String::from("i,j,nx,ny,overlap,force\n");
-    for c in contacts {
-        s.push_str(&format!(
-            "{},{},{:?},{:?},{:?},{:?}\n",
-            c.i, c.j, c.normal.x, c.normal.y, c.overlap, c.force
-        ));
-    }
-    s
-}
-
 /// The SHA-256 of `text`, in hexadecimal.
 pub fn sha256_hex(text: &[u8]) -> String {
     use sha2::{Digest, Sha256};
@@ -237,134 +212,12 @@ pub fn sha256_hex(text: &[u8]) -> String {
         .collect()
 }
 
-/// Writes `DIR/disks.csv` and `DIR/packing.json`, the record carrying the checksum of the disks
-/// file (so a half-replaced pair, or a disks file cut or edited, is found on reading).
-pub fn write_packing(dir: &Path, packing: &Packing) -> Result<()> {
-    let csv = disks_csv(&packing.disks);
-    let mut meta = packing.meta.clone();
-    meta.disks_sha256 = Some(sha256_hex(csv.as_bytes()));
-    write_atomic(&dir.join("disks.csv"), csv.as_bytes())?;
-    let json = serde_json::to_string_pretty(&meta).map_err(|e| IsojamError::BadInput {
-        path: dir.join("packing.json"),
-        message: e.to_string(),
-    })?;
-    write_atomic(&dir.join("packing.json"), json.as_bytes())
+/// The text of the file at `path` (the error names it).
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(io_err(path))
 }
 
-/// Parses `disks.csv`, checking the header, finiteness, radii and unique, complete ids
-/// `0..N` (rows may come in any order; disks are stored by id).
-pub fn read_disks_csv(path: &Path) -> Result<Disks> {
-    let bad = |message: String| IsojamError::BadInput {
-        path: path.to_path_buf(),
-        message,
-    };
-    let mut rdr = csv::Reader::from_path(path).map_err(|e| bad(e.to_string()))?;
-    let headers = rdr.headers().map_err(|e| bad(e.to_string()))?.clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h.trim() == name)
-            .ok_or_else(|| {
-                bad(format!(
-                    "missing column `{name}` (header must be id,x,y,radius)"
-                ))
-            })
-    };
-    let (ci, cx, cy, cr) = (col("id")?, col("x")?, col("y")?, col("radius")?);
-    let mut rows: Vec<(usize, Vec2, f64)> = Vec::new();
-    let mut seen = BTreeSet::new();
-    for (line, rec) in rdr.records().enumerate() {
-        let rec = rec.map_err(|e| bad(e.to_string()))?;
-        let row = line + 2;
-        let field = |c: usize, name: &str| -> Result<f64> {
-            let txt = rec
-                .get(c)
-                .ok_or_else(|| bad(format!("row {row}: missing `{name}`")))?;
-            let v: f64 = txt
-                .trim()
-                .parse()
-                .map_err(|_| bad(format!("row {row}: `{name}` = {txt:?} is not a number")))?;
-            if !v.is_finite() {
-                return Err(bad(format!("row {row}: `{name}` = {txt} is not finite")));
-            }
-            Ok(v)
-        };
-        let id_txt = rec.get(ci).unwrap_or("").trim();
-        let id: usize = id_txt.parse().map_err(|_| {
-            bad(format!(
-                "row {row}: `id` = {id_txt:?} is not a non-negative integer"
-            ))
-        })?;
-        if !seen.insert(id) {
-            return Err(bad(format!("row {row}: duplicate id {id}")));
-        }
-        let (x, y, r) = (field(cx, "x")?, field(cy, "y")?, field(cr, "radius")?);
-        if r <= 0.0 {
-            return Err(bad(format!("row {row}: `radius` = {r} must be > 0")));
-        }
-        rows.push((id, Vec2::new(x, y), r));
-    }
-    let n = rows.len();
-    if let Some(&missing) = (0..n).collect::<BTreeSet<_>>().difference(&seen).next() {
-        return Err(bad(format!("ids must be 0..{n}; id {missing} is missing")));
-    }
-    rows.sort_by_key(|r| r.0);
-    Disks::new(
-        rows.iter().map(|r| r.1).collect(),
-        rows.iter().map(|r| r.2).collect(),
-    )
-}
-
-/// Reads `DIR/disks.csv` and `DIR/packing.json`, checking that every disk lies inside the
-/// arena (`|x| < r_a`) and that the record matches the disks: its N, the checksum of the disks
-/// file (records written before it existed have none), and the pressure recomputed from the
-/// contacts (to 1e-6: a disk moved or a packing swapped for another shows).
-pub fn read_packing(dir: &Path) -> Result<Packing> {
-    let dpath = dir.join("disks.csv");
-    let disks = read_disks_csv(&dpath)?;
-    let jpath = dir.join("packing.json");
-    let text = std::fs::read_to_string(&jpath).map_err(io_err(&jpath))?;
-    let meta: PackingMeta = serde_json::from_str(&text).map_err(|e| IsojamError::BadInput {
-        path: jpath.clone(),
-        message: e.to_string(),
-    })?;
-    if meta.n != disks.len() {
-        return Err(IsojamError::BadInput {
-            path: jpath,
-            message: format!("n = {} but disks.csv has {} disks", meta.n, disks.len()),
-        });
-    }
-    let arena = Arena::new(meta.arena_radius, meta.wall)?;
-    if let Some(i) = (0..disks.len()).find(|&i| disks.pos[i].norm() >= arena.radius) {
-        return Err(IsojamError::BadInput {
-            path: dir.join("disks.csv"),
-            message: format!(
-                "disk {i} at distance {} lies outside the arena of radius {}",
-                disks.pos[i].norm(),
-                arena.radius
-            ),
-        });
-    }
-    if let Some(sum) = &meta.disks_sha256 {
-        let bytes = std::fs::read(&dpath).map_err(io_err(&dpath))?;
-        if &sha256_hex(&bytes) != sum {
-            return Err(IsojamError::BadInput {
-                path: dpath,
-                message: "does not match the checksum recorded in packing.json (cut, edited or replaced without its record): regenerate the packing".into(),
-            });
-        }
-    }
-    let packing = Packing { disks, arena, meta };
-    let c = packing.contacts();
-    let p = crate::observables::pressure(&packing.disks, &c, &packing.arena);
-    let recorded = packing.meta.pressure;
-    if (p - recorded).abs() > 1e-6 * recorded.abs() + 1e-300 {
-        return Err(IsojamError::BadInput {
-            path: jpath,
-            message: format!(
-                "records P = {recorded:e} but the disks give P = {p:e}: the record belongs to another state"
-            ),
-        });
-    }
-    Ok(packing)
+/// The bytes of the file at `path` (the error names it).
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(io_err(path))
 }

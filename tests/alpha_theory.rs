@@ -48,7 +48,7 @@ fn fitted_alpha_against_theory() {
     // this engine's constants, averaged over the scene's packings
     let mut own = Vec::new();
     for entry in std::fs::read_dir(dir.path().join("packings")).unwrap() {
-        let p = isojam::io::read_packing(&entry.unwrap().path()).unwrap();
+        let p = isojam::packing::read_packing(&entry.unwrap().path()).unwrap();
         let m = measure_moduli(&p, &ModuliSpec::default()).unwrap().moduli;
         own.push(
             alpha_from_moduli(m.kappa0, m.mu0, m.kappa1, m.mu1, 4.0)

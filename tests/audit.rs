@@ -38,7 +38,7 @@ fn mini_data(dir: &Path) -> AuditData {
         .unwrap()
         .unwrap()
         .path();
-    let packing = isojam::io::read_packing(&first).unwrap();
+    let packing = isojam::packing::read_packing(&first).unwrap();
     let (r_in, f2) = (fig3b.fits[0].r_in, 2e-5);
     let (_, mut state) = respond(&packing, &ResponseSpec::new(r_in, 0.0, f2)).unwrap();
     let chains = ForceChains::new(&packing, &mut state.system, r_in, f2);

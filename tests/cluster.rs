@@ -171,7 +171,7 @@ fn live_cluster_loop_agrees_with_isojam() {
 fn from_lammps_dump_refuses_another_packing() {
     let tmp = tempfile::tempdir().unwrap();
     let dump = tmp.path().join("final_relax.dump");
-    let p = isojam::io::read_packing(&root().join("reference/packing_700")).unwrap();
+    let p = isojam::packing::read_packing(&root().join("reference/packing_700")).unwrap();
     let mut text = String::from(
         "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n700\nITEM: BOX BOUNDS ff ff pp\n-1 1\n-1 1\n-1 1\nITEM: ATOMS id type x y radius v_member\n",
     );

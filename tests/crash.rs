@@ -144,7 +144,7 @@ fn a_killed_run_resumes_to_the_uninterrupted_result() {
         let left = packing_dirs(&out).len();
         // nothing partial is trusted: every packing the cache would serve is the reference's
         for d in packing_dirs(&out) {
-            if isojam::io::read_packing(&d).is_ok() {
+            if isojam::packing::read_packing(&d).is_ok() {
                 let name = d.file_name().unwrap().to_string_lossy().into_owned();
                 let (_, bytes) = ref_disks.iter().find(|(n, _)| *n == name).unwrap();
                 assert_eq!(

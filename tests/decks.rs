@@ -27,7 +27,7 @@ const FORCE_TOL: f64 = 1e-10;
 
 #[test]
 fn reference_contact_forces_match_lammps() {
-    let p = isojam::io::read_packing(&root().join("reference/packing_700")).unwrap();
+    let p = isojam::packing::read_packing(&root().join("reference/packing_700")).unwrap();
     let lammps =
         read_reference_contacts(&root().join("reference/lammps_contacts_700.csv")).unwrap();
     let c = compare_contacts(&p, &lammps);
@@ -59,7 +59,7 @@ fn pair_only(p: &Packing) -> (Vec<Vec2>, Vec<nalgebra::Matrix2<f64>>) {
 
 #[test]
 fn reference_per_atom_stress_is_half_the_papers() {
-    let p = isojam::io::read_packing(&root().join("reference/packing_700")).unwrap();
+    let p = isojam::packing::read_packing(&root().join("reference/packing_700")).unwrap();
     let (forces, sigma) = pair_only(&p);
     let mut rdr = csv::Reader::from_path(root().join("reference/lammps_atoms_700.csv")).unwrap();
     let mut n = 0;
@@ -205,9 +205,10 @@ fn reference_pressures_and_contact_counts_match_lammps() {
             r[1].parse().unwrap(),
             r[2].parse().unwrap(),
         );
-        let p = isojam::io::read_packing(&root().join(format!("reference/scaling_700/dphi_{k}")))
-            .unwrap();
-        assert_eq!(p.meta.dphi, Some(dphi));
+        let p =
+            isojam::packing::read_packing(&root().join(format!("reference/scaling_700/dphi_{k}")))
+                .unwrap();
+        assert_eq!(p.meta.state.jamming.dphi, Some(dphi));
         let contacts = p.contacts();
         let n_dd = contacts.iter().filter(|c| c.j != WALL).count();
         let ours = isojam::observables::pressure(&p.disks, &contacts, &p.arena);
@@ -227,7 +228,7 @@ fn reference_pressures_and_contact_counts_match_lammps() {
 /// comment line.
 #[test]
 fn deck_title_stays_short_under_a_long_path() {
-    let p = isojam::io::read_packing(&root().join("reference/packing_700")).unwrap();
+    let p = isojam::packing::read_packing(&root().join("reference/packing_700")).unwrap();
     let command = format!(
         "isojam decks --out /{}",
         "very-long-folder-name/".repeat(30)

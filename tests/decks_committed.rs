@@ -25,7 +25,7 @@ fn files_in(dir: &Path) -> BTreeSet<String> {
 
 #[test]
 fn committed_decks_equal_the_generator() {
-    let packing = isojam::io::read_packing(&root().join("reference/packing_700")).unwrap();
+    let packing = isojam::packing::read_packing(&root().join("reference/packing_700")).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let decks = committed_decks(&packing, DECKS_COMMAND);
     // every folder of lammps_inputs/ is a generated one

@@ -31,7 +31,7 @@ fn root() -> &'static Path {
 }
 
 fn reference_packing() -> Packing {
-    isojam::io::read_packing(&root().join("reference/packing_700")).unwrap()
+    isojam::packing::read_packing(&root().join("reference/packing_700")).unwrap()
 }
 
 /// One row of reference/lammps_response_700.csv: (kind, f0, f2, p_b, s_b, p_l, s_l).

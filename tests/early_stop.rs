@@ -18,7 +18,7 @@ fn packing() -> &'static Packing {
     static P: OnceLock<Packing> = OnceLock::new();
     P.get_or_init(|| {
         let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-        isojam::io::read_packing(&root.join("reference/packing_700")).unwrap()
+        isojam::packing::read_packing(&root.join("reference/packing_700")).unwrap()
     })
 }
 

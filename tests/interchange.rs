@@ -45,13 +45,16 @@ fn same_bits(a: &isojam::packing::Packing, b: &isojam::packing::Packing) {
     }
     assert_eq!(a.arena.radius.to_bits(), b.arena.radius.to_bits());
     assert_eq!(
-        isojam::io::disks_csv(&a.disks),
-        isojam::io::disks_csv(&b.disks)
+        isojam::packing::disks_csv(&a.disks),
+        isojam::packing::disks_csv(&b.disks)
     );
     // the record is recomputed from the same disks: the same pressure and contacts
-    assert_eq!(a.meta.pressure.to_bits(), b.meta.pressure.to_bits());
-    assert_eq!(a.meta.n_contacts, b.meta.n_contacts);
-    assert_eq!(a.meta.z_nonrattler, b.meta.z_nonrattler);
+    assert_eq!(
+        a.meta.state.pressure.to_bits(),
+        b.meta.state.pressure.to_bits()
+    );
+    assert_eq!(a.meta.state.n_contacts, b.meta.state.n_contacts);
+    assert_eq!(a.meta.state.z_nonrattler, b.meta.state.z_nonrattler);
 }
 
 #[test]
@@ -67,10 +70,16 @@ fn dump_export_then_import_gives_the_same_disks_bit_for_bit() {
     };
     let back = import(&ImportSource::LammpsDump(file.clone()), &spec).unwrap();
     same_bits(&p, &back);
-    assert!(back.meta.origin.as_deref().unwrap().contains("lammps-dump"));
+    assert!(back
+        .meta
+        .provenance
+        .origin
+        .as_deref()
+        .unwrap()
+        .contains("lammps-dump"));
     // written and read back as a packing folder, it passes every check of read_packing
-    isojam::io::write_packing(&dir.join("imported"), &back).unwrap();
-    let read = isojam::io::read_packing(&dir.join("imported")).unwrap();
+    isojam::packing::write_packing(&dir.join("imported"), &back).unwrap();
+    let read = isojam::packing::read_packing(&dir.join("imported")).unwrap();
     same_bits(&p, &read);
     // the ring column flags exactly the disks within D/2 of r_in
     let ring = per.ring.as_ref().unwrap();
@@ -107,9 +116,9 @@ fn deck_data_file_imports_with_its_tag() {
     )
     .unwrap();
     same_bits(&p, &back);
-    assert_eq!(back.meta.protocol, Protocol::Anneal);
-    assert_eq!(back.meta.seed, 7);
-    assert_eq!(back.meta.wall, p.meta.wall);
+    assert_eq!(back.meta.spec.protocol, Protocol::Anneal);
+    assert_eq!(back.meta.spec.seed, 7);
+    assert_eq!(back.meta.spec.wall, p.meta.spec.wall);
 }
 
 #[test]
@@ -125,7 +134,7 @@ fn extxyz_has_one_line_per_disk_and_the_properties_header() {
     // σ^μ summed over disks is twice the pair virial: −tr/2 of Σσ^μ/(2A) is P
     let tr: f64 = per.stress.iter().map(|s| s.trace()).sum();
     let p_from_export = -tr / 2.0 / (2.0 * p.arena.area());
-    assert!((p_from_export / p.meta.pressure - 1.0).abs() < 1e-12);
+    assert!((p_from_export / p.meta.state.pressure - 1.0).abs() < 1e-12);
 }
 
 #[test]
@@ -213,25 +222,25 @@ fn lammps_generation_deck_reaches_the_target_and_imports() {
             .with_tag_file(&dir.join("final.tag"))
             .unwrap();
         let p = import(&ImportSource::LammpsDump(dir.join("final.dump")), &spec_in).unwrap();
-        assert_eq!(p.meta.protocol, protocol);
+        assert_eq!(p.meta.spec.protocol, protocol);
         // the tag carries the target, so a scene's packing cache takes the packing
-        assert_eq!(p.meta.target, Some(Target::Pressure(p_target)));
+        assert_eq!(p.meta.spec.target, Some(Target::Pressure(p_target)));
         assert!(
-            (p.meta.pressure / p_target - 1.0).abs() < 2e-3,
+            (p.meta.state.pressure / p_target - 1.0).abs() < 2e-3,
             "{protocol:?}: P = {:e}",
-            p.meta.pressure
+            p.meta.state.pressure
         );
         assert!(
-            p.meta.max_force < 1e-6 * p.meta.mean_contact_force,
+            p.meta.state.max_force < 1e-6 * p.meta.state.mean_contact_force,
             "{protocol:?}: max|F| = {:e}",
-            p.meta.max_force
+            p.meta.state.max_force
         );
         let native = generate(&spec, &mut ()).unwrap();
         assert!(
-            (p.meta.z_nonrattler - native.meta.z_nonrattler).abs() < 0.1,
+            (p.meta.state.z_nonrattler - native.meta.state.z_nonrattler).abs() < 0.1,
             "{protocol:?}: Z_nr {} against isojam's {}",
-            p.meta.z_nonrattler,
-            native.meta.z_nonrattler
+            p.meta.state.z_nonrattler,
+            native.meta.state.z_nonrattler
         );
     }
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 
 #[test]
 fn launcher_follows_the_environment() {
-    let p = isojam::io::read_packing(
+    let p = isojam::packing::read_packing(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/packing_700"),
     )
     .unwrap();

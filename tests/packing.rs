@@ -18,8 +18,8 @@ fn same_seed_gives_bit_identical_disks_csv() {
     let a = generate(&spec(150, Law::Hertz, 0.02, 42), &mut ()).unwrap();
     let b = generate(&spec(150, Law::Hertz, 0.02, 42), &mut ()).unwrap();
     assert_eq!(
-        isojam::io::disks_csv(&a.disks),
-        isojam::io::disks_csv(&b.disks)
+        isojam::packing::disks_csv(&a.disks),
+        isojam::packing::disks_csv(&b.disks)
     );
     for (p, q) in a.disks.pos.iter().zip(&b.disks.pos) {
         assert_eq!(p.x.to_bits(), q.x.to_bits());
@@ -27,8 +27,8 @@ fn same_seed_gives_bit_identical_disks_csv() {
     }
     let c = generate(&spec(150, Law::Hertz, 0.02, 43), &mut ()).unwrap();
     assert_ne!(
-        isojam::io::disks_csv(&a.disks),
-        isojam::io::disks_csv(&c.disks)
+        isojam::packing::disks_csv(&a.disks),
+        isojam::packing::disks_csv(&c.disks)
     );
 }
 
@@ -36,8 +36,8 @@ fn same_seed_gives_bit_identical_disks_csv() {
 fn disks_csv_round_trips_exactly() {
     let p = generate(&spec(60, Law::Harmonic, 0.05, 7), &mut ()).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    isojam::io::write_packing(dir.path(), &p).unwrap();
-    let q = isojam::io::read_packing(dir.path()).unwrap();
+    isojam::packing::write_packing(dir.path(), &p).unwrap();
+    let q = isojam::packing::read_packing(dir.path()).unwrap();
     assert_eq!(p.disks, q.disks);
     assert_eq!(p.meta, q.meta);
 }
@@ -53,21 +53,28 @@ fn relaxed_packing_meets_its_tolerance_and_record() {
         s.protocol = protocol;
         let p = generate(&s, &mut ()).unwrap();
         let m = &p.meta;
-        assert!(m.max_force < 1e-9 * m.mean_contact_force, "{law:?}: {m:?}");
+        assert!(
+            m.state.max_force < 1e-9 * m.state.mean_contact_force,
+            "{law:?}: {m:?}"
+        );
         // the final φ_J re-search accepts a shift of at most 2 % of Δφ (unless it ran out of
         // checks, which the record says)
-        let (phi_j, dphi) = (m.phi_j.unwrap(), m.dphi.unwrap());
-        assert!((m.phi - phi_j - dphi).abs() < 1e-15);
+        let (phi_j, dphi) = (
+            m.state.jamming.phi_j.unwrap(),
+            m.state.jamming.dphi.unwrap(),
+        );
+        assert!((m.state.phi - phi_j - dphi).abs() < 1e-15);
         assert!(
-            (dphi - 0.03).abs() <= 0.02 * 0.03 || m.phi_j_checks == s.search.final_checks,
+            (dphi - 0.03).abs() <= 0.02 * 0.03
+                || m.state.jamming.phi_j_checks == s.search.final_checks,
             "{m:?}"
         );
         assert!((p.disks.mean_diameter() - 1.0).abs() < 1e-14);
         assert!(
-            m.z_nonrattler > 4.0,
+            m.state.z_nonrattler > 4.0,
             "jammed packings are hyperstatic: {m:?}"
         );
-        assert!(m.pressure > 0.0);
+        assert!(m.state.pressure > 0.0);
         // a fresh evaluation of the written state reproduces the recorded residual
         let mut sys = System::new(
             ForceField {
@@ -77,11 +84,11 @@ fn relaxed_packing_meets_its_tolerance_and_record() {
             p.disks.clone(),
         );
         let e = sys.evaluate(&mut isojam::minimise::NoExternal);
-        assert!((e.max_force - m.max_force).abs() <= 1e-15 + 1e-9 * m.max_force);
+        assert!((e.max_force - m.state.max_force).abs() <= 1e-15 + 1e-9 * m.state.max_force);
         // without forcing, the wall forces balance
         let wall = net_wall_force(&mut sys);
         assert!(
-            wall.norm() <= m.n as f64 * m.max_force,
+            wall.norm() <= m.spec.n as f64 * m.state.max_force,
             "net wall force {wall}"
         );
     }
@@ -98,21 +105,27 @@ fn pressure_targeted_packings_hit_p_init_and_record_every_dphi() {
         s.seed = 5;
         let p = generate(&s, &mut ()).unwrap();
         let m = &p.meta;
-        assert!((m.pressure / p_target - 1.0).abs() < 1e-3, "{m:?}");
-        assert!(m.max_force < 1e-9 * m.mean_contact_force, "{m:?}");
-        assert_eq!(m.phi_j, None);
-        assert_eq!(m.dphi, None);
-        assert_eq!(m.target, Some(Target::Pressure(p_target)));
-        let from_p = m.dphi_from_pressure.unwrap();
-        assert!((0.27 * from_p.powf(1.5) / m.pressure - 1.0).abs() < 1e-12);
-        assert!(m.dphi_from_z.is_some() && m.z_nonrattler > 4.0, "{m:?}");
+        assert!((m.state.pressure / p_target - 1.0).abs() < 1e-3, "{m:?}");
+        assert!(
+            m.state.max_force < 1e-9 * m.state.mean_contact_force,
+            "{m:?}"
+        );
+        assert_eq!(m.state.jamming.phi_j, None);
+        assert_eq!(m.state.jamming.dphi, None);
+        assert_eq!(m.spec.target, Some(Target::Pressure(p_target)));
+        let from_p = m.state.dphi_from_pressure.unwrap();
+        assert!((0.27 * from_p.powf(1.5) / m.state.pressure - 1.0).abs() < 1e-12);
+        assert!(
+            m.state.dphi_from_z.is_some() && m.state.z_nonrattler > 4.0,
+            "{m:?}"
+        );
         assert_eq!(
-            m.langevin_steps,
-            if protocol == Protocol::Anneal {
+            m.cost.langevin_steps,
+            Some(if protocol == Protocol::Anneal {
                 s.anneal.cycles * (s.anneal.hold_steps + s.anneal.cool_steps)
             } else {
                 0
-            }
+            })
         );
     }
 }
@@ -124,8 +137,11 @@ fn own_jamming_point_records_phi_j_for_a_pressure_target() {
     s.own_jamming_point = true;
     let p = generate(&s, &mut ()).unwrap();
     let m = &p.meta;
-    assert!((m.pressure / 1e-3 - 1.0).abs() < 1e-3);
-    assert!(m.phi_j.is_some() && m.dphi.unwrap() > 0.0, "{m:?}");
+    assert!((m.state.pressure / 1e-3 - 1.0).abs() < 1e-3);
+    assert!(
+        m.state.jamming.phi_j.is_some() && m.state.jamming.dphi.unwrap() > 0.0,
+        "{m:?}"
+    );
 }
 
 /// The total force the wall exerts on the disks.
@@ -206,7 +222,11 @@ fn pressure_target_is_met() {
     let mut s = PackingSpec::new(200, Law::Hertz, Target::Pressure(1e-4));
     s.seed = 2;
     let p = generate(&s, &mut ()).unwrap();
-    assert!((p.meta.pressure / 1e-4 - 1.0).abs() < 1e-3, "{:?}", p.meta);
+    assert!(
+        (p.meta.state.pressure / 1e-4 - 1.0).abs() < 1e-3,
+        "{:?}",
+        p.meta
+    );
 }
 
 /// The two-probe check of a compressed packing's jamming point (`brackets`) agrees with the

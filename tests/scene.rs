@@ -267,13 +267,13 @@ fn per_pressure_amplitudes_are_multiples_of_p_init() {
             .map(|e| e.unwrap().path())
             .find(|p| p.to_string_lossy().ends_with(&format!("seed{}", row.seed)))
             .unwrap();
-        let p = isojam::io::read_packing(&dir).unwrap();
-        let unit = row.f2.abs() / p.meta.pressure;
+        let p = isojam::packing::read_packing(&dir).unwrap();
+        let unit = row.f2.abs() / p.meta.state.pressure;
         assert!(
             [0.01, 0.03].iter().any(|a| (unit - a).abs() < 1e-12 * a),
             "f2 = {} is not a multiple of P_init = {}",
             row.f2,
-            p.meta.pressure
+            p.meta.state.pressure
         );
     }
 }
@@ -359,7 +359,7 @@ fn a_quarter_turn_of_the_dipole_flips_its_sign() {
     let dir = tempfile::tempdir().unwrap();
     let scene = Scene::parse(MINI, "mini").unwrap();
     let r = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
-    let p = isojam::io::read_packing(
+    let p = isojam::packing::read_packing(
         &std::fs::read_dir(dir.path().join("packings"))
             .unwrap()
             .next()

@@ -123,7 +123,7 @@ fn unjamming_is_reported_as_unjammed() {
     let p = packing();
     let relax = |dphi: f64| {
         let mut sys = System::new(p.field(), p.disks.clone());
-        set_packing_fraction(&mut sys, p.meta.phi_j.unwrap() + dphi).unwrap();
+        set_packing_fraction(&mut sys, p.meta.state.jamming.phi_j.unwrap() + dphi).unwrap();
         let criteria = Criteria {
             tolerance: Tolerance::Relative(1e-6),
             max_iterations: 40_000,
@@ -140,7 +140,7 @@ fn unjamming_is_reported_as_unjammed() {
     };
     let (t, s) = relax(-1e-3);
     assert_eq!(t, Termination::EnergyFloor);
-    assert_eq!(s.n_rattlers, p.meta.n);
+    assert_eq!(s.n_rattlers, p.meta.spec.n);
     let (t, s) = relax(1e-3);
     assert_eq!(t, Termination::Converged);
     assert!(s.z_nonrattler > 4.0, "{s:?}");

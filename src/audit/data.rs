@@ -365,7 +365,7 @@ pub fn collect(
         || first_packing_studies(first, &batch[fig3b]),
     );
     let metas = scene_metas(&plan, fig3b, |k| {
-        crate::io::read_packing(&plan.packings[k].dir).ok()
+        crate::packing::read_packing(&plan.packings[k].dir).ok()
     });
     finish(
         variant,
@@ -536,7 +536,7 @@ fn own_alpha(p: &Packing, sc: &Scene) -> Option<OwnModuliAlpha> {
     let m = measure_moduli(p, &ModuliSpec::default()).ok()?.moduli;
     let a = alpha_from_moduli(m.kappa0, m.mu0, m.kappa1, m.mu1, ratio * ratio).ok()?;
     Some(OwnModuliAlpha {
-        seed: p.meta.seed,
+        seed: p.meta.spec.seed,
         ratio,
         alpha: a.alpha,
     })

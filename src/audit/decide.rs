@@ -124,7 +124,7 @@ pub fn second_stage(
     }
     let packings = packing_dirs(&scenes[0], &cache)
         .iter()
-        .filter_map(|d| crate::io::read_packing(d).ok())
+        .filter_map(|d| crate::packing::read_packing(d).ok())
         .map(|p| p.meta)
         .collect();
     Ok(AuditData::of_scenes(

@@ -365,21 +365,21 @@ pub(super) fn claims() -> Vec<(&'static str, Measure)> {
             let ratios: Vec<f64> = d
                 .packings
                 .iter()
-                .filter_map(|m| Some(m.dphi_from_z? / m.dphi_from_pressure?))
+                .filter_map(|m| Some(m.state.dphi_from_z? / m.state.dphi_from_pressure?))
                 .collect();
             if ratios.len() < 2 {
                 return Err("fewer than two Fig. 3b packings with both readings".into());
             }
             let (m, se) = mean_se(&ratios);
-            let (p, _) = dphi_of(d, |m| m.dphi_from_pressure);
-            let (z, _) = dphi_of(d, |m| m.dphi_from_z);
+            let (p, _) = dphi_of(d, |m| m.state.dphi_from_pressure);
+            let (z, _) = dphi_of(d, |m| m.state.dphi_from_z);
             measured(
                 m,
                 se,
                 format!(
                     "Δφ from Z over Δφ from P_init on the {} Fig. 3b packings (N = {}): Δφ_P = {p:.4}, Δφ_Z = {z:.4}",
                     ratios.len(),
-                    d.packings.first().map_or(0, |m| m.n)
+                    d.packings.first().map_or(0, |m| m.spec.n)
                 ),
             )
         }),
@@ -841,7 +841,7 @@ fn linearity(d: &AuditData, kind: Kind) -> Outcome {
     let p_init = d
         .packings
         .iter()
-        .map(|m| m.pressure)
+        .map(|m| m.state.pressure)
         .fold(f64::INFINITY, f64::min);
     let amp = |r: &Row| if kind == Kind::Isotropic { r.f0 } else { r.f2 };
     let per = |r: &Row| {

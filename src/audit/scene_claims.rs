@@ -196,7 +196,8 @@ fn linear_ratio(d: &AuditData, kind: Kind) -> Outcome {
 fn vertical(d: &AuditData) -> Outcome {
     let (a, why) = paper_estimate(d, SceneId::S4S6, 2.0, "α", |c| c.alpha)?;
     let (b, _) = paper_estimate(d, SceneId::S4S6, 2.0, "B", |c| c.b)?;
-    let p = d.packings.iter().map(|m| m.pressure).sum::<f64>() / d.packings.len().max(1) as f64;
+    let p =
+        d.packings.iter().map(|m| m.state.pressure).sum::<f64>() / d.packings.len().max(1) as f64;
     let v = a.value * p * p - (1.0 + b.value) * p;
     let se = ((a.stderr * p * p).powi(2) + (b.stderr * p).powi(2)).sqrt();
     measured(

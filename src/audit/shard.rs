@@ -214,7 +214,7 @@ pub fn merge_shards(
     let read = |k: usize| {
         let name = folder_name(&plan.packings[k].dir);
         dirs.iter()
-            .find_map(|d| crate::io::read_packing(&d.join("packings").join(&name)).ok())
+            .find_map(|d| crate::packing::read_packing(&d.join("packings").join(&name)).ok())
     };
     let packings = Packings::read((0..plan.packings.len()).map(read).collect());
     let fig3b = fig3b_index(&scenes)?;

@@ -67,7 +67,7 @@ impl ForcingArgs {
                 .into());
             }
         }
-        let p = packing.meta.pressure;
+        let p = packing.meta.state.pressure;
         for (flag, v) in [("f0", self.f0), ("f2", self.f2)] {
             warn_regime(flag, v.abs() <= 10.0 * p, &format!(
                 "|{v:e}| is more than 10 P_init = {:.2e}: the paper's forcing stays ≲ P_init (Appendix A) and the ring may tear out of the packing",

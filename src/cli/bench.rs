@@ -53,7 +53,7 @@ pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
         &[Place::Folder("out", &a.out, &[])],
         &[Place::Folder("packing", &a.packing, PACKING_FILES)],
     )?;
-    let p = isojam::io::read_packing(&a.packing)?;
+    let p = isojam::packing::read_packing(&a.packing)?;
     let r = match a.versus {
         Versus::Lammps => versus_lammps(&p, a.perturb, a.ftol, &a.ranks, &a.out)?,
         Versus::Liggghts => {

@@ -21,9 +21,9 @@ pub fn run(a: &ContactsArgs, json: bool) -> anyhow::Result<()> {
         &[Place::File("out", &a.out)],
         &[Place::Folder("packing", &a.packing, PACKING_FILES)],
     )?;
-    let p = isojam::io::read_packing(&a.packing)?;
+    let p = isojam::packing::read_packing(&a.packing)?;
     let contacts = p.contacts();
-    isojam::io::write_atomic(&a.out, isojam::io::contacts_csv(&contacts).as_bytes())?;
+    isojam::io::write_atomic(&a.out, isojam::contact::contacts_csv(&contacts).as_bytes())?;
     let n_wall = contacts
         .iter()
         .filter(|c| c.j == isojam::contact::WALL)
@@ -34,8 +34,8 @@ pub fn run(a: &ContactsArgs, json: bool) -> anyhow::Result<()> {
             serde_json::json!({
                 "n_contacts": contacts.len() - n_wall,
                 "n_wall_contacts": n_wall,
-                "law": p.meta.law.name(),
-                "wall": p.meta.wall.name(),
+                "law": p.meta.spec.law.name(),
+                "wall": p.meta.spec.wall.name(),
                 "out": a.out.display().to_string(),
             })
         );

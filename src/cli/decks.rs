@@ -77,7 +77,7 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
         &[Place::Folder("out", &a.out, &[])],
         &[Place::Folder("packing", packing, PACKING_FILES)],
     )?;
-    let p = isojam::io::read_packing(packing)?;
+    let p = isojam::packing::read_packing(packing)?;
     let (name, exe) = match a.engine {
         Engine::Lammps => ("lammps", "lmp"),
         Engine::Liggghts => ("liggghts", "liggghts"),
@@ -102,7 +102,7 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
         },
         Some(r_in) => {
             a.ring.check_against(&p)?;
-            let spec = a.ring.spec(r_in, p.meta.law);
+            let spec = a.ring.spec(r_in, p.meta.spec.law);
             spec.validate(p.arena.r_out())?;
             spec.ftol.validate()?;
             let threshold = spec.ftol.threshold(p.mean_contact_force());

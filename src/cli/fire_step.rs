@@ -24,7 +24,7 @@ pub fn run(a: &FireStepArgs, json: bool) -> anyhow::Result<()> {
         &[Place::File("out", &a.out)],
         &[Place::Folder("packing", &a.packing, PACKING_FILES)],
     )?;
-    let p = isojam::io::read_packing(&a.packing)?;
+    let p = isojam::packing::read_packing(&a.packing)?;
     let rows = scan(&p)?;
     isojam::io::write_atomic(&a.out, to_csv(&rows)?.as_bytes())?;
     if json {

@@ -87,17 +87,17 @@ pub fn run_import(a: &ImportArgs, json: bool) -> anyhow::Result<()> {
     };
     let packing = import(&source, &spec)?;
     let m = &packing.meta;
-    let relative = m.max_force / m.mean_contact_force;
+    let relative = m.state.max_force / m.state.mean_contact_force;
     // the balance a generated packing has (pack --ftol default 1e-9, relative)
     super::args::warn_regime(
         "out",
         relative <= 1e-6,
         &format!(
             "the imported disks are not balanced: max|F| = {:.2e} is {relative:.1e} of the mean contact force (isojam's packings: 1e-9); relax them before measuring responses",
-            m.max_force
+            m.state.max_force
         ),
     );
-    isojam::io::write_packing(&a.out, &packing)
+    isojam::packing::write_packing(&a.out, &packing)
         .with_context(|| format!("writing the packing to {}", a.out.display()))?;
     if json {
         println!("{}", serde_json::to_string(m)?);
@@ -105,16 +105,16 @@ pub fn run_import(a: &ImportArgs, json: bool) -> anyhow::Result<()> {
         println!(
             "N = {}, phi = {:.5}, P = {:.4e}, Z = {:.3}, Z_nr = {:.3}, rattlers = {}, max|F| = {:.2e}\n\
              dphi from P = {}, from Z = {}\nfrom {} -> {}",
-            m.n,
-            m.phi,
-            m.pressure,
-            m.z,
-            m.z_nonrattler,
-            m.n_rattlers,
-            m.max_force,
-            super::pack::fmt_opt(m.dphi_from_pressure),
-            super::pack::fmt_opt(m.dphi_from_z),
-            m.origin.as_deref().unwrap_or(""),
+            m.spec.n,
+            m.state.phi,
+            m.state.pressure,
+            m.state.z,
+            m.state.z_nonrattler,
+            m.state.n_rattlers,
+            m.state.max_force,
+            super::pack::fmt_opt(m.state.dphi_from_pressure),
+            super::pack::fmt_opt(m.state.dphi_from_z),
+            m.provenance.origin.as_deref().unwrap_or(""),
             a.out.display()
         );
     }
@@ -152,7 +152,7 @@ pub fn run_export(a: &ExportArgs, json: bool) -> anyhow::Result<()> {
             &[Place::Folder("packing", &a.packing, PACKING_FILES)],
         )?;
     }
-    let p = isojam::io::read_packing(&a.packing)?;
+    let p = isojam::packing::read_packing(&a.packing)?;
     let per = PerDisk::of(&p, a.r_in)?;
     let text = export(&p, &per, a.format);
     match &a.out {
@@ -162,8 +162,8 @@ pub fn run_export(a: &ExportArgs, json: bool) -> anyhow::Result<()> {
                 "isojam import --lammps-dump {} --arena-radius {:?} --law {} --wall {} --out DIR",
                 out.display(),
                 p.arena.radius,
-                p.meta.law.name(),
-                p.meta.wall.name()
+                p.meta.spec.law.name(),
+                p.meta.spec.wall.name()
             );
             if json {
                 println!(

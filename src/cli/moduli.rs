@@ -27,7 +27,7 @@ pub struct ModuliArgs {
 pub fn run(a: &ModuliArgs, json: bool) -> anyhow::Result<()> {
     // checked before the measurement, which takes minutes at paper size
     let rho = isojam::theory::continuum::rho_from_ratio(a.ratio)?;
-    let p = isojam::io::read_packing(&a.packing)?;
+    let p = isojam::packing::read_packing(&a.packing)?;
     let spec = ModuliSpec {
         strain: a.strain,
         dphi_step: a.dphi_step,

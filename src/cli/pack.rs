@@ -88,8 +88,8 @@ pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
     let result = generate(&spec, &mut spinner);
     spinner.finish();
     let mut packing = result?;
-    packing.meta.seconds = start.elapsed().as_secs_f64();
-    isojam::io::write_packing(&a.out, &packing)
+    packing.meta.cost.seconds = start.elapsed().as_secs_f64();
+    isojam::packing::write_packing(&a.out, &packing)
         .with_context(|| format!("writing the packing to {}", a.out.display()))?;
     let m = &packing.meta;
     if json {
@@ -100,21 +100,21 @@ pub fn run(a: &PackArgs, json: bool) -> anyhow::Result<()> {
              P = {:.4e}, Z = {:.3}, Z_nr = {:.3}, rattlers = {}, max|F| = {:.2e}\n\
              dphi from P = {}, from Z = {}\n\
              {} iterations in {:.2} s -> {}",
-            m.n,
-            m.law.name(),
-            m.protocol.name(),
-            m.phi,
-            fmt_opt(m.phi_j),
-            fmt_opt(m.dphi),
-            m.pressure,
-            m.z,
-            m.z_nonrattler,
-            m.n_rattlers,
-            m.max_force,
-            fmt_opt(m.dphi_from_pressure),
-            fmt_opt(m.dphi_from_z),
-            m.iterations,
-            m.seconds,
+            m.spec.n,
+            m.spec.law.name(),
+            m.spec.protocol.name(),
+            m.state.phi,
+            fmt_opt(m.state.jamming.phi_j),
+            fmt_opt(m.state.jamming.dphi),
+            m.state.pressure,
+            m.state.z,
+            m.state.z_nonrattler,
+            m.state.n_rattlers,
+            m.state.max_force,
+            fmt_opt(m.state.dphi_from_pressure),
+            fmt_opt(m.state.dphi_from_z),
+            m.cost.iterations,
+            m.cost.seconds,
             a.out.display()
         );
     }

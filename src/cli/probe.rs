@@ -24,7 +24,7 @@ pub struct ProbeArgs {
 
 /// Runs `isojam probe`.
 pub fn run(a: &ProbeArgs, json: bool) -> anyhow::Result<()> {
-    let p = isojam::io::read_packing(&a.packing)?;
+    let p = isojam::packing::read_packing(&a.packing)?;
     let r = stability_probe(&p, a.amplitude, a.seed, a.ftol)?;
     if json {
         println!("{}", serde_json::to_string(&r)?);

@@ -51,9 +51,9 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
             &[Place::Folder("packing", &a.packing, PACKING_FILES)],
         )?;
     }
-    let packing = isojam::io::read_packing(&a.packing)?;
+    let packing = isojam::packing::read_packing(&a.packing)?;
     a.ring.check_against(&packing)?;
-    let mut spec = a.ring.spec(a.r_in, packing.meta.law);
+    let mut spec = a.ring.spec(a.r_in, packing.meta.spec.law);
     spec.r_res = a.r_res;
     spec.theta0 = a.theta0.to_radians();
     if let Some(dump) = &a.from_lammps_dump {
@@ -67,8 +67,8 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
         relaxed.disks = state.system.disks.clone();
         // the record describes the relaxed disks (unforced pressure, contacts, forces)
         relaxed.refresh_record();
-        relaxed.meta.seconds = seconds;
-        isojam::io::write_packing(dir, &relaxed)?;
+        relaxed.meta.cost.seconds = seconds;
+        isojam::packing::write_packing(dir, &relaxed)?;
         let mut csv = String::from("id,fx,fy\n");
         for (i, f) in &state.applied {
             csv.push_str(&format!("{i},{:?},{:?}\n", f.x, f.y));

@@ -187,7 +187,7 @@ pub fn versus_lammps(
 ) -> Result<VersusLammps> {
     let start = perturbed(p, amplitude);
     let fire = Fire::new(
-        FireParams::with_dt(FireParams::default_dt(p.meta.law)),
+        FireParams::with_dt(FireParams::default_dt(p.meta.spec.law)),
         absolute(ftol),
     )?;
     let (isojam, _) = timed(&start, |sys| fire.relax(sys, &mut NoExternal, &mut ()));
@@ -195,7 +195,7 @@ pub fn versus_lammps(
     let relax = RelaxDeck {
         ftol,
         max_iterations: 1_000_000,
-        dt: FireParams::default_dt(p.meta.law),
+        dt: FireParams::default_dt(p.meta.spec.law),
         ring: None,
     };
     let deck = fire_relax(&start, &relax, "relax", "isojam bench --vs lammps");

@@ -37,10 +37,10 @@ pub fn packing_tag(p: &Packing) -> String {
     format!(
         "{PACKING_TAG} arena_radius={:?} wall={} law={} protocol={} seed={}\n",
         p.arena.radius,
-        p.meta.wall.name(),
-        p.meta.law.name(),
-        p.meta.protocol.name(),
-        p.meta.seed
+        p.meta.spec.wall.name(),
+        p.meta.spec.law.name(),
+        p.meta.spec.protocol.name(),
+        p.meta.spec.seed
     )
 }
 
@@ -113,10 +113,10 @@ thermo_style custom step pe press\n\
 thermo_modify format float %.17g\n\
 run 0\n",
         n = p.disks.len(),
-        law = p.meta.law.name(),
-        seed = p.meta.seed,
-        wall = p.meta.wall.name(),
-        pair = pair_style(p.meta.law),
+        law = p.meta.spec.law.name(),
+        seed = p.meta.spec.seed,
+        wall = p.meta.spec.wall.name(),
+        pair = pair_style(p.meta.spec.law),
     ));
     Deck {
         files: vec![
@@ -218,7 +218,7 @@ pub(crate) fn external_fix(
         "# circular wall of radius r_a = {ra:?} ({wall} R_eff), as atom-style forces, one fix per type\n\
 variable ra equal {ra:?}\n",
         ra = p.arena.radius,
-        wall = p.meta.wall.name(),
+        wall = p.meta.spec.wall.name(),
     );
     let ring_energy = match ring {
         None => "",
@@ -250,7 +250,7 @@ variable inring atom abs(v_rho-{r_in:?})<=0.5\n",
         // δ₊ = max(ρ + r − r_a, 0), written as (δ>0)*δ
         let d = format!("(sqrt(x*x+y*y)+{r:?}-v_ra)");
         let dp = format!("(({d}>0)*{d})");
-        let (force, energy) = match p.meta.law {
+        let (force, energy) = match p.meta.spec.law {
             Law::Hertz => {
                 let k = format!("sqrt({})", reff(*r));
                 (format!("(-({k}*{dp}^1.5))"), format!("0.4*{k}*{dp}^2.5"))
@@ -348,11 +348,11 @@ write_dump all custom {dump} {columns} modify format float %.17g sort id\n",
         dump = final_dump(name),
         columns = final_columns(relax.ring.as_ref()),
         n = p.disks.len(),
-        law = p.meta.law.name(),
-        setup = fire_setup(p.meta.law, "data.packing"),
+        law = p.meta.spec.law.name(),
+        setup = fire_setup(p.meta.spec.law, "data.packing"),
         external = packing_wall(p, relax.ring.as_ref()),
-        seed = p.meta.seed,
-        wall_name = p.meta.wall.name(),
+        seed = p.meta.spec.seed,
+        wall_name = p.meta.spec.wall.name(),
         dt = relax.dt,
     ));
     Deck {

@@ -63,10 +63,10 @@ pub fn data_file(p: &Packing, command: &str) -> String {
 /// The set-up shared by every LIGGGHTS deck: units, the packing, the frictionless Hertz
 /// material of every atom type (Y = 1.5 (1 − ν²) k), the pair style and the integrator.
 fn preamble(p: &Packing) -> Result<String> {
-    if p.meta.law != Law::Hertz {
+    if p.meta.spec.law != Law::Hertz {
         return Err(IsojamError::invalid(
             "law",
-            p.meta.law.name(),
+            p.meta.spec.law.name(),
             "hertz (the only law mapped to LIGGGHTS)",
         ));
     }
@@ -109,7 +109,7 @@ dump d all custom 1 forces.dump id fx fy\n\
 dump_modify d format \"%d %.17g %.17g\" sort id\n\
 run 0\n",
         n = p.disks.len(),
-        seed = p.meta.seed,
+        seed = p.meta.spec.seed,
         pre = preamble(p)?,
     ));
     Ok(Deck {
@@ -160,7 +160,7 @@ write_dump all custom {dump} {columns} modify format \"{format}\" sort id\n",
         dt = relax.params.dt,
         g = relax.params.gamma,
         n = p.disks.len(),
-        seed = p.meta.seed,
+        seed = p.meta.spec.seed,
         pre = preamble(p)?,
         external = packing_wall(p, relax.ring.as_ref()),
         dump = final_dump(name),

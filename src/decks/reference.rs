@@ -36,7 +36,7 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
     spec.seed = REFERENCE_SEED;
     let packing = generate(&spec, &mut ())?;
     let pdir = root.join("reference/packing_700");
-    crate::io::write_packing(&pdir, &packing)?;
+    crate::packing::write_packing(&pdir, &packing)?;
     let deck = static_contacts(&packing, command);
     let ddir = root.join("lammps_inputs/static_700");
     deck.write(&ddir)?;
@@ -110,7 +110,7 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
         "command": command,
         "date": chrono::Utc::now().format("%Y-%m-%dT%H:%M:%SZ").to_string(),
         "seed": REFERENCE_SEED,
-        "packing_sha256": sha256(&crate::io::disks_csv(&packing.disks)),
+        "packing_sha256": packing.meta.provenance.disks_sha256,
         "deck_sha256": sha256(&deck.files[0].1),
         "data_sha256": sha256(&deck.files[1].1),
     });
@@ -139,7 +139,7 @@ fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
     let packings = crate::packing::generate_series(&spec, &SCALING_DPHI, &mut ())?;
     let mut csv = String::from("dphi,pressure,n_contacts\n");
     for (k, p) in packings.iter().enumerate() {
-        crate::io::write_packing(&root.join(format!("reference/scaling_700/dphi_{k}")), p)?;
+        crate::packing::write_packing(&root.join(format!("reference/scaling_700/dphi_{k}")), p)?;
         let dir = scratch_dir(root, k)?;
         let deck = static_contacts(p, command);
         deck.write(&dir)?;
@@ -151,7 +151,7 @@ fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
         let pressure = -trace / (2.0 * p.arena.area());
         csv.push_str(&format!(
             "{:?},{:?},{}\n",
-            p.meta.dphi,
+            p.meta.state.jamming.dphi,
             pressure,
             contacts.rows.len()
         ));
@@ -280,7 +280,7 @@ pub fn committed_decks(
 /// `isojam reference decks`: rewrites [`committed_decks`] under `root` from
 /// `root/reference/packing_700`; returns the folders written and their file counts.
 pub fn write_committed_decks(root: &Path, command: &str) -> Result<Vec<(String, usize)>> {
-    let packing = crate::io::read_packing(&root.join("reference/packing_700"))?;
+    let packing = crate::packing::read_packing(&root.join("reference/packing_700"))?;
     committed_decks(&packing, command)
         .into_iter()
         .map(|(folder, deck)| {

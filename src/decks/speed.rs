@@ -59,8 +59,8 @@ impl ExternalEngine for LammpsEngine {
         let dirs = packing_dirs(&sc, &cache);
         for dir in &dirs {
             let first = s_l.len();
-            let p = crate::io::read_packing(dir)?;
-            seconds += p.meta.seconds;
+            let p = crate::packing::read_packing(dir)?;
+            seconds += p.meta.cost.seconds;
             let threshold = setting.ftol * p.mean_contact_force();
             let work = out.join("lammps").join(
                 dir.file_name()
@@ -70,7 +70,7 @@ impl ExternalEngine for LammpsEngine {
             for (r_in, _) in rings(&sc).into_iter().map(|r| r.on(p.arena.r_out())) {
                 for sign in [1.0, -1.0] {
                     for &a in &sc.forcing.dipolar {
-                        let spec = response_spec(&sc, p.meta.law, r_in, 0.0, sign * a)?;
+                        let spec = response_spec(&sc, p.meta.spec.law, r_in, 0.0, sign * a)?;
                         let name = format!("ftol{:e}_f2_{:e}", setting.ftol, sign * a);
                         let r = lammps_response(&p, &spec, threshold, 1, &work, &name)?;
                         seconds += r.seconds;

@@ -146,7 +146,7 @@ fn row(
     let close = |a: f64, b: f64| (a - b).abs() <= SAME_MINIMUM * b.abs().max(f64::MIN_POSITIVE);
     FireStepRow {
         case: case.into(),
-        n: packing.meta.n,
+        n: packing.meta.spec.n,
         dt,
         dt_max,
         termination,

@@ -144,7 +144,7 @@ pub fn measure_moduli(packing: &Packing, spec: &ModuliSpec) -> Result<MeasuredMo
     let sys = System::new(field, packing.disks.clone());
     let (kappa0, mu0) = moduli_at(&sys, spec)?;
     let fire = Fire::new(
-        FireParams::with_dt(FireParams::default_dt(packing.meta.law)),
+        FireParams::with_dt(FireParams::default_dt(packing.meta.spec.law)),
         Criteria {
             tolerance: Tolerance::Relative(spec.ftol),
             ..Criteria::default()

@@ -53,11 +53,11 @@ pub fn cost_scan(points: &[(usize, f64)]) -> Result<Vec<CostRow>> {
             Ok(CostRow {
                 n,
                 dphi,
-                pressure: packing.meta.pressure,
+                pressure: packing.meta.state.pressure,
                 seconds: t0.elapsed().as_secs_f64(),
-                iterations: packing.meta.iterations,
-                langevin_steps: packing.meta.langevin_steps,
-                energy_per_disk: packing.meta.energy / n as f64,
+                iterations: packing.meta.cost.iterations,
+                langevin_steps: packing.meta.cost.langevin_steps.unwrap_or(0),
+                energy_per_disk: packing.meta.state.energy / n as f64,
             })
         })
         .collect()
@@ -139,7 +139,7 @@ pub fn schedule_scan(out: &Path) -> Result<Vec<ScheduleRow>> {
                 path: dir.clone(),
                 source,
             })?
-            .filter_map(|e| crate::io::read_packing(&e.ok()?.path()).ok())
+            .filter_map(|e| crate::packing::read_packing(&e.ok()?.path()).ok())
             .map(|p| p.meta)
             .collect();
         let k = metas.len().max(1) as f64;
@@ -148,8 +148,12 @@ pub fn schedule_scan(out: &Path) -> Result<Vec<ScheduleRow>> {
             cycles,
             hold_steps: hold,
             cool_steps: cool,
-            seconds: metas.iter().map(|m| m.seconds).sum::<f64>() / k,
-            energy_per_disk: metas.iter().map(|m| m.energy / m.n as f64).sum::<f64>() / k,
+            seconds: metas.iter().map(|m| m.cost.seconds).sum::<f64>() / k,
+            energy_per_disk: metas
+                .iter()
+                .map(|m| m.state.energy / m.spec.n as f64)
+                .sum::<f64>()
+                / k,
             elastic_fraction: elastic as f64 / converged.max(1) as f64,
             alpha: alpha.map(|a| a.value),
             alpha_stderr: alpha.map(|a| a.stderr),

@@ -41,9 +41,9 @@ pub fn sweep(spec: &PackingSpec, seeds: &[u64], dphis: &[f64]) -> Result<Vec<Sca
                         seed,
                         dphi: p.meta.jamming_reference()?.1,
                         phi_j: p.meta.jamming_reference()?.0,
-                        pressure: p.meta.pressure,
-                        z_nonrattler: p.meta.z_nonrattler,
-                        n_rattlers: p.meta.n_rattlers,
+                        pressure: p.meta.state.pressure,
+                        z_nonrattler: p.meta.state.z_nonrattler,
+                        n_rattlers: p.meta.state.n_rattlers,
                     })
                 })
                 .collect()

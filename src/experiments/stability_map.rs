@@ -293,6 +293,7 @@ pub fn harmonic_steps(p: &Packing) -> HarmonicSteps {
     for c in p.contacts() {
         let k = p
             .meta
+            .spec
             .law
             .stiffness(c.overlap, field.contact_reff(&p.disks, &c));
         let i = c.i;
@@ -412,7 +413,7 @@ pub fn stability_map_on(packing: &Packing, spec: &MapSpec) -> Result<StabilityMa
     rows.extend(alpha_scan(spec)?);
     Ok(StabilityMap {
         packing_dphi: packing.meta.jamming_reference()?.1,
-        packing_n: packing.meta.n,
+        packing_n: packing.meta.spec.n,
         harmonic: Some(harmonic_steps(packing)),
         hl_bound: Some(explicit_step_bound(HL_A, HL_B, HL_GDOT, &hl)?),
         rows,

@@ -134,7 +134,7 @@ pub fn import(source: &ImportSource, spec: &ImportSpec) -> Result<Packing> {
         spec.seed.or(tag.seed).unwrap_or(0),
         origin,
     );
-    packing.meta.target = spec
+    packing.meta.spec.target = spec
         .target_pressure
         .or(tag.target_pressure)
         .map(crate::packing::Target::Pressure);

@@ -2,20 +2,19 @@
 //! requested pressure, by one of two protocols.
 
 use super::anneal::{anneal, AnnealParams};
-use super::dphi;
 use super::initial::random_state;
 use super::jamming::{
-    brackets, find_jamming_point, packing_fraction, set_packing_fraction, JammingPoint,
-    JammingSearch,
+    brackets, find_jamming_point, set_packing_fraction, JammingPoint, JammingSearch,
 };
 use super::pressure::{PressureProtocol, PressureSearch};
+use super::record::{Cost, JammingReadings, Packing, PackingMeta, RecordSpec};
 use crate::contact::{ForceField, Law};
-use crate::geometry::{Arena, Disks, WallCurvature};
+use crate::geometry::WallCurvature;
 use crate::minimise::Relaxer;
 use crate::minimise::{
     Criteria, Fire, FireParams, NoExternal, Observer, Relaxation, System, Tolerance,
 };
-use crate::observables::{pressure, wall_pressure, NetworkStats};
+use crate::observables::pressure;
 use crate::{IsojamError, Result};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -184,203 +183,6 @@ impl PackingSpec {
         Ok(())
     }
 }
-
-/// The record of a generated (or loaded) packing: the `packing.json` of the CLI.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-pub struct PackingMeta {
-    pub n: usize,
-    pub law: Law,
-    /// Stiffness k (always 1: internal units).
-    pub stiffness: f64,
-    /// Wall `R_eff` convention.
-    pub wall: WallCurvature,
-    pub protocol: Protocol,
-    pub seed: u64,
-    /// What the generation aimed at (absent in records written before this field existed).
-    #[serde(default)]
-    pub target: Option<Target>,
-    pub arena_radius: f64,
-    pub r_out: f64,
-    pub phi: f64,
-    /// The packing's own jamming point, when it was searched (`None` for the paper's
-    /// pressure-targeted protocol, which never needs it).
-    pub phi_j: Option<f64>,
-    /// Checks of φ_J on the compressed configuration (bracket tests, see [`compress`]).
-    pub phi_j_checks: usize,
-    /// How far those moved φ_J from the first search's value.
-    pub phi_j_shift: f64,
-    /// Measured `φ − φ_J` (when φ_J was searched).
-    pub dphi: Option<f64>,
-    /// `(P/0.27)^{2/3}` (Hertz only).
-    pub dphi_from_pressure: Option<f64>,
-    /// `((Z_nr − 4)/3.3)²`.
-    pub dphi_from_z: Option<f64>,
-    /// Disk–disk virial pressure over the arena area.
-    pub pressure: f64,
-    /// Total wall force over the circumference `2π r_a` (0 when read from a record written
-    /// before this field existed).
-    #[serde(default)]
-    pub wall_pressure: f64,
-    /// Elastic energy.
-    pub energy: f64,
-    pub z: f64,
-    pub z_nonrattler: f64,
-    pub n_rattlers: usize,
-    pub n_contacts: usize,
-    pub n_wall_contacts: usize,
-    /// How Z counts contacts.
-    pub z_convention: String,
-    pub max_force: f64,
-    pub mean_contact_force: f64,
-    /// Final force threshold.
-    pub force_threshold: f64,
-    /// FIRE iterations over the whole generation.
-    pub iterations: usize,
-    /// Langevin steps of the annealing cycles (0 for records written before this field).
-    #[serde(default)]
-    pub langevin_steps: usize,
-    /// Jamming-search probes.
-    pub jamming_probes: usize,
-    /// Wall-clock seconds of the generation (filled by the caller that timed it).
-    pub seconds: f64,
-    /// SHA-256 of `disks.csv` as written ([`crate::io::write_packing`] fills it).
-    #[serde(default)]
-    pub disks_sha256: Option<String>,
-    /// Where the disks came from when isojam did not generate them (`isojam import`: the file,
-    /// its format and SHA-256); absent for generated packings.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub origin: Option<String>,
-    /// isojam version.
-    pub version: String,
-}
-
-impl PackingMeta {
-    /// Δφ under `convention`, when the record has what it needs (from P: Hertz only; own: when
-    /// φ_J was searched).
-    pub fn dphi_as(&self, convention: dphi::DphiConvention) -> Option<f64> {
-        match convention {
-            dphi::DphiConvention::Paper => self.dphi_from_pressure,
-            dphi::DphiConvention::Contacts => self.dphi_from_z,
-            dphi::DphiConvention::OwnJammingPoint => self.dphi,
-        }
-    }
-
-    /// The jamming point a measurement relative to it uses, `(φ_c, Δφ)`: the packing's own
-    /// when it was searched, else the paper's reading, `φ_c = φ − Δφ(P_init)`.
-    pub fn jamming_reference(&self) -> Result<(f64, f64)> {
-        match (self.phi_j, self.dphi, self.dphi_from_pressure) {
-            (Some(phi_j), Some(d), _) => Ok((phi_j, d)),
-            (_, _, Some(d)) => Ok((self.phi - d, d)),
-            _ => Err(IsojamError::invalid(
-                "packing",
-                format!("{} packing without a jamming point", self.law.name()),
-                "a packing whose φ_J was searched (pack --own-jamming-point) or a Hertz packing (Δφ from P_init)",
-            )),
-        }
-    }
-}
-
-/// A relaxed packing with its record.
-#[derive(Debug, Clone)]
-pub struct Packing {
-    pub disks: Disks,
-    pub arena: Arena,
-    pub meta: PackingMeta,
-}
-
-impl Packing {
-    /// The force field of this packing (its law in its arena).
-    pub fn field(&self) -> ForceField {
-        ForceField {
-            law: self.meta.law,
-            arena: self.arena,
-        }
-    }
-
-    /// Every contact of the packing as stored (disk–disk from an exact pair list, then wall).
-    pub fn contacts(&self) -> Vec<crate::contact::Contact> {
-        self.field().contacts(&self.disks, &self.exact_candidates())
-    }
-
-    /// Every touching pair and wall contact, from a skin-free neighbour list.
-    fn exact_candidates(&self) -> crate::geometry::Candidates {
-        let mut nl = crate::geometry::VerletList::new(0.0);
-        nl.build(&self.disks, self.arena.radius);
-        nl.candidates().clone()
-    }
-
-    /// A packing of disks made elsewhere (`origin` says where), its record measured from the
-    /// disks as they are ([`Self::refresh_record`]): no target, no jamming point, and the force
-    /// threshold is the max|F| the disks have (isojam did not relax them).
-    pub fn from_disks(
-        disks: Disks,
-        arena: Arena,
-        law: Law,
-        protocol: Protocol,
-        seed: u64,
-        origin: String,
-    ) -> Packing {
-        // the measured fields are filled by refresh_record below
-        let meta = PackingMeta {
-            n: disks.len(),
-            law,
-            stiffness: crate::units::STIFFNESS,
-            wall: arena.wall,
-            protocol,
-            seed,
-            arena_radius: arena.radius,
-            r_out: arena.r_out(),
-            z_convention: Z_CONVENTION.into(),
-            origin: Some(origin),
-            version: crate::VERSION.into(),
-            ..PackingMeta::default()
-        };
-        let mut packing = Packing { disks, arena, meta };
-        packing.refresh_record();
-        packing.meta.force_threshold = packing.meta.max_force;
-        packing
-    }
-
-    /// Recomputes the record's measured fields (pressure, contacts, energy, forces) from the
-    /// disks as they are now, for a state that is no longer the one generated (a relaxed
-    /// response written out): the record then describes the disks it is stored with.
-    pub fn refresh_record(&mut self) {
-        let contacts = self.contacts();
-        let stats = NetworkStats::of(self.disks.len(), &contacts);
-        let mut sys = System::new(self.field(), self.disks.clone());
-        let e = sys.evaluate(&mut NoExternal);
-        let m = &mut self.meta;
-        m.pressure = pressure(&self.disks, &contacts, &self.arena);
-        m.wall_pressure = wall_pressure(&contacts, &self.arena);
-        m.dphi_from_pressure = dphi::from_pressure(m.law, m.pressure);
-        m.dphi_from_z = dphi::from_contacts(stats.z_nonrattler);
-        m.energy = e.summary.energy;
-        m.z = stats.z;
-        m.z_nonrattler = stats.z_nonrattler;
-        m.n_rattlers = stats.n_rattlers;
-        m.n_contacts = stats.n_contacts;
-        m.n_wall_contacts = stats.n_wall;
-        m.max_force = e.max_force;
-        m.mean_contact_force = e.summary.mean_contact_force();
-        m.phi = self.disks.total_area() / self.arena.area();
-        m.disks_sha256 = Some(crate::io::sha256_hex(
-            crate::io::disks_csv(&self.disks).as_bytes(),
-        ));
-    }
-
-    /// Mean disk–disk contact force (wall contacts when there are none): the scale a relative
-    /// force tolerance multiplies ([`crate::minimise::Tolerance::Relative`]).
-    pub fn mean_contact_force(&self) -> f64 {
-        let mut forces = vec![crate::geometry::Vec2::zeros(); self.disks.len()];
-        self.field()
-            .compute(&self.disks, &self.exact_candidates(), &mut forces)
-            .mean_contact_force()
-    }
-}
-
-/// Z convention written into every record.
-pub const Z_CONVENTION: &str =
-    "Z = 2 (N_disk_disk + N_wall)/N: a wall contact is one constraint like a disk-disk one, so Z_c = 4; rattlers: < 3 contacts (a wall contact counts), removed iteratively";
 
 /// A jammed state at its own jamming point, produced by the spec's protocol.
 pub struct JammedState {
@@ -690,7 +492,8 @@ struct Generation {
     shift: f64,
 }
 
-/// The record of the relaxed state of `sys` (at its own jamming point `jp` when searched).
+/// The packing of the relaxed state of `sys` with its record ([`PackingMeta::measure`]), at
+/// its own jamming point `jp` when searched; an unjammed final state is refused.
 fn record(
     spec: &PackingSpec,
     mut sys: System,
@@ -698,59 +501,36 @@ fn record(
     jp: Option<JammingPoint>,
     counts: Generation,
 ) -> Result<Packing> {
-    let contacts = sys.contacts();
-    let stats = NetworkStats::of(sys.disks.len(), &contacts);
     if relaxation.energy / (sys.disks.len() as f64) < spec.search.energy_floor {
         return Err(IsojamError::NotConverged {
             what: "packing".into(),
             detail: "the final state is unjammed (energy per disk below the floor)".into(),
         });
     }
-    let p = pressure(&sys.disks, &contacts, &sys.field.arena);
-    let phi = packing_fraction(&sys);
-    let arena = sys.field.arena;
-    let meta = PackingMeta {
-        n: spec.n,
-        law: spec.law,
-        stiffness: crate::units::STIFFNESS,
-        wall: spec.wall,
-        protocol: spec.protocol,
-        seed: spec.seed,
-        target: Some(spec.target),
-        arena_radius: arena.radius,
-        r_out: arena.r_out(),
-        phi,
-        phi_j: jp.map(|j| j.phi_j),
-        dphi: jp.map(|j| phi - j.phi_j),
-        phi_j_checks: counts.checks,
-        phi_j_shift: counts.shift,
-        dphi_from_pressure: dphi::from_pressure(spec.law, p),
-        dphi_from_z: dphi::from_contacts(stats.z_nonrattler),
-        pressure: p,
-        wall_pressure: wall_pressure(&contacts, &arena),
-        energy: relaxation.energy,
-        z: stats.z,
-        z_nonrattler: stats.z_nonrattler,
-        n_rattlers: stats.n_rattlers,
-        n_contacts: stats.n_contacts,
-        n_wall_contacts: stats.n_wall,
-        z_convention: Z_CONVENTION.into(),
-        max_force: relaxation.max_force,
-        mean_contact_force: relaxation.mean_contact_force,
-        force_threshold: relaxation.threshold,
-        iterations: counts.iterations,
-        langevin_steps: counts.langevin_steps,
-        jamming_probes: counts.probes,
-        seconds: 0.0,
-        disks_sha256: Some(crate::io::sha256_hex(
-            crate::io::disks_csv(&sys.disks).as_bytes(),
-        )),
-        origin: None,
-        version: crate::VERSION.into(),
-    };
+    let meta = PackingMeta::measure(
+        &mut sys,
+        RecordSpec {
+            target: Some(spec.target),
+            ..RecordSpec::of(spec.n, spec.law, spec.wall, spec.protocol, spec.seed)
+        },
+        JammingReadings {
+            phi_j: jp.map(|j| j.phi_j),
+            phi_j_checks: counts.checks,
+            phi_j_shift: counts.shift,
+            dphi: None,
+        },
+        Some(relaxation.threshold),
+        Cost {
+            iterations: counts.iterations,
+            langevin_steps: Some(counts.langevin_steps),
+            jamming_probes: counts.probes,
+            seconds: 0.0,
+        },
+        None,
+    );
     Ok(Packing {
+        arena: sys.field.arena,
         disks: sys.disks,
-        arena,
         meta,
     })
 }

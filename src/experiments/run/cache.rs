@@ -134,14 +134,14 @@ fn packing_for(sc: &Scene, key: &PackingKey) -> Result<Packing> {
             key.dphi,
         )?),
     };
-    if let Ok(p) = crate::io::read_packing(&key.dir) {
+    if let Ok(p) = crate::packing::read_packing(&key.dir) {
         let m = &p.meta;
-        if m.n == n
-            && m.seed == seed
-            && m.law == sc.packing.law
-            && m.protocol == sc.packing.protocol
-            && m.wall == sc.packing.wall
-            && m.target == Some(target)
+        if m.spec.n == n
+            && m.spec.seed == seed
+            && m.spec.law == sc.packing.law
+            && m.spec.protocol == sc.packing.protocol
+            && m.spec.wall == sc.packing.wall
+            && m.spec.target == Some(target)
         {
             return Ok(p);
         }
@@ -157,7 +157,7 @@ fn packing_for(sc: &Scene, key: &PackingKey) -> Result<Packing> {
     }
     let t0 = std::time::Instant::now();
     let mut p = generate(&spec, &mut ())?;
-    p.meta.seconds = t0.elapsed().as_secs_f64();
-    crate::io::write_packing(&key.dir, &p)?;
+    p.meta.cost.seconds = t0.elapsed().as_secs_f64();
+    crate::packing::write_packing(&key.dir, &p)?;
     Ok(p)
 }

@@ -262,7 +262,7 @@ pub fn assemble(
                 .packings
                 .iter()
                 .filter(|k| seen.insert(**k))
-                .map(|&k| p(k).meta.seconds)
+                .map(|&k| p(k).meta.cost.seconds)
                 .sum();
             Ok(SceneResult {
                 scene: sc.name.clone(),

@@ -73,7 +73,7 @@ impl Job {
     /// The job on packing `p` of scene `sc`.
     pub fn place(&self, sc: &Scene, p: &Packing) -> Placed {
         let unit = if sc.forcing.per_pressure {
-            p.meta.pressure
+            p.meta.state.pressure
         } else {
             1.0
         };
@@ -89,7 +89,7 @@ impl Job {
     /// The response spec of the job on packing `p` of scene `sc`.
     pub fn spec(&self, sc: &Scene, p: &Packing) -> Result<ResponseSpec> {
         let at = self.place(sc, p);
-        let mut s = response_spec(sc, p.meta.law, at.r_in, at.f0, at.f2)?;
+        let mut s = response_spec(sc, p.meta.spec.law, at.r_in, at.f0, at.f2)?;
         s.theta0 = self.theta0_deg.to_radians();
         Ok(s)
     }

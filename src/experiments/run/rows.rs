@@ -16,17 +16,17 @@ use std::collections::BTreeMap;
 pub(super) fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64) -> Row {
     let at = job.place(sc, p);
     Row {
-        seed: p.meta.seed,
+        seed: p.meta.spec.seed,
         f0: at.f0,
         f2: at.f2,
         theta0: job.theta0_deg,
         seconds,
-        n: p.meta.n,
+        n: p.meta.spec.n,
         dphi: p
             .meta
             .dphi_as(sc.packing.dphi_convention)
             .unwrap_or(f64::NAN),
-        dphi_z: p.meta.dphi_from_z.unwrap_or(f64::NAN),
+        dphi_z: p.meta.state.dphi_from_z.unwrap_or(f64::NAN),
         r_in: at.r_in,
         ratio: at.ratio,
         kind: job.kind,
@@ -40,7 +40,7 @@ pub(super) fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64)
 pub(super) fn failure(sc: &Scene, p: &Packing, job: &Job, error: String) -> FailedRelaxation {
     let at: Placed = job.place(sc, p);
     FailedRelaxation {
-        seed: p.meta.seed,
+        seed: p.meta.spec.seed,
         f0: at.f0,
         f2: at.f2,
         theta0: job.theta0_deg,
