@@ -55,7 +55,13 @@ pub fn run(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
     )?;
     let p = isojam::packing::read_packing(&a.packing)?;
     let r = match a.versus {
-        Versus::Lammps => versus_lammps(&p, a.perturb, a.ftol, &a.ranks, &a.out)?,
+        Versus::Lammps => {
+            let isojam_ring = |p: &isojam::packing::Packing,
+                               spec: &isojam::forcing::ResponseSpec| {
+                isojam::experiments::response::respond(p, spec).map(|(r, _)| r.relaxation)
+            };
+            versus_lammps(&p, a.perturb, a.ftol, &a.ranks, &a.out, &isojam_ring)?
+        }
         Versus::Liggghts => {
             let params = DampedParams {
                 dt: a.dt,

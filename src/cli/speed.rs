@@ -42,7 +42,7 @@ pub fn run(a: &SpeedArgs, json: bool) -> anyhow::Result<()> {
     bar.enable_steady_tick(std::time::Duration::from_millis(500));
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
     // LAMMPS settings run where `lmp` is installed, and are left out otherwise
-    let external = isojam::decks::speed::installed_engines();
+    let external = isojam::experiments::speed_lammps::installed_engines();
     if external.is_empty() {
         eprintln!("lmp not found: the LAMMPS settings of the grid are left out");
     }

@@ -5,6 +5,7 @@ use super::lammps::{final_dump, fire_relax, RelaxDeck};
 use super::liggghts::{damped_relax, DampedDeck};
 use super::parse::{loop_time, minimize_log, read_dump, MinimizeLog};
 use super::runner::{mpirun_available, run_lammps_ranks, run_liggghts};
+use crate::forcing::{RelaxationRecord, ResponseSpec};
 use crate::geometry::Vec2;
 use crate::minimise::Relaxer;
 use crate::minimise::{
@@ -176,14 +177,20 @@ pub fn perturbed(p: &Packing, amplitude: f64) -> Packing {
     q
 }
 
+/// isojam's relaxation of a ring response (`isojam::experiments::response::respond`), which
+/// the ring comparison times; the caller passes it in, as decks sit below experiments.
+pub type RingRelaxation<'a> = &'a dyn Fn(&Packing, &ResponseSpec) -> Result<RelaxationRecord>;
+
 /// Relaxes the perturbed packing with isojam's FIRE and with LAMMPS `min_style fire` on each
-/// rank count (ranks > 1 need `mpirun`), to `max|F| < ftol`, writing LAMMPS decks under `dir`.
+/// rank count (ranks > 1 need `mpirun`), to `max|F| < ftol`, writing LAMMPS decks under `dir`;
+/// then the ring response of [`VersusLammps::ring`], by `isojam_ring` and by LAMMPS.
 pub fn versus_lammps(
     p: &Packing,
     amplitude: f64,
     ftol: f64,
     ranks: &[usize],
     dir: &Path,
+    isojam_ring: RingRelaxation,
 ) -> Result<VersusLammps> {
     let start = perturbed(p, amplitude);
     let fire = Fire::new(
@@ -223,7 +230,7 @@ pub fn versus_lammps(
             .per_disk_step(p.disks.len()),
         );
     }
-    let ring = ring_runs(p, ranks, &dir.join("ring"))?;
+    let ring = ring_runs(p, ranks, &dir.join("ring"), isojam_ring)?;
     let speedup_vs_serial = runs
         .iter()
         .skip(1)
@@ -245,22 +252,26 @@ pub fn versus_lammps(
     })
 }
 
-/// The ring relaxation of [`VersusLammps::ring`] by isojam (`respond`) and LAMMPS on each rank
-/// count, from the packing as given.
-fn ring_runs(p: &Packing, ranks: &[usize], dir: &Path) -> Result<Vec<EngineRun>> {
-    use crate::experiments::response::{respond, ResponseSpec};
+/// The ring relaxation of [`VersusLammps::ring`] by isojam (`isojam_ring`) and LAMMPS on each
+/// rank count, from the packing as given.
+fn ring_runs(
+    p: &Packing,
+    ranks: &[usize],
+    dir: &Path,
+    isojam_ring: RingRelaxation,
+) -> Result<Vec<EngineRun>> {
     let mut spec = ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, 1e-5);
     spec.unload = false;
     let threshold = 1e-9 * p.mean_contact_force();
     let t0 = std::time::Instant::now();
-    let (r, _) = respond(p, &spec)?;
+    let r = isojam_ring(p, &spec)?;
     let mut out = vec![EngineRun {
         engine: format!("isojam {} (fire, ring)", crate::VERSION),
         ranks: 1,
-        iterations: r.relaxation.iterations,
+        iterations: r.iterations,
         seconds: t0.elapsed().as_secs_f64(),
-        final_max_force: r.relaxation.max_force,
-        stopping: r.relaxation.termination.name().into(),
+        final_max_force: r.max_force,
+        stopping: r.termination.name().into(),
         modify_seconds: None,
         ns_per_disk_step: 0.0,
     }

@@ -10,7 +10,6 @@ pub mod parse;
 pub mod reference;
 pub mod response;
 pub mod runner;
-pub mod speed;
 
 /// A deck: named files to write into one folder.
 #[derive(Debug, Clone, PartialEq)]

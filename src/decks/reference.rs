@@ -14,7 +14,7 @@ use super::parse::{lammps_version, read_dump};
 use super::response::lammps_response;
 use super::runner::run_lammps;
 use crate::contact::Law;
-use crate::experiments::response::ResponseSpec;
+use crate::forcing::ResponseSpec;
 use crate::io::write_atomic;
 use crate::minimise::FireParams;
 use crate::packing::{generate, PackingSpec, Target};

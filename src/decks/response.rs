@@ -6,8 +6,8 @@
 use super::lammps::{final_dump, fire_relax, RelaxDeck, RingDeck};
 use super::parse::{lammps_version, minimize_log, read_dump};
 use super::runner::run_lammps_ranks;
-use crate::experiments::response::{initial_state, ResponseSpec};
 use crate::forcing::RingForcing;
+use crate::forcing::{initial_state, ResponseSpec};
 use crate::geometry::Vec2;
 use crate::minimise::{ExternalForce, System};
 use crate::observables::ring_response::{measure, DisplacementStats, StressResponse};

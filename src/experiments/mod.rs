@@ -10,5 +10,6 @@ pub mod run;
 pub mod scaling;
 pub mod scene;
 pub mod speed_accuracy;
+pub mod speed_lammps;
 pub mod stability;
 pub mod stability_map;

@@ -19,167 +19,18 @@
 //!   stress offsets; the displacement is reported ([`Response::returned`]), not judged. The
 //!   paper's reading fits every converged relaxation.
 
+pub use crate::forcing::response_spec::{initial_state, Method, RelaxationRecord, ResponseSpec};
 use crate::forcing::{EdgeRule, RingForcing};
 use crate::geometry::Vec2;
 use crate::minimise::{
-    Criteria, DampedDynamics, DampedParams, ExternalForce, Fire, FireParams, NoExternal,
-    Relaxation, Relaxer, System, Termination, Tolerance,
+    Criteria, ExternalForce, NoExternal, Relaxation, System, Termination, Tolerance,
 };
-use crate::observables::ring_response::{
-    measure, BackRotated, DisplacementStats, InitialState, Shells, StressResponse,
-};
+use crate::observables::ring_response::{measure, BackRotated, DisplacementStats, StressResponse};
 use crate::observables::ring_stress::decompose;
 use crate::packing::Packing;
 use crate::units::MEAN_DIAMETER;
-use crate::{IsojamError, Result};
+use crate::Result;
 use serde::{Deserialize, Serialize};
-
-/// The relaxation method of a response.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(tag = "name", rename_all = "lowercase")]
-pub enum Method {
-    /// FIRE 2.0 with the spec's [`FireParams`].
-    Fire,
-    /// Damped molecular dynamics (velocity Verlet with viscous drag).
-    Damped(DampedParams),
-}
-
-impl Method {
-    /// The names accepted by [`Method::parse`].
-    pub const NAMES: &'static str = "fire or damped";
-
-    /// `fire`, or `damped` with the default [`DampedParams`].
-    pub fn parse(s: &str) -> Result<Method> {
-        match s {
-            "fire" => Ok(Method::Fire),
-            "damped" => Ok(Method::Damped(DampedParams::default())),
-            _ => Err(IsojamError::invalid("method", s, Method::NAMES)),
-        }
-    }
-
-    /// The relaxer of this method with `criteria` (FIRE with `fire`).
-    pub fn relaxer(self, fire: FireParams, criteria: Criteria) -> Result<Box<dyn Relaxer>> {
-        Ok(match self {
-            Method::Fire => Box::new(Fire::new(fire, criteria)?),
-            Method::Damped(p) => Box::new(DampedDynamics::new(p, criteria)?),
-        })
-    }
-
-    /// The name [`Method::parse`] reads back.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Fire => "fire",
-            Method::Damped(_) => "damped",
-        }
-    }
-}
-
-/// What to apply and how to relax.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ResponseSpec {
-    /// Ring radius `r_in`.
-    pub r_in: f64,
-    /// A second measurement shell inside the arena (Fig. S8's `r_res`), measured beside the
-    /// one at `r_out`.
-    pub r_res: Option<f64>,
-    /// Orientation of the dipole's axis θ0 (rad, [`RingForcing::oriented`]).
-    pub theta0: f64,
-    /// Isotropic amplitude.
-    pub f0: f64,
-    /// Dipolar amplitude.
-    pub f2: f64,
-    /// Ring-edge rule.
-    pub edge: EdgeRule,
-    /// Force tolerance (relative to the mean contact force by default).
-    pub ftol: Tolerance,
-    /// Relaxation method.
-    pub method: Method,
-    /// FIRE parameters (used when `method` is [`Method::Fire`]).
-    pub fire: FireParams,
-    /// Iteration limit.
-    pub max_iterations: usize,
-    /// Stagnation window (chattering detection).
-    pub stagnation_window: usize,
-    /// Relax once more without the forcing and measure how far the packing stays from its
-    /// initial state (the reversibility test of the elastic rule).
-    pub unload: bool,
-    /// Stop the relaxation as soon as it can no longer count ([`Response::converged`]): a
-    /// forced disk more than `D` from `r_in` fails the `ring_intact` rule, so it ends as
-    /// [`Termination::RingFlowed`] (checked every 100 iterations, [`RingForcing::flowed`]); a
-    /// forced disk more than 5 D from its start ends it as [`Termination::RingStreaming`]
-    /// (measured not to count, [`RingForcing::streaming`]).
-    /// Off here (the relaxation as the paper writes it); scenes turn it on by default
-    /// ([`super::scene::RelaxTable::early_stop`]). A relaxation it does not stop is bit for
-    /// bit the same either way.
-    pub early_stop: bool,
-}
-
-impl ResponseSpec {
-    /// Where this response is measured, σ^b over the shell at `r_shell`.
-    pub fn shells(&self, r_shell: f64) -> Shells {
-        Shells {
-            r_in: self.r_in,
-            r_shell,
-            r_res: self.r_res,
-            axis: self.theta0,
-        }
-    }
-
-    /// Defaults: dynamic-then-frozen membership, relative tolerance 1e-9, FIRE with dt 0.1.
-    pub fn new(r_in: f64, f0: f64, f2: f64) -> Self {
-        ResponseSpec {
-            r_in,
-            r_res: None,
-            theta0: 0.0,
-            f0,
-            f2,
-            edge: EdgeRule::default(),
-            ftol: Tolerance::default(),
-            method: Method::Fire,
-            fire: FireParams::default(),
-            max_iterations: 1_000_000,
-            stagnation_window: 50_000,
-            unload: true,
-            early_stop: false,
-        }
-    }
-
-    /// Checks the spec against a packing's geometry.
-    pub fn validate(&self, r_out: f64) -> Result<()> {
-        if !(self.r_in.is_finite() && self.r_in > MEAN_DIAMETER) {
-            return Err(IsojamError::invalid(
-                "r_in",
-                self.r_in,
-                "finite and > D = 1",
-            ));
-        }
-        if self.r_in >= r_out - MEAN_DIAMETER {
-            return Err(IsojamError::invalid(
-                "r_in",
-                self.r_in,
-                format!(
-                    "< r_out − D = {:.4} (the ring must lie inside the packing)",
-                    r_out - 1.0
-                ),
-            ));
-        }
-        if let Some(r) = self.r_res {
-            if !(r > self.r_in + MEAN_DIAMETER && r <= r_out) {
-                return Err(IsojamError::invalid(
-                    "r_res",
-                    r,
-                    format!("in (r_in + D, r_out] = ({}, {r_out:.4}]", self.r_in + 1.0),
-                ));
-            }
-        }
-        for (name, v) in [("f0", self.f0), ("f2", self.f2), ("theta0", self.theta0)] {
-            if !v.is_finite() {
-                return Err(IsojamError::invalid(name, v, "finite"));
-            }
-        }
-        Ok(())
-    }
-}
 
 /// A disk that kept crossing the ring's edge.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -217,20 +68,6 @@ pub struct Response {
     pub unloading: Unloading,
     /// Disks that flipped membership at least twice, most flips first (at most 20).
     pub chattering: Vec<ChatteringDisk>,
-}
-
-/// How a response's relaxation ended.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct RelaxationRecord {
-    pub iterations: usize,
-    pub max_force: f64,
-    /// Force threshold of the relaxation.
-    pub threshold: f64,
-    /// How the relaxation ended.
-    pub termination: Termination,
-    /// Whether every forced disk ended within `D` of `r_in`: the forcing is still the ring of
-    /// Eq. A1 (false when a frozen membership let the ring flow).
-    pub ring_intact: bool,
 }
 
 /// After unloading ([`ResponseSpec::unload`]), `None` each when not unloaded.
@@ -342,14 +179,6 @@ pub struct ResponseState {
 /// Applies `spec` to `packing`, relaxes and measures.
 pub fn respond(packing: &Packing, spec: &ResponseSpec) -> Result<(Response, ResponseState)> {
     respond_from(packing, &packing.disks.pos, spec)
-}
-
-/// The unforced state of `packing` a response is measured against (contacts from the
-/// relaxer's own neighbour list, as the relaxation sees them).
-pub fn initial_state(packing: &Packing) -> InitialState {
-    let mut sys = System::new(packing.field(), packing.disks.clone());
-    let contacts = sys.contacts();
-    InitialState::of(&packing.disks, contacts)
 }
 
 /// Applies `spec` starting from positions `start` (a quasistatic ramp's previous state) and

@@ -18,55 +18,10 @@ pub mod fit;
 pub mod hebraud_lequeux;
 pub mod roots;
 
-/// Errors of the theory module. Every variant names what went wrong and, for parameters, the
-/// allowed range, so that the CLI can print it unchanged.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum TheoryError {
-    /// A parameter outside its allowed range.
-    #[error("invalid parameter `{name}` = {value}: allowed {allowed}")]
-    InvalidParameter {
-        name: &'static str,
-        value: String,
-        allowed: String,
-    },
-    /// An iterative method (root finder, time integration to steady state) stopped before
-    /// reaching its criterion.
-    #[error("{what} did not converge after {iterations} iterations: {detail}")]
-    NotConverged {
-        what: &'static str,
-        iterations: usize,
-        detail: String,
-    },
-    /// A time step of the time-dependent solver was rejected (negative or non-finite density,
-    /// runaway Γ) and could not be rescued by reducing the step.
-    #[error("unstable time step at t = {t:e} (dt = {dt:e}): {detail}")]
-    UnstableStep { t: f64, dt: f64, detail: String },
-    /// No solution exists on the requested branch for these parameters.
-    #[error("no solution: {detail}")]
-    NoSolution { detail: String },
-    /// A non-finite value appeared where a finite one is required.
-    #[error("non-finite value in {what}")]
-    NonFinite { what: String },
-}
+pub use crate::error::TheoryError;
 
 /// Result alias of the theory module.
 pub type Result<T> = std::result::Result<T, TheoryError>;
-
-impl TheoryError {
-    /// Shorthand for [`TheoryError::InvalidParameter`].
-    pub fn invalid(name: &'static str, value: f64, allowed: impl ToString) -> Self {
-        TheoryError::InvalidParameter {
-            name,
-            // 1e-300 as 1e-300, not as 300 digits
-            value: if value != 0.0 && !(1e-4..1e6).contains(&value.abs()) {
-                format!("{value:e}")
-            } else {
-                format!("{value}")
-            },
-            allowed: allowed.to_string(),
-        }
-    }
-}
 
 /// Checks that `value` is finite and lies in the open interval (lo, hi) (`None` = unbounded).
 pub(crate) fn check_open(

@@ -8,12 +8,12 @@
 //! Cost: the LAMMPS minimisation-loop seconds (its own `Loop time`, no start-up or file
 //! writing) plus the packings' generation seconds, as for isojam's points.
 
-use super::response::lammps_response;
-use crate::experiments::run::{
+use super::run::{
     packing_dirs, paper_alpha, pooled_uncertainty, prepare_packings, response_spec, rings,
 };
-use crate::experiments::scene::Scene;
-use crate::experiments::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
+use super::scene::Scene;
+use super::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
+use crate::decks::response::lammps_response;
 use crate::{IsojamError, Result};
 use std::path::Path;
 
@@ -22,10 +22,10 @@ use std::path::Path;
 pub struct LammpsEngine;
 
 /// The other engines installed here (LAMMPS when `lmp` is on the path), for
-/// [`crate::experiments::speed_accuracy::run_grid`].
+/// [`super::speed_accuracy::run_grid`].
 pub fn installed_engines() -> Vec<&'static dyn ExternalEngine> {
     static LAMMPS: LammpsEngine = LammpsEngine;
-    if super::runner::lammps_available() {
+    if crate::decks::runner::lammps_available() {
         vec![&LAMMPS]
     } else {
         Vec::new()
