@@ -42,6 +42,15 @@ pub enum IsojamError {
         #[source]
         source: std::io::Error,
     },
+    /// A scene that does not load, named by its embedded name or path: not a scene's TOML
+    /// (syntax, an unknown key, a value of the wrong type or not among the allowed names) or a
+    /// key outside its range (`key` names it then).
+    #[error("scene {scene}: {message}")]
+    Scene {
+        scene: String,
+        key: Option<&'static str>,
+        message: String,
+    },
     /// Errors of the theory module.
     #[error(transparent)]
     Theory(#[from] TheoryError),

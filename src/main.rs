@@ -135,6 +135,12 @@ fn main() {
                 .chain()
                 .find_map(|e| match (e.downcast_ref(), e.downcast_ref()) {
                     (Some(isojam::IsojamError::InvalidParameter { name, .. }), _)
+                    | (
+                        Some(isojam::IsojamError::Scene {
+                            key: Some(name), ..
+                        }),
+                        _,
+                    )
                     | (_, Some(isojam::theory::TheoryError::InvalidParameter { name, .. })) => {
                         Some(*name)
                     }

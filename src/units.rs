@@ -37,6 +37,22 @@ pub fn disk_mass(radius: f64) -> f64 {
     AREAL_DENSITY * std::f64::consts::PI * radius * radius
 }
 
+/// An angle in degrees, as scenes (`forcing.orientations`) and `relaxations.csv` (`theta0`)
+/// write it; the forcing takes radians ([`Degrees::to_radians`], at that edge). Serialised as
+/// the bare number.
+#[derive(
+    Debug, Clone, Copy, PartialEq, PartialOrd, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(transparent)]
+pub struct Degrees(pub f64);
+
+impl Degrees {
+    /// The angle in radians, `θ π/180`.
+    pub fn to_radians(self) -> f64 {
+        self.0.to_radians()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -103,17 +103,9 @@ fn a_relaxation_that_counts_is_bit_identical() {
 fn scenes_stop_early_unless_told_not_to() {
     let on = Scene::parse(SCENE, "inline").unwrap();
     assert!(on.relax.early_stop);
-    assert!(
-        response_spec(&on, Law::Hertz, 5.0, 0.0, 1e-5)
-            .unwrap()
-            .early_stop
-    );
+    assert!(response_spec(&on, Law::Hertz, 5.0, 0.0, 1e-5).early_stop);
     let off = Scene::parse(&format!("{SCENE}[relax]\nearly_stop = false\n"), "inline").unwrap();
-    assert!(
-        !response_spec(&off, Law::Hertz, 5.0, 0.0, 1e-5)
-            .unwrap()
-            .early_stop
-    );
+    assert!(!response_spec(&off, Law::Hertz, 5.0, 0.0, 1e-5).early_stop);
     assert!(!ResponseSpec::new(5.0, 0.0, 1e-5).early_stop);
     for cmd in ["audit", "run"] {
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_isojam"))

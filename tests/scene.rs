@@ -18,7 +18,10 @@ fn embedded_scenes_parse_and_have_quick_variants() {
         s.variant(true).validate().unwrap();
         // the paper's protocol by default: Δφ from P_init, dynamic ring membership
         assert_eq!(s.packing.dphi_convention.name(), "paper");
-        assert_eq!(s.forcing.edge, "dynamic-then-frozen");
+        assert_eq!(
+            s.forcing.edge,
+            isojam::forcing::EdgeRule::parse("dynamic-then-frozen").unwrap()
+        );
     }
 }
 
@@ -83,12 +86,9 @@ fn relax_method_key_selects_the_method() {
     use isojam::experiments::response::Method;
     use isojam::minimise::DampedParams;
     let fire = Scene::parse(MINI, "mini").unwrap();
-    assert_eq!(fire.method().unwrap(), Method::Fire);
+    assert_eq!(fire.relax.method, Method::Fire);
     let damped = Scene::parse(&format!("{MINI}\n[relax]\nmethod = \"damped\"\n"), "mini").unwrap();
-    assert_eq!(
-        damped.method().unwrap(),
-        Method::Damped(DampedParams::default())
-    );
+    assert_eq!(damped.relax.method, Method::Damped(DampedParams::default()));
     assert_eq!(Method::parse("damped").unwrap().name(), "damped");
 }
 

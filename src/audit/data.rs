@@ -297,7 +297,8 @@ pub(super) fn audit_scenes(variant: Variant, early_stop: bool) -> Result<Vec<(Sc
                 // the packing scatter of the first paper-size audit (α = 4120 ± 820 over
                 // three packings, two orientations each) puts α's 15 % target at six packings
                 sc.packing.seeds = FULL_FIG3B_SEEDS.to_vec();
-                sc.forcing.orientations = FULL_FIG3B_ORIENTATIONS.to_vec();
+                sc.forcing.orientations =
+                    FULL_FIG3B_ORIENTATIONS.map(crate::units::Degrees).to_vec();
             }
             Ok((id, sc))
         })
@@ -510,7 +511,7 @@ fn edge_rule_comparison(
     let r_in = packing.arena.r_out() / ratio;
     let mut out = Vec::new();
     let mut chains = None;
-    let scene_rule = sc.edge()?;
+    let scene_rule = sc.forcing.edge;
     for rule in [EdgeRule::Dynamic, EdgeRule::Frozen, EdgeRule::default()] {
         let mut spec = ResponseSpec::new(r_in, 0.0, CHAINS_F2);
         spec.edge = rule;

@@ -12,8 +12,7 @@ fn scene_verdicts(s: &Setting) -> Vec<String> {
         .iter()
         .filter_map(|(name, text)| Scene::parse(text, name).ok())
         .map(|sc| {
-            let same_relax =
-                sc.relax.ftol == s.ftol && sc.method().is_ok_and(|m| m.name() == s.method_name());
+            let same_relax = sc.relax.ftol == s.ftol && sc.relax.method.name() == s.method_name();
             let verdict = if sc.name == "fig3b" {
                 let same =
                     same_relax && sc.packing.n == [s.n] && sc.packing.seeds.len() == s.packings;

@@ -2,8 +2,10 @@
 //! (N, Δφ and how Δφ is read, law, protocol, seeds), the ring geometry (r_out/r_in or r_in,
 //! optional r_res), the forcing sweeps (amplitudes, both signs, dipole orientations) and the
 //! relaxation settings. Its top level is the paper's setting (paper sizes); an optional
-//! `[quick]` table gives small overrides for a one-minute look. Unknown keys are errors that
-//! name the key.
+//! `[quick]` table gives small overrides for a one-minute look. Every key is read into its type
+//! when the scene loads (the edge rule, the relaxation method, angles in [`Degrees`]); unknown
+//! keys, names outside the allowed ones and values out of range are
+//! [`IsojamError::Scene`] errors naming the key, the value and what is allowed.
 
 use super::response::Method;
 use crate::contact::Law;
@@ -11,8 +13,9 @@ use crate::forcing::EdgeRule;
 use crate::geometry::WallCurvature;
 use crate::packing::dphi::DphiConvention;
 use crate::packing::Protocol;
+use crate::units::Degrees;
 use crate::{IsojamError, Result};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer};
 
 /// The scenes shipped in the binary, by name.
 pub const EMBEDDED: &[(&str, &str)] = &[
@@ -42,7 +45,7 @@ pub fn r_out_bound(n: usize) -> f64 {
 }
 
 /// Packings of a scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PackingTable {
     /// Disk counts (one packing set per N).
@@ -68,7 +71,7 @@ pub struct PackingTable {
 }
 
 /// An annealing schedule ([`crate::packing::anneal::AnnealParams`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AnnealTable {
     pub cycles: usize,
@@ -77,7 +80,7 @@ pub struct AnnealTable {
 }
 
 /// Ring geometry: either ratios r_out/r_in or radii r_in.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RingTable {
     #[serde(default)]
@@ -91,7 +94,7 @@ pub struct RingTable {
 
 /// Forcing sweeps; every amplitude is applied with both signs unless `positive_only`, and every
 /// dipolar or combined one at each orientation of `orientations`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ForcingTable {
     /// Ring-edge rule (`dynamic`, `frozen`, `dynamic-then-frozen[:N]`). Default
@@ -100,12 +103,12 @@ pub struct ForcingTable {
     /// not") until a disk chatters across the edge or 2e4 evaluations pass, then the membership
     /// is frozen so the relaxation can converge (with the dynamic rule alone, 5 of 6 paper-size
     /// relaxations from |f2| = 1e-4 ran 5e4 iterations and stagnated).
-    #[serde(default = "default_edge")]
-    pub edge: String,
+    #[serde(default, deserialize_with = "edge_rule")]
+    pub edge: EdgeRule,
     /// Orientations θ0 of the dipole's axis in degrees (Eq. A1 with `cos 2(θ − θ0)`): more
     /// samples of one packing's disorder for the same estimand (θ0 and θ0 + 90° flip S_l).
     #[serde(default = "default_orientations")]
-    pub orientations: Vec<f64>,
+    pub orientations: Vec<Degrees>,
     /// Dipolar amplitudes f2 (f0 = 0).
     #[serde(default)]
     pub dipolar: Vec<f64>,
@@ -128,16 +131,41 @@ pub struct ForcingTable {
     pub per_pressure: bool,
 }
 
-fn default_edge() -> String {
-    "dynamic-then-frozen".into()
+fn default_orientations() -> Vec<Degrees> {
+    vec![Degrees(0.0)]
 }
 
-fn default_orientations() -> Vec<f64> {
-    vec![0.0]
+/// The keys read by [`named`].
+const NAMED_KEYS: [&str; 2] = ["forcing.edge", "relax.method"];
+
+/// A scene's string key read through `parse`; the error names the key, the value and the
+/// allowed forms.
+fn named<'de, D: Deserializer<'de>, T>(
+    d: D,
+    key: &str,
+    allowed: &str,
+    parse: fn(&str) -> Result<T>,
+) -> std::result::Result<T, D::Error> {
+    let text = String::deserialize(d)?;
+    parse(&text).map_err(|_| {
+        serde::de::Error::custom(format!(
+            "invalid parameter `{key}` = {text}: allowed {allowed}"
+        ))
+    })
+}
+
+/// `forcing.edge`: `dynamic`, `frozen` or `dynamic-then-frozen[:N]` ([`EdgeRule::parse`]).
+fn edge_rule<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<EdgeRule, D::Error> {
+    named(d, "forcing.edge", EdgeRule::NAMES, EdgeRule::parse)
+}
+
+/// `relax.method`: `fire` or `damped` ([`Method::parse`]).
+fn method<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<Method, D::Error> {
+    named(d, "relax.method", Method::NAMES, Method::parse)
 }
 
 /// Relaxation settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RelaxTable {
     /// Relative force tolerance.
@@ -145,8 +173,8 @@ pub struct RelaxTable {
     pub ftol: f64,
     /// Relaxation method: `fire` (the default) or `damped` (damped dynamics with the default
     /// time step and drag).
-    #[serde(default = "default_method")]
-    pub method: String,
+    #[serde(default = "default_method", deserialize_with = "method")]
+    pub method: Method,
     /// A relaxation counts as elastic when it converged and kept at least this fraction of the
     /// initial contacts (decided before any fit is looked at).
     #[serde(default = "default_kept")]
@@ -194,8 +222,8 @@ fn default_ftol() -> f64 {
     1e-9
 }
 
-fn default_method() -> String {
-    "fire".into()
+fn default_method() -> Method {
+    Method::Fire
 }
 
 fn default_kept() -> f64 {
@@ -216,7 +244,7 @@ impl Default for RelaxTable {
 }
 
 /// Small overrides (`--quick`): a one-minute look at the same scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct QuickTable {
     pub n: Option<Vec<usize>>,
@@ -229,12 +257,12 @@ pub struct QuickTable {
     pub dipolar: Option<Vec<f64>>,
     pub isotropic: Option<Vec<f64>>,
     pub combined: Option<Vec<f64>>,
-    pub orientations: Option<Vec<f64>>,
+    pub orientations: Option<Vec<Degrees>>,
     pub per_pressure: Option<bool>,
 }
 
 /// A scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     /// Schema version (1).
@@ -253,13 +281,24 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Parses and validates a scene; `origin` names it in errors.
+    /// Parses and validates a scene; `origin` names it in errors ([`IsojamError::Scene`]).
     pub fn parse(text: &str, origin: &str) -> Result<Scene> {
-        let scene: Scene = toml::from_str(text).map_err(|e| IsojamError::BadInput {
-            path: origin.into(),
+        let scene: Scene = toml::from_str(text).map_err(|e| IsojamError::Scene {
+            scene: origin.into(),
+            // a name refused by one of the typed keys' readers ([`named`]) names its key
+            key: NAMED_KEYS
+                .into_iter()
+                .find(|k| e.message().contains(&format!("`{k}` = "))),
             message: e.to_string(),
         })?;
-        scene.validate()?;
+        scene.validate().map_err(|e| match e {
+            IsojamError::InvalidParameter { name, .. } => IsojamError::Scene {
+                scene: origin.into(),
+                key: Some(name),
+                message: e.to_string(),
+            },
+            other => other,
+        })?;
         Ok(scene)
     }
 
@@ -321,7 +360,9 @@ impl Scene {
         set(&mut s.forcing.dipolar, &f.dipolar);
         set(&mut s.forcing.isotropic, &f.isotropic);
         set(&mut s.forcing.combined, &f.combined);
-        set(&mut s.forcing.orientations, &f.orientations);
+        if let Some(v) = &f.orientations {
+            s.forcing.orientations.clone_from(v);
+        }
         if let Some(v) = f.per_pressure {
             s.forcing.per_pressure = v;
         }
@@ -362,23 +403,6 @@ impl Scene {
             }
         }
         Ok(())
-    }
-
-    /// The ring-edge rule.
-    pub fn edge(&self) -> Result<EdgeRule> {
-        EdgeRule::parse(&self.forcing.edge).map_err(|_| {
-            IsojamError::invalid(
-                "forcing.edge",
-                &self.forcing.edge,
-                "dynamic, frozen or dynamic-then-frozen[:N]",
-            )
-        })
-    }
-
-    /// The relaxation method of `relax.method`.
-    pub fn method(&self) -> Result<Method> {
-        Method::parse(&self.relax.method)
-            .map_err(|_| IsojamError::invalid("relax.method", &self.relax.method, Method::NAMES))
     }
 
     /// Checks every key's range.
@@ -475,7 +499,7 @@ impl Scene {
                 ));
             }
         }
-        if f.orientations.is_empty() || f.orientations.iter().any(|x| !x.is_finite()) {
+        if f.orientations.is_empty() || f.orientations.iter().any(|x| !x.0.is_finite()) {
             return Err(IsojamError::invalid(
                 "forcing.orientations",
                 format!("{:?}", f.orientations),
@@ -493,8 +517,6 @@ impl Scene {
             ));
         }
         self.check_rings_fit()?;
-        self.edge()?;
-        self.method()?;
         if !(self.relax.ftol > 0.0 && self.relax.ftol.is_finite()) {
             return Err(IsojamError::invalid(
                 "relax.ftol",
@@ -513,5 +535,67 @@ impl Scene {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BASE: &str = "version = 2\nname = \"t\"\npaper = \"t\"\ndescription = \"t\"\n[packing]\nn = [100]\ndphi = [0.04]\nseeds = [1]\n[ring]\nratio = [2.0]\n[forcing]\ndipolar = [1e-5]\n";
+
+    /// The scene error of `text`, its key and message.
+    fn refusal(text: &str) -> (Option<&'static str>, String) {
+        match Scene::parse(text, "t.toml") {
+            Err(IsojamError::Scene {
+                scene,
+                key,
+                message,
+            }) => {
+                assert_eq!(scene, "t.toml");
+                (key, message)
+            }
+            other => panic!("expected a scene error, got {other:?}"),
+        }
+    }
+
+    /// The edge rule, the method and the orientations are typed when the scene loads, from the
+    /// same strings and numbers as before.
+    #[test]
+    fn keys_are_read_into_their_types_at_load() {
+        let s = Scene::parse(
+            &format!("{BASE}edge = \"dynamic-then-frozen:500\"\norientations = [0.0, 45.0]\n[relax]\nmethod = \"damped\"\n"),
+            "t",
+        )
+        .unwrap();
+        assert_eq!(s.forcing.edge, EdgeRule::DynamicThenFrozen(500));
+        assert_eq!(s.forcing.orientations, [Degrees(0.0), Degrees(45.0)]);
+        assert_eq!(s.relax.method.name(), "damped");
+        let d = Scene::parse(BASE, "t").unwrap();
+        assert_eq!(d.forcing.edge, EdgeRule::default());
+        assert_eq!(d.relax.method, Method::Fire);
+        assert_eq!(d.forcing.orientations, [Degrees(0.0)]);
+    }
+
+    /// A name outside the allowed ones is refused at load, naming the key, the value and the
+    /// allowed names; a value out of range names its key; a syntax error has no key.
+    #[test]
+    fn refusals_name_the_key_the_value_and_the_allowed_ones() {
+        let (key, m) = refusal(&format!("{BASE}edge = \"sticky\"\n"));
+        assert_eq!(key, Some("forcing.edge"));
+        assert!(
+            m.contains("`forcing.edge` = sticky") && m.contains(EdgeRule::NAMES),
+            "{m}"
+        );
+        let (key, m) = refusal(&format!("{BASE}[relax]\nmethod = \"verlet\"\n"));
+        assert_eq!(key, Some("relax.method"));
+        assert!(
+            m.contains("`relax.method` = verlet") && m.contains(Method::NAMES),
+            "{m}"
+        );
+        let (key, m) = refusal(&format!("{BASE}orientations = []\n"));
+        assert_eq!(key, Some("forcing.orientations"));
+        assert!(m.contains("finite angles in degrees"), "{m}");
+        assert_eq!(refusal(&format!("{BASE}edge = \n")).0, None);
     }
 }

@@ -175,7 +175,7 @@ pub fn scene_for(base: &Scene, s: &Setting) -> Result<Scene> {
     sc.packing.n = vec![s.n];
     sc.packing.seeds = (1..=s.packings as u64).collect();
     sc.relax.ftol = s.ftol;
-    sc.relax.method = s.method.name().into();
+    sc.relax.method = s.method;
     sc.validate()?;
     Ok(sc)
 }

@@ -70,7 +70,7 @@ impl ExternalEngine for LammpsEngine {
             for (r_in, _) in rings(&sc).into_iter().map(|r| r.on(p.arena.r_out())) {
                 for sign in [1.0, -1.0] {
                     for &a in &sc.forcing.dipolar {
-                        let spec = response_spec(&sc, p.meta.spec.law, r_in, 0.0, sign * a)?;
+                        let spec = response_spec(&sc, p.meta.spec.law, r_in, 0.0, sign * a);
                         let name = format!("ftol{:e}_f2_{:e}", setting.ftol, sign * a);
                         let r = lammps_response(&p, &spec, threshold, 1, &work, &name)?;
                         seconds += r.seconds;

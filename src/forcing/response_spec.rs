@@ -54,6 +54,13 @@ impl Method {
     }
 }
 
+impl std::fmt::Display for Method {
+    /// The name [`Method::parse`] reads back.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// What to apply and how to relax.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ResponseSpec {

@@ -49,15 +49,12 @@ impl std::fmt::Display for EdgeRule {
 }
 
 impl EdgeRule {
+    /// The forms accepted by [`EdgeRule::parse`].
+    pub const NAMES: &'static str = "dynamic, frozen or dynamic-then-frozen[:N] with N >= 1";
+
     /// Parses `dynamic`, `frozen` or `dynamic-then-frozen[:N]`.
     pub fn parse(s: &str) -> Result<Self> {
-        let bad = || {
-            IsojamError::invalid(
-                "forcing",
-                s,
-                "dynamic, frozen or dynamic-then-frozen[:N] with N >= 1",
-            )
-        };
+        let bad = || IsojamError::invalid("forcing", s, EdgeRule::NAMES);
         match s {
             "dynamic" => Ok(EdgeRule::Dynamic),
             "frozen" => Ok(EdgeRule::Frozen),

@@ -67,9 +67,7 @@ pub fn execute(
 /// One relaxation from the packing's own state.
 fn single(sc: &Scene, p: &Packing, job: &Job) -> Step {
     let t0 = std::time::Instant::now();
-    let response = job
-        .spec(sc, p)
-        .and_then(|spec| respond(p, &spec))
+    let response = respond(p, &job.spec(sc, p))
         .map(|(r, _)| r)
         .map_err(|e| e.to_string());
     Step {
@@ -96,13 +94,11 @@ fn ramp(sc: &Scene, chain: &[Job], p: &Packing, tick: &(dyn Fn() + Sync)) -> Vec
         // each step starts from the last one's final state, so a step stopped early would
         // change every later step: the early stop stays off in a ramp (at most two steps that
         // do not count run to their end before the ramp stops)
-        let got = j.spec(sc, p).and_then(|spec| {
-            let spec = ResponseSpec {
-                early_stop: false,
-                ..spec
-            };
-            respond_from(p, &state, &spec)
-        });
+        let spec = ResponseSpec {
+            early_stop: false,
+            ..j.spec(sc, p)
+        };
+        let got = respond_from(p, &state, &spec);
         tick();
         let seconds = t0.elapsed().as_secs_f64();
         match got {

@@ -31,6 +31,7 @@ pub use rows::{rows_csv, RelaxationTime};
 use super::response::Response;
 use super::scene::Scene;
 use crate::packing::Packing;
+use crate::units::Degrees;
 use crate::{IsojamError, Result};
 use serde::Serialize;
 use std::path::Path;
@@ -50,8 +51,8 @@ pub struct Row {
     pub seed: u64,
     pub f0: f64,
     pub f2: f64,
-    /// Dipole orientation θ0 (degrees).
-    pub theta0: f64,
+    /// Dipole orientation θ0 (`response.theta0` is the same angle in radians).
+    pub theta0: Degrees,
     pub seconds: f64,
     pub n: usize,
     /// Δφ of the packing under the scene's convention (the paper's: from P_init).
@@ -77,7 +78,7 @@ pub struct FailedRelaxation {
     pub seed: u64,
     pub f0: f64,
     pub f2: f64,
-    pub theta0: f64,
+    pub theta0: Degrees,
     pub r_in: f64,
     pub error: String,
 }

@@ -8,7 +8,8 @@ use super::cache::{packing_dir, packing_keys, PackingKey};
 use super::Kind;
 use crate::minimise::{FireParams, Tolerance};
 use crate::packing::Packing;
-use crate::{IsojamError, Result};
+use crate::units::Degrees;
+use crate::IsojamError;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -56,8 +57,8 @@ pub struct Job {
     pub kind: Kind,
     pub f0: f64,
     pub f2: f64,
-    /// Dipole orientation θ0 (degrees, as scenes give it).
-    pub theta0_deg: f64,
+    /// Dipole orientation θ0, as scenes give it.
+    pub theta0: Degrees,
 }
 
 /// A job on its packing: the ring radius, the ratio and the amplitudes.
@@ -87,11 +88,12 @@ impl Job {
     }
 
     /// The response spec of the job on packing `p` of scene `sc`.
-    pub fn spec(&self, sc: &Scene, p: &Packing) -> Result<ResponseSpec> {
+    pub fn spec(&self, sc: &Scene, p: &Packing) -> ResponseSpec {
         let at = self.place(sc, p);
-        let mut s = response_spec(sc, p.meta.spec.law, at.r_in, at.f0, at.f2)?;
-        s.theta0 = self.theta0_deg.to_radians();
-        Ok(s)
+        ResponseSpec {
+            theta0: self.theta0.to_radians(),
+            ..response_spec(sc, p.meta.spec.law, at.r_in, at.f0, at.f2)
+        }
     }
 }
 
@@ -104,17 +106,17 @@ pub fn response_spec(
     r_in: f64,
     f0: f64,
     f2: f64,
-) -> Result<ResponseSpec> {
+) -> ResponseSpec {
     let mut s = ResponseSpec::new(r_in, f0, f2);
     s.r_res = sc.ring.r_res_over_r_in.map(|q| q * r_in);
-    s.edge = sc.edge()?;
+    s.edge = sc.forcing.edge;
     s.ftol = Tolerance::Relative(sc.relax.ftol);
-    s.method = sc.method()?;
+    s.method = sc.relax.method;
     s.unload = sc.relax.unload;
     s.fire = FireParams::with_dt(FireParams::default_dt(law));
     s.max_iterations = sc.relax.iteration_limit(s.method);
     s.early_stop = sc.relax.early_stop;
-    Ok(s)
+    s
 }
 
 /// What makes two jobs one relaxation: the same packing, the same relaxation settings (an index
@@ -195,7 +197,7 @@ impl Plan {
         for (i, sc) in scenes.iter().enumerate() {
             let share = sc.validate().and_then(|()| {
                 let packings = plan.packings_of(i, sc, cache);
-                let setting = scene_settings(sc)?;
+                let setting = scene_settings(sc);
                 let s = match settings.iter().position(|s| *s == setting) {
                     Some(s) => s,
                     None => {
@@ -233,8 +235,7 @@ impl Plan {
                         settings: s,
                         by_ratio: matches!(job.ring, Ring::Ratio(_)),
                         per_pressure: sc.forcing.per_pressure,
-                        numbers: [job.ring.given(), job.f0, job.f2, job.theta0_deg]
-                            .map(f64::to_bits),
+                        numbers: [job.ring.given(), job.f0, job.f2, job.theta0.0].map(f64::to_bits),
                     };
                     let k = *index.entry(key).or_insert_with(|| {
                         plan.tasks.push(Task::Single { scene: i, job });
@@ -318,10 +319,11 @@ impl Plan {
 }
 
 /// The relaxation settings of a scene: its spec without ring, amplitudes and second shell.
-fn scene_settings(sc: &Scene) -> Result<ResponseSpec> {
-    let mut s = response_spec(sc, sc.packing.law, 0.0, 0.0, 0.0)?;
-    s.r_res = None;
-    Ok(s)
+fn scene_settings(sc: &Scene) -> ResponseSpec {
+    ResponseSpec {
+        r_res: None,
+        ..response_spec(sc, sc.packing.law, 0.0, 0.0, 0.0)
+    }
 }
 
 /// The relaxations a scene asks for on its packings `ks`, in the scene's order: per packing,
@@ -337,14 +339,14 @@ fn jobs_of(sc: &Scene, ks: &[usize]) -> Vec<Job> {
     for &packing in ks {
         for ring in rings(sc) {
             for &s in signs {
-                let mut push = |kind, f0: f64, f2: f64, theta0_deg: f64| {
+                let mut push = |kind, f0: f64, f2: f64, theta0: Degrees| {
                     jobs.push(Job {
                         packing,
                         ring,
                         kind,
                         f0,
                         f2,
-                        theta0_deg,
+                        theta0,
                     })
                 };
                 for &theta in &sc.forcing.orientations {
@@ -356,7 +358,7 @@ fn jobs_of(sc: &Scene, ks: &[usize]) -> Vec<Job> {
                     }
                 }
                 for &a in &sc.forcing.isotropic {
-                    push(Kind::Isotropic, s * a, 0.0, 0.0);
+                    push(Kind::Isotropic, s * a, 0.0, Degrees(0.0));
                 }
             }
         }

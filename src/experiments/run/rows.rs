@@ -8,6 +8,7 @@ use super::{FailedRelaxation, Kind, Row};
 use crate::minimise::Termination;
 use crate::observables::ring_response::Tails;
 use crate::packing::Packing;
+use crate::units::Degrees;
 use crate::Result;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -19,7 +20,7 @@ pub(super) fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64)
         seed: p.meta.spec.seed,
         f0: at.f0,
         f2: at.f2,
-        theta0: job.theta0_deg,
+        theta0: job.theta0,
         seconds,
         n: p.meta.spec.n,
         dphi: p
@@ -43,7 +44,7 @@ pub(super) fn failure(sc: &Scene, p: &Packing, job: &Job, error: String) -> Fail
         seed: p.meta.spec.seed,
         f0: at.f0,
         f2: at.f2,
-        theta0: job.theta0_deg,
+        theta0: job.theta0,
         r_in: at.r_in,
         error,
     }
@@ -83,7 +84,8 @@ struct CsvRow {
     residual_displacement: Option<f64>,
     residual_p_b: Option<f64>,
     residual_s_b: Option<f64>,
-    theta0: f64,
+    /// Degrees, written as the bare number.
+    theta0: Degrees,
     dphi_z: f64,
     converged: bool,
     p_b_res: Option<f64>,
@@ -166,7 +168,7 @@ impl RelaxationTime {
             let key = (
                 r.seed,
                 r.n,
-                [r.r_in, r.f0, r.f2, r.theta0, r.seconds, r.dphi].map(f64::to_bits),
+                [r.r_in, r.f0, r.f2, r.theta0.0, r.seconds, r.dphi].map(f64::to_bits),
             );
             if !seen.insert(key) {
                 continue;
