@@ -195,7 +195,7 @@ impl Plan {
         let mut index: BTreeMap<RelaxationKey, usize> = BTreeMap::new();
         let mut chains: Vec<Task> = Vec::new();
         for (i, sc) in scenes.iter().enumerate() {
-            let share = sc.validate().and_then(|()| {
+            let share = sc.validate().map(|()| {
                 let packings = plan.packings_of(i, sc, cache);
                 let setting = scene_settings(sc);
                 let s = match settings.iter().position(|s| *s == setting) {
@@ -248,7 +248,7 @@ impl Plan {
                     }
                     share.jobs.push((job, k));
                 }
-                Ok(share)
+                share
             });
             plan.scenes.push(share);
         }
