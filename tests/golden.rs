@@ -251,15 +251,15 @@ fn tiny_scene_trajectories_change_only_by_review() {
     let mut lines = vec![
         format!(
             "packing n {} seed {} positions {}",
-            packing.meta.n,
-            packing.meta.seed,
+            packing.meta.spec.n,
+            packing.meta.spec.seed,
             positions_hash(&packing.disks.pos)
         ),
         "kind | f0 | f2 | positions sha256 | iterations | P_b | S_b".into(),
     ];
     assert_eq!(result.rows.len(), 8);
     for row in &result.rows {
-        let mut spec = response_spec(&scene, packing.meta.law, row.r_in, row.f0, row.f2).unwrap();
+        let mut spec = response_spec(&scene, packing.meta.spec.law, row.r_in, row.f0, row.f2);
         spec.theta0 = row.theta0.to_radians();
         let (r, state) = respond(&packing, &spec).unwrap();
         let (s, t) = (&r.stress, &row.response.stress);

@@ -248,7 +248,7 @@ fn speed_accuracy_timings_are_present() {
 /// Bytes of `disks.csv` and `packing.json` of `p` as `write_packing` writes them.
 fn packing_files(p: &isojam::packing::Packing) -> [(String, Vec<u8>); 2] {
     let dir = tempfile::tempdir().unwrap();
-    isojam::io::write_packing(dir.path(), p).unwrap();
+    isojam::packing::write_packing(dir.path(), p).unwrap();
     ["disks.csv", "packing.json"]
         .map(|f| (f.to_string(), std::fs::read(dir.path().join(f)).unwrap()))
 }
@@ -305,7 +305,7 @@ fn scratch() -> (tempfile::TempDir, PathBuf) {
 }
 
 fn committed_packing(folder: &str) -> isojam::packing::Packing {
-    isojam::io::read_packing(&root().join(folder)).unwrap()
+    isojam::packing::read_packing(&root().join(folder)).unwrap()
 }
 
 /// The committed text of `file` equals `got` (whole files or their first data row).

@@ -18,7 +18,10 @@ fn embedded_scenes_parse_and_have_quick_variants() {
         s.variant(true).validate().unwrap();
         // the paper's protocol by default: Δφ from P_init, dynamic ring membership
         assert_eq!(s.packing.dphi_convention.name(), "paper");
-        assert_eq!(s.forcing.edge, "dynamic-then-frozen");
+        assert_eq!(
+            s.forcing.edge,
+            isojam::forcing::EdgeRule::parse("dynamic-then-frozen").unwrap()
+        );
     }
 }
 
@@ -83,12 +86,9 @@ fn relax_method_key_selects_the_method() {
     use isojam::experiments::response::Method;
     use isojam::minimise::DampedParams;
     let fire = Scene::parse(MINI, "mini").unwrap();
-    assert_eq!(fire.method().unwrap(), Method::Fire);
+    assert_eq!(fire.relax.method, Method::Fire);
     let damped = Scene::parse(&format!("{MINI}\n[relax]\nmethod = \"damped\"\n"), "mini").unwrap();
-    assert_eq!(
-        damped.method().unwrap(),
-        Method::Damped(DampedParams::default())
-    );
+    assert_eq!(damped.relax.method, Method::Damped(DampedParams::default()));
     assert_eq!(Method::parse("damped").unwrap().name(), "damped");
 }
 
@@ -267,13 +267,13 @@ fn per_pressure_amplitudes_are_multiples_of_p_init() {
             .map(|e| e.unwrap().path())
             .find(|p| p.to_string_lossy().ends_with(&format!("seed{}", row.seed)))
             .unwrap();
-        let p = isojam::io::read_packing(&dir).unwrap();
-        let unit = row.f2.abs() / p.meta.pressure;
+        let p = isojam::packing::read_packing(&dir).unwrap();
+        let unit = row.f2.abs() / p.meta.state.pressure;
         assert!(
             [0.01, 0.03].iter().any(|a| (unit - a).abs() < 1e-12 * a),
             "f2 = {} is not a multiple of P_init = {}",
             row.f2,
-            p.meta.pressure
+            p.meta.state.pressure
         );
     }
 }
@@ -359,7 +359,7 @@ fn a_quarter_turn_of_the_dipole_flips_its_sign() {
     let dir = tempfile::tempdir().unwrap();
     let scene = Scene::parse(MINI, "mini").unwrap();
     let r = isojam::experiments::run::run_scene(&scene, false, dir.path(), &|_, _| {}).unwrap();
-    let p = isojam::io::read_packing(
+    let p = isojam::packing::read_packing(
         &std::fs::read_dir(dir.path().join("packings"))
             .unwrap()
             .next()

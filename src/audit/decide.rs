@@ -60,7 +60,7 @@ pub fn stage_cpu_seconds(data: &AuditData) -> f64 {
         .collect();
     let relaxations =
         crate::experiments::run::RelaxationTime::of(scenes.iter().flat_map(|s| &s.rows)).seconds;
-    relaxations + data.packings.iter().map(|m| m.seconds).sum::<f64>()
+    relaxations + data.packings.iter().map(|m| m.cost.seconds).sum::<f64>()
 }
 
 /// One relaxation of the pilot as [`pilot_cost`] reads it from a relaxations.csv.
@@ -81,8 +81,8 @@ pub fn pilot_cost(out: &Path) -> Result<f64> {
     let fig3b = Scene::load(SceneId::Fig3b.name())?.variant(false);
     let mut per_seed: BTreeMap<u64, f64> = BTreeMap::new();
     for dir in packing_dirs(&fig3b, &out.join("packings")) {
-        let meta = crate::io::read_packing(&dir)?.meta;
-        per_seed.insert(meta.seed, meta.seconds);
+        let meta = crate::packing::read_packing(&dir)?.meta;
+        per_seed.insert(meta.spec.seed, meta.cost.seconds);
     }
     for id in second_stage_scenes() {
         let path = out.join(id.name()).join("relaxations.csv");
@@ -183,7 +183,7 @@ pub fn second_stage(
     }
     let packings = packing_dirs(&scenes[0], &cache)
         .iter()
-        .filter_map(|d| crate::io::read_packing(d).ok())
+        .filter_map(|d| crate::packing::read_packing(d).ok())
         .map(|p| p.meta)
         .collect();
     Ok(AuditData::of_scenes(
@@ -271,9 +271,9 @@ mod tests {
             .iter()
             .enumerate()
         {
-            p.meta.seed = fig3b.packing.seeds[k];
-            p.meta.seconds = 40.0;
-            crate::io::write_packing(d, &p).unwrap();
+            p.meta.spec.seed = fig3b.packing.seeds[k];
+            p.meta.cost.seconds = 40.0;
+            crate::packing::write_packing(d, &p).unwrap();
         }
         for id in second_stage_scenes() {
             let d = dir.path().join(id.name());

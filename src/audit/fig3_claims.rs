@@ -293,7 +293,7 @@ pub(super) fn linearity(i: &Input) -> Outcome {
         .data
         .packings
         .iter()
-        .map(|m| m.pressure)
+        .map(|m| m.state.pressure)
         .fold(f64::INFINITY, f64::min);
     let amp = |r: &Row| if kind == Kind::Isotropic { r.f0 } else { r.f2 };
     let per = |r: &Row| {

@@ -47,7 +47,8 @@ pub(super) fn vertical(i: &Input) -> Outcome {
     let (a, why) = paper_estimate(i, 0)?;
     let (b, _) = paper_estimate(i, 1)?;
     let d = i.data;
-    let p = d.packings.iter().map(|m| m.pressure).sum::<f64>() / d.packings.len().max(1) as f64;
+    let p =
+        d.packings.iter().map(|m| m.state.pressure).sum::<f64>() / d.packings.len().max(1) as f64;
     let v = a.value * p * p - (1.0 + b.value) * p;
     let se = ((a.stderr * p * p).powi(2) + (b.stderr * p).powi(2)).sqrt();
     measured(

@@ -14,7 +14,7 @@ use super::parse::{lammps_version, read_dump};
 use super::response::lammps_response;
 use super::runner::run_lammps;
 use crate::contact::Law;
-use crate::experiments::response::ResponseSpec;
+use crate::forcing::ResponseSpec;
 use crate::io::write_atomic;
 use crate::minimise::FireParams;
 use crate::packing::{generate, Packing, PackingSpec, Target};
@@ -101,7 +101,7 @@ pub fn static_tables(packing: &Packing, dir: &Path, command: &str) -> Result<Sta
 /// `lammps_inputs/`) and their records in `reference/PROVENANCE.json`.
 pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
     let packing = reference_packing()?;
-    crate::io::write_packing(&root.join("reference/packing_700"), &packing)?;
+    crate::packing::write_packing(&root.join("reference/packing_700"), &packing)?;
     let tables = static_tables(&packing, &root.join("lammps_inputs/static_700"), command)?;
     write_atomic(
         &root.join("reference/lammps_contacts_700.csv"),
@@ -136,7 +136,7 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
         "command": command,
         "date": chrono::Utc::now().format("%Y-%m-%dT%H:%M:%SZ").to_string(),
         "seed": REFERENCE_SEED,
-        "packing_sha256": sha256(&crate::io::disks_csv(&packing.disks)),
+        "packing_sha256": packing.meta.provenance.disks_sha256,
         "deck_sha256": sha256(&deck.files[0].1),
         "data_sha256": sha256(&deck.files[1].1),
     });
@@ -205,7 +205,7 @@ fn regenerate_scaling(root: &Path, command: &str) -> Result<serde_json::Value> {
     let packings = scaling_packings(&SCALING_DPHI)?;
     let mut csv = String::from("dphi,pressure,n_contacts\n");
     for (k, p) in packings.iter().enumerate() {
-        crate::io::write_packing(&root.join(format!("reference/scaling_700/dphi_{k}")), p)?;
+        crate::packing::write_packing(&root.join(format!("reference/scaling_700/dphi_{k}")), p)?;
         let dir = scratch_dir(root, k)?;
         csv.push_str(&scaling_row(p, &dir, command)?);
         let _ = std::fs::remove_dir_all(&dir);
@@ -245,10 +245,15 @@ pub fn scaling_row(p: &Packing, dir: &Path, command: &str) -> Result<String> {
     let pressure = -trace / (2.0 * p.arena.area());
     // the measured Δφ (φ_J searched by the series), as a bare number (`{:?}` of the Option
     // wrote `Some(0.003…)`, which no reader of the CSV parses)
-    let dphi = p.meta.dphi.ok_or_else(|| IsojamError::NotConverged {
-        what: "reference scaling packing".into(),
-        detail: "no measured Δφ (φ_J was not searched)".into(),
-    })?;
+    let dphi = p
+        .meta
+        .state
+        .jamming
+        .dphi
+        .ok_or_else(|| IsojamError::NotConverged {
+            what: "reference scaling packing".into(),
+            detail: "no measured Δφ (φ_J was not searched)".into(),
+        })?;
     Ok(format!("{dphi:?},{pressure:?},{}\n", contacts.rows.len()))
 }
 
@@ -375,7 +380,7 @@ pub fn committed_decks(
 /// `isojam reference decks`: rewrites [`committed_decks`] under `root` from
 /// `root/reference/packing_700`; returns the folders written and their file counts.
 pub fn write_committed_decks(root: &Path, command: &str) -> Result<Vec<(String, usize)>> {
-    let packing = crate::io::read_packing(&root.join("reference/packing_700"))?;
+    let packing = crate::packing::read_packing(&root.join("reference/packing_700"))?;
     committed_decks(&packing, command)
         .into_iter()
         .map(|(folder, deck)| {

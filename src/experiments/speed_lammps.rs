@@ -8,12 +8,12 @@
 //! Cost: the LAMMPS minimisation-loop seconds (its own `Loop time`, no start-up or file
 //! writing) plus the packings' generation seconds, as for isojam's points.
 
-use super::response::lammps_response;
-use crate::experiments::run::{
+use super::run::{
     packing_dirs, paper_alpha, pooled_uncertainty, prepare_packings, response_spec, rings,
 };
-use crate::experiments::scene::Scene;
-use crate::experiments::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
+use super::scene::Scene;
+use super::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
+use crate::decks::response::lammps_response;
 use crate::{IsojamError, Result};
 use std::path::Path;
 
@@ -22,10 +22,10 @@ use std::path::Path;
 pub struct LammpsEngine;
 
 /// The other engines installed here (LAMMPS when `lmp` is on the path), for
-/// [`crate::experiments::speed_accuracy::run_grid`].
+/// [`super::speed_accuracy::run_grid`].
 pub fn installed_engines() -> Vec<&'static dyn ExternalEngine> {
     static LAMMPS: LammpsEngine = LammpsEngine;
-    if super::runner::lammps_available() {
+    if crate::decks::runner::lammps_available() {
         vec![&LAMMPS]
     } else {
         Vec::new()
@@ -59,8 +59,8 @@ impl ExternalEngine for LammpsEngine {
         let dirs = packing_dirs(&sc, &cache);
         for dir in &dirs {
             let first = s_l.len();
-            let p = crate::io::read_packing(dir)?;
-            seconds += p.meta.seconds;
+            let p = crate::packing::read_packing(dir)?;
+            seconds += p.meta.cost.seconds;
             let threshold = setting.ftol * p.mean_contact_force();
             let work = out.join("lammps").join(
                 dir.file_name()
@@ -70,7 +70,7 @@ impl ExternalEngine for LammpsEngine {
             for (r_in, _) in rings(&sc).into_iter().map(|r| r.on(p.arena.r_out())) {
                 for sign in [1.0, -1.0] {
                     for &a in &sc.forcing.dipolar {
-                        let spec = response_spec(&sc, p.meta.law, r_in, 0.0, sign * a)?;
+                        let spec = response_spec(&sc, p.meta.spec.law, r_in, 0.0, sign * a);
                         let name = format!("ftol{:e}_f2_{:e}", setting.ftol, sign * a);
                         let r = lammps_response(&p, &spec, threshold, 1, &work, &name)?;
                         seconds += r.seconds;
