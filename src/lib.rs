@@ -6,9 +6,8 @@
 //! `crate::` path of `src/`):
 //!
 //! 0. [`units`] (see there for the units), [`error`]
-//! 1. [`io`] (atomic writes, folder locks, CSV and checksums: no format of its own),
-//!    [`provenance`] (where each file of `reference/` came from)
-//! 2. [`geometry`]
+//! 1. [`io`] (atomic writes, folder locks, CSV and checksums: no format of its own)
+//! 2. [`geometry`], [`provenance`] (where each file of `reference/` came from)
 //! 3. [`contact`]
 //! 4. [`observables`] (pure functions of a state's contacts), [`theory`] (continuum α,
 //!    Hébraud–Lequeux)

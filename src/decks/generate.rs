@@ -106,7 +106,6 @@ pub fn generation_deck(
     let law = spec.law;
     let a = law.force_exponent();
     let search = &spec.pressure_search;
-    let radii = radius_types(start);
     let sum_r2: f64 = start.disks.radius.iter().map(|r| r * r).sum();
     let mean_force = 0.8 * p_target; // the mean contact force at P (≈ 0.8 P D)
     let final_ftol = spec.ftol.threshold(mean_force);
@@ -150,18 +149,59 @@ include in.seek\n",
         c0 = initial_slope(law),
     ));
     if spec.protocol == Protocol::Anneal {
-        let an = &spec.anneal;
-        let md_wall = MdWall::of(start, law, spec.wall);
-        input.push_str(&md_wall.region);
-        let gamma = an.dynamics.gamma;
-        let scale: Vec<String> = radii
-            .iter()
-            .enumerate()
-            .map(|(t, r)| format!("scale {} {:?}", t + 1, 1.0 / (std::f64::consts::PI * r * r)))
-            .collect();
-        for cycle in 1..=an.cycles {
-            input.push_str(&format!(
-                "# annealing cycle {cycle} of {cycles}: over-compress, relax, hold, cool, back to P_init\n\
+        input.push_str(&anneal_cycles(start, spec, probe_ftol, &energy_of_force));
+    }
+    let tag = format!(
+        "{} arena_radius=${{ra}} wall={} law={} protocol={} seed={} target_pressure={p_target:?}",
+        super::lammps::PACKING_TAG,
+        spec.wall.name(),
+        law.name(),
+        spec.protocol.name(),
+        spec.seed
+    );
+    input.push_str(&format!(
+        "# the final relaxation to the packing's tolerance\n\
+variable ftol equal {final_ftol:e}\n\
+include in.seek\n\
+print \"{tag}\" file final.tag screen no\n\
+print \"final: phi = ${{phi}}, P = ${{P}}, arena radius ${{ra}}\"\n\
+write_dump all custom final.dump id type x y radius modify format float %.17g sort id\n"
+    ));
+    let seek = seek_script(spec, a, p_target);
+    Ok(Deck {
+        files: vec![
+            ("in.generate".into(), input),
+            ("in.seek".into(), seek),
+            ("data.start".into(), data_file(start, command)),
+        ],
+    })
+}
+
+/// The annealing cycles of the generation deck (Appendix A's protocol): per cycle,
+/// over-compress, relax, hold and cool under a Langevin thermostat at a temperature set from
+/// the mean contact force, then seek P_init again (`in.seek`).
+fn anneal_cycles(
+    start: &Packing,
+    spec: &PackingSpec,
+    probe_ftol: f64,
+    energy_of_force: &str,
+) -> String {
+    let law = spec.law;
+    let search = &spec.pressure_search;
+    let radii = radius_types(start);
+    let mut input = String::new();
+    let an = &spec.anneal;
+    let md_wall = MdWall::of(start, law, spec.wall);
+    input.push_str(&md_wall.region);
+    let gamma = an.dynamics.gamma;
+    let scale: Vec<String> = radii
+        .iter()
+        .enumerate()
+        .map(|(t, r)| format!("scale {} {:?}", t + 1, 1.0 / (std::f64::consts::PI * r * r)))
+        .collect();
+    for cycle in 1..=an.cycles {
+        input.push_str(&format!(
+            "# annealing cycle {cycle} of {cycles}: over-compress, relax, hold, cool, back to P_init\n\
 variable phi0 equal $(v_phi-v_y/v_c)\n\
 variable phi_over equal $(v_phi0+{over:?}*(v_phi-v_phi0))\n\
 variable phi_next equal $((v_phi_over<{max_phi:?})*v_phi_over+(v_phi_over>={max_phi:?})*{max_phi:?})\n\
@@ -195,41 +235,31 @@ set group all z 0.0\n\
 timestep {dt:?}\n\
 variable y_prev equal -1.0\n\
 include in.seek\n",
-                cycles = an.cycles,
-                over = an.overcompression,
-                max_phi = an.max_phi,
-                max_it = search.max_iterations,
-                frac = an.temperature_fraction,
-                mddt = an.dynamics.dt,
-                damp = 1.0 / gamma,
-                lseed = 1000 + 2 * cycle + (spec.seed % 100_000) as usize * 16,
-                lseed2 = 1001 + 2 * cycle + (spec.seed % 100_000) as usize * 16,
-                scale = scale.join(" "),
-                hold = an.hold_steps,
-                cool = an.cool_steps,
-                dt = spec.fire.dt,
-                md_wall_on = md_wall.on,
-                md_wall_off = md_wall.off,
-            ));
-        }
+            cycles = an.cycles,
+            over = an.overcompression,
+            max_phi = an.max_phi,
+            max_it = search.max_iterations,
+            frac = an.temperature_fraction,
+            mddt = an.dynamics.dt,
+            damp = 1.0 / gamma,
+            lseed = 1000 + 2 * cycle + (spec.seed % 100_000) as usize * 16,
+            lseed2 = 1001 + 2 * cycle + (spec.seed % 100_000) as usize * 16,
+            scale = scale.join(" "),
+            hold = an.hold_steps,
+            cool = an.cool_steps,
+            dt = spec.fire.dt,
+            md_wall_on = md_wall.on,
+            md_wall_off = md_wall.off,
+        ));
     }
-    let tag = format!(
-        "{} arena_radius=${{ra}} wall={} law={} protocol={} seed={} target_pressure={p_target:?}",
-        super::lammps::PACKING_TAG,
-        spec.wall.name(),
-        law.name(),
-        spec.protocol.name(),
-        spec.seed
-    );
-    input.push_str(&format!(
-        "# the final relaxation to the packing's tolerance\n\
-variable ftol equal {final_ftol:e}\n\
-include in.seek\n\
-print \"{tag}\" file final.tag screen no\n\
-print \"final: phi = ${{phi}}, P = ${{P}}, arena radius ${{ra}}\"\n\
-write_dump all custom final.dump id type x y radius modify format float %.17g sort id\n"
-    ));
-    let seek = format!(
+    input
+}
+
+/// `in.seek`: the secant towards P_init in φ (included once per approach; the caller sets
+/// `ftol`), with `y = P^(1/a)` linear in φ near the target.
+fn seek_script(spec: &PackingSpec, a: f64, p_target: f64) -> String {
+    let search = &spec.pressure_search;
+    format!(
         "# the secant towards P_init (included once per approach; ftol set by the caller)\n\
 variable k loop {steps}\n\
 label seek\n\
@@ -261,12 +291,5 @@ variable k delete\n",
         tol = search.relative_tolerance,
         step = search.step,
         max_phi = 0.999,
-    );
-    Ok(Deck {
-        files: vec![
-            ("in.generate".into(), input),
-            ("in.seek".into(), seek),
-            ("data.start".into(), data_file(start, command)),
-        ],
-    })
+    )
 }
