@@ -11,7 +11,7 @@
 
 use super::data::{AuditData, SceneId, Variant};
 use super::report::AuditRow;
-use super::table::{Record, RECORDS};
+use super::table::{Precision, Record, RECORDS};
 use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes};
 use crate::experiments::scene::Scene;
 use crate::{IsojamError, Result};
@@ -117,7 +117,8 @@ pub struct Plan {
     pub unreachable: Vec<(String, usize)>,
 }
 
-/// The second stage's size: the largest `k` any undecided decide claim needs, within
+/// The second stage's size: the largest `k` any undecided decide claim needs (or any decide
+/// claim with a precision to reach it, [`packings_for_precision`]), within
 /// `budget_seconds` of wall time on `cores` cores at `cpu_seconds_per_packing` (see
 /// [`pilot_cost`]).
 pub fn plan(
@@ -129,10 +130,10 @@ pub fn plan(
     let find = |id: &str| pilot.iter().find(|r| r.claim.id == id);
     let wanted: Vec<(String, Option<usize>)> = decide_claims()
         .map(|c| {
-            (
-                c.id.to_string(),
-                find(c.id).and_then(|r| r.judgement.packings_to_decide),
-            )
+            let row = find(c.id);
+            let decide = row.and_then(|r| r.judgement.packings_to_decide);
+            let precise = row.and_then(|r| packings_for_precision(r, c.precision?));
+            (c.id.to_string(), decide.max(precise))
         })
         .collect();
     let affordable = if cpu_seconds_per_packing > 0.0 {
@@ -153,6 +154,17 @@ pub fn plan(
         wanted,
         unreachable,
     }
+}
+
+/// The packings at which the pilot's σ of `row` would fall to `precision`, as
+/// `⌈k₀ (σ/σ_wanted)²⌉` from its k₀ packings (σ ∝ 1/√k); `None` when the pilot is already as
+/// precise or records no scatter.
+fn packings_for_precision(row: &AuditRow, precision: Precision) -> Option<usize> {
+    let m = row.measured.as_ref()?;
+    let k0 = m.spread?.packings as f64;
+    let wanted = precision.sigma(m.value);
+    (wanted > 0.0 && m.uncertainty > wanted)
+        .then(|| (k0 * (m.uncertainty / wanted).powi(2)).ceil() as usize)
 }
 
 /// Runs the second stage on `k` fresh packings under `out` (its own packing cache and
@@ -237,19 +249,37 @@ mod tests {
     /// The largest k the claims need, capped by the budget; claims beyond it named.
     #[test]
     fn plan_takes_the_largest_k_within_the_budget() {
-        let (fig3b, s4, fig4b) = ("fig3b.alpha", "s4.alpha", "fig4b.theory_ratio4");
+        let ids: Vec<&str> = decide_claims().map(|r| r.id).collect();
+        let (a, b, c) = (ids[0], ids[1], ids[2]);
         let pilot = vec![
-            row(fig3b, Some(12), 60.0),
-            row(s4, Some(40), 30.0),
-            row(fig4b, None, 10.0),
+            row(a, Some(12), 60.0),
+            row(b, Some(40), 30.0),
+            row(c, None, 10.0),
         ];
         // 100 CPU-s per packing; 1000 s on 2 cores buys 20 packings
         let p = plan(&pilot, 100.0, 1000.0, 2);
         assert_eq!(p.cpu_seconds_per_packing, 100.0);
         assert_eq!(p.packings, 20);
-        assert_eq!(p.unreachable, vec![(s4.to_string(), 40)]);
+        assert_eq!(p.unreachable, vec![(b.to_string(), 40)]);
         let all = plan(&pilot, 100.0, 10_000.0, 2);
         assert_eq!((all.packings, all.unreachable.len()), (40, 0));
+    }
+
+    /// A claim with a precision asks for the packings that reach it: σ 950 on α = 4180 from 3
+    /// packings, to 10 %: ⌈3 × (950/418)²⌉ = 16; none when already as precise.
+    #[test]
+    fn precision_asks_for_the_packings_that_reach_it() {
+        let mut r = row("fig3b.alpha", None, 60.0);
+        let m = r.measured.as_mut().unwrap();
+        (m.value, m.uncertainty) = (4180.0, 950.0);
+        assert_eq!(
+            packings_for_precision(&r, Precision::Relative(0.1)),
+            Some(16)
+        );
+        assert_eq!(
+            packings_for_precision(&r, Precision::Absolute(1000.0)),
+            None
+        );
     }
 
     /// Regression (the pilot's cost was the sum of three scenes' costs per packing, each with

@@ -211,6 +211,23 @@ const fn series(c: Coefficient) -> Estimand {
     fit(Fig4a, At::Every, Reading::Paper, c)
 }
 
+/// A standard uncertainty to reach: relative to the measured value, or absolute.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Precision {
+    Relative(f64),
+    Absolute(f64),
+}
+
+impl Precision {
+    /// The σ wanted for a measured `value`.
+    pub fn sigma(self, value: f64) -> f64 {
+        match self {
+            Precision::Relative(r) => r * value.abs(),
+            Precision::Absolute(a) => a,
+        }
+    }
+}
+
 /// One claim's record.
 #[derive(Debug, Clone, Copy)]
 pub struct Record {
@@ -223,6 +240,8 @@ pub struct Record {
     pub headline: bool,
     /// One of the claims `audit --decide` runs a second stage for.
     pub decide: bool,
+    /// The precision the second stage is sized to reach on this claim, beside deciding it.
+    pub precision: Option<Precision>,
     /// Judged at any scene size (a formula check on the relaxations); otherwise a claim that
     /// reads scenes is inconclusive on the quick ones.
     pub any_size: bool,
@@ -241,6 +260,7 @@ impl Record {
             figure: None,
             headline: false,
             decide: false,
+            precision: None,
             any_size: false,
             reads: &[],
             paper_input: None,
@@ -265,6 +285,13 @@ impl Record {
 
     const fn decide(mut self) -> Record {
         self.decide = true;
+        self
+    }
+
+    /// A decide claim whose second stage is also sized to measure it to `precision`.
+    const fn decide_to(mut self, precision: Precision) -> Record {
+        self.decide = true;
+        self.precision = Some(precision);
         self
     }
 
@@ -360,12 +387,15 @@ pub const RECORDS: &[Record] = &[
     hebraud_lequeux("hl.first_order_b1", |_| hl::steady_states(1.0)),
     hebraud_lequeux("hl.sigma_y_b1", |_| hl::sigma_y_by_solver(1.0)),
     hebraud_lequeux("hl.chi_tilde_b1", |_| hl::chi_tilde_by_solver(1.0)),
+    // the headline is measured to σ(α) ≤ 10 % and σ(B) ≤ 0.1: 2σ then separates the paper's
+    // α ≃ 4400 from Fig. S8's 3500 and Eq. 4's reading at ratio 8 within 20 %, and B ≃ 0.7
+    // from the isotropic response (B = 0) and from twice the paper's value
     fig3("fig3b.alpha", FIG3B, &[F3_ALPHA], coefficient)
         .headline()
-        .decide(),
+        .decide_to(Precision::Relative(0.1)),
     fig3("fig3b.b", FIG3B, &[F3_B], coefficient)
         .headline()
-        .decide(),
+        .decide_to(Precision::Absolute(0.1)),
     fig3("fig3b.alpha_positive", FIG3B, &[F3_ALPHA], coefficient),
     fig3("fig3b.b_positive", FIG3B, &[F3_B], coefficient),
     fig3(
