@@ -116,8 +116,12 @@ fn committed_headers_name_no_absolute_path() {
 fn decks_cli_header_names_no_absolute_path() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("deck");
+    // a working folder holding neither the packing nor the output (the temporary folder's
+    // parent held the repository itself when it was cloned under /tmp: the packing then
+    // appeared relative, `ci-clone/reference/packing_700`)
+    let cwd = tempfile::tempdir().unwrap();
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_isojam"))
-        .current_dir(tmp.path().parent().unwrap())
+        .current_dir(cwd.path())
         .args(["decks", "--packing"])
         .arg(root().join("reference/packing_700"))
         .args(["--r-in", "7", "--f2", "1e-5", "--out"])
