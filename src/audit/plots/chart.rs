@@ -64,17 +64,26 @@ pub(super) struct Series {
 }
 
 impl Series {
-    pub(super) fn points(
+    fn new(
         label: impl Into<String>,
         colour: RGBColor,
         points: Vec<(f64, f64)>,
+        mark: Mark,
     ) -> Self {
         Series {
             label: label.into(),
             colour,
             points,
-            mark: Mark::Points,
+            mark,
         }
+    }
+
+    pub(super) fn points(
+        label: impl Into<String>,
+        colour: RGBColor,
+        points: Vec<(f64, f64)>,
+    ) -> Self {
+        Series::new(label, colour, points, Mark::Points)
     }
 
     pub(super) fn line(
@@ -82,12 +91,7 @@ impl Series {
         colour: RGBColor,
         points: Vec<(f64, f64)>,
     ) -> Self {
-        Series {
-            label: label.into(),
-            colour,
-            points,
-            mark: Mark::Line,
-        }
+        Series::new(label, colour, points, Mark::Line)
     }
 
     pub(super) fn error_bar(colour: RGBColor, points: Vec<(f64, f64)>) -> Self {
