@@ -194,8 +194,8 @@ pub struct RelaxTable {
     /// ([`super::response::Response::converged`]), so the relaxation stops there as
     /// `ring_flowed` instead of running to the iteration limit. It enters no fit either way;
     /// relaxations it does not stop are bit for bit the same. `false` (CLI `--no-early-stop`)
-    /// runs every relaxation as the paper writes it, for comparison. Quasistatic ramps
-    /// (`forcing.ramp`) never stop early: each step starts from the previous one's end.
+    /// runs every relaxation as the paper writes it, for comparison. In a quasistatic ramp
+    /// (`forcing.ramp`) a step that stops early starts the next step from where it stopped.
     #[serde(default = "default_early_stop")]
     pub early_stop: bool,
 }

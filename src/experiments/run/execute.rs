@@ -1,7 +1,7 @@
 //! Executing a plan's tasks: each distinct relaxation once, each quasistatic chain as one task,
 //! side by side across the cores.
 
-use super::super::response::{respond, respond_from, Response, ResponseSpec};
+use super::super::response::{respond, respond_from, Response};
 use super::super::scene::Scene;
 use super::plan::{Job, Plan, Task};
 use crate::geometry::Vec2;
@@ -77,8 +77,11 @@ fn single(sc: &Scene, p: &Packing, job: &Job) -> Step {
 }
 
 /// One quasistatic ramp: the dipolar amplitudes of `chain` in order on one packing and ring,
-/// each relaxation from the last state (converged or not: the ramp is one trajectory), without
-/// the early stop ([`ResponseSpec::early_stop`]).
+/// each relaxation from the last state (converged or not: the ramp is one trajectory), with
+/// the scene's early stop ([`crate::experiments::response::ResponseSpec::early_stop`]). A step ended early starts the next
+/// from its unrelaxed state; that changes no step that counts as long as no step counts after
+/// one that does not (in the default audit none did: every ramp's counting steps come first,
+/// then one or two that do not and the ramp's end; claims.csv compared with `--no-early-stop`).
 fn ramp(sc: &Scene, chain: &[Job], p: &Packing, tick: &(dyn Fn() + Sync)) -> Vec<Step> {
     let mut state: Vec<Vec2> = p.disks.pos.clone();
     let mut steps: Vec<Step> = Vec::new();
@@ -91,13 +94,7 @@ fn ramp(sc: &Scene, chain: &[Job], p: &Packing, tick: &(dyn Fn() + Sync)) -> Vec
             break;
         }
         let t0 = std::time::Instant::now();
-        // each step starts from the last one's final state, so a step stopped early would
-        // change every later step: the early stop stays off in a ramp (at most two steps that
-        // do not count run to their end before the ramp stops)
-        let spec = ResponseSpec {
-            early_stop: false,
-            ..j.spec(sc, p)
-        };
+        let spec = j.spec(sc, p);
         let got = respond_from(p, &state, &spec);
         tick();
         let seconds = t0.elapsed().as_secs_f64();
