@@ -229,19 +229,40 @@ fn fire_step_default_rows_are_remade() {
     }
 }
 
+/// The cheapest isojam row (N = 700, FIRE 1e-9, one packing, dipolar design) re-measured:
+/// its packing generated and its sweep relaxed alone give the committed α, B and their
+/// stderrs bit for bit (the committed point is the first seed of a ten-packing run, so this
+/// also checks that a run's k-packing point is what the k-packing setting alone measures).
 #[test]
-fn speed_accuracy_timings_are_present() {
-    // Not re-measured: the committed file predates the paper's protocol (own-φ_J packings of
-    // an `audit --full` run, 2026-12-15, its record's protocol); today's `isojam
-    // speed-accuracy` measures on other packings, and the file is to be regenerated (issue 23
-    // item 4). Its bytes are held by every_reference_file_matches_its_record.
+fn speed_accuracy_cheapest_row_is_remade() {
+    use isojam::experiments::response::Method;
+    use isojam::experiments::scene::Scene;
+    use isojam::experiments::speed_accuracy::{measure_run, Setting};
     let file = "reference/speed_accuracy.csv";
     timings_positive(file, "seconds");
-    assert!(record(file).protocol.contains("predates"));
-    use std::io::Write;
-    let _ = writeln!(
-        std::io::stderr(),
-        "not re-measured: {file} predates the paper's protocol (see its record)"
+    let all = rows(file);
+    let want = all
+        .iter()
+        .find(|r| {
+            r["n"] == "700"
+                && num(r, "ftol") == 1e-9
+                && r["packings"] == "1"
+                && r["method"] == "fire"
+                && r["design"] == "dipolar"
+        })
+        .expect("an N = 700, ftol 1e-9, one-packing FIRE dipolar row");
+    let setting = Setting::isojam(700, 1e-9, 1, Method::Fire);
+    let (_dir, out) = scratch();
+    let got = measure_run(&Scene::load("fig3b").unwrap(), &setting, &[1], &out).unwrap()[0];
+    same_bits(
+        file,
+        want,
+        &[
+            ("alpha", got.alpha),
+            ("alpha_stderr", got.alpha_stderr),
+            ("b", got.b),
+            ("b_stderr", got.b_stderr),
+        ],
     );
 }
 

@@ -403,3 +403,29 @@ fn pooled_uncertainty_is_the_larger_of_regression_and_scatter() {
     assert_eq!(one, Some(e(10.0, 1.0)));
     assert_eq!(pooled_uncertainty(e(10.0, 1.0), &scattered[..1], 3), None);
 }
+
+/// A scene run on packings 1 and 2 separately and joined (`SceneResult::joined`, how
+/// `audit --decide` tops a second stage up) is the scene run once on both: the same rows in
+/// the same order (all but their seconds) and the same fits bit for bit.
+#[test]
+fn a_scene_joined_from_two_runs_is_one_run_on_both() {
+    use isojam::experiments::run::{run_scene, SceneResult};
+    let dir = tempfile::tempdir().unwrap();
+    let base = Scene::parse(MINI, "mini").unwrap();
+    let on = |seeds: &[u64]| {
+        let mut s = base.clone();
+        s.packing.seeds = seeds.to_vec();
+        s
+    };
+    let run = |seeds: &[u64]| run_scene(&on(seeds), false, dir.path(), &|_, _| {}).unwrap();
+    let once = run(&[1, 2]);
+    let joined = run(&[1]).joined(run(&[2]), &on(&[1, 2])).unwrap();
+    let timeless = |r: &SceneResult| {
+        let mut rows = r.rows.clone();
+        rows.iter_mut().for_each(|row| row.seconds = 0.0);
+        rows
+    };
+    assert_eq!(timeless(&joined), timeless(&once));
+    assert_eq!(joined.fits, once.fits);
+    assert!(joined.fits[0].packings == 2 && joined.rows.len() == 8);
+}

@@ -1,24 +1,26 @@
 //! Speed against accuracy: the Pareto marking on synthetic points with a known front, the CSV
-//! round trip, and the chart and report section drawn from the committed
+//! round trip, a run's k-packing points against the k-packing settings run alone, the two
+//! designs on the same packings, and the chart and report section drawn from the committed
 //! `reference/speed_accuracy.csv`.
 
 use isojam::audit::plots::speed_accuracy as chart;
 use isojam::audit::speed::sentences;
 use isojam::experiments::response::Method;
+use isojam::experiments::run::Estimate;
+use isojam::experiments::scene::Scene;
 use isojam::experiments::speed_accuracy::{
-    chosen_default, from_csv, judge, pareto_front, reference, to_csv, Point, Setting, CSV_HEADER,
-    REFERENCE_CSV,
+    chosen_default, from_csv, judge, measure_run, pareto_front, reference, to_csv, Design, Point,
+    Setting, CSV_HEADER, REFERENCE_CSV,
 };
 
 fn point(n: usize, ftol: f64, packings: usize, alpha: f64, stderr: f64, seconds: f64) -> Point {
-    Point {
-        setting: Setting::isojam(n, ftol, packings, Method::Fire),
-        alpha,
-        alpha_stderr: stderr,
+    let e = |value: f64, stderr: f64| Some(Estimate { value, stderr });
+    Point::fitted(
+        Setting::isojam(n, ftol, packings, Method::Fire),
+        e(alpha, stderr),
+        e(0.5, 0.25),
         seconds,
-        error: f64::NAN,
-        pareto: false,
-    }
+    )
 }
 
 /// Cost/error pairs whose front is known by hand: (1, 10), (2, 5), (4, 1) are optimal;
@@ -43,7 +45,7 @@ fn pareto_front_on_known_points() {
     assert_eq!(pareto_front(&[(1.0, 1.0), (1.0, 1.0)]), vec![true, true]);
 }
 
-/// `judge` measures errors against the largest-N, tightest-tolerance, most-packings point,
+/// `judge` measures errors against the largest-N, most-packings, tightest-tolerance point,
 /// which always lies on the front (error 0); the chosen default is the cheapest front point
 /// within the reference's stderr and as precise as the reference (the cheap N = 400 point is
 /// on the front and within 100 of it, but its stderr 400 is above the reference's 100).
@@ -73,21 +75,51 @@ fn csv_round_trips() {
         point(700, 1e-12, 6, -1688.0625, 700.0, 63.5),
     ];
     pts[1].setting.method = Method::parse("damped").unwrap();
+    pts[1].setting.design = Design::PaperGrid;
+    pts[0].b = f64::NAN;
     judge(&mut pts);
-    let text = to_csv(&pts);
+    let text = to_csv(&pts).unwrap();
     assert!(text.starts_with(&format!("{CSV_HEADER}\n")));
-    assert_eq!(from_csv(&text, "test").unwrap(), pts);
+    let back = from_csv(&text, "test").unwrap();
+    assert!(back[0].b.is_nan(), "a NaN B reads back as NaN");
+    pts[0].b = 0.0;
+    let mut back = back;
+    back[0].b = 0.0;
+    assert_eq!(back, pts);
     let e = from_csv("n,ftol\n1,2\n", "bad.csv")
         .unwrap_err()
         .to_string();
     assert!(e.contains("bad.csv") && e.contains("header"), "{e}");
     let e = from_csv(
-        &format!("{CSV_HEADER}\n700,1e-9,3,verlet,1,1,1,1,true\n"),
+        &format!("{CSV_HEADER}\n700,1e-9,3,verlet,dipolar,1,1,1,1,1,1,true\n"),
         "x",
     )
     .unwrap_err()
     .to_string();
     assert!(e.contains("line 2") && e.contains("method"), "{e}");
+}
+
+/// A run's k-packing point is what the k-packing setting alone measures (α, B and their
+/// stderrs bit for bit: the same relaxations of the same seeds), costed with a subset of the
+/// run's seconds; the paper's grid reads α and B from the same dipolar relaxations, so on the
+/// same packings it gives the dipolar design's α and B bit for bit.
+#[test]
+fn run_prefixes_and_designs_measure_what_their_settings_alone_do() {
+    let base = Scene::load("fig3b").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let two = Setting::isojam(300, 1e-9, 2, Method::Fire);
+    let run = measure_run(&base, &two, &[1, 2], dir.path()).unwrap();
+    let one = measure_run(&base, &Setting { packings: 1, ..two }, &[1], dir.path()).unwrap();
+    let bits = |p: &Point| [p.alpha, p.alpha_stderr, p.b, p.b_stderr].map(f64::to_bits);
+    assert_eq!(run[0].setting.packings, 1);
+    assert_eq!(bits(&run[0]), bits(&one[0]));
+    assert!(
+        run[0].alpha.is_finite() && run[1].alpha.is_finite(),
+        "{run:?}"
+    );
+    assert!(run[0].seconds < run[1].seconds, "{run:?}");
+    let grid = measure_run(&base, &two.with_design(Design::PaperGrid), &[2], dir.path()).unwrap();
+    assert_eq!(bits(&grid[0]), bits(&run[1]));
 }
 
 /// The committed run parses, has its reference and front, and draws.
@@ -111,6 +143,7 @@ fn chart_draws_from_committed_csv() {
     println!("{text}");
     assert!(text.contains("Chosen default"), "{text}");
     assert!(text.contains("fig3b ("), "{text}");
+    assert!(text.contains("`audit --decide` relaxes N = 6700"), "{text}");
 }
 
 /// The committed FIRE time-step scan (`reference/fire_step.csv`, `isojam fire-step` on an

@@ -8,11 +8,16 @@
 //! stopping), relaxes the scenes those claims read ([`second_stage_scenes`]: Fig. 3b, Figs.
 //! S4–S6 and Fig. 4b's ratio 4) on them, and judges the claims on the second stage alone. A
 //! claim whose `k` exceeds the budget is named with the `k` it would need.
+//!
+//! The pilot's scatter rests on three packings, so the `k` it projects for a precision target
+//! (σ(α) ≤ 10 %, σ(B) ≤ 0.1 on Fig. 3b) is itself uncertain; when the second stage misses a
+//! target and the rest of the budget reaches it, the stage is topped up once with the next
+//! fresh seeds, sized from its own scatter ([`top_up_packings`], [`top_up`]).
 
 use super::data::{AuditData, SceneId, Variant};
 use super::report::AuditRow;
 use super::table::{Precision, Record, RECORDS};
-use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes};
+use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes, SceneResult};
 use crate::experiments::scene::Scene;
 use crate::{IsojamError, Result};
 use std::collections::BTreeMap;
@@ -167,33 +172,54 @@ fn packings_for_precision(row: &AuditRow, precision: Precision) -> Option<usize>
         .then(|| (k0 * (m.uncertainty / wanted).powi(2)).ceil() as usize)
 }
 
-/// Runs the second stage on `k` fresh packings under `out` (its own packing cache and
-/// relaxations), and returns what the decide claims read.
-pub fn second_stage(
-    k: usize,
+/// The seeds of the second stage's packings `from..from + k` (0-based within the stage).
+fn stage_seeds(from: usize, k: usize) -> Vec<u64> {
+    let first = SECOND_STAGE_SEED + from as u64;
+    (first..first + k as u64).collect()
+}
+
+/// One scene of a stage with its result.
+type Relaxed = (SceneId, Scene, Result<SceneResult>);
+
+/// The second stage's scenes on `seeds`, relaxed under `out/packings`, with the packings that
+/// could not be made.
+fn relax_stage(
+    seeds: &[u64],
     out: &Path,
     step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> Result<AuditData> {
-    let seeds: Vec<u64> = (SECOND_STAGE_SEED..SECOND_STAGE_SEED + k as u64).collect();
+) -> Result<(Vec<Relaxed>, Vec<String>)> {
     let stage = second_stage_scenes();
     let scenes: Vec<Scene> = stage
         .iter()
-        .map(|&id| second_stage_scene(id, &seeds))
+        .map(|&id| second_stage_scene(id, seeds))
         .collect::<Result<_>>()?;
     let cache = out.join("packings");
     step("second-stage packings", 0, 0);
-    let failed = prepare_packings(&scenes, &cache)?;
-    let mut failures: Vec<String> = failed
+    let failures: Vec<String> = prepare_packings(&scenes, &cache)?
         .iter()
         .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
         .collect();
     let progress = |done: usize, total: usize| step("second-stage relaxations", done, total);
     let results = run_scenes(&scenes, &cache, &progress);
+    let relaxed = stage
+        .into_iter()
+        .zip(scenes)
+        .zip(results)
+        .map(|((id, sc), r)| (id, sc, r))
+        .collect();
+    Ok((relaxed, failures))
+}
+
+/// Files each scene's relaxations under `out` and gathers what the decide claims read.
+fn stage_data(relaxed: Vec<Relaxed>, mut failures: Vec<String>, out: &Path) -> Result<AuditData> {
+    let first = relaxed.first().map(|(_, sc, _)| sc.clone());
     let mut scene_results = BTreeMap::new();
-    for (id, (sc, r)) in stage.iter().zip(scenes.iter().zip(results)) {
-        super::data::file_scene(out, sc, *id, r, &mut scene_results, &mut failures)?;
+    for (id, sc, r) in relaxed {
+        super::data::file_scene(out, &sc, id, r, &mut scene_results, &mut failures)?;
     }
-    let packings = packing_dirs(&scenes[0], &cache)
+    let packings = first
+        .map(|sc| packing_dirs(&sc, &out.join("packings")))
+        .unwrap_or_default()
         .iter()
         .filter_map(|d| crate::packing::read_packing(d).ok())
         .map(|p| p.meta)
@@ -204,6 +230,80 @@ pub fn second_stage(
         packings,
         failures,
     ))
+}
+
+/// Runs the second stage on `k` fresh packings under `out` (its own packing cache and
+/// relaxations), and returns what the decide claims read.
+pub fn second_stage(
+    k: usize,
+    out: &Path,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<AuditData> {
+    let (relaxed, failures) = relax_stage(&stage_seeds(0, k), out, step)?;
+    stage_data(relaxed, failures, out)
+}
+
+/// Packings to add to a second stage of `have` packings so that every decide claim with a
+/// precision reaches it ([`packings_for_precision`] on the stage's own rows), or 0 when one
+/// does not fit in `budget_seconds` of wall time on `cores` cores at `cpu_seconds_per_packing`
+/// (a top-up runs only to reach its targets). Only the precision targets size it, never a
+/// verdict: re-estimating the sample size from the stage's own scatter (an internal pilot)
+/// leaves the estimate unbiased, where adding packings until a verdict flips would not.
+pub fn top_up_packings(
+    stage: &[AuditRow],
+    have: usize,
+    cpu_seconds_per_packing: f64,
+    budget_seconds: f64,
+    cores: usize,
+) -> usize {
+    let needed = decide_claims()
+        .filter_map(|c| {
+            let row = stage.iter().find(|r| r.claim.id == c.id)?;
+            packings_for_precision(row, c.precision?)
+        })
+        .max()
+        .unwrap_or(0);
+    let extra = needed.saturating_sub(have);
+    let affordable = budget_seconds * cores as f64 / cpu_seconds_per_packing.max(f64::MIN_POSITIVE);
+    if extra > 0 && (extra as f64) <= affordable {
+        extra
+    } else {
+        0
+    }
+}
+
+/// A second stage `first` of `have` packings with `extra` more fresh packings (the next
+/// seeds) relaxed under `out` and joined in: the same data as one stage of `have + extra`
+/// packings ([`SceneResult::joined`]). Refused when a scene of `first` failed.
+pub fn top_up(
+    mut first: AuditData,
+    have: usize,
+    extra: usize,
+    out: &Path,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<AuditData> {
+    let all = stage_seeds(0, have + extra);
+    let (more, new_failures) = relax_stage(&stage_seeds(have, extra), out, step)?;
+    let mut failures = std::mem::take(&mut first.failures);
+    failures.extend(new_failures);
+    let joined = more
+        .into_iter()
+        .map(|(id, _, r)| {
+            let sc = second_stage_scene(id, &all)?;
+            let earlier = match first.scenes.remove(&id) {
+                Some(Ok(e)) => e,
+                other => {
+                    return Err(IsojamError::MissingOutcomes {
+                        scene: format!("{} ({:?})", id.name(), other.and_then(|o| o.err())),
+                        missing: have,
+                    })
+                }
+            };
+            let joined = r.and_then(|r| earlier.joined(r, &sc));
+            Ok((id, sc, joined))
+        })
+        .collect::<Result<Vec<Relaxed>>>()?;
+    stage_data(joined, failures, out)
 }
 
 #[cfg(test)]
@@ -263,6 +363,29 @@ mod tests {
         assert_eq!(p.unreachable, vec![(b.to_string(), 40)]);
         let all = plan(&pilot, 100.0, 10_000.0, 2);
         assert_eq!((all.packings, all.unreachable.len()), (40, 0));
+    }
+
+    /// A top-up adds what the stage's own σ says the precision targets need, only when the
+    /// rest of the budget affords all of it: σ(B) 0.11 on 16 packings to 0.1 needs
+    /// ⌈16 × 1.21⌉ = 20, so 4 more (280 CPU-s at 70 each: 140 s on 2 cores).
+    #[test]
+    fn a_top_up_reaches_the_precision_target_or_is_not_run() {
+        let mut r = row("fig3b.b", None, 70.0);
+        let m = r.measured.as_mut().unwrap();
+        (m.value, m.uncertainty) = (0.8, 0.11);
+        m.spread.as_mut().unwrap().packings = 16;
+        let stage = vec![r];
+        assert_eq!(top_up_packings(&stage, 16, 70.0, 140.0, 2), 4);
+        assert_eq!(
+            top_up_packings(&stage, 16, 70.0, 139.0, 2),
+            0,
+            "not affordable"
+        );
+        assert_eq!(
+            top_up_packings(&stage, 20, 70.0, 1e4, 2),
+            0,
+            "already there"
+        );
     }
 
     /// A claim with a precision asks for the packings that reach it: σ 950 on α = 4180 from 3

@@ -3,10 +3,13 @@
 //! and whether the shipped scenes use it.
 
 use super::document::{subheading, text, Block, Table};
+use super::rounding::pm;
 use crate::experiments::fire_step::{FireStepRow, SETTINGS};
 use crate::experiments::packing_cost::{n_slope, CostRow, ScheduleRow};
 use crate::experiments::scene::{Scene, EMBEDDED};
-use crate::experiments::speed_accuracy::{chosen_default, describe, reference, Point, Setting};
+use crate::experiments::speed_accuracy::{
+    chosen_default, describe, reference, Design, Engine, Point, Setting,
+};
 
 /// Whether a shipped scene's default (not `[full]`) settings are `s`: all four for `fig3b`
 /// (the scene the chart measures), the tolerance and method for the others.
@@ -64,7 +67,7 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
         f.iter()
             .map(|p| {
                 format!(
-                    "{} ({:.1} s, error {:.0})",
+                    "{} ({:.0} s, error {:.0})",
                     describe(&p.setting),
                     p.seconds,
                     p.error
@@ -74,11 +77,11 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
     };
     let mut out = vec![
         format!(
-            "{} settings of the Fig. 3b α measurement (same dipolar sweep, r_out/r_in, Δφ), from `reference/speed_accuracy.csv` (`isojam speed-accuracy`). That run predates the paper's protocol (own-φ_J packings at Δφ = 0.03, fits with the odd term on the elastic relaxations): its α values are not the audit's, its ranking of settings by cost is. Cost = relaxation seconds + the generation seconds of the setting's packings. Reference (most accurate setting): {}, α = {:.0} ± {:.0}.",
+            "{} settings of the audit's Fig. 3b estimand (α and B of Eq. 2, the paper's reading, r_out/r_in = 8, Δφ from P_init), from `reference/speed_accuracy.csv` (`isojam speed-accuracy`). Cost = relaxation seconds + the generation seconds of the setting's packings; a k-packing point is its run's first k seeds. Reference (most accurate setting): {}, α = {} and B = {}.",
             points.len(),
             describe(&r.setting),
-            r.alpha,
-            noise
+            pm(r.alpha, noise),
+            pm(r.b, r.b_stderr),
         ),
         format!(
             "{below} of {} other settings have |α − α_ref| below the reference's own standard error {noise:.0}: among those the chart ranks nothing, they cannot be told from the reference at this sample size.",
@@ -86,33 +89,78 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
         ),
         format!("Pareto front, cheapest first: {}.", front.join("; ")),
     ];
-    // the tolerance is compared on the same packings, so its effect is free of sample noise
-    let spread = points
-        .iter()
-        .flat_map(|a| {
-            points
-                .iter()
-                // same setting but for the tolerance
-                .filter(move |b| {
-                    Setting {
-                        ftol: a.setting.ftol,
-                        ..b.setting
-                    } == a.setting
-                })
-                .map(move |b| (a.alpha - b.alpha).abs())
-        })
-        .fold(0.0, f64::max);
+    let same_but = |a: &Point, b: &Point, differ: fn(Setting, &Setting) -> Setting| {
+        !std::ptr::eq(a, b) && differ(a.setting, &b.setting) == b.setting
+    };
+    // the tolerance and the design are compared on the same packings: free of sample noise
+    let spread = |differ: fn(Setting, &Setting) -> Setting| {
+        points
+            .iter()
+            .flat_map(|a| {
+                points
+                    .iter()
+                    .filter(move |b| same_but(a, b, differ))
+                    .map(move |b| (a.alpha - b.alpha).abs())
+            })
+            .fold(0.0, f64::max)
+    };
+    let by_ftol = spread(|a, b| Setting { ftol: b.ftol, ..a });
     out.push(format!(
-        "The force tolerance is compared on the same packings (no sample noise): across tolerances at fixed N, packings and method α changes by at most {spread:.2}, against the reference stderr {noise:.0}."
+        "The force tolerance is compared on the same packings (no sample noise): across tolerances at fixed N, packings, method and design α changes by at most {by_ftol:.2}, against the reference stderr {noise:.0}."
     ));
+    out.extend(decide_sentence(points, &r));
     if let Some(c) = chosen_default(points) {
         out.push(format!(
-            "Chosen default (the cheapest Pareto point as precise as the reference, stderr ≤ its stderr, and within that stderr of it; the stderr condition was added after the committed run, whose first rule picked a 1-packing N = 400 point that matched the reference by chance): {}. Shipped scenes: {}.",
+            "Chosen default (the cheapest Pareto point as precise as the reference, stderr ≤ its stderr, and within that stderr of it): {}. Shipped scenes: {}.",
             describe(&c.setting),
             scene_verdicts(&c.setting).join("; ")
         ));
     }
     out
+}
+
+/// Which setting `audit --decide`'s second stage uses and why, from the points: its design
+/// (the dipolar sweep at the Fig. 3b scene's N, tolerance and method) against the paper's
+/// grid on the same packings, by `σ(α) √(CPU s)`, and the α of smaller N against the
+/// reference.
+fn decide_sentence(points: &[Point], r: &Point) -> Option<String> {
+    let sc = Scene::load("fig3b").ok()?;
+    let at_paper = |p: &&Point| {
+        p.setting.engine == Engine::Isojam
+            && [p.setting.n] == sc.packing.n[..]
+            && p.setting.ftol == sc.relax.ftol
+            && p.setting.method == sc.relax.method
+    };
+    let pair = points.iter().filter(at_paper).find_map(|grid| {
+        let dip = points.iter().filter(at_paper).find(|d| {
+            grid.setting.design == Design::PaperGrid
+                && d.setting == grid.setting.with_design(Design::Dipolar)
+        })?;
+        Some((dip, grid))
+    })?;
+    let (dip, grid) = pair;
+    let small: Vec<String> = points
+        .iter()
+        .filter(|p| p.setting.n < r.setting.n && p.setting.packings == r.setting.packings)
+        .filter(|p| p.setting.engine == Engine::Isojam && p.setting.method == r.setting.method)
+        .map(|p| format!("N = {}: α = {}", p.setting.n, pm(p.alpha, p.alpha_stderr)))
+        .collect();
+    Some(format!(
+        "`audit --decide` relaxes N = {}, ftol {:e}, {}, the dipolar design, on fresh packings sized from the pilot: on the same {} packings the paper's grid gives α {} (the dipolar design's {}) for {:.0} s against {:.0} s, so σ(α)·√(CPU s) {:.0} against {:.0} ({:.2}×); smaller systems measure another α ({}; reference {}), so N stays the paper's.",
+        dip.setting.n,
+        dip.setting.ftol,
+        dip.setting.method_name(),
+        dip.setting.packings,
+        pm(grid.alpha, grid.alpha_stderr),
+        pm(dip.alpha, dip.alpha_stderr),
+        grid.seconds,
+        dip.seconds,
+        grid.sigma_root_cost(),
+        dip.sigma_root_cost(),
+        dip.sigma_root_cost() / grid.sigma_root_cost(),
+        small.join(", "),
+        pm(r.alpha, r.alpha_stderr),
+    ))
 }
 
 /// The "Speed against accuracy" section of the report's findings.

@@ -135,11 +135,8 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     if let Ok(b) = bar.lock() {
         b.finish_and_clear();
     }
-    let (plan, second, cpu_seconds) = decided?;
     print_decision(
-        &plan,
-        &second,
-        cpu_seconds,
+        &decided?,
         &a.out.join("decide"),
         start.elapsed().as_secs_f64(),
         json,
@@ -184,31 +181,61 @@ fn pilot(out: &std::path::Path, claims: &[isojam::audit::Claim]) -> Option<Vec<A
     (run.variant == Variant::Paper.label()).then(|| judge_all(claims, &run.measurements))
 }
 
+/// What the second stage of `--decide` did: its plan, its top-up, its judged claims, its CPU
+/// seconds.
+struct Decision {
+    plan: decide::Plan,
+    /// Fresh packings added after the planned ones to reach the precision targets.
+    top_up: usize,
+    rows: Vec<AuditRow>,
+    cpu_seconds: f64,
+}
+
 /// The second stage of `--decide`: planned from the pilot's rows, run on fresh packings under
-/// `OUT/decide`, and judged on its own (only the decide claims).
+/// `OUT/decide`, topped up once from its own scatter when a precision target is missed and
+/// the rest of the budget reaches it, and judged on its own (only the decide claims).
 fn decide(
     a: &AuditArgs,
     claims: &[isojam::audit::Claim],
     pilot: &[AuditRow],
     step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> anyhow::Result<(decide::Plan, Vec<AuditRow>, f64)> {
+) -> anyhow::Result<Decision> {
     let cores = rayon::current_num_threads();
     let cost = decide::pilot_cost(&a.out)?;
     let plan = decide::plan(pilot, cost, a.budget, cores);
     let dir = a.out.join("decide");
     if plan.packings == 0 {
-        return Ok((plan, Vec::new(), 0.0));
+        return Ok(Decision {
+            plan,
+            top_up: 0,
+            rows: Vec::new(),
+            cpu_seconds: 0.0,
+        });
     }
     let started = std::time::Instant::now();
-    let data = decide::second_stage(plan.packings, &dir, step)?;
-    let cpu_seconds = decide::stage_cpu_seconds(&data);
     let chosen: Vec<isojam::audit::Claim> = claims
         .iter()
         .filter(|c| decide::decide_claims().any(|r| r.id == c.id))
         .cloned()
         .collect();
-    let measurements = measure_claims(&chosen, &data);
-    let rows = judge_all(&chosen, &measurements);
+    let judge = |data: &AuditData| {
+        let measurements = measure_claims(&chosen, data);
+        let rows = judge_all(&chosen, &measurements);
+        (measurements, rows)
+    };
+    let mut data = decide::second_stage(plan.packings, &dir, step)?;
+    let (mut measurements, mut rows) = judge(&data);
+    let per_packing = decide::stage_cpu_seconds(&data) / plan.packings as f64;
+    let left = a.budget - started.elapsed().as_secs_f64();
+    let top_up = if data.failures.is_empty() {
+        decide::top_up_packings(&rows, plan.packings, per_packing, left, cores)
+    } else {
+        0
+    };
+    if top_up > 0 {
+        data = decide::top_up(data, plan.packings, top_up, &dir, step)?;
+        (measurements, rows) = judge(&data);
+    }
     write_report(
         &dir,
         &rows,
@@ -216,18 +243,23 @@ fn decide(
         &data,
         started.elapsed().as_secs_f64(),
     )?;
-    Ok((plan, rows, cpu_seconds))
+    Ok(Decision {
+        plan,
+        top_up,
+        rows,
+        cpu_seconds: decide::stage_cpu_seconds(&data),
+    })
 }
 
 /// Prints the second stage's plan and verdicts, or one JSON summary.
 fn print_decision(
-    plan: &decide::Plan,
-    rows: &[AuditRow],
-    cpu_seconds: f64,
+    d: &Decision,
     dir: &std::path::Path,
     seconds: f64,
     json: bool,
 ) -> anyhow::Result<()> {
+    let (plan, rows, cpu_seconds) = (&d.plan, &d.rows, d.cpu_seconds);
+    let packings = plan.packings + d.top_up;
     // σ·√(CPU-s): what a design costs per unit of precision (σ falls as 1/√k packings)
     let merit = |r: &AuditRow| {
         r.measured
@@ -251,7 +283,9 @@ fn print_decision(
             "{}",
             serde_json::json!({
                 "out": dir.display().to_string(),
-                "packings": plan.packings,
+                "packings": packings,
+                "planned_packings": plan.packings,
+                "top_up_packings": d.top_up,
                 "cpu_seconds_per_packing": plan.cpu_seconds_per_packing,
                 "cpu_seconds": cpu_seconds,
                 "wanted": plan.wanted,
@@ -277,13 +311,20 @@ fn print_decision(
         decide::SECOND_STAGE_SEED,
         plan.cpu_seconds_per_packing
     );
+    if d.top_up > 0 {
+        println!(
+            "top-up: {} more fresh packings (seeds from {}) to reach the precision targets",
+            d.top_up,
+            decide::SECOND_STAGE_SEED + plan.packings as u64
+        );
+    }
     for r in rows {
         let m = merit(r).map_or(String::new(), |m| format!("  σ·√CPU-s {m:.3}"));
         println!("{}{m}", claim_line(r));
     }
     println!(
         "second stage: {cpu_seconds:.0} CPU-s ({:.0} per packing); in {seconds:.0} s -> {}/report.html",
-        cpu_seconds / plan.packings.max(1) as f64,
+        cpu_seconds / packings.max(1) as f64,
         dir.display()
     );
     Ok(())

@@ -21,7 +21,14 @@ pub struct SpeedArgs {
     /// A small grid (N ≤ 500) of a minute or so instead of the default one.
     #[arg(long)]
     pub quick: bool,
+    /// Also write the CSV to ROOT/reference/speed_accuracy.csv and its record to
+    /// ROOT/reference/PROVENANCE.json (ROOT: the repository's root).
+    #[arg(long, value_name = "ROOT", conflicts_with = "quick")]
+    pub record: Option<PathBuf>,
 }
+
+/// The file `--record` writes, relative to the repository root.
+const REFERENCE_FILE: &str = "reference/speed_accuracy.csv";
 
 /// Runs `isojam speed-accuracy`.
 pub fn run(a: &SpeedArgs, json: bool) -> anyhow::Result<()> {
@@ -49,10 +56,23 @@ pub fn run(a: &SpeedArgs, json: bool) -> anyhow::Result<()> {
     let points = run_grid(&base, &grid, &a.out, &external, &progress);
     bar.finish_and_clear();
     let points = points?;
-    isojam::io::write_atomic(
-        &a.out.join("speed_accuracy.csv"),
-        to_csv(&points).as_bytes(),
-    )?;
+    let csv = to_csv(&points)?;
+    isojam::io::write_atomic(&a.out.join("speed_accuracy.csv"), csv.as_bytes())?;
+    if let Some(root) = &a.record {
+        isojam::io::write_atomic(&root.join(REFERENCE_FILE), csv.as_bytes())?;
+        let protocol = format!(
+            "α and B of Eq. 2 (the paper's reading of Fig. 3b: every converged relaxation with its ring intact, r_out/r_in = 8, Δφ = 0.03 from P_init, annealed packings, seeds 1..k) over {} settings of N, relative ftol, packings, method (fire, damped, lammps-fire where installed) and design (dipolar: the dipolar sweep only, both signs; paper-grid: the scene's whole grid); a k-packing point is the fit on the first k seeds of its run; seconds = relaxation plus packing-generation seconds of the setting, on {} cores",
+            points.len(),
+            rayon::current_num_threads()
+        );
+        let record = isojam::provenance::record_of(
+            root,
+            REFERENCE_FILE,
+            &protocol,
+            "isojam speed-accuracy --out out/speed_accuracy --record .",
+        )?;
+        isojam::provenance::record_files(root, None, vec![record])?;
+    }
     let svg = isojam::audit::plots::speed_accuracy(&points).map_err(anyhow::Error::msg)?;
     isojam::io::write_atomic(&a.out.join("speed_accuracy.svg"), svg.as_bytes())?;
     let seconds = start.elapsed().as_secs_f64();
@@ -74,10 +94,12 @@ pub fn run(a: &SpeedArgs, json: bool) -> anyhow::Result<()> {
     } else {
         for p in &points {
             println!(
-                "{:48} α = {:>9.1} ± {:>7.1}  {:>8.2} s  error {:>8.1}{}",
+                "{:60} α = {:>7.0} ± {:>5.0}  B = {:>5.2} ± {:>4.2}  {:>8.2} s  error {:>6.0}{}",
                 describe(&p.setting),
                 p.alpha,
                 p.alpha_stderr,
+                p.b,
+                p.b_stderr,
                 p.seconds,
                 p.error,
                 if p.pareto { "  pareto" } else { "" }

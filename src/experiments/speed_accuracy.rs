@@ -1,20 +1,27 @@
-//! Speed against accuracy of the α measurement: the Fig. 3b dipolar sweep (same
-//! amplitudes, ring ratio and Δφ) rerun over settings of N, relative force tolerance, number of
-//! packings and relaxation method; each point's CPU cost, its α and the error of that α
+//! Speed against accuracy of the audit's Fig. 3b estimand (α and B of Eq. 2, the paper's
+//! reading: every converged relaxation with its ring intact, at r_out/r_in = 8, Δφ from
+//! P_init, N = 6700 in the paper) rerun over settings of N, relative force tolerance, number
+//! of packings, relaxation method and forcing design; each point's CPU cost, its α and B with
+//! their standard errors (packing scatter included, as the audit's), the error of its α
 //! against the most accurate setting, and the Pareto front of cost against error.
 //!
-//! Cost is counted as the sum of the relaxations' seconds plus the generation seconds of the
-//! packings the setting uses (as recorded when each packing was generated, so a packing shared
-//! by several settings is charged to each of them).
+//! Settings that differ only in their number of packings are one run: the run relaxes the
+//! largest number, and a k-packing point is the fit on its first k seeds, costed with those
+//! seeds' relaxations and packings only (what the k-packing setting alone would have spent).
+//! Cost is the sum of the relaxations' seconds plus the generation seconds of the packings the
+//! setting uses (as recorded when each packing was generated, so a packing shared by several
+//! settings is charged to each of them).
 //!
 //! Settings relaxed by another engine ([`Engine::Lammps`]) are measured through an
 //! [`ExternalEngine`] the caller supplies (the decks layer implements it for LAMMPS), so this
 //! module does not depend on the decks.
 
 use super::response::Method;
-use super::run::run_scene;
+use super::run::{packing_dirs, paper_fits, run_scene, Kind};
 use super::scene::Scene;
 use crate::{IsojamError, Result};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
 use std::path::Path;
 
 /// Which engine relaxes a setting's responses.
@@ -26,6 +33,36 @@ pub enum Engine {
     /// LAMMPS `min_style fire` on the generated ring decks (same packings, forcing, edge
     /// rule and absolute force threshold).
     Lammps,
+}
+
+/// What each packing of a setting relaxes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Design {
+    /// The dipolar sweep of the Fig. 3b scene only, every amplitude with both signs: all that
+    /// α and B read (what `audit --decide`'s second stage runs).
+    #[default]
+    Dipolar,
+    /// The Fig. 3b scene's whole grid as the audit runs it (dipolar and isotropic sweeps, the
+    /// shell at r_res): α and B read the same dipolar relaxations, the rest serves other claims.
+    PaperGrid,
+}
+
+impl Design {
+    /// The `design` column of the CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Design::Dipolar => "dipolar",
+            Design::PaperGrid => "paper-grid",
+        }
+    }
+
+    fn parse(s: &str) -> Result<Design> {
+        match s {
+            "dipolar" => Ok(Design::Dipolar),
+            "paper-grid" => Ok(Design::PaperGrid),
+            _ => Err(IsojamError::invalid("design", s, "dipolar or paper-grid")),
+        }
+    }
 }
 
 /// One setting of the α measurement.
@@ -41,10 +78,12 @@ pub struct Setting {
     pub method: Method,
     /// Engine that relaxes.
     pub engine: Engine,
+    /// What each packing relaxes.
+    pub design: Design,
 }
 
 impl Setting {
-    /// A setting relaxed by isojam.
+    /// A setting relaxed by isojam, dipolar design.
     pub fn isojam(n: usize, ftol: f64, packings: usize, method: Method) -> Self {
         Setting {
             n,
@@ -52,7 +91,13 @@ impl Setting {
             packings,
             method,
             engine: Engine::Isojam,
+            design: Design::Dipolar,
         }
+    }
+
+    /// The same setting with another design.
+    pub fn with_design(self, design: Design) -> Self {
+        Setting { design, ..self }
     }
 
     /// The `method` column of the CSV: `fire`, `damped`, or `lammps-fire`.
@@ -72,10 +117,15 @@ impl Setting {
                 .map_err(|_| IsojamError::invalid("method", s, "fire, damped or lammps-fire")),
         }
     }
+
+    /// The setting of the run that measures it: the same with `packings` packings.
+    fn with_packings(self, packings: usize) -> Self {
+        Setting { packings, ..self }
+    }
 }
 
 /// Measures a setting of another engine: the same dipolar sweep on the same packings (cached
-/// under `out/packings/`), fitted as [`measure_setting`] does.
+/// under `out/packings/`), fitted as [`measure_run`] does.
 pub trait ExternalEngine {
     /// The engine measured.
     fn engine(&self) -> Engine;
@@ -87,9 +137,12 @@ pub trait ExternalEngine {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point {
     pub setting: Setting,
-    /// Fitted α (NaN when no elastic dipolar relaxation was left to fit).
+    /// Fitted α (NaN when no converged dipolar relaxation was left to fit).
     pub alpha: f64,
     pub alpha_stderr: f64,
+    /// Fitted B of `S_b = (1 + B) S_l` (NaN when none was left to fit).
+    pub b: f64,
+    pub b_stderr: f64,
     /// Relaxation seconds plus packing-generation seconds.
     pub seconds: f64,
     /// `|α − α_ref|` against the [`reference`] point (NaN before [`judge`]).
@@ -98,48 +151,69 @@ pub struct Point {
     pub pareto: bool,
 }
 
-/// The grid run for `reference/speed_accuracy.csv`: N ∈ {400, 700, 1700} × ftol ∈ {1e-6, 1e-9,
-/// 1e-12} × packings ∈ {1, 3, 6} with FIRE; N ∈ {6700, 13000} (the paper's sizes) at ftol
-/// 1e-9 with 1 and 3 packings (the packings of the S7 scene, shared in an audit); damped
-/// dynamics at ftol 1e-6 with 3 packings at N ∈ {400, 700}; LAMMPS FIRE at ftol 1e-9 with 3
-/// packings at N ∈ {400, 700} (run only where an [`ExternalEngine`] for it is given). Damped
-/// dynamics is left out at 1e-9 and 1e-12: on the first N = 700 packing it did not reach
-/// either within the 10⁶-iteration limit (17–32 s per relaxation, against ~0.02 s for FIRE),
-/// so those points would only measure the iteration limit.
+impl Point {
+    /// A point of `setting` with the fitted (α, B), before [`judge`].
+    pub fn fitted(
+        setting: Setting,
+        alpha: Option<super::run::Estimate>,
+        b: Option<super::run::Estimate>,
+        seconds: f64,
+    ) -> Point {
+        Point {
+            setting,
+            alpha: alpha.map_or(f64::NAN, |e| e.value),
+            alpha_stderr: alpha.map_or(f64::NAN, |e| e.stderr),
+            b: b.map_or(f64::NAN, |e| e.value),
+            b_stderr: b.map_or(f64::NAN, |e| e.stderr),
+            seconds,
+            error: f64::NAN,
+            pareto: false,
+        }
+    }
+
+    /// `σ(α) √(CPU seconds)`: the standard error the setting's design would reach in one CPU
+    /// second (σ ∝ 1/√cost when packings are added); smaller is a better design.
+    pub fn sigma_root_cost(&self) -> f64 {
+        self.alpha_stderr * self.seconds.sqrt()
+    }
+}
+
+/// The grid run for `reference/speed_accuracy.csv`, all at the Fig. 3b scene's ring ratio and
+/// Δφ from P_init. At the paper's N = 6700: isojam FIRE at the scenes' tolerance 1e-9 with the
+/// dipolar design on 1, 3, 6 and 10 packings and with the paper's grid on 1 and 3; tolerances
+/// 1e-6 and 1e-12 on 1 and 3 packings (the same packings, so their effect is free of sample
+/// noise). Smaller systems, N = 700 and 1700, FIRE 1e-9 on 1, 3, 6 and 10 packings; damped
+/// dynamics at N = 700, ftol 1e-6 on 3 packings (at 1e-9 it did not converge within its
+/// 10⁶-iteration limit on the first 700-disk packing, 17–32 s per relaxation against ~0.02 s
+/// for FIRE) and LAMMPS FIRE at N = 700, 1e-9, 3 packings (run only where an
+/// [`ExternalEngine`] for it is given; at N = 300 it spent 4 s per relaxation, 40 times
+/// isojam's, so a 6700-disk LAMMPS sweep does not fit beside the rest).
 pub fn default_grid() -> Vec<Setting> {
-    let mut out = Vec::new();
-    for n in [400, 700, 1700] {
-        for ftol in [1e-6, 1e-9, 1e-12] {
-            for packings in [1, 3, 6] {
-                out.push(Setting::isojam(n, ftol, packings, Method::Fire));
-            }
-        }
+    let fire = |n, ftol, k| Setting::isojam(n, ftol, k, Method::Fire);
+    let mut out: Vec<Setting> = [1, 3, 6, 10].map(|k| fire(6700, 1e-9, k)).to_vec();
+    out.extend([1, 3].map(|k| fire(6700, 1e-9, k).with_design(Design::PaperGrid)));
+    for ftol in [1e-6, 1e-12] {
+        out.extend([1, 3].map(|k| fire(6700, ftol, k)));
     }
-    for n in [6700, 13000] {
-        for packings in [1, 3] {
-            out.push(Setting::isojam(n, 1e-9, packings, Method::Fire));
-        }
+    for n in [700, 1700] {
+        out.extend([1, 3, 6, 10].map(|k| fire(n, 1e-9, k)));
     }
-    for n in [400, 700] {
-        out.push(Setting::isojam(
-            n,
-            1e-6,
-            3,
-            Method::parse("damped").expect("known method"),
-        ));
-    }
-    for n in [400, 700] {
-        out.push(Setting {
-            engine: Engine::Lammps,
-            ..Setting::isojam(n, 1e-9, 3, Method::Fire)
-        });
-    }
+    out.push(Setting::isojam(
+        700,
+        1e-6,
+        3,
+        Method::parse("damped").expect("known method"),
+    ));
+    out.push(Setting {
+        engine: Engine::Lammps,
+        ..fire(700, 1e-9, 3)
+    });
     out
 }
 
 /// A grid of a minute or so: N ∈ {300, 500}, ftol ∈ {1e-6, 1e-9}, 1 or 2 packings, FIRE,
-/// damped dynamics at N = 500, ftol 1e-6, 2 packings, and LAMMPS FIRE at N = 300, ftol 1e-9,
-/// 2 packings.
+/// dipolar; the paper's grid at N = 300, ftol 1e-9, 2 packings; damped dynamics at N = 500,
+/// ftol 1e-6, 2 packings; LAMMPS FIRE at N = 300, ftol 1e-9, 2 packings.
 pub fn quick_grid() -> Vec<Setting> {
     let mut out = Vec::new();
     for n in [300, 500] {
@@ -149,6 +223,7 @@ pub fn quick_grid() -> Vec<Setting> {
             }
         }
     }
+    out.push(Setting::isojam(300, 1e-9, 2, Method::Fire).with_design(Design::PaperGrid));
     out.push(Setting::isojam(
         500,
         1e-6,
@@ -162,16 +237,18 @@ pub fn quick_grid() -> Vec<Setting> {
     out
 }
 
-/// `base` (the Fig. 3b scene) with the setting's N, seeds 1..=packings, tolerance and method.
+/// `base` (the Fig. 3b scene) with the setting's N, seeds 1..=packings, tolerance, method and
+/// design.
 pub fn scene_for(base: &Scene, s: &Setting) -> Result<Scene> {
     if s.packings == 0 {
         return Err(IsojamError::invalid("packings", 0, ">= 1"));
     }
     let mut sc = base.clone();
-    // α needs the dipolar sweep only
-    sc.forcing.isotropic.clear();
-    sc.forcing.combined.clear();
-    sc.ring.r_res_over_r_in = None;
+    if s.design == Design::Dipolar {
+        sc.forcing.isotropic.clear();
+        sc.forcing.combined.clear();
+        sc.ring.r_res_over_r_in = None;
+    }
     sc.packing.n = vec![s.n];
     sc.packing.seeds = (1..=s.packings as u64).collect();
     sc.relax.ftol = s.ftol;
@@ -180,26 +257,51 @@ pub fn scene_for(base: &Scene, s: &Setting) -> Result<Scene> {
     Ok(sc)
 }
 
-/// Runs one setting (packings cached under `out/packings/`, shared between settings) and
-/// returns its α, stderr and cost; `error` and `pareto` are left for [`judge`].
-pub fn measure_setting(base: &Scene, s: &Setting, out: &Path) -> Result<Point> {
-    let sc = scene_for(base, s)?;
+/// Runs `run` (packings cached under `out/packings/`, shared between settings) and returns
+/// the point of each of `ks` packings (each ≤ `run.packings`): the paper's fits on the
+/// converged rows of seeds 1..=k, costed with those seeds' relaxations and packings;
+/// `error` and `pareto` are left for [`judge`].
+pub fn measure_run(base: &Scene, run: &Setting, ks: &[usize], out: &Path) -> Result<Vec<Point>> {
+    let sc = scene_for(base, run)?;
     let r = run_scene(&sc, false, out, &|_, _| {})?;
-    let fit = r.fits.first().and_then(|f| f.paper.coefficients.alpha);
-    let relax_seconds: f64 = r.rows.iter().map(|row| row.seconds).sum();
-    Ok(Point {
-        setting: *s,
-        alpha: fit.map_or(f64::NAN, |e| e.value),
-        alpha_stderr: fit.map_or(f64::NAN, |e| e.stderr),
-        seconds: relax_seconds + r.packing_seconds,
-        error: f64::NAN,
-        pareto: false,
-    })
+    let generation: Vec<(u64, f64)> = sc
+        .packing
+        .seeds
+        .iter()
+        .zip(packing_dirs(&sc, &out.join("packings")))
+        .map(|(&seed, dir)| Ok((seed, crate::packing::read_packing(&dir)?.meta.cost.seconds)))
+        .collect::<Result<_>>()?;
+    Ok(ks
+        .iter()
+        .map(|&k| {
+            let seeds: BTreeSet<u64> = sc.packing.seeds.iter().copied().take(k).collect();
+            let own: Vec<&super::run::Row> = r
+                .rows
+                .iter()
+                .filter(|row| seeds.contains(&row.seed))
+                .collect();
+            let counted: Vec<&super::run::Row> = own
+                .iter()
+                .copied()
+                .filter(|row| row.converged && row.kind == Kind::Dipolar)
+                .collect();
+            let fit = paper_fits(&counted, &seeds).coefficients;
+            let seconds = own.iter().map(|row| row.seconds).sum::<f64>()
+                + generation
+                    .iter()
+                    .filter(|(s, _)| seeds.contains(s))
+                    .map(|(_, t)| t)
+                    .sum::<f64>();
+            Point::fitted(run.with_packings(k), fit.alpha, fit.b, seconds)
+        })
+        .collect())
 }
 
-/// Runs every setting in order, calling `progress(done, total)` after each, then [`judge`]s.
-/// A setting of another engine is measured by the matching engine of `external`, and left out
-/// when none is given (e.g. `lmp` is not installed).
+/// Runs every setting, calling `progress(done, total)` after each run, then [`judge`]s; the
+/// points come back in the order of `settings`. Isojam settings that differ only in their
+/// packings are one run ([`measure_run`]). A setting of another engine is measured by the
+/// matching engine of `external`, and left out when none is given (e.g. `lmp` is not
+/// installed).
 pub fn run_grid(
     base: &Scene,
     settings: &[Setting],
@@ -207,35 +309,58 @@ pub fn run_grid(
     external: &[&dyn ExternalEngine],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Point>> {
-    let runnable: Vec<&Setting> = settings
+    let runnable: Vec<Setting> = settings
         .iter()
+        .copied()
         .filter(|s| s.engine == Engine::Isojam || external.iter().any(|e| e.engine() == s.engine))
         .collect();
-    let mut points = Vec::with_capacity(runnable.len());
-    for (k, s) in runnable.iter().enumerate() {
-        let other = external
-            .iter()
-            .find(|e| s.engine != Engine::Isojam && e.engine() == s.engine);
-        points.push(match other {
-            Some(e) => e.measure(base, s, out)?,
-            None => measure_setting(base, s, out)?,
-        });
-        progress(k + 1, runnable.len());
+    // one run per setting but for its packings, measured at the largest
+    let mut runs: Vec<(Setting, Vec<usize>)> = Vec::new();
+    for s in &runnable {
+        let key = s.with_packings(0);
+        match runs.iter_mut().find(|(r, _)| r.with_packings(0) == key) {
+            Some((r, ks)) => {
+                r.packings = r.packings.max(s.packings);
+                ks.push(s.packings);
+            }
+            None => runs.push((*s, vec![s.packings])),
+        }
     }
+    let mut measured: Vec<Point> = Vec::with_capacity(runnable.len());
+    for (done, (run, ks)) in runs.iter().enumerate() {
+        if run.engine == Engine::Isojam {
+            measured.extend(measure_run(base, run, ks, out)?);
+        } else {
+            let e = external
+                .iter()
+                .find(|e| e.engine() == run.engine)
+                .expect("runnable settings have an engine");
+            for &k in ks {
+                measured.push(e.measure(base, &run.with_packings(k), out)?);
+            }
+        }
+        progress(done + 1, runs.len());
+    }
+    let mut points: Vec<Point> = runnable
+        .iter()
+        .filter_map(|s| measured.iter().find(|p| p.setting == *s).copied())
+        .collect();
     judge(&mut points);
     Ok(points)
 }
 
-/// Index of the most accurate setting: largest N, then tightest tolerance, then most
-/// packings, then isojam FIRE over damped dynamics and LAMMPS (the production method); among
-/// fitted points only.
+/// Index of the most accurate setting: largest N, then most packings, then tightest
+/// tolerance, then isojam FIRE over damped dynamics and LAMMPS (the production method), then
+/// the dipolar design (the same α as the paper's grid on the same packings); among fitted
+/// points only.
 pub fn reference(points: &[Point]) -> Option<usize> {
     let key = |p: &Point| {
         (
             p.setting.n,
-            -p.setting.ftol,
             p.setting.packings,
+            -p.setting.ftol,
             p.setting.method == Method::Fire && p.setting.engine == Engine::Isojam,
+            p.setting.design == Design::Dipolar,
         )
     };
     (0..points.len())
@@ -291,26 +416,50 @@ pub fn chosen_default(points: &[Point]) -> Option<&Point> {
 }
 
 /// The CSV header of [`to_csv`].
-pub const CSV_HEADER: &str = "n,ftol,packings,method,alpha,alpha_stderr,seconds,error,pareto";
+pub const CSV_HEADER: &str =
+    "n,ftol,packings,method,design,alpha,alpha_stderr,b,b_stderr,seconds,error,pareto";
+
+/// One line of `speed_accuracy.csv`.
+#[derive(Debug, Serialize, Deserialize)]
+struct CsvPoint {
+    n: usize,
+    ftol: f64,
+    packings: usize,
+    method: String,
+    design: String,
+    alpha: f64,
+    alpha_stderr: f64,
+    b: f64,
+    b_stderr: f64,
+    seconds: f64,
+    error: f64,
+    pareto: bool,
+}
 
 /// `speed_accuracy.csv`: one row per point (values exact, seconds to the millisecond).
-pub fn to_csv(points: &[Point]) -> String {
-    let mut s = format!("{CSV_HEADER}\n");
+pub fn to_csv(points: &[Point]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
     for p in points {
-        s.push_str(&format!(
-            "{},{:e},{},{},{:?},{:?},{:.3},{:?},{}\n",
-            p.setting.n,
-            p.setting.ftol,
-            p.setting.packings,
-            p.setting.method_name(),
-            p.alpha,
-            p.alpha_stderr,
-            p.seconds,
-            p.error,
-            p.pareto
-        ));
+        w.serialize(CsvPoint {
+            n: p.setting.n,
+            ftol: p.setting.ftol,
+            packings: p.setting.packings,
+            method: p.setting.method_name().into(),
+            design: p.setting.design.name().into(),
+            alpha: p.alpha,
+            alpha_stderr: p.alpha_stderr,
+            b: p.b,
+            b_stderr: p.b_stderr,
+            seconds: (p.seconds * 1e3).round() / 1e3,
+            error: p.error,
+            pareto: p.pareto,
+        })
+        .map_err(|e| IsojamError::invalid("speed_accuracy.csv", e.to_string(), "a CSV row"))?;
     }
-    s
+    let bytes = w
+        .into_inner()
+        .map_err(|e| IsojamError::invalid("speed_accuracy.csv", e.to_string(), "a CSV"))?;
+    Ok(String::from_utf8(bytes).expect("the csv writer writes UTF-8"))
 }
 
 /// Reads [`to_csv`]'s format; `origin` names the source in errors.
@@ -319,50 +468,33 @@ pub fn from_csv(text: &str, origin: &str) -> Result<Vec<Point>> {
         path: origin.into(),
         message: format!("line {line}: {message}"),
     };
-    let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, h)) if h.trim() == CSV_HEADER => {}
-        _ => return Err(bad(1, format!("expected header `{CSV_HEADER}`"))),
+    if text.lines().next().map(str::trim) != Some(CSV_HEADER) {
+        return Err(bad(1, format!("expected header `{CSV_HEADER}`")));
     }
+    let mut r = csv::Reader::from_reader(text.as_bytes());
     let mut out = Vec::new();
-    for (k, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
-        if f.len() != 9 {
-            return Err(bad(k + 1, format!("{} fields, expected 9", f.len())));
-        }
-        let num = |i: usize| -> Result<f64> {
-            f[i].parse().map_err(|_| {
-                bad(
-                    k + 1,
-                    format!("field {} = {:?} is not a number", i + 1, f[i]),
-                )
-            })
-        };
-        let int = |i: usize| -> Result<usize> {
-            f[i].parse().map_err(|_| {
-                bad(
-                    k + 1,
-                    format!("field {} = {:?} is not a count", i + 1, f[i]),
-                )
-            })
-        };
+    for (k, row) in r.deserialize::<CsvPoint>().enumerate() {
+        let line = k + 2;
+        let c = row.map_err(|e| bad(line, e.to_string()))?;
         let (method, engine) =
-            Setting::parse_method(f[3]).map_err(|e| bad(k + 1, e.to_string()))?;
+            Setting::parse_method(&c.method).map_err(|e| bad(line, e.to_string()))?;
+        let design = Design::parse(&c.design).map_err(|e| bad(line, e.to_string()))?;
         out.push(Point {
             setting: Setting {
-                n: int(0)?,
-                ftol: num(1)?,
-                packings: int(2)?,
+                n: c.n,
+                ftol: c.ftol,
+                packings: c.packings,
                 method,
                 engine,
+                design,
             },
-            alpha: num(4)?,
-            alpha_stderr: num(5)?,
-            seconds: num(6)?,
-            error: num(7)?,
-            pareto: f[8]
-                .parse()
-                .map_err(|_| bad(k + 1, format!("pareto = {:?} is not true/false", f[8])))?,
+            alpha: c.alpha,
+            alpha_stderr: c.alpha_stderr,
+            b: c.b,
+            b_stderr: c.b_stderr,
+            seconds: c.seconds,
+            error: c.error,
+            pareto: c.pareto,
         });
     }
     Ok(out)
@@ -371,14 +503,15 @@ pub fn from_csv(text: &str, origin: &str) -> Result<Vec<Point>> {
 /// The committed run (`reference/speed_accuracy.csv`).
 pub const REFERENCE_CSV: &str = include_str!("../../reference/speed_accuracy.csv");
 
-/// Short text of a setting: `N = 700, ftol 1e-9, 3 packings, fire`.
+/// Short text of a setting: `N = 700, ftol 1e-9, 3 packings, fire, dipolar`.
 pub fn describe(s: &Setting) -> String {
     format!(
-        "N = {}, ftol {:e}, {} packing{}, {}",
+        "N = {}, ftol {:e}, {} packing{}, {}, {}",
         s.n,
         s.ftol,
         s.packings,
         if s.packings == 1 { "" } else { "s" },
-        s.method_name()
+        s.method_name(),
+        s.design.name()
     )
 }

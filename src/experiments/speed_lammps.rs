@@ -9,7 +9,8 @@
 //! writing) plus the packings' generation seconds, as for isojam's points.
 
 use super::run::{
-    packing_dirs, paper_alpha, pooled_uncertainty, prepare_packings, response_spec, rings,
+    packing_dirs, paper_alpha, paper_b, pooled_uncertainty, prepare_packings, response_spec, rings,
+    Estimate,
 };
 use super::scene::Scene;
 use super::speed_accuracy::{scene_for, Engine, ExternalEngine, Point, Setting};
@@ -52,9 +53,9 @@ impl ExternalEngine for LammpsEngine {
                 detail: e,
             });
         }
-        // (S_l, P_b − P_l) of the kept relaxations, pooled and packing by packing
-        let (mut s_l, mut dp) = (Vec::new(), Vec::new());
-        let mut per_packing = Vec::new();
+        // (S_l, P_b − P_l, S_b) of the kept relaxations, pooled and packing by packing
+        let (mut s_l, mut dp, mut s_b) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut alphas, mut bs) = (Vec::new(), Vec::new());
         let mut seconds = 0.0;
         let dirs = packing_dirs(&sc, &cache);
         for dir in &dirs {
@@ -80,22 +81,24 @@ impl ExternalEngine for LammpsEngine {
                         if r.stopping == CONVERGED {
                             s_l.push(r.stress.s_l);
                             dp.push(r.stress.p_b - r.stress.p_l);
+                            s_b.push(r.stress.s_b);
                         }
                     }
                 }
             }
-            per_packing.extend(paper_alpha(&s_l[first..], &dp[first..]));
+            alphas.extend(paper_alpha(&s_l[first..], &dp[first..]));
+            bs.extend(paper_b(&s_l[first..], &s_b[first..]));
         }
         // the same uncertainty as isojam's points (the packing scatter included)
-        let fit =
-            paper_alpha(&s_l, &dp).and_then(|a| pooled_uncertainty(a, &per_packing, dirs.len()));
-        Ok(Point {
-            setting: *setting,
-            alpha: fit.map_or(f64::NAN, |e| e.value),
-            alpha_stderr: fit.map_or(f64::NAN, |e| e.stderr),
+        let k = dirs.len();
+        let pooled = |fit: Option<Estimate>, each: &[Estimate]| {
+            fit.and_then(|a| pooled_uncertainty(a, each, k))
+        };
+        Ok(Point::fitted(
+            *setting,
+            pooled(paper_alpha(&s_l, &dp), &alphas),
+            pooled(paper_b(&s_l, &s_b), &bs),
             seconds,
-            error: f64::NAN,
-            pareto: false,
-        })
+        ))
     }
 }

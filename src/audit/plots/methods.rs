@@ -115,7 +115,7 @@ pub fn speed_accuracy(
 ) -> Result<String, PlotError> {
     use crate::experiments::response::Method;
     use crate::experiments::speed_accuracy::reference;
-    use crate::experiments::speed_accuracy::Engine;
+    use crate::experiments::speed_accuracy::{Design, Engine};
     let r = reference(points).ok_or("no fitted point")?;
     let shown: Vec<_> = points
         .iter()
@@ -166,7 +166,11 @@ pub fn speed_accuracy(
             chart
                 .draw_series(of_n.iter().map(|p| {
                     let at = (p.seconds, p.error);
-                    let label = format!("{:.0e}·{}p", p.setting.ftol, p.setting.packings);
+                    let grid = match p.setting.design {
+                        Design::Dipolar => "",
+                        Design::PaperGrid => "·grid",
+                    };
+                    let label = format!("{:.0e}·{}p{grid}", p.setting.ftol, p.setting.packings);
                     let text = Text::new(label, (6, -12), ("sans-serif", 10).into_font());
                     let marker: DynElement<_, _> = match (p.setting.engine, p.setting.method) {
                         (Engine::Lammps, _) => {
@@ -186,7 +190,7 @@ pub fn speed_accuracy(
         chart
             .draw_series(std::iter::once(TriangleMarker::new((x0, y0), 0, BLACK)))
             .map_err(err)?
-            .label("▲ damped dynamics, ● FIRE, ■ LAMMPS FIRE; label: ftol·packings")
+            .label("▲ damped dynamics, ● FIRE, ■ LAMMPS FIRE; label: ftol·packings(·grid: the paper's whole grid, else dipolar only)")
             .legend(|(x, y)| TriangleMarker::new((x + 9, y), 5, BLACK.filled()));
         chart
             .draw_series(LineSeries::new(front.clone(), BLACK.stroke_width(2)))

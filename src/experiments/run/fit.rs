@@ -156,6 +156,14 @@ pub fn paper_alpha(s_l: &[f64], dp: &[f64]) -> Option<Estimate> {
     quadratic(s_l, dp, false).map(|x| x.1)
 }
 
+/// The paper's `S_b = (1 + B) S_l` on `(S_l, S_b)` pairs, through the origin (`None` when
+/// under-determined).
+pub fn paper_b(s_l: &[f64], s_b: &[f64]) -> Option<Estimate> {
+    least_squares(&[s_l.to_vec()], s_b)
+        .ok()
+        .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]))
+}
+
 /// Eq. 2 on one set of rows, each coefficient from the rows of its kind.
 fn coefficients(rows: &[&Row], odd: bool, shell: Shell) -> Coefficients {
     let data = |k: Kind, x: fn(&Row) -> f64| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
@@ -171,9 +179,7 @@ fn coefficients(rows: &[&Row], odd: bool, shell: Shell) -> Coefficients {
     };
     let (s_l, dp, s_b) = data(Kind::Dipolar, |r| r.response.stress.s_l);
     let (gamma, alpha) = quadratic(&s_l, &dp, odd).unzip();
-    let b = least_squares(std::slice::from_ref(&s_l), &s_b)
-        .ok()
-        .map(|f| estimate(f.coef[0] - 1.0, f.stderr[0]));
+    let b = paper_b(&s_l, &s_b);
     let (p_l, dp_iso, _) = data(Kind::Isotropic, |r| r.response.stress.p_l);
     let (c_iso, beta) = quadratic(&p_l, &dp_iso, odd).unzip();
     let (s_c, dp_c, _) = data(Kind::Combined, |r| r.response.stress.s_l);

@@ -22,8 +22,8 @@ mod rows;
 pub use cache::{first_packing, make_packings, packing_dirs, prepare_packings, PackingKey};
 pub use execute::{execute, Outcome, Step};
 pub use fit::{
-    paper_alpha, paper_fits, pooled_uncertainty, Coefficients, Estimate, Fits, GroupFit, GroupKey,
-    PackingFit,
+    paper_alpha, paper_b, paper_fits, pooled_uncertainty, Coefficients, Estimate, Fits, GroupFit,
+    GroupKey, PackingFit,
 };
 pub use plan::{response_spec, rings, Job, Placed, Plan, Ring, ScenePlan, Task};
 pub use rows::{rows_csv, RelaxationTime};
@@ -96,6 +96,27 @@ pub struct SceneResult {
     /// Sum of the generation seconds of the scene's packings, as recorded when each was
     /// generated (also when it was read back from the cache).
     pub packing_seconds: f64,
+}
+
+impl SceneResult {
+    /// This result with `more` (the same scene on further packings) joined in: rows and
+    /// failures after this one's, fits refitted on all rows with `sc` (the scene on every
+    /// packing of both), seconds summed. Joined in seed order, the rows, and so the fits, are
+    /// those of one run on all the packings.
+    pub fn joined(self, more: SceneResult, sc: &Scene) -> Result<SceneResult> {
+        let mut rows = self.rows;
+        rows.extend(more.rows);
+        let mut failed = self.failed;
+        failed.extend(more.failed);
+        Ok(SceneResult {
+            fits: fit::group_fits(sc, &rows)?,
+            rows,
+            failed,
+            seconds: self.seconds + more.seconds,
+            packing_seconds: self.packing_seconds + more.packing_seconds,
+            ..self
+        })
+    }
 }
 
 /// Runs `scene` (its `[quick]` variant when `quick`), caching packings under
