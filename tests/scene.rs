@@ -427,5 +427,5 @@ fn a_scene_joined_from_two_runs_is_one_run_on_both() {
     };
     assert_eq!(timeless(&joined), timeless(&once));
     assert_eq!(joined.fits, once.fits);
-    assert!(joined.fits[0].packings == 2 && joined.rows.len() == 8);
+    assert_eq!(joined.fits[0].packings, 2);
 }

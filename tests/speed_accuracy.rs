@@ -132,8 +132,10 @@ fn chart_draws_from_committed_csv() {
     assert!(pts[r].pareto);
     let mut rejudged = pts.clone();
     judge(&mut rejudged);
+    // Debug text compares NaN (a setting without a fit) equal to itself
     assert_eq!(
-        rejudged, pts,
+        format!("{rejudged:?}"),
+        format!("{pts:?}"),
         "the committed errors and front are what judge computes"
     );
     let svg = chart(&pts).unwrap();

@@ -108,6 +108,17 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
     out.push(format!(
         "The force tolerance is compared on the same packings (no sample noise): across tolerances at fixed N, packings, method and design α changes by at most {by_ftol:.2}, against the reference stderr {noise:.0}."
     ));
+    let unfitted: Vec<String> = points
+        .iter()
+        .filter(|p| !p.alpha.is_finite())
+        .map(|p| format!("{} ({:.0} s)", describe(&p.setting), p.seconds))
+        .collect();
+    if !unfitted.is_empty() {
+        out.push(format!(
+            "No relaxation converged, so no α was fitted, for: {} (see docs/performance.md).",
+            unfitted.join("; ")
+        ));
+    }
     out.extend(decide_sentence(points, &r));
     if let Some(c) = chosen_default(points) {
         out.push(format!(
@@ -121,8 +132,8 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
 
 /// Which setting `audit --decide`'s second stage uses and why, from the points: its design
 /// (the dipolar sweep at the Fig. 3b scene's N, tolerance and method) against the paper's
-/// grid on the same packings, by `σ(α) √(CPU s)`, and the α of smaller N against the
-/// reference.
+/// grid on the same packings (the most packings both have), by `σ(α) √(CPU s)`, and the
+/// smaller systems at the reference's packings against the reference.
 fn decide_sentence(points: &[Point], r: &Point) -> Option<String> {
     let sc = Scene::load("fig3b").ok()?;
     let at_paper = |p: &&Point| {
@@ -131,22 +142,42 @@ fn decide_sentence(points: &[Point], r: &Point) -> Option<String> {
             && p.setting.ftol == sc.relax.ftol
             && p.setting.method == sc.relax.method
     };
-    let pair = points.iter().filter(at_paper).find_map(|grid| {
-        let dip = points.iter().filter(at_paper).find(|d| {
-            grid.setting.design == Design::PaperGrid
-                && d.setting == grid.setting.with_design(Design::Dipolar)
-        })?;
-        Some((dip, grid))
-    })?;
-    let (dip, grid) = pair;
-    let small: Vec<String> = points
+    let (dip, grid) = points
+        .iter()
+        .filter(at_paper)
+        .filter(|g| g.setting.design == Design::PaperGrid)
+        .filter_map(|grid| {
+            let same = grid.setting.with_design(Design::Dipolar);
+            Some((points.iter().find(|d| d.setting == same)?, grid))
+        })
+        .max_by_key(|(d, _)| d.setting.packings)?;
+    let merit = |p: &Point| p.sigma_root_cost();
+    let z = |p: &Point| (p.alpha - r.alpha).abs() / p.alpha_stderr.hypot(r.alpha_stderr);
+    let smaller: Vec<&Point> = points
         .iter()
         .filter(|p| p.setting.n < r.setting.n && p.setting.packings == r.setting.packings)
         .filter(|p| p.setting.engine == Engine::Isojam && p.setting.method == r.setting.method)
-        .map(|p| format!("N = {}: α = {}", p.setting.n, pm(p.alpha, p.alpha_stderr)))
+        .filter(|p| p.alpha.is_finite())
+        .collect();
+    let apart = if smaller.iter().all(|p| z(p) < 2.0) {
+        "not told apart from"
+    } else {
+        "in part more than 2 σ from"
+    };
+    let small: Vec<String> = smaller
+        .iter()
+        .map(|p| {
+            let z = z(p);
+            format!(
+                "N = {}: α = {}, {z:.1} σ from the reference, σ(α)·√(CPU s) {:.2}× the reference's",
+                p.setting.n,
+                pm(p.alpha, p.alpha_stderr),
+                merit(p) / merit(r)
+            )
+        })
         .collect();
     Some(format!(
-        "`audit --decide` relaxes N = {}, ftol {:e}, {}, the dipolar design, on fresh packings sized from the pilot: on the same {} packings the paper's grid gives α {} (the dipolar design's {}) for {:.0} s against {:.0} s, so σ(α)·√(CPU s) {:.0} against {:.0} ({:.2}×); smaller systems measure another α ({}; reference {}), so N stays the paper's.",
+        "`audit --decide` relaxes N = {}, ftol {:e}, {}, the dipolar design, on fresh packings sized from the pilot. On the same {} packings the paper's whole grid gives the same α ({} against {}) for {:.0} s against {:.0} s, so the dipolar design's σ(α)·√(CPU s) is {:.2}× the grid's. Smaller systems on {} packings ({}) are cheaper per unit of precision and {apart} N = {} at this precision, but that α does not depend on N is what they would have to show, not what the audit may assume: --decide keeps the paper's N.",
         dip.setting.n,
         dip.setting.ftol,
         dip.setting.method_name(),
@@ -155,11 +186,10 @@ fn decide_sentence(points: &[Point], r: &Point) -> Option<String> {
         pm(dip.alpha, dip.alpha_stderr),
         grid.seconds,
         dip.seconds,
-        grid.sigma_root_cost(),
-        dip.sigma_root_cost(),
-        dip.sigma_root_cost() / grid.sigma_root_cost(),
-        small.join(", "),
-        pm(r.alpha, r.alpha_stderr),
+        merit(dip) / merit(grid),
+        r.setting.packings,
+        small.join("; "),
+        r.setting.n,
     ))
 }
 
