@@ -238,6 +238,10 @@ fn bad_cli_values_name_the_parameter_and_range() {
             ],
             vec!["`r-in`", "--f2"],
         ),
+        (
+            vec!["audit", "--decide", "--shard", "1/2", "--out", o],
+            vec!["`out`", "pilot"],
+        ),
     ];
     for (args, names) in &cases {
         rejects(args, names, Some(&out));

@@ -11,14 +11,16 @@
 //!
 //! The pilot's scatter rests on three packings, so the `k` it projects for a precision target
 //! (σ(α) ≤ 10 %, σ(B) ≤ 0.1 on Fig. 3b) is itself uncertain; when the second stage misses a
-//! target and the rest of the budget reaches it, the stage is topped up once with the next
-//! fresh seeds, sized from its own scatter ([`top_up_packings`], [`top_up`]).
+//! target and the rest of the budget reaches it, the stage is topped up with the next fresh
+//! seeds, sized from its own scatter ([`top_up_packings`], [`top_up`]), and again while a
+//! target is missed and the budget reaches it.
 
 use super::data::{AuditData, SceneId, Variant};
 use super::report::AuditRow;
 use super::table::{Precision, Record, RECORDS};
 use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes, SceneResult};
 use crate::experiments::scene::Scene;
+use crate::packing::PackingMeta;
 use crate::{IsojamError, Result};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -179,7 +181,21 @@ fn stage_seeds(from: usize, k: usize) -> Vec<u64> {
 }
 
 /// One scene of a stage with its result.
-type Relaxed = (SceneId, Scene, Result<SceneResult>);
+pub type Relaxed = (SceneId, Scene, Result<SceneResult>);
+
+/// The second stage's scenes ([`second_stage_scenes`]) on `seeds`.
+fn stage_scenes(seeds: &[u64]) -> Result<Vec<(SceneId, Scene)>> {
+    second_stage_scenes()
+        .into_iter()
+        .map(|id| Ok((id, second_stage_scene(id, seeds)?)))
+        .collect()
+}
+
+/// The scenes of a second stage of `k` packings (seeds from [`SECOND_STAGE_SEED`]), what a
+/// shard of it slices.
+pub fn second_stage_batch(k: usize) -> Result<Vec<(SceneId, Scene)>> {
+    stage_scenes(&stage_seeds(0, k))
+}
 
 /// The second stage's scenes on `seeds`, relaxed under `out/packings`, with the packings that
 /// could not be made.
@@ -188,11 +204,7 @@ fn relax_stage(
     out: &Path,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<(Vec<Relaxed>, Vec<String>)> {
-    let stage = second_stage_scenes();
-    let scenes: Vec<Scene> = stage
-        .iter()
-        .map(|&id| second_stage_scene(id, seeds))
-        .collect::<Result<_>>()?;
+    let (ids, scenes): (Vec<SceneId>, Vec<Scene>) = stage_scenes(seeds)?.into_iter().unzip();
     let cache = out.join("packings");
     step("second-stage packings", 0, 0);
     let failures: Vec<String> = prepare_packings(&scenes, &cache)?
@@ -201,7 +213,7 @@ fn relax_stage(
         .collect();
     let progress = |done: usize, total: usize| step("second-stage relaxations", done, total);
     let results = run_scenes(&scenes, &cache, &progress);
-    let relaxed = stage
+    let relaxed = ids
         .into_iter()
         .zip(scenes)
         .zip(results)
@@ -210,20 +222,30 @@ fn relax_stage(
     Ok((relaxed, failures))
 }
 
-/// Files each scene's relaxations under `out` and gathers what the decide claims read.
-fn stage_data(relaxed: Vec<Relaxed>, mut failures: Vec<String>, out: &Path) -> Result<AuditData> {
-    let first = relaxed.first().map(|(_, sc, _)| sc.clone());
-    let mut scene_results = BTreeMap::new();
-    for (id, sc, r) in relaxed {
-        super::data::file_scene(out, &sc, id, r, &mut scene_results, &mut failures)?;
-    }
-    let packings = first
-        .map(|sc| packing_dirs(&sc, &out.join("packings")))
+/// The records of the packings of the stage's first scene cached under `out/packings`.
+fn cached_metas(relaxed: &[Relaxed], out: &Path) -> Vec<PackingMeta> {
+    relaxed
+        .first()
+        .map(|(_, sc, _)| packing_dirs(sc, &out.join("packings")))
         .unwrap_or_default()
         .iter()
         .filter_map(|d| crate::packing::read_packing(d).ok())
         .map(|p| p.meta)
-        .collect();
+        .collect()
+}
+
+/// Files each scene's relaxations under `out` and gathers what the decide claims read, with
+/// the records of the stage's packings.
+pub fn stage_data(
+    relaxed: Vec<Relaxed>,
+    mut failures: Vec<String>,
+    packings: Vec<PackingMeta>,
+    out: &Path,
+) -> Result<AuditData> {
+    let mut scene_results = BTreeMap::new();
+    for (id, sc, r) in relaxed {
+        super::data::file_scene(out, &sc, id, r, &mut scene_results, &mut failures)?;
+    }
     Ok(AuditData::of_scenes(
         Variant::Paper,
         scene_results,
@@ -240,7 +262,8 @@ pub fn second_stage(
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<AuditData> {
     let (relaxed, failures) = relax_stage(&stage_seeds(0, k), out, step)?;
-    stage_data(relaxed, failures, out)
+    let metas = cached_metas(&relaxed, out);
+    stage_data(relaxed, failures, metas, out)
 }
 
 /// Packings to add to a second stage of `have` packings so that every decide claim with a
@@ -303,7 +326,8 @@ pub fn top_up(
             Ok((id, sc, joined))
         })
         .collect::<Result<Vec<Relaxed>>>()?;
-    stage_data(joined, failures, out)
+    let metas = cached_metas(&joined, out);
+    stage_data(joined, failures, metas, out)
 }
 
 #[cfg(test)]

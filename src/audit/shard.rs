@@ -5,11 +5,14 @@
 //! measurements beside the batch (scaling sweep, stability map, the first Fig. 3b packing's
 //! studies) run in the merge, on the packings the shards made.
 
+use super::data::SceneId;
 use super::data::{
     audit_scenes, fig3b_index, finish, first_of, first_packing_studies, scene_metas, sweeps,
     AuditData, Batch, Variant,
 };
-use crate::experiments::run::{execute, make_packings, Outcome, Packings, Plan};
+use super::decide::{second_stage_batch, stage_data};
+use crate::experiments::run::{assemble, execute, make_packings, Outcome, Packings, Plan};
+use crate::experiments::scene::Scene;
 use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -57,7 +60,14 @@ pub struct PlanId {
     pub early_stop: bool,
     pub packings: Vec<String>,
     pub tasks: usize,
+    /// The packings of `--decide`'s second stage, when the shards slice it (absent for an
+    /// audit's shards).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub second_stage: Option<usize>,
 }
+
+/// The `variant` of a second stage's plan.
+const SECOND_STAGE: &str = "decide";
 
 impl PlanId {
     fn of(variant: Variant, early_stop: bool, plan: &Plan) -> PlanId {
@@ -66,6 +76,16 @@ impl PlanId {
             early_stop,
             packings: plan.packings.iter().map(|k| folder_name(&k.dir)).collect(),
             tasks: plan.tasks.len(),
+            second_stage: None,
+        }
+    }
+
+    /// The plan of a second stage of `k` packings (its scenes keep their early stop, on).
+    fn of_second_stage(k: usize, plan: &Plan) -> PlanId {
+        PlanId {
+            variant: SECOND_STAGE.into(),
+            second_stage: Some(k),
+            ..PlanId::of(Variant::Paper, true, plan)
         }
     }
 }
@@ -97,16 +117,44 @@ pub fn run_shard(
     shard: ShardOf,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<ShardRecord> {
-    let t0 = std::time::Instant::now();
-    let scenes: Vec<_> = audit_scenes(variant, early_stop)?
+    let scenes: Vec<Scene> = audit_scenes(variant, early_stop)?
         .into_iter()
         .map(|(_, s)| s)
         .collect();
-    let plan = Plan::of(&scenes, &out.join("packings"));
+    run_slice(&scenes, out, shard, step, |plan| {
+        PlanId::of(variant, early_stop, plan)
+    })
+}
+
+/// Runs shard `shard` of `--decide`'s second stage of `k` packings into `out` (packings under
+/// `out/packings`) and writes `out/shard.json`.
+pub fn run_second_stage_shard(
+    k: usize,
+    out: &Path,
+    shard: ShardOf,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<ShardRecord> {
+    let scenes: Vec<Scene> = second_stage_batch(k)?.into_iter().map(|(_, s)| s).collect();
+    run_slice(&scenes, out, shard, step, |plan| {
+        PlanId::of_second_stage(k, plan)
+    })
+}
+
+/// The K-th slice of the batch of `scenes` ([`Plan::shard`]) and the packings it needs, run
+/// into `out`; the record, identified by `id`, written to `out/shard.json`.
+fn run_slice(
+    scenes: &[Scene],
+    out: &Path,
+    shard: ShardOf,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+    id: impl Fn(&Plan) -> PlanId,
+) -> Result<ShardRecord> {
+    let t0 = std::time::Instant::now();
+    let plan = Plan::of(scenes, &out.join("packings"));
     let tasks = plan.shard(shard.k, shard.n);
     step(&format!("shard {shard}: packings"), 0, 0);
     let packings = Packings::made(make_packings(
-        &scenes,
+        scenes,
         &plan.packings,
         &plan.packings_for(&tasks),
     ));
@@ -116,11 +164,11 @@ pub fn run_shard(
         .collect();
     let progress =
         |done: usize, total: usize| step(&format!("shard {shard}: relaxations"), done, total);
-    let outcomes = execute(&plan, &scenes, &runnable, &packings.have, &progress);
+    let outcomes = execute(&plan, scenes, &runnable, &packings.have, &progress);
     let record = ShardRecord {
         version: crate::VERSION.into(),
         shard,
-        plan: PlanId::of(variant, early_stop, &plan),
+        plan: id(&plan),
         outcomes,
         seconds: t0.elapsed().as_secs_f64(),
     };
@@ -150,28 +198,11 @@ fn read_record(dir: &Path) -> Result<ShardRecord> {
     })
 }
 
-/// The audit's data merged from the shards in `dirs` (each `isojam audit --shard K/N`, every K
-/// of 1..N exactly once, of one plan), with the measurements beside the batch run here; every
-/// scene's relaxations.csv is written under `out`.
-pub fn merge_shards(
-    dirs: &[PathBuf],
-    out: &Path,
-    step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> Result<AuditData> {
-    let records: Vec<ShardRecord> = dirs.iter().map(|d| read_record(d)).collect::<Result<_>>()?;
+/// Every shard of `records` (read from `dirs`) of one plan, and every K of 1..N exactly once.
+fn check_shards(dirs: &[PathBuf], records: &[ShardRecord]) -> Result<()> {
     let first = &records[0];
-    let variant = Variant::ALL
-        .into_iter()
-        .find(|v| v.label() == first.plan.variant)
-        .ok_or_else(|| {
-            IsojamError::invalid(
-                "from",
-                &first.plan.variant,
-                "a shard of a known audit variant",
-            )
-        })?;
     let n = first.shard.n;
-    for (d, r) in dirs.iter().zip(&records) {
+    for (d, r) in dirs.iter().zip(records) {
         if r.plan != first.plan || r.shard.n != n {
             return Err(IsojamError::invalid(
                 "from",
@@ -188,7 +219,7 @@ pub fn merge_shards(
     for k in 1..=n {
         let holders: Vec<String> = dirs
             .iter()
-            .zip(&records)
+            .zip(records)
             .filter(|(_, r)| r.shard.k == k)
             .map(|(d, _)| d.display().to_string())
             .collect();
@@ -200,23 +231,103 @@ pub fn merge_shards(
             ));
         }
     }
+    Ok(())
+}
+
+/// What a merge of shards gives: the data to judge, and the size of the second stage when the
+/// shards sliced `--decide`'s (only the decide claims are then judged).
+pub struct Merged {
+    pub data: AuditData,
+    pub second_stage: Option<usize>,
+}
+
+/// The second stage of `k` packings merged from its shards (checked by [`check_shards`]); each
+/// scene's relaxations.csv written under `out`.
+fn merge_second_stage(
+    k: usize,
+    dirs: &[PathBuf],
+    records: Vec<ShardRecord>,
+    out: &Path,
+) -> Result<AuditData> {
+    let (ids, scenes): (Vec<SceneId>, Vec<Scene>) = second_stage_batch(k)?.into_iter().unzip();
+    let plan = Plan::of(&scenes, &out.join("packings"));
+    if PlanId::of_second_stage(k, &plan) != records[0].plan {
+        return Err(stale_plan(dirs));
+    }
+    let packings = read_packings(&plan, dirs)?;
+    let metas = scene_metas(&plan, 0, |p| packings.have[p].clone());
+    let outcomes = records.into_iter().flat_map(|r| r.outcomes).collect();
+    let relaxed = ids
+        .into_iter()
+        .zip(scenes.clone())
+        .zip(assemble(plan, &scenes, packings, outcomes))
+        .map(|((id, sc), r)| (id, sc, r))
+        .collect();
+    stage_data(relaxed, Vec::new(), metas, out)
+}
+
+/// The error of shards whose plan is not today's.
+fn stale_plan(dirs: &[PathBuf]) -> IsojamError {
+    IsojamError::invalid(
+        "from",
+        dirs[0].display(),
+        "shards of this version's scenes (the plan they record differs from today's)",
+    )
+}
+
+/// Each packing of `plan` from the first shard folder of `dirs` that made it, also written
+/// under `out/packings` (where its cache folder lies), so that the merged folder holds its
+/// packings as an unsharded run's does (`--decide` reads its pilot's there).
+fn read_packings(plan: &Plan, dirs: &[PathBuf]) -> Result<Packings> {
+    let read = |k: usize| -> Result<Option<crate::packing::Packing>> {
+        let name = folder_name(&plan.packings[k].dir);
+        let found = dirs
+            .iter()
+            .find_map(|d| crate::packing::read_packing(&d.join("packings").join(&name)).ok());
+        if let Some(p) = &found {
+            crate::packing::write_packing(&plan.packings[k].dir, p)?;
+        }
+        Ok(found)
+    };
+    Ok(Packings::read(
+        (0..plan.packings.len()).map(read).collect::<Result<_>>()?,
+    ))
+}
+
+/// The audit's data merged from the shards in `dirs` (each `isojam audit --shard K/N`, every K
+/// of 1..N exactly once, of one plan), with the measurements beside the batch run here; every
+/// scene's relaxations.csv is written under `out`.
+pub fn merge_shards(
+    dirs: &[PathBuf],
+    out: &Path,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<Merged> {
+    let records: Vec<ShardRecord> = dirs.iter().map(|d| read_record(d)).collect::<Result<_>>()?;
+    let first = &records[0];
+    check_shards(dirs, &records)?;
+    if let Some(k) = first.plan.second_stage {
+        return Ok(Merged {
+            data: merge_second_stage(k, dirs, records, out)?,
+            second_stage: Some(k),
+        });
+    }
+    let variant = Variant::ALL
+        .into_iter()
+        .find(|v| v.label() == first.plan.variant)
+        .ok_or_else(|| {
+            IsojamError::invalid(
+                "from",
+                &first.plan.variant,
+                "a shard of a known audit variant",
+            )
+        })?;
     let scenes = audit_scenes(variant, first.plan.early_stop)?;
     let batch: Vec<_> = scenes.iter().map(|(_, s)| s.clone()).collect();
     let plan = Plan::of(&batch, &out.join("packings"));
     if PlanId::of(variant, first.plan.early_stop, &plan) != first.plan {
-        return Err(IsojamError::invalid(
-            "from",
-            dirs[0].display(),
-            "shards of this version's scenes (the plan they record differs from today's)",
-        ));
+        return Err(stale_plan(dirs));
     }
-    // each packing from the first shard that made it
-    let read = |k: usize| {
-        let name = folder_name(&plan.packings[k].dir);
-        dirs.iter()
-            .find_map(|d| crate::packing::read_packing(&d.join("packings").join(&name)).ok())
-    };
-    let packings = Packings::read((0..plan.packings.len()).map(read).collect());
+    let packings = read_packings(&plan, dirs)?;
     let fig3b = fig3b_index(&scenes)?;
     step(
         "scaling sweep, stability map and the first packing's studies",
@@ -228,7 +339,7 @@ pub fn merge_shards(
     });
     let metas = scene_metas(&plan, fig3b, |k| packings.have[k].clone());
     let outcomes = records.into_iter().flat_map(|r| r.outcomes).collect();
-    finish(
+    let data = finish(
         variant,
         out,
         &scenes,
@@ -240,5 +351,9 @@ pub fn merge_shards(
         metas,
         side?,
         studies?,
-    )
+    )?;
+    Ok(Merged {
+        data,
+        second_stage: None,
+    })
 }

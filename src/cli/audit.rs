@@ -43,8 +43,10 @@ pub struct AuditArgs {
     pub budget: f64,
     /// Run only the K-th of N deterministic slices of the relaxation batch (and the packings
     /// it needs), writing DIR/shard.json; merge and judge the N shards with
-    /// `isojam report --from DIR1 DIR2 … --out DIR`.
-    #[arg(long, value_name = "K/N", conflicts_with = "decide")]
+    /// `isojam report --from DIR1 DIR2 … --out DIR`. With --decide: the K-th slice of the
+    /// second stage planned from the pilot already in --out (on N × this machine's cores),
+    /// written to DIR/decide/shard-K-of-N/ (no top-up).
+    #[arg(long, value_name = "K/N")]
     pub shard: Option<ShardOf>,
 }
 
@@ -75,6 +77,9 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let claims = parse_claims(CLAIMS_TOML)?;
     // before any work starts (an unwritable --out used to compute for minutes first): the
     // folder can be written, and no other audit or run is using it
+    if let (true, Some(shard)) = (a.decide, a.shard) {
+        return second_stage_shard(a, &claims, shard, json);
+    }
     isojam::io::check_writable_dir(&a.out)
         .with_context(|| format!("--out {} cannot hold the audit", a.out.display()))?;
     let _lock = isojam::io::DirLock::acquire(&a.out, "isojam audit")?;
@@ -143,6 +148,68 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     )
 }
 
+/// `isojam audit --decide --shard K/N`: the K-th slice of the second stage the pilot in --out
+/// plans on N × this machine's cores, into `OUT/decide/shard-K-of-N` (only that folder is
+/// written and locked, so the N shards can share the pilot's folder).
+fn second_stage_shard(
+    a: &AuditArgs,
+    claims: &[isojam::audit::Claim],
+    shard: ShardOf,
+    json: bool,
+) -> anyhow::Result<()> {
+    let Some(rows) = pilot(&a.out, claims) else {
+        anyhow::bail!(
+            "invalid parameter `out` = {}: --decide --shard needs the pilot there (run `isojam audit --out {}` first, or merge its shards into it)",
+            a.out.display(),
+            a.out.display()
+        );
+    };
+    let cores = rayon::current_num_threads() * shard.n;
+    let plan = decide::plan(&rows, decide::pilot_cost(&a.out)?, a.budget, cores);
+    if plan.packings == 0 {
+        println!("second stage: nothing to run (the pilot decides every decide claim)");
+        return Ok(());
+    }
+    let dir = a
+        .out
+        .join("decide")
+        .join(format!("shard-{}-of-{}", shard.k, shard.n));
+    isojam::io::check_writable_dir(&dir)?;
+    let _lock = isojam::io::DirLock::acquire(&dir, "isojam audit")?;
+    let record = isojam::audit::shard::run_second_stage_shard(
+        plan.packings,
+        &dir,
+        shard,
+        &|_: &str, _, _| {},
+    )?;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "out": dir.display().to_string(),
+                "packings": plan.packings,
+                "tasks": record.plan.tasks,
+                "relaxations": record.outcomes.len(),
+                "seconds": record.seconds,
+            })
+        );
+    } else {
+        println!(
+            "second-stage shard {shard} of {} packings: {} of {} tasks in {:.0} s -> {}; merge all {} with `isojam report --from {}/decide/shard-*-of-{} --out {}/decide`",
+            plan.packings,
+            record.outcomes.len(),
+            record.plan.tasks,
+            record.seconds,
+            dir.display(),
+            shard.n,
+            a.out.display(),
+            shard.n,
+            a.out.display()
+        );
+    }
+    Ok(())
+}
+
 /// Judges every claim on `data` and writes the report, claims.csv, run.json and where the
 /// relaxation seconds went (relaxation_time.json, also printed: the early stop's target).
 fn judge_and_write(
@@ -192,8 +259,8 @@ struct Decision {
 }
 
 /// The second stage of `--decide`: planned from the pilot's rows, run on fresh packings under
-/// `OUT/decide`, topped up once from its own scatter when a precision target is missed and
-/// the rest of the budget reaches it, and judged on its own (only the decide claims).
+/// `OUT/decide`, topped up from its own scatter while a precision target is missed and the
+/// rest of the budget reaches it, and judged on its own (only the decide claims).
 fn decide(
     a: &AuditArgs,
     claims: &[isojam::audit::Claim],
@@ -213,29 +280,28 @@ fn decide(
         });
     }
     let started = std::time::Instant::now();
-    let chosen: Vec<isojam::audit::Claim> = claims
-        .iter()
-        .filter(|c| decide::decide_claims().any(|r| r.id == c.id))
-        .cloned()
-        .collect();
-    let judge = |data: &AuditData| {
-        let measurements = measure_claims(&chosen, data);
-        let rows = judge_all(&chosen, &measurements);
-        (measurements, rows)
-    };
+    let judge = |data: &AuditData| judge_second_stage(claims, data);
     let mut data = decide::second_stage(plan.packings, &dir, step)?;
     let (mut measurements, mut rows) = judge(&data);
-    let per_packing = decide::stage_cpu_seconds(&data) / plan.packings as f64;
-    let left = a.budget - started.elapsed().as_secs_f64();
-    let top_up = if data.failures.is_empty() {
-        decide::top_up_packings(&rows, plan.packings, per_packing, left, cores)
-    } else {
-        0
-    };
-    if top_up > 0 {
-        data = decide::top_up(data, plan.packings, top_up, &dir, step)?;
+    // topped up from its own scatter while a precision target is missed and the rest of the
+    // budget reaches it (each round adds packings and spends budget, so this ends)
+    let mut have = plan.packings;
+    loop {
+        let per_packing = decide::stage_cpu_seconds(&data) / have as f64;
+        let left = a.budget - started.elapsed().as_secs_f64();
+        let extra = if data.failures.is_empty() {
+            decide::top_up_packings(&rows, have, per_packing, left, cores)
+        } else {
+            0
+        };
+        if extra == 0 {
+            break;
+        }
+        data = decide::top_up(data, have, extra, &dir, step)?;
+        have += extra;
         (measurements, rows) = judge(&data);
     }
+    let top_up = have - plan.packings;
     write_report(
         &dir,
         &rows,
@@ -249,6 +315,21 @@ fn decide(
         rows,
         cpu_seconds: decide::stage_cpu_seconds(&data),
     })
+}
+
+/// The decide claims measured and judged on a second stage's data.
+fn judge_second_stage(
+    claims: &[isojam::audit::Claim],
+    data: &AuditData,
+) -> (Vec<isojam::audit::report::MeasurementRecord>, Vec<AuditRow>) {
+    let chosen: Vec<isojam::audit::Claim> = claims
+        .iter()
+        .filter(|c| decide::decide_claims().any(|r| r.id == c.id))
+        .cloned()
+        .collect();
+    let measurements = measure_claims(&chosen, data);
+    let rows = judge_all(&chosen, &measurements);
+    (measurements, rows)
 }
 
 /// Prints the second stage's plan and verdicts, or one JSON summary.
@@ -313,7 +394,7 @@ fn print_decision(
     );
     if d.top_up > 0 {
         println!(
-            "top-up: {} more fresh packings (seeds from {}) to reach the precision targets",
+            "top-up: {} more fresh packings in all (seeds from {}) to reach the precision targets",
             d.top_up,
             decide::SECOND_STAGE_SEED + plan.packings as u64
         );
@@ -469,7 +550,14 @@ fn merge(a: &ReportArgs, claims: &[isojam::audit::Claim], json: bool) -> anyhow:
     refuse_output_over_input(&[Place::Folder("out", out, &["claims.csv"])], &inputs)?;
     isojam::io::check_writable_dir(out)?;
     let _lock = isojam::io::DirLock::acquire(out, "isojam report")?;
-    let data = merge_shards(&a.from, out, &|_: &str, _, _| {})?;
-    let rows = judge_and_write(claims, &data, out, start)?;
+    let merged = merge_shards(&a.from, out, &|_: &str, _, _| {})?;
+    let rows = if merged.second_stage.is_some() {
+        let (measurements, rows) = judge_second_stage(claims, &merged.data);
+        let seconds = start.elapsed().as_secs_f64();
+        write_report(out, &rows, &measurements, &merged.data, seconds)?;
+        rows
+    } else {
+        judge_and_write(claims, &merged.data, out, start)?
+    };
     print_verdicts(&rows, out, Some(start.elapsed().as_secs_f64()), json)
 }
