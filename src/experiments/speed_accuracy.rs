@@ -95,6 +95,24 @@ impl Setting {
         }
     }
 
+    /// A setting relaxed by isojam's damped dynamics, dipolar design.
+    pub fn damped(n: usize, ftol: f64, packings: usize) -> Self {
+        Setting::isojam(
+            n,
+            ftol,
+            packings,
+            Method::parse("damped").expect("known method"),
+        )
+    }
+
+    /// A setting relaxed by LAMMPS FIRE, dipolar design.
+    pub fn lammps(n: usize, ftol: f64, packings: usize) -> Self {
+        Setting {
+            engine: Engine::Lammps,
+            ..Setting::isojam(n, ftol, packings, Method::Fire)
+        }
+    }
+
     /// The same setting with another design.
     pub fn with_design(self, design: Design) -> Self {
         Setting { design, ..self }
@@ -198,16 +216,8 @@ pub fn default_grid() -> Vec<Setting> {
     for n in [700, 1700] {
         out.extend([1, 3, 6, 10].map(|k| fire(n, 1e-9, k)));
     }
-    out.push(Setting::isojam(
-        700,
-        1e-6,
-        3,
-        Method::parse("damped").expect("known method"),
-    ));
-    out.push(Setting {
-        engine: Engine::Lammps,
-        ..fire(700, 1e-9, 3)
-    });
+    out.push(Setting::damped(700, 1e-6, 3));
+    out.push(Setting::lammps(700, 1e-9, 3));
     out
 }
 
@@ -224,16 +234,8 @@ pub fn quick_grid() -> Vec<Setting> {
         }
     }
     out.push(Setting::isojam(300, 1e-9, 2, Method::Fire).with_design(Design::PaperGrid));
-    out.push(Setting::isojam(
-        500,
-        1e-6,
-        2,
-        Method::parse("damped").expect("known method"),
-    ));
-    out.push(Setting {
-        engine: Engine::Lammps,
-        ..Setting::isojam(300, 1e-9, 2, Method::Fire)
-    });
+    out.push(Setting::damped(500, 1e-6, 2));
+    out.push(Setting::lammps(300, 1e-9, 2));
     out
 }
 
