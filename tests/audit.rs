@@ -5,8 +5,7 @@
 
 use isojam::audit::{
     judge_all, measure_claims, parse_claims, record, report_from, write_report, AuditData,
-    ClaimKind, ClaimTest, ForceChains, MeasurementRecord, RunRecord, SceneId, Section, Variant,
-    CLAIMS_TOML, FIGURES,
+    ClaimKind, ClaimTest, ForceChains, SceneId, Section, Variant, CLAIMS_TOML, FIGURES,
 };
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
@@ -378,20 +377,7 @@ fn every_claim_is_shown_in_its_section() {
     let mut extra = claims[0].clone();
     extra.id = "added.after_the_build".into();
     claims.push(extra);
-    let run = RunRecord {
-        version: isojam::VERSION.into(),
-        variant: Variant::Paper.label().into(),
-        seconds: 1.0,
-        measurements: Vec::<MeasurementRecord>::new(),
-        findings_md: String::new(),
-        findings_html: String::new(),
-    };
-    let from = tempfile::tempdir().unwrap();
-    std::fs::write(
-        from.path().join("run.json"),
-        serde_json::to_string(&run).unwrap(),
-    )
-    .unwrap();
+    let from = common::run_folder(Vec::new());
     let out = tempfile::tempdir().unwrap();
     report_from(from.path(), out.path(), &claims).unwrap();
     let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();

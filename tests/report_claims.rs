@@ -1,11 +1,11 @@
 //! `isojam report --from DIR --claims FILE` judges a run's recorded measurements under an
 //! edited claims file, the compiled-in reference/paper_claims.toml staying the default.
 
-use isojam::audit::{
-    parse_claims, ClaimKind, ClaimTest, Measured, MeasurementRecord, RunRecord, CLAIMS_TOML,
-};
+use isojam::audit::{parse_claims, ClaimKind, ClaimTest, Measured, MeasurementRecord, CLAIMS_TOML};
 use std::path::Path;
 use std::process::Command;
+
+mod common;
 
 fn report(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_isojam"))
@@ -45,29 +45,16 @@ fn report_judges_under_an_edited_claims_file() {
     // measured half a tolerance off the paper with σ = tol/20: reproduced under the file's
     // tolerance (|m − p| = tol/2 ≤ tol + 2σ and 2σ ≤ tol), not reproduced under tol/10
     // (tol/2 > tol/10 + 2σ = 0.2 tol)
-    let run = RunRecord {
-        version: isojam::VERSION.into(),
-        variant: "paper".into(),
-        seconds: 1.0,
-        measurements: vec![MeasurementRecord {
-            id: c.id.clone(),
-            measured: Some(Measured {
-                value: c.paper_value + 0.5 * tol,
-                uncertainty: tol / 20.0,
-                evidence: "tests/report_claims.rs".into(),
-                spread: None,
-            }),
-            why_not: None,
-        }],
-        findings_md: String::new(),
-        findings_html: String::new(),
-    };
-    let from = tempfile::tempdir().unwrap();
-    std::fs::write(
-        from.path().join("run.json"),
-        serde_json::to_string(&run).unwrap(),
-    )
-    .unwrap();
+    let from = common::run_folder(vec![MeasurementRecord {
+        id: c.id.clone(),
+        measured: Some(Measured {
+            value: c.paper_value + 0.5 * tol,
+            uncertainty: tol / 20.0,
+            evidence: "tests/report_claims.rs".into(),
+            spread: None,
+        }),
+        why_not: None,
+    }]);
     let from_s = from.path().to_str().unwrap();
 
     let default = tempfile::tempdir().unwrap();

@@ -81,3 +81,23 @@ pub fn null(v: &serde_json::Value, key: &str) {
         "{key} should be present and null in {v}"
     );
 }
+
+/// A folder holding the `run.json` of a paper-size (default) audit with `measurements` and no
+/// findings, for `report --from`.
+pub fn run_folder(measurements: Vec<isojam::audit::MeasurementRecord>) -> tempfile::TempDir {
+    let run = isojam::audit::RunRecord {
+        version: isojam::VERSION.into(),
+        variant: isojam::audit::Variant::Paper.label().into(),
+        seconds: 1.0,
+        measurements,
+        findings_md: String::new(),
+        findings_html: String::new(),
+    };
+    let from = tempfile::tempdir().unwrap();
+    std::fs::write(
+        from.path().join("run.json"),
+        serde_json::to_string(&run).unwrap(),
+    )
+    .unwrap();
+    from
+}
