@@ -309,6 +309,9 @@ pub fn top_up(
     let (more, new_failures) = relax_stage(&stage_seeds(have, extra), out, step)?;
     let mut failures = std::mem::take(&mut first.failures);
     failures.extend(new_failures);
+    // the earlier packings' records as read then, the new ones from the cache
+    let mut metas = std::mem::take(&mut first.packings);
+    metas.extend(cached_metas(&more, out));
     let joined = more
         .into_iter()
         .map(|(id, _, r)| {
@@ -326,7 +329,6 @@ pub fn top_up(
             Ok((id, sc, joined))
         })
         .collect::<Result<Vec<Relaxed>>>()?;
-    let metas = cached_metas(&joined, out);
     stage_data(joined, failures, metas, out)
 }
 

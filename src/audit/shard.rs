@@ -80,12 +80,13 @@ impl PlanId {
         }
     }
 
-    /// The plan of a second stage of `k` packings (its scenes keep their early stop, on).
-    fn of_second_stage(k: usize, plan: &Plan) -> PlanId {
+    /// The plan of a second stage of `k` packings on `scenes` (with their early stop).
+    fn of_second_stage(k: usize, scenes: &[Scene], plan: &Plan) -> PlanId {
+        let early_stop = scenes.iter().all(|s| s.relax.early_stop);
         PlanId {
             variant: SECOND_STAGE.into(),
             second_stage: Some(k),
-            ..PlanId::of(Variant::Paper, true, plan)
+            ..PlanId::of(Variant::Paper, early_stop, plan)
         }
     }
 }
@@ -136,7 +137,7 @@ pub fn run_second_stage_shard(
 ) -> Result<ShardRecord> {
     let scenes: Vec<Scene> = second_stage_batch(k)?.into_iter().map(|(_, s)| s).collect();
     run_slice(&scenes, out, shard, step, |plan| {
-        PlanId::of_second_stage(k, plan)
+        PlanId::of_second_stage(k, &scenes, plan)
     })
 }
 
@@ -251,7 +252,7 @@ fn merge_second_stage(
 ) -> Result<AuditData> {
     let (ids, scenes): (Vec<SceneId>, Vec<Scene>) = second_stage_batch(k)?.into_iter().unzip();
     let plan = Plan::of(&scenes, &out.join("packings"));
-    if PlanId::of_second_stage(k, &plan) != records[0].plan {
+    if PlanId::of_second_stage(k, &scenes, &plan) != records[0].plan {
         return Err(stale_plan(dirs));
     }
     let packings = read_packings(&plan, dirs)?;

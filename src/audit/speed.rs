@@ -89,22 +89,22 @@ pub fn sentences(points: &[Point]) -> Vec<String> {
         ),
         format!("Pareto front, cheapest first: {}.", front.join("; ")),
     ];
-    let same_but = |a: &Point, b: &Point, differ: fn(Setting, &Setting) -> Setting| {
-        !std::ptr::eq(a, b) && differ(a.setting, &b.setting) == b.setting
-    };
-    // the tolerance and the design are compared on the same packings: free of sample noise
-    let spread = |differ: fn(Setting, &Setting) -> Setting| {
-        points
-            .iter()
-            .flat_map(|a| {
-                points
-                    .iter()
-                    .filter(move |b| same_but(a, b, differ))
-                    .map(move |b| (a.alpha - b.alpha).abs())
-            })
-            .fold(0.0, f64::max)
-    };
-    let by_ftol = spread(|a, b| Setting { ftol: b.ftol, ..a });
+    // the tolerance is compared on the same packings, so its effect is free of sample noise:
+    // every pair of settings equal but for the tolerance
+    let by_ftol = points
+        .iter()
+        .flat_map(|a| {
+            points
+                .iter()
+                .filter(move |b| {
+                    Setting {
+                        ftol: a.setting.ftol,
+                        ..b.setting
+                    } == a.setting
+                })
+                .map(move |b| (a.alpha - b.alpha).abs())
+        })
+        .fold(0.0, f64::max);
     out.push(format!(
         "The force tolerance is compared on the same packings (no sample noise): across tolerances at fixed N, packings, method and design α changes by at most {by_ftol:.2}, against the reference stderr {noise:.0}."
     ));
