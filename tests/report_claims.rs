@@ -1,7 +1,9 @@
 //! `isojam report --from DIR --claims FILE` judges a run's recorded measurements under an
 //! edited claims file, the compiled-in reference/paper_claims.toml staying the default.
 
-use isojam::audit::{parse_claims, ClaimKind, ClaimTest, Measured, MeasurementRecord, CLAIMS_TOML};
+use isojam::audit::{
+    parse_claims, ClaimKind, ClaimTest, Measured, MeasurementRecord, Variant, CLAIMS_TOML,
+};
 use std::path::Path;
 use std::process::Command;
 
@@ -107,4 +109,41 @@ fn report_judges_under_an_edited_claims_file() {
         assert!(!o.status.success());
         assert!(err.contains("`claims`") && err.contains(bad), "{err}");
     }
+}
+
+/// The headline block shows the headline claims the run's variant measures and names the
+/// others: the default audit does not run Fig. 4a, so `fig4a.alpha_slope` is not a row of its
+/// headline but a link to `--full`; a `--full` run has it as a row (issue 23: "the main job
+/// must measure what it headlines").
+#[test]
+fn the_headline_shows_only_what_the_run_measured() {
+    let headline = |variant: Variant| {
+        let from = common::run_folder_of(variant, Vec::new());
+        let out = tempfile::tempdir().unwrap();
+        let o = report(&[
+            "--from",
+            from.path().to_str().unwrap(),
+            "--out",
+            out.path().to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+        let start = md.find("## Headline").unwrap();
+        let end = start + md[start..].find("## Contents").unwrap();
+        md[start..end].to_string()
+    };
+    let paper = headline(Variant::Paper);
+    assert!(paper.contains("| `fig3b.alpha`"), "{paper}");
+    assert!(!paper.contains("| `fig4a.alpha_slope`"), "{paper}");
+    let line = paper
+        .lines()
+        .find(|l| l.starts_with("Not measured by this run"))
+        .unwrap_or_else(|| panic!("{paper}"));
+    assert!(
+        line.contains("[fig4a.alpha_slope]") && line.contains("[fig4a.theory_worst]"),
+        "{line}"
+    );
+    let full = headline(Variant::Full);
+    assert!(full.contains("| `fig4a.alpha_slope`"), "{full}");
+    assert!(!full.contains("Not measured by this run"), "{full}");
 }

@@ -2,6 +2,7 @@
 //! scaling sweep, and the method studies the report draws. Collected once; every claim is a
 //! function of it (its record's measurement in [`super::table`]).
 
+use super::table::Record;
 use crate::contact::Law;
 use crate::experiments::fire_step::{self, FireStepRow};
 use crate::experiments::moduli::{measure_moduli, ModuliSpec};
@@ -83,6 +84,19 @@ impl Variant {
             Variant::Paper => &[Fig3b, S4S6, Fig4b, S9],
             Variant::Full | Variant::Quick => &[Fig3b, S4S6, Fig4b, S9, Fig4a, S7],
         }
+    }
+
+    /// Whether this variant runs every scene claim `record` reads.
+    pub fn measures(self, record: &Record) -> bool {
+        record
+            .reads
+            .iter()
+            .all(|e| self.scenes().contains(&e.scene))
+    }
+
+    /// The variant whose [`Variant::label`] is `label` (a `run.json`'s), if any.
+    pub fn of_label(label: &str) -> Option<Variant> {
+        Variant::ALL.into_iter().find(|v| v.label() == label)
     }
 
     /// The variant as a run records it (`run.json`).

@@ -4,6 +4,7 @@
 //! findings and the figures. Rendered to `report.md` and `report.html` by the report.
 
 use super::claims::{ClaimKind, ClaimTest, Verdict};
+use super::data::Variant;
 use super::document::{
     anchor, code, emph, heading, link, number, strong, text, Block, Rendered, Spans, Table,
     TableRow,
@@ -213,12 +214,21 @@ fn decide_table(rows: &[AuditRow]) -> Block {
     Block::Table(t)
 }
 
-/// The headline block: the headline claims (from their records) and Fig. 3b.
-fn headline(rows: &[AuditRow], figs: &[(&str, Result<String, String>)]) -> Block {
-    let claims: Vec<&AuditRow> = rows
+/// The headline block: the headline claims (from their records) that this run's `variant`
+/// measures, a line naming the ones only a larger variant measures, and Fig. 3b. A run of
+/// unknown variant shows every headline claim.
+fn headline(
+    rows: &[AuditRow],
+    variant: Option<Variant>,
+    figs: &[(&str, Result<String, String>)],
+) -> Block {
+    let (claims, elsewhere): (Vec<&AuditRow>, Vec<&AuditRow>) = rows
         .iter()
         .filter(|r| record(&r.claim.id).is_some_and(|t| t.headline))
-        .collect();
+        .partition(|r| {
+            let runs = |v: Variant| record(&r.claim.id).is_some_and(|t| v.measures(t));
+            variant.is_none_or(runs)
+        });
     let mut blocks = vec![
         Block::Heading {
             level: 2,
@@ -227,6 +237,22 @@ fn headline(rows: &[AuditRow], figs: &[(&str, Result<String, String>)]) -> Block
         },
         claims_table(&claims),
     ];
+    if !elsewhere.is_empty() {
+        let mut line = vec![
+            text("Not measured by this run (its scenes run in "),
+            code("isojam audit --full"),
+            text("): "),
+        ];
+        for (k, r) in elsewhere.iter().enumerate() {
+            if k > 0 {
+                line.push(text(", "));
+            }
+            let section = record(&r.claim.id).map_or("", |t| t.section.title());
+            line.push(link(r.claim.id.clone(), format!("#{}", anchor(section))));
+        }
+        line.push(text("."));
+        blocks.push(Block::Paragraph(line));
+    }
     if let Some((name, svg)) = figs.iter().find(|(n, _)| *n == FIG3B.name) {
         blocks.push(Block::Figure {
             name: name.to_string(),
@@ -276,7 +302,7 @@ pub fn document(
             strong(format!("{}.", Tally::of(rows).sentence())),
         ]),
         Block::Paragraph(rule()),
-        headline(rows, figs),
+        headline(rows, Variant::of_label(&run.variant), figs),
         Block::Group {
             tag: "nav",
             id: "contents",

@@ -85,9 +85,17 @@ pub fn null(v: &serde_json::Value, key: &str) {
 /// A folder holding the `run.json` of a paper-size (default) audit with `measurements` and no
 /// findings, for `report --from`.
 pub fn run_folder(measurements: Vec<isojam::audit::MeasurementRecord>) -> tempfile::TempDir {
+    run_folder_of(isojam::audit::Variant::Paper, measurements)
+}
+
+/// [`run_folder`] of a run of `variant`.
+pub fn run_folder_of(
+    variant: isojam::audit::Variant,
+    measurements: Vec<isojam::audit::MeasurementRecord>,
+) -> tempfile::TempDir {
     let run = isojam::audit::RunRecord {
         version: isojam::VERSION.into(),
-        variant: isojam::audit::Variant::Paper.label().into(),
+        variant: variant.label().into(),
         seconds: 1.0,
         measurements,
         findings_md: String::new(),
