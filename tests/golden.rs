@@ -152,6 +152,84 @@ fn shard_script_is_valid_bash() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
+/// The commands the shard script gives a stub `isojam` (and a stub `sbatch`), which logs its
+/// arguments: for the audit, shards into ROOT/shard-K merged into ROOT/merged; with `--decide`,
+/// the second stage's shards read the pilot in ROOT and merge from ROOT/decide/shard-K-of-N into
+/// ROOT/decide; on Slurm, an array of N tasks and a merge that waits for it.
+#[test]
+fn shard_script_runs_audit_and_decide_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("log");
+    for stub in ["isojam", "sbatch"] {
+        let path = dir.path().join(stub);
+        let reply = if stub == "sbatch" { "echo 42" } else { "true" };
+        std::fs::write(
+            &path,
+            format!("#!/bin/bash\necho \"{stub} $*\" >> \"$LOG\"\n{reply}\n"),
+        )
+        .unwrap();
+        Command::new("chmod").arg("+x").arg(&path).status().unwrap();
+    }
+    let run = |mode: &str, flags: &[&str]| -> Vec<String> {
+        let _ = std::fs::remove_file(&log);
+        let mut c = Command::new("bash");
+        c.arg(SHARD_SCRIPT)
+            .args(["2", "R"])
+            .args(flags)
+            .env("ISOJAM", dir.path().join("isojam"))
+            .env("LOG", &log)
+            .env("PATH", format!("{}:/usr/bin:/bin", dir.path().display()));
+        match mode {
+            "local" => c.env("LOCAL", "1"),
+            "task 2" => c.env("SLURM_ARRAY_TASK_ID", "2"),
+            _ => &mut c,
+        };
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(&log).unwrap();
+        let stub = format!("{}/", dir.path().display());
+        let mut lines: Vec<String> = text.lines().map(|l| l.replace(&stub, "")).collect();
+        lines.sort();
+        lines
+    };
+    assert_eq!(
+        run("local", &["--quick"]),
+        [
+            "isojam audit --quick --shard 1/2 --out R/shard-1",
+            "isojam audit --quick --shard 2/2 --out R/shard-2",
+            "isojam report --from R/shard-1 R/shard-2 --out R/merged",
+        ]
+    );
+    assert_eq!(
+        run("local", &["--decide", "--budget", "20m"]),
+        [
+            "isojam audit --decide --budget 20m --shard 1/2 --out R",
+            "isojam audit --decide --budget 20m --shard 2/2 --out R",
+            "isojam report --from R/decide/shard-1-of-2 R/decide/shard-2-of-2 --out R/decide",
+        ]
+    );
+    assert_eq!(
+        run("task 2", &["--decide"]),
+        ["isojam audit --decide --shard 2/2 --out R"]
+    );
+    let slurm = run("submit", &["--decide"]);
+    assert_eq!(slurm.len(), 2, "{slurm:?}");
+    assert!(
+        slurm[0].starts_with("sbatch --dependency=afterok:42 "),
+        "{slurm:?}"
+    );
+    assert!(
+        slurm[0]
+            .ends_with("report --from R/decide/shard-1-of-2 R/decide/shard-2-of-2 --out R/decide "),
+        "{slurm:?}"
+    );
+    assert!(
+        slurm[1].starts_with("sbatch --parsable --array=1-2 "),
+        "{slurm:?}"
+    );
+    assert!(slurm[1].ends_with(" 2 R --decide"), "{slurm:?}");
+}
+
 /// Shards (`isojam audit --shard K/N`, merged by `isojam report --from DIR1 DIR2 …`): the quick
 /// audit in two shards, run as two processes through the committed Slurm script's local mode,
 /// merges to the unsharded run's claims.csv byte for byte and to the same relaxations (every
