@@ -51,6 +51,7 @@ fn mini_data(dir: &Path) -> AuditData {
     scenes.insert(SceneId::Fig3b, Ok(at_ratio(fig3b, 8.0)));
     AuditData {
         variant: Variant::Paper,
+        edge: None,
         scaling,
         scaling_n: 120,
         scenes,

@@ -242,6 +242,14 @@ fn bad_cli_values_name_the_parameter_and_range() {
             vec!["audit", "--decide", "--shard", "1/2", "--out", o],
             vec!["`out`", "pilot"],
         ),
+        (
+            vec!["audit", "--quick", "--edge", "sticky", "--out", o],
+            vec!["--edge", "dynamic-then-frozen"],
+        ),
+        (
+            vec!["audit", "--decide", "--edge", "frozen", "--out", o],
+            vec!["--edge", "--decide"],
+        ),
     ];
     for (args, names) in &cases {
         rejects(args, names, Some(&out));

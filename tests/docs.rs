@@ -313,6 +313,7 @@ fn files_the_docs_say_the_quick_audit_writes_are_written() {
     let run = isojam::audit::RunRecord {
         version: isojam::VERSION.into(),
         variant: isojam::audit::Variant::Quick.label().into(),
+        edge: None,
         seconds: 1.0,
         measurements: Vec::new(),
         findings_md: String::new(),

@@ -147,3 +147,39 @@ fn the_headline_shows_only_what_the_run_measured() {
     assert!(full.contains("| `fig4a.alpha_slope`"), "{full}");
     assert!(!full.contains("Not measured by this run"), "{full}");
 }
+
+/// A run under `--edge` says so on the report's first line (the rule is in its run.json); a
+/// run under the scenes' own rule says nothing of it.
+#[test]
+fn the_report_names_an_edge_rule_other_than_the_scenes_own() {
+    let first_line = |edge: Option<&str>| {
+        let from = common::run_folder(Vec::new());
+        let path = from.path().join("run.json");
+        let mut run: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        if let Some(e) = edge {
+            run["edge"] = e.into();
+        }
+        std::fs::write(&path, run.to_string()).unwrap();
+        let out = tempfile::tempdir().unwrap();
+        let o = report(&[
+            "--from",
+            from.path().to_str().unwrap(),
+            "--out",
+            out.path().to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+        md.lines()
+            .find(|l| l.starts_with("isojam "))
+            .unwrap()
+            .to_string()
+    };
+    let edged = first_line(Some("dynamic-then-frozen:3000"));
+    assert!(
+        edged.contains("ring edge dynamic-then-frozen:3000 (--edge"),
+        "{edged}"
+    );
+    let own = first_line(None);
+    assert!(!own.contains("ring edge"), "{own}");
+}

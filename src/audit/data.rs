@@ -191,6 +191,8 @@ pub enum SceneFailure {
 /// What an audit run measured (inputs of the claims, the plots and the findings).
 pub struct AuditData {
     pub variant: Variant,
+    /// The ring-edge rule the scenes ran under when it is not their default (`--edge`).
+    pub edge: Option<EdgeRule>,
     /// Hertz packings over their own Δφ (several seeds): the Appendix A scalings.
     pub scaling: Vec<ScalingPoint>,
     /// N of the scaling sweep.
@@ -240,6 +242,7 @@ impl AuditData {
     ) -> AuditData {
         AuditData {
             variant,
+            edge: None,
             scaling: Vec::new(),
             scaling_n: 0,
             scenes,
@@ -298,15 +301,46 @@ pub const SCALING_DPHI: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
 /// Fig. 3b's relaxations converge (with LAMMPS too, |f2| ≤ 5e-4 at ratio 8).
 pub const CHAINS_F2: f64 = 4e-4;
 
+/// How an audit relaxes beside its scenes' own settings: the measured switches
+/// `--no-early-stop` and `--edge` (each deviation from the default measured beside it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Switches {
+    /// Every scene's `relax.early_stop`: stop a relaxation once it can no longer count (off:
+    /// the paper as written).
+    pub early_stop: bool,
+    /// Every scene's ring-edge rule `forcing.edge` instead of its own (`None`: the scenes'
+    /// own, [`EdgeRule::default`]); docs/verdicts.md measures the freeze count's path noise.
+    pub edge: Option<EdgeRule>,
+}
+
+impl Default for Switches {
+    fn default() -> Self {
+        Switches {
+            early_stop: true,
+            edge: None,
+        }
+    }
+}
+
+impl Switches {
+    /// Sets `scene`'s early stop and, when given, its edge rule.
+    pub fn apply(&self, scene: &mut Scene) {
+        scene.relax.early_stop = self.early_stop;
+        if let Some(edge) = self.edge {
+            scene.forcing.edge = edge;
+        }
+    }
+}
+
 /// The scenes of `variant` with their ids, as the audit runs them: each its variant, with
-/// `relax.early_stop` set to `early_stop`, and `--full`'s wider Fig. 3b.
-pub(super) fn audit_scenes(variant: Variant, early_stop: bool) -> Result<Vec<(SceneId, Scene)>> {
+/// the `switches` applied, and `--full`'s wider Fig. 3b.
+pub(super) fn audit_scenes(variant: Variant, switches: Switches) -> Result<Vec<(SceneId, Scene)>> {
     variant
         .scenes()
         .iter()
         .map(|&id| {
             let mut sc = Scene::load(id.name())?.variant(variant.quick());
-            sc.relax.early_stop = early_stop;
+            switches.apply(&mut sc);
             if variant == Variant::Full && id == SceneId::Fig3b {
                 // the packing scatter of the first paper-size audit (α = 4120 ± 820 over
                 // three packings, two orientations each) puts α's 15 % target at six packings
@@ -353,15 +387,14 @@ pub(super) fn first_packing_studies(
 }
 
 /// Runs the simulations the claims need; `step(label, done, total)` reports progress (`total`
-/// 0 for a step without a count). `early_stop` sets every scene's `relax.early_stop` (stop a
-/// relaxation once it can no longer count; off: the paper as written).
+/// 0 for a step without a count). `switches` set every scene's early stop and edge rule.
 pub fn collect(
     variant: Variant,
     out: &Path,
-    early_stop: bool,
+    switches: Switches,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<AuditData> {
-    let scenes = audit_scenes(variant, early_stop)?;
+    let scenes = audit_scenes(variant, switches)?;
     let batch: Vec<Scene> = scenes.iter().map(|(_, s)| s.clone()).collect();
     let plan = Plan::of(&batch, &out.join("packings"));
     // independent stages side by side, so that both cores stay busy
@@ -465,6 +498,10 @@ pub(super) fn finish(
     }
     Ok(AuditData {
         variant,
+        edge: scenes
+            .iter()
+            .map(|(_, s)| s.forcing.edge)
+            .find(|e| *e != EdgeRule::default()),
         scaling,
         scaling_n: SCALING_N,
         scenes: filed,
@@ -555,4 +592,33 @@ fn own_alpha(p: &Packing, sc: &Scene) -> Option<OwnModuliAlpha> {
         ratio,
         alpha: a.alpha,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--edge` sets every scene's ring-edge rule, and only then does the run record one;
+    /// without it the scenes keep their own (the default rule).
+    #[test]
+    fn switches_set_every_scene() {
+        let edge = EdgeRule::DynamicThenFrozen(3000);
+        for (switches, want) in [
+            (Switches::default(), EdgeRule::default()),
+            (
+                Switches {
+                    early_stop: false,
+                    edge: Some(edge),
+                },
+                edge,
+            ),
+        ] {
+            for variant in Variant::ALL {
+                for (id, sc) in audit_scenes(variant, switches).unwrap() {
+                    assert_eq!(sc.forcing.edge, want, "{id}");
+                    assert_eq!(sc.relax.early_stop, switches.early_stop, "{id}");
+                }
+            }
+        }
+    }
 }

@@ -294,9 +294,12 @@ pub fn document(
         },
         Block::Paragraph(vec![
             text(format!(
-                "isojam {} — {} — {:.0} s. ",
+                "isojam {} — {}{} — {:.0} s. ",
                 crate::VERSION,
                 run.variant,
+                run.edge.as_ref().map_or(String::new(), |e| format!(
+                    ", ring edge {e} (--edge, not the scenes' own; docs/verdicts.md, path noise)"
+                )),
                 run.seconds
             )),
             strong(format!("{}.", Tally::of(rows).sentence())),

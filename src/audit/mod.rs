@@ -32,7 +32,9 @@ pub use claims::{
     parse_claims, Claim, ClaimKind, ClaimTest, Comparison, Judgement, Measured, Spread, Verdict,
     CLAIMS_TOML,
 };
-pub use data::{collect, AuditData, ChainSegment, ForceChains, SceneFailure, SceneId, Variant};
+pub use data::{
+    collect, AuditData, ChainSegment, ForceChains, SceneFailure, SceneId, Switches, Variant,
+};
 pub use figures::FIGURES;
 pub use report::{
     audit_rows, judge_all, measure_claims, report_from, write_report, AuditRow, MeasurementRecord,

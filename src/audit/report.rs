@@ -59,6 +59,10 @@ pub struct MeasurementRecord {
 pub struct RunRecord {
     pub version: String,
     pub variant: String,
+    /// The ring-edge rule of `--edge` when the scenes did not run under their own (the
+    /// report's first line names it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<String>,
     pub seconds: f64,
     pub measurements: Vec<MeasurementRecord>,
     pub findings_md: String,
@@ -210,6 +214,7 @@ pub fn write_report(
     let run = RunRecord {
         version: crate::VERSION.into(),
         variant: d.variant.label().into(),
+        edge: d.edge.map(|e| e.to_string()),
         seconds,
         measurements: measurements.to_vec(),
         findings_md: findings.markdown,

@@ -8,11 +8,12 @@
 use super::data::SceneId;
 use super::data::{
     audit_scenes, fig3b_index, finish, first_of, first_packing_studies, scene_metas, sweeps,
-    AuditData, Batch, Variant,
+    AuditData, Batch, Switches, Variant,
 };
 use super::decide::{second_stage_batch, stage_data};
 use crate::experiments::run::{assemble, execute, make_packings, Outcome, Packings, Plan};
 use crate::experiments::scene::Scene;
+use crate::forcing::EdgeRule;
 use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -51,13 +52,17 @@ impl std::fmt::Display for ShardOf {
     }
 }
 
-/// What identifies the plan a shard belongs to: the audit's variant and early-stop switch,
+/// What identifies the plan a shard belongs to: the audit's variant and switches (early stop,
+/// edge rule),
 /// and the plan's packings (by folder name) and task count, so that shards of different
 /// audits, or of different versions of the scenes, are never merged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlanId {
     pub variant: String,
     pub early_stop: bool,
+    /// The ring-edge rule of `--edge` ([`EdgeRule`]'s form), absent for the scenes' own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<String>,
     pub packings: Vec<String>,
     pub tasks: usize,
     /// The packings of `--decide`'s second stage, when the shards slice it (absent for an
@@ -70,10 +75,11 @@ pub struct PlanId {
 const SECOND_STAGE: &str = "decide";
 
 impl PlanId {
-    fn of(variant: Variant, early_stop: bool, plan: &Plan) -> PlanId {
+    fn of(variant: Variant, switches: Switches, plan: &Plan) -> PlanId {
         PlanId {
             variant: variant.label().into(),
-            early_stop,
+            early_stop: switches.early_stop,
+            edge: switches.edge.map(|e| e.to_string()),
             packings: plan.packings.iter().map(|k| folder_name(&k.dir)).collect(),
             tasks: plan.tasks.len(),
             second_stage: None,
@@ -82,12 +88,23 @@ impl PlanId {
 
     /// The plan of a second stage of `k` packings on `scenes` (with their early stop).
     fn of_second_stage(k: usize, scenes: &[Scene], plan: &Plan) -> PlanId {
-        let early_stop = scenes.iter().all(|s| s.relax.early_stop);
+        let switches = Switches {
+            early_stop: scenes.iter().all(|s| s.relax.early_stop),
+            edge: None,
+        };
         PlanId {
             variant: SECOND_STAGE.into(),
             second_stage: Some(k),
-            ..PlanId::of(Variant::Paper, early_stop, plan)
+            ..PlanId::of(Variant::Paper, switches, plan)
         }
+    }
+
+    /// The switches this plan ran under (an unreadable edge rule is refused naming `from`).
+    fn switches(&self) -> Result<Switches> {
+        Ok(Switches {
+            early_stop: self.early_stop,
+            edge: self.edge.as_deref().map(EdgeRule::parse).transpose()?,
+        })
     }
 }
 
@@ -114,16 +131,16 @@ pub struct ShardRecord {
 pub fn run_shard(
     variant: Variant,
     out: &Path,
-    early_stop: bool,
+    switches: Switches,
     shard: ShardOf,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<ShardRecord> {
-    let scenes: Vec<Scene> = audit_scenes(variant, early_stop)?
+    let scenes: Vec<Scene> = audit_scenes(variant, switches)?
         .into_iter()
         .map(|(_, s)| s)
         .collect();
     run_slice(&scenes, out, shard, step, |plan| {
-        PlanId::of(variant, early_stop, plan)
+        PlanId::of(variant, switches, plan)
     })
 }
 
@@ -322,10 +339,11 @@ pub fn merge_shards(
                 "a shard of a known audit variant",
             )
         })?;
-    let scenes = audit_scenes(variant, first.plan.early_stop)?;
+    let switches = first.plan.switches()?;
+    let scenes = audit_scenes(variant, switches)?;
     let batch: Vec<_> = scenes.iter().map(|(_, s)| s.clone()).collect();
     let plan = Plan::of(&batch, &out.join("packings"));
-    if PlanId::of(variant, first.plan.early_stop, &plan) != first.plan {
+    if PlanId::of(variant, switches, &plan) != first.plan {
         return Err(stale_plan(dirs));
     }
     let packings = read_packings(&plan, dirs)?;
@@ -357,4 +375,35 @@ pub fn merge_shards(
         data,
         second_stage: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--edge` is part of the plan a shard belongs to: shards run under another edge rule are
+    /// not the same plan (the merge refuses them), and the plan gives its switches back.
+    #[test]
+    fn the_edge_rule_is_part_of_the_plan() {
+        let scenes: Vec<Scene> = audit_scenes(Variant::Quick, Switches::default())
+            .unwrap()
+            .into_iter()
+            .map(|(_, s)| s)
+            .collect();
+        let plan = Plan::of(&scenes, Path::new("packings"));
+        let edge = Switches {
+            edge: Some(EdgeRule::DynamicThenFrozen(3000)),
+            ..Switches::default()
+        };
+        let own = PlanId::of(Variant::Quick, Switches::default(), &plan);
+        let other = PlanId::of(Variant::Quick, edge, &plan);
+        assert_ne!(own, other);
+        assert_eq!(other.edge.as_deref(), Some("dynamic-then-frozen:3000"));
+        assert_eq!(other.switches().unwrap(), edge);
+        assert_eq!(own.switches().unwrap(), Switches::default());
+        // an older shard.json without the key reads as the scenes' own rule
+        let json = serde_json::to_string(&own).unwrap();
+        assert!(!json.contains("edge"), "{json}");
+        assert_eq!(serde_json::from_str::<PlanId>(&json).unwrap(), own);
+    }
 }

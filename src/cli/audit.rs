@@ -5,12 +5,13 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::audit::report::pm;
 use isojam::audit::shard::{is_shard, merge_shards, run_shard, ShardOf};
-use isojam::audit::AuditData;
 use isojam::audit::{
     collect, decide, judge_all, measure_claims, parse_claims, report_from, write_report, AuditRow,
     RunRecord, Tally, Variant, CLAIMS_TOML,
 };
+use isojam::audit::{AuditData, Switches};
 use isojam::experiments::run::RelaxationTime;
+use isojam::forcing::EdgeRule;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
@@ -33,6 +34,11 @@ pub struct AuditArgs {
     /// can no longer count (a forced disk more than D from r_in): for comparing verdicts.
     #[arg(long)]
     pub no_early_stop: bool,
+    /// Run every scene under this ring-edge rule instead of its own (dynamic-then-frozen:20000):
+    /// dynamic, frozen or dynamic-then-frozen:N. A freeze after 3000 evaluations is 2.3× faster
+    /// on Fig. 3b, and moves α within its path noise (docs/verdicts.md); the report names it.
+    #[arg(long, value_parser = super::args::edge, value_name = "RULE", conflicts_with = "decide")]
+    pub edge: Option<EdgeRule>,
     /// After the default audit (the pilot; reused from --out when it holds one), run a second
     /// stage on fresh packings sized to decide the headline claims, judged on its own
     /// (DIR/decide/).
@@ -103,13 +109,17 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
             b.set_position(done as u64);
         }
     };
+    let switches = Switches {
+        early_stop: !a.no_early_stop,
+        edge: a.edge,
+    };
     let pilot = if a.decide {
         pilot(&a.out, &claims)
     } else {
         None
     };
     if let Some(shard) = a.shard {
-        let record = run_shard(variant, &a.out, !a.no_early_stop, shard, &step)?;
+        let record = run_shard(variant, &a.out, switches, shard, &step)?;
         if let Ok(b) = bar.lock() {
             b.finish_and_clear();
         }
@@ -126,7 +136,7 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let rows = match pilot {
         Some(rows) => rows,
         None => {
-            let data = collect(variant, &a.out, !a.no_early_stop, &step)?;
+            let data = collect(variant, &a.out, switches, &step)?;
             judge_and_write(&claims, &data, &a.out, start)?
         }
     };

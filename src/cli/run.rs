@@ -5,6 +5,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::experiments::run::{rows_csv, run_scene_cached};
 use isojam::experiments::scene::{Scene, EMBEDDED};
+use isojam::forcing::EdgeRule;
 use std::path::PathBuf;
 
 /// Run a scene (an embedded name such as fig3b, or a TOML file): generate or reuse its
@@ -31,12 +32,19 @@ pub struct RunArgs {
     /// `relax.early_stop = false`.
     #[arg(long)]
     pub no_early_stop: bool,
+    /// The ring-edge rule instead of the scene's `forcing.edge` (dynamic, frozen or
+    /// dynamic-then-frozen:N).
+    #[arg(long, value_parser = super::args::edge, value_name = "RULE")]
+    pub edge: Option<EdgeRule>,
 }
 
 /// Runs `isojam run`.
 pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
     use super::args::{refuse_output_over_input, Place};
     let mut scene = Scene::load(&a.scene)?;
+    if let Some(edge) = a.edge {
+        scene.forcing.edge = edge;
+    }
     if a.no_early_stop {
         scene.relax.early_stop = false;
     }

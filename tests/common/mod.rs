@@ -96,6 +96,7 @@ pub fn run_folder_of(
     let run = isojam::audit::RunRecord {
         version: isojam::VERSION.into(),
         variant: variant.label().into(),
+        edge: None,
         seconds: 1.0,
         measurements,
         findings_md: String::new(),
