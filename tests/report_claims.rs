@@ -17,6 +17,19 @@ fn report(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// The report.md that `isojam report --from FROM` writes.
+fn report_md(from: &Path) -> String {
+    let out = tempfile::tempdir().unwrap();
+    let o = report(&[
+        "--from",
+        from.to_str().unwrap(),
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::read_to_string(out.path().join("report.md")).unwrap()
+}
+
 /// The verdict of claim `id` in DIR/claims.csv.
 fn verdict(dir: &Path, id: &str) -> String {
     let mut rdr = csv::Reader::from_path(dir.join("claims.csv")).unwrap();
@@ -119,15 +132,7 @@ fn report_judges_under_an_edited_claims_file() {
 fn the_headline_shows_only_what_the_run_measured() {
     let headline = |variant: Variant| {
         let from = common::run_folder_of(variant, Vec::new());
-        let out = tempfile::tempdir().unwrap();
-        let o = report(&[
-            "--from",
-            from.path().to_str().unwrap(),
-            "--out",
-            out.path().to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+        let md = report_md(from.path());
         let start = md.find("## Headline").unwrap();
         let end = start + md[start..].find("## Contents").unwrap();
         md[start..end].to_string()
@@ -161,16 +166,8 @@ fn the_report_names_an_edge_rule_other_than_the_scenes_own() {
             run["edge"] = e.into();
         }
         std::fs::write(&path, run.to_string()).unwrap();
-        let out = tempfile::tempdir().unwrap();
-        let o = report(&[
-            "--from",
-            from.path().to_str().unwrap(),
-            "--out",
-            out.path().to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();
-        md.lines()
+        report_md(from.path())
+            .lines()
             .find(|l| l.starts_with("isojam "))
             .unwrap()
             .to_string()

@@ -225,10 +225,7 @@ fn headline(
     let (claims, elsewhere): (Vec<&AuditRow>, Vec<&AuditRow>) = rows
         .iter()
         .filter(|r| record(&r.claim.id).is_some_and(|t| t.headline))
-        .partition(|r| {
-            let runs = |v: Variant| record(&r.claim.id).is_some_and(|t| v.measures(t));
-            variant.is_none_or(runs)
-        });
+        .partition(|r| variant.is_none_or(|v| record(&r.claim.id).is_some_and(|t| v.measures(t))));
     let mut blocks = vec![
         Block::Heading {
             level: 2,

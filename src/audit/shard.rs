@@ -329,16 +329,13 @@ pub fn merge_shards(
             second_stage: Some(k),
         });
     }
-    let variant = Variant::ALL
-        .into_iter()
-        .find(|v| v.label() == first.plan.variant)
-        .ok_or_else(|| {
-            IsojamError::invalid(
-                "from",
-                &first.plan.variant,
-                "a shard of a known audit variant",
-            )
-        })?;
+    let variant = Variant::of_label(&first.plan.variant).ok_or_else(|| {
+        IsojamError::invalid(
+            "from",
+            &first.plan.variant,
+            "a shard of a known audit variant",
+        )
+    })?;
     let switches = first.plan.switches()?;
     let scenes = audit_scenes(variant, switches)?;
     let batch: Vec<_> = scenes.iter().map(|(_, s)| s.clone()).collect();
