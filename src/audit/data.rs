@@ -191,7 +191,7 @@ pub enum SceneFailure {
 /// What an audit run measured (inputs of the claims, the plots and the findings).
 pub struct AuditData {
     pub variant: Variant,
-    /// The ring-edge rule the scenes ran under when it is not their default (`--edge`).
+    /// The ring-edge rule of `--edge` the scenes ran under instead of their own.
     pub edge: Option<EdgeRule>,
     /// Hertz packings over their own Δφ (several seeds): the Appendix A scalings.
     pub scaling: Vec<ScalingPoint>,
@@ -416,7 +416,7 @@ pub fn collect(
         crate::packing::read_packing(&plan.packings[k].dir).ok()
     });
     finish(
-        variant,
+        (variant, switches),
         out,
         &scenes,
         Batch {
@@ -471,9 +471,10 @@ pub(super) struct Batch {
 }
 
 /// The audit's data from a batch and the measurements beside it: every scene assembled and
-/// filed (its relaxations.csv under `out`), the reference tables read.
+/// filed (its relaxations.csv under `out`), the reference tables read, the `switches`' edge
+/// rule recorded.
 pub(super) fn finish(
-    variant: Variant,
+    (variant, switches): (Variant, Switches),
     out: &Path,
     scenes: &[(SceneId, Scene)],
     batch: Batch,
@@ -498,10 +499,7 @@ pub(super) fn finish(
     }
     Ok(AuditData {
         variant,
-        edge: scenes
-            .iter()
-            .map(|(_, s)| s.forcing.edge)
-            .find(|e| *e != EdgeRule::default()),
+        edge: switches.edge,
         scaling,
         scaling_n: SCALING_N,
         scenes: filed,
@@ -598,8 +596,8 @@ fn own_alpha(p: &Packing, sc: &Scene) -> Option<OwnModuliAlpha> {
 mod tests {
     use super::*;
 
-    /// `--edge` sets every scene's ring-edge rule, and only then does the run record one;
-    /// without it the scenes keep their own (the default rule).
+    /// `--edge` sets every scene's ring-edge rule; without it the scenes keep their own (the
+    /// default rule).
     #[test]
     fn switches_set_every_scene() {
         let edge = EdgeRule::DynamicThenFrozen(3000);

@@ -356,7 +356,7 @@ pub fn merge_shards(
     let metas = scene_metas(&plan, fig3b, |k| packings.have[k].clone());
     let outcomes = records.into_iter().flat_map(|r| r.outcomes).collect();
     let data = finish(
-        variant,
+        (variant, switches),
         out,
         &scenes,
         Batch {

@@ -3,6 +3,7 @@
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use isojam::audit::Switches;
 use isojam::experiments::run::{rows_csv, run_scene_cached};
 use isojam::experiments::scene::{Scene, EMBEDDED};
 use isojam::forcing::EdgeRule;
@@ -42,12 +43,11 @@ pub struct RunArgs {
 pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
     use super::args::{refuse_output_over_input, Place};
     let mut scene = Scene::load(&a.scene)?;
-    if let Some(edge) = a.edge {
-        scene.forcing.edge = edge;
+    Switches {
+        early_stop: scene.relax.early_stop && !a.no_early_stop,
+        edge: a.edge,
     }
-    if a.no_early_stop {
-        scene.relax.early_stop = false;
-    }
+    .apply(&mut scene);
     let cache = a.packings.clone().unwrap_or_else(|| a.out.join("packings"));
     if !EMBEDDED.iter().any(|(n, _)| *n == a.scene) {
         refuse_output_over_input(
