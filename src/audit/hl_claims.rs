@@ -3,6 +3,10 @@
 //! whether the transition is first order (two steady states from two starts), and the
 //! yield-stress rheology at unjamming (σ_Y(b) and χ̃(b) of the supplement's critical rheology).
 //!
+//! Each solver quantity is computed once per process and grid ([`once`]): `hl.a_c_b1` and
+//! `hl.a_c_below_half` read one a_c(1), `hl.sigma_y_b1` and `hl.chi_tilde_b1` one rheology fit.
+//! The independent steady states of a measurement are solved side by side.
+//!
 //! The uncertainty of a solver value bounds its own error: the fit's standard error, the model
 //! error of its truncated expansion (the change when the next power is fitted too), and the
 //! discretisation error by Richardson extrapolation over a grid sequence (n/4, n/2, n nodes per
@@ -16,6 +20,27 @@ use crate::theory::hebraud_lequeux::closed_form::a_c;
 use crate::theory::hebraud_lequeux::time_solver::{
     solve_steady, Grid, Initial, Options, TimeSolution,
 };
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
+
+/// Solver results by `(b, nodes per unit stress)`, kept for the process.
+type Cache<T> = OnceLock<Mutex<HashMap<(u64, usize), T>>>;
+
+/// The value `solve()` gives at `(b, n)`, from `cache` when it was computed before. The
+/// solver is deterministic, so a cached value is the value a new solve would give.
+fn once<T: Clone>(cache: &'static Cache<T>, b: f64, n: usize, solve: impl FnOnce() -> T) -> T {
+    let key = (b.to_bits(), n);
+    let map = cache.get_or_init(Default::default);
+    // a poisoned lock only means another solve panicked; the map itself is still whole
+    let lock = || map.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(v) = lock().get(&key) {
+        return v.clone();
+    }
+    let v = solve();
+    lock().insert(key, v.clone());
+    v
+}
 
 /// μγ̇ of the steady states: small enough that a jammed state's Γ (≈ 1.2 μγ̇ here) lies
 /// far below a fluid one's.
@@ -61,11 +86,10 @@ fn gamma(a: f64, b: f64, initial: Initial, n: usize) -> std::result::Result<f64,
 /// is added in quadrature to the measurement's own uncertainty (fit and model error).
 fn with_grid_error_at(
     n: usize,
-    f: impl Fn(usize) -> std::result::Result<Measured, Unmeasured>,
+    f: impl Fn(usize) -> std::result::Result<Measured, Unmeasured> + Sync,
 ) -> Outcome {
-    let fine = f(n)?;
-    let mid = f(n / 2)?;
-    let coarse = f(n / 4)?;
+    let (fine, (mid, coarse)) = rayon::join(|| f(n), || rayon::join(|| f(n / 2), || f(n / 4)));
+    let (fine, mid, coarse) = (fine?, mid?, coarse?);
     let (d1, d2) = (mid.value - coarse.value, fine.value - mid.value);
     let order = (d1 / d2).abs().log2();
     let grid = if d1 * d2 > 0.0 && order >= 1.0 {
@@ -89,7 +113,9 @@ fn with_grid_error_at(
 }
 
 /// [`with_grid_error_at`] on the default grid.
-fn with_grid_error(f: impl Fn(usize) -> std::result::Result<Measured, Unmeasured>) -> Outcome {
+fn with_grid_error(
+    f: impl Fn(usize) -> std::result::Result<Measured, Unmeasured> + Sync,
+) -> Outcome {
     with_grid_error_at(FINE, f)
 }
 
@@ -139,16 +165,25 @@ pub(super) fn chi_tilde_by_solver(b: f64) -> Outcome {
     with_grid_error(|n| rheology_at_unjamming(b, n).map(|r| r.chi_tilde))
 }
 
+/// [`fluid_edge_once`] computed once per `(b, n)`.
+fn fluid_edge(b: f64, n: usize) -> Outcome {
+    static CACHE: Cache<Outcome> = OnceLock::new();
+    once(&CACHE, b, n, || fluid_edge_once(b, n))
+}
+
 /// Where the fluid branch ends: fluid steady states (fluidised start) at a ∈ [a_lo, 0.49],
 /// x = √(aΓ) of each, and the expansion a = a_c + p x + q x² of the self-consistency in x
 /// fitted by least squares; its intercept (± its standard error) is a_c. The window starts at
 /// `a_lo` = 0.466, just above the closed form's edge, and all its states are fluid
 /// (Γ ≥ 1e-5 ≫ μγ̇), so the rounding of the transition by μγ̇ does not enter.
-fn fluid_edge(b: f64, n: usize) -> Outcome {
+fn fluid_edge_once(b: f64, n: usize) -> Outcome {
     let a_values = [0.466, 0.47, 0.475, 0.48, 0.485, 0.49];
+    let gammas = a_values
+        .par_iter()
+        .map(|&a| gamma(a, b, Initial::Fluidised, n))
+        .collect::<std::result::Result<Vec<f64>, Unmeasured>>()?;
     let mut x = Vec::new();
-    for &a in &a_values {
-        let g = gamma(a, b, Initial::Fluidised, n)?;
+    for (&a, &g) in a_values.iter().zip(&gammas) {
         if g < FLUID_OVER_GDOT * GDOT {
             return Err(Unmeasured::from(format!(
                 "the fluidised start jammed at a = {a}, b = {b} (Γ = {g:.3e})"
@@ -178,15 +213,18 @@ fn fluid_edge(b: f64, n: usize) -> Outcome {
 /// (a_c(b), 1/2), and the same count at b = 0 for contrast.
 pub(super) fn steady_states(b: f64) -> Outcome {
     let count = |b: f64, a: f64| -> std::result::Result<(usize, f64, f64), Unmeasured> {
-        let jammed = gamma(a, b, Initial::Uniform(0.5), FINE)?;
-        let fluid = gamma(a, b, Initial::Fluidised, FINE)?;
+        let (jammed, fluid) = rayon::join(
+            || gamma(a, b, Initial::Uniform(0.5), FINE),
+            || gamma(a, b, Initial::Fluidised, FINE),
+        );
+        let (jammed, fluid) = (jammed?, fluid?);
         let distinct = (fluid / jammed).ln().abs() > 1.0;
         Ok((1 + usize::from(distinct), jammed, fluid))
     };
     let ac = a_c(b).map_err(err_text)?;
     let a = 0.5 * (ac + 0.5);
-    let (n, j, f) = count(b, a)?;
-    let (n0, j0, f0) = count(0.0, a)?;
+    let (at_b, at_0) = rayon::join(|| count(b, a), || count(0.0, a));
+    let ((n, j, f), (n0, j0, f0)) = (at_b?, at_0?);
     Ok(Measured {
         value: n as f64,
         uncertainty: 0.0,
@@ -198,6 +236,7 @@ pub(super) fn steady_states(b: f64) -> Outcome {
 }
 
 /// The two coefficients of ⟨σ⟩ = σ_Y + χ̃ √(μγ̇) + c μγ̇ measured at a = a_c(b).
+#[derive(Clone)]
 struct Rheology {
     sigma_y: Measured,
     chi_tilde: Measured,
@@ -212,9 +251,15 @@ const RHEOLOGY_GDOT: [f64; 5] = [1e-6, 4e-6, 1.6e-5, 6.4e-5, 2.56e-4];
 /// stress ⟨σ⟩ at each μγ̇ of [`RHEOLOGY_GDOT`], and the least-squares fit
 /// ⟨σ⟩ = σ_Y + χ̃ s + c s² in s = √(μγ̇): intercept and slope, with standard errors.
 fn rheology_at_unjamming(b: f64, n: usize) -> std::result::Result<Rheology, Unmeasured> {
+    static CACHE: Cache<std::result::Result<Rheology, Unmeasured>> = OnceLock::new();
+    once(&CACHE, b, n, || rheology_at_unjamming_once(b, n))
+}
+
+/// [`rheology_at_unjamming`] solved.
+fn rheology_at_unjamming_once(b: f64, n: usize) -> std::result::Result<Rheology, Unmeasured> {
     let a = a_c(b).map_err(err_text)?;
     let stress = RHEOLOGY_GDOT
-        .iter()
+        .par_iter()
         .map(|&g| steady(a, b, g, Initial::Uniform(0.5), n).map(|s| s.mean_stress))
         .collect::<std::result::Result<Vec<f64>, Unmeasured>>()?;
     let s: Vec<f64> = RHEOLOGY_GDOT.iter().map(|g| g.sqrt()).collect();
@@ -286,6 +331,20 @@ mod tests {
                 "{name} at n = {n}: {m:?}"
             );
         }
+    }
+
+    /// A cached solver value is the solve's own, bit for bit, and is what a second claim
+    /// reading the same quantity gets (the solves inside run side by side on the pool).
+    #[test]
+    fn a_cached_solve_is_the_solve() {
+        let n = 200;
+        let first = fluid_edge(1.0, n).unwrap();
+        assert_eq!(first, fluid_edge_once(1.0, n).unwrap());
+        assert_eq!(first, fluid_edge(1.0, n).unwrap());
+        let r = rheology_at_unjamming(1.0, n).unwrap();
+        let fresh = rheology_at_unjamming_once(1.0, n).unwrap();
+        assert_eq!(r.sigma_y, fresh.sigma_y);
+        assert_eq!(r.chi_tilde, fresh.chi_tilde);
     }
 
     /// Two coexisting steady states inside (a_c(1), 1/2): the first-order transition.
