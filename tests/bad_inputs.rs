@@ -250,6 +250,22 @@ fn bad_cli_values_name_the_parameter_and_range() {
             vec!["audit", "--decide", "--edge", "frozen", "--out", o],
             vec!["--edge", "--decide"],
         ),
+        (
+            vec![
+                "decks",
+                "--packing",
+                &p,
+                "--r-in",
+                "2",
+                "--f2",
+                "1e-5",
+                "--forcing",
+                "dynamic-until-still",
+                "--out",
+                o,
+            ],
+            vec!["`forcing`", "dynamic-then-frozen[:N]", "deck"],
+        ),
     ];
     for (args, names) in &cases {
         rejects(args, names, Some(&out));

@@ -24,7 +24,7 @@ pub fn protocol(s: &str) -> Result<Protocol, String> {
     Protocol::parse(s).map_err(|e| e.to_string())
 }
 
-/// `--forcing dynamic|frozen|dynamic-then-frozen[:N]`.
+/// `--forcing dynamic|frozen|dynamic-then-frozen[:N]|dynamic-until-still[:N]`.
 pub fn edge(s: &str) -> Result<EdgeRule, String> {
     EdgeRule::parse(s).map_err(|e| e.to_string())
 }
@@ -38,7 +38,8 @@ pub struct ForcingArgs {
     /// Dipolar forcing amplitude f2 (units of k).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub f2: f64,
-    /// Ring-edge rule: dynamic, frozen or dynamic-then-frozen[:N] (default N = 20000).
+    /// Ring-edge rule: dynamic, frozen, dynamic-then-frozen[:N] or dynamic-until-still[:N]
+    /// (default N = 20000; decks take all but dynamic-until-still).
     #[arg(long, default_value = "dynamic-then-frozen", value_parser = edge)]
     pub forcing: EdgeRule,
     /// Force tolerance relative to the mean contact force.

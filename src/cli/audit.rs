@@ -35,8 +35,9 @@ pub struct AuditArgs {
     #[arg(long)]
     pub no_early_stop: bool,
     /// Run every scene under this ring-edge rule instead of its own (dynamic-then-frozen:20000):
-    /// dynamic, frozen or dynamic-then-frozen:N. A freeze after 3000 evaluations is 2.3× faster
-    /// on Fig. 3b, and moves α within its path noise (docs/verdicts.md); the report names it.
+    /// dynamic, frozen, dynamic-then-frozen:N or dynamic-until-still[:N]. Freezing once the
+    /// packing stands still (dynamic-until-still) halves the relaxation seconds of the default
+    /// audit and moves values within their path noise (docs/verdicts.md); the report names it.
     #[arg(long, value_parser = super::args::edge, value_name = "RULE", conflicts_with = "decide")]
     pub edge: Option<EdgeRule>,
     /// After the default audit (the pilot; reused from --out when it holds one), run a second

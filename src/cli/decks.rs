@@ -104,6 +104,7 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
             a.ring.check_against(&p)?;
             let spec = a.ring.spec(r_in, p.meta.spec.law);
             spec.validate(p.arena.r_out())?;
+            isojam::decks::lammps::deck_edge(spec.edge)?;
             spec.ftol.validate()?;
             let threshold = spec.ftol.threshold(p.mean_contact_force());
             command.push_str(&format!(

@@ -33,8 +33,8 @@ pub struct RunArgs {
     /// `relax.early_stop = false`.
     #[arg(long)]
     pub no_early_stop: bool,
-    /// The ring-edge rule instead of the scene's `forcing.edge` (dynamic, frozen or
-    /// dynamic-then-frozen:N).
+    /// The ring-edge rule instead of the scene's `forcing.edge` (dynamic, frozen,
+    /// dynamic-then-frozen:N or dynamic-until-still[:N]).
     #[arg(long, value_parser = super::args::edge, value_name = "RULE")]
     pub edge: Option<EdgeRule>,
 }

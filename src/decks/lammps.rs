@@ -132,6 +132,19 @@ pub(crate) fn freeze_ring(group: &str) -> String {
     format!("group {group} variable inring\nvariable member atom gmask({group})\n")
 }
 
+/// `edge` when a deck can carry it: every rule but [`EdgeRule::DynamicUntilStill`], whose
+/// freeze waits on the packing's displacements over a window, which a `minimize` cannot watch.
+pub fn deck_edge(edge: EdgeRule) -> crate::Result<EdgeRule> {
+    match edge {
+        EdgeRule::DynamicUntilStill(_) => Err(crate::IsojamError::invalid(
+            "forcing",
+            edge,
+            "dynamic, frozen or dynamic-then-frozen[:N] in a LAMMPS or LIGGGHTS deck (dynamic-until-still freezes when the packing stands still, which a deck cannot watch)",
+        )),
+        _ => Ok(edge),
+    }
+}
+
 /// The relaxation commands of a deck: `stage(total)`, or under dynamic-then-frozen:N with
 /// N < `total`, `stage(N)`, the freeze ([`freeze_ring`]) and `stage(total − N)` (the
 /// relaxation's iterations or steps split at the freeze).

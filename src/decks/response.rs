@@ -72,6 +72,7 @@ pub fn lammps_response(
     name: &str,
 ) -> Result<EngineResponse> {
     spec.validate(packing.arena.r_out())?;
+    super::lammps::deck_edge(spec.edge)?;
     let deck = ring_deck(
         packing,
         spec,

@@ -97,7 +97,8 @@ pub struct RingTable {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ForcingTable {
-    /// Ring-edge rule (`dynamic`, `frozen`, `dynamic-then-frozen[:N]`). Default
+    /// Ring-edge rule (`dynamic`, `frozen`, `dynamic-then-frozen[:N]`,
+    /// `dynamic-until-still[:N]`). Default
     /// `dynamic-then-frozen`: Eq. A1 forces the disks in the ring at the current positions
     /// (Fig. 2b: "some gray disks are now subject to the forcing, and some orange ones are
     /// not") until a disk chatters across the edge or 2e4 evaluations pass, then the membership
@@ -154,7 +155,8 @@ fn named<'de, D: Deserializer<'de>, T>(
     })
 }
 
-/// `forcing.edge`: `dynamic`, `frozen` or `dynamic-then-frozen[:N]` ([`EdgeRule::parse`]).
+/// `forcing.edge`: `dynamic`, `frozen`, `dynamic-then-frozen[:N]` or `dynamic-until-still[:N]`
+/// ([`EdgeRule::parse`]).
 fn edge_rule<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<EdgeRule, D::Error> {
     named(d, "forcing.edge", EdgeRule::NAMES, EdgeRule::parse)
 }

@@ -29,11 +29,33 @@ pub enum EdgeRule {
     /// default, with `n = 20000` (dynamic membership for ~2e4 iterations followed by freezing
     /// converged where dynamic membership alone stalled, LAMMPS, 6700 disks).
     DynamicThenFrozen(usize),
+    /// Dynamic until the packing stands still while the membership still flips, at most for
+    /// the first `n` force evaluations, then frozen at the membership of that moment. Still:
+    /// over the last [`STILL_WINDOW`] evaluations no disk moved more than
+    /// [`STILL_DISPLACEMENT`] and some disk entered or left the ring. From then on only the
+    /// phase of the flip changes (docs/verdicts.md, "Path noise"), so the membership frozen
+    /// there is the one a later freeze would snapshot, up to that phase.
+    DynamicUntilStill(usize),
 }
+
+/// The window, in force evaluations, over which [`EdgeRule::DynamicUntilStill`] asks whether
+/// the packing stands still.
+pub const STILL_WINDOW: usize = 1000;
+
+/// The largest displacement over [`STILL_WINDOW`] evaluations (units of D) of a packing that
+/// stands still. Measured on the Fig. 3b relaxations of the default audit's first packing
+/// (2026-12-22): with a disk chattering on the edge the largest displacement from the start
+/// changed by less than 1e-3 D from 500 to 20000 evaluations at f0 = 1e-4; while the packing
+/// still rearranged at f2 = 7e-4 its disks moved 0.48 D over 7000 evaluations, about 0.07 D
+/// per window.
+pub const STILL_DISPLACEMENT: f64 = 1e-3 * MEAN_DIAMETER;
+
+/// The evaluation count of the freezing rules when none is given.
+const DEFAULT_FREEZE: usize = 20_000;
 
 impl Default for EdgeRule {
     fn default() -> Self {
-        EdgeRule::DynamicThenFrozen(20_000)
+        EdgeRule::DynamicThenFrozen(DEFAULT_FREEZE)
     }
 }
 
@@ -44,29 +66,36 @@ impl std::fmt::Display for EdgeRule {
             EdgeRule::Dynamic => write!(f, "dynamic"),
             EdgeRule::Frozen => write!(f, "frozen"),
             EdgeRule::DynamicThenFrozen(n) => write!(f, "dynamic-then-frozen:{n}"),
+            EdgeRule::DynamicUntilStill(n) => write!(f, "dynamic-until-still:{n}"),
         }
     }
 }
 
 impl EdgeRule {
     /// The forms accepted by [`EdgeRule::parse`].
-    pub const NAMES: &'static str = "dynamic, frozen or dynamic-then-frozen[:N] with N >= 1";
+    pub const NAMES: &'static str =
+        "dynamic, frozen, dynamic-then-frozen[:N] or dynamic-until-still[:N] with N >= 1";
 
-    /// Parses `dynamic`, `frozen` or `dynamic-then-frozen[:N]`.
+    /// Parses `dynamic`, `frozen`, `dynamic-then-frozen[:N]` or `dynamic-until-still[:N]`
+    /// (N = 20000 when not given).
     pub fn parse(s: &str) -> Result<Self> {
         let bad = || IsojamError::invalid("forcing", s, EdgeRule::NAMES);
-        match s {
-            "dynamic" => Ok(EdgeRule::Dynamic),
-            "frozen" => Ok(EdgeRule::Frozen),
-            "dynamic-then-frozen" => Ok(EdgeRule::default()),
-            _ => {
-                let n = s.strip_prefix("dynamic-then-frozen:").ok_or_else(bad)?;
-                let n: usize = n.parse().map_err(|_| bad())?;
-                if n == 0 {
-                    return Err(bad());
-                }
-                Ok(EdgeRule::DynamicThenFrozen(n))
+        let count = |n: Option<&str>| -> Result<usize> {
+            match n {
+                None => Ok(DEFAULT_FREEZE),
+                Some(n) => n.parse().ok().filter(|&n| n >= 1).ok_or_else(bad),
             }
+        };
+        let (name, n) = match s.split_once(':') {
+            Some((name, n)) => (name, Some(n)),
+            None => (s, None),
+        };
+        match (name, n) {
+            ("dynamic", None) => Ok(EdgeRule::Dynamic),
+            ("frozen", None) => Ok(EdgeRule::Frozen),
+            ("dynamic-then-frozen", n) => Ok(EdgeRule::DynamicThenFrozen(count(n)?)),
+            ("dynamic-until-still", n) => Ok(EdgeRule::DynamicUntilStill(count(n)?)),
+            _ => Err(bad()),
         }
     }
 }
@@ -92,6 +121,9 @@ pub struct RingForcing {
     frozen: Option<Vec<usize>>,
     /// Positions at the start (the early stop's [`RingForcing::streaming`]).
     initial: Vec<Vec2>,
+    /// [`EdgeRule::DynamicUntilStill`]: the positions and the total flip count at the start
+    /// of the current window.
+    window: Option<(Vec<Vec2>, u32)>,
 }
 
 /// Displacement from its start (units of D) beyond which a forced disk shows the packing
@@ -138,6 +170,7 @@ impl RingForcing {
             early_stop: false,
             frozen: None,
             initial: initial.to_vec(),
+            window: None,
         })
     }
 
@@ -212,11 +245,14 @@ impl RingForcing {
         &self.flips
     }
 
-    /// Freezes a [`EdgeRule::DynamicThenFrozen`] membership now, before its evaluation count
-    /// (a relaxation that stagnated on a chattering edge goes on frozen); true when it did.
+    /// Freezes a [`EdgeRule::DynamicThenFrozen`] or [`EdgeRule::DynamicUntilStill`]
+    /// membership now, before its evaluation count (a relaxation that stagnated on a chattering
+    /// edge goes on frozen); true when it did.
     pub fn freeze(&mut self) -> bool {
         match self.rule {
-            EdgeRule::DynamicThenFrozen(_) if self.is_dynamic() => {
+            EdgeRule::DynamicThenFrozen(_) | EdgeRule::DynamicUntilStill(_)
+                if self.is_dynamic() =>
+            {
                 self.rule = EdgeRule::Frozen;
                 true
             }
@@ -253,8 +289,32 @@ impl RingForcing {
         match self.rule {
             EdgeRule::Dynamic => true,
             EdgeRule::Frozen => false,
-            EdgeRule::DynamicThenFrozen(n) => self.evaluations < n,
+            EdgeRule::DynamicThenFrozen(n) | EdgeRule::DynamicUntilStill(n) => self.evaluations < n,
         }
+    }
+
+    /// Under [`EdgeRule::DynamicUntilStill`], at the end of each window of [`STILL_WINDOW`]
+    /// evaluations: freezes the membership when no disk moved more than
+    /// [`STILL_DISPLACEMENT`] over the window and some disk flipped in it.
+    fn freeze_when_still(&mut self, pos: &[Vec2]) {
+        if !matches!(self.rule, EdgeRule::DynamicUntilStill(_))
+            || !self.evaluations.is_multiple_of(STILL_WINDOW)
+        {
+            return;
+        }
+        let flips: u32 = self.flips.iter().sum();
+        if let Some((start, flips_then)) = &self.window {
+            let still = pos
+                .iter()
+                .zip(start)
+                .all(|(x, x0)| (x - x0).norm() <= STILL_DISPLACEMENT);
+            if still && flips > *flips_then {
+                self.freeze();
+                self.window = None;
+                return;
+            }
+        }
+        self.window = Some((pos.to_vec(), flips));
     }
 
     /// The forces applied at positions `pos` under the current membership, by disk.
@@ -294,6 +354,9 @@ impl ExternalForce for RingForcing {
             }
         }
         self.evaluations += 1;
+        if self.is_dynamic() {
+            self.freeze_when_still(pos);
+        }
         for (i, x) in pos.iter().enumerate() {
             if self.members[i] {
                 forces[i] += self.force_at(*x);
@@ -376,5 +439,63 @@ mod tests {
         );
         let e = EdgeRule::parse("sticky").unwrap_err().to_string();
         assert!(e.contains("`forcing`"), "{e}");
+        for (form, rule) in [
+            ("dynamic-until-still", EdgeRule::DynamicUntilStill(20_000)),
+            ("dynamic-until-still:300", EdgeRule::DynamicUntilStill(300)),
+            ("dynamic-then-frozen", EdgeRule::default()),
+        ] {
+            assert_eq!(EdgeRule::parse(form).unwrap(), rule, "{form}");
+            assert_eq!(EdgeRule::parse(&rule.to_string()).unwrap(), rule);
+        }
+        for bad in [
+            "dynamic-until-still:0",
+            "dynamic-until-still:x",
+            "dynamic:5",
+        ] {
+            assert!(EdgeRule::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    /// One disk chattering across the outer edge (`ρ − r_in = D/2 ± 1e-6`) with the rest at
+    /// rest: `dynamic-until-still` freezes at the end of the second window (the first one
+    /// that has a start to compare with), at the membership of that moment; a packing that
+    /// moves by more than `STILL_DISPLACEMENT` per window, or stands still without a flip,
+    /// stays dynamic up to its count.
+    #[test]
+    fn dynamic_until_still_freezes_once_only_the_edge_flips() {
+        let r_in = 5.0;
+        let edge = r_in + 0.5 * MEAN_DIAMETER;
+        let at = |rho: f64| [Vec2::new(rho, 0.0), Vec2::new(0.0, 2.0)];
+        let mut f = vec![Vec2::zeros(); 2];
+        let mut run = |path: &dyn Fn(usize) -> [Vec2; 2]| {
+            let start = path(0);
+            let mut r = RingForcing::new(
+                r_in,
+                1e-3,
+                0.0,
+                EdgeRule::DynamicUntilStill(10 * STILL_WINDOW),
+                &start,
+            )
+            .unwrap();
+            let mut frozen_at = None;
+            for k in 0..5 * STILL_WINDOW {
+                r.add_forces(&path(k), &mut f);
+                if frozen_at.is_none() && !r.is_dynamic() {
+                    frozen_at = Some((r.evaluations, r.members()[0]));
+                }
+            }
+            frozen_at
+        };
+        let chatter = |k: usize| at(edge + if k.is_multiple_of(2) { -1e-6 } else { 1e-6 });
+        // evaluation 2000 is the 2000th call, k = 1999: outside, so frozen out of the ring
+        assert_eq!(run(&chatter), Some((2 * STILL_WINDOW, false)));
+        let creeping = |k: usize| {
+            let mut p = chatter(k);
+            p[1].x += 2.0 * STILL_DISPLACEMENT * k as f64 / STILL_WINDOW as f64;
+            p
+        };
+        assert_eq!(run(&creeping), None);
+        let resting = |_: usize| at(edge - 0.1);
+        assert_eq!(run(&resting), None);
     }
 }
