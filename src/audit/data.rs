@@ -15,6 +15,7 @@ use crate::experiments::scaling::{sweep, ScalingPoint};
 use crate::experiments::scene::Scene;
 use crate::experiments::speed_accuracy::{self, Point as SpeedPoint};
 use crate::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
+use crate::forcing::ring::DEFAULT_FREEZE;
 use crate::forcing::EdgeRule;
 use crate::geometry::Vec2;
 use crate::minimise::System;
@@ -561,7 +562,12 @@ fn edge_rule_comparison(
     let mut out = Vec::new();
     let mut chains = None;
     let scene_rule = sc.forcing.edge;
-    for rule in [EdgeRule::Dynamic, EdgeRule::Frozen, EdgeRule::default()] {
+    for rule in [
+        EdgeRule::Dynamic,
+        EdgeRule::Frozen,
+        EdgeRule::default(),
+        EdgeRule::DynamicUntilStill(DEFAULT_FREEZE),
+    ] {
         let mut spec = ResponseSpec::new(r_in, 0.0, CHAINS_F2);
         spec.edge = rule;
         spec.unload = false;

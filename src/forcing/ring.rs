@@ -51,7 +51,7 @@ pub const STILL_WINDOW: usize = 1000;
 pub const STILL_DISPLACEMENT: f64 = 1e-3 * MEAN_DIAMETER;
 
 /// The evaluation count of the freezing rules when none is given.
-const DEFAULT_FREEZE: usize = 20_000;
+pub const DEFAULT_FREEZE: usize = 20_000;
 
 impl Default for EdgeRule {
     fn default() -> Self {
