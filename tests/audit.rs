@@ -112,6 +112,7 @@ fn groups(base: &SceneResult, by_ring: bool) -> SceneResult {
                 g.r_in = f.r_in * f.ratio / g.ratio;
             } else {
                 g.dphi = [0.01, 0.03, 0.1][k];
+                g.key.dphi_target = g.dphi;
             }
             let a = 1000.0 / (k as f64 + 1.0).powi(2);
             let c = &mut g.paper.coefficients;
@@ -433,4 +434,46 @@ fn fig4b_reads_the_fig3b_and_s4_fits_at_their_rings() {
         ((ratio8.value * theory) / alpha.value - 1.0).abs() < 1e-12,
         "{ratio8:?} against {alpha:?}"
     );
+}
+
+/// One estimand per quantity: Fig. 4a's point at Fig. S4's Δφ is Fig. S4's fit (the same
+/// packings and ring), replacing a Fig. 4a group at that target Δφ, and only when the N and
+/// ring agree. The bug it pins: `--full` quoted α = 1305 ± 505 at Δφ = 0.03 in Fig. 4a and
+/// 1570 ± 140 in Fig. S4 from the same three packings.
+#[test]
+fn fig4a_reads_the_s4_fit_at_its_dphi() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut data = mini_data(dir.path());
+    let s4 = data.scene(SceneId::S4S6).unwrap().fits[0].clone();
+    let series = |d: &AuditData| -> Vec<(f64, f64)> {
+        d.fig4a_series()
+            .unwrap()
+            .iter()
+            .map(|f| (f.key.dphi_target, f.dphi))
+            .collect()
+    };
+    // three Fig. 4a groups at 0.01, 0.03, 0.1 and Fig. S4's at its own Δφ, by Δφ
+    let got = series(&data);
+    assert_eq!(got.len(), 4, "{got:?}");
+    assert!(got.windows(2).all(|w| w[0].1 <= w[1].1), "{got:?}");
+    assert!(data.fig4a_series().unwrap().contains(&&s4));
+    let claims = parse_claims(CLAIMS_TOML).unwrap();
+    let slope =
+        isojam::audit::measure::measure(record("fig4a.b_flat").unwrap(), &data, &claims).unwrap();
+    assert!(slope.evidence.contains("from s4-s6"), "{}", slope.evidence);
+    // a Fig. 4a group at S4's target Δφ is replaced by S4's
+    if let Some(Ok(f4a)) = data.scenes.get_mut(&SceneId::Fig4a) {
+        f4a.fits[1].key.dphi_target = s4.key.dphi_target;
+    }
+    let got = series(&data);
+    assert_eq!(got.len(), 3, "{got:?}");
+    assert!(data.fig4a_series().unwrap().contains(&&s4));
+    // another N: not the same packings, so not merged
+    if let Some(Ok(f4a)) = data.scenes.get_mut(&SceneId::Fig4a) {
+        for f in &mut f4a.fits {
+            f.key.n += 1;
+        }
+    }
+    assert_eq!(series(&data).len(), 3);
+    assert!(!data.fig4a_series().unwrap().contains(&&s4));
 }

@@ -232,6 +232,11 @@ pub const FIG4B_RINGS: [(f64, SceneId); 3] = [
     (8.0, SceneId::Fig3b),
 ];
 
+/// The scene whose ring-2 relaxation set is Fig. 4a's point at its Δφ (Fig. S4's, Δφ ≃ 0.03:
+/// the same packings and ring, so one α, β and B there); the Fig. 4a scene relaxes only the
+/// other Δφ.
+pub const FIG4A_SHARED: (f64, SceneId) = (2.0, SceneId::S4S6);
+
 impl AuditData {
     /// Data holding scenes and their packings only (no scaling sweep, stability map, reference
     /// tables or force chains): what a run of scenes alone measured.
@@ -273,6 +278,28 @@ impl AuditData {
                 Some((s, f))
             })
             .collect()
+    }
+
+    /// Fig. 4a's series, by increasing Δφ: the Fig. 4a scene's groups and the group of
+    /// [`FIG4A_SHARED`] when its scene ran with the same N and ring (it replaces a Fig. 4a group
+    /// at the same target Δφ, so a Δφ has one estimate).
+    pub fn fig4a_series(&self) -> std::result::Result<Vec<&GroupFit>, SceneFailure> {
+        let mut series: Vec<&GroupFit> = self.scene(SceneId::Fig4a)?.fits.iter().collect();
+        let (ratio, id) = FIG4A_SHARED;
+        let shared = self.scene(id).ok().and_then(|s| {
+            s.fits.iter().find(|f| {
+                (f.ratio - ratio).abs() <= 1e-6 * ratio
+                    && series
+                        .iter()
+                        .all(|g| g.key.n == f.key.n && (g.ratio - f.ratio).abs() <= 1e-6 * ratio)
+            })
+        });
+        if let Some(f) = shared {
+            series.retain(|g| g.key.dphi_target != f.key.dphi_target);
+            series.push(f);
+        }
+        series.sort_by(|a, b| a.dphi.total_cmp(&b.dphi));
+        Ok(series)
     }
 
     /// The result of scene `name`, or why there is none.

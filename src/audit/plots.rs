@@ -360,9 +360,9 @@ fn error_bars(points: &[(f64, Estimate)], colour: RGBColor, log_y: bool) -> Vec<
 }
 
 /// Smallest and largest `key` over the fits.
-fn span(fits: &[GroupFit], key: fn(&GroupFit) -> f64) -> (f64, f64) {
+fn span(fits: &[&GroupFit], key: fn(&GroupFit) -> f64) -> (f64, f64) {
     fits.iter()
-        .map(key)
+        .map(|f| key(f))
         .fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(v), h.max(v)))
 }
 
@@ -378,10 +378,10 @@ fn estimates(label: &str, colour: RGBColor, values: &[(f64, Estimate)]) -> Serie
     Series::points(label, colour, pts)
 }
 
-/// Fig. 4a: fitted α and β (± standard error) against Δφ, log–log, with Eq. 4 (O'Hern
-/// prefactors, exact ν) at the scene's ratio and, for β, the paper's β ≃ α/9 on that line.
+/// Fig. 4a: fitted α and β (± standard error) against Δφ, log–log (the series of
+/// [`AuditData::fig4a_series`]), with Eq. 4 (O'Hern prefactors, exact ν) at the scene's ratio and, for β, the paper's β ≃ α/9 on that line.
 pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
-    let fits = &d.scene(SceneId::Fig4a)?.fits;
+    let fits = d.fig4a_series()?;
     let ratio = fits.first().map(|f| f.ratio).ok_or("no Fig. 4a fits")?;
     let pick = |g: fn(&GroupFit) -> Option<Estimate>| {
         fits.iter()
@@ -392,7 +392,7 @@ pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
         pick(|f| f.paper.coefficients.alpha),
         pick(|f| f.paper.coefficients.beta),
     );
-    let (lo, hi) = span(fits, |f| f.dphi);
+    let (lo, hi) = span(&fits, |f| f.dphi);
     let theory: Vec<(f64, f64)> = log_space(lo / 1.5, hi * 1.5, 30)
         .into_iter()
         .filter_map(|x| {
@@ -425,11 +425,7 @@ pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
 /// Fig. 4b: fitted α (± standard error) against r_in at fixed r_out, with Eq. 4 (O'Hern
 /// prefactors, exact ν) at the scene's mean Δφ and r_out.
 pub fn fig4b(d: &AuditData) -> Result<String, PlotError> {
-    let fits: Vec<GroupFit> = d
-        .fig4b_rings()
-        .into_iter()
-        .map(|(_, f)| f.clone())
-        .collect();
+    let fits: Vec<&GroupFit> = d.fig4b_rings().into_iter().map(|(_, f)| f).collect();
     let fits = &fits;
     let first = fits.first().ok_or("no Fig. 4b fits")?;
     let r_out = first.r_in * first.ratio;

@@ -3,6 +3,7 @@
 //! [`crate::experiments::run::pooled_uncertainty`] (the larger of the regression's standard
 //! error and the scatter between packings), propagated to first order through ratios.
 
+use super::data::FIG4A_SHARED;
 use super::measure::{
     describe, err_text, measured, measured_over, packing_mean_measured, packing_means,
     paper_estimate, per_packing_values, ratio_of, spread_of, Input, Outcome, Unmeasured,
@@ -344,22 +345,38 @@ fn slope(x: &[f64], y: &[f64]) -> std::result::Result<Estimate, Unmeasured> {
 /// Fitted values against an axis.
 type Points = Vec<(f64, Estimate)>;
 
-/// The groups of the first estimand's scene (the Fig. 4a series) with its coefficient
-/// fitted, against Δφ.
-fn series_points<'a>(i: &Input<'a>) -> std::result::Result<(&'a SceneResult, Points), Unmeasured> {
+/// Fig. 4a's series ([`AuditData::fig4a_series`]: the first estimand's scene, with Fig. S4's
+/// relaxation set at its Δφ) and where its groups come from, for the evidence.
+fn series_groups<'a>(
+    i: &Input<'a>,
+) -> std::result::Result<(Vec<&'a GroupFit>, String), Unmeasured> {
     let s = i.scene(0)?;
+    let groups = i.data.fig4a_series()?;
+    let (_, shared) = FIG4A_SHARED;
+    let source = match groups
+        .iter()
+        .find(|f| !s.fits.iter().any(|g| std::ptr::eq(g, **f)))
+    {
+        Some(f) => format!("scene {}, Δφ {:.4} from {shared}", s.scene, f.dphi),
+        None => format!("scene {}", s.scene),
+    };
+    Ok((groups, source))
+}
+
+/// Fig. 4a's groups with the first estimand's coefficient fitted, against Δφ.
+fn series_points(i: &Input) -> std::result::Result<(String, Points), Unmeasured> {
+    let (groups, source) = series_groups(i)?;
     let c = i.coefficient(0)?;
-    let pts = s
-        .fits
+    let pts = groups
         .iter()
         .filter_map(|f| c.pick(&f.paper.coefficients).map(|e| (f.dphi, e)))
         .collect();
-    Ok((s, pts))
+    Ok((source, pts))
 }
 
 /// The log–log slope of a coefficient against Δφ (weighted by 1/SE of ln).
 pub(super) fn log_slope(i: &Input) -> Outcome {
-    let (s, pts) = series_points(i)?;
+    let (source, pts) = series_points(i)?;
     let name = i.coefficient(0)?.symbol();
     let pos: Vec<&(f64, Estimate)> = pts.iter().filter(|(_, e)| e.value > 0.0).collect();
     if pos.len() < 3 {
@@ -385,9 +402,8 @@ pub(super) fn log_slope(i: &Input) -> Outcome {
         e.value,
         e.stderr.hypot(point),
         format!(
-            "log–log slope of {name} over Δφ (from P_init): {}; scene {}",
+            "log–log slope of {name} over Δφ (from P_init): {}; {source}",
             table(&pts),
-            s.scene
         ),
     )
 }
@@ -402,10 +418,9 @@ fn table(pts: &[(f64, Estimate)]) -> String {
 /// Fig. 4a: the mean of β/α (the second estimand's coefficient over the first's) over the
 /// Δφ where both were fitted.
 pub(super) fn beta_over_alpha(i: &Input) -> Outcome {
-    let s = i.scene(0)?;
+    let (groups, source) = series_groups(i)?;
     let (alpha, beta) = (i.coefficient(0)?, i.coefficient(1)?);
-    let r: Vec<Estimate> = s
-        .fits
+    let r: Vec<Estimate> = groups
         .iter()
         .filter_map(|f| {
             Some(ratio_of(
@@ -424,7 +439,7 @@ pub(super) fn beta_over_alpha(i: &Input) -> Outcome {
         m,
         se,
         format!(
-            "mean β/α over {} Δφ: {:.3?}",
+            "mean β/α over {} Δφ: {:.3?}; {source}",
             r.len(),
             r.iter().map(|e| e.value).collect::<Vec<_>>()
         ),
@@ -433,7 +448,7 @@ pub(super) fn beta_over_alpha(i: &Input) -> Outcome {
 
 /// Fig. 4a inset: slope of B against log10 Δφ.
 pub(super) fn b_flat(i: &Input) -> Outcome {
-    let (s, pts) = series_points(i)?;
+    let (source, pts) = series_points(i)?;
     if pts.len() < 3 {
         return Err(Unmeasured::from(format!(
             "B fitted at {} Δφ: needs 3",
@@ -446,17 +461,16 @@ pub(super) fn b_flat(i: &Input) -> Outcome {
     measured(
         e.value,
         e.stderr,
-        format!("slope dB/dlog10 Δφ: {}; scene {}", table(&pts), s.scene),
+        format!("slope dB/dlog10 Δφ: {}; {source}", table(&pts)),
     )
 }
 
 /// α_fit/α_theory at the group where it lies farthest from 1 in ln (agreement "without
 /// adjustable parameters" must hold at every point), with the others in the evidence.
 pub(super) fn theory_extreme(i: &Input) -> Outcome {
-    let s = i.scene(0)?;
+    let (groups, source) = series_groups(i)?;
     let c = i.coefficient(0)?;
-    let r: Vec<(f64, Estimate)> = s
-        .fits
+    let r: Vec<(f64, Estimate)> = groups
         .iter()
         .filter_map(|f| {
             let a = c.pick(&f.paper.coefficients)?;
@@ -480,7 +494,7 @@ pub(super) fn theory_extreme(i: &Input) -> Outcome {
         worst.1.value,
         worst.1.stderr,
         format!(
-            "α_fit/α_theory (Eq. 4, O'Hern's K, M, exact ν) by Δφ: {}; the farthest from 1 judged",
+            "α_fit/α_theory (Eq. 4, O'Hern's K, M, exact ν) by Δφ: {}; the farthest from 1 judged; {source}",
             table(&r)
         ),
     )

@@ -206,7 +206,8 @@ const RAMP: Estimand = Estimand {
     coefficient: None,
 };
 
-/// The Fig. 4a series of `c` over Δφ.
+/// Coefficient `c` over the Fig. 4a series: every group of the Fig. 4a scene; the series'
+/// records also read Fig. S4's fit, its point at Δφ ≃ 0.03 ([`super::data::FIG4A_SHARED`]).
 const fn series(c: Coefficient) -> Estimand {
     fit(Fig4a, At::Every, Reading::Paper, c)
 }
@@ -532,19 +533,30 @@ pub const RECORDS: &[Record] = &[
     ),
     s9("s9.displacement_tails", &[RAMP], sc::ramp_tails),
     s9("s9.avalanches_only_large", &[RAMP], sc::ramp_avalanches),
-    fig4("fig4a.alpha_slope", FIG4A, &[series(Alpha)], sc::log_slope).headline(),
-    fig4("fig4a.beta_slope", FIG4A, &[series(Beta)], sc::log_slope),
+    fig4(
+        "fig4a.alpha_slope",
+        FIG4A,
+        &[series(Alpha), S4_ALPHA],
+        sc::log_slope,
+    )
+    .headline(),
+    fig4(
+        "fig4a.beta_slope",
+        FIG4A,
+        &[series(Beta), S4_BETA],
+        sc::log_slope,
+    ),
     fig4(
         "fig4a.beta_over_alpha",
         FIG4A,
-        &[series(Alpha), series(Beta)],
+        &[series(Alpha), series(Beta), S4_ALPHA, S4_BETA],
         sc::beta_over_alpha,
     ),
-    fig4("fig4a.b_flat", FIG4A, &[series(B)], sc::b_flat),
+    fig4("fig4a.b_flat", FIG4A, &[series(B), S4_B], sc::b_flat),
     fig4(
         "fig4a.theory_worst",
         FIG4A,
-        &[series(Alpha)],
+        &[series(Alpha), S4_ALPHA],
         sc::theory_extreme,
     )
     .headline(),
