@@ -27,7 +27,7 @@ fn files_in(dir: &Path) -> BTreeSet<String> {
 fn committed_decks_equal_the_generator() {
     let packing = isojam::packing::read_packing(&root().join("reference/packing_700")).unwrap();
     let tmp = tempfile::tempdir().unwrap();
-    let decks = committed_decks(&packing, DECKS_COMMAND);
+    let decks = committed_decks(&packing, DECKS_COMMAND).unwrap();
     // every folder of lammps_inputs/ is a generated one
     let folders: BTreeSet<String> = files_in(&root().join("lammps_inputs"))
         .into_iter()

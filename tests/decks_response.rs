@@ -96,7 +96,7 @@ fn reference_ring_responses_match_lammps() {
 fn ring_deck_is_reviewed() {
     let p = reference_packing();
     let spec = response_spec(0.0, 1e-5);
-    let deck = ring_deck(&p, &spec, 1e-12, "relax", "isojam decks (snapshot)");
+    let deck = ring_deck(&p, &spec, 1e-12, "relax", "isojam decks (snapshot)").unwrap();
     insta::assert_snapshot!("lammps_ring_input", &deck.files[0].1);
 }
 
@@ -157,12 +157,7 @@ fn live_liggghts_damped_dynamics_follows_isojam() {
     }
     let p = perturbed(&reference_packing(), 0.002);
     let params = DampedParams::default();
-    let ring = RingDeck {
-        r_in: RESPONSE_R_IN,
-        f0: 0.0,
-        f2: 1e-5,
-        edge: EdgeRule::Dynamic,
-    };
+    let ring = RingDeck::new(RESPONSE_R_IN, 0.0, 1e-5, EdgeRule::Dynamic).unwrap();
     for (steps, ring) in [(10, None), (100, None), (1000, None), (1000, Some(ring))] {
         let crit = Criteria {
             tolerance: Tolerance::Absolute(1e-300),
@@ -174,7 +169,8 @@ fn live_liggghts_damped_dynamics_follows_isojam() {
         match ring {
             None => damped.relax(&mut sys, &mut NoExternal, &mut ()),
             Some(g) => {
-                let mut force = RingForcing::new(g.r_in, g.f0, g.f2, g.edge, &p.disks.pos).unwrap();
+                let mut force =
+                    RingForcing::new(g.r_in, g.f0, g.f2, g.edge(), &p.disks.pos).unwrap();
                 damped.relax(&mut sys, &mut force, &mut ())
             }
         };

@@ -104,7 +104,6 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
             a.ring.check_against(&p)?;
             let spec = a.ring.spec(r_in, p.meta.spec.law);
             spec.validate(p.arena.r_out())?;
-            isojam::decks::lammps::deck_edge(spec.edge)?;
             spec.ftol.validate()?;
             let threshold = spec.ftol.threshold(p.mean_contact_force());
             command.push_str(&format!(
@@ -112,7 +111,7 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
                 spec.f0, spec.f2, spec.edge
             ));
             match a.engine {
-                Engine::Lammps => ring_deck(&p, &spec, threshold, "relax", &command),
+                Engine::Lammps => ring_deck(&p, &spec, threshold, "relax", &command)?,
                 Engine::Liggghts => {
                     if a.steps == 0 {
                         anyhow::bail!("invalid --steps = 0: allowed >= 1");
@@ -120,12 +119,7 @@ pub fn run(a: &DecksArgs, json: bool) -> anyhow::Result<()> {
                     let relax = DampedDeck {
                         params: DampedParams::default(),
                         steps: a.steps,
-                        ring: Some(RingDeck {
-                            r_in,
-                            f0: spec.f0,
-                            f2: spec.f2,
-                            edge: spec.edge,
-                        }),
+                        ring: Some(RingDeck::new(r_in, spec.f0, spec.f2, spec.edge)?),
                     };
                     damped_relax(&p, &relax, "relax", &command)?
                 }

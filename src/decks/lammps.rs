@@ -132,19 +132,6 @@ pub(crate) fn freeze_ring(group: &str) -> String {
     format!("group {group} variable inring\nvariable member atom gmask({group})\n")
 }
 
-/// `edge` when a deck can carry it: every rule but [`EdgeRule::DynamicUntilStill`], whose
-/// freeze waits on the packing's displacements over a window, which a `minimize` cannot watch.
-pub fn deck_edge(edge: EdgeRule) -> crate::Result<EdgeRule> {
-    match edge {
-        EdgeRule::DynamicUntilStill(_) => Err(crate::IsojamError::invalid(
-            "forcing",
-            edge,
-            "dynamic, frozen or dynamic-then-frozen[:N] in a LAMMPS or LIGGGHTS deck (dynamic-until-still freezes when the packing stands still, which a deck cannot watch)",
-        )),
-        _ => Ok(edge),
-    }
-}
-
 /// The relaxation commands of a deck: `stage(total)`, or under dynamic-then-frozen:N with
 /// N < `total`, `stage(N)`, the freeze ([`freeze_ring`]) and `stage(total − N)` (the
 /// relaxation's iterations or steps split at the freeze).
@@ -153,7 +140,7 @@ pub(crate) fn staged(
     total: usize,
     stage: impl Fn(usize) -> String,
 ) -> String {
-    match ring.map(|g| g.edge) {
+    match ring.map(RingDeck::edge) {
         Some(EdgeRule::DynamicThenFrozen(n)) if n < total => format!(
             "{}# ring edge: freeze membership after {n} iterations\n{}{}",
             stage(n),
@@ -164,20 +151,11 @@ pub(crate) fn staged(
     }
 }
 
-/// The extra final-dump column of a ring deck (` v_member`), empty without a ring.
-pub(crate) fn member_column(ring: Option<&RingDeck>) -> &'static str {
-    if ring.is_some() {
-        " v_member"
-    } else {
-        ""
-    }
-}
-
 /// The columns of a relaxation deck's final dump: `id type x y radius` (what `isojam import
 /// --lammps-dump` reads back into a packing), plus `v_member` (1 for a disk the ring forces)
 /// with a ring (what `isojam respond --from-lammps-dump` needs to rebuild the applied forces).
-pub fn final_columns(ring: Option<&RingDeck>) -> String {
-    format!("id type x y radius{}", member_column(ring))
+pub fn final_columns(ring: bool) -> String {
+    format!("id type x y radius{}", if ring { " v_member" } else { "" })
 }
 
 /// The final-state dump of relaxation deck `name`.
@@ -185,7 +163,8 @@ pub fn final_dump(name: &str) -> String {
     format!("final_{name}.dump")
 }
 
-/// The ring forcing of Eq. A1 in a relaxation deck.
+/// The ring forcing of Eq. A1 in a relaxation deck, made by [`RingDeck::new`] (so its edge
+/// rule is one a deck can carry).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RingDeck {
     pub r_in: f64,
@@ -196,7 +175,28 @@ pub struct RingDeck {
     /// frozen evaluates it once into a static group (`group … variable`, read back with `gmask`;
     /// `fix store/state 0` stores zeros for a variable in this build); dynamic-then-frozen:N runs a
     /// first `minimize` of N iterations with the dynamic test, stores it, and goes on.
-    pub edge: EdgeRule,
+    edge: EdgeRule,
+}
+
+impl RingDeck {
+    /// The ring of Eq. A1 at `r_in` with `f0`, `f2` under membership rule `edge`: every rule
+    /// but [`EdgeRule::DynamicUntilStill`], whose freeze waits on the packing's displacements
+    /// over a window, which a `minimize` cannot watch.
+    pub fn new(r_in: f64, f0: f64, f2: f64, edge: EdgeRule) -> crate::Result<Self> {
+        match edge {
+            EdgeRule::DynamicUntilStill(_) => Err(crate::IsojamError::invalid(
+                "forcing",
+                edge,
+                "dynamic, frozen or dynamic-then-frozen[:N] in a LAMMPS or LIGGGHTS deck (dynamic-until-still freezes when the packing stands still, which a deck cannot watch)",
+            )),
+            _ => Ok(RingDeck { r_in, f0, f2, edge }),
+        }
+    }
+
+    /// The membership rule.
+    pub fn edge(&self) -> EdgeRule {
+        self.edge
+    }
 }
 
 /// What a relaxation deck relaxes: the packing in its arena, optionally forced by a ring, to
@@ -359,7 +359,7 @@ thermo 1000\n\
 {minimise}\
 write_dump all custom {dump} {columns} modify format float %.17g sort id\n",
         dump = final_dump(name),
-        columns = final_columns(relax.ring.as_ref()),
+        columns = final_columns(relax.ring.is_some()),
         n = p.disks.len(),
         law = p.meta.spec.law.name(),
         setup = fire_setup(p.meta.spec.law, "data.packing"),

@@ -141,7 +141,7 @@ pub fn damped_relax(p: &Packing, relax: &DampedDeck, name: &str, command: &str) 
     relax.params.validate()?;
     let steps = relax.steps;
     let run = staged(relax.ring.as_ref(), steps, |k| format!("run {k}\n"));
-    let columns = final_columns(relax.ring.as_ref());
+    let columns = final_columns(relax.ring.is_some());
     let format = if relax.ring.is_some() {
         "%d %d %.17g %.17g %.17g %g"
     } else {

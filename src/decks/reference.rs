@@ -117,7 +117,7 @@ pub fn regenerate(root: &Path, command: &str) -> Result<serde_json::Value> {
     let set_c = regenerate_response(root, &packing)?;
     // the response runs wrote their decks with a run-internal command line: write the
     // committed decks once more, as `isojam reference decks` does (header aside, the same bytes)
-    for (folder, deck) in committed_decks(&packing, command) {
+    for (folder, deck) in committed_decks(&packing, command)? {
         deck.write(&root.join(folder))?;
     }
     let provenance = serde_json::json!({
@@ -355,33 +355,33 @@ pub const DECKS_COMMAND: &str = "isojam reference decks";
 pub fn committed_decks(
     packing: &crate::packing::Packing,
     command: &str,
-) -> Vec<(&'static str, super::Deck)> {
+) -> Result<Vec<(&'static str, super::Deck)>> {
     let threshold = RESPONSE_FTOL * packing.mean_contact_force();
     let mut response = super::Deck { files: Vec::new() };
     for (kind, f0, f2) in response_sweep() {
         let name = format!("{kind}_{:e}", f0 + f2);
         let deck =
-            super::response::ring_deck(packing, &response_spec(f0, f2), threshold, &name, command);
+            super::response::ring_deck(packing, &response_spec(f0, f2), threshold, &name, command)?;
         for (file, text) in deck.files {
             if !response.files.iter().any(|(f, _)| *f == file) {
                 response.files.push((file, text));
             }
         }
     }
-    vec![
+    Ok(vec![
         (
             "lammps_inputs/static_700",
             static_contacts(packing, command),
         ),
         ("lammps_inputs/response_700", response),
-    ]
+    ])
 }
 
 /// `isojam reference decks`: rewrites [`committed_decks`] under `root` from
 /// `root/reference/packing_700`; returns the folders written and their file counts.
 pub fn write_committed_decks(root: &Path, command: &str) -> Result<Vec<(String, usize)>> {
     let packing = crate::packing::read_packing(&root.join("reference/packing_700"))?;
-    committed_decks(&packing, command)
+    committed_decks(&packing, command)?
         .into_iter()
         .map(|(folder, deck)| {
             deck.write(&root.join(folder))?;

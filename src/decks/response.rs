@@ -46,19 +46,14 @@ pub fn ring_deck(
     threshold: f64,
     name: &str,
     command: &str,
-) -> super::Deck {
+) -> Result<super::Deck> {
     let relax = RelaxDeck {
         ftol: threshold,
         max_iterations: spec.max_iterations,
         dt: spec.fire.dt,
-        ring: Some(RingDeck {
-            r_in: spec.r_in,
-            f0: spec.f0,
-            f2: spec.f2,
-            edge: spec.edge,
-        }),
+        ring: Some(RingDeck::new(spec.r_in, spec.f0, spec.f2, spec.edge)?),
     };
-    fire_relax(packing, &relax, name, command)
+    Ok(fire_relax(packing, &relax, name, command))
 }
 
 /// Writes the deck `name` into `dir`, runs LAMMPS on `ranks`, reads its final dump and
@@ -72,14 +67,13 @@ pub fn lammps_response(
     name: &str,
 ) -> Result<EngineResponse> {
     spec.validate(packing.arena.r_out())?;
-    super::lammps::deck_edge(spec.edge)?;
     let deck = ring_deck(
         packing,
         spec,
         threshold,
         name,
         "isojam (LAMMPS ring response)",
-    );
+    )?;
     deck.write(dir)?;
     let log = run_lammps_ranks(dir, deck.input(), ranks)?;
     let dump_path = dir.join(final_dump(name));
@@ -133,12 +127,7 @@ pub fn read_final_state(packing: &Packing, path: &Path) -> Result<FinalState> {
             bad(format!(
                 "no `{c}` column (has {:?}; a ring deck of `isojam decks --r-in` dumps {})",
                 dump.columns,
-                super::lammps::final_columns(Some(&RingDeck {
-                    r_in: 0.0,
-                    f0: 0.0,
-                    f2: 0.0,
-                    edge: crate::forcing::EdgeRule::Dynamic,
-                }))
+                super::lammps::final_columns(true)
             ))
         })
     };
