@@ -115,6 +115,11 @@ pub struct RingForcing {
     rule: EdgeRule,
     evaluations: usize,
     members: Vec<bool>,
+    /// The indices of the disks forced now (`members[i]`), in no particular order: the force
+    /// pass visits only these.
+    forced: Vec<usize>,
+    /// [`RingBand`] of `r_in`: which disks the membership test needs to look at.
+    band: RingBand,
     flips: Vec<u32>,
     early_stop: bool,
     /// The forced disks once membership is frozen (filled at the first early-stop check).
@@ -147,6 +152,35 @@ pub fn in_ring(rho: f64, r_in: f64) -> bool {
     (rho - r_in).abs() <= 0.5 * MEAN_DIAMETER
 }
 
+/// Bounds on `|x|²` outside which [`in_ring`]`(|x|, r_in)` is false for certain, so that the
+/// membership test takes the square root of only the disks near the ring's edges (the same
+/// answer, bit for bit: `|x|` is `sqrt(|x|²)` correctly rounded, and the bounds keep a
+/// relative margin of 1e-9 that no rounding crosses).
+#[derive(Debug, Clone, Copy)]
+struct RingBand {
+    below: f64,
+    above: f64,
+}
+
+impl RingBand {
+    const MARGIN: f64 = 1e-9;
+
+    fn new(r_in: f64) -> Self {
+        let (lo, hi) = (r_in - 0.5 * MEAN_DIAMETER, r_in + 0.5 * MEAN_DIAMETER);
+        RingBand {
+            below: lo * lo * (1.0 - Self::MARGIN),
+            above: hi * hi * (1.0 + Self::MARGIN),
+        }
+    }
+
+    /// Whether a disk at `x` lies in the ring ([`in_ring`]).
+    #[inline]
+    fn contains(self, x: Vec2, r_in: f64) -> bool {
+        let s = x.norm_squared();
+        s >= self.below && s <= self.above && in_ring(x.norm(), r_in)
+    }
+}
+
 impl RingForcing {
     /// A ring forcing on a packing whose initial positions are `initial`.
     pub fn new(r_in: f64, f0: f64, f2: f64, rule: EdgeRule, initial: &[Vec2]) -> Result<Self> {
@@ -158,6 +192,7 @@ impl RingForcing {
                 return Err(IsojamError::invalid(name, v, "finite"));
             }
         }
+        let members: Vec<bool> = initial.iter().map(|x| in_ring(x.norm(), r_in)).collect();
         Ok(RingForcing {
             r_in,
             f0,
@@ -165,7 +200,9 @@ impl RingForcing {
             theta0: 0.0,
             rule,
             evaluations: 0,
-            members: initial.iter().map(|x| in_ring(x.norm(), r_in)).collect(),
+            forced: (0..members.len()).filter(|&i| members[i]).collect(),
+            members,
+            band: RingBand::new(r_in),
             flips: vec![0; initial.len()],
             early_stop: false,
             frozen: None,
@@ -345,11 +382,17 @@ impl ExternalForce for RingForcing {
 
     fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
         if self.is_dynamic() {
+            let (band, r_in) = (self.band, self.r_in);
             for (i, x) in pos.iter().enumerate() {
-                let now = in_ring(x.norm(), self.r_in);
+                let now = band.contains(*x, r_in);
                 if now != self.members[i] {
                     self.members[i] = now;
                     self.flips[i] += 1;
+                    if now {
+                        self.forced.push(i);
+                    } else {
+                        self.forced.retain(|&j| j != i);
+                    }
                 }
             }
         }
@@ -357,10 +400,8 @@ impl ExternalForce for RingForcing {
         if self.is_dynamic() {
             self.freeze_when_still(pos);
         }
-        for (i, x) in pos.iter().enumerate() {
-            if self.members[i] {
-                forces[i] += self.force_at(*x);
-            }
+        for &i in &self.forced {
+            forces[i] += self.force_at(pos[i]);
         }
     }
 }
@@ -368,6 +409,34 @@ impl ExternalForce for RingForcing {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The squared-radius prefilter gives `in_ring`'s answer bit for bit, also for disks a few
+    /// ulps from either edge (where the chattering disks of Eq. A1's dynamic membership sit).
+    #[test]
+    fn ring_band_is_in_ring() {
+        for r_in in [0.500001, 0.6, 5.466329896559702, 21.868141508755667, 43.7] {
+            let band = RingBand::new(r_in);
+            for edge in [r_in - 0.5, r_in + 0.5] {
+                for k in -40i64..=40 {
+                    // edge ± k ulps, and ± k × 1e-10 relative
+                    let near = [
+                        f64::from_bits((edge.to_bits() as i64 + k) as u64),
+                        edge * (1.0 + k as f64 * 1e-10),
+                    ];
+                    for rho in near {
+                        for th in [0.0f64, 0.3, 1.1, 2.9, 4.4] {
+                            let x = Vec2::new(rho * th.cos(), rho * th.sin());
+                            assert_eq!(
+                                band.contains(x, r_in),
+                                in_ring(x.norm(), r_in),
+                                "r_in {r_in}, ρ {rho:e}, θ {th}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn force_is_eq_a1() {
