@@ -280,26 +280,31 @@ impl AuditData {
             .collect()
     }
 
-    /// Fig. 4a's series, by increasing Δφ: the Fig. 4a scene's groups and the group of
-    /// [`FIG4A_SHARED`] when its scene ran with the same N and ring (it replaces a Fig. 4a group
-    /// at the same target Δφ, so a Δφ has one estimate).
+    /// Fig. 4a's series, by increasing Δφ: the Fig. 4a scene's groups and
+    /// [`AuditData::fig4a_shared`] (it replaces a Fig. 4a group at the same target Δφ, so a Δφ
+    /// has one estimate).
     pub fn fig4a_series(&self) -> std::result::Result<Vec<&GroupFit>, SceneFailure> {
         let mut series: Vec<&GroupFit> = self.scene(SceneId::Fig4a)?.fits.iter().collect();
-        let (ratio, id) = FIG4A_SHARED;
-        let shared = self.scene(id).ok().and_then(|s| {
-            s.fits.iter().find(|f| {
-                (f.ratio - ratio).abs() <= 1e-6 * ratio
-                    && series
-                        .iter()
-                        .all(|g| g.key.n == f.key.n && (g.ratio - f.ratio).abs() <= 1e-6 * ratio)
-            })
-        });
-        if let Some(f) = shared {
+        if let Some(f) = self.fig4a_shared() {
             series.retain(|g| g.key.dphi_target != f.key.dphi_target);
             series.push(f);
         }
         series.sort_by(|a, b| a.dphi.total_cmp(&b.dphi));
         Ok(series)
+    }
+
+    /// The group of [`FIG4A_SHARED`] that joins Fig. 4a's series: its ring of its scene, when
+    /// that scene and Fig. 4a ran with the same N and ring (the same packings).
+    pub fn fig4a_shared(&self) -> Option<&GroupFit> {
+        let own = &self.scene(SceneId::Fig4a).ok()?.fits;
+        let (ratio, id) = FIG4A_SHARED;
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * ratio;
+        self.scene(id).ok()?.fits.iter().find(|f| {
+            same(f.ratio, ratio)
+                && own
+                    .iter()
+                    .all(|g| g.key.n == f.key.n && same(g.ratio, f.ratio))
+        })
     }
 
     /// The result of scene `name`, or why there is none.

@@ -401,9 +401,13 @@ pub fn fig4a(d: &AuditData) -> Result<String, PlotError> {
                 .map(|t| (x, t.alpha))
         })
         .collect();
+    let fit = match d.fig4a_shared() {
+        Some(f) => format!(" (fit; Δφ = {:.3} from Fig. S4)", f.dphi),
+        None => " (fit)".to_string(),
+    };
     let mut series: Vec<Series> = vec![
-        estimates("α (fit)", RED, &a),
-        estimates("β (fit)", BLUE, &b),
+        estimates(&format!("α{fit}"), RED, &a),
+        estimates(&format!("β{fit}"), BLUE, &b),
         Series::line("Eq. 4 (O'Hern prefactors)", BLACK, theory.clone()),
         Series::line(
             "Eq. 4 / 9 (paper: β ≃ α/9)",

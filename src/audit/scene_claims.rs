@@ -353,10 +353,7 @@ fn series_groups<'a>(
     let s = i.scene(0)?;
     let groups = i.data.fig4a_series()?;
     let (_, shared) = FIG4A_SHARED;
-    let source = match groups
-        .iter()
-        .find(|f| !s.fits.iter().any(|g| std::ptr::eq(g, **f)))
-    {
+    let source = match i.data.fig4a_shared() {
         Some(f) => format!("scene {}, Δφ {:.4} from {shared}", s.scene, f.dphi),
         None => format!("scene {}", s.scene),
     };
