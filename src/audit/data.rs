@@ -430,21 +430,25 @@ pub fn collect(
     let scenes = audit_scenes(variant, switches)?;
     let batch: Vec<Scene> = scenes.iter().map(|(_, s)| s.clone()).collect();
     let plan = Plan::of(&batch, &out.join("packings"));
-    // independent stages side by side, so that both cores stay busy
+    // independent stages side by side, so that both cores stay busy: the sweeps beside the
+    // packings and the batch (the batch used to wait for them, one core idle for about 15 s
+    // with the packings cached), the first packing's studies beside the batch
     step("scaling sweep, stability map and packings", 0, 0);
     let all: Vec<usize> = (0..plan.packings.len()).collect();
-    let (side, made) = rayon::join(sweeps, || make_packings(&batch, &plan.packings, &all));
-    let packings = Packings::made(made);
-    let tasks: Vec<usize> = (0..plan.tasks.len())
-        .filter(|&t| packings.have[plan.tasks[t].packing()].is_some())
-        .collect();
-    let progress = |done: usize, total: usize| step("relaxations", done, total);
     let fig3b = fig3b_index(&scenes)?;
-    let first = first_of(&plan, &packings, fig3b);
-    let (outcomes, studies) = rayon::join(
-        || execute(&plan, &batch, &tasks, &packings.have, &progress),
-        || first_packing_studies(first, &batch[fig3b]),
-    );
+    let progress = |done: usize, total: usize| step("relaxations", done, total);
+    let (side, (packings, outcomes, studies)) = rayon::join(sweeps, || {
+        let packings = Packings::made(make_packings(&batch, &plan.packings, &all));
+        let tasks: Vec<usize> = (0..plan.tasks.len())
+            .filter(|&t| packings.have[plan.tasks[t].packing()].is_some())
+            .collect();
+        let first = first_of(&plan, &packings, fig3b);
+        let (outcomes, studies) = rayon::join(
+            || execute(&plan, &batch, &tasks, &packings.have, &progress),
+            || first_packing_studies(first, &batch[fig3b]),
+        );
+        (packings, outcomes, studies)
+    });
     let metas = scene_metas(&plan, fig3b, |k| {
         crate::packing::read_packing(&plan.packings[k].dir).ok()
     });

@@ -61,7 +61,8 @@ pub fn prepare_packings(scenes: &[Scene], cache: &Path) -> Result<Vec<(PathBuf, 
 }
 
 /// The packings `which` of `keys` (indices), read or made in parallel, largest first (the
-/// batch ends sooner when the long jobs start early); `None` for a packing not asked for.
+/// batch ends sooner when the long jobs start early), each its own rayon leaf (a leaf runs its
+/// items one after another); `None` for a packing not asked for.
 pub fn make_packings(
     scenes: &[Scene],
     keys: &[PackingKey],
@@ -71,6 +72,7 @@ pub fn make_packings(
     order.sort_by_key(|&k| std::cmp::Reverse(keys[k].n));
     let made: Vec<(usize, Result<Packing>)> = order
         .par_iter()
+        .with_max_len(1)
         .map(|&k| {
             let key = &keys[k];
             (k, packing_for(&scenes[key.scene], key))
