@@ -116,14 +116,12 @@ pub struct RingForcing {
     evaluations: usize,
     members: Vec<bool>,
     /// The indices of the disks forced now (`members[i]`), in no particular order: the force
-    /// pass visits only these.
+    /// pass and the early stop's checks visit only these.
     forced: Vec<usize>,
     /// [`RingBand`] of `r_in`: which disks the membership test needs to look at.
     band: RingBand,
     flips: Vec<u32>,
     early_stop: bool,
-    /// The forced disks once membership is frozen (filled at the first early-stop check).
-    frozen: Option<Vec<usize>>,
     /// Positions at the start (the early stop's [`RingForcing::streaming`]).
     initial: Vec<Vec2>,
     /// [`EdgeRule::DynamicUntilStill`]: the positions and the total flip count at the start
@@ -205,7 +203,6 @@ impl RingForcing {
             band: RingBand::new(r_in),
             flips: vec![0; initial.len()],
             early_stop: false,
-            frozen: None,
             initial: initial.to_vec(),
             window: None,
         })
@@ -229,18 +226,12 @@ impl RingForcing {
     /// memberships are read: a membership still re-evaluated has every forced disk within
     /// `D/2` of `r_in` at the last evaluation, and no step moves a disk by `D/2` (FIRE's
     /// `dmax` is 0.1 D). Reads only the forced disks.
-    pub fn flowed(&mut self, pos: &[Vec2]) -> bool {
-        if self.is_dynamic() {
-            return false;
-        }
-        let members = &self.members;
-        let forced = self
-            .frozen
-            .get_or_insert_with(|| (0..members.len()).filter(|&i| members[i]).collect());
-        let r_in = self.r_in;
-        forced
-            .iter()
-            .any(|&i| (pos[i].norm() - r_in).abs() > MEAN_DIAMETER)
+    pub fn flowed(&self, pos: &[Vec2]) -> bool {
+        !self.is_dynamic()
+            && self
+                .forced
+                .iter()
+                .any(|&i| (pos[i].norm() - self.r_in).abs() > MEAN_DIAMETER)
     }
 
     /// The same forcing with its dipole turned to `theta0` (rad, finite).
@@ -314,11 +305,9 @@ impl RingForcing {
     /// thousands of iterations before [`RingForcing::flowed`] can be (only once frozen). Reads
     /// only the forced disks' positions.
     pub fn streaming(&self, pos: &[Vec2]) -> bool {
-        let far = |i: usize| (pos[i] - self.initial[i]).norm() > STREAM_DISPLACEMENT;
-        match &self.frozen {
-            Some(forced) => forced.iter().any(|&i| far(i)),
-            None => (0..pos.len()).any(|i| self.members[i] && far(i)),
-        }
+        self.forced
+            .iter()
+            .any(|&i| (pos[i] - self.initial[i]).norm() > STREAM_DISPLACEMENT)
     }
 
     /// Whether membership is still re-evaluated.
