@@ -431,8 +431,8 @@ pub fn collect(
     let batch: Vec<Scene> = scenes.iter().map(|(_, s)| s.clone()).collect();
     let plan = Plan::of(&batch, &out.join("packings"));
     // independent stages side by side, so that both cores stay busy: the sweeps beside the
-    // packings and the batch (the batch used to wait for them, one core idle for about 15 s
-    // with the packings cached), the first packing's studies beside the batch
+    // packings and the batch (which need nothing from them), the first packing's studies
+    // beside the batch
     step("scaling sweep, stability map and packings", 0, 0);
     let all: Vec<usize> = (0..plan.packings.len()).collect();
     let fig3b = fig3b_index(&scenes)?;

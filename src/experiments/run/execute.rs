@@ -42,9 +42,8 @@ pub fn execute(
             total,
         )
     };
-    // one task per rayon leaf: a leaf runs its tasks one after another, and with rayon's
-    // default split the last leaf of the default audit kept one core busy alone from 188 s to
-    // 275 s of 286 (2026-12-22, packings cached; 203 s with one task per leaf)
+    // one task per rayon leaf: a leaf runs its tasks one after another, so under rayon's
+    // default split the last leaf keeps one core busy while the others wait
     tasks
         .par_iter()
         .with_max_len(1)
