@@ -425,8 +425,9 @@ fn fig4b_reads_the_fig3b_and_s4_fits_at_their_rings() {
     let (_, at8) = rings.iter().find(|(_, f)| f.ratio == 8.0).unwrap();
     assert_eq!(*at8, &fig3b.fits[0]);
     let claims = parse_claims(CLAIMS_TOML).unwrap();
-    let measure =
-        |id: &str| isojam::audit::measure::measure(record(id).unwrap(), &data, &claims).unwrap();
+    let measure = |id: &str| {
+        isojam::audit::claims::record::measure(record(id).unwrap(), &data, &claims).unwrap()
+    };
     let (ratio8, alpha) = (measure("fig4b.theory_ratio8"), measure("fig3b.alpha"));
     let theory = at8.alpha_theory.unwrap();
     // the same α: (α/t)·t returns α to rounding
@@ -459,7 +460,8 @@ fn fig4a_reads_the_s4_fit_at_its_dphi() {
     assert!(data.fig4a_series().unwrap().contains(&&s4));
     let claims = parse_claims(CLAIMS_TOML).unwrap();
     let slope =
-        isojam::audit::measure::measure(record("fig4a.b_flat").unwrap(), &data, &claims).unwrap();
+        isojam::audit::claims::record::measure(record("fig4a.b_flat").unwrap(), &data, &claims)
+            .unwrap();
     assert!(slope.evidence.contains("from s4-s6"), "{}", slope.evidence);
     // a Fig. 4a group at S4's target Δφ is replaced by S4's
     if let Some(Ok(f4a)) = data.scenes.get_mut(&SceneId::Fig4a) {

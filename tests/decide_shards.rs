@@ -5,8 +5,8 @@
 //! relaxed twice: about 4 minutes on 2 cores), so `#[ignore]`d: run with
 //! `cargo test --release --test decide_shards -- --ignored`.
 
-use isojam::audit::decide::{decide_claims, second_stage};
-use isojam::audit::shard::{merge_shards, run_second_stage_shard, ShardOf};
+use isojam::audit::decide::{decide_claims, paper_design, second_stage};
+use isojam::audit::run::shard::{merge_shards, run_second_stage_shard, ShardOf};
 use isojam::audit::{measure_claims, parse_claims, AuditData, CLAIMS_TOML};
 use std::path::{Path, PathBuf};
 
@@ -50,16 +50,17 @@ fn timeless_rows(dir: &Path, scene: &str) -> Vec<String> {
 fn second_stage_shards_merge_to_the_unsharded_stage() {
     let t = tempfile::tempdir().unwrap();
     let whole_dir = t.path().join("whole");
-    let whole = second_stage(2, &whole_dir, &noop).unwrap();
+    let design = paper_design();
+    let whole = second_stage(&design, 2, &whole_dir, &noop).unwrap();
     let dirs: Vec<PathBuf> = (1..=2)
         .map(|k| {
             let d = t.path().join(format!("shard{k}"));
-            run_second_stage_shard(2, &d, ShardOf { k, n: 2 }, &noop).unwrap();
+            run_second_stage_shard(&design, 2, &d, ShardOf { k, n: 2 }, &noop).unwrap();
             d
         })
         .collect();
     let merged_dir = t.path().join("merged");
-    let merged = merge_shards(&dirs, &merged_dir, &noop).unwrap();
+    let merged = merge_shards(&dirs, &merged_dir, &design, &noop).unwrap();
     assert_eq!(merged.second_stage, Some(2));
     assert_eq!(measured(&merged.data), measured(&whole));
     for scene in ["fig3b", "s4-s6", "fig4b"] {
@@ -71,7 +72,7 @@ fn second_stage_shards_merge_to_the_unsharded_stage() {
     }
     // one shard given twice is refused, naming the missing one
     let twice = [dirs[0].clone(), dirs[0].clone()];
-    let e = merge_shards(&twice, &t.path().join("twice"), &noop)
+    let e = merge_shards(&twice, &t.path().join("twice"), &design, &noop)
         .err()
         .expect("a merge without shard 2/2")
         .to_string();

@@ -3,8 +3,8 @@
 //! designs on the same packings, and the chart and report section drawn from the committed
 //! `reference/speed_accuracy.csv`.
 
-use isojam::audit::plots::speed_accuracy as chart;
-use isojam::audit::speed::sentences;
+use isojam::audit::report::plots::speed_accuracy as chart;
+use isojam::audit::report::speed::sentences;
 use isojam::experiments::response::Method;
 use isojam::experiments::run::Estimate;
 use isojam::experiments::scene::Scene;

@@ -230,8 +230,9 @@ fn the_map_sees_every_failure() {
         }
     }
     assert_eq!(map.limits().len(), SCANS.len());
-    let svg = isojam::audit::stability::plot(&map).unwrap();
+    let svg = isojam::audit::report::stability::plot(&map).unwrap();
     assert!(svg.contains("Stability map"));
-    let md = isojam::audit::document::markdown(&isojam::audit::stability::section(&map));
+    let md =
+        isojam::audit::report::document::markdown(&isojam::audit::report::stability::section(&map));
     assert!(md.contains("## Stability map") && !md.contains("NaN"));
 }

@@ -1,8 +1,8 @@
 //! `isojam audit --decide`: a two-stage design (Stein 1945) for the headline claims.
 //!
 //! The default audit is the pilot. From its between-packing scatter each undecided headline
-//! claim (the records marked `decide` in [`super::table`], [`decide_claims`]) has a number of
-//! packings `k` that would decide it ([`super::Judgement::packings_to_decide`]); the second
+//! claim (the records marked `decide` in [`super::claims::table`], [`decide_claims`]) has a number of
+//! packings `k` that would decide it ([`super::claims::Judgement::packings_to_decide`]); the second
 //! stage runs the largest such `k` the budget allows on **fresh** packings (seeds from
 //! [`SECOND_STAGE_SEED`], never the pilot's, so that no claim is decided by optional
 //! stopping), relaxes the scenes those claims read ([`second_stage_scenes`]: Fig. 3b, Figs.
@@ -13,17 +13,23 @@
 //! (σ(α) ≤ 10 %, σ(B) ≤ 0.1 on Fig. 3b) is itself uncertain; when the second stage misses a
 //! target and the rest of the budget reaches it, the stage is topped up with the next fresh
 //! seeds, sized from its own scatter ([`top_up_packings`], [`top_up`]), and again while a
-//! target is missed and the budget reaches it.
+//! target is missed and the budget reaches it ([`run`]).
+//!
+//! This module is the top of the audit: it knows the claims (which ones decide, and their
+//! precision targets), hands the run layer the scenes they read ([`Design`]), and judges and
+//! writes what comes back.
 
-use super::data::{AuditData, SceneId, Variant};
-use super::report::AuditRow;
-use super::table::{Precision, Record, RECORDS};
-use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes, SceneResult};
-use crate::experiments::scene::Scene;
-use crate::packing::PackingMeta;
-use crate::{IsojamError, Result};
-use std::collections::BTreeMap;
-use std::path::Path;
+use super::claims::{judge_all, measure_claims, AuditRow, Claim, MeasurementRecord};
+use super::claims::{Precision, Record, RECORDS};
+use super::report::{write_report, Judged, RunRecord};
+use super::run::shard::{merge_shards, run_second_stage_shard, ShardOf, ShardRecord};
+pub use super::run::stage::{
+    pilot_cost, second_stage, second_stage_scene, stage_cpu_seconds, top_up, Design,
+    SECOND_STAGE_SEED,
+};
+use super::run::{AuditData, SceneId, Variant};
+use crate::Result;
+use std::path::{Path, PathBuf};
 
 /// The claims the second stage decides, in the table's order.
 pub fn decide_claims() -> impl Iterator<Item = &'static Record> {
@@ -43,72 +49,6 @@ pub fn second_stage_scenes() -> Vec<SceneId> {
     }
     out
 }
-
-/// The second stage's design: on each fresh packing, the dipolar relaxations of its scenes
-/// only, every amplitude with both signs at the scenes' orientation. Every decide claim reads
-/// α and B of the dipolar fits (`P_b − P_l = α S_l²`, `S_b = (1 + B) S_l`), which no
-/// isotropic or combined relaxation enters, so dropping those leaves each estimand as the
-/// pilot's and saves their seconds.
-pub fn second_stage_scene(id: SceneId, seeds: &[u64]) -> Result<Scene> {
-    let mut s = Scene::load(id.name())?.variant(false);
-    s.packing.seeds = seeds.to_vec();
-    s.forcing.isotropic.clear();
-    s.forcing.combined.clear();
-    Ok(s)
-}
-
-/// CPU seconds a second stage spent: its distinct relaxations' seconds and the generation
-/// seconds of its packings (each once: every scene of the stage relaxes the same packings).
-pub fn stage_cpu_seconds(data: &AuditData) -> f64 {
-    let scenes: Vec<&crate::experiments::run::SceneResult> = data
-        .scenes
-        .values()
-        .filter_map(|s| s.as_ref().ok())
-        .collect();
-    let relaxations =
-        crate::experiments::run::RelaxationTime::of(scenes.iter().flat_map(|s| &s.rows)).seconds;
-    relaxations + data.packings.iter().map(|m| m.cost.seconds).sum::<f64>()
-}
-
-/// One relaxation of the pilot as [`pilot_cost`] reads it from a relaxations.csv.
-#[derive(Debug, serde::Deserialize)]
-struct CostRow {
-    seed: u64,
-    kind: String,
-    seconds: f64,
-}
-
-/// CPU seconds per fresh packing of the second stage, from the pilot's folder `out`: the mean
-/// over the pilot's Fig. 3b packings of each one's generation seconds (its record) plus the
-/// seconds of its dipolar relaxations in the second stage's scenes (their relaxations.csv,
-/// which hold each scene's own relaxations once). The pilot ran the same relaxations on
-/// packings of the same protocol, so this is what the second stage costs per packing on a
-/// machine loaded as the pilot's was.
-pub fn pilot_cost(out: &Path) -> Result<f64> {
-    let fig3b = Scene::load(SceneId::Fig3b.name())?.variant(false);
-    let mut per_seed: BTreeMap<u64, f64> = BTreeMap::new();
-    for dir in packing_dirs(&fig3b, &out.join("packings")) {
-        let meta = crate::packing::read_packing(&dir)?.meta;
-        per_seed.insert(meta.spec.seed, meta.cost.seconds);
-    }
-    for id in second_stage_scenes() {
-        let path = out.join(id.name()).join("relaxations.csv");
-        let text = std::fs::read_to_string(&path).map_err(|e| IsojamError::Io {
-            path: path.clone(),
-            source: e,
-        })?;
-        let rows: Vec<CostRow> = crate::io::csv_rows(&text, &path.display().to_string())?;
-        for r in rows.iter().filter(|r| r.kind == "dipolar") {
-            if let Some(s) = per_seed.get_mut(&r.seed) {
-                *s += r.seconds;
-            }
-        }
-    }
-    Ok(per_seed.values().sum::<f64>() / per_seed.len().max(1) as f64)
-}
-
-/// The first seed of the second stage's packings (the pilot's are 1–3, `--full`'s 1–6).
-pub const SECOND_STAGE_SEED: u64 = 1001;
 
 /// What the second stage will run, from the pilot.
 #[derive(Debug, Clone, PartialEq)]
@@ -174,98 +114,6 @@ fn packings_for_precision(row: &AuditRow, precision: Precision) -> Option<usize>
         .then(|| (k0 * (m.uncertainty / wanted).powi(2)).ceil() as usize)
 }
 
-/// The seeds of the second stage's packings `from..from + k` (0-based within the stage).
-fn stage_seeds(from: usize, k: usize) -> Vec<u64> {
-    let first = SECOND_STAGE_SEED + from as u64;
-    (first..first + k as u64).collect()
-}
-
-/// One scene of a stage with its result.
-pub type Relaxed = (SceneId, Scene, Result<SceneResult>);
-
-/// The second stage's scenes ([`second_stage_scenes`]) on `seeds`.
-fn stage_scenes(seeds: &[u64]) -> Result<Vec<(SceneId, Scene)>> {
-    second_stage_scenes()
-        .into_iter()
-        .map(|id| Ok((id, second_stage_scene(id, seeds)?)))
-        .collect()
-}
-
-/// The scenes of a second stage of `k` packings (seeds from [`SECOND_STAGE_SEED`]), what a
-/// shard of it slices.
-pub fn second_stage_batch(k: usize) -> Result<Vec<(SceneId, Scene)>> {
-    stage_scenes(&stage_seeds(0, k))
-}
-
-/// The second stage's scenes on `seeds`, relaxed under `out/packings`, with the packings that
-/// could not be made.
-fn relax_stage(
-    seeds: &[u64],
-    out: &Path,
-    step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> Result<(Vec<Relaxed>, Vec<String>)> {
-    let (ids, scenes): (Vec<SceneId>, Vec<Scene>) = stage_scenes(seeds)?.into_iter().unzip();
-    let cache = out.join("packings");
-    step("second-stage packings", 0, 0);
-    let failures: Vec<String> = prepare_packings(&scenes, &cache)?
-        .iter()
-        .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
-        .collect();
-    let progress = |done: usize, total: usize| step("second-stage relaxations", done, total);
-    let results = run_scenes(&scenes, &cache, &progress);
-    let relaxed = ids
-        .into_iter()
-        .zip(scenes)
-        .zip(results)
-        .map(|((id, sc), r)| (id, sc, r))
-        .collect();
-    Ok((relaxed, failures))
-}
-
-/// The records of the packings of the stage's first scene cached under `out/packings`.
-fn cached_metas(relaxed: &[Relaxed], out: &Path) -> Vec<PackingMeta> {
-    relaxed
-        .first()
-        .map(|(_, sc, _)| packing_dirs(sc, &out.join("packings")))
-        .unwrap_or_default()
-        .iter()
-        .filter_map(|d| crate::packing::read_packing(d).ok())
-        .map(|p| p.meta)
-        .collect()
-}
-
-/// Files each scene's relaxations under `out` and gathers what the decide claims read, with
-/// the records of the stage's packings.
-pub fn stage_data(
-    relaxed: Vec<Relaxed>,
-    mut failures: Vec<String>,
-    packings: Vec<PackingMeta>,
-    out: &Path,
-) -> Result<AuditData> {
-    let mut scene_results = BTreeMap::new();
-    for (id, sc, r) in relaxed {
-        super::data::file_scene(out, &sc, id, r, &mut scene_results, &mut failures)?;
-    }
-    Ok(AuditData::of_scenes(
-        Variant::Paper,
-        scene_results,
-        packings,
-        failures,
-    ))
-}
-
-/// Runs the second stage on `k` fresh packings under `out` (its own packing cache and
-/// relaxations), and returns what the decide claims read.
-pub fn second_stage(
-    k: usize,
-    out: &Path,
-    step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> Result<AuditData> {
-    let (relaxed, failures) = relax_stage(&stage_seeds(0, k), out, step)?;
-    let metas = cached_metas(&relaxed, out);
-    stage_data(relaxed, failures, metas, out)
-}
-
 /// Packings to add to a second stage of `have` packings so that every decide claim with a
 /// precision reaches it ([`packings_for_precision`] on the stage's own rows), or 0 when one
 /// does not fit in `budget_seconds` of wall time on `cores` cores at `cpu_seconds_per_packing`
@@ -295,47 +143,175 @@ pub fn top_up_packings(
     }
 }
 
-/// A second stage `first` of `have` packings with `extra` more fresh packings (the next
-/// seeds) relaxed under `out` and joined in: the same data as one stage of `have + extra`
-/// packings ([`SceneResult::joined`]). Refused when a scene of `first` failed.
-pub fn top_up(
-    mut first: AuditData,
-    have: usize,
-    extra: usize,
+/// The scenes of the second stage at the paper's sizes ([`second_stage_scenes`]).
+pub fn paper_design() -> Design {
+    Design::paper(second_stage_scenes())
+}
+
+/// The pilot's judged claims, when `out` holds a default (paper-size) run (`run.json`).
+pub fn pilot(out: &Path, claims: &[Claim]) -> Option<Vec<AuditRow>> {
+    let text = std::fs::read_to_string(out.join("run.json")).ok()?;
+    let run: RunRecord = serde_json::from_str(&text).ok()?;
+    (run.variant == Variant::Paper.label()).then(|| judge_all(claims, &run.measurements))
+}
+
+/// What the second stage of `--decide` did: its plan, its top-up, its judged claims, its CPU
+/// seconds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decision {
+    pub plan: Plan,
+    /// Fresh packings added after the planned ones to reach the precision targets.
+    pub top_up: usize,
+    pub rows: Vec<AuditRow>,
+    pub cpu_seconds: f64,
+}
+
+impl Decision {
+    /// Packings the stage ran on, planned and topped up.
+    pub fn packings(&self) -> usize {
+        self.plan.packings + self.top_up
+    }
+}
+
+/// The second stage of `--decide` of `design` with the pilot in `out` (`pilot`: its judged
+/// claims; its relaxations give the cost per packing): planned within `budget` seconds on
+/// `cores` cores, run on fresh packings under `OUT/decide`, topped up from its own scatter
+/// while a precision target is missed and the rest of the budget reaches it, judged on its own
+/// (the decide claims only) and written there.
+pub fn run(
+    design: &Design,
     out: &Path,
+    claims: &[Claim],
+    pilot: &[AuditRow],
+    budget: f64,
+    cores: usize,
     step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> Result<AuditData> {
-    let all = stage_seeds(0, have + extra);
-    let (more, new_failures) = relax_stage(&stage_seeds(have, extra), out, step)?;
-    let mut failures = std::mem::take(&mut first.failures);
-    failures.extend(new_failures);
-    // the earlier packings' records as read then, the new ones from the cache
-    let mut metas = std::mem::take(&mut first.packings);
-    metas.extend(cached_metas(&more, out));
-    let joined = more
-        .into_iter()
-        .map(|(id, _, r)| {
-            let sc = second_stage_scene(id, &all)?;
-            let earlier = match first.scenes.remove(&id) {
-                Some(Ok(e)) => e,
-                other => {
-                    return Err(IsojamError::MissingOutcomes {
-                        scene: format!("{} ({:?})", id.name(), other.and_then(|o| o.err())),
-                        missing: have,
-                    })
-                }
-            };
-            let joined = r.and_then(|r| earlier.joined(r, &sc));
-            Ok((id, sc, joined))
-        })
-        .collect::<Result<Vec<Relaxed>>>()?;
-    stage_data(joined, failures, metas, out)
+) -> Result<Decision> {
+    let cost = pilot_cost(&design.scenes, out)?;
+    let plan = plan(pilot, cost, budget, cores);
+    let dir = out.join("decide");
+    if plan.packings == 0 {
+        return Ok(Decision {
+            plan,
+            top_up: 0,
+            rows: Vec::new(),
+            cpu_seconds: 0.0,
+        });
+    }
+    let started = std::time::Instant::now();
+    let mut data = second_stage(design, plan.packings, &dir, step)?;
+    let (mut measurements, mut rows) = judge_second_stage(claims, &data);
+    // topped up from its own scatter while a precision target is missed and the rest of the
+    // budget reaches it (each round adds packings and spends budget, so this ends)
+    let mut have = plan.packings;
+    loop {
+        let per_packing = stage_cpu_seconds(&data) / have as f64;
+        let left = budget - started.elapsed().as_secs_f64();
+        let extra = if data.failures.is_empty() {
+            top_up_packings(&rows, have, per_packing, left, cores)
+        } else {
+            0
+        };
+        if extra == 0 {
+            break;
+        }
+        data = top_up(design, data, have, extra, &dir, step)?;
+        have += extra;
+        (measurements, rows) = judge_second_stage(claims, &data);
+    }
+    write_report(
+        &dir,
+        &rows,
+        &measurements,
+        &data,
+        started.elapsed().as_secs_f64(),
+    )?;
+    Ok(Decision {
+        top_up: have - plan.packings,
+        plan,
+        rows,
+        cpu_seconds: stage_cpu_seconds(&data),
+    })
+}
+
+/// The decide claims measured and judged on a second stage's data.
+pub fn judge_second_stage(
+    claims: &[Claim],
+    data: &AuditData,
+) -> (Vec<MeasurementRecord>, Vec<AuditRow>) {
+    let chosen: Vec<Claim> = claims
+        .iter()
+        .filter(|c| decide_claims().any(|r| r.id == c.id))
+        .cloned()
+        .collect();
+    let measurements = measure_claims(&chosen, data);
+    let rows = judge_all(&chosen, &measurements);
+    (measurements, rows)
+}
+
+/// One shard of a second stage: where it went, the packings of the whole stage, and its record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageShard {
+    pub dir: PathBuf,
+    pub packings: usize,
+    pub record: ShardRecord,
+}
+
+/// `--decide --shard K/N`: the K-th slice of the second stage of `design` that the pilot in
+/// `out` (judged as `pilot`) plans on `cores` cores in all, into `OUT/decide/shard-K-of-N`
+/// (only that folder is written and locked, so the N shards can share the pilot's folder);
+/// `None` when the pilot decides every decide claim.
+pub fn run_shard(
+    design: &Design,
+    out: &Path,
+    pilot: &[AuditRow],
+    budget: f64,
+    cores: usize,
+    shard: ShardOf,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<Option<StageShard>> {
+    let plan = plan(pilot, pilot_cost(&design.scenes, out)?, budget, cores);
+    if plan.packings == 0 {
+        return Ok(None);
+    }
+    let dir = out
+        .join("decide")
+        .join(format!("shard-{}-of-{}", shard.k, shard.n));
+    crate::io::check_writable_dir(&dir)?;
+    let _lock = crate::io::DirLock::acquire(&dir, "isojam audit")?;
+    let record = run_second_stage_shard(design, plan.packings, &dir, shard, step)?;
+    Ok(Some(StageShard {
+        dir,
+        packings: plan.packings,
+        record,
+    }))
+}
+
+/// The shards in `dirs` (of an audit, or of a second stage of `design`) merged into `out`,
+/// judged as one run (a second stage: its decide claims only) and written there.
+pub fn merge(
+    design: &Design,
+    dirs: &[PathBuf],
+    out: &Path,
+    claims: &[Claim],
+    start: std::time::Instant,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<Judged> {
+    let merged = merge_shards(dirs, out, design, step)?;
+    if merged.second_stage.is_some() {
+        let (measurements, rows) = judge_second_stage(claims, &merged.data);
+        let seconds = start.elapsed().as_secs_f64();
+        write_report(out, &rows, &measurements, &merged.data, seconds)?;
+        Ok(Judged { rows, time: None })
+    } else {
+        super::report::judge_and_write(claims, &merged.data, out, start)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::audit::{parse_claims, Judgement, Measured, Spread, CLAIMS_TOML};
+    use crate::audit::claims::{parse_claims, Judgement, Measured, Spread, CLAIMS_TOML};
 
     fn row(id: &str, k: Option<usize>, cost: f64) -> AuditRow {
         let claim = parse_claims(CLAIMS_TOML)
@@ -429,54 +405,5 @@ mod tests {
             packings_for_precision(&r, Precision::Absolute(1000.0)),
             None
         );
-    }
-
-    /// Regression (the pilot's cost was the sum of three scenes' costs per packing, each with
-    /// the shared packing's generation seconds, isotropic and combined relaxations included:
-    /// 1340 CPU-s projected against 186 measured): one generation per packing, the dipolar
-    /// relaxations of the second stage's scenes only.
-    #[test]
-    fn pilot_cost_counts_each_packing_once_and_dipolar_relaxations_only() {
-        let dir = tempfile::tempdir().unwrap();
-        let fig3b = Scene::load("fig3b").unwrap().variant(false);
-        // a small packing stands in for each pilot packing: only its record is read
-        let spec = crate::packing::PackingSpec::new(
-            30,
-            crate::contact::Law::Hertz,
-            crate::packing::Target::Pressure(1e-3),
-        );
-        let mut p = crate::packing::generate(&spec, &mut ()).unwrap();
-        for (k, d) in packing_dirs(&fig3b, &dir.path().join("packings"))
-            .iter()
-            .enumerate()
-        {
-            p.meta.spec.seed = fig3b.packing.seeds[k];
-            p.meta.cost.seconds = 40.0;
-            crate::packing::write_packing(d, &p).unwrap();
-        }
-        for id in second_stage_scenes() {
-            let d = dir.path().join(id.name());
-            std::fs::create_dir_all(&d).unwrap();
-            let mut csv = String::from("seed,kind,seconds\n");
-            for seed in &fig3b.packing.seeds {
-                csv.push_str(&format!("{seed},dipolar,2.5\n{seed},isotropic,100\n"));
-            }
-            std::fs::write(d.join("relaxations.csv"), csv).unwrap();
-        }
-        // 40 s of generation and 3 × 2.5 s of dipolar relaxations per packing
-        assert_eq!(pilot_cost(dir.path()).unwrap(), 47.5);
-    }
-
-    /// The second stage relaxes only what the decide claims read.
-    #[test]
-    fn second_stage_scenes_are_dipolar_only() {
-        for id in second_stage_scenes() {
-            let s = second_stage_scene(id, &[1001, 1002]).unwrap();
-            let full = Scene::load(id.name()).unwrap();
-            assert_eq!(s.forcing.dipolar, full.forcing.dipolar);
-            assert!(s.forcing.isotropic.is_empty() && s.forcing.combined.is_empty());
-            assert_eq!(s.packing.seeds, vec![1001, 1002]);
-            s.validate().unwrap();
-        }
     }
 }

@@ -1,43 +1,31 @@
 //! The paper-claim audit: each claim of `reference/paper_claims.toml`, its value in the paper,
 //! the value measured here with its uncertainty, a verdict, and the plots that show it.
 //!
-//! [`data`] collects the measurements once; [`table`] holds one record per claim (its section,
-//! figure, estimands and measurement: the packing and theory claims in [`theory_claims`], Fig.
-//! 3 in [`fig3_claims`], the supplementary scenes and Fig. 4 in [`scene_claims`], the
-//! Hébraud–Lequeux solver in [`hl_claims`]); [`report`] judges and writes: the report is a
-//! [`document`] of blocks ([`layout`], with the run's [`findings`] and [`figures`]) rendered
-//! to Markdown and to HTML.
+//! Three folders, each importing only those before it, over two leaves ([`rounding`],
+//! [`figure`]):
+//! 1. [`run`] runs the work: the scenes' relaxation batch and the measurements beside it,
+//!    collected once ([`run::AuditData`]), in shards, and the second stage of `--decide`;
+//! 2. [`claims`] measures each claim on that data through its typed record and judges it;
+//! 3. [`report`] renders the judged claims, findings and figures to Markdown and HTML and
+//!    writes them with `claims.csv` and `run.json`.
+//!
+//! [`decide`] sits above the three: the two-stage design of `--decide`, which knows the claims
+//! it decides, runs their scenes and writes their report.
 
 pub mod claims;
-pub mod data;
 pub mod decide;
-pub mod document;
-pub mod fig3_claims;
-pub mod figures;
-pub mod findings;
-pub mod hl_claims;
-pub mod layout;
-pub mod measure;
-pub mod plots;
+pub mod figure;
 pub mod report;
 pub mod rounding;
-pub mod scene_claims;
-pub mod shard;
-pub mod speed;
-pub mod stability;
-pub mod table;
-pub mod theory_claims;
+pub mod run;
 
 pub use claims::{
-    parse_claims, Claim, ClaimKind, ClaimTest, Comparison, Judgement, Measured, Spread, Verdict,
-    CLAIMS_TOML,
+    audit_rows, judge_all, measure_claims, parse_claims, record, AuditRow, Claim, ClaimKind,
+    ClaimTest, Comparison, Judgement, Measured, MeasurementRecord, Record, Section, Spread, Tally,
+    Verdict, CLAIMS_TOML, RECORDS,
 };
-pub use data::{
+pub use figure::{FigureId, FIGURES};
+pub use report::{judge_and_write, report_from, write_report, Judged, RunRecord};
+pub use run::{
     collect, AuditData, ChainSegment, ForceChains, SceneFailure, SceneId, Switches, Variant,
 };
-pub use figures::FIGURES;
-pub use report::{
-    audit_rows, judge_all, measure_claims, report_from, write_report, AuditRow, MeasurementRecord,
-    RunRecord, Tally,
-};
-pub use table::{record, Record, Section, RECORDS};

@@ -47,3 +47,18 @@ pub fn sig(v: f64, n: i32) -> String {
     let decimals = (n - 1 - x).max(0) as usize;
     format!("{v:.decimals$}")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rstest::rstest;
+
+    #[rstest]
+    #[case(1288.3, 355.0, "1290 ± 360")]
+    #[case(0.7123, 0.118, "0.71 ± 0.12")]
+    #[case(3.87e-4, 4.1e-5, "3.9e-4 ± 4.1e-5")]
+    #[case(4400.0, 0.0, "4400")]
+    fn numbers_round_to_their_uncertainty(#[case] v: f64, #[case] u: f64, #[case] text: &str) {
+        assert_eq!(pm(v, u), text);
+    }
+}

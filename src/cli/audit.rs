@@ -3,14 +3,13 @@
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use isojam::audit::report::pm;
-use isojam::audit::shard::{is_shard, merge_shards, run_shard, ShardOf};
+use isojam::audit::decide::{self, Decision};
+use isojam::audit::rounding::pm;
+use isojam::audit::run::shard::{is_shard, run_shard, ShardOf, SHARD_FILE};
 use isojam::audit::{
-    collect, decide, judge_all, measure_claims, parse_claims, report_from, write_report, AuditRow,
-    RunRecord, Tally, Variant, CLAIMS_TOML,
+    collect, judge_and_write, parse_claims, report_from, AuditRow, Claim, Judged, Switches, Tally,
+    Variant, CLAIMS_TOML,
 };
-use isojam::audit::{AuditData, Switches};
-use isojam::experiments::run::RelaxationTime;
 use isojam::forcing::EdgeRule;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -115,7 +114,7 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
         edge: a.edge,
     };
     let pilot = if a.decide {
-        pilot(&a.out, &claims)
+        decide::pilot(&a.out, &claims)
     } else {
         None
     };
@@ -129,7 +128,7 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
             "shard {shard}: {relaxations} of {} tasks in {:.0} s -> {}; merge all {} shards with `isojam report --from DIR1 DIR2 … --out DIR`",
             record.plan.tasks,
             record.seconds,
-            a.out.join(isojam::audit::shard::SHARD_FILE).display(),
+            a.out.join(SHARD_FILE).display(),
             shard.n
         );
         return Ok(());
@@ -138,7 +137,9 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
         Some(rows) => rows,
         None => {
             let data = collect(variant, &a.out, switches, &step)?;
-            judge_and_write(&claims, &data, &a.out, start)?
+            let judged = judge_and_write(&claims, &data, &a.out, start)?;
+            print_time(&judged);
+            judged.rows
         }
     };
     if !a.decide {
@@ -147,7 +148,16 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
         }
         return print_verdicts(&rows, &a.out, Some(start.elapsed().as_secs_f64()), json);
     }
-    let decided = decide(a, &claims, &rows, &step);
+    let cores = rayon::current_num_threads();
+    let decided = decide::run(
+        &decide::paper_design(),
+        &a.out,
+        &claims,
+        &rows,
+        a.budget,
+        cores,
+        &step,
+    );
     if let Ok(b) = bar.lock() {
         b.finish_and_clear();
     }
@@ -160,15 +170,14 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
 }
 
 /// `isojam audit --decide --shard K/N`: the K-th slice of the second stage the pilot in --out
-/// plans on N × this machine's cores, into `OUT/decide/shard-K-of-N` (only that folder is
-/// written and locked, so the N shards can share the pilot's folder).
+/// plans on N × this machine's cores, into `OUT/decide/shard-K-of-N`.
 fn second_stage_shard(
     a: &AuditArgs,
-    claims: &[isojam::audit::Claim],
+    claims: &[Claim],
     shard: ShardOf,
     json: bool,
 ) -> anyhow::Result<()> {
-    let Some(rows) = pilot(&a.out, claims) else {
+    let Some(rows) = decide::pilot(&a.out, claims) else {
         anyhow::bail!(
             "invalid parameter `out` = {}: --decide --shard needs the pilot there (run `isojam audit --out {}` first, or merge its shards into it)",
             a.out.display(),
@@ -176,29 +185,31 @@ fn second_stage_shard(
         );
     };
     let cores = rayon::current_num_threads() * shard.n;
-    let plan = decide::plan(&rows, decide::pilot_cost(&a.out)?, a.budget, cores);
-    if plan.packings == 0 {
-        println!("second stage: nothing to run (the pilot decides every decide claim)");
-        return Ok(());
-    }
-    let dir = a
-        .out
-        .join("decide")
-        .join(format!("shard-{}-of-{}", shard.k, shard.n));
-    isojam::io::check_writable_dir(&dir)?;
-    let _lock = isojam::io::DirLock::acquire(&dir, "isojam audit")?;
-    let record = isojam::audit::shard::run_second_stage_shard(
-        plan.packings,
-        &dir,
+    let design = decide::paper_design();
+    let ran = decide::run_shard(
+        &design,
+        &a.out,
+        &rows,
+        a.budget,
+        cores,
         shard,
         &|_: &str, _, _| {},
     )?;
+    let Some(decide::StageShard {
+        dir,
+        packings,
+        record,
+    }) = ran
+    else {
+        println!("second stage: nothing to run (the pilot decides every decide claim)");
+        return Ok(());
+    };
     if json {
         println!(
             "{}",
             serde_json::json!({
                 "out": dir.display().to_string(),
-                "packings": plan.packings,
+                "packings": packings,
                 "tasks": record.plan.tasks,
                 "relaxations": record.outcomes.len(),
                 "seconds": record.seconds,
@@ -207,7 +218,7 @@ fn second_stage_shard(
     } else {
         println!(
             "second-stage shard {shard} of {} packings: {} of {} tasks in {:.0} s -> {}; merge all {} with `isojam report --from {}/decide/shard-*-of-{} --out {}/decide`",
-            plan.packings,
+            packings,
             record.outcomes.len(),
             record.plan.tasks,
             record.seconds,
@@ -221,126 +232,11 @@ fn second_stage_shard(
     Ok(())
 }
 
-/// Judges every claim on `data` and writes the report, claims.csv, run.json and where the
-/// relaxation seconds went (relaxation_time.json, also printed: the early stop's target).
-fn judge_and_write(
-    claims: &[isojam::audit::Claim],
-    data: &AuditData,
-    out: &std::path::Path,
-    start: std::time::Instant,
-) -> anyhow::Result<Vec<AuditRow>> {
-    let time = RelaxationTime::of(
-        data.scenes
-            .values()
-            .filter_map(|s| s.as_ref().ok())
-            .flat_map(|s| &s.rows),
-    );
-    eprintln!("{time}");
-    isojam::io::write_atomic(
-        &out.join("relaxation_time.json"),
-        serde_json::to_string_pretty(&time)?.as_bytes(),
-    )?;
-    let measurements = measure_claims(claims, data);
-    let rows = judge_all(claims, &measurements);
-    write_report(
-        out,
-        &rows,
-        &measurements,
-        data,
-        start.elapsed().as_secs_f64(),
-    )?;
-    Ok(rows)
-}
-
-/// The pilot's judged claims, when `out` holds a default (paper-size) run.
-fn pilot(out: &std::path::Path, claims: &[isojam::audit::Claim]) -> Option<Vec<AuditRow>> {
-    let text = std::fs::read_to_string(out.join("run.json")).ok()?;
-    let run: RunRecord = serde_json::from_str(&text).ok()?;
-    (run.variant == Variant::Paper.label()).then(|| judge_all(claims, &run.measurements))
-}
-
-/// What the second stage of `--decide` did: its plan, its top-up, its judged claims, its CPU
-/// seconds.
-struct Decision {
-    plan: decide::Plan,
-    /// Fresh packings added after the planned ones to reach the precision targets.
-    top_up: usize,
-    rows: Vec<AuditRow>,
-    cpu_seconds: f64,
-}
-
-/// The second stage of `--decide`: planned from the pilot's rows, run on fresh packings under
-/// `OUT/decide`, topped up from its own scatter while a precision target is missed and the
-/// rest of the budget reaches it, and judged on its own (only the decide claims).
-fn decide(
-    a: &AuditArgs,
-    claims: &[isojam::audit::Claim],
-    pilot: &[AuditRow],
-    step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> anyhow::Result<Decision> {
-    let cores = rayon::current_num_threads();
-    let cost = decide::pilot_cost(&a.out)?;
-    let plan = decide::plan(pilot, cost, a.budget, cores);
-    let dir = a.out.join("decide");
-    if plan.packings == 0 {
-        return Ok(Decision {
-            plan,
-            top_up: 0,
-            rows: Vec::new(),
-            cpu_seconds: 0.0,
-        });
+/// Prints where the relaxation seconds went (the early stop's target).
+fn print_time(judged: &Judged) {
+    if let Some(time) = &judged.time {
+        eprintln!("{time}");
     }
-    let started = std::time::Instant::now();
-    let judge = |data: &AuditData| judge_second_stage(claims, data);
-    let mut data = decide::second_stage(plan.packings, &dir, step)?;
-    let (mut measurements, mut rows) = judge(&data);
-    // topped up from its own scatter while a precision target is missed and the rest of the
-    // budget reaches it (each round adds packings and spends budget, so this ends)
-    let mut have = plan.packings;
-    loop {
-        let per_packing = decide::stage_cpu_seconds(&data) / have as f64;
-        let left = a.budget - started.elapsed().as_secs_f64();
-        let extra = if data.failures.is_empty() {
-            decide::top_up_packings(&rows, have, per_packing, left, cores)
-        } else {
-            0
-        };
-        if extra == 0 {
-            break;
-        }
-        data = decide::top_up(data, have, extra, &dir, step)?;
-        have += extra;
-        (measurements, rows) = judge(&data);
-    }
-    let top_up = have - plan.packings;
-    write_report(
-        &dir,
-        &rows,
-        &measurements,
-        &data,
-        started.elapsed().as_secs_f64(),
-    )?;
-    Ok(Decision {
-        plan,
-        top_up,
-        rows,
-        cpu_seconds: decide::stage_cpu_seconds(&data),
-    })
-}
-
-/// The decide claims measured and judged on a second stage's data.
-fn judge_second_stage(
-    claims: &[isojam::audit::Claim],
-    data: &AuditData,
-) -> (Vec<isojam::audit::report::MeasurementRecord>, Vec<AuditRow>) {
-    let chosen: Vec<isojam::audit::Claim> = claims
-        .iter()
-        .filter(|c| decide::decide_claims().any(|r| r.id == c.id))
-        .cloned()
-        .collect();
-    let measurements = measure_claims(&chosen, data);
-    let rows = judge_all(&chosen, &measurements);
-    (measurements, rows)
 }
 
 /// Prints the second stage's plan and verdicts, or one JSON summary.
@@ -351,7 +247,7 @@ fn print_decision(
     json: bool,
 ) -> anyhow::Result<()> {
     let (plan, rows, cpu_seconds) = (&d.plan, &d.rows, d.cpu_seconds);
-    let packings = plan.packings + d.top_up;
+    let packings = d.packings();
     // σ·√(CPU-s): what a design costs per unit of precision (σ falls as 1/√k packings)
     let merit = |r: &AuditRow| {
         r.measured
@@ -540,13 +436,13 @@ pub fn report(a: &ReportArgs, json: bool) -> anyhow::Result<()> {
 }
 
 /// `isojam report --from SHARD1 SHARD2 … --out DIR`: the shards merged and judged as one run.
-fn merge(a: &ReportArgs, claims: &[isojam::audit::Claim], json: bool) -> anyhow::Result<()> {
+fn merge(a: &ReportArgs, claims: &[Claim], json: bool) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     if let Some(d) = a.from.iter().find(|d| !is_shard(d)) {
         anyhow::bail!(
             "invalid parameter `from` = {}: holds no {}; give the folders of every shard of one audit",
             d.display(),
-            isojam::audit::shard::SHARD_FILE
+            SHARD_FILE
         );
     }
     let Some(out) = &a.out else {
@@ -556,19 +452,20 @@ fn merge(a: &ReportArgs, claims: &[isojam::audit::Claim], json: bool) -> anyhow:
     let inputs: Vec<Place> = a
         .from
         .iter()
-        .map(|d| Place::Folder("from", d, &[isojam::audit::shard::SHARD_FILE, "packings"]))
+        .map(|d| Place::Folder("from", d, &[SHARD_FILE, "packings"]))
         .collect();
     refuse_output_over_input(&[Place::Folder("out", out, &["claims.csv"])], &inputs)?;
     isojam::io::check_writable_dir(out)?;
     let _lock = isojam::io::DirLock::acquire(out, "isojam report")?;
-    let merged = merge_shards(&a.from, out, &|_: &str, _, _| {})?;
-    let rows = if merged.second_stage.is_some() {
-        let (measurements, rows) = judge_second_stage(claims, &merged.data);
-        let seconds = start.elapsed().as_secs_f64();
-        write_report(out, &rows, &measurements, &merged.data, seconds)?;
-        rows
-    } else {
-        judge_and_write(claims, &merged.data, out, start)?
-    };
+    let judged = decide::merge(
+        &decide::paper_design(),
+        &a.from,
+        out,
+        claims,
+        start,
+        &|_: &str, _, _| {},
+    )?;
+    print_time(&judged);
+    let rows = judged.rows;
     print_verdicts(&rows, out, Some(start.elapsed().as_secs_f64()), json)
 }

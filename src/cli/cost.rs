@@ -66,7 +66,7 @@ pub fn run_schedule(a: &ScheduleArgs, json: bool) -> anyhow::Result<()> {
                 r.energy_per_disk,
                 100.0 * r.elastic_fraction,
                 match (r.alpha, r.alpha_stderr) {
-                    (Some(v), Some(e)) => isojam::audit::report::pm(v, e),
+                    (Some(v), Some(e)) => isojam::audit::rounding::pm(v, e),
                     _ => "n/a".into(),
                 }
             );

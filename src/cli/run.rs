@@ -134,7 +134,7 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
         for f in &result.fits {
             let e = |x: Option<isojam::experiments::run::Estimate>| {
                 x.map_or("n/a".to_string(), |v| {
-                    isojam::audit::report::pm(v.value, v.stderr)
+                    isojam::audit::rounding::pm(v.value, v.stderr)
                 })
             };
             let c = &f.paper.coefficients;

@@ -73,7 +73,7 @@ pub fn run(a: &SpeedArgs, json: bool) -> anyhow::Result<()> {
         )?;
         isojam::provenance::record_files(root, None, vec![record])?;
     }
-    let svg = isojam::audit::plots::speed_accuracy(&points).map_err(anyhow::Error::msg)?;
+    let svg = isojam::audit::report::plots::speed_accuracy(&points).map_err(anyhow::Error::msg)?;
     isojam::io::write_atomic(&a.out.join("speed_accuracy.svg"), svg.as_bytes())?;
     let seconds = start.elapsed().as_secs_f64();
     let chosen = chosen_default(&points).map(|p| describe(&p.setting));

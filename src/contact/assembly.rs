@@ -4,6 +4,7 @@
 //! on j is `+F n` (on i, `−F n`). For a wall contact `j = `[`WALL`], `n = x_i/|x_i|` points
 //! outwards and the force on the disk is `−F n`.
 
+use super::lanes::{blocks, LaneSums, LANES};
 use super::law::{ContactLaw, Harmonic, Hertz, Law};
 use crate::geometry::{Arena, Candidates, Disks, PairLayout, Vec2, VerletList};
 
@@ -65,57 +66,16 @@ pub struct ForceField {
     pub arena: Arena,
 }
 
-/// Lanes of the pair loop: four pairs at a time, so that the square roots and divisions of
-/// independent pairs overlap (and vectorise).
-pub(super) const LANES: usize = 4;
-
-/// Per-lane sums of the pair loop: lane `l` sums the pairs `k ≡ l (mod LANES)` in pair order,
-/// and the lanes are added in lane order at the end (a fixed order, hence fixed bits).
-#[derive(Default)]
-pub(super) struct LaneSums {
-    pub(super) energy: [f64; LANES],
-    pub(super) count: [f64; LANES],
-    pub(super) sum_f: [f64; LANES],
-    pub(super) virial: [f64; LANES],
-}
-
-impl LaneSums {
-    /// The totals, lanes added in lane order.
-    fn total(&self) -> ForceSummary {
-        let mut out = ForceSummary::default();
-        for l in 0..LANES {
-            out.energy += self.energy[l];
-            out.n_contacts += self.count[l] as usize;
-            out.sum_contact_force += self.sum_f[l];
-            out.pair_virial += self.virial[l];
-        }
-        out
+/// The totals of the lanes' sums, lanes added in lane order.
+fn total(s: &LaneSums) -> ForceSummary {
+    let mut out = ForceSummary::default();
+    for l in 0..LANES {
+        out.energy += s.energy[l];
+        out.n_contacts += s.count[l] as usize;
+        out.sum_contact_force += s.sum_f[l];
+        out.pair_virial += s.virial[l];
     }
-}
-
-/// The ids and `[r_i + r_j, R_eff]` of `LANES` pairs.
-pub(super) type Block = ([(u32, u32); LANES], [[f64; 2]; LANES]);
-
-/// A full block, borrowed from the layout.
-pub(super) type BlockRef<'a> = (&'a [(u32, u32); LANES], &'a [[f64; 2]; LANES]);
-
-/// The pairs of `layout` as full blocks, and the short last block if any, padded with copies
-/// of its first pair, with its number of real pairs.
-pub(super) fn blocks(
-    layout: &PairLayout,
-) -> (impl Iterator<Item = BlockRef<'_>>, Option<(Block, usize)>) {
-    let (ids, ids_rest) = layout.ids().as_chunks::<LANES>();
-    let (radii, radii_rest) = layout.radii().as_chunks::<LANES>();
-    let m = ids_rest.len();
-    let pad = |l: usize| if l < m { l } else { 0 };
-    let last = (m > 0).then(|| {
-        let block = (
-            std::array::from_fn(|l| ids_rest[pad(l)]),
-            std::array::from_fn(|l| radii_rest[pad(l)]),
-        );
-        (block, m)
-    });
-    (ids.iter().zip(radii), last)
+    out
 }
 
 /// One block of `LANES` pairs, of which the first `m` are real (a short last block is padded
@@ -181,7 +141,7 @@ fn scatter_pairs<L: ContactLaw>(
     if let Some(((ids, radii), m)) = last {
         pair_block(law, pos, &ids, &radii, m, forces, &mut s);
     }
-    s.total()
+    total(&s)
 }
 
 /// The Hertz pair loop: in AVX registers when the processor has AVX2 (the same bits, see
@@ -196,7 +156,7 @@ fn hertz_pairs(
     if std::arch::is_x86_feature_detected!("avx2") {
         check_bound(pos, layout, forces);
         // SAFETY: the processor has AVX2 and the ids are within both slices (checked above)
-        return unsafe { super::avx::hertz_pairs(pos, layout, forces) }.total();
+        return total(&unsafe { super::avx::hertz_pairs(pos, layout, forces) });
     }
     scatter_pairs(law, pos, layout, forces)
 }
@@ -369,7 +329,7 @@ mod tests {
             let mut avx = vec![Vec2::zeros(); disks.len()];
             // SAFETY: AVX2 detected above; the layout's ids index these disks
             let a = unsafe { super::super::avx::hertz_pairs(&disks.pos, &layout, &mut avx) };
-            let a = a.total();
+            let a = total(&a);
             let bits = |f: &[Vec2]| -> Vec<(u64, u64)> {
                 f.iter().map(|v| (v.x.to_bits(), v.y.to_bits())).collect()
             };

@@ -11,7 +11,7 @@
 //! `vunpckhpd` give when they turn (x, y) pairs into x and y rows; the sums are put back in
 //! pair order at the end.
 
-use super::assembly::{blocks, LaneSums, LANES};
+use super::lanes::{blocks, LaneSums, LANES};
 use crate::geometry::{PairLayout, Vec2};
 use std::arch::x86_64::*;
 

@@ -3,6 +3,7 @@
 pub mod assembly;
 #[cfg(target_arch = "x86_64")]
 mod avx;
+mod lanes;
 pub mod law;
 
 pub use assembly::{Contact, ForceField, ForceSummary, WALL};

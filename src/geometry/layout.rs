@@ -3,7 +3,8 @@
 //! per pair and step saved), as parallel arrays read front to back, and the bound of the ids
 //! (checked once per evaluation instead of at every access).
 
-use super::{Candidates, Disks};
+use super::candidates::Candidates;
+use super::Disks;
 
 /// Arrays derived from a [`Candidates`] list and the disks' radii, in pair order.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -7,16 +7,9 @@
 //! ≥ `2 r_max + skin`, so both radii are handled by one grid. Order is deterministic (cells in
 //! row-major order, wall candidates by id).
 
+use super::candidates::Candidates;
+use super::layout::PairLayout;
 use super::{Disks, Vec2};
-
-/// Candidate contacts: disk pairs and disks that may touch the wall.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Candidates {
-    /// Pairs `(i, j)` with `i < j`.
-    pub pairs: Vec<(u32, u32)>,
-    /// Disks that may touch the wall, by id.
-    pub wall: Vec<u32>,
-}
 
 /// Verlet neighbour list built on a uniform cell grid.
 #[derive(Debug, Clone)]
@@ -24,7 +17,7 @@ pub struct VerletList {
     /// The candidate lists (read with [`VerletList::candidates`]).
     candidates: Candidates,
     /// Their per-pair radii, rebuilt with them.
-    layout: super::PairLayout,
+    layout: PairLayout,
     skin: f64,
     reference: Vec<Vec2>,
     wall_radius: f64,
@@ -39,7 +32,7 @@ impl VerletList {
     pub fn new(skin: f64) -> Self {
         VerletList {
             candidates: Candidates::default(),
-            layout: super::PairLayout::default(),
+            layout: PairLayout::default(),
             skin,
             reference: Vec::new(),
             wall_radius: f64::NAN,
@@ -54,8 +47,8 @@ impl VerletList {
         &self.candidates
     }
 
-    /// The layout of those lists ([`super::PairLayout`]).
-    pub fn layout(&self) -> &super::PairLayout {
+    /// The layout of those lists ([`PairLayout`]).
+    pub fn layout(&self) -> &PairLayout {
         &self.layout
     }
 

@@ -7,6 +7,7 @@ pub mod damped;
 pub mod fire;
 pub mod langevin;
 pub mod system;
+pub mod termination;
 
 pub use convergence::{Algorithm, Criteria, Observer, Relaxation, Termination, Tolerance};
 pub use damped::{DampedDynamics, DampedParams};

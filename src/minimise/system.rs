@@ -1,7 +1,7 @@
 //! The system the integrators move: disks in a force field, their neighbour list, the force
 //! buffer, and a hook for external per-disk forces.
 
-use super::convergence::Termination;
+use super::termination::Termination;
 use crate::contact::{ForceField, ForceSummary};
 use crate::geometry::{Disks, Vec2, VerletList};
 

@@ -7,6 +7,7 @@ use super::jamming::{
     brackets, find_jamming_point, set_packing_fraction, JammingPoint, JammingSearch,
 };
 use super::pressure::{PressureProtocol, PressureSearch};
+pub use super::protocol::{Protocol, Target};
 use super::record::{Cost, JammingReadings, Packing, PackingMeta, RecordSpec};
 use crate::contact::{ForceField, Law};
 use crate::geometry::WallCurvature;
@@ -18,49 +19,7 @@ use crate::observables::pressure;
 use crate::{IsojamError, Result};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
-
-/// What the packing is compressed to.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Target {
-    /// `φ = φ_J + Δφ` above the packing's own jamming point, `0 < Δφ < 0.5` (needs the φ_J
-    /// search).
-    Dphi(f64),
-    /// Pressure `P > 0` (units of k), reached within relative 1e-3: the paper's protocol,
-    /// whose Δφ is read from `P_init` afterwards (Appendix A).
-    Pressure(f64),
-}
-
-/// Generation protocol.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Protocol {
-    /// Random start, FIRE, bisection to φ_J, affine compression to the target, FIRE.
-    #[default]
-    Quench,
-    /// The quench followed by thermal-annealing cycles (Appendix A), see [`super::anneal`].
-    Anneal,
-}
-
-impl Protocol {
-    /// Name in outputs and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Protocol::Quench => "quench",
-            Protocol::Anneal => "anneal",
-        }
-    }
-
-    /// Parses `quench` or `anneal`.
-    pub fn parse(s: &str) -> Result<Self> {
-        match s {
-            "quench" => Ok(Protocol::Quench),
-            "anneal" => Ok(Protocol::Anneal),
-            _ => Err(IsojamError::invalid("protocol", s, "quench or anneal")),
-        }
-    }
-}
+use serde::Serialize;
 
 /// The largest packing one process generates: 4e6 disks is ~2 GB of neighbour lists and
 /// buffers; larger systems belong on a cluster (the LAMMPS decks).

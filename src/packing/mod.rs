@@ -9,6 +9,7 @@ pub mod generate;
 pub mod initial;
 pub mod jamming;
 pub mod pressure;
+pub mod protocol;
 pub mod record;
 
 /// Rattlers are a property of a contact network: see [`crate::observables::rattlers`].

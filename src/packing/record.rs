@@ -9,7 +9,7 @@
 
 use super::dphi;
 use super::files::disks_sha256;
-use super::generate::{Protocol, Target};
+use super::protocol::{Protocol, Target};
 use crate::contact::{ForceField, Law};
 use crate::geometry::{Arena, Disks, WallCurvature};
 use crate::minimise::{NoExternal, System};

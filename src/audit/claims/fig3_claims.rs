@@ -4,8 +4,9 @@
 
 use super::measure::{
     describe, err_text, mean_se, measured, measured_over, packing_mean_measured, paper_estimate,
-    per_packing_mean, per_packing_values, ratio_of, spread_of, Input, Outcome, Unmeasured,
+    per_packing_mean, per_packing_values, ratio_of, spread_of,
 };
+use super::record::{Input, Outcome, Unmeasured};
 use crate::experiments::fit::least_squares;
 use crate::experiments::run::{Estimate, Kind, Row};
 
@@ -365,7 +366,9 @@ pub(super) fn alpha_range_independent(i: &Input) -> Outcome {
                 g.s_max,
                 g.fits.relaxations,
                 g.alpha()
-                    .map_or("n/a".into(), |a| super::rounding::pm(a.value, a.stderr))
+                    .map_or("n/a".into(), |a| crate::audit::rounding::pm(
+                        a.value, a.stderr
+                    ))
             )
         })
         .collect();

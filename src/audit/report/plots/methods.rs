@@ -2,7 +2,7 @@
 //! flow curves, speed against accuracy, packing cost and the annealing schedules.
 
 use super::chart::{axes, err, loglog, plot, svg, Axis, PlotError, Scale, Series};
-use crate::audit::data::AuditData;
+use crate::audit::run::data::AuditData;
 use crate::theory::continuum::log_space;
 use crate::theory::hebraud_lequeux::closed_form::{
     a_c, chi, chi_tilde, self_consistency_a, sigma_y,

@@ -3,7 +3,7 @@
 //! its uncertainty). The report is built once as blocks and rendered twice, by [`markdown`]
 //! and [`html`]; text is escaped only there, by [`escape_html`] and [`markdown_cell`].
 
-use super::rounding::pm;
+use crate::audit::rounding::pm;
 
 /// A piece of running text.
 #[derive(Debug, Clone, PartialEq)]

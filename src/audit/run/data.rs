@@ -1,8 +1,7 @@
 //! What an audit run measures: the scenes (keyed by name), the packings behind them, the
 //! scaling sweep, and the method studies the report draws. Collected once; every claim is a
-//! function of it (its record's measurement in [`super::table`]).
+//! function of it (its record's measurement in [`crate::audit::claims::table`]).
 
-use super::table::Record;
 use crate::contact::Law;
 use crate::experiments::fire_step::{self, FireStepRow};
 use crate::experiments::moduli::{measure_moduli, ModuliSpec};
@@ -85,14 +84,6 @@ impl Variant {
             Variant::Paper => &[Fig3b, S4S6, Fig4b, S9],
             Variant::Full | Variant::Quick => &[Fig3b, S4S6, Fig4b, S9, Fig4a, S7],
         }
-    }
-
-    /// Whether this variant runs every scene claim `record` reads.
-    pub fn measures(self, record: &Record) -> bool {
-        record
-            .reads
-            .iter()
-            .all(|e| self.scenes().contains(&e.scene))
     }
 
     /// The variant whose [`Variant::label`] is `label` (a `run.json`'s), if any.

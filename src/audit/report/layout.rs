@@ -3,16 +3,15 @@
 //! table and evidence), the packings that would decide the undecided claims, the run's
 //! findings and the figures. Rendered to `report.md` and `report.html` by the report.
 
-use super::claims::{ClaimKind, ClaimTest, Verdict};
-use super::data::Variant;
 use super::document::{
     anchor, code, emph, heading, link, number, strong, text, Block, Rendered, Spans, Table,
     TableRow,
 };
-use super::figures::FIG3B;
-use super::report::{AuditRow, RunRecord, Tally};
-use super::rounding::{pm, sig};
-use super::table::{record, Section};
+use super::run_record::RunRecord;
+use crate::audit::claims::{record, AuditRow, ClaimKind, ClaimTest, Section, Tally, Verdict};
+use crate::audit::figure::FigureId;
+use crate::audit::rounding::{pm, sig};
+use crate::audit::run::data::Variant;
 
 /// How the verdicts are reached, as the report states it.
 fn rule() -> Spans {
@@ -136,7 +135,7 @@ fn claims_table(rows: &[&AuditRow]) -> Block {
         let mut claim = vec![code(&r.claim.id), text(format!(" {}", r.claim.wording))];
         if let Some(f) = record(&r.claim.id).and_then(|t| t.figure) {
             claim.push(text(" "));
-            claim.push(link("plot", format!("#{}", f.name)));
+            claim.push(link("plot", format!("#{}", f.name())));
         }
         t.rows.push(TableRow {
             class: Some(class(r)),
@@ -225,7 +224,9 @@ fn headline(
     let (claims, elsewhere): (Vec<&AuditRow>, Vec<&AuditRow>) = rows
         .iter()
         .filter(|r| record(&r.claim.id).is_some_and(|t| t.headline))
-        .partition(|r| variant.is_none_or(|v| record(&r.claim.id).is_some_and(|t| v.measures(t))));
+        .partition(|r| {
+            variant.is_none_or(|v| record(&r.claim.id).is_some_and(|t| t.measured_by(v)))
+        });
     let mut blocks = vec![
         Block::Heading {
             level: 2,
@@ -250,7 +251,7 @@ fn headline(
         line.push(text("."));
         blocks.push(Block::Paragraph(line));
     }
-    if let Some((name, svg)) = figs.iter().find(|(n, _)| *n == FIG3B.name) {
+    if let Some((name, svg)) = figs.iter().find(|(n, _)| *n == FigureId::Fig3b.name()) {
         blocks.push(Block::Figure {
             name: name.to_string(),
             svg: svg.clone(),

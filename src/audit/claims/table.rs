@@ -7,185 +7,18 @@
 //! headline, and the claims `audit --decide` runs a second stage for, are all read from here.
 //! Adding a claim is one `[[claim]]` in the toml and one record below (tests check both ways).
 
-use super::data::{SceneId, FIG4B_RINGS};
-use super::figures::{self, Figure};
-use super::measure::{coefficient, Input, Outcome};
+use super::estimand::{
+    fit, paper, ring, rings, rows, series, At, Coefficient, Estimand, Precision, Reading, Section,
+};
+use super::measure::coefficient;
+use super::record::{Measure, Record};
 use super::{fig3_claims as f3, hl_claims as hl, scene_claims as sc, theory_claims as th};
-use crate::experiments::run::{Coefficients, Estimate, Kind};
-
-/// The measurement of one claim, from the data and its record's estimands.
-pub type Measure = fn(&Input) -> Outcome;
-
-/// The report's sections, in order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Section {
-    Packings,
-    Fig3,
-    LinearS4S6,
-    S7,
-    S8,
-    S9,
-    Fig4,
-    Theory,
-    HebraudLequeux,
-}
-
-impl Section {
-    /// Every section in report order.
-    pub const ALL: [Section; 9] = [
-        Section::Packings,
-        Section::Fig3,
-        Section::LinearS4S6,
-        Section::S7,
-        Section::S8,
-        Section::S9,
-        Section::Fig4,
-        Section::Theory,
-        Section::HebraudLequeux,
-    ];
-
-    /// The section's heading.
-    pub fn title(self) -> &'static str {
-        match self {
-            Section::Packings => "Appendix A: packings",
-            Section::Fig3 => "Fig. 3: dipolar forcing at r_out/r_in = 8",
-            Section::LinearS4S6 => "Linear limit and Figs. S4–S6 (r_out/r_in = 2)",
-            Section::S7 => "Fig. S7: system size",
-            Section::S8 => "Fig. S8: measurement radius",
-            Section::S9 => "Fig. S9: quasistatic ramp",
-            Section::Fig4 => "Fig. 4: Δφ and r_in",
-            Section::Theory => "Appendix B and Fig. 5: theory",
-            Section::HebraudLequeux => "Hébraud–Lequeux (Eq. 6, Fig. S10)",
-        }
-    }
-}
-
-/// A coefficient of Eq. 2 and its extensions, as a group's fits hold it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Coefficient {
-    /// Dipolar α of `P_b − P_l = α S_l²`.
-    Alpha,
-    /// B of `S_b = (1 + B) S_l`.
-    B,
-    /// Isotropic β of `P_b − P_l = β P_l²`.
-    Beta,
-    /// Combined α' (f0 = f2).
-    AlphaCombined,
-    /// The odd term γ of `P_b − P_l = γ S_l + α S_l²`.
-    Gamma,
-}
-
-impl Coefficient {
-    /// The coefficient in `c`.
-    pub fn pick(self, c: &Coefficients) -> Option<Estimate> {
-        match self {
-            Coefficient::Alpha => c.alpha,
-            Coefficient::B => c.b,
-            Coefficient::Beta => c.beta,
-            Coefficient::AlphaCombined => c.alpha_combined,
-            Coefficient::Gamma => c.gamma,
-        }
-    }
-
-    /// Its symbol in the evidence.
-    pub fn symbol(self) -> &'static str {
-        match self {
-            Coefficient::Alpha => "α",
-            Coefficient::B => "B",
-            Coefficient::Beta => "β",
-            Coefficient::AlphaCombined => "α'",
-            Coefficient::Gamma => "γ",
-        }
-    }
-}
-
-/// Which reading of a group's relaxations a claim takes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Reading {
-    /// The paper's fit: every converged relaxation, Eq. 2 as written.
-    Paper,
-    /// The fit with the odd linear term free.
-    OddTerm,
-    /// The paper's fit with σ^b measured at r_res = 4 r_in (Fig. S8).
-    AtRRes,
-    /// The paper's fit over a ladder of forcing ranges.
-    ForcingRange,
-    /// The converged relaxations of one kind themselves.
-    Relaxations(Kind),
-    /// The quasistatic ramp's steps (Fig. S9), each from the previous state.
-    Ramp,
-}
-
-/// The group of a scene a claim reads: an exact key; a group the scene lacks leaves the claim
-/// inconclusive with the groups it has, never measured at a neighbouring one.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum At {
-    /// The group at r_out/r_in = this ratio (to 1e-6).
-    Ring(f64),
-    /// The group of this many disks.
-    Disks(usize),
-    /// Every group of the scene (a series over Δφ, or a ramp).
-    Every,
-}
-
-/// What a claim reads: a scene, a group of it, a reading, a coefficient.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Estimand {
-    pub scene: SceneId,
-    pub at: At,
-    pub reading: Reading,
-    pub coefficient: Option<Coefficient>,
-}
-
-/// The paper's fit of coefficient `c` at ring `ratio` of `scene`.
-const fn paper(scene: SceneId, ratio: f64, c: Coefficient) -> Estimand {
-    fit(scene, At::Ring(ratio), Reading::Paper, c)
-}
-
-/// Coefficient `c` of reading `reading` of the group `at` of `scene`.
-const fn fit(scene: SceneId, at: At, reading: Reading, c: Coefficient) -> Estimand {
-    Estimand {
-        scene,
-        at,
-        reading,
-        coefficient: Some(c),
-    }
-}
-
-/// The converged relaxations of `kind` at ring `ratio` of `scene`.
-const fn rows(scene: SceneId, ratio: f64, kind: Kind) -> Estimand {
-    Estimand {
-        scene,
-        at: At::Ring(ratio),
-        reading: Reading::Relaxations(kind),
-        coefficient: None,
-    }
-}
-
-/// The paper's fit of `c` at the Fig. 4b ring `ratio`, read from the scene [`FIG4B_RINGS`]
-/// names for it (a ratio it lacks does not compile).
-const fn ring(ratio: f64, c: Coefficient) -> Estimand {
-    let mut k = 0;
-    while k < FIG4B_RINGS.len() {
-        if FIG4B_RINGS[k].0 == ratio {
-            return paper(FIG4B_RINGS[k].1, ratio, c);
-        }
-        k += 1;
-    }
-    panic!("Fig. 4b has no such ring")
-}
-
-/// Every Fig. 4b ring's fit of `c`, in the order of [`FIG4B_RINGS`].
-const fn rings(c: Coefficient) -> [Estimand; 3] {
-    [
-        ring(FIG4B_RINGS[0].0, c),
-        ring(FIG4B_RINGS[1].0, c),
-        ring(FIG4B_RINGS[2].0, c),
-    ]
-}
+use crate::audit::figure::FigureId;
+use crate::audit::run::SceneId;
+use crate::experiments::run::Kind;
 
 use Coefficient::{Alpha, AlphaCombined, Beta, Gamma, B};
-use SceneId::{Fig3b, Fig4a, S4S6, S7, S9};
+use SceneId::{Fig3b, S4S6, S7, S9};
 
 const F3_ALPHA: Estimand = paper(Fig3b, 8.0, Alpha);
 const F3_B: Estimand = paper(Fig3b, 8.0, B);
@@ -206,131 +39,30 @@ const RAMP: Estimand = Estimand {
     coefficient: None,
 };
 
-/// Coefficient `c` over the Fig. 4a series: every group of the Fig. 4a scene; the series'
-/// records also read Fig. S4's fit, its point at Δφ ≃ 0.03 ([`super::data::FIG4A_SHARED`]).
-const fn series(c: Coefficient) -> Estimand {
-    fit(Fig4a, At::Every, Reading::Paper, c)
-}
-
-/// A standard uncertainty to reach: relative to the measured value, or absolute.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Precision {
-    Relative(f64),
-    Absolute(f64),
-}
-
-impl Precision {
-    /// The σ wanted for a measured `value`.
-    pub fn sigma(self, value: f64) -> f64 {
-        match self {
-            Precision::Relative(r) => r * value.abs(),
-            Precision::Absolute(a) => a,
-        }
-    }
-}
-
-/// One claim's record.
-#[derive(Debug, Clone, Copy)]
-pub struct Record {
-    /// The claim's id in `reference/paper_claims.toml`.
-    pub id: &'static str,
-    pub section: Section,
-    /// The figure that draws it (the report links its row there).
-    pub figure: Option<Figure>,
-    /// One of the claims the report opens with.
-    pub headline: bool,
-    /// One of the claims `audit --decide` runs a second stage for.
-    pub decide: bool,
-    /// The precision the second stage is sized to reach on this claim, beside deciding it.
-    pub precision: Option<Precision>,
-    /// Judged at any scene size (a formula check on the relaxations); otherwise a claim that
-    /// reads scenes is inconclusive on the quick ones.
-    pub any_size: bool,
-    /// The estimands it reads, in the order its measurement takes them.
-    pub reads: &'static [Estimand],
-    /// A claim whose paper value this measurement takes as an input (from the toml).
-    pub paper_input: Option<&'static str>,
-    pub measure: Measure,
-}
-
-impl Record {
-    const fn new(id: &'static str, section: Section, measure: Measure) -> Record {
-        Record {
-            id,
-            section,
-            figure: None,
-            headline: false,
-            decide: false,
-            precision: None,
-            any_size: false,
-            reads: &[],
-            paper_input: None,
-            measure,
-        }
-    }
-
-    const fn figure(mut self, f: Figure) -> Record {
-        self.figure = Some(f);
-        self
-    }
-
-    const fn reads(mut self, reads: &'static [Estimand]) -> Record {
-        self.reads = reads;
-        self
-    }
-
-    const fn headline(mut self) -> Record {
-        self.headline = true;
-        self
-    }
-
-    const fn decide(mut self) -> Record {
-        self.decide = true;
-        self
-    }
-
-    /// A decide claim whose second stage is also sized to measure it to `precision`.
-    const fn decide_to(mut self, precision: Precision) -> Record {
-        self.decide = true;
-        self.precision = Some(precision);
-        self
-    }
-
-    const fn any_size(mut self) -> Record {
-        self.any_size = true;
-        self
-    }
-
-    const fn paper_input(mut self, id: &'static str) -> Record {
-        self.paper_input = Some(id);
-        self
-    }
-}
-
 /// An Appendix A claim on the scaling sweep or the Fig. 3b packings.
 const fn packing(id: &'static str, m: Measure) -> Record {
-    Record::new(id, Section::Packings, m).figure(figures::PRESSURE_SCALING)
+    Record::new(id, Section::Packings, m).figure(FigureId::PressureScaling)
 }
 
 /// An Appendix B claim: the paper's formulae, no data.
 const fn theory(id: &'static str, m: Measure) -> Record {
-    Record::new(id, Section::Theory, m).figure(figures::FIG5)
+    Record::new(id, Section::Theory, m).figure(FigureId::Fig5)
 }
 
 /// A Hébraud–Lequeux claim: the closed form or the time solver, no data.
 const fn hebraud_lequeux(id: &'static str, m: Measure) -> Record {
-    Record::new(id, Section::HebraudLequeux, m).figure(figures::FIG_S10A)
+    Record::new(id, Section::HebraudLequeux, m).figure(FigureId::FigS10a)
 }
 
 /// A Fig. 3 claim drawn in `f`.
-const fn fig3(id: &'static str, f: Figure, reads: &'static [Estimand], m: Measure) -> Record {
+const fn fig3(id: &'static str, f: FigureId, reads: &'static [Estimand], m: Measure) -> Record {
     Record::new(id, Section::Fig3, m).figure(f).reads(reads)
 }
 
 /// A claim of the linear limit or Figs. S4–S6, drawn in Fig. S4.
 const fn s4(id: &'static str, reads: &'static [Estimand], m: Measure) -> Record {
     Record::new(id, Section::LinearS4S6, m)
-        .figure(figures::FIG_S4)
+        .figure(FigureId::FigS4)
         .reads(reads)
 }
 
@@ -342,16 +74,14 @@ const fn plain(id: &'static str, s: Section, reads: &'static [Estimand], m: Meas
 /// A Fig. S9 claim on the ramp.
 const fn s9(id: &'static str, reads: &'static [Estimand], m: Measure) -> Record {
     Record::new(id, Section::S9, m)
-        .figure(figures::FIG_S9)
+        .figure(FigureId::FigS9)
         .reads(reads)
 }
 
 /// A Fig. 4 claim drawn in `f`.
-const fn fig4(id: &'static str, f: Figure, reads: &'static [Estimand], m: Measure) -> Record {
+const fn fig4(id: &'static str, f: FigureId, reads: &'static [Estimand], m: Measure) -> Record {
     Record::new(id, Section::Fig4, m).figure(f).reads(reads)
 }
-
-use figures::{FIG3B, FIG3B_RANGE_ALPHA, FIG3C, FIG4A, FIG4B};
 
 /// Every claim, in the order of the toml.
 pub const RECORDS: &[Record] = &[
@@ -391,78 +121,99 @@ pub const RECORDS: &[Record] = &[
     // the headline is measured to σ(α) ≤ 10 % and σ(B) ≤ 0.1: 2σ then separates the paper's
     // α ≃ 4400 from Fig. S8's 3500 and Eq. 4's reading at ratio 8 within 20 %, and B ≃ 0.7
     // from the isotropic response (B = 0) and from twice the paper's value
-    fig3("fig3b.alpha", FIG3B, &[F3_ALPHA], coefficient)
+    fig3("fig3b.alpha", FigureId::Fig3b, &[F3_ALPHA], coefficient)
         .headline()
         .decide_to(Precision::Relative(0.1)),
-    fig3("fig3b.b", FIG3B, &[F3_B], coefficient)
+    fig3("fig3b.b", FigureId::Fig3b, &[F3_B], coefficient)
         .headline()
         .decide_to(Precision::Absolute(0.1)),
-    fig3("fig3b.alpha_positive", FIG3B, &[F3_ALPHA], coefficient),
-    fig3("fig3b.b_positive", FIG3B, &[F3_B], coefficient),
+    fig3(
+        "fig3b.alpha_positive",
+        FigureId::Fig3b,
+        &[F3_ALPHA],
+        coefficient,
+    ),
+    fig3("fig3b.b_positive", FigureId::Fig3b, &[F3_B], coefficient),
     fig3(
         "fig3b.dilation_dominates",
-        FIG3B,
+        FigureId::Fig3b,
         &[F3_DIPOLAR],
         f3::dilation_dominates,
     )
     .paper_input("fig3b.alpha"),
     fig3(
         "fig3c.anisotropy_falls",
-        FIG3C,
+        FigureId::Fig3c,
         &[F3_DIPOLAR],
         f3::anisotropy_falls,
     ),
-    fig3("fig3c.s_l_half", FIG3C, &[F3_ALPHA, F3_B], f3::s_l_half).headline(),
+    fig3(
+        "fig3c.s_l_half",
+        FigureId::Fig3c,
+        &[F3_ALPHA, F3_B],
+        f3::s_l_half,
+    )
+    .headline(),
     fig3(
         "symmetry.offdiag_below_10pct",
-        FIG3B,
+        FigureId::Fig3b,
         &[F3_DIPOLAR],
         f3::offdiag_max,
     ),
     fig3(
         "symmetry.offdiag_average_vanishes",
-        FIG3B,
+        FigureId::Fig3b,
         &[F3_DIPOLAR],
         f3::offdiag_mean,
     ),
     fig3(
         "symmetry.odd_term_vanishes",
-        FIG3B,
+        FigureId::Fig3b,
         &[fit(Fig3b, At::Ring(8.0), Reading::OddTerm, Gamma)],
         f3::odd_term,
     ),
     fig3(
         "eq2.describes_data",
-        FIG3B,
+        FigureId::Fig3b,
         &[F3_ALPHA, F3_DIPOLAR],
         f3::describes_data,
     ),
     fig3(
         "eq2.alpha_range_independent",
-        FIG3B_RANGE_ALPHA,
+        FigureId::Fig3bRangeAlpha,
         &[fit(Fig3b, At::Ring(8.0), Reading::ForcingRange, Alpha)],
         f3::alpha_range_independent,
     )
     .decide(),
     fig3(
         "response.s_l_over_f2",
-        FIG3B,
+        FigureId::Fig3b,
         &[F3_DIPOLAR],
         f3::geometric_ratio,
     )
     .any_size(),
     fig3(
         "response.p_l_over_f0",
-        FIG3B,
+        FigureId::Fig3b,
         &[F3_ISOTROPIC],
         f3::geometric_ratio,
     )
     .any_size(),
-    fig3("response.s_l_linear", FIG3B, &[F3_DIPOLAR], f3::linearity),
-    fig3("response.p_l_linear", FIG3B, &[F3_ISOTROPIC], f3::linearity),
+    fig3(
+        "response.s_l_linear",
+        FigureId::Fig3b,
+        &[F3_DIPOLAR],
+        f3::linearity,
+    ),
+    fig3(
+        "response.p_l_linear",
+        FigureId::Fig3b,
+        &[F3_ISOTROPIC],
+        f3::linearity,
+    ),
     fig3(
         "fig3b.theory_own_moduli",
-        FIG3B,
+        FigureId::Fig3b,
         &[F3_ALPHA],
         f3::theory_own_moduli,
     ),
@@ -535,61 +286,71 @@ pub const RECORDS: &[Record] = &[
     s9("s9.avalanches_only_large", &[RAMP], sc::ramp_avalanches),
     fig4(
         "fig4a.alpha_slope",
-        FIG4A,
+        FigureId::Fig4a,
         &[series(Alpha), S4_ALPHA],
         sc::log_slope,
     )
     .headline(),
     fig4(
         "fig4a.beta_slope",
-        FIG4A,
+        FigureId::Fig4a,
         &[series(Beta), S4_BETA],
         sc::log_slope,
     ),
     fig4(
         "fig4a.beta_over_alpha",
-        FIG4A,
+        FigureId::Fig4a,
         &[series(Alpha), series(Beta), S4_ALPHA, S4_BETA],
         sc::beta_over_alpha,
     ),
-    fig4("fig4a.b_flat", FIG4A, &[series(B), S4_B], sc::b_flat),
+    fig4(
+        "fig4a.b_flat",
+        FigureId::Fig4a,
+        &[series(B), S4_B],
+        sc::b_flat,
+    ),
     fig4(
         "fig4a.theory_worst",
-        FIG4A,
+        FigureId::Fig4a,
         &[series(Alpha), S4_ALPHA],
         sc::theory_extreme,
     )
     .headline(),
     fig4(
         "fig4b.alpha_decreases",
-        FIG4B,
+        FigureId::Fig4b,
         &rings(Alpha),
         sc::alpha_decreases,
     ),
-    fig4("fig4b.b_heuristic", FIG4B, &rings(B), sc::b_heuristic),
+    fig4(
+        "fig4b.b_heuristic",
+        FigureId::Fig4b,
+        &rings(B),
+        sc::b_heuristic,
+    ),
     fig4(
         "fig4b.b_large_small_r_in",
-        FIG4B,
+        FigureId::Fig4b,
         &[ring(8.0, B), ring(2.0, B)],
         sc::b_difference,
     ),
     fig4(
         "fig4b.theory_ratio2",
-        FIG4B,
+        FigureId::Fig4b,
         &[ring(2.0, Alpha)],
         sc::theory_ratio,
     )
     .decide(),
     fig4(
         "fig4b.theory_ratio4",
-        FIG4B,
+        FigureId::Fig4b,
         &[ring(4.0, Alpha)],
         sc::theory_ratio,
     )
     .decide(),
     fig4(
         "fig4b.theory_ratio8",
-        FIG4B,
+        FigureId::Fig4b,
         &[ring(8.0, Alpha)],
         sc::theory_ratio,
     )
@@ -605,7 +366,7 @@ pub fn record(id: &str) -> Option<&'static Record> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::audit::{figures::ALL, parse_claims, CLAIMS_TOML};
+    use crate::audit::claims::{parse_claims, CLAIMS_TOML};
     use crate::experiments::scene::Scene;
 
     /// Every toml claim has exactly one record and every record a toml claim.
@@ -676,21 +437,6 @@ mod tests {
                 "`{}`: only a claim on scenes has a size to be judged at",
                 r.id
             );
-        }
-    }
-
-    /// Every figure a record links to is drawn by the report.
-    #[test]
-    fn every_linked_figure_is_drawn() {
-        for r in RECORDS {
-            if let Some(f) = r.figure {
-                assert!(
-                    ALL.iter().any(|g| g.name == f.name),
-                    "`{}` links to {}, which the report does not draw",
-                    r.id,
-                    f.name
-                );
-            }
         }
     }
 }

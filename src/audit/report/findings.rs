@@ -3,9 +3,9 @@
 //! readings, the rotation mode and the ring-edge rule; then the method studies (stability map,
 //! speed against accuracy, FIRE time step, packing cost).
 
-use super::data::{AuditData, SceneId, CHAINS_F2};
 use super::document::{strong, text, Block, Spans, Table};
-use super::rounding::{pm, sig};
+use crate::audit::rounding::{pm, sig};
+use crate::audit::run::data::{AuditData, SceneId, CHAINS_F2};
 use crate::experiments::run::{Estimate, Fits, GroupFit, SceneResult};
 
 /// A paragraph opening with a bold lead.

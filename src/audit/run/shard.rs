@@ -5,12 +5,11 @@
 //! measurements beside the batch (scaling sweep, stability map, the first Fig. 3b packing's
 //! studies) run in the merge, on the packings the shards made.
 
-use super::data::SceneId;
 use super::data::{
     audit_scenes, fig3b_index, finish, first_of, first_packing_studies, scene_metas, sweeps,
-    AuditData, Batch, Switches, Variant,
+    AuditData, Batch, SceneId, Switches, Variant,
 };
-use super::decide::{second_stage_batch, stage_data};
+use super::stage::{second_stage_batch, stage_data, Design};
 use crate::experiments::run::{assemble, execute, make_packings, Outcome, Packings, Plan};
 use crate::experiments::scene::Scene;
 use crate::forcing::EdgeRule;
@@ -147,12 +146,16 @@ pub fn run_shard(
 /// Runs shard `shard` of `--decide`'s second stage of `k` packings into `out` (packings under
 /// `out/packings`) and writes `out/shard.json`.
 pub fn run_second_stage_shard(
+    design: &Design,
     k: usize,
     out: &Path,
     shard: ShardOf,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<ShardRecord> {
-    let scenes: Vec<Scene> = second_stage_batch(k)?.into_iter().map(|(_, s)| s).collect();
+    let scenes: Vec<Scene> = second_stage_batch(design, k)?
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect();
     run_slice(&scenes, out, shard, step, |plan| {
         PlanId::of_second_stage(k, &scenes, plan)
     })
@@ -262,12 +265,14 @@ pub struct Merged {
 /// The second stage of `k` packings merged from its shards (checked by [`check_shards`]); each
 /// scene's relaxations.csv written under `out`.
 fn merge_second_stage(
+    design: &Design,
     k: usize,
     dirs: &[PathBuf],
     records: Vec<ShardRecord>,
     out: &Path,
 ) -> Result<AuditData> {
-    let (ids, scenes): (Vec<SceneId>, Vec<Scene>) = second_stage_batch(k)?.into_iter().unzip();
+    let (ids, scenes): (Vec<SceneId>, Vec<Scene>) =
+        second_stage_batch(design, k)?.into_iter().unzip();
     let plan = Plan::of(&scenes, &out.join("packings"));
     if PlanId::of_second_stage(k, &scenes, &plan) != records[0].plan {
         return Err(stale_plan(dirs));
@@ -313,11 +318,12 @@ fn read_packings(plan: &Plan, dirs: &[PathBuf]) -> Result<Packings> {
 }
 
 /// The audit's data merged from the shards in `dirs` (each `isojam audit --shard K/N`, every K
-/// of 1..N exactly once, of one plan), with the measurements beside the batch run here; every
+/// of 1..N exactly once, of one plan; shards of a second stage are of `second_stage`), with the measurements beside the batch run here; every
 /// scene's relaxations.csv is written under `out`.
 pub fn merge_shards(
     dirs: &[PathBuf],
     out: &Path,
+    second_stage: &Design,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<Merged> {
     let records: Vec<ShardRecord> = dirs.iter().map(|d| read_record(d)).collect::<Result<_>>()?;
@@ -325,7 +331,7 @@ pub fn merge_shards(
     check_shards(dirs, &records)?;
     if let Some(k) = first.plan.second_stage {
         return Ok(Merged {
-            data: merge_second_stage(k, dirs, records, out)?,
+            data: merge_second_stage(second_stage, k, dirs, records, out)?,
             second_stage: Some(k),
         });
     }

@@ -3,12 +3,13 @@
 //! [`crate::experiments::run::pooled_uncertainty`] (the larger of the regression's standard
 //! error and the scatter between packings), propagated to first order through ratios.
 
-use super::data::FIG4A_SHARED;
+use super::estimand::At;
 use super::measure::{
     describe, err_text, measured, measured_over, packing_mean_measured, packing_means,
-    paper_estimate, per_packing_values, ratio_of, spread_of, Input, Outcome, Unmeasured,
+    paper_estimate, per_packing_values, ratio_of, spread_of,
 };
-use super::table::At;
+use super::record::{Input, Outcome, Unmeasured};
+use crate::audit::run::data::FIG4A_SHARED;
 use crate::experiments::fit::{least_squares, mean_se};
 use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
 use crate::observables::ring_response::Tails;
@@ -497,7 +498,7 @@ pub(super) fn theory_extreme(i: &Input) -> Outcome {
     )
 }
 
-/// The rings the record reads (the Fig. 4b rings, [`super::data::FIG4B_RINGS`]) that their
+/// The rings the record reads (the Fig. 4b rings, [`crate::audit::run::data::FIG4B_RINGS`]) that their
 /// scenes measured, with each estimand's index.
 fn ring_groups<'a>(i: &Input<'a>) -> Vec<(usize, &'a SceneResult, &'a GroupFit)> {
     (0..i.record.reads.len())

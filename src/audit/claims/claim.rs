@@ -34,7 +34,7 @@ use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
 
 /// The claims file shipped with the binary.
-pub const CLAIMS_TOML: &str = include_str!("../../reference/paper_claims.toml");
+pub const CLAIMS_TOML: &str = include_str!("../../../reference/paper_claims.toml");
 
 /// What a claim tests.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -290,7 +290,7 @@ impl Claim {
         }
         let two_sigma = 2.0 * m.uncertainty;
         let interval = (m.value - two_sigma, m.value + two_sigma);
-        let shown = super::rounding::pm(m.value, m.uncertainty);
+        let shown = crate::audit::rounding::pm(m.value, m.uncertainty);
         let (p, tol) = (self.paper_value, self.absolute_tolerance());
         match self.test {
             ClaimTest::Bound => {
@@ -336,8 +336,8 @@ impl Claim {
         } else {
             Verdict::Inconclusive(format!(
                 "the 95 % interval of {shown} is not wholly inside or outside the band [{}, {}]",
-                super::rounding::sig(lo, 3),
-                super::rounding::sig(hi, 3)
+                crate::audit::rounding::sig(lo, 3),
+                crate::audit::rounding::sig(hi, 3)
             ))
         };
         let decide = matches!(verdict, Verdict::Inconclusive(_))
@@ -370,9 +370,9 @@ impl Claim {
             (true, true) => Verdict::Reproduced,
             (true, false) => Verdict::Inconclusive(format!(
                 "the paper's value lies in the 95 % prediction interval, but σ_m = {} exceeds the paper's sampling error σ_paper = {} (SD {} between {} packings over √{})",
-                super::rounding::sig(m.uncertainty, 2),
-                super::rounding::sig(sigma_paper, 2),
-                super::rounding::sig(spread.sd, 2),
+                crate::audit::rounding::sig(m.uncertainty, 2),
+                crate::audit::rounding::sig(sigma_paper, 2),
+                crate::audit::rounding::sig(spread.sd, 2),
                 spread.packings,
                 n
             )),

@@ -1,8 +1,9 @@
 //! Measurements of the Appendix A claims (the scaling sweep and the Fig. 3b packings), the
 //! Appendix B formula checks and the Hébraud–Lequeux closed form.
 
-use super::data::{AuditData, SCALING_DPHI};
-use super::measure::{err_text, mean_se, measured, Input, Outcome, Unmeasured};
+use super::measure::{err_text, mean_se, measured};
+use super::record::{Input, Outcome, Unmeasured};
+use crate::audit::run::data::{AuditData, SCALING_DPHI};
 use crate::theory::continuum::{
     alpha, alpha1, alpha2, local_slope, moduli, poisson_exact, window_slope, PoissonMode, PowerLaw,
 };

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 pub enum PlotError {
     /// A scene the figure draws is not there.
     #[error(transparent)]
-    Scene(#[from] crate::audit::data::SceneFailure),
+    Scene(#[from] crate::audit::run::data::SceneFailure),
     /// The data the figure needs is not there (no fits, no converged relaxation, …).
     #[error("{0}")]
     NoData(String),
@@ -27,8 +27,8 @@ impl From<&str> for PlotError {
     }
 }
 
-impl From<crate::audit::measure::Unmeasured> for PlotError {
-    fn from(why: crate::audit::measure::Unmeasured) -> Self {
+impl From<crate::audit::claims::Unmeasured> for PlotError {
+    fn from(why: crate::audit::claims::Unmeasured) -> Self {
         PlotError::NoData(why.to_string())
     }
 }

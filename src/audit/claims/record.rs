@@ -1,13 +1,15 @@
-//! What a measurement is given ([`Input`]: the data and its claim's record, whose estimands
-//! it reads) and the helpers every claims module shares. Response claims read the fits of the
-//! paper's reading ([`crate::experiments::run::Fits`]: every converged relaxation, Eq. 2 as
-//! written), whose uncertainty includes the scatter between packings.
+//! One claim's record ([`Record`]: where the report shows it, what it reads, how it is
+//! measured) and what a measurement is given ([`Input`]: the data and its record) and gives
+//! ([`Outcome`]: a [`Measured`] value, or why there is none).
 
-use super::claims::{Claim, Measured, Spread};
-use super::data::{AuditData, SceneFailure, Variant};
-use super::table::{At, Coefficient, Estimand, Reading, Record};
-pub(super) use crate::experiments::fit::mean_se;
-use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
+use super::claim::{Claim, Measured};
+use super::estimand::{At, Coefficient, Estimand, Precision, Reading, Section};
+use crate::audit::figure::FigureId;
+use crate::audit::run::{AuditData, SceneFailure, Variant};
+use crate::experiments::run::{GroupFit, Kind, Row, SceneResult};
+
+/// The measurement of one claim, from the data and its record's estimands.
+pub type Measure = fn(&Input) -> Outcome;
 
 /// A measurement, or why there is none.
 pub type Outcome = std::result::Result<Measured, Unmeasured>;
@@ -148,62 +150,6 @@ pub fn measure(record: &'static Record, d: &AuditData, claims: &[Claim]) -> Outc
     })
 }
 
-/// An error as the text of an inconclusive verdict.
-pub(super) fn err_text<E: std::fmt::Display>(e: E) -> Unmeasured {
-    Unmeasured::Because(e.to_string())
-}
-
-/// A value with its uncertainty and evidence.
-pub(super) fn measured(value: f64, uncertainty: f64, evidence: String) -> Outcome {
-    Ok(Measured {
-        value,
-        uncertainty,
-        evidence,
-        spread: None,
-    })
-}
-
-/// A value resting on packings: with the scatter between them (`spread`).
-pub(super) fn measured_over(
-    value: f64,
-    uncertainty: f64,
-    evidence: String,
-    spread: Option<Spread>,
-) -> Outcome {
-    Ok(Measured {
-        value,
-        uncertainty,
-        evidence,
-        spread,
-    })
-}
-
-/// CPU seconds per packing of one group of `scene`: its packings' generation and its
-/// relaxations, as this run spent them, shared evenly between the scene's groups.
-pub(super) fn cost_per_packing(scene: &SceneResult) -> f64 {
-    let seeds: std::collections::BTreeSet<u64> = scene.rows.iter().map(|r| r.seed).collect();
-    let shares = (seeds.len() * scene.fits.len()).max(1) as f64;
-    (scene.seconds + scene.packing_seconds) / shares
-}
-
-/// The scatter of `values`, one per packing of `scene` (`None` below two).
-pub(super) fn spread_of(scene: &SceneResult, values: &[f64]) -> Option<Spread> {
-    (values.len() >= 2).then(|| Spread {
-        sd: mean_se(values).1 * (values.len() as f64).sqrt(),
-        packings: values.len(),
-        cpu_seconds_per_packing: cost_per_packing(scene),
-    })
-}
-
-/// Coefficient `c` of each packing of `f` fitted alone (the paper's reading).
-pub(super) fn per_packing_values(f: &GroupFit, c: Coefficient) -> Vec<f64> {
-    f.paper
-        .per_packing
-        .iter()
-        .filter_map(|p| c.pick(&p.coefficients).map(|e| e.value))
-        .collect()
-}
-
 /// Response claims are judged at the paper's sizes only.
 fn paper_size(d: &AuditData) -> std::result::Result<(), Unmeasured> {
     if d.variant == Variant::Quick {
@@ -213,20 +159,89 @@ fn paper_size(d: &AuditData) -> std::result::Result<(), Unmeasured> {
     }
 }
 
-/// What a group fit rests on, for the evidence column.
-pub(super) fn describe(scene: &SceneResult, f: &GroupFit) -> String {
-    format!(
-        "scene {}: N = {}, Δφ = {:.4} (from P_init; {:.4} from Z), r_out/r_in = {:.1}, r_in = {:.2}, {} packings, {} of {} relaxations converged (paper's reading: all of them fitted)",
-        scene.scene,
-        f.key.n,
-        f.dphi,
-        f.dphi_z,
-        f.ratio,
-        f.r_in,
-        f.packings,
-        f.converged,
-        f.relaxations
-    )
+/// One claim's record.
+#[derive(Debug, Clone, Copy)]
+pub struct Record {
+    /// The claim's id in `reference/paper_claims.toml`.
+    pub id: &'static str,
+    pub section: Section,
+    /// The figure that draws it (the report links its row there).
+    pub figure: Option<FigureId>,
+    /// One of the claims the report opens with.
+    pub headline: bool,
+    /// One of the claims `audit --decide` runs a second stage for.
+    pub decide: bool,
+    /// The precision the second stage is sized to reach on this claim, beside deciding it.
+    pub precision: Option<Precision>,
+    /// Judged at any scene size (a formula check on the relaxations); otherwise a claim that
+    /// reads scenes is inconclusive on the quick ones.
+    pub any_size: bool,
+    /// The estimands it reads, in the order its measurement takes them.
+    pub reads: &'static [Estimand],
+    /// A claim whose paper value this measurement takes as an input (from the toml).
+    pub paper_input: Option<&'static str>,
+    pub measure: Measure,
+}
+
+impl Record {
+    /// Whether a run of `variant` runs every scene this record reads.
+    pub fn measured_by(&self, variant: Variant) -> bool {
+        self.reads
+            .iter()
+            .all(|e| variant.scenes().contains(&e.scene))
+    }
+
+    pub(super) const fn new(id: &'static str, section: Section, measure: Measure) -> Record {
+        Record {
+            id,
+            section,
+            figure: None,
+            headline: false,
+            decide: false,
+            precision: None,
+            any_size: false,
+            reads: &[],
+            paper_input: None,
+            measure,
+        }
+    }
+
+    pub(super) const fn figure(mut self, f: FigureId) -> Record {
+        self.figure = Some(f);
+        self
+    }
+
+    pub(super) const fn reads(mut self, reads: &'static [Estimand]) -> Record {
+        self.reads = reads;
+        self
+    }
+
+    pub(super) const fn headline(mut self) -> Record {
+        self.headline = true;
+        self
+    }
+
+    pub(super) const fn decide(mut self) -> Record {
+        self.decide = true;
+        self
+    }
+
+    /// A decide claim whose second stage is also sized to measure it to `precision`.
+    pub(super) const fn decide_to(mut self, precision: Precision) -> Record {
+        self.decide = true;
+        self.precision = Some(precision);
+        self
+    }
+
+    pub(super) const fn any_size(mut self) -> Record {
+        self.any_size = true;
+        self
+    }
+
+    pub(super) const fn paper_input(mut self, id: &'static str) -> Record {
+        self.paper_input = Some(id);
+        self
+    }
 }
 
 /// The group of `scene` at r_out/r_in = `ratio` exactly (to 1e-6), or why there is none: a
@@ -248,85 +263,4 @@ pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&Gro
                 have.join(", ")
             ))
         })
-}
-
-/// The coefficient of estimand `k` in the paper's reading of its group, with what it rests on.
-pub(super) fn paper_estimate(
-    i: &Input,
-    k: usize,
-) -> std::result::Result<(Estimate, String), Unmeasured> {
-    let (s, f) = i.group(k)?;
-    let c = i.coefficient(k)?;
-    let e = c.pick(&f.paper.coefficients).ok_or_else(|| {
-        format!(
-            "{} could not be fitted with an uncertainty: too few converged relaxations (two of its kind in each of at least two packings, to estimate the scatter between packings; {})",
-            c.symbol(),
-            describe(s, f)
-        )
-    })?;
-    Ok((e, describe(s, f)))
-}
-
-/// The coefficient the record's first estimand names, as a measurement with the scatter of the
-/// packings fitted alone.
-pub(super) fn coefficient(i: &Input) -> Outcome {
-    let (e, why) = paper_estimate(i, 0)?;
-    let (s, f) = i.group(0)?;
-    let c = i.coefficient(0)?;
-    let each = per_packing_values(f, c);
-    measured_over(
-        e.value,
-        e.stderr,
-        format!(
-            "{} = {} (packings alone: {}); {why}",
-            c.symbol(),
-            super::rounding::pm(e.value, e.stderr),
-            each.iter()
-                .map(|v| super::rounding::sig(*v, 3))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-        spread_of(s, &each),
-    )
-}
-
-/// `a/b` with first-order error propagation.
-pub(super) fn ratio_of(a: Estimate, b: Estimate) -> Estimate {
-    let r = a.value / b.value;
-    Estimate {
-        value: r,
-        stderr: r.abs() * ((a.stderr / a.value).powi(2) + (b.stderr / b.value).powi(2)).sqrt(),
-    }
-}
-
-/// Mean and standard error of `f` over the packings, each packing's mean taken first (the
-/// packings are the independent samples).
-pub(super) fn per_packing_mean(rows: &[&Row], f: impl Fn(&Row) -> f64) -> (f64, f64, usize) {
-    let means = packing_means(rows, f);
-    let (m, se) = mean_se(&means);
-    (m, se, means.len())
-}
-
-/// The mean of `f` over each packing's rows, packing by packing (by seed).
-pub(super) fn packing_means(rows: &[&Row], f: impl Fn(&Row) -> f64) -> Vec<f64> {
-    let seeds: std::collections::BTreeSet<u64> = rows.iter().map(|r| r.seed).collect();
-    seeds
-        .iter()
-        .map(|&s| {
-            let v: Vec<f64> = rows.iter().filter(|r| r.seed == s).map(|r| f(r)).collect();
-            v.iter().sum::<f64>() / v.len() as f64
-        })
-        .collect()
-}
-
-/// [`per_packing_mean`] of the rows of `scene` as a measurement with its scatter.
-pub(super) fn packing_mean_measured(
-    scene: &SceneResult,
-    rows: &[&Row],
-    f: impl Fn(&Row) -> f64,
-    evidence: impl FnOnce(usize) -> String,
-) -> Outcome {
-    let means = packing_means(rows, f);
-    let (m, se) = mean_se(&means);
-    measured_over(m, se, evidence(means.len()), spread_of(scene, &means))
 }

@@ -13,8 +13,9 @@
 //! unit stress), added in quadrature; the test below checks it against the closed forms at
 //! several grids.
 
-use super::claims::Measured;
-use super::measure::{err_text, Outcome, Unmeasured};
+use super::claim::Measured;
+use super::measure::err_text;
+use super::record::{Outcome, Unmeasured};
 use crate::experiments::fit::least_squares;
 use crate::theory::hebraud_lequeux::closed_form::a_c;
 use crate::theory::hebraud_lequeux::time_solver::{

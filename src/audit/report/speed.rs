@@ -3,7 +3,7 @@
 //! and whether the shipped scenes use it.
 
 use super::document::{subheading, text, Block, Table};
-use super::rounding::pm;
+use crate::audit::rounding::pm;
 use crate::experiments::fire_step::{FireStepRow, SETTINGS};
 use crate::experiments::packing_cost::{n_slope, CostRow, ScheduleRow};
 use crate::experiments::scene::{Scene, EMBEDDED};
@@ -324,7 +324,7 @@ pub fn packing_section(cost: &[CostRow], schedules: &[ScheduleRow]) -> Vec<Block
         ]);
         for r in schedules {
             let a = match (r.alpha, r.alpha_stderr) {
-                (Some(v), Some(e)) => super::rounding::pm(v, e),
+                (Some(v), Some(e)) => crate::audit::rounding::pm(v, e),
                 _ => "n/a".into(),
             };
             t.row([

@@ -1,7 +1,7 @@
 //! α and B against the range of forcing fitted (Eq. 2's ladder on Fig. 3b's relaxations).
 
 use super::{error_bars, estimates, plot, Axis, PlotError, Series, BLACK, BLUE, RED};
-use crate::audit::data::{AuditData, SceneId};
+use crate::audit::run::data::{AuditData, SceneId};
 use crate::experiments::forcing_range::{ladder, Rung};
 use crate::experiments::run::{Estimate, GroupFit};
 use plotters::prelude::SeriesLabelPosition;

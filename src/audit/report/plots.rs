@@ -1,6 +1,6 @@
 //! SVG plots of the audit (plotters), each titled with the figure it reproduces.
 
-use super::data::{AuditData, ChainSegment, SceneId};
+use crate::audit::run::data::{AuditData, ChainSegment, SceneId};
 use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
 use crate::theory::continuum::{alpha, log_space, PoissonMode, PowerLaw};
 use plotters::prelude::*;
