@@ -97,7 +97,7 @@ fn main() {
     }
     if mode == "ring" || mode == "both" {
         // the ring relaxation of `isojam bench --vs lammps`
-        let mut spec = ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, 1e-5);
+        let mut spec = ResponseSpec::new(p.meta.spec.law, p.arena.r_out() / 2.0, 0.0, 1e-5);
         spec.unload = false;
         let (r, mut state) = respond(&p, &spec).unwrap();
         println!(

@@ -30,7 +30,7 @@ const SCENE: &str = "version = 2\nname = \"x\"\npaper = \"x\"\ndescription = \"x
 /// Ratio 2 under the scenes' FIRE iteration limit (4e4), dipolar `f2`.
 fn run(f2: f64, early_stop: bool) -> Response {
     let p = packing();
-    let mut s = ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, f2);
+    let mut s = ResponseSpec::new(p.meta.spec.law, p.arena.r_out() / 2.0, 0.0, f2);
     s.max_iterations = Scene::parse(SCENE, "inline")
         .unwrap()
         .relax
@@ -106,7 +106,7 @@ fn scenes_stop_early_unless_told_not_to() {
     assert!(response_spec(&on, Law::Hertz, 5.0, 0.0, 1e-5).early_stop);
     let off = Scene::parse(&format!("{SCENE}[relax]\nearly_stop = false\n"), "inline").unwrap();
     assert!(!response_spec(&off, Law::Hertz, 5.0, 0.0, 1e-5).early_stop);
-    assert!(!ResponseSpec::new(5.0, 0.0, 1e-5).early_stop);
+    assert!(!ResponseSpec::new(Law::Hertz, 5.0, 0.0, 1e-5).early_stop);
     for cmd in ["audit", "run"] {
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_isojam"))
             .args([cmd, "--help"])

@@ -22,7 +22,7 @@ fn packing() -> &'static Packing {
 }
 
 fn ratio2(f0: f64, f2: f64) -> ResponseSpec {
-    ResponseSpec::new(packing().arena.r_out() / 2.0, f0, f2)
+    ResponseSpec::new(Law::Hertz, packing().arena.r_out() / 2.0, f0, f2)
 }
 
 #[test]
@@ -150,13 +150,13 @@ fn bad_specs_name_the_key() {
     let p = packing();
     let r_out = p.arena.r_out();
     for (spec, key) in [
-        (ResponseSpec::new(r_out, 0.0, 1e-5), "`r_in`"),
-        (ResponseSpec::new(0.3, 0.0, 1e-5), "`r_in`"),
-        (ResponseSpec::new(r_out / 2.0, f64::NAN, 1e-5), "`f0`"),
+        (ResponseSpec::new(Law::Hertz, r_out, 0.0, 1e-5), "`r_in`"),
+        (ResponseSpec::new(Law::Hertz, 0.3, 0.0, 1e-5), "`r_in`"),
+        (ResponseSpec::new(Law::Hertz, r_out / 2.0, f64::NAN, 1e-5), "`f0`"),
         (
             ResponseSpec {
                 r_res: Some(r_out + 3.0),
-                ..ResponseSpec::new(r_out / 2.0, 0.0, 1e-5)
+                ..ResponseSpec::new(Law::Hertz, r_out / 2.0, 0.0, 1e-5)
             },
             "`r_res`",
         ),
@@ -183,7 +183,7 @@ fn p_b_is_even_in_f2_on_average_over_packings() {
             let mut s = PackingSpec::new(300, Law::Hertz, Target::Dphi(0.03));
             s.seed = seed;
             let p = generate(&s, &mut ()).unwrap();
-            let spec = |f2: f64| ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, f2);
+            let spec = |f2: f64| ResponseSpec::new(p.meta.spec.law, p.arena.r_out() / 2.0, 0.0, f2);
             let (plus, _) = respond(&p, &spec(1e-5)).unwrap();
             let (minus, _) = respond(&p, &spec(-1e-5)).unwrap();
             println!(

@@ -369,10 +369,10 @@ fn a_quarter_turn_of_the_dipole_flips_its_sign() {
     )
     .unwrap();
     let r_in = r.fits[0].r_in;
-    let mut turned = ResponseSpec::new(r_in, 0.0, 1e-5);
+    let mut turned = ResponseSpec::new(p.meta.spec.law, r_in, 0.0, 1e-5);
     turned.theta0 = std::f64::consts::FRAC_PI_2;
     let (a, _) = respond(&p, &turned).unwrap();
-    let (b, _) = respond(&p, &ResponseSpec::new(r_in, 0.0, -1e-5)).unwrap();
+    let (b, _) = respond(&p, &ResponseSpec::new(p.meta.spec.law, r_in, 0.0, -1e-5)).unwrap();
     assert!(
         (a.stress.s_l + b.stress.s_l).abs() < 1e-9 * b.stress.s_l.abs(),
         "{} {}",

@@ -159,7 +159,7 @@ fn unjamming_is_reported_as_unjammed() {
 fn plastic_forcing_is_flagged_and_tiny_forcing_is_not() {
     let p = packing();
     let run = |f2: f64| {
-        let mut s = ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, f2);
+        let mut s = ResponseSpec::new(p.meta.spec.law, p.arena.r_out() / 2.0, 0.0, f2);
         s.max_iterations = 30_000;
         s.stagnation_window = 10_000;
         respond(p, &s).unwrap().0

@@ -5,7 +5,7 @@ use isojam::contact::Law;
 use isojam::experiments::response::ResponseSpec;
 use isojam::forcing::EdgeRule;
 use isojam::geometry::WallCurvature;
-use isojam::minimise::{FireParams, Tolerance};
+use isojam::minimise::Tolerance;
 use isojam::packing::Protocol;
 use std::path::{Path, PathBuf};
 
@@ -80,9 +80,8 @@ impl ForcingArgs {
 
     /// The response spec at ring radius `r_in`, FIRE at the law's default time step.
     pub fn spec(&self, r_in: f64, law: Law) -> ResponseSpec {
-        let mut spec = ResponseSpec::new(r_in, self.f0, self.f2);
+        let mut spec = ResponseSpec::new(law, r_in, self.f0, self.f2);
         spec.edge = self.forcing;
-        spec.fire = FireParams::with_dt(FireParams::default_dt(law));
         spec.ftol = match self.ftol_abs {
             Some(f) => Tolerance::Absolute(f),
             None => Tolerance::Relative(self.ftol),

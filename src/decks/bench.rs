@@ -5,6 +5,7 @@ use super::lammps::{final_dump, fire_relax, RelaxDeck};
 use super::liggghts::{damped_relax, DampedDeck};
 use super::parse::{loop_time, minimize_log, read_dump, MinimizeLog};
 use super::runner::{mpirun_available, run_lammps_ranks, run_liggghts};
+use crate::forcing::Ring;
 use crate::forcing::{RelaxationRecord, ResponseSpec};
 use crate::geometry::Vec2;
 use crate::minimise::Relaxer;
@@ -194,7 +195,7 @@ pub fn versus_lammps(
 ) -> Result<VersusLammps> {
     let start = perturbed(p, amplitude);
     let fire = Fire::new(
-        FireParams::with_dt(FireParams::default_dt(p.meta.spec.law)),
+        FireParams::for_law(p.meta.spec.law),
         absolute(ftol),
     )?;
     let (isojam, _) = timed(&start, |sys| fire.relax(sys, &mut NoExternal, &mut ()));
@@ -260,7 +261,12 @@ fn ring_runs(
     dir: &Path,
     isojam_ring: RingRelaxation,
 ) -> Result<Vec<EngineRun>> {
-    let mut spec = ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, 1e-5);
+    let mut spec = ResponseSpec::new(
+        p.meta.spec.law,
+        Ring::Ratio(2.0).r_in(p.arena.r_out()),
+        0.0,
+        1e-5,
+    );
     spec.unload = false;
     let threshold = 1e-9 * p.mean_contact_force();
     let t0 = std::time::Instant::now();

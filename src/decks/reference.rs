@@ -16,7 +16,6 @@ use super::runner::run_lammps;
 use crate::contact::Law;
 use crate::forcing::ResponseSpec;
 use crate::io::write_atomic;
-use crate::minimise::FireParams;
 use crate::packing::{generate, Packing, PackingSpec, Target};
 use crate::{IsojamError, Result};
 use std::path::Path;
@@ -280,9 +279,7 @@ pub fn response_sweep() -> Vec<(&'static str, f64, f64)> {
 
 /// The response spec of one set-(c) relaxation (default edge rule and FIRE time step).
 pub fn response_spec(f0: f64, f2: f64) -> ResponseSpec {
-    let mut spec = ResponseSpec::new(RESPONSE_R_IN, f0, f2);
-    spec.fire = FireParams::with_dt(FireParams::default_dt(Law::Hertz));
-    spec
+    ResponseSpec::new(Law::Hertz, RESPONSE_R_IN, f0, f2)
 }
 
 /// Set (c): the reference packing under [`response_sweep`], relaxed by LAMMPS FIRE to

@@ -6,6 +6,7 @@
 //! relative; the largest displacement of a disk from the reference state is reported beside).
 
 use super::response::{respond, ResponseSpec};
+use crate::forcing::Ring;
 use crate::geometry::Vec2;
 use crate::minimise::Relaxer;
 use crate::minimise::{Criteria, Fire, FireParams, NoExternal, System, Termination, Tolerance};
@@ -115,7 +116,12 @@ pub fn scan_settings(packing: &Packing, settings: &[(f64, f64)]) -> Result<Vec<F
             &mut reference[0],
         ));
         // the ring forcing of Fig. 3b
-        let mut spec = ResponseSpec::new(packing.arena.r_out() / 8.0, 0.0, 1e-4);
+        let mut spec = ResponseSpec::new(
+            packing.meta.spec.law,
+            Ring::Ratio(8.0).r_in(packing.arena.r_out()),
+            0.0,
+            1e-4,
+        );
         spec.fire = fire;
         spec.unload = false;
         let t0 = std::time::Instant::now();

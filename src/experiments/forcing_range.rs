@@ -48,14 +48,14 @@ pub fn ladder(scene: &SceneResult, g: &GroupFit) -> Vec<Rung> {
             r.kind == Kind::Dipolar
                 && r.converged
                 && r.n == g.key.n
-                && (r.ratio - g.ratio).abs() <= 1e-6 * g.ratio
+                && r.ring == g.key.ring
                 && (r.dphi - g.dphi).abs() <= 0.5 * g.key.dphi_target
         })
         .collect();
     let seeds: BTreeSet<u64> = scene
         .rows
         .iter()
-        .filter(|r| r.n == g.key.n && (r.ratio - g.ratio).abs() <= 1e-6 * g.ratio)
+        .filter(|r| r.n == g.key.n && r.ring == g.key.ring)
         .map(|r| r.seed)
         .collect();
     let mut amplitudes: Vec<f64> = rows.iter().map(|r| r.f2.abs()).collect();

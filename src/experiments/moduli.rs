@@ -91,7 +91,7 @@ fn moduli_at(sys: &System, spec: &ModuliSpec) -> Result<(f64, f64)> {
         ));
     }
     let fire = Fire::new(
-        FireParams::with_dt(FireParams::default_dt(sys.field.law)),
+        FireParams::for_law(sys.field.law),
         Criteria {
             tolerance: Tolerance::Relative(spec.ftol),
             ..Criteria::default()
@@ -144,7 +144,7 @@ pub fn measure_moduli(packing: &Packing, spec: &ModuliSpec) -> Result<MeasuredMo
     let sys = System::new(field, packing.disks.clone());
     let (kappa0, mu0) = moduli_at(&sys, spec)?;
     let fire = Fire::new(
-        FireParams::with_dt(FireParams::default_dt(packing.meta.spec.law)),
+        FireParams::for_law(packing.meta.spec.law),
         Criteria {
             tolerance: Tolerance::Relative(spec.ftol),
             ..Criteria::default()

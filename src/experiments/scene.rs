@@ -8,6 +8,7 @@
 //! [`IsojamError::Scene`] errors naming the key, the value and what is allowed.
 
 use super::response::Method;
+use crate::forcing::Ring;
 use crate::contact::Law;
 use crate::forcing::EdgeRule;
 use crate::geometry::WallCurvature;
@@ -393,7 +394,7 @@ impl Scene {
                 }
             }
             for &q in &self.ring.ratio {
-                if r_out / q >= r_out - crate::units::MEAN_DIAMETER {
+                if Ring::Ratio(q).r_in(r_out) >= r_out - crate::units::MEAN_DIAMETER {
                     return Err(IsojamError::invalid(
                         "ring.ratio",
                         q,
@@ -468,12 +469,8 @@ impl Scene {
                 "r_out/r_in > 1 (r_in < r_out)",
             ));
         }
-        if r.r_in.iter().any(|&x| !(x > 1.0 && x.is_finite())) {
-            return Err(IsojamError::invalid(
-                "ring.r_in",
-                format!("{:?}", r.r_in),
-                "> D = 1",
-            ));
+        for &x in &r.r_in {
+            crate::forcing::check_r_in("ring.r_in", x)?;
         }
         if let Some(q) = r.r_res_over_r_in {
             if !(q > 1.0 && q.is_finite()) {

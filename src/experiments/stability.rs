@@ -77,7 +77,7 @@ pub fn stability_probe(
     let field = packing.field();
     let mut sys = System::new(field, packing.disks.clone());
     let fire = Fire::new(
-        FireParams::with_dt(FireParams::default_dt(packing.meta.spec.law)),
+        FireParams::for_law(packing.meta.spec.law),
         Criteria {
             tolerance: Tolerance::Relative(ftol),
             ..Criteria::default()

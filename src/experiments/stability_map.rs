@@ -44,6 +44,7 @@
 //!   |α/((ρ−1)·slope) − 1| ≤ ρ − 1 (the first correction is ≈ 0.7 (ρ − 1)), up to 1e-9 rounding.
 
 use super::response::{respond, Method, Response, ResponseSpec, ELASTIC_MIN_KEPT};
+use crate::forcing::Ring;
 use crate::contact::{Law, WALL};
 use crate::minimise::Relaxer;
 use crate::minimise::{
@@ -582,9 +583,9 @@ fn unjamming_scan(packing: &Packing, spec: &MapSpec) -> Vec<MapRow> {
 const AVALANCHE_JUMP: f64 = 2.0;
 
 fn ring_scan(packing: &Packing, spec: &MapSpec) -> Result<Vec<MapRow>> {
-    let r_in = packing.arena.r_out() / spec.ring_ratio;
+    let r_in = Ring::Ratio(spec.ring_ratio).r_in(packing.arena.r_out());
     let respond_at = |f2: f64| -> Result<Response> {
-        let mut s = ResponseSpec::new(r_in, 0.0, f2);
+        let mut s = ResponseSpec::new(packing.meta.spec.law, r_in, 0.0, f2);
         s.max_iterations = spec.response_budget;
         s.stagnation_window = spec.response_budget / 3;
         Ok(respond(packing, &s)?.0)

@@ -4,6 +4,7 @@
 //! engines ([`crate::decks`]).
 
 use super::EdgeRule;
+use crate::contact::Law;
 use crate::minimise::{
     Criteria, DampedDynamics, DampedParams, Fire, FireParams, Relaxer, System, Termination,
     Tolerance,
@@ -112,8 +113,10 @@ impl ResponseSpec {
         }
     }
 
-    /// Defaults: dynamic-then-frozen membership, relative tolerance 1e-9, FIRE with dt 0.1.
-    pub fn new(r_in: f64, f0: f64, f2: f64) -> Self {
+    /// A response of a packing of contact law `law`, built whole: dynamic-then-frozen
+    /// membership, relative tolerance 1e-9, FIRE at the law's step ([`FireParams::for_law`]:
+    /// the time step follows from the law, so no caller sets it after).
+    pub fn new(law: Law, r_in: f64, f0: f64, f2: f64) -> Self {
         ResponseSpec {
             r_in,
             r_res: None,
@@ -123,7 +126,7 @@ impl ResponseSpec {
             edge: EdgeRule::default(),
             ftol: Tolerance::default(),
             method: Method::Fire,
-            fire: FireParams::default(),
+            fire: FireParams::for_law(law),
             max_iterations: 1_000_000,
             stagnation_window: 50_000,
             unload: true,
@@ -133,13 +136,7 @@ impl ResponseSpec {
 
     /// Checks the spec against a packing's geometry.
     pub fn validate(&self, r_out: f64) -> Result<()> {
-        if !(self.r_in.is_finite() && self.r_in > MEAN_DIAMETER) {
-            return Err(IsojamError::invalid(
-                "r_in",
-                self.r_in,
-                "finite and > D = 1",
-            ));
-        }
+        super::placement::check_r_in("r_in", self.r_in)?;
         if self.r_in >= r_out - MEAN_DIAMETER {
             return Err(IsojamError::invalid(
                 "r_in",

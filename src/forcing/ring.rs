@@ -182,9 +182,7 @@ impl RingBand {
 impl RingForcing {
     /// A ring forcing on a packing whose initial positions are `initial`.
     pub fn new(r_in: f64, f0: f64, f2: f64, rule: EdgeRule, initial: &[Vec2]) -> Result<Self> {
-        if !(r_in.is_finite() && r_in > 0.5 * MEAN_DIAMETER) {
-            return Err(IsojamError::invalid("r_in", r_in, "finite and > D/2 = 0.5"));
-        }
+        super::placement::check_r_in("r_in", r_in)?;
         for (name, v) in [("f0", f0), ("f2", f2)] {
             if !v.is_finite() {
                 return Err(IsojamError::invalid(name, v, "finite"));

@@ -61,6 +61,11 @@ impl FireParams {
         }
     }
 
+    /// LAMMPS defaults around the law's initial step ([`FireParams::default_dt`]).
+    pub fn for_law(law: crate::contact::Law) -> Self {
+        FireParams::with_dt(FireParams::default_dt(law))
+    }
+
     /// LAMMPS defaults around an initial step `dt`.
     pub fn with_dt(dt: f64) -> Self {
         FireParams {

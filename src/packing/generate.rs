@@ -68,7 +68,7 @@ impl PackingSpec {
             own_jamming_point: false,
             pressure_search: PressureSearch::default(),
             ftol: Tolerance::default(),
-            fire: FireParams::with_dt(FireParams::default_dt(law)),
+            fire: FireParams::for_law(law),
             search: JammingSearch {
                 resolution: match target {
                     Target::Dphi(d) if d.is_finite() => (d / 60.0).clamp(1e-5, 1e-3),

@@ -4,6 +4,7 @@
 
 use crate::audit::run::{SceneId, FIG4B_RINGS};
 use crate::experiments::run::{Coefficients, Estimate, Kind};
+use crate::forcing::Ring;
 
 /// The report's sections, in order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -109,8 +110,8 @@ pub enum Reading {
 /// inconclusive with the groups it has, never measured at a neighbouring one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum At {
-    /// The group at r_out/r_in = this ratio (to 1e-6).
-    Ring(f64),
+    /// The group of this ring, as the scene states it (compared by equality).
+    Ring(Ring),
     /// The group of this many disks.
     Disks(usize),
     /// Every group of the scene (a series over Δφ, or a ramp).
@@ -128,7 +129,7 @@ pub struct Estimand {
 
 /// The paper's fit of coefficient `c` at ring `ratio` of `scene`.
 pub(super) const fn paper(scene: SceneId, ratio: f64, c: Coefficient) -> Estimand {
-    fit(scene, At::Ring(ratio), Reading::Paper, c)
+    fit(scene, At::Ring(Ring::Ratio(ratio)), Reading::Paper, c)
 }
 
 /// Coefficient `c` of reading `reading` of the group `at` of `scene`.
@@ -145,7 +146,7 @@ pub(super) const fn fit(scene: SceneId, at: At, reading: Reading, c: Coefficient
 pub(super) const fn rows(scene: SceneId, ratio: f64, kind: Kind) -> Estimand {
     Estimand {
         scene,
-        at: At::Ring(ratio),
+        at: At::Ring(Ring::Ratio(ratio)),
         reading: Reading::Relaxations(kind),
         coefficient: None,
     }

@@ -249,7 +249,7 @@ pub(super) fn describes_data(i: &Input) -> Outcome {
 pub(super) fn geometric_ratio(i: &Input) -> Outcome {
     let kind = i.kind(0)?;
     let (s, f) = i.group(0)?;
-    let at_ring = |r: &&Row| r.kind == kind && (r.ratio - f.ratio).abs() < 1e-6 * f.ratio;
+    let at_ring = |r: &&Row| r.kind == kind && r.ring == f.key.ring;
     let amp = |r: &Row| r.f0.abs().max(r.f2.abs());
     let smallest = s
         .rows

@@ -7,6 +7,7 @@ use super::estimand::{At, Coefficient, Estimand, Precision, Reading, Section};
 use crate::audit::figure::FigureId;
 use crate::audit::run::{AuditData, SceneFailure, Variant};
 use crate::experiments::run::{GroupFit, Kind, Row, SceneResult};
+use crate::forcing::Ring;
 
 /// The measurement of one claim, from the data and its record's estimands.
 pub type Measure = fn(&Input) -> Outcome;
@@ -70,7 +71,7 @@ impl<'a> Input<'a> {
         let e = self.read(k)?;
         let s = self.data.scene(e.scene)?;
         let f = match e.at {
-            At::Ring(ratio) => group(s, ratio)?,
+            At::Ring(ring) => group(s, ring)?,
             At::Disks(n) => s.fits.iter().find(|f| f.key.n == n).ok_or_else(|| {
                 Unmeasured::from(format!("scene {} has no group at N = {n}", e.scene))
             })?,
@@ -102,7 +103,7 @@ impl<'a> Input<'a> {
         let rows: Vec<&Row> = scene
             .rows
             .iter()
-            .filter(|r| r.kind == kind && r.converged && (r.ratio - f.ratio).abs() < 1e-6 * f.ratio)
+            .filter(|r| r.kind == kind && r.converged && r.ring == f.key.ring)
             .collect();
         if rows.is_empty() {
             return Err(Unmeasured::from(format!(
@@ -244,13 +245,13 @@ impl Record {
     }
 }
 
-/// The group of `scene` at r_out/r_in = `ratio` exactly (to 1e-6), or why there is none: a
-/// claim never measures at another ring than it names.
-pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&GroupFit, Unmeasured> {
+/// The group of `scene` at `ring` exactly (the ring as the scene states it), or why there is
+/// none: a claim never measures at another ring than it names.
+pub(super) fn group(scene: &SceneResult, ring: Ring) -> std::result::Result<&GroupFit, Unmeasured> {
     scene
         .fits
         .iter()
-        .find(|f| (f.ratio - ratio).abs() <= 1e-6 * ratio)
+        .find(|f| f.key.ring == ring)
         .ok_or_else(|| {
             let have: Vec<String> = scene
                 .fits
@@ -258,8 +259,9 @@ pub(super) fn group(scene: &SceneResult, ratio: f64) -> std::result::Result<&Gro
                 .map(|f| format!("{:.3}", f.ratio))
                 .collect();
             Unmeasured::from(format!(
-                "scene {} has no group at r_out/r_in = {ratio} (its groups: {})",
+                "scene {} has no group at r_out/r_in = {} (its groups: {})",
                 scene.scene,
+                ring.given(),
                 have.join(", ")
             ))
         })

@@ -523,7 +523,7 @@ fn rings_note(i: &Input) -> String {
         .reads
         .iter()
         .filter_map(|e| match e.at {
-            At::Ring(r) => Some(format!("{r} from {}", e.scene)),
+            At::Ring(r) => Some(format!("{} from {}", r.given(), e.scene)),
             _ => None,
         })
         .collect::<Vec<_>>()

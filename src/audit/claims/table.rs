@@ -16,6 +16,7 @@ use super::{fig3_claims as f3, hl_claims as hl, scene_claims as sc, theory_claim
 use crate::audit::figure::FigureId;
 use crate::audit::run::SceneId;
 use crate::experiments::run::Kind;
+use crate::forcing::Ring;
 
 use Coefficient::{Alpha, AlphaCombined, Beta, Gamma, B};
 use SceneId::{Fig3b, S4S6, S7, S9};
@@ -25,7 +26,7 @@ const F3_B: Estimand = paper(Fig3b, 8.0, B);
 const F3_BETA: Estimand = paper(Fig3b, 8.0, Beta);
 const F3_DIPOLAR: Estimand = rows(Fig3b, 8.0, Kind::Dipolar);
 const F3_ISOTROPIC: Estimand = rows(Fig3b, 8.0, Kind::Isotropic);
-const F3_R_RES_ALPHA: Estimand = fit(Fig3b, At::Ring(8.0), Reading::AtRRes, Alpha);
+const F3_R_RES_ALPHA: Estimand = fit(Fig3b, At::Ring(Ring::Ratio(8.0)), Reading::AtRRes, Alpha);
 const S4_ALPHA: Estimand = paper(S4S6, 2.0, Alpha);
 const S4_B: Estimand = paper(S4S6, 2.0, B);
 const S4_BETA: Estimand = paper(S4S6, 2.0, Beta);
@@ -169,7 +170,7 @@ pub const RECORDS: &[Record] = &[
     fig3(
         "symmetry.odd_term_vanishes",
         FigureId::Fig3b,
-        &[fit(Fig3b, At::Ring(8.0), Reading::OddTerm, Gamma)],
+        &[fit(Fig3b, At::Ring(Ring::Ratio(8.0)), Reading::OddTerm, Gamma)],
         f3::odd_term,
     ),
     fig3(
@@ -181,7 +182,7 @@ pub const RECORDS: &[Record] = &[
     fig3(
         "eq2.alpha_range_independent",
         FigureId::Fig3bRangeAlpha,
-        &[fit(Fig3b, At::Ring(8.0), Reading::ForcingRange, Alpha)],
+        &[fit(Fig3b, At::Ring(Ring::Ratio(8.0)), Reading::ForcingRange, Alpha)],
         f3::alpha_range_independent,
     )
     .decide(),
@@ -264,7 +265,7 @@ pub const RECORDS: &[Record] = &[
     plain(
         "s8.b",
         Section::S8,
-        &[fit(Fig3b, At::Ring(8.0), Reading::AtRRes, B)],
+        &[fit(Fig3b, At::Ring(Ring::Ratio(8.0)), Reading::AtRRes, B)],
         sc::at_r_res,
     ),
     plain(
@@ -367,6 +368,7 @@ pub fn record(id: &str) -> Option<&'static Record> {
 mod tests {
     use super::*;
     use crate::audit::claims::{parse_claims, CLAIMS_TOML};
+    use crate::experiments::run::rings;
     use crate::experiments::scene::Scene;
 
     /// Every toml claim has exactly one record and every record a toml claim.
@@ -401,13 +403,9 @@ mod tests {
             for e in r.reads {
                 let scene = Scene::load(e.scene.name()).unwrap();
                 match e.at {
-                    At::Ring(ratio) => assert!(
-                        scene
-                            .ring
-                            .ratio
-                            .iter()
-                            .any(|&x| (x - ratio).abs() <= 1e-6 * ratio),
-                        "`{}` reads {} at r_out/r_in = {ratio}; the scene has {:?}",
+                    At::Ring(ring) => assert!(
+                        rings(&scene).contains(&ring),
+                        "`{}` reads {} at {ring}; the scene has {:?}",
                         r.id,
                         e.scene,
                         scene.ring.ratio

@@ -98,7 +98,7 @@ fn converged(
     let rows = scene
         .rows
         .iter()
-        .filter(|r| r.kind == kind && r.converged && (r.ratio - f.ratio).abs() < 1e-6 * f.ratio)
+        .filter(|r| r.kind == kind && r.converged && r.ring == f.key.ring)
         .collect();
     Ok((f, rows))
 }

@@ -15,7 +15,7 @@ use crate::experiments::scene::Scene;
 use crate::experiments::speed_accuracy::{self, Point as SpeedPoint};
 use crate::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
 use crate::forcing::ring::DEFAULT_FREEZE;
-use crate::forcing::EdgeRule;
+use crate::forcing::{EdgeRule, Ring};
 use crate::geometry::Vec2;
 use crate::minimise::System;
 use crate::packing::{Packing, PackingMeta, PackingSpec, Target};
@@ -262,10 +262,7 @@ impl AuditData {
             .iter()
             .filter_map(|&(ratio, id)| {
                 let s = self.scene(id).ok()?;
-                let f = s
-                    .fits
-                    .iter()
-                    .find(|f| (f.ratio - ratio).abs() <= 1e-6 * ratio)?;
+                let f = s.fits.iter().find(|f| f.key.ring == Ring::Ratio(ratio))?;
                 Some((s, f))
             })
             .collect()
@@ -289,12 +286,11 @@ impl AuditData {
     pub fn fig4a_shared(&self) -> Option<&GroupFit> {
         let own = &self.scene(SceneId::Fig4a).ok()?.fits;
         let (ratio, id) = FIG4A_SHARED;
-        let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * ratio;
         self.scene(id).ok()?.fits.iter().find(|f| {
-            same(f.ratio, ratio)
+            f.key.ring == Ring::Ratio(ratio)
                 && own
                     .iter()
-                    .all(|g| g.key.n == f.key.n && same(g.ratio, f.ratio))
+                    .all(|g| g.key.n == f.key.n && g.key.ring == f.key.ring)
         })
     }
 
@@ -585,7 +581,7 @@ fn edge_rule_comparison(
     let Some(&ratio) = sc.ring.ratio.first() else {
         return Ok((Vec::new(), None));
     };
-    let r_in = packing.arena.r_out() / ratio;
+    let r_in = Ring::Ratio(ratio).r_in(packing.arena.r_out());
     let mut out = Vec::new();
     let mut chains = None;
     let scene_rule = sc.forcing.edge;
@@ -595,7 +591,7 @@ fn edge_rule_comparison(
         EdgeRule::default(),
         EdgeRule::DynamicUntilStill(DEFAULT_FREEZE),
     ] {
-        let mut spec = ResponseSpec::new(r_in, 0.0, CHAINS_F2);
+        let mut spec = ResponseSpec::new(packing.meta.spec.law, r_in, 0.0, CHAINS_F2);
         spec.edge = rule;
         spec.unload = false;
         spec.max_iterations = sc.relax.iteration_limit(spec.method);

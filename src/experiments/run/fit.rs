@@ -3,6 +3,7 @@
 use super::super::fit::{least_squares, mean_se};
 use super::super::scene::Scene;
 use super::{Kind, Row};
+use crate::forcing::Ring;
 use crate::theory::continuum::{alpha, PoissonMode, PowerLaw};
 use crate::Result;
 use serde::Serialize;
@@ -58,7 +59,7 @@ pub struct Fits {
 pub struct GroupKey {
     pub n: usize,
     pub dphi_target: f64,
-    pub ring: f64,
+    pub ring: Ring,
 }
 
 /// Fits of one group (same N, Δφ and ring).
@@ -242,11 +243,7 @@ fn group_key(sc: &Scene, r: &Row) -> GroupKey {
     GroupKey {
         n: r.n,
         dphi_target,
-        ring: if sc.ring.ratio.is_empty() {
-            r.r_in
-        } else {
-            r.ratio
-        },
+        ring: r.ring,
     }
 }
 
@@ -254,7 +251,7 @@ impl GroupKey {
     fn same(&self, o: &GroupKey) -> bool {
         self.n == o.n
             && self.dphi_target == o.dphi_target
-            && (self.ring - o.ring).abs() < 1e-9 * o.ring
+            && self.ring == o.ring
     }
 }
 

@@ -61,6 +61,9 @@ pub struct Row {
     pub dphi_z: f64,
     pub r_in: f64,
     pub ratio: f64,
+    /// The ring as the scene gives it (what groups the row: [`GroupKey::ring`]).
+    #[serde(skip)]
+    pub ring: Ring,
     pub kind: Kind,
     /// Ended with balanced forces and the ring intact ([`Response::converged`]; the paper's
     /// reading: it enters the fits).

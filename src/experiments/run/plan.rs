@@ -6,37 +6,13 @@ use super::super::response::ResponseSpec;
 use super::super::scene::Scene;
 use super::cache::{packing_dir, packing_keys, PackingKey};
 use super::Kind;
-use crate::minimise::{FireParams, Tolerance};
+pub use crate::forcing::Ring;
+use crate::minimise::Tolerance;
 use crate::packing::Packing;
 use crate::units::Degrees;
 use crate::IsojamError;
 use std::collections::BTreeMap;
 use std::path::Path;
-
-/// The ring of a job as its scene gives it: by `r_out/r_in` (exact for every packing) or by
-/// `r_in`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Ring {
-    Ratio(f64),
-    RIn(f64),
-}
-
-impl Ring {
-    /// `(r_in, r_out/r_in)` in an arena of measurement radius `r_out`.
-    pub fn on(self, r_out: f64) -> (f64, f64) {
-        match self {
-            Ring::Ratio(q) => (r_out / q, q),
-            Ring::RIn(r) => (r, r_out / r),
-        }
-    }
-
-    /// The number as the scene gives it (a ratio or an `r_in`): what groups a scene's rows.
-    pub fn given(self) -> f64 {
-        match self {
-            Ring::Ratio(q) | Ring::RIn(q) => q,
-        }
-    }
-}
 
 /// The scene's rings, in its order.
 pub fn rings(sc: &Scene) -> Vec<Ring> {
@@ -107,13 +83,12 @@ pub fn response_spec(
     f0: f64,
     f2: f64,
 ) -> ResponseSpec {
-    let mut s = ResponseSpec::new(r_in, f0, f2);
+    let mut s = ResponseSpec::new(law, r_in, f0, f2);
     s.r_res = sc.ring.r_res_over_r_in.map(|q| q * r_in);
     s.edge = sc.forcing.edge;
     s.ftol = Tolerance::Relative(sc.relax.ftol);
     s.method = sc.relax.method;
     s.unload = sc.relax.unload;
-    s.fire = FireParams::with_dt(FireParams::default_dt(law));
     s.max_iterations = sc.relax.iteration_limit(s.method);
     s.early_stop = sc.relax.early_stop;
     s

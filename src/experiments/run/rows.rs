@@ -30,6 +30,7 @@ pub(super) fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64)
         dphi_z: p.meta.state.dphi_from_z.unwrap_or(f64::NAN),
         r_in: at.r_in,
         ratio: at.ratio,
+        ring: job.ring,
         kind: job.kind,
         converged: r.converged(),
         elastic: r.is_elastic(sc.relax.elastic_min_kept),

@@ -4,6 +4,7 @@ use super::{error_bars, estimates, plot, Axis, PlotError, Series, BLACK, BLUE, R
 use crate::audit::run::data::{AuditData, SceneId};
 use crate::experiments::forcing_range::{ladder, Rung};
 use crate::experiments::run::{Estimate, GroupFit};
+use crate::forcing::Ring;
 use plotters::prelude::SeriesLabelPosition;
 
 /// The ladder of Fig. 3b's ratio-8 group.
@@ -12,7 +13,7 @@ fn fig3b_ladder(d: &AuditData) -> Result<(Vec<Rung>, GroupFit), PlotError> {
     let g = s
         .fits
         .iter()
-        .find(|f| (f.ratio - 8.0).abs() < 1e-6 * 8.0)
+        .find(|f| f.key.ring == Ring::Ratio(8.0))
         .ok_or("no Fig. 3b group at r_out/r_in = 8")?;
     Ok((ladder(s, g), g.clone()))
 }
