@@ -10,11 +10,11 @@ use isojam::audit::{
 use isojam::contact::Law;
 use isojam::experiments::response::{respond, ResponseSpec};
 use isojam::experiments::run::{run_scene, Estimate, SceneResult};
-use isojam::forcing::Ring;
 use isojam::experiments::scaling::sweep;
 use isojam::experiments::scene::Scene;
 use isojam::experiments::speed_accuracy::{from_csv, REFERENCE_CSV};
 use isojam::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
+use isojam::forcing::Ring;
 use isojam::packing::{PackingSpec, Target};
 use std::path::Path;
 use std::process::Command;
@@ -41,7 +41,11 @@ fn mini_data(dir: &Path) -> AuditData {
         .path();
     let packing = isojam::packing::read_packing(&first).unwrap();
     let (r_in, f2) = (fig3b.fits[0].r_in, 2e-5);
-    let (_, mut state) = respond(&packing, &ResponseSpec::new(packing.meta.spec.law, r_in, 0.0, f2)).unwrap();
+    let (_, mut state) = respond(
+        &packing,
+        &ResponseSpec::new(packing.meta.spec.law, r_in, 0.0, f2),
+    )
+    .unwrap();
     let chains = ForceChains::new(&packing, &mut state.system, r_in, f2);
     let mut scenes = std::collections::BTreeMap::new();
     for id in [SceneId::S9, SceneId::S4S6, SceneId::S7] {

@@ -1,14 +1,35 @@
-//! `audit --decide --shard K/N` slices the second stage; its shards merged (`report --from`)
-//! measure every decide claim as the unsharded stage does: the same value, uncertainty,
-//! evidence and between-packing scatter, bit for bit, and the same relaxations (all but their
-//! seconds). Paper size (the second stage's scenes at N = 6700 on two fresh packings, each
-//! relaxed twice: about 4 minutes on 2 cores), so `#[ignore]`d: run with
-//! `cargo test --release --test decide_shards -- --ignored`.
+//! `audit --decide`'s second stage through the library, on the second stage's scenes made
+//! tiny (N = 300 quenched packings, two dipolar amplitudes: a few seconds). Sliced by
+//! `--shard K/N`, its shards merged (`report --from`) measure every decide claim as the
+//! unsharded stage does: the same value, uncertainty, evidence and between-packing scatter,
+//! bit for bit, and the same relaxations (all but their seconds). Planned and run as
+//! `--decide` runs it ([`decide::run_planned`]), it judges the decide claims alone and writes
+//! its report under `OUT/decide`.
 
-use isojam::audit::decide::{decide_claims, paper_design, second_stage};
+use isojam::audit::decide::{
+    self, decide_claims, paper_design, second_stage, second_stage_scene, Design, Plan,
+};
 use isojam::audit::run::shard::{merge_shards, run_second_stage_shard, ShardOf};
-use isojam::audit::{measure_claims, parse_claims, AuditData, CLAIMS_TOML};
+use isojam::audit::{measure_claims, parse_claims, AuditData, SceneId, CLAIMS_TOML};
+use isojam::experiments::scene::Scene;
+use isojam::packing::Protocol;
 use std::path::{Path, PathBuf};
+
+/// A second-stage scene of the paper's design made tiny.
+fn tiny_scene(id: SceneId, seeds: &[u64]) -> isojam::Result<Scene> {
+    let mut s = second_stage_scene(id, seeds)?;
+    s.packing.n = vec![300];
+    s.packing.protocol = Protocol::Quench;
+    s.forcing.dipolar = vec![1e-5, 1e-4];
+    Ok(s)
+}
+
+fn tiny() -> Design {
+    Design {
+        make: tiny_scene,
+        ..paper_design()
+    }
+}
 
 fn noop(_: &str, _: usize, _: usize) {}
 
@@ -46,11 +67,10 @@ fn timeless_rows(dir: &Path, scene: &str) -> Vec<String> {
 }
 
 #[test]
-#[ignore = "paper size: two 6700-disk packings relaxed twice (about 4 minutes on 2 cores)"]
 fn second_stage_shards_merge_to_the_unsharded_stage() {
     let t = tempfile::tempdir().unwrap();
     let whole_dir = t.path().join("whole");
-    let design = paper_design();
+    let design = tiny();
     let whole = second_stage(&design, 2, &whole_dir, &noop).unwrap();
     let dirs: Vec<PathBuf> = (1..=2)
         .map(|k| {
@@ -77,4 +97,34 @@ fn second_stage_shards_merge_to_the_unsharded_stage() {
         .expect("a merge without shard 2/2")
         .to_string();
     assert!(e.contains("shard 1/2") || e.contains("shard 2/2"), "{e}");
+}
+
+/// The planned second stage judges the decide claims alone, on its own packings, and writes
+/// its report under `OUT/decide`; a plan of no packings runs nothing.
+#[test]
+fn a_planned_second_stage_judges_the_decide_claims_and_writes_their_report() {
+    let t = tempfile::tempdir().unwrap();
+    let claims = parse_claims(CLAIMS_TOML).unwrap();
+    let plan = Plan {
+        packings: 2,
+        cpu_seconds_per_packing: 1.0,
+        wanted: Vec::new(),
+        unreachable: Vec::new(),
+    };
+    let d = decide::run_planned(&tiny(), t.path(), &claims, plan.clone(), 0.0, 2, &noop).unwrap();
+    let ids: Vec<&str> = d.rows.iter().map(|r| r.claim.id.as_str()).collect();
+    let want: Vec<&str> = decide_claims().map(|r| r.id).collect();
+    assert_eq!(ids, want);
+    assert_eq!((d.packings(), d.top_up), (2, 0), "no budget, no top-up");
+    assert!(d.cpu_seconds > 0.0);
+    assert!(d.rows.iter().any(|r| r.measured.is_some()), "{:?}", d.rows);
+    let csv = std::fs::read_to_string(t.path().join("decide").join("claims.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + want.len(), "{csv}");
+    let none = Plan {
+        packings: 0,
+        ..plan
+    };
+    let e = tempfile::tempdir().unwrap();
+    let d = decide::run_planned(&tiny(), e.path(), &claims, none, 1e6, 2, &noop).unwrap();
+    assert!(d.rows.is_empty() && !e.path().join("decide").exists());
 }

@@ -152,7 +152,10 @@ fn bad_specs_name_the_key() {
     for (spec, key) in [
         (ResponseSpec::new(Law::Hertz, r_out, 0.0, 1e-5), "`r_in`"),
         (ResponseSpec::new(Law::Hertz, 0.3, 0.0, 1e-5), "`r_in`"),
-        (ResponseSpec::new(Law::Hertz, r_out / 2.0, f64::NAN, 1e-5), "`f0`"),
+        (
+            ResponseSpec::new(Law::Hertz, r_out / 2.0, f64::NAN, 1e-5),
+            "`f0`",
+        ),
         (
             ResponseSpec {
                 r_res: Some(r_out + 3.0),

@@ -236,3 +236,42 @@ fn the_map_sees_every_failure() {
         isojam::audit::report::document::markdown(&isojam::audit::report::stability::section(&map));
     assert!(md.contains("## Stability map") && !md.contains("NaN"));
 }
+
+/// Regression (the ring scan built its spec with `ResponseSpec::new`, so it relaxed every
+/// packing at the Hertz FIRE step, a harmonic one too): on a harmonic packing the scan's ring
+/// relaxation is the one a spec built for the harmonic law gives (the same iterations).
+#[test]
+fn the_ring_scan_relaxes_a_harmonic_packing_at_its_own_step() {
+    let mut ps = PackingSpec::new(200, Law::Harmonic, Target::Dphi(0.03));
+    ps.seed = 2;
+    let p = generate(&ps, &mut ()).unwrap();
+    let spec = MapSpec {
+        fire_dt: vec![],
+        damped_dt: vec![],
+        hl_dt: vec![],
+        unjam_dphi: vec![],
+        generator_dphi: vec![],
+        alpha_ratio_excess: vec![],
+        f2: vec![1e-5],
+        ..MapSpec::default()
+    };
+    let map = stability_map_on(&p, &spec).unwrap();
+    let ring = map
+        .rows
+        .iter()
+        .find(|r| r.parameter == "f2")
+        .expect("the ring scan's row");
+    let mut s = ResponseSpec::new(Law::Harmonic, p.arena.r_out() / spec.ring_ratio, 0.0, 1e-5);
+    s.max_iterations = spec.response_budget;
+    s.stagnation_window = spec.response_budget / 3;
+    let want = respond(&p, &s).unwrap().0;
+    let expected = format!(
+        "{} after {} iterations,",
+        want.relaxation.termination, want.relaxation.iterations
+    );
+    assert!(
+        ring.detail.starts_with(&expected),
+        "{} / {expected}",
+        ring.detail
+    );
+}

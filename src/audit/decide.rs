@@ -174,10 +174,8 @@ impl Decision {
 }
 
 /// The second stage of `--decide` of `design` with the pilot in `out` (`pilot`: its judged
-/// claims; its relaxations give the cost per packing): planned within `budget` seconds on
-/// `cores` cores, run on fresh packings under `OUT/decide`, topped up from its own scatter
-/// while a precision target is missed and the rest of the budget reaches it, judged on its own
-/// (the decide claims only) and written there.
+/// claims; its relaxations give the cost per packing, [`pilot_cost`]), planned within `budget`
+/// seconds on `cores` cores and run ([`run_planned`]).
 pub fn run(
     design: &Design,
     out: &Path,
@@ -187,8 +185,22 @@ pub fn run(
     cores: usize,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<Decision> {
-    let cost = pilot_cost(&design.scenes, out)?;
-    let plan = plan(pilot, cost, budget, cores);
+    let plan = plan(pilot, pilot_cost(&design.scenes, out)?, budget, cores);
+    run_planned(design, out, claims, plan, budget, cores, step)
+}
+
+/// The second stage of `plan`: run on fresh packings under `OUT/decide`, topped up from its own
+/// scatter while a precision target is missed and the rest of `budget` (seconds on `cores`
+/// cores) reaches it, judged on its own (the decide claims only) and written there.
+pub fn run_planned(
+    design: &Design,
+    out: &Path,
+    claims: &[Claim],
+    plan: Plan,
+    budget: f64,
+    cores: usize,
+    step: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<Decision> {
     let dir = out.join("decide");
     if plan.packings == 0 {
         return Ok(Decision {

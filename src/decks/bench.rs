@@ -194,10 +194,7 @@ pub fn versus_lammps(
     isojam_ring: RingRelaxation,
 ) -> Result<VersusLammps> {
     let start = perturbed(p, amplitude);
-    let fire = Fire::new(
-        FireParams::for_law(p.meta.spec.law),
-        absolute(ftol),
-    )?;
+    let fire = Fire::new(FireParams::for_law(p.meta.spec.law), absolute(ftol))?;
     let (isojam, _) = timed(&start, |sys| fire.relax(sys, &mut NoExternal, &mut ()));
     let mut runs = vec![isojam];
     let relax = RelaxDeck {

@@ -8,9 +8,9 @@
 //! [`IsojamError::Scene`] errors naming the key, the value and what is allowed.
 
 use super::response::Method;
-use crate::forcing::Ring;
 use crate::contact::Law;
 use crate::forcing::EdgeRule;
+use crate::forcing::Ring;
 use crate::geometry::WallCurvature;
 use crate::packing::dphi::DphiConvention;
 use crate::packing::Protocol;

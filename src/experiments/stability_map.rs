@@ -44,8 +44,8 @@
 //!   |α/((ρ−1)·slope) − 1| ≤ ρ − 1 (the first correction is ≈ 0.7 (ρ − 1)), up to 1e-9 rounding.
 
 use super::response::{respond, Method, Response, ResponseSpec, ELASTIC_MIN_KEPT};
-use crate::forcing::Ring;
 use crate::contact::{Law, WALL};
+use crate::forcing::Ring;
 use crate::minimise::Relaxer;
 use crate::minimise::{
     Criteria, DampedParams, Fire, FireParams, NoExternal, System, Termination, Tolerance,
@@ -597,7 +597,8 @@ fn ring_scan(packing: &Packing, spec: &MapSpec) -> Result<Vec<MapRow>> {
     } else {
         0.0
     };
-    Ok(scan(RING_F2, &spec.f2, |f2| match respond_at(f2) {
+    Ok(scan(RING_F2, &spec.f2, |f2| {
+        match respond_at(f2) {
         Ok(r) => (
             if r.is_elastic(ELASTIC_MIN_KEPT) {
                 Outcome::Elastic
@@ -606,8 +607,9 @@ fn ring_scan(packing: &Packing, spec: &MapSpec) -> Result<Vec<MapRow>> {
             },
             r.displacement.max_displacement / f2 > AVALANCHE_JUMP * linear,
             format!(
-                "{}, kept {:.3}, Z_cons {:.3}, max displacement/f2 {:.0}, {} chattering",
+                "{} after {} iterations, kept {:.3}, Z_cons {:.3}, max displacement/f2 {:.0}, {} chattering",
                 r.relaxation.termination,
+                r.relaxation.iterations,
                 r.displacement.kept_fraction,
                 r.displacement.z_cons,
                 r.displacement.max_displacement / f2,
@@ -615,6 +617,7 @@ fn ring_scan(packing: &Packing, spec: &MapSpec) -> Result<Vec<MapRow>> {
             ),
         ),
         Err(e) => (Outcome::Error(e.to_string()), false, String::new()),
+    }
     }))
 }
 

@@ -170,7 +170,12 @@ pub const RECORDS: &[Record] = &[
     fig3(
         "symmetry.odd_term_vanishes",
         FigureId::Fig3b,
-        &[fit(Fig3b, At::Ring(Ring::Ratio(8.0)), Reading::OddTerm, Gamma)],
+        &[fit(
+            Fig3b,
+            At::Ring(Ring::Ratio(8.0)),
+            Reading::OddTerm,
+            Gamma,
+        )],
         f3::odd_term,
     ),
     fig3(
@@ -182,7 +187,12 @@ pub const RECORDS: &[Record] = &[
     fig3(
         "eq2.alpha_range_independent",
         FigureId::Fig3bRangeAlpha,
-        &[fit(Fig3b, At::Ring(Ring::Ratio(8.0)), Reading::ForcingRange, Alpha)],
+        &[fit(
+            Fig3b,
+            At::Ring(Ring::Ratio(8.0)),
+            Reading::ForcingRange,
+            Alpha,
+        )],
         f3::alpha_range_independent,
     )
     .decide(),

@@ -625,6 +625,32 @@ fn own_alpha(p: &Packing, sc: &Scene) -> Option<OwnModuliAlpha> {
 mod tests {
     use super::*;
 
+    /// Regression (the edge-rule table built its spec with `ResponseSpec::new` and so relaxed
+    /// every packing at the Hertz FIRE step, a harmonic one too): on a harmonic packing each
+    /// of its relaxations is the one a spec built for the harmonic law gives, bit for bit.
+    #[test]
+    fn the_edge_rule_table_relaxes_a_harmonic_packing_at_its_own_step() {
+        let mut spec = PackingSpec::new(160, Law::Harmonic, Target::Pressure(1.4e-3));
+        spec.seed = 3;
+        let p = crate::packing::generate(&spec, &mut ()).unwrap();
+        let mut sc = Scene::load(SceneId::Fig3b.name()).unwrap().variant(true);
+        sc.ring.ratio = vec![4.0];
+        let (table, _) = edge_rule_comparison(&p, &sc).unwrap();
+        let r_in = Ring::Ratio(4.0).r_in(p.arena.r_out());
+        for (rule, got) in &table {
+            let mut want = ResponseSpec::new(Law::Harmonic, r_in, 0.0, CHAINS_F2);
+            want.edge = EdgeRule::parse(rule).unwrap();
+            want.unload = false;
+            want.max_iterations = sc.relax.iteration_limit(want.method);
+            let (want, _) = respond(&p, &want).unwrap();
+            assert_eq!(
+                (got.relaxation.iterations, got.stress.p_b.to_bits()),
+                (want.relaxation.iterations, want.stress.p_b.to_bits()),
+                "{rule}"
+            );
+        }
+    }
+
     /// `--edge` sets every scene's ring-edge rule; without it the scenes keep their own (the
     /// default rule).
     #[test]

@@ -249,9 +249,7 @@ fn group_key(sc: &Scene, r: &Row) -> GroupKey {
 
 impl GroupKey {
     fn same(&self, o: &GroupKey) -> bool {
-        self.n == o.n
-            && self.dphi_target == o.dphi_target
-            && self.ring == o.ring
+        self.n == o.n && self.dphi_target == o.dphi_target && self.ring == o.ring
     }
 }
 
