@@ -333,8 +333,8 @@ fn files_the_docs_say_the_quick_audit_writes_are_written() {
         "{}",
         String::from_utf8_lossy(&status.stderr)
     );
-    let report_src = std::fs::read_to_string(root().join("src/audit/report.rs")).unwrap();
-    let data_src = std::fs::read_to_string(root().join("src/audit/data.rs")).unwrap();
+    let report_src = std::fs::read_to_string(root().join("src/audit/report/write.rs")).unwrap();
+    let data_src = std::fs::read_to_string(root().join("src/audit/run/data.rs")).unwrap();
     let scenes = Command::new(bin())
         .args(["scenes", "--json"])
         .output()

@@ -103,15 +103,16 @@ impl EdgeRule {
 /// The ring forcing of Eq. A1 as an external force.
 #[derive(Debug, Clone)]
 pub struct RingForcing {
-    /// Ring radius `r_in`.
-    pub r_in: f64,
+    /// Ring radius `r_in` (its [`RingBand`] is derived from it, so it is set once, in
+    /// [`RingForcing::new`]).
+    r_in: f64,
     /// Isotropic amplitude `f0` (units of k; > 0 pushes outwards).
-    pub f0: f64,
+    f0: f64,
     /// Dipolar amplitude `f2`.
-    pub f2: f64,
+    f2: f64,
     /// Orientation θ0 of the dipole's axis (rad): the force is `f0 + 2 f2 cos 2(θ − θ0)`
     /// (Eq. A1 is θ0 = 0; θ0 and θ0 + π/2 flip the sign of S_l).
-    pub theta0: f64,
+    theta0: f64,
     rule: EdgeRule,
     evaluations: usize,
     members: Vec<bool>,
@@ -204,6 +205,26 @@ impl RingForcing {
             initial: initial.to_vec(),
             window: None,
         })
+    }
+
+    /// Ring radius `r_in`.
+    pub fn r_in(&self) -> f64 {
+        self.r_in
+    }
+
+    /// Isotropic amplitude `f0`.
+    pub fn f0(&self) -> f64 {
+        self.f0
+    }
+
+    /// Dipolar amplitude `f2`.
+    pub fn f2(&self) -> f64 {
+        self.f2
+    }
+
+    /// Orientation θ0 of the dipole's axis (rad, [`RingForcing::oriented`]).
+    pub fn theta0(&self) -> f64 {
+        self.theta0
     }
 
     /// The same forcing with the early stop on or off (off by default): a relaxer asking

@@ -439,15 +439,16 @@ pub fn collect(
     let metas = scene_metas(&plan, fig3b, |k| {
         crate::packing::read_packing(&plan.packings[k].dir).ok()
     });
+    let batch = Batch {
+        plan,
+        packings,
+        outcomes,
+    };
     finish(
         (variant, switches),
         out,
         &scenes,
-        Batch {
-            plan,
-            packings,
-            outcomes,
-        },
+        batch,
         metas,
         side?,
         studies?,

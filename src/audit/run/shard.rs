@@ -361,15 +361,16 @@ pub fn merge_shards(
     });
     let metas = scene_metas(&plan, fig3b, |k| packings.have[k].clone());
     let outcomes = records.into_iter().flat_map(|r| r.outcomes).collect();
+    let batch = Batch {
+        plan,
+        packings,
+        outcomes,
+    };
     let data = finish(
         (variant, switches),
         out,
         &scenes,
-        Batch {
-            plan,
-            packings,
-            outcomes,
-        },
+        batch,
         metas,
         side?,
         studies?,
