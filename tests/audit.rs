@@ -115,6 +115,7 @@ fn groups(base: &SceneResult, by_ring: bool) -> SceneResult {
             };
             if by_ring {
                 g.ratio = [8.0, 4.0, 2.0][k];
+                g.key.ring = Ring::Ratio(g.ratio);
                 g.r_in = f.r_in * f.ratio / g.ratio;
             } else {
                 g.dphi = [0.01, 0.03, 0.1][k];

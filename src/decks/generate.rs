@@ -26,7 +26,8 @@
 //!   type through `scale`).
 
 use super::lammps::{
-    data_file, external_fix, fire_setup, granular_model, radius_types, unfix_walls, wall_fixes,
+    data_file, external_fix, fire_minimiser, fire_setup, granular_model, radius_types, unfix_walls,
+    wall_fixes,
 };
 use super::{header, Deck};
 use crate::contact::Law;
@@ -119,10 +120,7 @@ pub fn generation_deck(
         "# pressure-targeted {protocol} packing of {n} {law} disks (wall {wall}, seed {seed}) at P_init = {p_target:e}\n\
 {setup}\
 {external}\
-fix e2d all enforce2d\n\
-timestep {dt:?}\n\
-min_style fire\n\
-min_modify norm max\n\
+{fire}\
 compute vir all pressure NULL pair\n\
 compute pl all pair/local force cutoff radius\n\
 compute fbar all reduce ave c_pl\n\
@@ -144,7 +142,7 @@ include in.seek\n",
         seed = spec.seed,
         setup = fire_setup(law, "data.start"),
         external = external_fix(start, None, |r| reff_expression(spec.wall, r)),
-        dt = spec.fire.dt,
+        fire = fire_minimiser(spec.fire.dt),
         yt = p_target.powf(1.0 / a),
         c0 = initial_slope(law),
     ));

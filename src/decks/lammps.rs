@@ -329,6 +329,12 @@ neigh_modify every 1 delay 0 check yes\n",
     )
 }
 
+/// The minimiser lines of a FIRE deck at initial step `dt`: 2D, LAMMPS `min_style fire`
+/// stopping on the largest force component (`min_modify norm max`, isojam's max|F|).
+pub fn fire_minimiser(dt: f64) -> String {
+    format!("fix e2d all enforce2d\ntimestep {dt:?}\nmin_style fire\nmin_modify norm max\n")
+}
+
 /// FIRE relaxation of a packing (its positions as the start state) in the arena, with the
 /// ring forcing when given, to `max|F| < ftol` (`min_modify norm max`; `etol 0` since granular
 /// pairs report no energy). Files: `in.NAME` and `data.packing`; LAMMPS writes the final state
@@ -351,10 +357,7 @@ pub fn fire_relax(p: &Packing, relax: &RelaxDeck, name: &str, command: &str) -> 
         "# FIRE relaxation of a {n}-disk {law} packing (seed {seed}, wall {wall_name}){what} to max|F| < {ftol:e}\n\
 {setup}\
 {external}\
-fix e2d all enforce2d\n\
-timestep {dt:?}\n\
-min_style fire\n\
-min_modify norm max\n\
+{fire}\
 thermo 1000\n\
 {minimise}\
 write_dump all custom {dump} {columns} modify format float %.17g sort id\n",
@@ -366,7 +369,7 @@ write_dump all custom {dump} {columns} modify format float %.17g sort id\n",
         external = packing_wall(p, relax.ring.as_ref()),
         seed = p.meta.spec.seed,
         wall_name = p.meta.spec.wall.name(),
-        dt = relax.dt,
+        fire = fire_minimiser(relax.dt),
     ));
     Deck {
         files: vec![

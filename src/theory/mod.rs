@@ -31,15 +31,7 @@ pub(crate) fn check_open(
     hi: Option<f64>,
 ) -> Result<f64> {
     let ok = value.is_finite() && lo.is_none_or(|l| value > l) && hi.is_none_or(|h| value < h);
-    if ok {
-        Ok(value)
-    } else {
-        Err(TheoryError::invalid(
-            name,
-            value,
-            range_text(lo, hi, false, false),
-        ))
-    }
+    checked(name, value, ok, || range_text(lo, hi, false, false))
 }
 
 /// Checks that `value` is finite and lies in [lo, hi) (`None` = unbounded above).
@@ -50,14 +42,20 @@ pub(crate) fn check_closed_lo(
     hi: Option<f64>,
 ) -> Result<f64> {
     let ok = value.is_finite() && value >= lo && hi.is_none_or(|h| value < h);
+    checked(name, value, ok, || range_text(Some(lo), hi, true, false))
+}
+
+/// `value` when `ok`, else the error naming `name` and the allowed `range`.
+fn checked(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    range: impl FnOnce() -> String,
+) -> Result<f64> {
     if ok {
         Ok(value)
     } else {
-        Err(TheoryError::invalid(
-            name,
-            value,
-            range_text(Some(lo), hi, true, false),
-        ))
+        Err(TheoryError::invalid(name, value, range()))
     }
 }
 
