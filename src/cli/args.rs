@@ -2,7 +2,7 @@
 
 use clap::Args;
 use isojam::contact::Law;
-use isojam::experiments::response::ResponseSpec;
+use isojam::experiments::response::{Method, ResponseSpec};
 use isojam::forcing::EdgeRule;
 use isojam::geometry::WallCurvature;
 use isojam::minimise::{FireParams, Tolerance};
@@ -22,6 +22,11 @@ pub fn wall(s: &str) -> Result<WallCurvature, String> {
 /// `--protocol quench|anneal`.
 pub fn protocol(s: &str) -> Result<Protocol, String> {
     Protocol::parse(s).map_err(|e| e.to_string())
+}
+
+/// `--method fire|damped|overdamped`.
+pub fn method(s: &str) -> Result<Method, String> {
+    Method::parse(s).map_err(|e| e.to_string())
 }
 
 /// `--forcing dynamic|frozen|dynamic-then-frozen[:N]|dynamic-until-still[:N]`.

@@ -2,11 +2,11 @@
 
 use super::args::ForcingArgs;
 use clap::Args;
-use isojam::experiments::response::respond;
+use isojam::experiments::response::{respond, Method};
 use std::path::PathBuf;
 
 /// Apply the ring forcing f = (f0 + 2 f2 cos 2θ) r̂ to disks with centres in
-/// [r_in − 1/2, r_in + 1/2], relax with FIRE, and measure P_l, S_l (Eq. A2) and P_b, S_b
+/// [r_in − 1/2, r_in + 1/2], relax (FIRE by default), and measure P_l, S_l (Eq. A2) and P_b, S_b
 /// (Eq. A3) in the eigenbasis of σ^l (Eq. 1).
 #[derive(Debug, Args)]
 pub struct RespondArgs {
@@ -22,6 +22,10 @@ pub struct RespondArgs {
     pub r_res: Option<f64>,
     #[command(flatten)]
     pub ring: ForcingArgs,
+    /// Relaxation method: fire, damped or overdamped (the overdamped flow dx/dt = F integrated
+    /// with error control, the inherent state; needs --forcing frozen).
+    #[arg(long, default_value = "fire", value_parser = super::args::method)]
+    pub method: Method,
     /// Orientation of the dipole's axis θ0 in degrees: the force is f0 + 2 f2 cos 2(θ − θ0).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub theta0: f64,
@@ -56,6 +60,7 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
     let mut spec = a.ring.spec(a.r_in, packing.meta.spec.law);
     spec.r_res = a.r_res;
     spec.theta0 = a.theta0.to_radians();
+    spec.method = a.method;
     if let Some(dump) = &a.from_lammps_dump {
         return measure_dump(&packing, &spec, dump, json);
     }

@@ -1,11 +1,14 @@
-//! Contact mechanics: force laws (a small scalar trait) and the loop that sums them.
+//! Contact mechanics: force laws (a small scalar trait), the loop that sums them, and their
+//! Jacobian.
 
 pub mod assembly;
 #[cfg(target_arch = "x86_64")]
 mod avx;
+pub mod jacobian;
 pub mod law;
 
 pub use assembly::{Contact, ForceField, ForceSummary, WALL};
+pub use jacobian::{BlockJacobian, Mat2};
 pub use law::{ContactLaw, Harmonic, Hertz, Law};
 
 /// Contact table text: header `i,j,nx,ny,overlap,force`, `j = -1` for the wall.

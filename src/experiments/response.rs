@@ -19,13 +19,17 @@
 //!   stress offsets; the displacement is reported ([`Response::returned`]), not judged. The
 //!   paper's reading fits every converged relaxation.
 
-pub use crate::forcing::response_spec::{initial_state, Method, RelaxationRecord, ResponseSpec};
+pub use crate::forcing::response_spec::{
+    initial_state, Method, RelaxationRecord, ResponseSpec, ToleranceCheck,
+};
 use crate::forcing::{EdgeRule, RingForcing};
 use crate::geometry::Vec2;
 use crate::minimise::{
     Criteria, ExternalForce, NoExternal, Relaxation, System, Termination, Tolerance,
 };
-use crate::observables::ring_response::{measure, BackRotated, DisplacementStats, StressResponse};
+use crate::observables::ring_response::{
+    measure, BackRotated, DisplacementStats, InitialState, StressResponse,
+};
 use crate::observables::ring_stress::decompose;
 use crate::packing::Packing;
 use crate::units::MEAN_DIAMETER;
@@ -190,44 +194,12 @@ pub fn respond_from(
 ) -> Result<(Response, ResponseState)> {
     spec.validate(packing.arena.r_out())?;
     let init = initial_state(packing);
-    let mut sys = System::new(packing.field(), packing.disks.clone());
-    sys.disks.pos = start.to_vec();
-    let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?
-        .oriented(spec.theta0)?
-        .with_early_stop(spec.early_stop);
-    let criteria = Criteria {
-        tolerance: spec.ftol,
-        max_iterations: spec.max_iterations,
-        stagnation_window: spec.stagnation_window,
-        ..Criteria::default()
-    };
-    let relax = |sys: &mut System,
-                 external: &mut dyn ExternalForce,
-                 criteria: Criteria|
-     -> Result<Relaxation> {
-        Ok(spec
-            .method
-            .relaxer(spec.fire, criteria)?
-            .relax(sys, external, &mut ()))
-    };
-    // A disk chattering on the ring's edge stalls FIRE (2000 uphill steps in a row) before the
-    // edge rule's count freezes the membership (seen from |f2| = 1e-4 at ratio 2, 6700 disks):
-    // the membership is frozen there and the relaxation goes on. A frozen ring can flow under
-    // strong forcing (47 D, to the wall, at |f2| = 1e-3): `ring_intact` records whether the
-    // forced disks still form the ring of Eq. A1 at the end; with `early_stop` the relaxation
-    // ends as soon as they do not (`RingFlowed`), since it can no longer count, or as soon as a
-    // forced disk is 5 D from its start (`RingStreaming`, measured not to count).
-    let mut relaxation = relax(&mut sys, &mut ring, criteria)?;
-    if relaxation.termination == Termination::Stagnated && ring.freeze() {
-        // the iteration limit holds for the whole relaxation, both stages
-        let first = relaxation.iterations;
-        let rest = Criteria {
-            max_iterations: criteria.max_iterations.saturating_sub(first).max(1),
-            ..criteria
-        };
-        relaxation = relax(&mut sys, &mut ring, rest)?;
-        relaxation.iterations += first;
-    }
+    let criteria = spec.criteria();
+    let Loaded {
+        mut sys,
+        ring,
+        relaxation,
+    } = relax_loaded(packing, start, spec)?;
     // a diverged or non-finite state has no meaningful stress; a stagnated or unfinished one is
     // reported as such with the last state reached
     if matches!(
@@ -259,6 +231,14 @@ pub fn respond_from(
     // when the unloaded state unjams (a threshold relative to its own vanishing mean contact
     // force never is met)
     let ring_intact = ring.spread(&sys.disks.pos) <= MEAN_DIAMETER;
+    let tolerance_check = tolerance_check(
+        packing,
+        start,
+        spec,
+        (&mut sys, relaxation.termination),
+        (m.boundary.p, m.boundary.s),
+        &init,
+    )?;
     let residual = if spec.unload && relaxation.termination == Termination::Converged && ring_intact
     {
         let mut unloaded = sys.clone();
@@ -268,7 +248,8 @@ pub fn respond_from(
             tolerance: Tolerance::Absolute(10.0 * relaxation.threshold),
             ..criteria
         };
-        relax(&mut unloaded, &mut NoExternal, anchored)?.into_result()?;
+        spec.relax(&mut unloaded, &mut NoExternal, anchored)?
+            .into_result()?;
         // only the unloaded state's σ^b and positions are needed, not a full measurement
         let contacts = unloaded.contacts();
         let u = BackRotated::of(&init, &unloaded.disks, contacts, spec.r_in, r_shell);
@@ -289,6 +270,7 @@ pub fn respond_from(
             threshold: relaxation.threshold,
             termination: relaxation.termination,
             ring_intact,
+            tolerance_check,
         },
         displacement: DisplacementStats::of(&m),
         unloading: Unloading {
@@ -307,4 +289,119 @@ pub fn respond_from(
             relaxation,
         },
     ))
+}
+
+impl ResponseSpec {
+    /// The stopping criteria of this spec's relaxations.
+    fn criteria(&self) -> Criteria {
+        Criteria {
+            tolerance: self.ftol,
+            max_iterations: self.max_iterations,
+            stagnation_window: self.stagnation_window,
+            ..Criteria::default()
+        }
+    }
+
+    /// Relaxes `sys` under `external` by this spec's method.
+    fn relax(
+        &self,
+        sys: &mut System,
+        external: &mut dyn ExternalForce,
+        criteria: Criteria,
+    ) -> Result<Relaxation> {
+        Ok(self
+            .method
+            .relaxer(self.fire, criteria)?
+            .relax(sys, external, &mut ()))
+    }
+}
+
+/// The loaded state of a response: the relaxed system, the forcing and how it ended.
+struct Loaded {
+    sys: System,
+    ring: RingForcing,
+    relaxation: Relaxation,
+}
+
+/// The forcing of `spec` switched on at positions `start` of `packing`, relaxed.
+fn relax_loaded(packing: &Packing, start: &[Vec2], spec: &ResponseSpec) -> Result<Loaded> {
+    let mut sys = System::new(packing.field(), packing.disks.clone());
+    sys.disks.pos = start.to_vec();
+    let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?
+        .oriented(spec.theta0)?
+        .with_early_stop(spec.early_stop);
+    let criteria = spec.criteria();
+    // A disk chattering on the ring's edge stalls FIRE (2000 uphill steps in a row) before the
+    // edge rule's count freezes the membership (seen from |f2| = 1e-4 at ratio 2, 6700 disks):
+    // the membership is frozen there and the relaxation goes on. A frozen ring can flow under
+    // strong forcing (47 D, to the wall, at |f2| = 1e-3): `ring_intact` records whether the
+    // forced disks still form the ring of Eq. A1 at the end; with `early_stop` the relaxation
+    // ends as soon as they do not (`RingFlowed`), since it can no longer count, or as soon as a
+    // forced disk is 5 D from its start (`RingStreaming`, measured not to count).
+    let mut relaxation = spec.relax(&mut sys, &mut ring, criteria)?;
+    if relaxation.termination == Termination::Stagnated && ring.freeze() {
+        // the iteration limit holds for the whole relaxation, both stages
+        let first = relaxation.iterations;
+        let rest = Criteria {
+            max_iterations: criteria.max_iterations.saturating_sub(first).max(1),
+            ..criteria
+        };
+        relaxation = spec.relax(&mut sys, &mut ring, rest)?;
+        relaxation.iterations += first;
+    }
+    Ok(Loaded {
+        sys,
+        ring,
+        relaxation,
+    })
+}
+
+/// The overdamped method's check of its own convergence ([`ToleranceCheck`]) on a response
+/// whose loaded end state is `sys` with boundary stress `(P_b, S_b)`; `None` for the other
+/// methods. The same start is relaxed again with `rtol`, `atol` ÷ 10 and measured the same way.
+fn tolerance_check(
+    packing: &Packing,
+    start: &[Vec2],
+    spec: &ResponseSpec,
+    loaded: (&mut System, Termination),
+    stress: (f64, f64),
+    init: &InitialState,
+) -> Result<Option<ToleranceCheck>> {
+    let Method::Overdamped(p) = spec.method else {
+        return Ok(None);
+    };
+    let (sys, termination) = loaded;
+    if !p.check_tightened {
+        return Ok(Some(ToleranceCheck::Off));
+    }
+    if termination != Termination::Converged {
+        return Ok(Some(ToleranceCheck::Unconverged));
+    }
+    let tight = ResponseSpec {
+        method: Method::Overdamped(p.tightened()),
+        ..*spec
+    };
+    let mut t = relax_loaded(packing, start, &tight)?;
+    let in_contact = |s: &mut System| -> std::collections::BTreeSet<(usize, i64)> {
+        s.contacts().iter().map(|c| (c.i, c.j)).collect()
+    };
+    let (a, b) = (in_contact(sys), in_contact(&mut t.sys));
+    let applied = t.ring.applied(&t.sys.disks.pos);
+    let contacts = t.sys.contacts();
+    let shells = spec.shells(packing.arena.r_out());
+    let m = measure(init, &t.sys.disks, contacts, &applied, &shells);
+    let gap = sys
+        .disks
+        .pos
+        .iter()
+        .zip(&t.sys.disks.pos)
+        .map(|(x, y)| (x - y).norm())
+        .fold(0.0, f64::max);
+    Ok(Some(ToleranceCheck::made(
+        t.relaxation.termination,
+        a.symmetric_difference(&b).count(),
+        stress,
+        (m.boundary.p, m.boundary.s),
+        gap,
+    )))
 }

@@ -173,8 +173,9 @@ pub struct RelaxTable {
     /// Relative force tolerance.
     #[serde(default = "default_ftol")]
     pub ftol: f64,
-    /// Relaxation method: `fire` (the default) or `damped` (damped dynamics with the default
-    /// time step and drag).
+    /// Relaxation method: `fire` (the default), `damped` (damped dynamics with the default
+    /// time step and drag) or `overdamped` (the overdamped flow with its default tolerances;
+    /// it needs `forcing.edge = "frozen"`).
     #[serde(default = "default_method", deserialize_with = "method")]
     pub method: Method,
     /// A relaxation counts as elastic when it converged and kept at least this fraction of the
@@ -188,7 +189,8 @@ pub struct RelaxTable {
     /// Iteration limit of one relaxation; default 4e4 for FIRE (6 s at 6700 disks: in the
     /// first paper-size audit every converged relaxation with its ring intact took at most
     /// 2.5e4 iterations, 99th percentile 2.2e4, and the ones that ran longer were rings flowing
-    /// to the wall) and 1e6 for damped dynamics (which needs 10–50 times FIRE's iterations).
+    /// to the wall), 1e6 for damped dynamics (which needs 10–50 times FIRE's iterations) and
+    /// [`OVERDAMPED_STEPS`] steps for the overdamped flow.
     #[serde(default)]
     pub max_iterations: Option<usize>,
     /// End a relaxation as soon as it can no longer count toward the fits (default on): a
@@ -202,12 +204,18 @@ pub struct RelaxTable {
     pub early_stop: bool,
 }
 
+/// The default step limit of an overdamped relaxation in a scene: 1e5 accepted steps, 2.6 times
+/// the 38 270 steps scipy's BDF took for the slowest relaxation of the feasibility
+/// probe (N = 700, f2 = 5e-4, a plastic rearrangement).
+pub const OVERDAMPED_STEPS: usize = 100_000;
+
 impl RelaxTable {
     /// The iteration limit of a relaxation by `method`.
     pub fn iteration_limit(&self, method: Method) -> usize {
         self.max_iterations.unwrap_or(match method {
             Method::Fire => 40_000,
             Method::Damped(_) => 1_000_000,
+            Method::Overdamped(_) => OVERDAMPED_STEPS,
         })
     }
 }

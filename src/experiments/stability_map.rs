@@ -123,7 +123,8 @@ impl Outcome {
             Termination::MaxIterations
             | Termination::Stagnated
             | Termination::RingFlowed
-            | Termination::RingStreaming => unfinished,
+            | Termination::RingStreaming
+            | Termination::StepTooSmall => unfinished,
         }
     }
 }

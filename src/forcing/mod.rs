@@ -4,5 +4,5 @@
 pub mod response_spec;
 pub mod ring;
 
-pub use response_spec::{initial_state, Method, RelaxationRecord, ResponseSpec};
+pub use response_spec::{initial_state, Method, RelaxationRecord, ResponseSpec, ToleranceCheck};
 pub use ring::{EdgeRule, RingForcing};

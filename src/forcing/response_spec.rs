@@ -5,8 +5,8 @@
 
 use super::EdgeRule;
 use crate::minimise::{
-    Criteria, DampedDynamics, DampedParams, Fire, FireParams, Relaxer, System, Termination,
-    Tolerance,
+    Criteria, DampedDynamics, DampedParams, Fire, FireParams, Overdamped, OverdampedParams,
+    Relaxer, System, Termination, Tolerance,
 };
 use crate::observables::ring_response::{InitialState, Shells};
 use crate::packing::Packing;
@@ -22,17 +22,24 @@ pub enum Method {
     Fire,
     /// Damped molecular dynamics (velocity Verlet with viscous drag).
     Damped(DampedParams),
+    /// The overdamped flow `dx/dt = F(x)` integrated with error control
+    /// ([`crate::minimise::Overdamped`]): the inherent state of the start state, the reference
+    /// the other methods are judged against. Its ring membership must be frozen
+    /// ([`EdgeRule::Frozen`], [`ResponseSpec::validate`]).
+    Overdamped(OverdampedParams),
 }
 
 impl Method {
     /// The names accepted by [`Method::parse`].
-    pub const NAMES: &'static str = "fire or damped";
+    pub const NAMES: &'static str = "fire, damped or overdamped";
 
-    /// `fire`, or `damped` with the default [`DampedParams`].
+    /// `fire`, `damped` with the default [`DampedParams`], or `overdamped` with the default
+    /// [`OverdampedParams`] (the tightened-tolerance check on).
     pub fn parse(s: &str) -> Result<Method> {
         match s {
             "fire" => Ok(Method::Fire),
             "damped" => Ok(Method::Damped(DampedParams::default())),
+            "overdamped" => Ok(Method::Overdamped(OverdampedParams::default())),
             _ => Err(IsojamError::invalid("method", s, Method::NAMES)),
         }
     }
@@ -42,6 +49,7 @@ impl Method {
         Ok(match self {
             Method::Fire => Box::new(Fire::new(fire, criteria)?),
             Method::Damped(p) => Box::new(DampedDynamics::new(p, criteria)?),
+            Method::Overdamped(p) => Box::new(Overdamped::new(p, criteria)?),
         })
     }
 
@@ -50,6 +58,7 @@ impl Method {
         match self {
             Method::Fire => "fire",
             Method::Damped(_) => "damped",
+            Method::Overdamped(_) => "overdamped",
         }
     }
 }
@@ -164,6 +173,13 @@ impl ResponseSpec {
                 return Err(IsojamError::invalid(name, v, "finite"));
             }
         }
+        if matches!(self.method, Method::Overdamped(_)) && self.edge != EdgeRule::Frozen {
+            return Err(IsojamError::invalid(
+                "forcing",
+                self.edge,
+                "frozen under the overdamped method (it integrates a smooth flow: the ring's membership is frozen at the start state)",
+            ));
+        }
         Ok(())
     }
 }
@@ -180,6 +196,71 @@ pub struct RelaxationRecord {
     /// Whether every forced disk ended within `D` of `r_in`: the forcing is still the ring of
     /// Eq. A1 (false when a frozen membership let the ring flow).
     pub ring_intact: bool,
+    /// The overdamped reference's own convergence ([`ToleranceCheck`]); absent (and not
+    /// written) for the other methods, which have no such check.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance_check: Option<ToleranceCheck>,
+}
+
+/// Largest change of `P_b` and of `S_b`, relative to the larger of `|P_b|` and `|S_b|` (`P_b`
+/// of dipolar forcing can pass through zero), between the end states of an overdamped
+/// relaxation at its tolerances and at `rtol`, `atol` ÷ 10 for the end state to count as
+/// converged in its tolerances (issue 37).
+pub const TIGHTENED_STRESS_CHANGE: f64 = 1e-6;
+
+/// Whether the end state of an overdamped relaxation ([`Method::Overdamped`]) stays where it
+/// is when its integration tolerances are tightened: the same start relaxed again with `rtol`
+/// and `atol` divided by 10.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "check", rename_all = "snake_case")]
+pub enum ToleranceCheck {
+    /// Not made: [`OverdampedParams::check_tightened`] is off.
+    Off,
+    /// Not made: the relaxation did not converge, so there is no end state to check.
+    Unconverged,
+    /// Made.
+    Made {
+        /// The same contacts, and `P_b`, `S_b` within [`TIGHTENED_STRESS_CHANGE`]: the end
+        /// state is converged in the integration tolerances.
+        same: bool,
+        /// How the tightened relaxation ended.
+        termination: Termination,
+        /// Contacts (disk–disk and wall) in one end state and not in the other.
+        contacts_changed: usize,
+        /// `|ΔP_b|` and `|ΔS_b|` relative to `max(|P_b|, |S_b|)`.
+        p_b_change: f64,
+        s_b_change: f64,
+        /// The largest distance between a disk's two end positions (units of D).
+        largest_gap: f64,
+    },
+}
+
+impl ToleranceCheck {
+    /// The verdict on two end states: `contacts_changed` contacts differ, stresses
+    /// `(P_b, S_b)` at the spec's and at the tightened tolerances.
+    pub fn made(
+        termination: Termination,
+        contacts_changed: usize,
+        stress: (f64, f64),
+        tightened: (f64, f64),
+        largest_gap: f64,
+    ) -> Self {
+        let scale = stress.0.abs().max(stress.1.abs());
+        let change = |a: f64, b: f64| (a - b).abs() / scale;
+        let (p_b_change, s_b_change) =
+            (change(stress.0, tightened.0), change(stress.1, tightened.1));
+        ToleranceCheck::Made {
+            same: termination == Termination::Converged
+                && contacts_changed == 0
+                && p_b_change <= TIGHTENED_STRESS_CHANGE
+                && s_b_change <= TIGHTENED_STRESS_CHANGE,
+            termination,
+            contacts_changed,
+            p_b_change,
+            s_b_change,
+            largest_gap,
+        }
+    }
 }
 
 /// The unforced state of `packing` a response is measured against (contacts from the

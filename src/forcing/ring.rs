@@ -9,6 +9,7 @@
 //! force *vectors* would exert a torque once disks move, and a frictionless circular arena has
 //! no restoring torque: the packing would turn as a whole).
 
+use crate::contact::Mat2;
 use crate::geometry::Vec2;
 use crate::minimise::{ExternalForce, Termination};
 use crate::units::MEAN_DIAMETER;
@@ -263,6 +264,22 @@ impl RingForcing {
         x * ((self.f0 + 2.0 * self.f2 * shape) / rho)
     }
 
+    /// `∂f/∂x` of [`RingForcing::force_at`] at `x` ([`ExternalForce::add_jacobian`]; zero at
+    /// the origin, where the force is set to zero).
+    pub fn jacobian_at(&self, x: Vec2) -> Mat2 {
+        let rho = x.norm();
+        if rho == 0.0 {
+            return Mat2::zeros();
+        }
+        let theta = x.y.atan2(x.x) - self.theta0;
+        let (s2, c2) = (2.0 * theta).sin_cos();
+        let g = self.f0 + 2.0 * self.f2 * c2;
+        let dg = -4.0 * self.f2 * s2;
+        let r_hat = x / rho;
+        let t_hat = Vec2::new(-r_hat.y, r_hat.x);
+        (t_hat * t_hat.transpose()) * (g / rho) + (r_hat * t_hat.transpose()) * (dg / rho)
+    }
+
     /// Current membership of every disk.
     pub fn members(&self) -> &[bool] {
         &self.members
@@ -369,6 +386,16 @@ impl ExternalForce for RingForcing {
         }
     }
 
+    /// `∂f/∂x` of Eq. A1 on every disk forced now, with `g(θ) = f0 + 2 f2 cos 2(θ − θ0)`,
+    /// `f = g ρ̂`: `∂f/∂x = (g/ρ) θ̂ θ̂ᵀ + (g'(θ)/ρ) ρ̂ θ̂ᵀ`, `g' = −4 f2 sin 2(θ − θ0)` (the
+    /// second term makes it non-symmetric: the force has no potential). Membership is held
+    /// as it is (its switches are no part of the derivative).
+    fn add_jacobian(&self, pos: &[Vec2], diag: &mut [Mat2]) {
+        for &i in &self.forced {
+            diag[i] += self.jacobian_at(pos[i]);
+        }
+    }
+
     fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
         if self.is_dynamic() {
             let (band, r_in) = (self.band, self.r_in);
@@ -423,6 +450,34 @@ mod tests {
                         }
                     }
                 }
+            }
+        }
+    }
+
+    /// The Jacobian of Eq. A1 against central differences of `force_at` (h = 1e-6: the error
+    /// O(h² f/ρ³) + O(ε f/h) is below 1e-12 at f ≈ 1e-3, ρ ≈ 5, so 1e-10 relative to the
+    /// force scale f/ρ leaves room for rounding and none for a missing term of size f/ρ).
+    #[test]
+    fn ring_jacobian_is_the_derivative_of_eq_a1() {
+        for theta0 in [0.0, 0.4] {
+            let r = RingForcing::new(5.0, 3e-4, -7e-4, EdgeRule::Frozen, &[])
+                .unwrap()
+                .oriented(theta0)
+                .unwrap();
+            for th in [0.1f64, 0.9, 2.0, 3.7, 5.5] {
+                let x = Vec2::new(5.2 * th.cos(), 5.2 * th.sin());
+                let j = r.jacobian_at(x);
+                let h = 1e-6;
+                for c in 0..2 {
+                    let mut e = Vec2::zeros();
+                    e[c] = h;
+                    let fd = (r.force_at(x + e) - r.force_at(x - e)) / (2.0 * h);
+                    for a in 0..2 {
+                        let err = (fd[a] - j[(a, c)]).abs();
+                        assert!(err < 1e-10 * 1.7e-3 / 5.2, "θ {th}, ({a}, {c}): {err:e}");
+                    }
+                }
+                assert!((j - j.transpose()).norm() > 1e-6 * 1e-3, "not symmetric");
             }
         }
     }

@@ -136,6 +136,9 @@ pub enum Termination {
     /// (measured: such relaxations end with the ring flowed;
     /// [`crate::forcing::ring::STREAM_DISPLACEMENT`]).
     RingStreaming,
+    /// The adaptive step of the overdamped flow ([`super::Overdamped`]) fell below 10 ulps of
+    /// its time: the error control could not pass a discontinuity of the force.
+    StepTooSmall,
 }
 
 impl std::fmt::Display for Termination {
@@ -156,6 +159,7 @@ impl Termination {
             Termination::Stagnated => "stagnated",
             Termination::RingFlowed => "ring_flowed",
             Termination::RingStreaming => "ring_streaming",
+            Termination::StepTooSmall => "step_too_small",
         }
     }
 
@@ -173,14 +177,17 @@ pub enum Algorithm {
     Fire,
     /// Damped dynamics ([`super::DampedDynamics`]).
     Damped,
+    /// The overdamped flow ([`super::Overdamped`]).
+    Overdamped,
 }
 
 impl Algorithm {
-    /// Name in reports: `fire`, `damped`.
+    /// Name in reports: `fire`, `damped`, `overdamped`.
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Fire => "fire",
             Algorithm::Damped => "damped",
+            Algorithm::Overdamped => "overdamped",
         }
     }
 }

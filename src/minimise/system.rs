@@ -2,7 +2,7 @@
 //! buffer, and a hook for external per-disk forces.
 
 use super::convergence::Termination;
-use crate::contact::{ForceField, ForceSummary};
+use crate::contact::{ForceField, ForceSummary, Mat2};
 use crate::geometry::{Disks, Vec2, VerletList};
 
 /// External per-disk forces evaluated from the current positions at every step (the ring
@@ -19,6 +19,14 @@ pub trait ExternalForce {
     fn abandon(&mut self, _pos: &[Vec2]) -> Option<Termination> {
         None
     }
+
+    /// Adds `∂f_i/∂x_i` of the external force at positions `pos` to `diag[i]` (implicit
+    /// integrators, [`super::Overdamped`]): external forces act on each disk from its own
+    /// position only, so their Jacobian is block-diagonal. Must not change the force's state.
+    /// The default adds nothing, which is exact for forces that do not depend on the positions;
+    /// a force that does must add its own (a missing term leaves the end state the same but
+    /// slows Newton's iteration down, or makes it fail and the step shrink).
+    fn add_jacobian(&self, _pos: &[Vec2], _diag: &mut [Mat2]) {}
 }
 
 /// No external force.

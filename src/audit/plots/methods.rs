@@ -177,7 +177,7 @@ pub fn speed_accuracy(
                             Rectangle::new([(-4, -4), (4, 4)], c.filled()).into_dyn()
                         }
                         (_, Method::Fire) => Circle::new((0, 0), 4, c.filled()).into_dyn(),
-                        (_, Method::Damped(_)) => {
+                        (_, Method::Damped(_) | Method::Overdamped(_)) => {
                             TriangleMarker::new((0, 0), 6, c.filled()).into_dyn()
                         }
                     };
