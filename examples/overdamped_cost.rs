@@ -7,7 +7,8 @@
 //! Prints one markdown row per amplitude: FIRE's seconds and iterations; the overdamped
 //! flow's seconds, accepted and rejected steps, force evaluations, numeric and symbolic LU
 //! factorisations; their ratio; P_b and S_b of each; the largest distance between the two end
-//! positions of a disk; contacts in one end state and not the other. With `tight`, the same
+//! positions of a disk (over the initial non-rattlers, and over all); load-bearing contacts
+//! (`isojam::observables::load_bearing`) in one end state and not the other. With `tight`, the same
 //! for the overdamped flow at its default tolerances against rtol, atol ÷ 10.
 
 use isojam::experiments::response::{initial_state, ResponseSpec};
@@ -17,6 +18,7 @@ use isojam::minimise::{
     Criteria, Fire, FireParams, Overdamped, OverdampedParams, OverdampedStats, Relaxation, Relaxer,
     System,
 };
+use isojam::observables::load_bearing;
 use isojam::observables::ring_response::measure;
 use isojam::packing::Packing;
 use std::collections::BTreeSet;
@@ -79,7 +81,7 @@ fn measured(
     let init = initial_state(packing);
     let applied = end.ring.applied(&end.sys.disks.pos);
     let contacts = end.sys.contacts();
-    let set = contacts.iter().map(|c| (c.i, c.j)).collect();
+    let set = load_bearing(end.sys.disks.len(), &contacts, end.relaxation.threshold);
     let m = measure(
         &init,
         &end.sys.disks,
@@ -90,20 +92,48 @@ fn measured(
     ((m.boundary.p, m.boundary.s), set)
 }
 
+/// Overlap of contact `(i, j)` in `sys` (negative: a gap), `j = -1` the wall.
+fn overlap(sys: &System, (i, j): (usize, i64)) -> f64 {
+    let d = &sys.disks;
+    if j < 0 {
+        d.pos[i].norm() + d.radius[i] - sys.field.arena.radius
+    } else {
+        let j = j as usize;
+        d.radius[i] + d.radius[j] - (d.pos[i] - d.pos[j]).norm()
+    }
+}
+
 fn row(packing: &Packing, spec: &ResponseSpec, a: &mut End, b: &mut End) {
     let (sa, ca) = measured(packing, spec, a);
     let (sb, cb) = measured(packing, spec, b);
-    let gap = a
+    let rattler = initial_state(packing).rattler;
+    let gaps: Vec<f64> = a
         .sys
         .disks
         .pos
         .iter()
         .zip(&b.sys.disks.pos)
         .map(|(x, y): (&Vec2, &Vec2)| (x - y).norm())
+        .collect();
+    let gap = gaps.iter().cloned().fold(0.0, f64::max);
+    let gap_network = gaps
+        .iter()
+        .zip(&rattler)
+        .filter(|(_, &r)| !r)
+        .map(|(g, _)| *g)
         .fold(0.0, f64::max);
+    for &c in ca.symmetric_difference(&cb).take(6) {
+        eprintln!(
+            "  contact {c:?}: overlap {:.3e} / {:.3e}, rattlers {} {}",
+            overlap(&a.sys, c),
+            overlap(&b.sys, c),
+            rattler[c.0],
+            c.1 >= 0 && rattler[c.1 as usize]
+        );
+    }
     let s = b.stats.unwrap_or_default();
     println!(
-        "| {} | {:e} | {:.3} s, {} it ({}) | {:.2} s, {} steps ({} rejected), {} evals, {} LU, {} symbolic ({}) | {:.1}× | {:.4e} / {:.4e} | {:.4e} / {:.4e} | {:.1e} D | {} |",
+        "| {} | {:e} | {:.3} s, {} it ({}) | {:.2} s, {} steps ({} rejected), {} evals, {} LU, {} symbolic ({}) | {:.1}× | {:.4e} / {:.4e} | {:.4e} / {:.4e} | {:.1e} D ({:.1e} D) | {} | {:.1e}, {:.1e} |",
         packing.disks.len(),
         spec.f2,
         a.seconds,
@@ -121,8 +151,11 @@ fn row(packing: &Packing, spec: &ResponseSpec, a: &mut End, b: &mut End) {
         sb.0,
         sa.1,
         sb.1,
+        gap_network,
         gap,
         ca.symmetric_difference(&cb).count(),
+        (sa.0 - sb.0).abs() / sa.0.abs().max(sa.1.abs()),
+        (sa.1 - sb.1).abs() / sa.0.abs().max(sa.1.abs()),
     );
 }
 
@@ -135,8 +168,8 @@ fn main() {
     let packing = isojam::packing::read_packing(std::path::Path::new(&args[1])).unwrap();
     let r_in: f64 = args[2].parse().unwrap();
     let tight = args.get(4).is_some_and(|a| a == "tight");
-    println!("| N | f2 | FIRE | overdamped | ratio | P_b (FIRE / OD) | S_b (FIRE / OD) | gap | contacts differing |");
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| N | f2 | FIRE | overdamped | ratio | P_b (FIRE / OD) | S_b (FIRE / OD) | gap (non-rattlers; all) | contacts differing | ΔP_b, ΔS_b |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for f2 in args[3].split(',') {
         let mut spec = ResponseSpec::new(r_in, 0.0, f2.parse().unwrap());
         spec.fire = FireParams::with_dt(FireParams::default_dt(packing.meta.spec.law));

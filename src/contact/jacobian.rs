@@ -112,7 +112,7 @@ mod tests {
         };
         (
             disks,
-            field(if seed % 2 == 0 {
+            field(if seed.is_multiple_of(2) {
                 Law::Hertz
             } else {
                 Law::Harmonic
@@ -138,11 +138,11 @@ mod tests {
             f
         };
         // the dense Jacobian from the blocks
-        let mut dense = vec![vec![0.0; 2 * n]; 2 * n];
+        let mut dense = nalgebra::DMatrix::<f64>::zeros(2 * n, 2 * n);
         let mut put = |bi: usize, bj: usize, m: Mat2| {
             for a in 0..2 {
                 for c in 0..2 {
-                    dense[2 * bi + a][2 * bj + c] += m[(a, c)];
+                    dense[(2 * bi + a, 2 * bj + c)] += m[(a, c)];
                 }
             }
         };
@@ -163,11 +163,11 @@ mod tests {
             let (fp, fm) = (forces(&plus), forces(&minus));
             for row in 0..2 * n {
                 let fd = (fp[row / 2][row % 2] - fm[row / 2][row % 2]) / (2.0 * h);
-                let err = (fd - dense[row][col]).abs();
+                let err = (fd - dense[(row, col)]).abs();
                 assert!(
-                    err < 1e-7 * dense[row][col].abs().max(1.0),
+                    err < 1e-7 * dense[(row, col)].abs().max(1.0),
                     "entry ({row}, {col}): {} vs {fd}",
-                    dense[row][col]
+                    dense[(row, col)]
                 );
                 largest = largest.max(fd.abs());
                 contacts += usize::from(row != col && fd != 0.0);

@@ -27,6 +27,7 @@ use crate::geometry::Vec2;
 use crate::minimise::{
     Criteria, ExternalForce, NoExternal, Relaxation, System, Termination, Tolerance,
 };
+use crate::observables::load_bearing;
 use crate::observables::ring_response::{
     measure, BackRotated, DisplacementStats, InitialState, StressResponse,
 };
@@ -235,7 +236,7 @@ pub fn respond_from(
         packing,
         start,
         spec,
-        (&mut sys, relaxation.termination),
+        (&mut sys, &relaxation),
         (m.boundary.p, m.boundary.s),
         &init,
     )?;
@@ -358,19 +359,30 @@ fn relax_loaded(packing: &Packing, start: &[Vec2], spec: &ResponseSpec) -> Resul
 
 /// The overdamped method's check of its own convergence ([`ToleranceCheck`]) on a response
 /// whose loaded end state is `sys` with boundary stress `(P_b, S_b)`; `None` for the other
-/// methods. The same start is relaxed again with `rtol`, `atol` ÷ 10 and measured the same way.
+/// methods. The same start is relaxed again with `rtol`, `atol` ÷ 10 and measured the same way;
+/// contacts are compared over the load-bearing networks ([`load_bearing`] above the first
+/// relaxation's force threshold: measured on `reference/packing_700` at f2 = 1e-5, the two end
+/// states differed only by a contact of overlap 4e-10 D, force 4e-15, and by a rattler that
+/// touched two neighbours in one of them, while no other disk moved by more than 9e-10 D).
 fn tolerance_check(
     packing: &Packing,
     start: &[Vec2],
     spec: &ResponseSpec,
-    loaded: (&mut System, Termination),
+    loaded: (&mut System, &Relaxation),
     stress: (f64, f64),
     init: &InitialState,
 ) -> Result<Option<ToleranceCheck>> {
     let Method::Overdamped(p) = spec.method else {
         return Ok(None);
     };
-    let (sys, termination) = loaded;
+    let (
+        sys,
+        &Relaxation {
+            termination,
+            threshold,
+            ..
+        },
+    ) = loaded;
     if !p.check_tightened {
         return Ok(Some(ToleranceCheck::Off));
     }
@@ -382,12 +394,11 @@ fn tolerance_check(
         ..*spec
     };
     let mut t = relax_loaded(packing, start, &tight)?;
-    let in_contact = |s: &mut System| -> std::collections::BTreeSet<(usize, i64)> {
-        s.contacts().iter().map(|c| (c.i, c.j)).collect()
-    };
-    let (a, b) = (in_contact(sys), in_contact(&mut t.sys));
-    let applied = t.ring.applied(&t.sys.disks.pos);
+    let n = sys.disks.len();
+    let a = load_bearing(n, &sys.contacts(), threshold);
     let contacts = t.sys.contacts();
+    let b = load_bearing(n, &contacts, threshold);
+    let applied = t.ring.applied(&t.sys.disks.pos);
     let shells = spec.shells(packing.arena.r_out());
     let m = measure(init, &t.sys.disks, contacts, &applied, &shells);
     let gap = sys

@@ -225,7 +225,9 @@ pub enum ToleranceCheck {
         same: bool,
         /// How the tightened relaxation ended.
         termination: Termination,
-        /// Contacts (disk–disk and wall) in one end state and not in the other.
+        /// Contacts (disk–disk and wall) of the load-bearing network (force above the
+        /// relaxation's threshold, rattlers removed:
+        /// [`crate::observables::load_bearing`]) in one end state and not in the other.
         contacts_changed: usize,
         /// `|ΔP_b|` and `|ΔS_b|` relative to `max(|P_b|, |S_b|)`.
         p_b_change: f64,

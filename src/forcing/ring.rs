@@ -454,9 +454,10 @@ mod tests {
         }
     }
 
-    /// The Jacobian of Eq. A1 against central differences of `force_at` (h = 1e-6: the error
-    /// O(h² f/ρ³) + O(ε f/h) is below 1e-12 at f ≈ 1e-3, ρ ≈ 5, so 1e-10 relative to the
-    /// force scale f/ρ leaves room for rounding and none for a missing term of size f/ρ).
+    /// The Jacobian of Eq. A1 against central differences of `force_at` (h = 1e-6: the
+    /// truncation error O(h² f/ρ³) ≈ 1e-17 and the rounding error O(ε f/h) ≈ 2e-13 at
+    /// f ≈ 1.7e-3, ρ ≈ 5, against entries of order f/ρ ≈ 3e-4; 1e-8 f/ρ leaves room for
+    /// rounding and none for a missing term of size f/ρ).
     #[test]
     fn ring_jacobian_is_the_derivative_of_eq_a1() {
         for theta0 in [0.0, 0.4] {
@@ -474,7 +475,7 @@ mod tests {
                     let fd = (r.force_at(x + e) - r.force_at(x - e)) / (2.0 * h);
                     for a in 0..2 {
                         let err = (fd[a] - j[(a, c)]).abs();
-                        assert!(err < 1e-10 * 1.7e-3 / 5.2, "θ {th}, ({a}, {c}): {err:e}");
+                        assert!(err < 1e-8 * 1.7e-3 / 5.2, "θ {th}, ({a}, {c}): {err:e}");
                     }
                 }
                 assert!((j - j.transpose()).norm() > 1e-6 * 1e-3, "not symmetric");

@@ -7,6 +7,6 @@ pub mod ring_stress;
 pub mod rotation;
 pub mod stress;
 
-pub use network::{conserved_contacts, NetworkStats};
+pub use network::{conserved_contacts, load_bearing, NetworkStats};
 pub use rattlers::rattlers;
 pub use stress::{per_disk_stress, pressure, wall_pressure, WallTerm};

@@ -57,6 +57,24 @@ impl NetworkStats {
     }
 }
 
+/// The load-bearing contacts of a state, as `(i, j)` (`j = `[`WALL`] for the wall): those
+/// carrying a force above `min_force` among disks that are no rattlers of those contacts. A
+/// contact at or below the force tolerance of a relaxation cannot be told from an open one at
+/// that tolerance, and a rattler's position within its cage is not fixed by force balance.
+pub fn load_bearing(n: usize, contacts: &[Contact], min_force: f64) -> BTreeSet<(usize, i64)> {
+    let carrying: Vec<Contact> = contacts
+        .iter()
+        .filter(|c| c.force > min_force)
+        .copied()
+        .collect();
+    let rattler = rattlers(n, &carrying);
+    carrying
+        .iter()
+        .filter(|c| !rattler[c.i] && (c.j == WALL || !rattler[c.j as usize]))
+        .map(|c| (c.i, c.j))
+        .collect()
+}
+
 /// Number of contacts (disk–disk or wall) present in both `a` and `b`, identified by `(i, j)`.
 /// `Z_cons = 2 (N_dd + N_w)/N` of these measures how much of the network survives a forcing.
 pub fn conserved_contacts(a: &[Contact], b: &[Contact]) -> (usize, usize) {

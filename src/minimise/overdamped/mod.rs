@@ -232,6 +232,11 @@ const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
 const NEWTON_MAXITER: usize = 4;
 
+/// A held Newton matrix is reused for a step whose `c` differs from its own by at most this
+/// fraction, for at most [`REUSE_STEPS`] accepted steps (CVODE's `DGMAX` and `MSBP`).
+const REUSE_RATIO: f64 = 0.3;
+const REUSE_STEPS: usize = 20;
+
 /// The NDF state: differences, order, step, the Newton matrix and its Jacobian.
 struct Integrator {
     p: OverdampedParams,
@@ -243,6 +248,9 @@ struct Integrator {
     equal_steps: usize,
     newton_tol: f64,
     lu: NewtonMatrix,
+    /// `c` of the held factorisation and the steps accepted since it was made.
+    lu_c: f64,
+    lu_age: usize,
     jac: BlockJacobian,
     rejected: usize,
     // scratch
@@ -287,6 +295,8 @@ impl Integrator {
             equal_steps: 0,
             newton_tol: (10.0 * f64::EPSILON / p.rtol).max(0.03f64.min(p.rtol.sqrt())),
             lu: NewtonMatrix::default(),
+            lu_c: f64::NAN,
+            lu_age: 0,
             jac: BlockJacobian::default(),
             rejected: 0,
             f: vec![Vec2::zeros(); n],
@@ -305,6 +315,8 @@ impl Integrator {
         flow.jacobian(y, &mut self.jac);
         let pinned = flow.sys.pinned.as_deref();
         let pairs = &flow.sys.neighbours.candidates().pairs;
+        self.lu_c = c;
+        self.lu_age = 0;
         self.lu.factor(c, &self.jac, pairs, pinned).is_ok()
     }
 
@@ -332,6 +344,13 @@ impl Integrator {
                 *dy = f * c - p - dd;
             }
             self.lu.solve(&mut self.dy);
+            // a matrix of c' = lu_c for this c: the stiff modes' corrections come out c/c'
+            // times too large, the others right; 2/(1 + c/c') splits the difference (CVODE)
+            let ratio = c / self.lu_c;
+            if ratio != 1.0 {
+                let s = 2.0 / (1.0 + ratio);
+                self.dy.iter_mut().for_each(|v| *v *= s);
+            }
             let dy_norm = scaled_norm(&self.dy, y_pred, rtol, atol);
             let rate = old_norm.map(|o| dy_norm / o);
             if let Some(r) = rate {
@@ -368,9 +387,12 @@ impl Integrator {
                 .map(|c| (1..=q).map(|k| self.d[k][c] * gamma(k)).sum::<Vec2>() / alpha(q))
                 .collect();
             let c = self.h / alpha(q);
-            // an LU held from an earlier step (of another c after an error rejection, as scipy
-            // keeps it) is tried first; a fresh one only when that fails
-            let fresh = !self.lu.is_factored();
+            // an LU held from an earlier step is tried first while its c is within
+            // REUSE_RATIO of this one and it is younger than REUSE_STEPS; a fresh one when
+            // Newton fails with it
+            let fresh = !self.lu.is_factored()
+                || (c / self.lu_c - 1.0).abs() > REUSE_RATIO
+                || self.lu_age >= REUSE_STEPS;
             if fresh && !self.factor(flow, &y_pred, c) {
                 self.reject(0.5);
                 continue;
@@ -416,10 +438,12 @@ impl Integrator {
         let q = self.order;
         self.t += self.h;
         self.equal_steps += 1;
+        self.lu_age += 1;
         // D^{q+2} = d − D^{q+1}, D^{q+1} = d, D^k += D^{k+1} for k = q … 0
-        for c in 0..d.len() {
-            self.d[q + 2][c] = d[c] - self.d[q + 1][c];
-            self.d[q + 1][c] = d[c];
+        let (low, high) = self.d.split_at_mut(q + 2);
+        for ((top, next), dc) in high[0].iter_mut().zip(low[q + 1].iter_mut()).zip(&d) {
+            *top = dc - *next;
+            *next = *dc;
         }
         for k in (0..=q).rev() {
             let (lo, hi) = self.d.split_at_mut(k + 1);
@@ -464,6 +488,5 @@ impl Integrator {
         self.order = q + best - 1;
         let factor = MAX_FACTOR.min(safety * fmax);
         self.rescale(factor);
-        self.lu.forget();
     }
 }

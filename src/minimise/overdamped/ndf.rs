@@ -32,20 +32,27 @@ pub(super) fn error_const(q: usize) -> f64 {
 }
 
 /// The matrix `R(q, factor)` that maps the differences of step `h` to those of step
-/// `factor h`: `R_ij = Π_{k=1}^{i} (k − 1 − factor j)/k` (row 0 all ones).
+/// `factor h`: `R_ij = Π_{k=1}^{i} (k − 1 − factor j)/k` for `j ≥ 1`, `R_i0 = [i = 0]` (row 0
+/// all ones).
 fn compute_r(q: usize, factor: f64) -> Vec<Vec<f64>> {
-    let mut r = vec![vec![1.0; q + 1]; q + 1];
-    for i in 1..=q {
-        for j in 0..=q {
-            let m = if j == 0 {
-                0.0
-            } else {
-                (i as f64 - 1.0 - factor * j as f64) / i as f64
-            };
-            r[i][j] = r[i - 1][j] * m;
-        }
-    }
-    r
+    let entry = |i: usize, j: usize| -> f64 {
+        (1..=i)
+            .map(|k| (k as f64 - 1.0 - factor * j as f64) / k as f64)
+            .product()
+    };
+    (0..=q)
+        .map(|i| {
+            (0..=q)
+                .map(|j| {
+                    if j == 0 {
+                        f64::from(u8::from(i == 0))
+                    } else {
+                        entry(i, j)
+                    }
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Rescales the differences `d[0..=q]` from step `h` to step `factor h`:
@@ -53,17 +60,18 @@ fn compute_r(q: usize, factor: f64) -> Vec<Vec<f64>> {
 pub(super) fn change_d(d: &mut [Vec<Vec2>], q: usize, factor: f64) {
     let r = compute_r(q, factor);
     let u = compute_r(q, 1.0);
-    let mut ru = vec![vec![0.0; q + 1]; q + 1];
-    for i in 0..=q {
-        for j in 0..=q {
-            ru[i][j] = (0..=q).map(|k| r[i][k] * u[k][j]).sum();
-        }
-    }
-    let n = d[0].len();
+    let ru: Vec<Vec<f64>> = r
+        .iter()
+        .map(|ri| {
+            (0..=q)
+                .map(|j| ri.iter().zip(&u).map(|(a, uk)| a * uk[j]).sum())
+                .collect()
+        })
+        .collect();
     let old: Vec<Vec<Vec2>> = d[..=q].to_vec();
     for (i, row) in d.iter_mut().enumerate().take(q + 1) {
-        for c in 0..n {
-            row[c] = (0..=q).map(|k| old[k][c] * ru[k][i]).sum();
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = (0..=q).map(|k| old[k][c] * ru[k][i]).sum();
         }
     }
 }

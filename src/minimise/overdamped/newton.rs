@@ -10,9 +10,13 @@
 
 use crate::contact::{BlockJacobian, Mat2};
 use crate::geometry::Vec2;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::lu::{
+    factorize_symbolic_lu, LuRef, LuSymbolicParams, NumericLu, SymbolicLu,
+};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{Conj, Par};
 
 /// A singular Newton matrix (the caller shrinks the step).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,6 +34,9 @@ struct Pattern {
     /// Entries per column of block column `b` (the offset from column `2b` to `2b + 1`).
     stride: Vec<usize>,
     symbolic: SymbolicLu<usize>,
+    /// Workspace of the numeric factorisation and of a solve.
+    factor_work: MemBuffer,
+    solve_work: MemBuffer,
 }
 
 impl Pattern {
@@ -63,7 +70,21 @@ impl Pattern {
             .map(|&(i, j)| (at(i, j as usize), at(j, i as usize)))
             .collect();
         let matrix = SymbolicSparseColMat::new_checked(2 * n, 2 * n, col_ptr, None, row_idx);
-        let symbolic = SymbolicLu::try_new(matrix.as_ref()).map_err(|_| Singular)?;
+        let params = LuSymbolicParams {
+            // supernodal always: faer's own choice by estimated flops per entry took the
+            // simplicial LU at N = 700, 2.3 times slower there (0.46 s against 0.19 s for the
+            // 32 factorisations of one relaxation, same machine back to back); at 6700 it
+            // chose the supernodal one itself
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_lu(matrix.as_ref(), params).map_err(|_| Singular)?;
+        let factor_work = MemBuffer::try_new(
+            symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+        )
+        .map_err(|_| Singular)?;
+        let solve_work = MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq))
+            .map_err(|_| Singular)?;
         Ok(Pattern {
             pairs: pairs.to_vec(),
             matrix,
@@ -71,20 +92,36 @@ impl Pattern {
             pair_at,
             stride,
             symbolic,
+            factor_work,
+            solve_work,
         })
     }
 }
 
 /// `A = I − c J` of the last factorisation and its LU.
-#[derive(Default)]
 pub(super) struct NewtonMatrix {
     pattern: Option<Pattern>,
     values: Vec<f64>,
-    lu: Option<Lu<usize, f64>>,
+    lu: NumericLu<usize, f64>,
+    factored: bool,
     rhs: Vec<f64>,
     /// Symbolic and numeric factorisations so far.
     pub symbolic_count: usize,
     pub numeric_count: usize,
+}
+
+impl Default for NewtonMatrix {
+    fn default() -> Self {
+        NewtonMatrix {
+            pattern: None,
+            values: Vec::new(),
+            lu: NumericLu::new(),
+            factored: false,
+            rhs: Vec::new(),
+            symbolic_count: 0,
+            numeric_count: 0,
+        }
+    }
 }
 
 impl NewtonMatrix {
@@ -99,10 +136,11 @@ impl NewtonMatrix {
     ) -> Result<(), Singular> {
         let n = jac.diag.len();
         if self.pattern.as_ref().is_none_or(|p| p.pairs != pairs) {
+            self.factored = false;
             self.pattern = Some(Pattern::new(n, pairs)?);
             self.symbolic_count += 1;
         }
-        let p = self.pattern.as_ref().expect("pattern built");
+        let p = self.pattern.as_mut().expect("pattern built");
         self.values.clear();
         self.values.resize(p.matrix.row_idx().len(), 0.0);
         let free = |i: usize| pinned.is_none_or(|m| !m[i]);
@@ -128,24 +166,36 @@ impl NewtonMatrix {
             }
         }
         let a = SparseColMatRef::new(p.matrix.as_ref(), &self.values);
-        self.lu = None;
-        let lu = Lu::try_new_with_symbolic(p.symbolic.clone(), a).map_err(|_| Singular)?;
+        self.factored = false;
+        p.symbolic
+            .factorize_numeric_lu(
+                &mut self.lu,
+                a,
+                Par::Seq,
+                MemStack::new(&mut p.factor_work),
+                Default::default(),
+            )
+            .map_err(|_| Singular)?;
         self.numeric_count += 1;
-        self.lu = Some(lu);
+        self.factored = true;
         Ok(())
     }
 
     /// Solves `A z = b` in place in `b` with the last factorisation.
     pub(super) fn solve(&mut self, b: &mut [Vec2]) {
-        let lu = self.lu.as_ref().expect("solve after a factorisation");
+        assert!(self.factored, "solve after a factorisation");
+        let p = self.pattern.as_mut().expect("pattern built");
         self.rhs.clear();
         self.rhs.extend(b.iter().flat_map(|v| [v.x, v.y]));
         let n = self.rhs.len();
-        lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(
-            &mut self.rhs,
-            n,
-            1,
-        ));
+        // `lu` was factorised from `p.symbolic` (a new pattern clears `factored`)
+        let lu = LuRef::new_unchecked(&p.symbolic, &self.lu);
+        lu.solve_in_place_with_conj(
+            Conj::No,
+            faer::MatMut::from_column_major_slice_mut(&mut self.rhs, n, 1),
+            Par::Seq,
+            MemStack::new(&mut p.solve_work),
+        );
         for (v, z) in b.iter_mut().zip(self.rhs.chunks_exact(2)) {
             *v = Vec2::new(z[0], z[1]);
         }
@@ -153,12 +203,12 @@ impl NewtonMatrix {
 
     /// Whether a factorisation is held (cleared by [`NewtonMatrix::forget`]).
     pub(super) fn is_factored(&self) -> bool {
-        self.lu.is_some()
+        self.factored
     }
 
     /// Drops the factorisation (the step size changed).
     pub(super) fn forget(&mut self) {
-        self.lu = None;
+        self.factored = false;
     }
 }
 
@@ -198,8 +248,8 @@ mod tests {
             add(i, i, *d);
         }
         for (&(i, j), kk) in pairs.iter().zip(&jac.pair) {
-            add(i, j, -kk);
-            add(j, i, -kk);
+            add(i as usize, j as usize, -kk);
+            add(j as usize, i as usize, -kk);
         }
         let b = [
             Vec2::new(1.0, -2.0),

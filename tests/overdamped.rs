@@ -1,0 +1,261 @@
+//! The overdamped reference (`Method::Overdamped`, issue 37): it reaches FIRE's minimum where
+//! the minimum is unique (a small perturbation of a jammed packing, a linear ring forcing); its
+//! end state stays where it is when its tolerances are tightened (the reference's own
+//! convergence, recorded on every response it relaxes); a force discontinuity ends it in a
+//! typed termination; `respond --method overdamped` runs from the command line.
+
+use isojam::contact::{ForceField, Law};
+use isojam::experiments::response::{respond, Method, ResponseSpec, ToleranceCheck};
+use isojam::forcing::EdgeRule;
+use isojam::geometry::{Disks, Vec2};
+use isojam::minimise::{
+    Criteria, ExternalForce, Fire, FireParams, NoExternal, Overdamped, OverdampedParams, Relaxer,
+    System, Termination, Tolerance,
+};
+use isojam::packing::{generate, Packing, PackingSpec, Protocol, Target};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+/// One quenched 300-disk Hertz packing at Δφ = 0.03 shared by the tests.
+fn packing() -> &'static Packing {
+    static P: OnceLock<Packing> = OnceLock::new();
+    P.get_or_init(|| {
+        let mut s = PackingSpec::new(300, Law::Hertz, Target::Dphi(0.03));
+        s.seed = 4;
+        s.protocol = Protocol::Quench;
+        generate(&s, &mut ()).unwrap()
+    })
+}
+
+fn criteria() -> Criteria {
+    Criteria {
+        tolerance: Tolerance::Relative(1e-10),
+        ..Criteria::default()
+    }
+}
+
+/// From a jammed packing perturbed by 0.002 D (a tenth of a typical overlap: one basin, the
+/// perturbed state's), both laws: the overdamped flow converges and ends at FIRE's energy to
+/// 1e-6 relative (δE ~ F²/k_min at the force tolerance is far smaller; the rotation zero mode
+/// keeps positions from being compared directly).
+#[test]
+fn overdamped_flow_reaches_fires_minimum_from_a_small_perturbation() {
+    for law in [Law::Hertz, Law::Harmonic] {
+        let mut spec = PackingSpec::new(120, law, Target::Dphi(0.05));
+        spec.seed = 5;
+        let p = generate(&spec, &mut ()).unwrap();
+        let mut a = System::new(
+            ForceField {
+                law,
+                arena: p.arena,
+            },
+            p.disks,
+        );
+        for (i, x) in a.disks.pos.iter_mut().enumerate() {
+            let t = i as f64 * 2.399963;
+            *x += Vec2::new(t.cos(), t.sin()) * 0.002;
+        }
+        let mut b = a.clone();
+        let fire = Fire::new(FireParams::with_dt(FireParams::default_dt(law)), criteria());
+        let ra = fire.unwrap().relax(&mut a, &mut NoExternal, &mut ());
+        let od = Overdamped::new(OverdampedParams::default(), criteria()).unwrap();
+        let (rb, stats) = od.relax_counted(&mut b, &mut NoExternal, &mut ());
+        assert_eq!(ra.termination, Termination::Converged, "{law:?} {ra:?}");
+        assert_eq!(rb.termination, Termination::Converged, "{law:?} {rb:?}");
+        assert!(rb.max_force < rb.threshold);
+        assert!(
+            (ra.energy - rb.energy).abs() < 1e-6 * ra.energy,
+            "{law:?}: {} vs {}",
+            ra.energy,
+            rb.energy
+        );
+        assert_eq!(stats.steps, rb.iterations);
+        assert!(
+            stats.factorisations >= 1 && stats.symbolic >= 1,
+            "{stats:?}"
+        );
+    }
+}
+
+fn overdamped(spec: ResponseSpec, params: OverdampedParams) -> ResponseSpec {
+    ResponseSpec {
+        method: Method::Overdamped(params),
+        edge: EdgeRule::Frozen,
+        unload: false,
+        ..spec
+    }
+}
+
+/// The reference's own convergence (issue 37, item 2) on the small packing under a ring of
+/// ratio 2 at f2 = 1e-5 (1 % of P_init): relaxed again with rtol, atol ÷ 10, the end state
+/// keeps its load-bearing contacts and P_b, S_b to 1e-6 relative, and the response records
+/// that the check was made; with the check off it records that none was made, and a FIRE
+/// response has no such record. Then FIRE's end state there is the inherent state: P_b and
+/// S_b of the two methods agree to 1e-5 relative (both converged to 1e-9 of the mean contact
+/// force in a basin whose minimum is unique at this amplitude).
+#[test]
+fn the_end_state_stays_when_the_tolerances_are_tightened() {
+    let p = packing();
+    let base = ResponseSpec {
+        edge: EdgeRule::Frozen,
+        unload: false,
+        ..ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, 1e-5)
+    };
+    let (r, _) = respond(p, &overdamped(base, OverdampedParams::default())).unwrap();
+    assert!(r.converged(), "{:?}", r.relaxation);
+    match r.relaxation.tolerance_check {
+        Some(ToleranceCheck::Made {
+            same,
+            termination,
+            contacts_changed,
+            p_b_change,
+            s_b_change,
+            largest_gap,
+        }) => {
+            assert_eq!(termination, Termination::Converged);
+            assert!(same, "{:?}", r.relaxation.tolerance_check);
+            assert_eq!(contacts_changed, 0);
+            assert!(p_b_change <= 1e-6 && s_b_change <= 1e-6);
+            assert!(largest_gap.is_finite());
+        }
+        other => panic!("the check must be made: {other:?}"),
+    }
+    let unchecked = OverdampedParams {
+        check_tightened: false,
+        ..OverdampedParams::default()
+    };
+    let (off, _) = respond(p, &overdamped(base, unchecked)).unwrap();
+    assert_eq!(off.relaxation.tolerance_check, Some(ToleranceCheck::Off));
+    assert_eq!(
+        off.stress, r.stress,
+        "the check does not change the response"
+    );
+    let (fire, _) = respond(p, &base).unwrap();
+    assert_eq!(fire.relaxation.tolerance_check, None);
+    let rel = |a: f64, b: f64| (a - b).abs() / r.stress.s_b.abs().max(r.stress.p_b.abs());
+    assert!(
+        rel(fire.stress.p_b, r.stress.p_b) < 1e-5,
+        "{:?}",
+        (fire.stress, r.stress)
+    );
+    assert!(rel(fire.stress.s_b, r.stress.s_b) < 1e-5);
+}
+
+/// The overdamped method integrates a smooth flow: a ring whose membership switches is refused
+/// with an error naming `forcing`.
+#[test]
+fn overdamped_responses_need_a_frozen_ring() {
+    let p = packing();
+    let spec = ResponseSpec {
+        method: Method::Overdamped(OverdampedParams::default()),
+        ..ResponseSpec::new(p.arena.r_out() / 2.0, 0.0, 1e-5)
+    };
+    let e = respond(p, &spec).err().expect("must fail").to_string();
+    assert!(e.contains("`forcing`") && e.contains("frozen"), "{e}");
+    let bad = OverdampedParams {
+        rtol: 0.0,
+        ..OverdampedParams::default()
+    };
+    let e = Overdamped::new(bad, criteria()).err().unwrap().to_string();
+    assert!(e.contains("`rtol`"), "{e}");
+}
+
+/// Pushes disk 0 towards x = 0 with a force of constant magnitude: a discontinuity at x = 0
+/// that no force tolerance below the magnitude can meet.
+struct SignForce;
+
+impl ExternalForce for SignForce {
+    fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
+        forces[0].x -= 1e-3 * pos[0].x.signum();
+    }
+}
+
+/// The flow reaches the discontinuity at t = 300 and cannot pass it: a typed end (the step
+/// collapsing, or no progress), not a loop, with the state at the discontinuity.
+#[test]
+fn a_force_discontinuity_ends_in_a_typed_termination() {
+    let d = Disks::new(vec![Vec2::new(0.3, 0.0)], vec![0.5]).unwrap();
+    let arena = isojam::geometry::Arena::new(3.0, Default::default()).unwrap();
+    let mut sys = System::new(
+        ForceField {
+            law: Law::Hertz,
+            arena,
+        },
+        d,
+    );
+    let c = Criteria {
+        tolerance: Tolerance::Absolute(1e-6),
+        max_iterations: 100_000,
+        stagnation_window: 2_000,
+        ..Criteria::default()
+    };
+    let r = Overdamped::new(OverdampedParams::default(), c)
+        .unwrap()
+        .relax(&mut sys, &mut SignForce, &mut ());
+    assert!(
+        matches!(
+            r.termination,
+            Termination::StepTooSmall | Termination::Stagnated
+        ),
+        "{r:?}"
+    );
+    assert!(sys.disks.pos[0].x.abs() < 1e-3, "{:?}", sys.disks.pos[0]);
+    assert!(r.into_result().is_err());
+}
+
+fn isojam(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_isojam"))
+        .args(args)
+        .output()
+        .expect("run isojam")
+}
+
+/// `respond --method overdamped --forcing frozen --json` on a 150-disk packing: converged, the
+/// tightened check made and passed; without `--forcing frozen` it fails naming `forcing`, and
+/// an unknown method names `method` and the choices.
+#[test]
+fn respond_method_overdamped_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p");
+    let p = p.to_str().unwrap();
+    let o = isojam(&[
+        "pack",
+        "--n",
+        "150",
+        "--dphi",
+        "0.03",
+        "--protocol",
+        "quench",
+        "--seed",
+        "2",
+        "--out",
+        p,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let respond = |extra: &[&str]| {
+        let mut args = vec!["respond", "--packing", p, "--r-in", "3", "--f2", "1e-5"];
+        args.extend_from_slice(extra);
+        isojam(&args)
+    };
+    let o = respond(&["--method", "overdamped", "--forcing", "frozen", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["termination"], "converged", "{v}");
+    assert_eq!(v["tolerance_check"]["check"], "made", "{v}");
+    assert_eq!(v["tolerance_check"]["same"], true, "{v}");
+    let o = respond(&["--method", "overdamped"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("`forcing`"), "{err}");
+    let o = respond(&["--method", "steepest"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("`method`") && err.contains("overdamped"),
+        "{err}"
+    );
+    let o = respond(&["--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        v.get("tolerance_check").is_none(),
+        "FIRE writes no check: {v}"
+    );
+}
