@@ -29,7 +29,7 @@
 //! membership changes inside Newton's iterations and rejected trial steps.
 
 mod ndf;
-mod newton;
+pub mod newton;
 
 use super::convergence::{Algorithm, Criteria, Monitor, Observer, Relaxation, Termination};
 use super::system::{Evaluation, ExternalForce, System};

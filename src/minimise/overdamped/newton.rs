@@ -20,7 +20,7 @@ use faer::{Conj, Par};
 
 /// A singular Newton matrix (the caller shrinks the step).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct Singular;
+pub struct Singular;
 
 /// The sparsity of `A` for one pair list, where each block's values go, and the symbolic LU.
 struct Pattern {
@@ -99,7 +99,7 @@ impl Pattern {
 }
 
 /// `A = I − c J` of the last factorisation and its LU.
-pub(super) struct NewtonMatrix {
+pub struct NewtonMatrix {
     pattern: Option<Pattern>,
     values: Vec<f64>,
     lu: NumericLu<usize, f64>,
@@ -127,7 +127,7 @@ impl Default for NewtonMatrix {
 impl NewtonMatrix {
     /// Factorises `I − c J` for the Jacobian `jac` (contact blocks over `pairs`, the external
     /// force's blocks already in `jac.diag`), rows of `pinned` disks zeroed in `J`.
-    pub(super) fn factor(
+    pub fn factor(
         &mut self,
         c: f64,
         jac: &BlockJacobian,
@@ -182,7 +182,7 @@ impl NewtonMatrix {
     }
 
     /// Solves `A z = b` in place in `b` with the last factorisation.
-    pub(super) fn solve(&mut self, b: &mut [Vec2]) {
+    pub fn solve(&mut self, b: &mut [Vec2]) {
         assert!(self.factored, "solve after a factorisation");
         let p = self.pattern.as_mut().expect("pattern built");
         self.rhs.clear();
@@ -202,12 +202,12 @@ impl NewtonMatrix {
     }
 
     /// Whether a factorisation is held (cleared by [`NewtonMatrix::forget`]).
-    pub(super) fn is_factored(&self) -> bool {
+    pub fn is_factored(&self) -> bool {
         self.factored
     }
 
     /// Drops the factorisation (the step size changed).
-    pub(super) fn forget(&mut self) {
+    pub fn forget(&mut self) {
         self.factored = false;
     }
 }
