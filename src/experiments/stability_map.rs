@@ -124,7 +124,8 @@ impl Outcome {
             Termination::MaxIterations
             | Termination::Stagnated
             | Termination::RingFlowed
-            | Termination::RingStreaming => unfinished,
+            | Termination::RingStreaming
+            | Termination::StepTooSmall => unfinished,
         }
     }
 }

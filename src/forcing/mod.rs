@@ -6,5 +6,5 @@ pub mod response_spec;
 pub mod ring;
 
 pub use placement::{check_r_in, Ring, R_IN_MIN};
-pub use response_spec::{initial_state, Method, RelaxationRecord, ResponseSpec};
+pub use response_spec::{initial_state, Method, RelaxationRecord, ResponseSpec, ToleranceCheck};
 pub use ring::{EdgeRule, RingForcing};

@@ -119,14 +119,17 @@ pub enum Algorithm {
     Fire,
     /// Damped dynamics ([`super::DampedDynamics`]).
     Damped,
+    /// The overdamped flow ([`super::Overdamped`]).
+    Overdamped,
 }
 
 impl Algorithm {
-    /// Name in reports: `fire`, `damped`.
+    /// Name in reports: `fire`, `damped`, `overdamped`.
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Fire => "fire",
             Algorithm::Damped => "damped",
+            Algorithm::Overdamped => "overdamped",
         }
     }
 }

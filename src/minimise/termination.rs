@@ -29,6 +29,9 @@ pub enum Termination {
     /// (measured: such relaxations end with the ring flowed;
     /// [`crate::forcing::ring::STREAM_DISPLACEMENT`]).
     RingStreaming,
+    /// The adaptive step of the overdamped flow ([`super::Overdamped`]) fell below 10 ulps of
+    /// its time: the error control could not pass a discontinuity of the force.
+    StepTooSmall,
 }
 
 impl std::fmt::Display for Termination {
@@ -49,6 +52,7 @@ impl Termination {
             Termination::Stagnated => "stagnated",
             Termination::RingFlowed => "ring_flowed",
             Termination::RingStreaming => "ring_streaming",
+            Termination::StepTooSmall => "step_too_small",
         }
     }
 
