@@ -69,6 +69,7 @@ fn report_judges_under_an_edited_claims_file() {
             spread: None,
         }),
         why_not: None,
+        absence: None,
     }]);
     let from_s = from.path().to_str().unwrap();
 

@@ -24,7 +24,16 @@
 //!
 //! A claim of kind *formula* evaluates the paper's own formula (it can only test arithmetic or
 //! rounding); its verdicts read "formula agrees" / "formula disagrees" and are counted apart
-//! from the reproductions.
+//! from the reproductions. A claim of kind *convention* is a calibration the paper takes from
+//! the literature (O'Hern et al.'s prefactors, with which it determines Δφ): its value depends on
+//! a unit or stiffness convention, which the claim names (`convention`); its verdicts read
+//! "convention agrees" / "convention differs" and are counted apart too.
+//!
+//! Two verdicts are not the engine's: [`Verdict::NotMeasured`], a claim this run has no
+//! measurement of (with why, and the command that measures it when another run does), and
+//! [`Verdict::PaperInconsistent`], a claim whose reading the paper fails on its own numbers
+//! (`paper_inconsistent` in the toml states how; `tests/paper_own_numbers.rs` evaluates every
+//! claim on the paper's own values). Both are counted apart, never as "not reproduced".
 //!
 //! For an inconclusive sampled or band claim, [`Judgement::packings_to_decide`] is the number
 //! of packings at which the measurement would decide it, with `σ_m ∝ 1/√k` from the packings
@@ -44,6 +53,9 @@ pub enum ClaimKind {
     Reproduction,
     /// The paper's own formula evaluated here: a check of arithmetic and rounding.
     Formula,
+    /// A calibration the paper takes from the literature, whose value depends on the unit
+    /// convention the claim names.
+    Convention,
 }
 
 impl ClaimKind {
@@ -52,6 +64,7 @@ impl ClaimKind {
         match self {
             ClaimKind::Reproduction => "reproduction",
             ClaimKind::Formula => "formula",
+            ClaimKind::Convention => "convention",
         }
     }
 }
@@ -121,6 +134,13 @@ pub struct Claim {
     /// silent.
     #[serde(default)]
     pub paper_n_source: Option<String>,
+    /// Convention claims: the unit or stiffness convention the paper's value depends on.
+    #[serde(default)]
+    pub convention: Option<String>,
+    /// How the paper fails this claim's reading on its own numbers (its verdict is then
+    /// [`Verdict::PaperInconsistent`], whatever the engine measures).
+    #[serde(default)]
+    pub paper_inconsistent: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -174,6 +194,16 @@ impl Claim {
         if !(self.tolerance.is_finite() && self.tolerance >= 0.0) {
             return bad(format!("tolerance {} must be ≥ 0", self.tolerance));
         }
+        if (self.kind == ClaimKind::Convention) != self.convention.is_some() {
+            return bad("a convention claim names its `convention`, other kinds none".into());
+        }
+        if self
+            .paper_inconsistent
+            .as_deref()
+            .is_some_and(str::is_empty)
+        {
+            return bad("`paper_inconsistent` must say how the paper fails its own numbers".into());
+        }
         Ok(())
     }
 }
@@ -203,13 +233,35 @@ pub struct Measured {
     pub spread: Option<Spread>,
 }
 
+/// Why a run has no measurement of a claim.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Absence {
+    /// Another run measures it: the command (`isojam audit --full` for the scenes of `--full`,
+    /// `isojam audit` for a claim the quick scenes cannot measure).
+    OtherRun(String),
+    /// The protocol this run follows cannot measure it (the reason says why, with the evidence).
+    Protocol,
+    /// Its measurement failed in this run (a scene that did not run, too few converged
+    /// relaxations for a fit, …).
+    Failed,
+}
+
 /// The verdict on a claim.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum Verdict {
     Reproduced,
     NotReproduced,
-    /// No decisive or no honest measurement; the reason.
+    /// A measurement the test could not decide; the reason.
     Inconclusive(String),
+    /// No measurement in this run: why, and what would measure it.
+    NotMeasured {
+        why: String,
+        absence: Absence,
+    },
+    /// The paper fails this claim's reading on its own numbers: how (from the toml), and the
+    /// engine's measurement judged by the claim's test.
+    PaperInconsistent(String),
 }
 
 impl Verdict {
@@ -220,7 +272,21 @@ impl Verdict {
             (Verdict::NotReproduced, ClaimKind::Reproduction) => "not reproduced",
             (Verdict::Reproduced, ClaimKind::Formula) => "formula agrees",
             (Verdict::NotReproduced, ClaimKind::Formula) => "formula disagrees",
+            (Verdict::Reproduced, ClaimKind::Convention) => "convention agrees",
+            (Verdict::NotReproduced, ClaimKind::Convention) => "convention differs",
             (Verdict::Inconclusive(_), _) => "inconclusive",
+            (Verdict::NotMeasured { .. }, _) => "not measured",
+            (Verdict::PaperInconsistent(_), _) => "paper inconsistent",
+        }
+    }
+
+    /// The reason an undecided verdict gives (inconclusive, not measured, paper inconsistent).
+    pub fn reason(&self) -> Option<&str> {
+        match self {
+            Verdict::Inconclusive(why)
+            | Verdict::NotMeasured { why, .. }
+            | Verdict::PaperInconsistent(why) => Some(why),
+            _ => None,
         }
     }
 }
@@ -248,8 +314,18 @@ impl Judgement {
         }
     }
 
-    /// Without a measurement: inconclusive, for `why`.
-    pub fn unmeasured(why: String) -> Self {
+    /// Without a measurement: not measured, for `why`.
+    pub fn unmeasured(why: String, absence: Absence) -> Self {
+        Judgement {
+            verdict: Verdict::NotMeasured { why, absence },
+            sigma_paper: None,
+            interval: None,
+            packings_to_decide: None,
+        }
+    }
+
+    /// Inconclusive for `why`, without an interval.
+    fn undecided(why: String) -> Self {
         Judgement {
             verdict: Verdict::Inconclusive(why),
             sigma_paper: None,
@@ -280,13 +356,46 @@ impl Claim {
         }
     }
 
-    /// Judges a measurement by the claim's test (module documentation).
+    /// Judges a measurement by the claim's test (module documentation); a claim the paper fails
+    /// on its own numbers is [`Verdict::PaperInconsistent`], with the test's verdict on the
+    /// engine's measurement in its reason.
     pub fn judge(&self, m: &Measured) -> Judgement {
+        let j = self.judge_engine(m);
+        self.on_paper(j)
+    }
+
+    /// Without a measurement (`why`, `absence`): not measured, or paper inconsistent.
+    pub fn unmeasured(&self, why: String, absence: Absence) -> Judgement {
+        self.on_paper(Judgement::unmeasured(why, absence))
+    }
+
+    /// `j`, or paper inconsistent with `j`'s verdict named when the paper fails this reading.
+    fn on_paper(&self, j: Judgement) -> Judgement {
+        let Some(how) = &self.paper_inconsistent else {
+            return j;
+        };
+        let engine = match j.verdict.reason() {
+            Some(why) => format!("{} ({why})", j.verdict.label(self.kind)),
+            None => j.verdict.label(self.kind).to_string(),
+        };
+        Judgement {
+            verdict: Verdict::PaperInconsistent(format!(
+                "the paper fails this reading on its own numbers: {how}. This run's measurement, by the claim's test: {engine}"
+            )),
+            ..j
+        }
+    }
+
+    /// The claim's test on the engine's measurement alone (module documentation).
+    pub fn judge_engine(&self, m: &Measured) -> Judgement {
         if !(m.value.is_finite() && m.uncertainty.is_finite() && m.uncertainty >= 0.0) {
-            return Judgement::unmeasured(format!(
-                "the measurement is not finite: {} ± {}",
-                m.value, m.uncertainty
-            ));
+            return Judgement::unmeasured(
+                format!(
+                    "the measurement is not finite: {} ± {}",
+                    m.value, m.uncertainty
+                ),
+                Absence::Failed,
+            );
         }
         let two_sigma = 2.0 * m.uncertainty;
         let interval = (m.value - two_sigma, m.value + two_sigma);
@@ -355,7 +464,7 @@ impl Claim {
     /// The prediction interval for the paper's value, with its sampling error.
     fn sampled(&self, m: &Measured, shown: &str) -> Judgement {
         let Some(spread) = m.spread else {
-            return Judgement::unmeasured(format!(
+            return Judgement::undecided(format!(
                 "{shown}, but the run recorded no scatter between packings, which a sampled claim needs for the paper's own sampling error"
             ));
         };
@@ -407,6 +516,8 @@ mod tests {
             comparison,
             paper_n: (test == ClaimTest::Sampled).then_some(4),
             paper_n_source: (test == ClaimTest::Sampled).then(|| "test".into()),
+            convention: None,
+            paper_inconsistent: None,
         }
     }
 
@@ -437,7 +548,7 @@ mod tests {
     #[case::inside_but_less_precise(105.0, 4.5, Some(8.0), "inconclusive")]
     #[case::far_outside_even_imprecise(300.0, 20.0, Some(8.0), "not reproduced")]
     #[case::no_spread_recorded(100.0, 1.0, None, "inconclusive")]
-    #[case::not_finite(f64::NAN, 1.0, Some(8.0), "inconclusive")]
+    #[case::not_finite(f64::NAN, 1.0, Some(8.0), "not measured")]
     fn sampled_claims(
         #[case] value: f64,
         #[case] sigma: f64,
@@ -527,6 +638,49 @@ mod tests {
             Verdict::NotReproduced.label(ClaimKind::Formula),
             "formula disagrees"
         );
+        assert_eq!(
+            Verdict::NotReproduced.label(ClaimKind::Convention),
+            "convention differs"
+        );
+    }
+
+    /// A claim marked `paper_inconsistent` is that whatever the engine measures, measured or
+    /// not, and its reason keeps the test's verdict on the engine's measurement.
+    #[test]
+    fn a_claim_the_paper_fails_is_paper_inconsistent_whatever_the_engine_measures() {
+        let mut c = claim(ClaimTest::Band, Comparison::Value);
+        c.paper_inconsistent = Some("its own fit gives 120".into());
+        for (value, engine) in [(100.0, "reproduced"), (200.0, "not reproduced")] {
+            let j = c.judge(&m(value, 1.0, None));
+            assert_eq!(j.verdict.label(c.kind), "paper inconsistent");
+            let why = j.verdict.reason().unwrap();
+            assert!(why.contains("its own fit gives 120"), "{why}");
+            assert!(why.ends_with(engine), "{why}");
+            assert!(j.interval.is_some(), "the engine's interval is kept");
+        }
+        let j = c.unmeasured(
+            "no scene".into(),
+            Absence::OtherRun("isojam audit --full".into()),
+        );
+        assert_eq!(j.verdict.label(c.kind), "paper inconsistent");
+        assert!(j
+            .verdict
+            .reason()
+            .unwrap()
+            .contains("not measured (no scene)"));
+        c.paper_inconsistent = Some(String::new());
+        assert!(c.check().is_err(), "a marking says how");
+    }
+
+    #[test]
+    fn a_convention_names_its_convention() {
+        let mut c = claim(ClaimTest::Band, Comparison::Value);
+        c.kind = ClaimKind::Convention;
+        assert!(c.check().is_err());
+        c.convention = Some("P in units of k".into());
+        assert!(c.check().is_ok());
+        c.kind = ClaimKind::Reproduction;
+        assert!(c.check().is_err());
     }
 
     #[test]

@@ -335,7 +335,7 @@ pub fn top_up(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::audit::{parse_claims, Judgement, Measured, Spread, CLAIMS_TOML};
+    use crate::audit::{parse_claims, Absence, Judgement, Measured, Spread, CLAIMS_TOML};
 
     fn row(id: &str, k: Option<usize>, cost: f64) -> AuditRow {
         let claim = parse_claims(CLAIMS_TOML)
@@ -357,7 +357,7 @@ mod tests {
             }),
             judgement: Judgement {
                 packings_to_decide: k,
-                ..Judgement::unmeasured(String::new())
+                ..Judgement::unmeasured(String::new(), Absence::Failed)
             },
         }
     }

@@ -4,55 +4,127 @@
 
 use super::measure::{
     describe, err_text, mean_se, measured, measured_over, packing_mean_measured, paper_estimate,
-    per_packing_mean, per_packing_values, ratio_of, spread_of, Input, Outcome, Unmeasured,
+    per_packing_values, spread_of, Input, Outcome, Unmeasured,
 };
 use crate::experiments::fit::least_squares;
 use crate::experiments::run::{Estimate, Kind, Row};
 
-/// Fig. 3c: `(1 + B)/α` of the paper's fit, where the anisotropy falls under 1/2.
-pub(super) fn s_l_half(i: &Input) -> Outcome {
-    let (a, why) = paper_estimate(i, 0)?;
-    let (b, _) = paper_estimate(i, 1)?;
-    let one_b = Estimate {
-        value: 1.0 + b.value,
-        stderr: b.stderr,
-    };
-    let s = ratio_of(one_b, a);
-    let (scene, f) = i.group(0)?;
-    let each: Vec<f64> = f
-        .paper
-        .per_packing
+/// `values` as `[a, b, …]` in scientific notation, three digits.
+fn sci(values: &[f64]) -> String {
+    let v: Vec<String> = values.iter().map(|v| format!("{v:.2e}")).collect();
+    format!("[{}]", v.join(", "))
+}
+
+/// The seeds of `rows`, in order.
+fn seeds_of(rows: &[&Row]) -> Vec<u64> {
+    let s: std::collections::BTreeSet<u64> = rows.iter().map(|r| r.seed).collect();
+    s.into_iter().collect()
+}
+
+/// Where the anisotropy `|S_b|/(|S_b| + |P_b|)` of one packing's mean response (over the
+/// relaxations at each amplitude: both signs, every orientation) first falls under 1/2, in
+/// |S_l|, interpolated in ln |S_l| between the amplitudes it falls between; `Err` with the
+/// largest mean |S_l| its data reach when it never does (or is under 1/2 from the start).
+fn anisotropy_crossing(rows: &[&Row]) -> std::result::Result<f64, f64> {
+    let mut amps: Vec<f64> = rows.iter().map(|r| r.f2.abs()).collect();
+    amps.sort_by(f64::total_cmp);
+    amps.dedup();
+    let points: Vec<(f64, f64)> = amps
         .iter()
-        .filter_map(|p| {
-            let (a, b) = (p.coefficients.alpha?, p.coefficients.b?);
-            Some((1.0 + b.value) / a.value)
+        .map(|&a| {
+            let at: Vec<&&Row> = rows.iter().filter(|r| r.f2.abs() == a).collect();
+            let n = at.len() as f64;
+            let mean = |f: &dyn Fn(&Row) -> f64| at.iter().map(|r| f(r)).sum::<f64>() / n;
+            let (s_l, s_b, p_b) = (
+                mean(&|r| r.response.stress.s_l.abs()),
+                mean(&|r| r.response.stress.s_b.abs()),
+                mean(&|r| r.response.stress.p_b),
+            );
+            (s_l.ln(), s_b / (s_b + p_b.abs()))
         })
         .collect();
+    let reached = points.last().map_or(0.0, |p| p.0.exp());
+    if points.first().is_none_or(|p| p.1 < 0.5) {
+        return Err(reached);
+    }
+    points
+        .windows(2)
+        .find(|w| w[1].1 < 0.5)
+        .map(|w| {
+            let ((x0, a0), (x1, a1)) = (w[0], w[1]);
+            (x0 + (x1 - x0) * (a0 - 0.5) / (a0 - a1)).exp()
+        })
+        .ok_or(reached)
+}
+
+/// Fig. 3c: the |S_l| at which the anisotropy of the data falls under 1/2, packing by packing
+/// ([`anisotropy_crossing`]); unmeasured unless every packing's data cross (a packing that
+/// does not only bounds its crossing, and leaving it out would bias the mean low).
+pub(super) fn s_l_half(i: &Input) -> Outcome {
+    let (s, rows) = i.rows(0)?;
+    let why = describe(s, i.group(0)?.1);
+    let mut each = Vec::new();
+    let mut above = Vec::new();
+    for seed in seeds_of(&rows) {
+        let own: Vec<&Row> = rows.iter().copied().filter(|r| r.seed == seed).collect();
+        match anisotropy_crossing(&own) {
+            Ok(x) => each.push(x),
+            Err(reached) => above.push(format!("seed {seed} up to |S_l| = {reached:.2e}")),
+        }
+    }
+    if !above.is_empty() || each.len() < 2 {
+        return Err(Unmeasured::from(format!(
+            "the anisotropy of the data does not fall under 1/2 within the converged range of every packing ({}; crossings of the others: {}); {why}",
+            above.join(", "),
+            sci(&each)
+        )));
+    }
+    let (m, se) = mean_se(&each);
     measured_over(
-        s.value,
-        s.stderr,
+        m,
+        se,
         format!(
-            "(1 + B)/α of the paper's fit (α = {:.0}, B = {:.2}); {why}",
-            a.value, b.value
+            "|S_l| where the anisotropy |S_b|/(|S_b| + |P_b|) of each packing's mean response per amplitude falls under 1/2 (interpolated in ln |S_l|), per packing {}; {why}",
+            sci(&each)
         ),
-        spread_of(scene, &each),
+        spread_of(s, &each),
     )
 }
 
-/// The largest off-diagonal share of σ^b over the converged relaxations.
+/// The largest off-diagonal share of σ^b over the packings: per packing,
+/// `Σ(|σ12| + |σ21|)/Σ(|σ11| + |σ22|)` over its converged relaxations (each relaxation weighs
+/// as its diagonal response, so the smallest amplitudes, where σ^b is noise, do not decide it).
 pub(super) fn offdiag_max(i: &Input) -> Outcome {
     let (s, rows) = i.rows(0)?;
-    let max = rows
+    let diagonal = |r: &Row| {
+        let st = &r.response.stress;
+        (st.p_b + st.s_b).abs() + (st.p_b - st.s_b).abs()
+    };
+    let each: Vec<(u64, f64)> = seeds_of(&rows)
+        .into_iter()
+        .map(|seed| {
+            let own = rows.iter().filter(|r| r.seed == seed);
+            let (off, diag) = own.fold((0.0, 0.0), |(o, d), r| {
+                let w = diagonal(r);
+                (o + r.response.stress.offdiag_ratio * w, d + w)
+            });
+            (seed, off / diag)
+        })
+        .collect();
+    let max = each.iter().map(|e| e.1).fold(0.0, f64::max);
+    let worst = rows
         .iter()
         .map(|r| r.response.stress.offdiag_ratio)
         .fold(0.0, f64::max);
-    let (m, _, _) = per_packing_mean(&rows, |r| r.response.stress.offdiag_ratio);
     measured(
         max,
         0.0,
         format!(
-            "largest (|σ12| + |σ21|)/(|σ11| + |σ22|) of σ^b over {} converged dipolar relaxations (mean {m:.3}); {}",
-            rows.len(),
+            "largest over the packings of Σ(|σ12| + |σ21|)/Σ(|σ11| + |σ22|) of σ^b over each packing's converged dipolar relaxations ({}; the largest single relaxation's ratio, at small amplitude, {worst:.3}); {}",
+            each.iter()
+                .map(|(seed, v)| format!("seed {seed}: {v:.3}"))
+                .collect::<Vec<_>>()
+                .join(", "),
             describe(s, i.group(0)?.1)
         ),
     )
@@ -284,6 +356,38 @@ pub(super) fn geometric_ratio(i: &Input) -> Outcome {
     )
 }
 
+/// Per packing of `rows`, `per` at its largest amplitude (`amp`, up to `cap`) over `per` at its
+/// smallest, for the packings whose amplitudes span more than a factor 2; with the largest
+/// amplitude used.
+fn end_to_end(
+    rows: &[&Row],
+    amp: impl Fn(&Row) -> f64,
+    per: impl Fn(&Row) -> f64,
+    cap: f64,
+) -> (Vec<f64>, f64) {
+    let mut ratios = Vec::new();
+    let mut top = 0.0f64;
+    for seed in seeds_of(rows) {
+        let own: Vec<&&Row> = rows
+            .iter()
+            .filter(|r| r.seed == seed && amp(r).abs() <= cap)
+            .collect();
+        let lo = own
+            .iter()
+            .min_by(|a, b| amp(a).abs().total_cmp(&amp(b).abs()));
+        let hi = own
+            .iter()
+            .max_by(|a, b| amp(a).abs().total_cmp(&amp(b).abs()));
+        if let (Some(lo), Some(hi)) = (lo, hi) {
+            if amp(hi).abs() > 2.0 * amp(lo).abs() {
+                ratios.push(per(hi) / per(lo));
+                top = top.max(amp(hi).abs());
+            }
+        }
+    }
+    (ratios, top)
+}
+
 /// `S_l ∝ f2` (`P_l ∝ f0`) for `f ≲ P_init` (Appendix A): `S_l/f2` at the largest converged
 /// amplitude up to P_init over `S_l/f2` at the smallest, per packing, averaged.
 pub(super) fn linearity(i: &Input) -> Outcome {
@@ -303,29 +407,7 @@ pub(super) fn linearity(i: &Input) -> Outcome {
             r.response.stress.s_l / r.f2
         }
     };
-    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
-    seeds.sort_unstable();
-    seeds.dedup();
-    let mut ratios = Vec::new();
-    let mut top = 0.0f64;
-    for &seed in &seeds {
-        let own: Vec<&&Row> = rows
-            .iter()
-            .filter(|r| r.seed == seed && amp(r).abs() <= p_init)
-            .collect();
-        let lo = own
-            .iter()
-            .min_by(|a, b| amp(a).abs().total_cmp(&amp(b).abs()));
-        let hi = own
-            .iter()
-            .max_by(|a, b| amp(a).abs().total_cmp(&amp(b).abs()));
-        if let (Some(lo), Some(hi)) = (lo, hi) {
-            if amp(hi).abs() > 2.0 * amp(lo).abs() {
-                ratios.push(per(hi) / per(lo));
-                top = top.max(amp(hi).abs());
-            }
-        }
-    }
+    let (ratios, top) = end_to_end(&rows, amp, per, p_init);
     if ratios.len() < 2 {
         return Err(
             "fewer than two packings with converged relaxations over a factor 2 in amplitude"
@@ -338,6 +420,34 @@ pub(super) fn linearity(i: &Input) -> Outcome {
         se,
         format!(
             "local stress per unit amplitude at the largest converged amplitude ≤ P_init (up to {top:.1e}) over that at the smallest, per packing {ratios:.3?}"
+        ),
+        spread_of(s, &ratios),
+    )
+}
+
+/// Eq. 2's `S_b ∝ S_l` over the whole forcing range: `S_b/S_l` at each packing's largest
+/// converged |f2| over `S_b/S_l` at its smallest, averaged over the packings.
+pub(super) fn s_b_proportional(i: &Input) -> Outcome {
+    let (s, rows) = i.rows(0)?;
+    let (ratios, top) = end_to_end(
+        &rows,
+        |r| r.f2,
+        |r| r.response.stress.s_b / r.response.stress.s_l,
+        f64::INFINITY,
+    );
+    if ratios.len() < 2 {
+        return Err(
+            "fewer than two packings with converged relaxations over a factor 2 in amplitude"
+                .into(),
+        );
+    }
+    let (m, se) = mean_se(&ratios);
+    measured_over(
+        m,
+        se,
+        format!(
+            "S_b/S_l at the largest converged |f2| (up to {top:.1e}) over S_b/S_l at the smallest, per packing {ratios:.3?}; {}",
+            describe(s, i.group(0)?.1)
         ),
         spread_of(s, &ratios),
     )

@@ -35,11 +35,17 @@ fn rule() -> Spans {
         emph("Exact"),
         text(" (the paper's own formulae): within the printed rounding + 2σ_m, with 2σ_m ≤ the rounding. Anything else is "),
         emph("inconclusive"),
-        text(". Tolerances, margins and sample sizes are justified in "),
+        text(". A claim this run has no measurement of is "),
+        emph("not measured"),
+        text(", with why and the command that measures it. A claim whose reading the paper fails on its own numbers is "),
+        emph("paper inconsistent"),
+        text(" (how is stated in the toml; the engine's measurement and its test's verdict are shown beside), never a \"not reproduced\". Tolerances, margins and sample sizes are justified in "),
         code("reference/paper_claims.toml"),
         text("; "),
         emph("formula"),
-        text(" claims evaluate the paper's own formulae and are counted apart."),
+        text(" claims evaluate the paper's own formulae, "),
+        emph("convention"),
+        text(" claims the calibrations the paper takes from the literature (their value depends on the unit convention named); both are counted apart."),
     ]
 }
 
@@ -76,13 +82,18 @@ fn sections(rows: &[AuditRow]) -> Vec<(&'static str, Vec<&AuditRow>)> {
     out
 }
 
-/// The evidence of a row: the measurement's, with the reason first when inconclusive.
+/// The evidence of a row: the measurement's, with the reason first when undecided (and a
+/// convention's unit convention first of all).
 pub fn evidence(r: &AuditRow) -> String {
-    match (&r.measured, r.verdict()) {
-        (Some(m), Verdict::Inconclusive(why)) => format!("{why}. {}", m.evidence),
-        (None, Verdict::Inconclusive(why)) => why.clone(),
-        (Some(m), _) => m.evidence.clone(),
-        (None, _) => String::new(),
+    let body = match (&r.measured, r.verdict().reason()) {
+        (Some(m), Some(why)) => format!("{why}. {}", m.evidence),
+        (None, Some(why)) => why.to_string(),
+        (Some(m), None) => m.evidence.clone(),
+        (None, None) => String::new(),
+    };
+    match &r.claim.convention {
+        Some(c) => format!("Convention: {c}. {body}"),
+        None => body,
     }
 }
 
@@ -119,8 +130,10 @@ fn interval_cell(r: &AuditRow) -> String {
 /// The colour class of a verdict in HTML.
 fn class(r: &AuditRow) -> &'static str {
     match (r.verdict(), r.claim.kind) {
+        (Verdict::PaperInconsistent(_), _) => "paper",
+        (Verdict::NotMeasured { .. }, _) => "unmeasured",
         (Verdict::Inconclusive(_), _) => "inconclusive",
-        (_, ClaimKind::Formula) => "formula",
+        (_, ClaimKind::Formula | ClaimKind::Convention) => "formula",
         (Verdict::Reproduced, _) => "reproduced",
         (Verdict::NotReproduced, _) => "not",
     }
@@ -345,6 +358,7 @@ pub fn page(doc: &[Block]) -> String {
          <style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}\
          td,th{{border:1px solid #999;padding:3px 6px;font-size:13px}}.reproduced{{background:#dfd}}\
          .not{{background:#fdd}}.inconclusive{{background:#ffd}}.formula{{background:#eef}}\
+         .unmeasured{{background:#eee}}.paper{{background:#fde8c8}}\
          #headline{{border:2px solid #333;padding:8px;margin:12px 0}}</style></head><body>\n{}</body></html>\n",
         super::document::html(doc)
     )

@@ -3,7 +3,7 @@
 //! paper's reading ([`crate::experiments::run::Fits`]: every converged relaxation, Eq. 2 as
 //! written), whose uncertainty includes the scatter between packings.
 
-use super::claims::{Claim, Measured, Spread};
+use super::claims::{Absence, Claim, Measured, Spread};
 use super::data::{AuditData, SceneFailure, Variant};
 use super::table::{At, Coefficient, Estimand, Reading, Record};
 pub(super) use crate::experiments::fit::mean_se;
@@ -19,9 +19,31 @@ pub enum Unmeasured {
     #[error(transparent)]
     Scene(#[from] SceneFailure),
     /// The measurement itself could not be made or is not honest here (too few fits, a
-    /// theory solver that failed, the quick scenes, …).
+    /// theory solver that failed, …).
     #[error("{0}")]
     Because(String),
+    /// Another run measures it: why not this one, and the command that does.
+    #[error("{why}")]
+    OtherRun { why: String, command: &'static str },
+    /// The protocol this run follows cannot measure it: why, with the evidence.
+    #[error("{0}")]
+    Protocol(String),
+}
+
+impl Unmeasured {
+    /// What kind of absence this is, for the verdict and the tally.
+    pub fn absence(&self) -> Absence {
+        match self {
+            Unmeasured::Scene(SceneFailure::NotInThisAudit { .. }) => {
+                Absence::OtherRun("isojam audit --full".into())
+            }
+            Unmeasured::OtherRun { command, .. } => Absence::OtherRun((*command).into()),
+            Unmeasured::Protocol(_) => Absence::Protocol,
+            Unmeasured::Scene(SceneFailure::Failed { .. }) | Unmeasured::Because(_) => {
+                Absence::Failed
+            }
+        }
+    }
 }
 
 impl From<&str> for Unmeasured {
@@ -207,7 +229,10 @@ pub(super) fn per_packing_values(f: &GroupFit, c: Coefficient) -> Vec<f64> {
 /// Response claims are judged at the paper's sizes only.
 fn paper_size(d: &AuditData) -> std::result::Result<(), Unmeasured> {
     if d.variant == Variant::Quick {
-        Err("measured on the quick scenes (smaller N and ring than the paper's): run `isojam audit` for the paper's sizes".into())
+        Err(Unmeasured::OtherRun {
+            why: "measured on the quick scenes (smaller N and ring than the paper's): run `isojam audit` for the paper's sizes".into(),
+            command: "isojam audit",
+        })
     } else {
         Ok(())
     }
@@ -297,14 +322,6 @@ pub(super) fn ratio_of(a: Estimate, b: Estimate) -> Estimate {
         value: r,
         stderr: r.abs() * ((a.stderr / a.value).powi(2) + (b.stderr / b.value).powi(2)).sqrt(),
     }
-}
-
-/// Mean and standard error of `f` over the packings, each packing's mean taken first (the
-/// packings are the independent samples).
-pub(super) fn per_packing_mean(rows: &[&Row], f: impl Fn(&Row) -> f64) -> (f64, f64, usize) {
-    let means = packing_means(rows, f);
-    let (m, se) = mean_se(&means);
-    (m, se, means.len())
 }
 
 /// The mean of `f` over each packing's rows, packing by packing (by seed).

@@ -29,8 +29,8 @@ pub mod table;
 pub mod theory_claims;
 
 pub use claims::{
-    parse_claims, Claim, ClaimKind, ClaimTest, Comparison, Judgement, Measured, Spread, Verdict,
-    CLAIMS_TOML,
+    parse_claims, Absence, Claim, ClaimKind, ClaimTest, Comparison, Judgement, Measured, Spread,
+    Verdict, CLAIMS_TOML,
 };
 pub use data::{
     collect, AuditData, ChainSegment, ForceChains, SceneFailure, SceneId, Switches, Variant,

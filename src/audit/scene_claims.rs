@@ -10,13 +10,12 @@ use super::measure::{
 };
 use super::table::At;
 use crate::experiments::fit::{least_squares, mean_se};
-use crate::experiments::run::{Estimate, GroupFit, Kind, Row, SceneResult};
+use crate::experiments::run::{Estimate, GroupFit, Row, SceneResult};
 use crate::observables::ring_response::Tails;
 
-/// `S_b/S_l` (dipolar) or `P_b/P_l` (isotropic) at the smallest amplitude at ratio 2, over
-/// the converged relaxations of both signs, packing by packing.
+/// `P_b/P_l` at the smallest isotropic amplitude at ratio 2, over the converged relaxations of
+/// both signs, packing by packing.
 pub(super) fn linear_ratio(i: &Input) -> Outcome {
-    let kind = i.kind(0)?;
     let (s, rows) = i.rows(0)?;
     let amp = |r: &Row| r.f0.abs().max(r.f2.abs());
     let smallest = rows.iter().map(|r| amp(r)).fold(f64::INFINITY, f64::min);
@@ -29,10 +28,7 @@ pub(super) fn linear_ratio(i: &Input) -> Outcome {
     packing_mean_measured(
         s,
         &at,
-        |r| match kind {
-            Kind::Isotropic => r.response.stress.p_b / r.response.stress.p_l,
-            _ => r.response.stress.s_b / r.response.stress.s_l,
-        },
+        |r| r.response.stress.p_b / r.response.stress.p_l,
         |k| {
             format!(
                 "mean over {} converged relaxations at the smallest amplitude {smallest:e} ({k} packings); {why}",
@@ -42,20 +38,25 @@ pub(super) fn linear_ratio(i: &Input) -> Outcome {
     )
 }
 
-/// Fig. S4: `P_b − |S_b| < 0` for moderate forcing, judged by the paper's fitted response at
-/// `|S_l| = P_init` (the top of "moderate", `f ≲ P_init`): `α P_init² − (1 + B) P_init`.
+/// The top of the forcing range of Figs. 3b and S4: "|f2| ≃ 1e-3" (supplement, Fig. S9).
+const TOP_F2: f64 = 1e-3;
+
+/// Fig. S4: `P_b − |S_b| < 0` for moderate forcing, judged by the paper's fitted response
+/// `α S_l² − (1 + B) S_l` at the top of the figure's range, |f2| = [`TOP_F2`], with S_l there
+/// from this run's S_l/f2 (the mean over the converged dipolar relaxations of the third
+/// estimand).
 pub(super) fn vertical(i: &Input) -> Outcome {
     let (a, why) = paper_estimate(i, 0)?;
     let (b, _) = paper_estimate(i, 1)?;
-    let d = i.data;
-    let p =
-        d.packings.iter().map(|m| m.state.pressure).sum::<f64>() / d.packings.len().max(1) as f64;
+    let (_, rows) = i.rows(2)?;
+    let per: Vec<f64> = rows.iter().map(|r| r.response.stress.s_l / r.f2).collect();
+    let p = TOP_F2 * mean_se(&per).0;
     let v = a.value * p * p - (1.0 + b.value) * p;
     let se = ((a.stderr * p * p).powi(2) + (b.stderr * p).powi(2)).sqrt();
     measured(
         v,
         se,
-        format!("α S_l² − (1 + B) S_l of the paper's fit at S_l = P_init = {p:.3e} (α = {:.0}, B = {:.3}); {why}", a.value, b.value),
+        format!("α S_l² − (1 + B) S_l of the paper's fit at |f2| = {TOP_F2:e}, S_l = {p:.3e} (S_l/f2 = {:.3} over {} converged dipolar relaxations; α = {:.0}, B = {:.3}); {why}", p / TOP_F2, per.len(), a.value, b.value),
     )
 }
 
@@ -80,15 +81,45 @@ pub(super) fn additivity(i: &Input) -> Outcome {
 }
 
 /// Fig. S7: "the fits are those determined in Fig. S4" at every N: the coefficient at the
-/// record's size.
+/// record's size (the first estimand) over the coefficient at N = 6700 (the second), with the
+/// same ratio packing by packing for the scatter.
 pub(super) fn alpha_at_n(i: &Input) -> Outcome {
     let (s, f) = i.group(0)?;
+    let (_, base) = i.group(1)?;
     let c = i.coefficient(0)?;
-    let a = c
-        .pick(&f.paper.coefficients)
-        .ok_or_else(|| format!("{} not fitted", c.symbol()))?;
-    let each = per_packing_values(f, c);
-    measured_over(a.value, a.stderr, describe(s, f), spread_of(s, &each))
+    let fitted = |f: &GroupFit| {
+        c.pick(&f.paper.coefficients)
+            .ok_or_else(|| format!("{} not fitted at N = {}", c.symbol(), f.key.n))
+    };
+    let r = ratio_of(fitted(f)?, fitted(base)?);
+    let own = |f: &GroupFit| -> Vec<(u64, f64)> {
+        f.paper
+            .per_packing
+            .iter()
+            .filter_map(|p| Some((p.seed, c.pick(&p.coefficients)?.value)))
+            .collect()
+    };
+    let base_each = own(base);
+    let each: Vec<f64> = own(f)
+        .iter()
+        .filter_map(|(seed, v)| {
+            let b = base_each.iter().find(|(s, _)| s == seed)?.1;
+            Some(v / b)
+        })
+        .collect();
+    measured_over(
+        r.value,
+        r.stderr,
+        format!(
+            "{} at N = {} over {} at N = {} (per packing {each:.3?}); {}",
+            c.symbol(),
+            f.key.n,
+            c.symbol(),
+            base.key.n,
+            describe(s, f)
+        ),
+        spread_of(s, &each),
+    )
 }
 
 /// B at the largest N (the second estimand) minus B at the smallest (the first).
@@ -140,6 +171,21 @@ pub(super) fn at_r_res(i: &Input) -> Outcome {
     measured_over(e.value, e.stderr, why, spread_of(s, &each))
 }
 
+/// Fig. S8: B at r_res (the first estimand) minus Fig. 4b's B at the ring the second names.
+pub(super) fn b_above_anticipated(i: &Input) -> Outcome {
+    let (res, why) = r_res_estimate(i, 0)?;
+    let (ring, _) = paper_estimate(i, 1)?;
+    let ratio = i.group(1)?.1.ratio;
+    measured(
+        res.value - ring.value,
+        res.stderr.hypot(ring.stderr),
+        format!(
+            "B at r_res = {:.2} minus B at r_out/r_in = {ratio} (Fig. 4b) = {:.2}; {why}",
+            res.value, ring.value
+        ),
+    )
+}
+
 /// Fig. S8: α at r_res over α at r_out.
 pub(super) fn r_res_over_r_out(i: &Input) -> Outcome {
     let (res, why) = r_res_estimate(i, 0)?;
@@ -185,20 +231,40 @@ fn at_step<'a>(rows: &[&'a Row], f: f64) -> Vec<&'a Row> {
         .collect()
 }
 
-/// [`at_step`] on at least two packings, or why not.
+/// [`at_step`] on at least two packings, or why not: when the ramp's steps there did not
+/// converge, the ramp protocol cannot measure it ([`Unmeasured::Protocol`], with how each
+/// packing's step there ended).
 fn at_step_of_two<'a>(
+    i: &Input<'a>,
     rows: &[&'a Row],
     f: f64,
     note: &str,
 ) -> std::result::Result<Vec<&'a Row>, Unmeasured> {
     let at = at_step(rows, f);
-    if at.len() < 2 {
-        return Err(Unmeasured::from(format!(
-            "{} packing(s) have a converged ramp step at |f2| = {f:e} (two needed; a claim never rests on an unrelaxed state); {note}",
-            at.len()
-        )));
+    if at.len() >= 2 {
+        return Ok(at);
     }
-    Ok(at)
+    let s = i.scene(0)?;
+    let all: Vec<&Row> = s.rows.iter().collect();
+    let ended: Vec<String> = at_step(&all, f)
+        .iter()
+        .map(|r| {
+            let x = &r.response.relaxation;
+            format!(
+                "seed {}: {:?} after {} iterations (largest force {:.1e} against {:.1e}, ring intact: {})",
+                r.seed, x.termination, x.iterations, x.max_force, x.threshold, x.ring_intact
+            )
+        })
+        .collect();
+    Err(Unmeasured::Protocol(format!(
+        "{} packing(s) have a converged ramp step at |f2| = {f:e} (two needed; a claim never rests on an unrelaxed state): the steps there {}, so this ramp (each step relaxed by FIRE from the previous state to the scene's force tolerance and iteration limit; a packing's ramp stops after two unconverged steps) cannot measure it; {note}",
+        at.len(),
+        if ended.is_empty() {
+            "were not run (the ramps had stopped before)".to_string()
+        } else {
+            format!("ended {}", ended.join("; "))
+        }
+    )))
 }
 
 /// Z_cons at the first or the last converged ramp step.
@@ -215,7 +281,7 @@ pub(super) fn ramp_z_cons(i: &Input, start: bool) -> Outcome {
     };
     packing_mean_measured(
         s,
-        &at_step_of_two(&rows, f, &note)?,
+        &at_step_of_two(i, &rows, f, &note)?,
         |r| r.response.displacement.z_cons,
         |k| format!("Z_cons at the step nearest |f2| = {f:.1e}, mean over {k} packings; {note}"),
     )
@@ -228,7 +294,7 @@ pub(super) fn ramp_tails(i: &Input) -> Outcome {
     let mut matched = Vec::new();
     let mut parts = Vec::new();
     for (f, paper) in [(1e-3, Tails::GaussianLike), (2e-3, Tails::Exponential)] {
-        for r in at_step_of_two(&rows, f, &note)? {
+        for r in at_step_of_two(i, &rows, f, &note)? {
             let t = r
                 .response
                 .displacement
@@ -252,7 +318,7 @@ pub(super) fn ramp_s_l(i: &Input) -> Outcome {
     let (rows, note) = ramp_rows(i)?;
     packing_mean_measured(
         i.scene(0)?,
-        &at_step_of_two(&rows, 1e-3, &note)?,
+        &at_step_of_two(i, &rows, 1e-3, &note)?,
         |r| r.response.stress.s_l.abs(),
         |k| format!("|S_l| at the step nearest |f2| = 1e-3, mean over {k} packings; {note}"),
     )
@@ -266,7 +332,7 @@ pub(super) fn ramp_linear(i: &Input) -> Outcome {
         .map(|r| r.f2.abs())
         .fold(f64::INFINITY, f64::min);
     let lo = at_step(&rows, first);
-    let hi = at_step_of_two(&rows, 1e-3, &note)?;
+    let hi = at_step_of_two(i, &rows, 1e-3, &note)?;
     let ratios: Vec<f64> = hi
         .iter()
         .filter_map(|h| {
@@ -280,6 +346,70 @@ pub(super) fn ramp_linear(i: &Input) -> Outcome {
         se,
         format!("(S_l/f2 at |f2| ≈ 1e-3)/(S_l/f2 at {first:e}) per packing {ratios:.3?}; {note}"),
         spread_of(i.scene(0)?, &ratios),
+    )
+}
+
+/// The fraction of each packing's initial contacts kept at the ramp's last step, mean over the
+/// packings.
+pub(super) fn ramp_contacts_kept(i: &Input) -> Outcome {
+    let (rows, note) = ramp_rows(i)?;
+    let s = i.scene(0)?;
+    let f = s.rows.iter().map(|r| r.f2.abs()).fold(0.0, f64::max);
+    packing_mean_measured(
+        s,
+        &at_step_of_two(i, &rows, f, &note)?,
+        |r| r.response.displacement.kept_fraction,
+        |k| {
+            format!(
+                "fraction of the initial contacts kept at the ramp's last step |f2| = {f:.1e}, mean over {k} packings; {note}"
+            )
+        },
+    )
+}
+
+/// `(P_b − P_l)/S_l²` over the ramp steps beyond |f2| = 1e-3 (the avalanche-rich regime), over
+/// α of the second estimand (Fig. 3b).
+pub(super) fn ramp_follows_beyond(i: &Input) -> Outcome {
+    let (a, _) = paper_estimate(i, 1)?;
+    let (rows, note) = ramp_rows(i)?;
+    let s = i.scene(0)?;
+    let beyond: Vec<f64> = {
+        let mut f: Vec<f64> = s
+            .rows
+            .iter()
+            .map(|r| r.f2.abs())
+            .filter(|f| *f > 1e-3 * 1.001)
+            .collect();
+        f.sort_by(f64::total_cmp);
+        f.dedup();
+        f
+    };
+    let mut steps = Vec::new();
+    for &f in &beyond {
+        steps.extend(at_step_of_two(i, &rows, f, &note)?);
+    }
+    if steps.is_empty() {
+        return Err(Unmeasured::Protocol(format!(
+            "the ramp has no step beyond |f2| = 1e-3; {note}"
+        )));
+    }
+    let means = packing_means(&steps, |r| {
+        (r.response.stress.p_b - r.response.stress.p_l) / r.response.stress.s_l.powi(2)
+    });
+    let (m, se) = mean_se(&means);
+    let r = ratio_of(
+        Estimate {
+            value: m,
+            stderr: se,
+        },
+        a,
+    );
+    let each: Vec<f64> = means.iter().map(|v| v / a.value).collect();
+    measured_over(
+        r.value,
+        r.stderr,
+        format!("(P_b − P_l)/S_l² over the ramp steps at |f2| ∈ {beyond:?} ({} steps, {} packings) over Fig. 3b's α = {:.0}; {note}", steps.len(), means.len(), a.value),
+        spread_of(s, &each),
     )
 }
 

@@ -199,6 +199,8 @@ const S4_BETA: Estimand = paper(S4S6, 2.0, Beta);
 const S4_COMBINED: Estimand = paper(S4S6, 2.0, AlphaCombined);
 const S7_700_ALPHA: Estimand = fit(S7, At::Disks(700), Reading::Paper, Alpha);
 const S7_13000_ALPHA: Estimand = fit(S7, At::Disks(13000), Reading::Paper, Alpha);
+const S7_6700_ALPHA: Estimand = fit(S7, At::Disks(6700), Reading::Paper, Alpha);
+const S4_DIPOLAR: Estimand = rows(S4S6, 2.0, Kind::Dipolar);
 const RAMP: Estimand = Estimand {
     scene: S9,
     at: At::Every,
@@ -361,6 +363,7 @@ pub const RECORDS: &[Record] = &[
     packing("packing.contact_exponent", th::contact_exponent),
     packing("packing.phi_c", th::phi_c),
     packing("packing.dphi_readings_agree", th::dphi_readings_agree),
+    packing("packing.r_out_n6700", th::r_out),
     theory("theory.kappa1_0.1", |_| th::b4(0.1, true)),
     theory("theory.kappa1_0.01", |_| th::b4(0.01, true)),
     theory("theory.kappa1_0.001", |_| th::b4(0.001, true)),
@@ -374,6 +377,7 @@ pub const RECORDS: &[Record] = &[
     theory("theory.alpha12_positive", th::alpha12_positive),
     theory("theory.fig5_slope_ratio10", |_| th::fig5_slope(10.0)),
     theory("theory.fig5_slope_ratio1.3", |_| th::fig5_slope(1.3)),
+    theory("theory.crossover_fixed_ratio", |_| th::crossover(1.3)),
     theory("theory.slope_small_dphi", th::slope_small_dphi),
     theory("theory.one_minus_nu_exponent", th::one_minus_nu_exponent),
     theory("theory.harmonic_exponent", th::harmonic_exponent),
@@ -382,6 +386,7 @@ pub const RECORDS: &[Record] = &[
     hebraud_lequeux("hl.exponent_b1", th::hl_exponent_b1),
     hebraud_lequeux("hl.exponent_jammed_b0", th::hl_exponent_jammed_b0),
     hebraud_lequeux("hl.newtonian_above_ac", th::hl_newtonian_above_ac),
+    hebraud_lequeux("hl.psi_monotonic", th::psi_monotonic),
     hebraud_lequeux("hl.chi_tilde_diverges", th::chi_tilde_diverges),
     hebraud_lequeux("hl.a_c_b1", |_| hl::a_c_by_solver(1.0)),
     hebraud_lequeux("hl.a_c_below_half", |_| hl::a_c_by_solver(1.0)),
@@ -412,7 +417,7 @@ pub const RECORDS: &[Record] = &[
         &[F3_DIPOLAR],
         f3::anisotropy_falls,
     ),
-    fig3("fig3c.s_l_half", FIG3C, &[F3_ALPHA, F3_B], f3::s_l_half).headline(),
+    fig3("fig3c.s_l_half", FIG3C, &[F3_DIPOLAR], f3::s_l_half).headline(),
     fig3(
         "symmetry.offdiag_below_10pct",
         FIG3B,
@@ -436,6 +441,12 @@ pub const RECORDS: &[Record] = &[
         FIG3B,
         &[F3_ALPHA, F3_DIPOLAR],
         f3::describes_data,
+    ),
+    fig3(
+        "eq2.s_b_proportional",
+        FIG3B,
+        &[F3_DIPOLAR],
+        f3::s_b_proportional,
     ),
     fig3(
         "eq2.alpha_range_independent",
@@ -467,18 +478,17 @@ pub const RECORDS: &[Record] = &[
         f3::theory_own_moduli,
     ),
     s4(
-        "linear.s_b_over_s_l",
-        &[rows(S4S6, 2.0, Kind::Dipolar)],
-        sc::linear_ratio,
-    ),
-    s4(
         "linear.p_b_over_p_l",
         &[rows(S4S6, 2.0, Kind::Isotropic)],
         sc::linear_ratio,
     ),
     s4("s4.alpha", &[S4_ALPHA], coefficient).decide(),
     s4("s4.b", &[S4_B], coefficient).decide(),
-    s4("s4.vertical_contractile", &[S4_ALPHA, S4_B], sc::vertical),
+    s4(
+        "s4.vertical_contractile",
+        &[S4_ALPHA, S4_B, S4_DIPOLAR],
+        sc::vertical,
+    ),
     s4("s5.beta_ratio8", &[F3_BETA], coefficient),
     s4("s5.beta_ratio2", &[S4_BETA], coefficient),
     s4("s5.beta_positive", &[F3_BETA], coefficient),
@@ -491,13 +501,13 @@ pub const RECORDS: &[Record] = &[
     plain(
         "s7.alpha_n700",
         Section::S7,
-        &[S7_700_ALPHA],
+        &[S7_700_ALPHA, S7_6700_ALPHA],
         sc::alpha_at_n,
     ),
     plain(
         "s7.alpha_n13000",
         Section::S7,
-        &[S7_13000_ALPHA],
+        &[S7_13000_ALPHA, S7_6700_ALPHA],
         sc::alpha_at_n,
     ),
     plain(
@@ -517,6 +527,12 @@ pub const RECORDS: &[Record] = &[
         sc::at_r_res,
     ),
     plain(
+        "s8.b_above_anticipated",
+        Section::S8,
+        &[fit(Fig3b, At::Ring(8.0), Reading::AtRRes, B), ring(4.0, B)],
+        sc::b_above_anticipated,
+    ),
+    plain(
         "s8.alpha_below_r_out",
         Section::S8,
         &[F3_R_RES_ALPHA, F3_ALPHA],
@@ -530,6 +546,12 @@ pub const RECORDS: &[Record] = &[
         "s9.p_b_follows_alpha",
         &[RAMP, F3_ALPHA],
         sc::ramp_follows_alpha,
+    ),
+    s9("s9.contacts_conserved", &[RAMP], sc::ramp_contacts_kept),
+    s9(
+        "s9.p_b_follows_beyond",
+        &[RAMP, F3_ALPHA],
+        sc::ramp_follows_beyond,
     ),
     s9("s9.displacement_tails", &[RAMP], sc::ramp_tails),
     s9("s9.avalanches_only_large", &[RAMP], sc::ramp_avalanches),

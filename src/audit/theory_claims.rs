@@ -4,9 +4,10 @@
 use super::data::{AuditData, SCALING_DPHI};
 use super::measure::{err_text, mean_se, measured, Input, Outcome, Unmeasured};
 use crate::theory::continuum::{
-    alpha, alpha1, alpha2, local_slope, moduli, poisson_exact, window_slope, PoissonMode, PowerLaw,
+    alpha, alpha1, alpha2, alpha_asymptotic_coefficients, local_slope, log_space, moduli,
+    poisson_exact, window_slope, PoissonMode, PowerLaw,
 };
-use crate::theory::hebraud_lequeux::closed_form::{a_c, chi_tilde, Branch};
+use crate::theory::hebraud_lequeux::closed_form::{a_c, chi_tilde, psi, Branch};
 use crate::theory::hebraud_lequeux::flow::local_exponent_at;
 
 /// Prefactor `A` of `y = A x^e` with the exponent fixed: mean of `ln y − e ln x`.
@@ -122,6 +123,40 @@ pub(super) fn dphi_readings_agree(i: &Input) -> Outcome {
     )
 }
 
+/// N of the paper's packings (Fig. 3a caption, Appendix A: "≃ 6700 disks").
+const PAPER_N: usize = 6700;
+
+/// r_out of the Fig. 3b packings (N = 6700 at the paper's Δφ), mean over the packings.
+pub(super) fn r_out(i: &Input) -> Outcome {
+    let d = i.data;
+    let n = d.packings.first().map_or(0, |m| m.spec.n);
+    if n != PAPER_N {
+        return Err(Unmeasured::OtherRun {
+            why: format!("this run's Fig. 3b packings have N = {n}, not the paper's ≃ {PAPER_N}"),
+            command: "isojam audit",
+        });
+    }
+    let r: Vec<f64> = d.packings.iter().map(|m| m.state.r_out).collect();
+    if r.len() < 2 {
+        return Err("fewer than two Fig. 3b packings".into());
+    }
+    let (m, se) = mean_se(&r);
+    let dphi: Vec<f64> = d
+        .packings
+        .iter()
+        .filter_map(|m| m.state.dphi_from_pressure)
+        .collect();
+    measured(
+        m,
+        se,
+        format!(
+            "mean r_out = r_a − D/2 of the {} Fig. 3b packings (N = {n}, Δφ from P_init {:.4}): {r:.3?}",
+            r.len(),
+            mean_se(&dphi).0
+        ),
+    )
+}
+
 /// Eq. B4's κ1 or μ1 at Δφ (formula check).
 pub(super) fn b4(dphi: f64, kappa: bool) -> Outcome {
     let m = moduli(&PowerLaw::HERTZ, dphi).map_err(err_text)?;
@@ -146,6 +181,70 @@ pub(super) fn fig5_slope(ratio: f64) -> Outcome {
         s,
         0.0,
         format!("ln α(0.1)/α(0.001) / ln 100 from Eq. 4 with exact ν, r_out/r_in = {ratio}"),
+    )
+}
+
+/// Eq. B6's crossover at r_out/r_in = `ratio`: log10 of the Δφ where its terms α⁽⁰⁾Δφ⁻² and
+/// α⁽¹⁾Δφ^{−3/2} are equal, (α⁽⁰⁾/α⁽¹⁾)² (Eqs. B7, B8); the evidence gives it at the Fig. 4
+/// rings and the largest local slope of Eq. 4 itself at `ratio`.
+pub(super) fn crossover(ratio: f64) -> Outcome {
+    let at = |r: f64| -> std::result::Result<f64, Unmeasured> {
+        let (a0, a1) = alpha_asymptotic_coefficients(&PowerLaw::HERTZ, r * r).map_err(err_text)?;
+        Ok((a0 / a1).powi(2))
+    };
+    let x = at(ratio)?;
+    let mut top = f64::NEG_INFINITY;
+    for dphi in log_space(1e-6, 0.15, 61) {
+        top = top.max(
+            local_slope(&PowerLaw::HERTZ, dphi, ratio * ratio, PoissonMode::Exact)
+                .map_err(err_text)?,
+        );
+    }
+    let others: Vec<String> = [2.0, 4.0, 8.0]
+        .iter()
+        .map(|&r| at(r).map(|v| format!("{r}: {v:.2e}")))
+        .collect::<std::result::Result<_, _>>()?;
+    measured(
+        x.log10(),
+        0.0,
+        format!(
+            "log10 (α⁽⁰⁾/α⁽¹⁾)² of Eqs. B7, B8 (K = 0.3, M = 0.2, s = 0.5, t = 1, φ_c = 0.84) at r_out/r_in = {ratio}: Δφ_× = {x:.2e} (at r_out/r_in = {}); Eq. 4 itself (exact ν) at {ratio}: largest local slope over Δφ ∈ [1e-6, 0.15] {top:.3}",
+            others.join(", ")
+        ),
+    )
+}
+
+/// ψ(a) of the supplement over a grid of a falling from 1/2 to 1e-3: the smallest increase
+/// between neighbours (ψ by Brent's method on a = tanh(ψ/2)/ψ).
+pub(super) fn psi_monotonic(_: &Input) -> Outcome {
+    // a = 1/2 itself, then 1/2 − δ with δ log-spaced from 1e-9 to 1/2 − 1e-3
+    let mut a = vec![0.5];
+    a.extend(
+        log_space(1e-9, 0.5 - 1e-3, 200)
+            .into_iter()
+            .map(|d| 0.5 - d),
+    );
+    let psis: Vec<f64> = a
+        .iter()
+        .map(|&a| psi(a).map_err(err_text))
+        .collect::<std::result::Result<_, _>>()?;
+    let step = psis
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
+    let last = a.len() - 1;
+    measured(
+        step,
+        0.0,
+        format!(
+            "smallest ψ(a_k+1) − ψ(a_k) over {} values of a from 1/2 down to {:.0e}: ψ(1/2) = {}, ψ(1/2 − 1e-9) = {:.2e}, a ψ(a) at a = {:.0e}: {:.4} (→ 1 as ψ → ∞)",
+            a.len(),
+            a[last],
+            psis[0],
+            psis[1],
+            a[last],
+            a[last] * psis[last]
+        ),
     )
 }
 

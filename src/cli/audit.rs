@@ -455,6 +455,8 @@ fn print_verdicts(
                 "reproduced": tally.reproduced,
                 "not_reproduced": tally.not_reproduced,
                 "inconclusive": tally.inconclusive,
+                "not_measured": tally.not_measured,
+                "paper_inconsistent": tally.paper_inconsistent,
                 "tally": tally,
                 "seconds": seconds,
             })
