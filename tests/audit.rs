@@ -54,6 +54,7 @@ fn mini_data(dir: &Path) -> AuditData {
         edge: None,
         scaling,
         scaling_n: 120,
+        sweep_moduli: Vec::new(),
         scenes,
         packings: vec![packing.meta.clone()],
         edge_rules: Vec::new(),
@@ -161,7 +162,7 @@ fn report_has_every_claim_and_inline_figures() {
     write_report(dir.path(), &rows, &measurements, &data, 1.0).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("claims.csv")).unwrap();
     assert!(csv.starts_with(
-        "id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind,test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide\n"
+        "id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind,test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide,measured_by\n"
     ));
     let parsed: Vec<csv::StringRecord> = csv::Reader::from_reader(csv.as_bytes())
         .records()
@@ -246,15 +247,31 @@ fn empty_data_is_not_drawn() {
     let claims = parse_claims(CLAIMS_TOML).unwrap();
     let measurements = measure_claims(&claims, &data);
     let rows = judge_all(&claims, &measurements);
-    // a scene that could not run leaves its claims inconclusive, with the reason
+    // a scene that could not run leaves its claims not measured, with the reason (a failed
+    // measurement, not another run's); one not in the run names the command that runs it
     let slope = rows
         .iter()
         .find(|r| r.claim.id == "fig4a.alpha_slope")
         .unwrap();
     match slope.verdict() {
-        isojam::audit::Verdict::Inconclusive(why) => assert!(why.contains("a test"), "{why}"),
+        isojam::audit::Verdict::NotMeasured { why, absence } => {
+            assert!(why.contains("a test"), "{why}");
+            assert_eq!(*absence, isojam::audit::Absence::Failed);
+        }
         v => panic!("{v:?}"),
     }
+    let s7 = rows.iter().find(|r| r.claim.id == "s7.alpha_n700").unwrap();
+    assert!(
+        matches!(
+            s7.verdict(),
+            isojam::audit::Verdict::NotMeasured {
+                absence: isojam::audit::Absence::OtherRun(c),
+                ..
+            } if c == "isojam audit --full"
+        ),
+        "{:?}",
+        s7.verdict()
+    );
     write_report(dir.path(), &rows, &measurements, &data, 1.0).unwrap();
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(md.contains("**Not measured.** scene fig4a not run: a test."));

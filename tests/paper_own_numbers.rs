@@ -91,6 +91,20 @@ fn own(id: &str, c: &[Claim]) -> Own {
         | "s9.z_cons_end"
         | "fig4a.alpha_slope"
         | "fig4a.beta_slope" => Printed,
+        "moduli.bulk_exponent"
+        | "moduli.shear_exponent"
+        | "moduli.bulk_prefactor"
+        | "moduli.shear_prefactor"
+        | "moduli.kappa1_divergence"
+        | "moduli.mu1_divergence" => Printed,
+        "moduli.corrections_negative" => {
+            // Eq. B4 at the sweep's largest Δφ, 0.1, where κ1 = −s φc/Δφ is the largest
+            let law = PowerLaw::HERTZ;
+            v(
+                -law.s.min(law.t) * law.phi_c / 0.1,
+                "Eq. B4's κ1 = −s φc/Δφ at Δφ = 0.1",
+            )
+        }
         "packing.dphi_readings_agree" => NotGiven(
             "the paper prints neither P_init nor Z_init of its packings, only the Δφ ≃ 0.03 it reads from them",
         ),

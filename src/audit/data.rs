@@ -5,13 +5,13 @@
 use super::table::Record;
 use crate::contact::Law;
 use crate::experiments::fire_step::{self, FireStepRow};
-use crate::experiments::moduli::{measure_moduli, ModuliSpec};
+use crate::experiments::moduli::{measure_moduli, MeasuredModuli, ModuliSpec};
 use crate::experiments::packing_cost::{self, CostRow, ScheduleRow};
 use crate::experiments::response::{respond, Response, ResponseSpec};
 use crate::experiments::run::{
     assemble, execute, make_packings, rows_csv, GroupFit, Outcome, Packings, Plan, SceneResult,
 };
-use crate::experiments::scaling::{sweep, ScalingPoint};
+use crate::experiments::scaling::{sweep_with, ScalingPoint};
 use crate::experiments::scene::Scene;
 use crate::experiments::speed_accuracy::{self, Point as SpeedPoint};
 use crate::experiments::stability_map::{stability_map, MapSpec, StabilityMap};
@@ -178,6 +178,18 @@ pub struct OwnModuliAlpha {
     pub alpha: f64,
 }
 
+/// This engine's moduli on one packing of the scaling sweep (`isojam moduli`): Appendix B's
+/// κ0 = K Δφ^s, μ0 = M Δφ^t and κ1, μ1 measured over Δφ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepModuli {
+    pub seed: u64,
+    /// Δφ = φ − φ_J of the packing's own jamming point.
+    pub dphi: f64,
+    /// The step δφ of its κ1, μ1 fit.
+    pub dphi_step: f64,
+    pub moduli: MeasuredModuli,
+}
+
 /// Why a scene's result is not available to the claims.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SceneFailure {
@@ -198,6 +210,8 @@ pub struct AuditData {
     pub scaling: Vec<ScalingPoint>,
     /// N of the scaling sweep.
     pub scaling_n: usize,
+    /// The moduli of the scaling sweep's packings (those where the measurement succeeded).
+    pub sweep_moduli: Vec<SweepModuli>,
     /// Every scene run, by name; a scene that could not run holds the reason.
     pub scenes: BTreeMap<SceneId, std::result::Result<SceneResult, String>>,
     /// The records of the Fig. 3b packings (shared by Figs. S4–S6, S8, S9 and 4b).
@@ -251,6 +265,7 @@ impl AuditData {
             edge: None,
             scaling: Vec::new(),
             scaling_n: 0,
+            sweep_moduli: Vec::new(),
             scenes,
             packings,
             edge_rules: Vec::new(),
@@ -390,13 +405,30 @@ pub(super) fn audit_scenes(variant: Variant, switches: Switches) -> Result<Vec<(
 const SCALING_N: usize = 700;
 
 /// The measurements beside the batch that need no scene packing: the Appendix A scaling
-/// sweep and the stability map.
-pub(super) fn sweeps() -> Result<(Vec<ScalingPoint>, StabilityMap)> {
+/// sweep (with this engine's moduli on each of its packings) and the stability map.
+pub(super) type Sweeps = (Vec<ScalingPoint>, Vec<SweepModuli>, StabilityMap);
+
+/// [`Sweeps`]. The moduli's κ1, μ1 fit steps by δφ = min(0.003, Δφ/6) (`isojam moduli`'s
+/// default, or less where five compressions k δφ, k = −2…2, must stay well inside Δφ): at
+/// N = 700 about 1 s of CPU per packing.
+pub(super) fn sweeps() -> Result<Sweeps> {
     let spec = PackingSpec::new(SCALING_N, Law::Hertz, Target::Dphi(0.01));
-    Ok((
-        sweep(&spec, &[1, 2, 3], &SCALING_DPHI)?,
-        stability_map(&MapSpec::default())?,
-    ))
+    let points = sweep_with(&spec, &[1, 2, 3], &SCALING_DPHI, |p, point| {
+        let dphi_step = (point.dphi / 6.0).min(ModuliSpec::default().dphi_step);
+        let spec = ModuliSpec {
+            dphi_step,
+            ..ModuliSpec::default()
+        };
+        Ok(measure_moduli(p, &spec).ok().map(|moduli| SweepModuli {
+            seed: point.seed,
+            dphi: point.dphi,
+            dphi_step,
+            moduli,
+        }))
+    })?;
+    let scaling = points.iter().map(|(p, _)| *p).collect();
+    let moduli = points.into_iter().filter_map(|(_, m)| m).collect();
+    Ok((scaling, moduli, stability_map(&MapSpec::default())?))
 }
 
 /// The measurements on the first Fig. 3b packing beside the batch: the edge rules, Fig. 3a's
@@ -516,7 +548,7 @@ pub(super) fn finish(
     scenes: &[(SceneId, Scene)],
     batch: Batch,
     packings: Vec<PackingMeta>,
-    (scaling, stability_map): (Vec<ScalingPoint>, StabilityMap),
+    (scaling, sweep_moduli, stability_map): Sweeps,
     (edge_rules, force_chains, own_moduli_alpha): FirstPackingStudies,
 ) -> Result<AuditData> {
     let mut failures: Vec<String> = batch
@@ -539,6 +571,7 @@ pub(super) fn finish(
         edge: switches.edge,
         scaling,
         scaling_n: SCALING_N,
+        sweep_moduli,
         scenes: filed,
         packings,
         edge_rules,

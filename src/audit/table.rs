@@ -319,6 +319,11 @@ const fn theory(id: &'static str, m: Measure) -> Record {
     Record::new(id, Section::Theory, m).figure(figures::FIG5)
 }
 
+/// An Appendix B input measured on this engine's packings (the scaling sweep's moduli).
+const fn moduli(id: &'static str, m: Measure) -> Record {
+    Record::new(id, Section::Theory, m)
+}
+
 /// A Hébraud–Lequeux claim: the closed form or the time solver, no data.
 const fn hebraud_lequeux(id: &'static str, m: Measure) -> Record {
     Record::new(id, Section::HebraudLequeux, m).figure(figures::FIG_S10A)
@@ -382,6 +387,25 @@ pub const RECORDS: &[Record] = &[
     theory("theory.one_minus_nu_exponent", th::one_minus_nu_exponent),
     theory("theory.harmonic_exponent", th::harmonic_exponent),
     theory("theory.harmonic_weaker", th::harmonic_weaker),
+    moduli("moduli.bulk_exponent", |i| {
+        th::modulus_exponent(i, th::Modulus::Bulk)
+    }),
+    moduli("moduli.shear_exponent", |i| {
+        th::modulus_exponent(i, th::Modulus::Shear)
+    }),
+    moduli("moduli.bulk_prefactor", |i| {
+        th::modulus_prefactor(i, th::Modulus::Bulk)
+    }),
+    moduli("moduli.shear_prefactor", |i| {
+        th::modulus_prefactor(i, th::Modulus::Shear)
+    }),
+    moduli("moduli.corrections_negative", th::corrections_measured),
+    moduli("moduli.kappa1_divergence", |i| {
+        th::correction_exponent(i, th::Modulus::Bulk)
+    }),
+    moduli("moduli.mu1_divergence", |i| {
+        th::correction_exponent(i, th::Modulus::Shear)
+    }),
     hebraud_lequeux("hl.exponent_b0", th::hl_exponent_b0),
     hebraud_lequeux("hl.exponent_b1", th::hl_exponent_b1),
     hebraud_lequeux("hl.exponent_jammed_b0", th::hl_exponent_jammed_b0),

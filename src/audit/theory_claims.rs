@@ -1,7 +1,7 @@
 //! Measurements of the Appendix A claims (the scaling sweep and the Fig. 3b packings), the
 //! Appendix B formula checks and the Hébraud–Lequeux closed form.
 
-use super::data::{AuditData, SCALING_DPHI};
+use super::data::{AuditData, SweepModuli, SCALING_DPHI};
 use super::measure::{err_text, mean_se, measured, Input, Outcome, Unmeasured};
 use crate::theory::continuum::{
     alpha, alpha1, alpha2, alpha_asymptotic_coefficients, local_slope, log_space, moduli,
@@ -155,6 +155,177 @@ pub(super) fn r_out(i: &Input) -> Outcome {
             mean_se(&dphi).0
         ),
     )
+}
+
+/// The moduli of the scaling sweep's packings, or why there are none (at least two Δφ).
+fn sweep_moduli(d: &AuditData) -> std::result::Result<&[SweepModuli], Unmeasured> {
+    let m = &d.sweep_moduli;
+    let mut dphi: Vec<f64> = m.iter().map(|m| m.dphi).collect();
+    dphi.sort_by(f64::total_cmp);
+    dphi.dedup_by(|a, b| (*a - *b).abs() < 0.2 * *b);
+    if dphi.len() < 2 {
+        return Err(Unmeasured::from(format!(
+            "the moduli were measured on {} packings of the scaling sweep, at fewer than two Δφ",
+            m.len()
+        )));
+    }
+    Ok(m)
+}
+
+fn moduli_note(m: &[SweepModuli], d: &AuditData) -> String {
+    format!(
+        "this engine's moduli (isojam moduli: affine strain ±1e-5 with the wall layer pinned, κ1, μ1 from five compressions k δφ, δφ = min(0.003, Δφ/6)) on {} of the {} packings of the scaling sweep ({})",
+        m.len(),
+        d.scaling.len(),
+        sweep_note(d)
+    )
+}
+
+/// Which modulus of the sweep a claim reads.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Modulus {
+    /// κ0 (its correction κ1).
+    Bulk,
+    /// μ0 (its correction μ1).
+    Shear,
+}
+
+impl Modulus {
+    fn linear(self, m: &SweepModuli) -> f64 {
+        match self {
+            Modulus::Bulk => m.moduli.moduli.kappa0,
+            Modulus::Shear => m.moduli.moduli.mu0,
+        }
+    }
+
+    fn correction(self, m: &SweepModuli) -> f64 {
+        match self {
+            Modulus::Bulk => m.moduli.moduli.kappa1,
+            Modulus::Shear => m.moduli.moduli.mu1,
+        }
+    }
+
+    fn symbols(self) -> (&'static str, &'static str) {
+        match self {
+            Modulus::Bulk => ("κ0", "κ1"),
+            Modulus::Shear => ("μ0", "μ1"),
+        }
+    }
+}
+
+/// The exponent of `κ0 = K Δφ^s` (or μ0's t) by a log–log fit over the sweep's packings.
+pub(super) fn modulus_exponent(i: &Input, which: Modulus) -> Outcome {
+    let m = sweep_moduli(i.data)?;
+    let x: Vec<f64> = m.iter().map(|m| m.dphi).collect();
+    let y: Vec<f64> = m.iter().map(|m| which.linear(m)).collect();
+    let f = crate::theory::fit::fit_power_law(&x, &y).map_err(err_text)?;
+    measured(
+        f.exponent,
+        f.exponent_stderr,
+        format!(
+            "log–log fit of {} against Δφ: {}; {}",
+            which.symbols().0,
+            pairs(&x, &y),
+            moduli_note(m, i.data)
+        ),
+    )
+}
+
+/// The prefactor `K` of `κ0 = K Δφ^{1/2}` (or `M` of `μ0 = M Δφ`), the exponent fixed at
+/// Appendix B's.
+pub(super) fn modulus_prefactor(i: &Input, which: Modulus) -> Outcome {
+    let m = sweep_moduli(i.data)?;
+    let e = match which {
+        Modulus::Bulk => PowerLaw::HERTZ.s,
+        Modulus::Shear => PowerLaw::HERTZ.t,
+    };
+    let points: Vec<(f64, f64)> = m.iter().map(|m| (m.dphi, which.linear(m))).collect();
+    let (a, se) = prefactor(&points, e);
+    measured(
+        a,
+        se,
+        format!(
+            "mean of ln {} − {e} ln Δφ; {}",
+            which.symbols().0,
+            moduli_note(m, i.data)
+        ),
+    )
+}
+
+/// The largest of κ1 and μ1 over the sweep's Δφ (each the mean over that Δφ's packings), with
+/// its standard error.
+pub(super) fn corrections_measured(i: &Input) -> Outcome {
+    let m = sweep_moduli(i.data)?;
+    let mut worst = (f64::NEG_INFINITY, 0.0, "");
+    let mut parts = Vec::new();
+    for &dphi in &SCALING_DPHI {
+        let at: Vec<&SweepModuli> = m
+            .iter()
+            .filter(|m| (m.dphi / dphi - 1.0).abs() < 0.2)
+            .collect();
+        for which in [Modulus::Bulk, Modulus::Shear] {
+            let v: Vec<f64> = at.iter().map(|m| which.correction(m)).collect();
+            if v.len() < 2 {
+                continue;
+            }
+            let (mean, se) = mean_se(&v);
+            parts.push(format!(
+                "{} = {} at Δφ ≈ {dphi}",
+                which.symbols().1,
+                super::rounding::pm(mean, se)
+            ));
+            if mean > worst.0 {
+                worst = (mean, se, which.symbols().1);
+            }
+        }
+    }
+    if parts.is_empty() {
+        return Err("no Δφ of the sweep with two packings' κ1 and μ1".into());
+    }
+    measured(
+        worst.0,
+        worst.1,
+        format!(
+            "the largest of κ1, μ1 (Eq. 3) over Δφ, each the mean over that Δφ's packings ({} the largest): {}; {}",
+            worst.2,
+            parts.join(", "),
+            moduli_note(m, i.data)
+        ),
+    )
+}
+
+/// The exponent of `|κ1| ∝ Δφ^e` (or μ1's) by a log–log fit over the sweep's packings.
+pub(super) fn correction_exponent(i: &Input, which: Modulus) -> Outcome {
+    let m = sweep_moduli(i.data)?;
+    let x: Vec<f64> = m.iter().map(|m| m.dphi).collect();
+    let y: Vec<f64> = m.iter().map(|m| which.correction(m)).collect();
+    let name = which.symbols().1;
+    if y.iter().any(|v| *v >= 0.0) {
+        return Err(Unmeasured::from(format!(
+            "{name} ≥ 0 on some packings, no power law of −{name}: {}",
+            pairs(&x, &y)
+        )));
+    }
+    let minus: Vec<f64> = y.iter().map(|v| -v).collect();
+    let f = crate::theory::fit::fit_power_law(&x, &minus).map_err(err_text)?;
+    measured(
+        f.exponent,
+        f.exponent_stderr,
+        format!(
+            "log–log fit of −{name} against Δφ: {}; {}",
+            pairs(&x, &y),
+            moduli_note(m, i.data)
+        ),
+    )
+}
+
+/// `(x, y)` pairs for the evidence.
+fn pairs(x: &[f64], y: &[f64]) -> String {
+    x.iter()
+        .zip(y)
+        .map(|(x, y)| format!("{x:.4} → {y:.3e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Eq. B4's κ1 or μ1 at Δφ (formula check).

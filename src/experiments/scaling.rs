@@ -1,7 +1,7 @@
 //! Pressure and contact scaling with Δφ over independent packings (Appendix A's
 //! `P/k ≈ 0.27 Δφ^{3/2}` and `Z − 4 ≈ 3.3 √Δφ`, O'Hern et al. 2003).
 
-use crate::packing::{dphi::Z_ISOSTATIC, generate_series, PackingSpec};
+use crate::packing::{dphi::Z_ISOSTATIC, generate_series, Packing, PackingSpec};
 use crate::theory::fit::{fit_power_law, PowerFit};
 use crate::Result;
 use rayon::prelude::*;
@@ -29,7 +29,18 @@ pub struct ScalingFit {
 
 /// Packings of `spec` for every seed (in parallel) at every Δφ; one jamming search per seed.
 pub fn sweep(spec: &PackingSpec, seeds: &[u64], dphis: &[f64]) -> Result<Vec<ScalingPoint>> {
-    let per_seed: Vec<Result<Vec<ScalingPoint>>> = seeds
+    let points = sweep_with(spec, seeds, dphis, |_, _| Ok(()))?;
+    Ok(points.into_iter().map(|(p, ())| p).collect())
+}
+
+/// [`sweep`], with `measure` run on every packing beside its point (on the seed's thread).
+pub fn sweep_with<T: Send>(
+    spec: &PackingSpec,
+    seeds: &[u64],
+    dphis: &[f64],
+    measure: impl Fn(&Packing, &ScalingPoint) -> Result<T> + Sync,
+) -> Result<Vec<(ScalingPoint, T)>> {
+    let per_seed: Vec<Result<Vec<(ScalingPoint, T)>>> = seeds
         .par_iter()
         .map(|&seed| {
             let s = PackingSpec { seed, ..*spec };
@@ -37,14 +48,16 @@ pub fn sweep(spec: &PackingSpec, seeds: &[u64], dphis: &[f64]) -> Result<Vec<Sca
             packings
                 .iter()
                 .map(|p| {
-                    Ok(ScalingPoint {
+                    let point = ScalingPoint {
                         seed,
                         dphi: p.meta.jamming_reference()?.1,
                         phi_j: p.meta.jamming_reference()?.0,
                         pressure: p.meta.state.pressure,
                         z_nonrattler: p.meta.state.z_nonrattler,
                         n_rattlers: p.meta.state.n_rattlers,
-                    })
+                    };
+                    let m = measure(p, &point)?;
+                    Ok((point, m))
                 })
                 .collect()
         })
