@@ -161,7 +161,7 @@ impl<'a> Input<'a> {
 /// reads scenes is judged at the paper's sizes only, unless its record says any size.
 pub fn measure(record: &'static Record, d: &AuditData, claims: &[Claim]) -> Outcome {
     if !record.reads.is_empty() && !record.any_size {
-        paper_size(d)?;
+        paper_size(d, record)?;
     }
     (record.measure)(&Input {
         data: d,
@@ -226,12 +226,18 @@ pub(super) fn per_packing_values(f: &GroupFit, c: Coefficient) -> Vec<f64> {
         .collect()
 }
 
-/// Response claims are judged at the paper's sizes only.
-fn paper_size(d: &AuditData) -> std::result::Result<(), Unmeasured> {
+/// Response claims are judged at the paper's sizes only: after a quick run, by the default
+/// audit, or by `--full` for the claims on its scenes.
+fn paper_size(d: &AuditData, record: &Record) -> std::result::Result<(), Unmeasured> {
     if d.variant == Variant::Quick {
+        let command = if Variant::Paper.measures(record) {
+            "isojam audit"
+        } else {
+            "isojam audit --full"
+        };
         Err(Unmeasured::OtherRun {
-            why: "measured on the quick scenes (smaller N and ring than the paper's): run `isojam audit` for the paper's sizes".into(),
-            command: "isojam audit",
+            why: format!("measured on the quick scenes (smaller N and ring than the paper's): run `{command}` for the paper's sizes"),
+            command,
         })
     } else {
         Ok(())
