@@ -181,3 +181,91 @@ fn the_report_names_an_edge_rule_other_than_the_scenes_own() {
     let own = first_line(None);
     assert!(!own.contains("ring edge"), "{own}");
 }
+
+/// The tally counts the unmeasured apart from the inconclusive, by the command that measures
+/// them (issue 35), and the claims the paper fails on its own numbers apart from the
+/// reproductions; `claims.csv` has a row per claim, the unmeasured with `not measured` and
+/// their command in `measured_by`.
+#[test]
+fn the_tally_counts_the_unmeasured_apart_by_the_command_that_measures_them() {
+    use isojam::audit::Absence;
+    let claims = parse_claims(CLAIMS_TOML).unwrap();
+    let absent = |id: &str, absence: Absence| MeasurementRecord {
+        id: id.into(),
+        measured: None,
+        why_not: Some("a test".into()),
+        absence: Some(absence),
+    };
+    // every claim measured at its paper value with σ = 0 (decided), but for three
+    let unmeasured = [
+        (
+            "s7.alpha_n700",
+            Absence::OtherRun("isojam audit --full".into()),
+        ),
+        (
+            "fig4a.alpha_slope",
+            Absence::OtherRun("isojam audit --full".into()),
+        ),
+        ("s9.z_cons_end", Absence::Protocol),
+    ];
+    let records: Vec<MeasurementRecord> = claims
+        .iter()
+        .map(|c| match unmeasured.iter().find(|(id, _)| *id == c.id) {
+            Some((id, a)) => absent(id, a.clone()),
+            None => MeasurementRecord {
+                id: c.id.clone(),
+                measured: Some(Measured {
+                    value: c.paper_value,
+                    uncertainty: 0.0,
+                    evidence: "tests/report_claims.rs".into(),
+                    spread: None,
+                }),
+                why_not: None,
+                absence: None,
+            },
+        })
+        .collect();
+    let from = common::run_folder(records);
+    let out = tempfile::tempdir().unwrap();
+    let o = report(&[
+        "--from",
+        from.path().to_str().unwrap(),
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+    assert!(
+        md.contains("3 not measured by this run (2 by `isojam audit --full`, 1 that this run's protocol cannot measure)"),
+        "{}",
+        md.lines().find(|l| l.starts_with("isojam ")).unwrap_or_default()
+    );
+    let marked = claims
+        .iter()
+        .filter(|c| c.paper_inconsistent.is_some())
+        .count();
+    assert!(marked > 0);
+    assert!(
+        md.contains(&format!("; {marked} paper inconsistent")),
+        "{md}"
+    );
+    let mut rdr = csv::Reader::from_path(out.path().join("claims.csv")).unwrap();
+    let h = rdr.headers().unwrap().clone();
+    assert_eq!(h.iter().last(), Some("measured_by"));
+    let col = |name: &str| h.iter().position(|x| x == name).unwrap();
+    let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), claims.len(), "one row per claim");
+    for (id, absence) in &unmeasured {
+        let r = rows.iter().find(|r| &r[col("id")] == *id).unwrap();
+        assert_eq!(&r[col("verdict")], "not measured", "{id}");
+        let by = match absence {
+            Absence::OtherRun(c) => c.as_str(),
+            _ => "",
+        };
+        assert_eq!(&r[col("measured_by")], by, "{id}");
+    }
+    for c in claims.iter().filter(|c| c.paper_inconsistent.is_some()) {
+        let r = rows.iter().find(|r| r[col("id")] == c.id).unwrap();
+        assert_eq!(&r[col("verdict")], "paper inconsistent", "{}", c.id);
+    }
+}
