@@ -251,7 +251,7 @@ fn the_tally_counts_the_unmeasured_apart_by_the_command_that_measures_them() {
     );
     let mut rdr = csv::Reader::from_path(out.path().join("claims.csv")).unwrap();
     let h = rdr.headers().unwrap().clone();
-    assert_eq!(h.iter().last(), Some("measured_by"));
+    assert_eq!(h.iter().next_back(), Some("measured_by"));
     let col = |name: &str| h.iter().position(|x| x == name).unwrap();
     let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), claims.len(), "one row per claim");

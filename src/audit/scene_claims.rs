@@ -245,29 +245,38 @@ fn at_step_of_two<'a>(
         return Ok(at);
     }
     let s = i.scene(0)?;
-    let all: Vec<&Row> = s.rows.iter().collect();
-    let ended: Vec<String> = at_step(&all, f)
+    let seeds: std::collections::BTreeSet<u64> = s.rows.iter().map(|r| r.seed).collect();
+    let ended: Vec<String> = seeds
         .iter()
-        .map(|r| {
-            let x = &r.response.relaxation;
-            format!(
-                "seed {}: {:?} after {} iterations (largest force {:.1e} against {:.1e}, ring intact: {})",
-                r.seed, x.termination, x.iterations, x.max_force, x.threshold, x.ring_intact
-            )
+        .map(|&seed| {
+            let own: Vec<&Row> = s.rows.iter().filter(|r| r.seed == seed).collect();
+            match at_step(&own, f).first() {
+                Some(r) => {
+                    let x = &r.response.relaxation;
+                    format!(
+                        "seed {seed}: {:?} after {} iterations (largest force {:.1e} against {:.1e}, ring intact: {})",
+                        x.termination, x.iterations, x.max_force, x.threshold, x.ring_intact
+                    )
+                }
+                None => format!(
+                    "seed {seed}: not run, its ramp stopped after |f2| = {:.1e} (two unconverged steps in a row)",
+                    own.iter().map(|r| r.f2.abs()).fold(0.0, f64::max)
+                ),
+            }
         })
         .collect();
     Err(Unmeasured::Protocol(format!(
-        "{} packing(s) have a converged ramp step at |f2| = {f:e} (two needed; a claim never rests on an unrelaxed state): the steps there {}, so this ramp (each step relaxed by FIRE from the previous state to the scene's force tolerance and iteration limit; a packing's ramp stops after two unconverged steps) cannot measure it; {note}",
+        "{} packing(s) have a converged ramp step at |f2| = {f:e} (two needed; a claim never rests on an unrelaxed state): {}; so this ramp (each step relaxed by FIRE from the previous state to the scene's force tolerance and iteration limit) cannot measure it; {note}",
         at.len(),
-        if ended.is_empty() {
-            "were not run (the ramps had stopped before)".to_string()
-        } else {
-            format!("ended {}", ended.join("; "))
-        }
+        ended.join("; ")
     )))
 }
 
-/// Z_cons at the first or the last converged ramp step.
+/// The end of Fig. S9's ramp, the range its panels show: panel d's |f2| = 2e-3 (the S9 scene's
+/// last step).
+const RAMP_END: f64 = 2e-3;
+
+/// Z_cons at the ramp's first step, or at its end ([`RAMP_END`]).
 pub(super) fn ramp_z_cons(i: &Input, start: bool) -> Outcome {
     let (rows, note) = ramp_rows(i)?;
     let s = i.scene(0)?;
@@ -277,7 +286,7 @@ pub(super) fn ramp_z_cons(i: &Input, start: bool) -> Outcome {
             .map(|r| r.f2.abs())
             .fold(f64::INFINITY, f64::min)
     } else {
-        s.rows.iter().map(|r| r.f2.abs()).fold(0.0, f64::max)
+        RAMP_END
     };
     packing_mean_measured(
         s,
@@ -349,19 +358,19 @@ pub(super) fn ramp_linear(i: &Input) -> Outcome {
     )
 }
 
-/// The fraction of each packing's initial contacts kept at the ramp's last step, mean over the
-/// packings.
+/// The fraction of each packing's initial contacts kept at the ramp's end ([`RAMP_END`]), mean
+/// over the packings.
 pub(super) fn ramp_contacts_kept(i: &Input) -> Outcome {
     let (rows, note) = ramp_rows(i)?;
     let s = i.scene(0)?;
-    let f = s.rows.iter().map(|r| r.f2.abs()).fold(0.0, f64::max);
+    let f = RAMP_END;
     packing_mean_measured(
         s,
         &at_step_of_two(i, &rows, f, &note)?,
         |r| r.response.displacement.kept_fraction,
         |k| {
             format!(
-                "fraction of the initial contacts kept at the ramp's last step |f2| = {f:.1e}, mean over {k} packings; {note}"
+                "fraction of the initial contacts kept at the ramp's end |f2| = {f:.1e}, mean over {k} packings; {note}"
             )
         },
     )

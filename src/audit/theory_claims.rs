@@ -312,7 +312,7 @@ pub(super) fn correction_exponent(i: &Input, which: Modulus) -> Outcome {
         f.exponent,
         f.exponent_stderr,
         format!(
-            "log–log fit of −{name} against Δφ: {}; {}",
+            "log–log fit of −{name} against Δφ ({name} by packing: {}); {}",
             pairs(&x, &y),
             moduli_note(m, i.data)
         ),
