@@ -323,7 +323,7 @@ pub fn merge(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::audit::claims::{parse_claims, Judgement, Measured, Spread, CLAIMS_TOML};
+    use crate::audit::claims::{parse_claims, Absence, Judgement, Measured, Spread, CLAIMS_TOML};
 
     fn row(id: &str, k: Option<usize>, cost: f64) -> AuditRow {
         let claim = parse_claims(CLAIMS_TOML)
@@ -345,7 +345,7 @@ mod tests {
             }),
             judgement: Judgement {
                 packings_to_decide: k,
-                ..Judgement::unmeasured(String::new())
+                ..Judgement::unmeasured(String::new(), Absence::Failed)
             },
         }
     }

@@ -20,9 +20,9 @@ pub mod rounding;
 pub mod run;
 
 pub use claims::{
-    audit_rows, judge_all, measure_claims, parse_claims, record, AuditRow, Claim, ClaimKind,
-    ClaimTest, Comparison, Judgement, Measured, MeasurementRecord, Record, Section, Spread, Tally,
-    Verdict, CLAIMS_TOML, RECORDS,
+    audit_rows, judge_all, measure_claims, parse_claims, record, Absence, AuditRow, Claim,
+    ClaimKind, ClaimTest, Comparison, Judgement, Measured, MeasurementRecord, Record, Section,
+    Spread, Tally, Verdict, CLAIMS_TOML, RECORDS,
 };
 pub use figure::{FigureId, FIGURES};
 pub use report::{judge_and_write, report_from, write_report, Judged, RunRecord};

@@ -130,14 +130,6 @@ pub(super) fn ratio_of(a: Estimate, b: Estimate) -> Estimate {
     }
 }
 
-/// Mean and standard error of `f` over the packings, each packing's mean taken first (the
-/// packings are the independent samples).
-pub(super) fn per_packing_mean(rows: &[&Row], f: impl Fn(&Row) -> f64) -> (f64, f64, usize) {
-    let means = packing_means(rows, f);
-    let (m, se) = mean_se(&means);
-    (m, se, means.len())
-}
-
 /// The mean of `f` over each packing's rows, packing by packing (by seed).
 pub(super) fn packing_means(rows: &[&Row], f: impl Fn(&Row) -> f64) -> Vec<f64> {
     let seeds: std::collections::BTreeSet<u64> = rows.iter().map(|r| r.seed).collect();

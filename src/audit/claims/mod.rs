@@ -17,8 +17,8 @@ pub mod table;
 pub mod theory_claims;
 
 pub use claim::{
-    parse_claims, Claim, ClaimKind, ClaimTest, Comparison, Judgement, Measured, Spread, Verdict,
-    CLAIMS_TOML,
+    parse_claims, Absence, Claim, ClaimKind, ClaimTest, Comparison, Judgement, Measured, Spread,
+    Verdict, CLAIMS_TOML,
 };
 pub use estimand::{Precision, Section};
 pub use judge::{audit_rows, judge_all, measure_claims, AuditRow, MeasurementRecord, Tally};

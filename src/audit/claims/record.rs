@@ -2,7 +2,7 @@
 //! measured) and what a measurement is given ([`Input`]: the data and its record) and gives
 //! ([`Outcome`]: a [`Measured`] value, or why there is none).
 
-use super::claim::{Claim, Measured};
+use super::claim::{Absence, Claim, Measured};
 use super::estimand::{At, Coefficient, Estimand, Precision, Reading, Section};
 use crate::audit::figure::FigureId;
 use crate::audit::run::{AuditData, SceneFailure, Variant};
@@ -22,9 +22,31 @@ pub enum Unmeasured {
     #[error(transparent)]
     Scene(#[from] SceneFailure),
     /// The measurement itself could not be made or is not honest here (too few fits, a
-    /// theory solver that failed, the quick scenes, …).
+    /// theory solver that failed, …).
     #[error("{0}")]
     Because(String),
+    /// Another run measures it: why not this one, and the command that does.
+    #[error("{why}")]
+    OtherRun { why: String, command: &'static str },
+    /// The protocol this run follows cannot measure it: why, with the evidence.
+    #[error("{0}")]
+    Protocol(String),
+}
+
+impl Unmeasured {
+    /// What kind of absence this is, for the verdict and the tally.
+    pub fn absence(&self) -> Absence {
+        match self {
+            Unmeasured::Scene(SceneFailure::NotInThisAudit { .. }) => {
+                Absence::OtherRun("isojam audit --full".into())
+            }
+            Unmeasured::OtherRun { command, .. } => Absence::OtherRun((*command).into()),
+            Unmeasured::Protocol(_) => Absence::Protocol,
+            Unmeasured::Scene(SceneFailure::Failed { .. }) | Unmeasured::Because(_) => {
+                Absence::Failed
+            }
+        }
+    }
 }
 
 impl From<&str> for Unmeasured {
@@ -142,7 +164,7 @@ impl<'a> Input<'a> {
 /// reads scenes is judged at the paper's sizes only, unless its record says any size.
 pub fn measure(record: &'static Record, d: &AuditData, claims: &[Claim]) -> Outcome {
     if !record.reads.is_empty() && !record.any_size {
-        paper_size(d)?;
+        paper_size(d, record)?;
     }
     (record.measure)(&Input {
         data: d,
@@ -151,10 +173,19 @@ pub fn measure(record: &'static Record, d: &AuditData, claims: &[Claim]) -> Outc
     })
 }
 
-/// Response claims are judged at the paper's sizes only.
-fn paper_size(d: &AuditData) -> std::result::Result<(), Unmeasured> {
+/// Response claims are judged at the paper's sizes only: after a quick run, by the default
+/// audit, or by `--full` for the claims on its scenes.
+fn paper_size(d: &AuditData, record: &Record) -> std::result::Result<(), Unmeasured> {
     if d.variant == Variant::Quick {
-        Err("measured on the quick scenes (smaller N and ring than the paper's): run `isojam audit` for the paper's sizes".into())
+        let command = if record.measured_by(Variant::Paper) {
+            "isojam audit"
+        } else {
+            "isojam audit --full"
+        };
+        Err(Unmeasured::OtherRun {
+            why: format!("measured on the quick scenes (smaller N and ring than the paper's): run `{command}` for the paper's sizes"),
+            command,
+        })
     } else {
         Ok(())
     }

@@ -1,15 +1,18 @@
 //! The audit report: `report.md`, a self-contained `report.html` (plots inline as SVG) and
 //! `claims.csv` (`id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind,
-//! test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide`).
+//! test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide,measured_by`).
 //! It opens with the paper's headline claims, counts reproductions apart from formula checks,
-//! and prints every number rounded to its uncertainty.
+//! conventions and the claims the paper fails on its own numbers (the unmeasured apart, by the
+//! command that measures them), and prints every number rounded to its uncertainty.
 
 use super::document::{markdown, Rendered};
 use super::figures::draw_all;
 use super::findings::findings;
 use super::layout::{document, evidence, page};
 use super::run_record::RunRecord;
-use crate::audit::claims::{judge_all, measure_claims, AuditRow, Claim, MeasurementRecord};
+use crate::audit::claims::{
+    judge_all, measure_claims, Absence, AuditRow, Claim, MeasurementRecord, Verdict,
+};
 use crate::audit::figure::FIGURES;
 use crate::audit::run::AuditData;
 use crate::experiments::run::RelaxationTime;
@@ -18,7 +21,8 @@ use crate::Result;
 use serde::Serialize;
 use std::path::Path;
 
-/// One row of `claims.csv`: the eight historical columns, `kind`, then the test's numbers.
+/// One row of `claims.csv`: the eight historical columns, `kind`, then the test's numbers, then
+/// the command that measures a claim this run did not (`measured_by`).
 #[derive(Serialize)]
 struct CsvRow<'a> {
     id: &'a str,
@@ -36,6 +40,7 @@ struct CsvRow<'a> {
     interval_low: Option<f64>,
     interval_high: Option<f64>,
     packings_to_decide: Option<usize>,
+    measured_by: Option<&'a str>,
 }
 
 /// What [`judge_and_write`] judged, and where the relaxation seconds went.
@@ -163,6 +168,13 @@ fn compose(
             interval_low: r.judgement.interval.map(|i| i.0),
             interval_high: r.judgement.interval.map(|i| i.1),
             packings_to_decide: r.judgement.packings_to_decide,
+            measured_by: match r.verdict() {
+                Verdict::NotMeasured {
+                    absence: Absence::OtherRun(command),
+                    ..
+                } => Some(command.as_str()),
+                _ => None,
+            },
         })
         .collect();
     write_atomic(
