@@ -359,13 +359,13 @@ pub(super) fn geometric_ratio(i: &Input) -> Outcome {
 
 /// Per packing of `rows`, `per` at its largest amplitude (`amp`, up to `cap`) over `per` at its
 /// smallest, for the packings whose amplitudes span more than a factor 2; with the largest
-/// amplitude used.
+/// amplitude used; fewer than two such packings is no measurement.
 fn end_to_end(
     rows: &[&Row],
     amp: impl Fn(&Row) -> f64,
     per: impl Fn(&Row) -> f64,
     cap: f64,
-) -> (Vec<f64>, f64) {
+) -> Result<(Vec<f64>, f64), Unmeasured> {
     let mut ratios = Vec::new();
     let mut top = 0.0f64;
     for seed in seeds_of(rows) {
@@ -386,7 +386,13 @@ fn end_to_end(
             }
         }
     }
-    (ratios, top)
+    if ratios.len() < 2 {
+        return Err(
+            "fewer than two packings with converged relaxations over a factor 2 in amplitude"
+                .into(),
+        );
+    }
+    Ok((ratios, top))
 }
 
 /// `S_l ∝ f2` (`P_l ∝ f0`) for `f ≲ P_init` (Appendix A): `S_l/f2` at the largest converged
@@ -408,13 +414,7 @@ pub(super) fn linearity(i: &Input) -> Outcome {
             r.response.stress.s_l / r.f2
         }
     };
-    let (ratios, top) = end_to_end(&rows, amp, per, p_init);
-    if ratios.len() < 2 {
-        return Err(
-            "fewer than two packings with converged relaxations over a factor 2 in amplitude"
-                .into(),
-        );
-    }
+    let (ratios, top) = end_to_end(&rows, amp, per, p_init)?;
     let (m, se) = mean_se(&ratios);
     measured_over(
         m,
@@ -435,13 +435,7 @@ pub(super) fn s_b_proportional(i: &Input) -> Outcome {
         |r| r.f2,
         |r| r.response.stress.s_b / r.response.stress.s_l,
         f64::INFINITY,
-    );
-    if ratios.len() < 2 {
-        return Err(
-            "fewer than two packings with converged relaxations over a factor 2 in amplitude"
-                .into(),
-        );
-    }
+    )?;
     let (m, se) = mean_se(&ratios);
     measured_over(
         m,

@@ -403,22 +403,11 @@ pub(super) fn ramp_follows_beyond(i: &Input) -> Outcome {
             "the ramp has no step beyond |f2| = 1e-3; {note}"
         )));
     }
-    let means = packing_means(&steps, |r| {
-        (r.response.stress.p_b - r.response.stress.p_l) / r.response.stress.s_l.powi(2)
-    });
-    let (m, se) = mean_se(&means);
-    let r = ratio_of(
-        Estimate {
-            value: m,
-            stderr: se,
-        },
-        a,
-    );
-    let each: Vec<f64> = means.iter().map(|v| v / a.value).collect();
+    let (r, each) = dilation_over(&steps, a);
     measured_over(
         r.value,
         r.stderr,
-        format!("(P_b − P_l)/S_l² over the ramp steps at |f2| ∈ {beyond:?} ({} steps, {} packings) over Fig. 3b's α = {:.0}; {note}", steps.len(), means.len(), a.value),
+        format!("(P_b − P_l)/S_l² over the ramp steps at |f2| ∈ {beyond:?} ({} steps, {} packings) over Fig. 3b's α = {:.0}; {note}", steps.len(), each.len(), a.value),
         spread_of(s, &each),
     )
 }
@@ -443,6 +432,26 @@ pub(super) fn ramp_avalanches(i: &Input) -> Outcome {
     )
 }
 
+/// `(P_b − P_l)/S_l²` of `steps`, one mean per packing (the packings are the independent
+/// samples), over `a`: the ratio with its standard error, and each packing's ratio.
+fn dilation_over(steps: &[&Row], a: Estimate) -> (Estimate, Vec<f64>) {
+    let means = packing_means(steps, |r| {
+        (r.response.stress.p_b - r.response.stress.p_l) / r.response.stress.s_l.powi(2)
+    });
+    let (m, se) = mean_se(&means);
+    let each = means.iter().map(|v| v / a.value).collect();
+    (
+        ratio_of(
+            Estimate {
+                value: m,
+                stderr: se,
+            },
+            a,
+        ),
+        each,
+    )
+}
+
 /// `(P_b − P_l)/S_l²` over the ramp's small steps, over α of the second estimand (Fig. 3b).
 pub(super) fn ramp_follows_alpha(i: &Input) -> Outcome {
     let (a, _) = paper_estimate(i, 1)?;
@@ -452,22 +461,11 @@ pub(super) fn ramp_follows_alpha(i: &Input) -> Outcome {
         .copied()
         .filter(|r| r.f2.abs() <= 1e-3 * 1.001 && r.f2.abs() >= 2e-4)
         .collect();
-    let means = packing_means(&small, |r| {
-        (r.response.stress.p_b - r.response.stress.p_l) / r.response.stress.s_l.powi(2)
-    });
-    let (m, se) = mean_se(&means);
-    let r = ratio_of(
-        Estimate {
-            value: m,
-            stderr: se,
-        },
-        a,
-    );
-    let each: Vec<f64> = means.iter().map(|v| v / a.value).collect();
+    let (r, each) = dilation_over(&small, a);
     measured_over(
         r.value,
         r.stderr,
-        format!("(P_b − P_l)/S_l² over ramp steps with 2e-4 ≤ |f2| ≤ 1e-3 ({} steps, {} packings) over Fig. 3b's α = {:.0}; {note}", small.len(), means.len(), a.value),
+        format!("(P_b − P_l)/S_l² over ramp steps with 2e-4 ≤ |f2| ≤ 1e-3 ({} steps, {} packings) over Fig. 3b's α = {:.0}; {note}", small.len(), each.len(), a.value),
         spread_of(i.scene(0)?, &each),
     )
 }
