@@ -37,10 +37,10 @@ pub fn draw(id: FigureId) -> Draw {
 }
 
 /// Every figure drawn from the run's data, or why it was not.
-pub fn draw_all(d: &AuditData) -> Vec<(&'static str, Result<String, String>)> {
+pub fn draw_all(d: &AuditData) -> Vec<(&'static str, Result<String, PlotError>)> {
     FigureId::ALL
         .iter()
-        .map(|&f| (f.name(), draw(f)(d).map_err(|e| e.to_string())))
+        .map(|&f| (f.name(), draw(f)(d)))
         .collect()
 }
 

@@ -7,6 +7,7 @@ use super::document::{
     anchor, code, emph, heading, link, number, strong, text, Block, Rendered, Spans, Table,
     TableRow,
 };
+use super::plots::PlotError;
 use super::run_record::RunRecord;
 use crate::audit::claims::{record, AuditRow, ClaimKind, ClaimTest, Section, Tally, Verdict};
 use crate::audit::figure::FigureId;
@@ -232,7 +233,7 @@ fn decide_table(rows: &[AuditRow]) -> Block {
 fn headline(
     rows: &[AuditRow],
     variant: Option<Variant>,
-    figs: &[(&str, Result<String, String>)],
+    figs: &[(&str, Result<String, PlotError>)],
 ) -> Block {
     let (claims, elsewhere): (Vec<&AuditRow>, Vec<&AuditRow>) = rows
         .iter()
@@ -267,7 +268,7 @@ fn headline(
     if let Some((name, svg)) = figs.iter().find(|(n, _)| *n == FigureId::Fig3b.name()) {
         blocks.push(Block::Figure {
             name: name.to_string(),
-            svg: svg.clone(),
+            svg: rendered(svg),
             anchor: false,
         });
     }
@@ -287,7 +288,7 @@ const FIGURES: &str = "Figures";
 pub fn document(
     rows: &[AuditRow],
     run: &RunRecord,
-    figs: &[(&str, Result<String, String>)],
+    figs: &[(&str, Result<String, PlotError>)],
 ) -> Vec<Block> {
     let sections: Vec<(&str, Vec<&AuditRow>)> = sections(rows)
         .into_iter()
@@ -346,7 +347,7 @@ pub fn document(
     ]);
     doc.extend(figs.iter().map(|(name, svg)| Block::Figure {
         name: name.to_string(),
-        svg: svg.clone(),
+        svg: rendered(svg),
         anchor: true,
     }));
     doc
@@ -363,4 +364,9 @@ pub fn page(doc: &[Block]) -> String {
          #headline{{border:2px solid #333;padding:8px;margin:12px 0}}</style></head><body>\n{}</body></html>\n",
         super::document::html(doc)
     )
+}
+
+/// A figure's SVG, or why it was not drawn as the report says it.
+fn rendered(svg: &Result<String, PlotError>) -> Result<String, String> {
+    svg.as_ref().map(Clone::clone).map_err(|e| e.to_string())
 }

@@ -9,6 +9,7 @@ use super::document::{markdown, Rendered};
 use super::figures::draw_all;
 use super::findings::findings;
 use super::layout::{document, evidence, page};
+use super::plots::PlotError;
 use super::run_record::RunRecord;
 use crate::audit::claims::{
     judge_all, measure_claims, Absence, AuditRow, Claim, MeasurementRecord, Verdict,
@@ -130,11 +131,11 @@ pub fn report_from(from: &Path, out: &Path, claims: &[Claim]) -> Result<Vec<Audi
         ),
     })?;
     let rows = judge_all(claims, &run.measurements);
-    let figs: Vec<(&str, std::result::Result<String, String>)> = FIGURES
+    let figs: Vec<(&str, std::result::Result<String, PlotError>)> = FIGURES
         .iter()
         .map(|&name| {
             let svg = std::fs::read_to_string(from.join(format!("{name}.svg")))
-                .map_err(|_| "not drawn by the run".to_string());
+                .map_err(|_| PlotError::NotDrawnByTheRun);
             (name, svg)
         })
         .collect();
@@ -148,7 +149,7 @@ fn compose(
     dir: &Path,
     rows: &[AuditRow],
     run: &RunRecord,
-    figs: &[(&str, std::result::Result<String, String>)],
+    figs: &[(&str, std::result::Result<String, PlotError>)],
 ) -> Result<()> {
     let records: Vec<CsvRow> = rows
         .iter()

@@ -19,6 +19,9 @@ pub enum PlotError {
     /// The SVG backend failed.
     #[error("drawing failed: {0}")]
     Backend(String),
+    /// `report --from`: the run left no `NAME.svg` for it.
+    #[error("not drawn by the run")]
+    NotDrawnByTheRun,
 }
 
 impl From<&str> for PlotError {
