@@ -33,6 +33,8 @@ enum Command {
     Respond(cli::respond::RespondArgs),
     /// Run a scene (embedded name or TOML file): sweeps, fits, relaxations.csv, summary.json.
     Run(cli::run::RunArgs),
+    /// A scene's relaxations by isojam and by LAMMPS from the same start states, each pair classified.
+    Crosscheck(cli::crosscheck::CrosscheckArgs),
     /// Error of α against CPU seconds over N, tolerance, packings and method; Pareto front.
     SpeedAccuracy(cli::speed::SpeedArgs),
     /// FIRE's time step against cost and outcome on one packing.
@@ -107,6 +109,7 @@ fn main() {
         Command::Moduli(args) => cli::moduli::run(args, cli.json),
         Command::Respond(args) => cli::respond::run(args, cli.json),
         Command::Run(args) => cli::run::run(args, cli.json),
+        Command::Crosscheck(args) => cli::crosscheck::run(args, cli.json),
         Command::SpeedAccuracy(args) => cli::speed::run(args, cli.json),
         Command::FireStep(args) => cli::fire_step::run(args, cli.json),
         Command::PackCost(args) => cli::cost::run_cost(args, cli.json),

@@ -2,6 +2,7 @@
 //! scaling sweep, and the method studies the report draws. Collected once; every claim is a
 //! function of it (its record's measurement in [`super::table`]).
 
+use super::engine::EngineSwitch;
 use super::table::Record;
 use crate::contact::Law;
 use crate::experiments::fire_step::{self, FireStepRow};
@@ -344,6 +345,9 @@ pub struct Switches {
     /// Every scene's ring-edge rule `forcing.edge` instead of its own (`None`: the scenes'
     /// own, [`EdgeRule::default`]); docs/verdicts.md measures the freeze count's path noise.
     pub edge: Option<EdgeRule>,
+    /// `--engine` and `--scenes`: the engine that relaxes which scenes (isojam's own by
+    /// default).
+    pub engine: EngineSwitch,
 }
 
 impl Default for Switches {
@@ -351,6 +355,7 @@ impl Default for Switches {
         Switches {
             early_stop: true,
             edge: None,
+            engine: EngineSwitch::default(),
         }
     }
 }
@@ -374,6 +379,7 @@ pub(super) fn audit_scenes(variant: Variant, switches: Switches) -> Result<Vec<(
         .map(|&id| {
             let mut sc = Scene::load(id.name())?.variant(variant.quick());
             switches.apply(&mut sc);
+            switches.engine.apply(id, &mut sc);
             if variant == Variant::Full && id == SceneId::Fig3b {
                 // the packing scatter of the first paper-size audit (α = 4120 ± 820 over
                 // three packings, two orientations each) puts α's 15 % target at six packings
@@ -649,6 +655,7 @@ mod tests {
                 Switches {
                     early_stop: false,
                     edge: Some(edge),
+                    ..Switches::default()
                 },
                 edge,
             ),

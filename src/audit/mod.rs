@@ -9,9 +9,11 @@
 //! to Markdown and to HTML.
 
 pub mod claims;
+pub mod crosscheck;
 pub mod data;
 pub mod decide;
 pub mod document;
+pub mod engine;
 pub mod fig3_claims;
 pub mod figures;
 pub mod findings;

@@ -6,10 +6,12 @@ use crate::theory::continuum::{alpha, log_space, PoissonMode, PowerLaw};
 use plotters::prelude::*;
 
 mod chart;
+mod crosscheck;
 mod methods;
 mod range;
 pub use chart::PlotError;
 use chart::{axes, draw_series, err, loglog, plot, svg, Axis, Chart, Scale, Series};
+pub use crosscheck::crosscheck_differences;
 pub use methods::{anneal_schedule, fig_s10a, fig_s10d, hl_flow, packing_cost, speed_accuracy};
 pub use range::{fig3b_range_alpha, fig3b_range_b};
 

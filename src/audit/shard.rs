@@ -11,6 +11,7 @@ use super::data::{
     AuditData, Batch, Switches, Variant,
 };
 use super::decide::{second_stage_batch, stage_data};
+use super::engine::EngineSwitch;
 use crate::experiments::run::{assemble, execute, make_packings, Outcome, Packings, Plan};
 use crate::experiments::scene::Scene;
 use crate::forcing::EdgeRule;
@@ -53,7 +54,7 @@ impl std::fmt::Display for ShardOf {
 }
 
 /// What identifies the plan a shard belongs to: the audit's variant and switches (early stop,
-/// edge rule),
+/// edge rule, engine),
 /// and the plan's packings (by folder name) and task count, so that shards of different
 /// audits, or of different versions of the scenes, are never merged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -63,6 +64,9 @@ pub struct PlanId {
     /// The ring-edge rule of `--edge` ([`EdgeRule`]'s form), absent for the scenes' own.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub edge: Option<String>,
+    /// `--engine` and `--scenes`, absent for isojam's own on every scene.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<EngineSwitch>,
     pub packings: Vec<String>,
     pub tasks: usize,
     /// The packings of `--decide`'s second stage, when the shards slice it (absent for an
@@ -80,6 +84,7 @@ impl PlanId {
             variant: variant.label().into(),
             early_stop: switches.early_stop,
             edge: switches.edge.map(|e| e.to_string()),
+            engine: (!switches.engine.is_default()).then_some(switches.engine),
             packings: plan.packings.iter().map(|k| folder_name(&k.dir)).collect(),
             tasks: plan.tasks.len(),
             second_stage: None,
@@ -90,7 +95,7 @@ impl PlanId {
     fn of_second_stage(k: usize, scenes: &[Scene], plan: &Plan) -> PlanId {
         let switches = Switches {
             early_stop: scenes.iter().all(|s| s.relax.early_stop),
-            edge: None,
+            ..Switches::default()
         };
         PlanId {
             variant: SECOND_STAGE.into(),
@@ -104,6 +109,7 @@ impl PlanId {
         Ok(Switches {
             early_stop: self.early_stop,
             edge: self.edge.as_deref().map(EdgeRule::parse).transpose()?,
+            engine: self.engine.unwrap_or_default(),
         })
     }
 }

@@ -2,6 +2,7 @@
 
 use clap::Args;
 use isojam::contact::Law;
+use isojam::experiments::engine::Engine;
 use isojam::experiments::response::ResponseSpec;
 use isojam::forcing::EdgeRule;
 use isojam::geometry::WallCurvature;
@@ -27,6 +28,34 @@ pub fn protocol(s: &str) -> Result<Protocol, String> {
 /// `--forcing dynamic|frozen|dynamic-then-frozen[:N]|dynamic-until-still[:N]`.
 pub fn edge(s: &str) -> Result<EdgeRule, String> {
     EdgeRule::parse(s).map_err(|e| e.to_string())
+}
+
+/// `--engine isojam|lammps` and `--ranks R` (`run`, `audit`).
+#[derive(Debug, Args)]
+pub struct EngineArgs {
+    /// The engine that relaxes the scenes' relaxations: isojam (its own minimiser) or lammps
+    /// (the generated ring deck, `min_style fire`, run by ISOJAM_LMP, default lmp; every end
+    /// state measured with isojam's observables). The packings, rings, amplitudes, edge rule
+    /// and force threshold are the same.
+    #[arg(long, default_value = "isojam", value_parser = ["isojam", "lammps"])]
+    pub engine: String,
+    /// MPI ranks of each LAMMPS relaxation (--engine lammps; ISOJAM_MPIRUN launches them).
+    #[arg(long, default_value_t = 1)]
+    pub ranks: usize,
+}
+
+impl EngineArgs {
+    /// The engine asked for (`--ranks` other than 1 only with `--engine lammps`).
+    pub fn engine(&self) -> isojam::Result<Engine> {
+        if self.engine == "isojam" && self.ranks != 1 {
+            return Err(isojam::IsojamError::invalid(
+                "ranks",
+                self.ranks,
+                "1 with --engine isojam (ranks are LAMMPS's MPI ranks: add --engine lammps)",
+            ));
+        }
+        Engine::parse(&self.engine, self.ranks)
+    }
 }
 
 /// The ring forcing of Eq. A1 and its relaxation tolerance (`respond`, `decks --r-in`).

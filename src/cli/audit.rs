@@ -3,6 +3,7 @@
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use isojam::audit::engine::EngineSwitch;
 use isojam::audit::report::pm;
 use isojam::audit::shard::{is_shard, merge_shards, run_shard, ShardOf};
 use isojam::audit::{
@@ -10,6 +11,7 @@ use isojam::audit::{
     RunRecord, Tally, Variant, CLAIMS_TOML,
 };
 use isojam::audit::{AuditData, Switches};
+use isojam::experiments::engine::Engine;
 use isojam::experiments::run::RelaxationTime;
 use isojam::forcing::EdgeRule;
 use std::path::PathBuf;
@@ -55,6 +57,38 @@ pub struct AuditArgs {
     /// written to DIR/decide/shard-K-of-N/ (no top-up).
     #[arg(long, value_name = "K/N")]
     pub shard: Option<ShardOf>,
+    #[command(flatten)]
+    pub engine: super::args::EngineArgs,
+    /// With --engine lammps: only these scenes (comma-separated, e.g. fig3b,s4-s6) are relaxed
+    /// by LAMMPS, the others by isojam; default every scene of the audit.
+    #[arg(long, value_name = "LIST")]
+    pub scenes: Option<String>,
+}
+
+/// The engine switch of `a` for the audit `variant`, checked before any work starts: a LAMMPS
+/// that cannot run here is refused naming ISOJAM_LMP, `--scenes` must name the audit's own
+/// scenes and needs `--engine lammps`, and `--decide` runs isojam's engine only.
+fn engine_switch(a: &AuditArgs, variant: Variant) -> anyhow::Result<EngineSwitch> {
+    let engine = a.engine.engine()?;
+    if engine == Engine::Isojam {
+        if let Some(list) = &a.scenes {
+            return Err(isojam::IsojamError::invalid(
+                "scenes",
+                list,
+                "only with --engine lammps (the scenes LAMMPS relaxes)",
+            )
+            .into());
+        }
+        return Ok(EngineSwitch::default());
+    }
+    if a.decide {
+        anyhow::bail!(
+            "invalid parameter `engine` = {}: allowed isojam with --decide (the second stage runs isojam's engine)",
+            engine.name()
+        );
+    }
+    engine.check()?;
+    Ok(EngineSwitch::new(engine, a.scenes.as_deref(), variant)?)
 }
 
 /// A duration in seconds from `900`, `900s`, `20m` or `1h`.
@@ -82,6 +116,12 @@ fn parse_duration(text: &str) -> Result<f64, String> {
 pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let claims = parse_claims(CLAIMS_TOML)?;
+    let variant = match (a.full, a.quick) {
+        (true, _) => Variant::Full,
+        (_, true) => Variant::Quick,
+        _ => Variant::Paper,
+    };
+    let engine = engine_switch(a, variant)?;
     // before any work starts (an unwritable --out used to compute for minutes first): the
     // folder can be written, and no other audit or run is using it
     if let (true, Some(shard)) = (a.decide, a.shard) {
@@ -90,11 +130,6 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     isojam::io::check_writable_dir(&a.out)
         .with_context(|| format!("--out {} cannot hold the audit", a.out.display()))?;
     let _lock = isojam::io::DirLock::acquire(&a.out, "isojam audit")?;
-    let variant = match (a.full, a.quick) {
-        (true, _) => Variant::Full,
-        (_, true) => Variant::Quick,
-        _ => Variant::Paper,
-    };
     let bar = Mutex::new(ProgressBar::new(0));
     if let Ok(b) = bar.lock() {
         b.set_style(
@@ -113,6 +148,7 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     let switches = Switches {
         early_stop: !a.no_early_stop,
         edge: a.edge,
+        engine,
     };
     let pilot = if a.decide {
         pilot(&a.out, &claims)

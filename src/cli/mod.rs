@@ -5,6 +5,7 @@ pub mod audit;
 pub mod bench;
 pub mod contacts;
 pub mod cost;
+pub mod crosscheck;
 pub mod decks;
 pub mod fire_step;
 pub mod interchange;

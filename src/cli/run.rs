@@ -37,17 +37,24 @@ pub struct RunArgs {
     /// dynamic-then-frozen:N or dynamic-until-still[:N]).
     #[arg(long, value_parser = super::args::edge, value_name = "RULE")]
     pub edge: Option<EdgeRule>,
+    #[command(flatten)]
+    pub engine: super::args::EngineArgs,
 }
 
 /// Runs `isojam run`.
 pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
     use super::args::{refuse_output_over_input, Place};
+    let engine = a.engine.engine()?;
+    // before anything is made: the engine can run here (a missing lmp names ISOJAM_LMP)
+    engine.check()?;
     let mut scene = Scene::load(&a.scene)?;
     Switches {
         early_stop: scene.relax.early_stop && !a.no_early_stop,
         edge: a.edge,
+        ..Switches::default()
     }
     .apply(&mut scene);
+    scene.relax.engine = engine;
     let cache = a.packings.clone().unwrap_or_else(|| a.out.join("packings"));
     if !EMBEDDED.iter().any(|(n, _)| *n == a.scene) {
         refuse_output_over_input(
@@ -104,6 +111,7 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
     )?;
     let summary = serde_json::json!({
         "scene": result.scene,
+        "engine": engine.name(),
         "paper": scene.paper,
         "quick": result.quick,
         "failed": result.failed,
@@ -120,7 +128,7 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
         println!("{summary}");
     } else {
         println!(
-            "{} ({}): {} relaxations in {:.1} s -> {}",
+            "{} ({}, relaxed by {engine}): {} relaxations in {:.1} s -> {}",
             result.scene,
             scene.paper,
             result.rows.len(),

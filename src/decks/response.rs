@@ -74,14 +74,8 @@ pub fn lammps_response(
         name,
         "isojam (LAMMPS ring response)",
     )?;
-    deck.write(dir)?;
-    let log = run_lammps_ranks(dir, deck.input(), ranks)?;
-    let dump_path = dir.join(final_dump(name));
-    let m = minimize_log(&log).ok_or_else(|| IsojamError::BadInput {
-        path: dump_path.clone(),
-        message: "no minimisation summary in the log".into(),
-    })?;
-    let state = read_final_state(packing, &dump_path)?;
+    let (log, m) = run_relax_deck(&deck, dir, ranks)?;
+    let state = read_final_state(packing, &dir.join(final_dump(name)))?;
     let r = measure_final_state(packing, spec, &state)?;
     Ok(EngineResponse {
         engine: lammps_version(&log).unwrap_or_else(|| "LAMMPS".into()),
@@ -93,6 +87,23 @@ pub fn lammps_response(
         stopping: m.stopping,
         seconds: m.loop_seconds,
     })
+}
+
+/// Writes relaxation deck `deck` (of [`fire_relax`] or [`ring_deck`]) into `dir` and runs
+/// LAMMPS there on `ranks`: its log and its minimisation summary (the stages of a freezing
+/// ring combined, [`minimize_log`]). The final dump is left in `dir`.
+pub fn run_relax_deck(
+    deck: &super::Deck,
+    dir: &Path,
+    ranks: usize,
+) -> Result<(String, super::parse::MinimizeLog)> {
+    deck.write(dir)?;
+    let log = run_lammps_ranks(dir, deck.input(), ranks)?;
+    let m = minimize_log(&log).ok_or_else(|| IsojamError::BadInput {
+        path: dir.join("log.lammps"),
+        message: "no minimisation summary in the log".into(),
+    })?;
+    Ok((log, m))
 }
 
 /// The final state of another engine's ring relaxation of a packing, read from its final dump
@@ -109,6 +120,17 @@ pub struct FinalState {
 /// `x`, `y`, `v_member`; a `radius` (or else `type`) column, when present, must give each
 /// disk the packing's radius — a dump of another packing is refused.
 pub fn read_final_state(packing: &Packing, path: &Path) -> Result<FinalState> {
+    read_final(packing, path, true)
+}
+
+/// The final positions by isojam id of a relaxation deck of `packing` with or without a ring,
+/// read from its final dump at `path` as [`read_final_state`] reads it (no `v_member` needed).
+pub fn read_final_positions(packing: &Packing, path: &Path) -> Result<Vec<Vec2>> {
+    read_final(packing, path, false).map(|s| s.pos)
+}
+
+/// [`read_final_state`]; without `ring`, no `v_member` column is read (every `member` false).
+fn read_final(packing: &Packing, path: &Path, ring: bool) -> Result<FinalState> {
     let bad = |message: String| IsojamError::BadInput {
         path: path.to_path_buf(),
         message,
@@ -125,13 +147,14 @@ pub fn read_final_state(packing: &Packing, path: &Path) -> Result<FinalState> {
     let need = |c: &str| {
         named(c).ok_or_else(|| {
             bad(format!(
-                "no `{c}` column (has {:?}; a ring deck of `isojam decks --r-in` dumps {})",
+                "no `{c}` column (has {:?}; a relaxation deck of `isojam decks` dumps {})",
                 dump.columns,
-                super::lammps::final_columns(true)
+                super::lammps::final_columns(ring)
             ))
         })
     };
-    let (cid, cx, cy, cm) = (need("id")?, need("x")?, need("y")?, need("v_member")?);
+    let (cid, cx, cy) = (need("id")?, need("x")?, need("y")?);
+    let cm = if ring { Some(need("v_member")?) } else { None };
     let radii = super::lammps::radius_types(packing);
     for (i, row) in dump.rows.iter().enumerate() {
         if row[cid] != (i + 1) as f64 {
@@ -161,7 +184,11 @@ pub fn read_final_state(packing: &Packing, path: &Path) -> Result<FinalState> {
     }
     Ok(FinalState {
         pos: dump.rows.iter().map(|r| Vec2::new(r[cx], r[cy])).collect(),
-        member: dump.rows.iter().map(|r| r[cm] > 0.5).collect(),
+        member: dump
+            .rows
+            .iter()
+            .map(|r| cm.is_some_and(|c| r[c] > 0.5))
+            .collect(),
     })
 }
 
@@ -179,13 +206,15 @@ pub struct MeasuredState {
     pub max_force: f64,
 }
 
-/// The ring forces on the members of `state` (Eq. A1 at their final positions).
+/// The ring forces on the members of `state` (Eq. A1 at their final positions, the dipole
+/// along `spec.theta0`).
 fn applied_forces(
     spec: &ResponseSpec,
     packing: &Packing,
     state: &FinalState,
 ) -> Result<Vec<(usize, Vec2)>> {
-    let ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, &packing.disks.pos)?;
+    let ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, &packing.disks.pos)?
+        .oriented(spec.theta0)?;
     Ok(state
         .member
         .iter()
@@ -222,6 +251,18 @@ pub fn measure_final_state(
             "0 (the decks' forcing is f0 + 2 f2 cos 2θ, its dipole along x)",
         ));
     }
+    measure_state(packing, spec, state).map(|(m, _)| m)
+}
+
+/// [`measure_final_state`] of a final state in the packing's own frame with the dipole along
+/// `spec.theta0` (a deck's final state turned back by the caller when the deck's packing was
+/// turned to put the dipole along x), and the eigenbasis of its σ^l (the basis an unloaded
+/// state's offsets are read in, [`crate::experiments::response::Unloading::of`]).
+pub fn measure_state(
+    packing: &Packing,
+    spec: &ResponseSpec,
+    state: &FinalState,
+) -> Result<(MeasuredState, nalgebra::Matrix2<f64>)> {
     let applied = applied_forces(spec, packing, state)?;
     let mut fin = System::new(packing.field(), packing.disks.clone());
     fin.disks.pos = state.pos.clone();
@@ -234,9 +275,10 @@ pub fn measure_final_state(
         &applied,
         &spec.shells(packing.arena.r_out()),
     );
-    Ok(MeasuredState {
+    let measured = MeasuredState {
         stress: StressResponse::of(&m, applied.len(), spec.r_in),
         displacement: DisplacementStats::of(&m),
         max_force,
-    })
+    };
+    Ok((measured, m.basis))
 }

@@ -36,8 +36,13 @@ fn run_engine(mut cmd: Command, dir: &Path, log: &str, what: &str) -> Result<Str
     Ok(text)
 }
 
+/// Whether `exe` names a program: one on PATH, or (a path) an existing file.
+fn found(exe: &str) -> bool {
+    on_path(exe) || (exe.contains('/') && Path::new(exe).is_file())
+}
+
 fn require(exe: &str, what: &str, package: &str) -> Result<()> {
-    if on_path(exe) || (exe.contains('/') && Path::new(exe).is_file()) {
+    if found(exe) {
         Ok(())
     } else {
         Err(IsojamError::NotConverged {
@@ -137,8 +142,7 @@ pub fn run_lammps(dir: &Path, input: &str) -> Result<String> {
 
 /// Whether the LAMMPS executable of [`Launcher::from_env`] is on PATH (or an existing path).
 pub fn lammps_available() -> bool {
-    let lmp = Launcher::from_env().lmp;
-    on_path(&lmp) || (lmp.contains('/') && Path::new(&lmp).is_file())
+    found(&Launcher::from_env().lmp)
 }
 
 /// Whether the MPI launcher of [`Launcher::from_env`] is on PATH (or an existing path).
@@ -146,7 +150,30 @@ pub fn mpirun_available() -> bool {
     Launcher::from_env()
         .mpirun
         .first()
-        .is_some_and(|m| on_path(m) || (m.contains('/') && Path::new(m).is_file()))
+        .is_some_and(|m| found(m))
+}
+
+/// Checks, before any work starts, that LAMMPS can be launched on `ranks` ranks as
+/// [`Launcher::from_env`] launches it: the executable (named by [`LMP_ENV`]) and, for more
+/// than one rank, the MPI launcher ([`MPIRUN_ENV`]). The error names the variable to set.
+pub fn check_lammps(ranks: usize) -> Result<()> {
+    let launcher = Launcher::from_env();
+    if !found(&launcher.lmp) {
+        return Err(IsojamError::invalid(
+            LMP_ENV,
+            &launcher.lmp,
+            "a LAMMPS executable: a program on PATH or the path of one (default `lmp`; set ISOJAM_LMP to name another, e.g. lmp_mpi; Debian: apt-get install lammps)",
+        ));
+    }
+    let mpirun = launcher.mpirun.first().map_or("", String::as_str);
+    if ranks > 1 && !found(mpirun) {
+        return Err(IsojamError::invalid(
+            MPIRUN_ENV,
+            mpirun,
+            format!("an MPI launcher for {ranks} ranks: a program on PATH or the path of one (default `mpirun`; set ISOJAM_MPIRUN, e.g. srun; Debian: apt-get install openmpi-bin), or --ranks 1"),
+        ));
+    }
+    Ok(())
 }
 
 /// Runs LAMMPS on `ranks` MPI ranks through [`Launcher::from_env`] (`mpirun -n K lmp …` when

@@ -1,5 +1,7 @@
 //! Experiments: sweeps over scenes and the fits that summarise them.
 
+pub mod crosscheck;
+pub mod engine;
 pub mod fire_step;
 pub mod fit;
 pub mod forcing_range;

@@ -83,6 +83,35 @@ pub struct Unloading {
     pub residual_s_b: Option<f64>,
 }
 
+/// The unloaded state is relaxed to this multiple of the loaded relaxation's force threshold:
+/// forces balanced to 1e-8 of a contact force fix the offset to 1e-4 of the smallest signals
+/// the scenes fit (f2 = 1e-6 in the tests), and the threshold stays meaningful when the
+/// unloaded state unjams (one relative to its own vanishing mean contact force never is met).
+pub const UNLOAD_THRESHOLD: f64 = 10.0;
+
+impl Unloading {
+    /// The offsets `unloaded` (the relaxed state with the forcing removed) keeps against
+    /// `init`: σ^b at `r_shell` in the loaded response's `basis` (the eigenbasis of its σ^l),
+    /// and the farthest initial non-rattler from home, rotation removed. Only σ^b and the
+    /// positions are needed, not a full measurement.
+    pub fn of(
+        init: &crate::observables::ring_response::InitialState,
+        unloaded: &mut System,
+        basis: &nalgebra::Matrix2<f64>,
+        r_in: f64,
+        r_shell: f64,
+    ) -> Unloading {
+        let contacts = unloaded.contacts();
+        let u = BackRotated::of(init, &unloaded.disks, contacts, r_in, r_shell);
+        let stress = decompose(&u.sigma_b, basis);
+        Unloading {
+            residual_displacement: Some(u.farthest_from_home(init)),
+            residual_p_b: Some(stress.p),
+            residual_s_b: Some(stress.s),
+        }
+    }
+}
+
 /// Default of the elastic rule: at least 95 % of the initial contacts kept. A weakly jammed
 /// packing loses a few contacts smoothly under small forcing (0.1–2 % at f2 ≤ 1e-4 on the
 /// N = 500, Δφ = 0.03 packing of the stability map); a plastic avalanche loses 20 % or more at
@@ -255,28 +284,20 @@ pub fn respond_from(
     chattering.sort_by(|a, b| b.flips.cmp(&a.flips).then(a.id.cmp(&b.id)));
     chattering.truncate(20);
     // only a converged response is tested for reversibility (the others enter no fit); the
-    // unloaded state is relaxed to the loaded one's force threshold, which stays meaningful
-    // when the unloaded state unjams (a threshold relative to its own vanishing mean contact
-    // force never is met)
-    let ring_intact = ring.spread(&sys.disks.pos) <= MEAN_DIAMETER;
-    let residual = if spec.unload && relaxation.termination == Termination::Converged && ring_intact
-    {
-        let mut unloaded = sys.clone();
-        // 10 × the loaded threshold: forces balanced to 1e-8 of a contact force fix the
-        // offset to 1e-4 of the smallest signals the scenes fit (f2 = 1e-6 in the tests)
-        let anchored = Criteria {
-            tolerance: Tolerance::Absolute(10.0 * relaxation.threshold),
-            ..criteria
+    // unloaded state is relaxed to [`UNLOAD_THRESHOLD`] × the loaded one's force threshold
+    let ring_intact = crate::forcing::ring::ring_intact(&sys.disks.pos, ring.members(), spec.r_in);
+    let unloading =
+        if spec.unload && relaxation.termination == Termination::Converged && ring_intact {
+            let mut unloaded = sys.clone();
+            let anchored = Criteria {
+                tolerance: Tolerance::Absolute(UNLOAD_THRESHOLD * relaxation.threshold),
+                ..criteria
+            };
+            relax(&mut unloaded, &mut NoExternal, anchored)?.into_result()?;
+            Unloading::of(&init, &mut unloaded, &m.basis, spec.r_in, r_shell)
+        } else {
+            Unloading::default()
         };
-        relax(&mut unloaded, &mut NoExternal, anchored)?.into_result()?;
-        // only the unloaded state's σ^b and positions are needed, not a full measurement
-        let contacts = unloaded.contacts();
-        let u = BackRotated::of(&init, &unloaded.disks, contacts, spec.r_in, r_shell);
-        let stress = decompose(&u.sigma_b, &m.basis);
-        Some((u.farthest_from_home(&init), stress))
-    } else {
-        None
-    };
     let response = Response {
         f0: spec.f0,
         f2: spec.f2,
@@ -291,11 +312,7 @@ pub fn respond_from(
             ring_intact,
         },
         displacement: DisplacementStats::of(&m),
-        unloading: Unloading {
-            residual_displacement: residual.map(|r| r.0),
-            residual_p_b: residual.map(|r| r.1.p),
-            residual_s_b: residual.map(|r| r.1.s),
-        },
+        unloading,
         chattering,
     };
     Ok((

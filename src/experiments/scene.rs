@@ -7,6 +7,7 @@
 //! keys, names outside the allowed ones and values out of range are
 //! [`IsojamError::Scene`] errors naming the key, the value and what is allowed.
 
+use super::engine::Engine;
 use super::response::Method;
 use crate::contact::Law;
 use crate::forcing::EdgeRule;
@@ -48,7 +49,15 @@ pub fn r_out_bound(n: usize) -> f64 {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PackingTable {
+    /// Packing folders made elsewhere (`isojam pack`, `isojam import --lammps-data`, …) to run
+    /// the scene on instead of generating its packings: each read as it is (N, seed, law and
+    /// state its own), never written. Relative paths are from the scene file's folder. With
+    /// folders, `n` and `seeds` are absent and `dphi` names the Δφ the packings are grouped
+    /// under.
+    #[serde(default)]
+    pub folders: Vec<std::path::PathBuf>,
     /// Disk counts (one packing set per N).
+    #[serde(default)]
     pub n: Vec<usize>,
     /// Distances above jamming, read by `dphi_convention`.
     pub dphi: Vec<f64>,
@@ -64,6 +73,7 @@ pub struct PackingTable {
     #[serde(default)]
     pub wall: WallCurvature,
     /// Seeds of independent packings.
+    #[serde(default)]
     pub seeds: Vec<u64>,
     /// The annealing schedule (`protocol = "anneal"`); the default's when absent.
     #[serde(default)]
@@ -200,6 +210,10 @@ pub struct RelaxTable {
     /// (`forcing.ramp`) a step that stops early starts the next step from where it stopped.
     #[serde(default = "default_early_stop")]
     pub early_stop: bool,
+    /// The engine that relaxes the scene (isojam's own by default; CLI `--engine lammps`):
+    /// not a key of the scene's TOML, set by the command that runs it.
+    #[serde(skip)]
+    pub engine: Engine,
 }
 
 impl RelaxTable {
@@ -241,6 +255,7 @@ impl Default for RelaxTable {
             unload: default_unload(),
             max_iterations: None,
             early_stop: default_early_stop(),
+            engine: Engine::default(),
         }
     }
 }
@@ -329,7 +344,15 @@ impl Scene {
                 }
             }
         })?;
-        Scene::parse(&text, name_or_path)
+        let mut scene = Scene::parse(&text, name_or_path)?;
+        // a scene's own packing folders are found from where the scene file lies
+        let base = path.parent().unwrap_or(std::path::Path::new(""));
+        for dir in &mut scene.packing.folders {
+            if dir.is_relative() {
+                *dir = base.join(&*dir);
+            }
+        }
+        Ok(scene)
     }
 
     /// The scene as run: itself, or with its `[quick]` overrides applied when `quick`.
@@ -407,6 +430,35 @@ impl Scene {
         Ok(())
     }
 
+    /// A scene on its own packing folders: no `n` or `seeds` (each folder's packing has its
+    /// own), and no folder named twice.
+    fn validate_folders(&self) -> Result<()> {
+        let p = &self.packing;
+        for (key, empty) in [
+            ("packing.n", p.n.is_empty()),
+            ("packing.seeds", p.seeds.is_empty()),
+        ] {
+            if !empty {
+                return Err(IsojamError::invalid(
+                    key,
+                    "given with packing.folders",
+                    "absent with packing.folders (each folder's packing has its own N and seed; a [quick] table must not set them either)",
+                ));
+            }
+        }
+        let mut dirs = p.folders.clone();
+        dirs.sort();
+        dirs.dedup();
+        if dirs.len() != p.folders.len() {
+            return Err(IsojamError::invalid(
+                "packing.folders",
+                format!("{:?}", p.folders),
+                "distinct folders (a folder named twice is the same packing counted twice)",
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks every key's range.
     pub fn validate(&self) -> Result<()> {
         if self.version != 2 {
@@ -417,8 +469,12 @@ impl Scene {
             ));
         }
         let p = &self.packing;
+        if !p.folders.is_empty() {
+            self.validate_folders()?;
+        }
         let max = crate::packing::generate::MAX_DISKS;
-        if p.n.is_empty() || p.n.iter().any(|&n| !(2..=max).contains(&n)) {
+        let made = p.folders.is_empty();
+        if made && (p.n.is_empty() || p.n.iter().any(|&n| !(2..=max).contains(&n))) {
             return Err(IsojamError::invalid(
                 "packing.n",
                 format!("{:?}", p.n),
@@ -446,7 +502,7 @@ impl Scene {
                 "own-jamming-point for harmonic packings (the paper's P_init relation is for Hertz contacts)",
             ));
         }
-        if p.seeds.is_empty() {
+        if made && p.seeds.is_empty() {
             return Err(IsojamError::invalid(
                 "packing.seeds",
                 "[]",

@@ -144,6 +144,23 @@ pub struct RingForcing {
 /// comparison with `--no-early-stop` checks that no relaxation that counts is stopped.
 pub const STREAM_DISPLACEMENT: f64 = 5.0 * MEAN_DIAMETER;
 
+/// The largest distance `|ρ − r_in|` of a disk marked in `forced` from the ring's centre line
+/// at positions `pos` (0 when none is marked): beyond `D`, the forced disks no longer form the
+/// ring of Eq. A1 (a frozen membership can let them flow away).
+pub fn spread_of(pos: &[Vec2], forced: &[bool], r_in: f64) -> f64 {
+    pos.iter()
+        .zip(forced)
+        .filter(|(_, &m)| m)
+        .map(|(x, _)| (x.norm() - r_in).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Whether the disks marked in `forced` still form the ring of Eq. A1 at `pos`: every one within
+/// `D` of `r_in` (the `ring_intact` rule of a response, whichever engine relaxed it).
+pub fn ring_intact(pos: &[Vec2], forced: &[bool], r_in: f64) -> bool {
+    spread_of(pos, forced, r_in) <= MEAN_DIAMETER
+}
+
 /// `r ∈ [r_in − D/2, r_in + D/2]`.
 #[inline]
 pub fn in_ring(rho: f64, r_in: f64) -> bool {
@@ -222,7 +239,7 @@ impl RingForcing {
 
     /// Whether a forced disk lies more than `D` from `r_in` at positions `pos`: the ring of
     /// Eq. A1 has flowed, and the relaxation can no longer count (it fails the `ring_intact`
-    /// rule of the ring experiment, `spread(pos) <= D`, at these positions). Only frozen
+    /// rule of the ring experiment, [`ring_intact`], at these positions). Only frozen
     /// memberships are read: a membership still re-evaluated has every forced disk within
     /// `D/2` of `r_in` at the last evaluation, and no step moves a disk by `D/2` (FIRE's
     /// `dmax` is 0.1 D). Reads only the forced disks.
@@ -286,17 +303,6 @@ impl RingForcing {
             }
             _ => false,
         }
-    }
-
-    /// The largest distance `|ρ − r_in|` of a forced disk from the ring's centre line at
-    /// positions `pos` (0 when none is forced): beyond `D`, the forced disks no longer form the
-    /// ring of Eq. A1 (a frozen membership can let them flow away).
-    pub fn spread(&self, pos: &[Vec2]) -> f64 {
-        pos.iter()
-            .zip(&self.members)
-            .filter(|(_, &m)| m)
-            .map(|(x, _)| (x.norm() - self.r_in).abs())
-            .fold(0.0, f64::max)
     }
 
     /// Whether a disk forced now lies more than [`STREAM_DISPLACEMENT`] from its position at

@@ -8,24 +8,60 @@ use crate::Result;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// One packing of a batch: the scene that asks for it first (its packing table makes it), its
-/// `(N, Δφ, seed)` and its cache folder.
+/// One packing of a batch: the scene that asks for it first (its packing table makes it),
+/// where it comes from and its folder.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PackingKey {
     pub scene: usize,
-    pub n: usize,
-    pub dphi: f64,
-    pub seed: u64,
+    pub source: Source,
     pub dir: PathBuf,
 }
 
-/// The `(N, Δφ, seed)` of every packing a scene (already a variant) uses, in the scene's order.
-pub(super) fn packing_keys(sc: &Scene) -> Vec<(usize, f64, u64)> {
+/// Where a packing of a batch comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Source {
+    /// Made by the scene's packing table at `(N, Δφ, seed)`, cached in its folder.
+    Made { n: usize, dphi: f64, seed: u64 },
+    /// A packing folder the scene names (`packing.folders`): read as it is, never made or
+    /// written.
+    Given,
+}
+
+impl PackingKey {
+    /// N of a packing to be made (0 for a given folder): the larger, the sooner it starts.
+    fn size(&self) -> usize {
+        match self.source {
+            Source::Made { n, .. } => n,
+            Source::Given => 0,
+        }
+    }
+}
+
+/// Every packing scene `i` (already a variant) uses, in the scene's order: the folders it names
+/// (`packing.folders`), or each `(N, Δφ, seed)` of its packing table with its folder under
+/// `cache`.
+pub(super) fn scene_keys(i: usize, sc: &Scene, cache: &Path) -> Vec<PackingKey> {
+    if !sc.packing.folders.is_empty() {
+        return sc
+            .packing
+            .folders
+            .iter()
+            .map(|dir| PackingKey {
+                scene: i,
+                source: Source::Given,
+                dir: dir.clone(),
+            })
+            .collect();
+    }
     let mut keys = Vec::new();
     for &n in &sc.packing.n {
-        for &d in &sc.packing.dphi {
+        for &dphi in &sc.packing.dphi {
             for &seed in &sc.packing.seeds {
-                keys.push((n, d, seed));
+                keys.push(PackingKey {
+                    scene: i,
+                    source: Source::Made { n, dphi, seed },
+                    dir: packing_dir(sc, n, dphi, seed, cache),
+                });
             }
         }
     }
@@ -39,16 +75,9 @@ pub fn prepare_packings(scenes: &[Scene], cache: &Path) -> Result<Vec<(PathBuf, 
     let mut keys: Vec<PackingKey> = Vec::new();
     for (i, sc) in scenes.iter().enumerate() {
         sc.validate()?;
-        for (n, dphi, seed) in packing_keys(sc) {
-            let dir = packing_dir(sc, n, dphi, seed, cache);
-            if !keys.iter().any(|k| k.dir == dir) {
-                keys.push(PackingKey {
-                    scene: i,
-                    n,
-                    dphi,
-                    seed,
-                    dir,
-                });
+        for key in scene_keys(i, sc, cache) {
+            if !keys.iter().any(|k| k.dir == key.dir) {
+                keys.push(key);
             }
         }
     }
@@ -69,7 +98,7 @@ pub fn make_packings(
     which: &[usize],
 ) -> Vec<Option<Result<Packing>>> {
     let mut order: Vec<usize> = which.to_vec();
-    order.sort_by_key(|&k| std::cmp::Reverse(keys[k].n));
+    order.sort_by_key(|&k| std::cmp::Reverse(keys[k].size()));
     let made: Vec<(usize, Result<Packing>)> = order
         .par_iter()
         .with_max_len(1)
@@ -85,30 +114,21 @@ pub fn make_packings(
     out
 }
 
-/// The cache folders of every packing a scene (a variant) uses.
+/// The folders of every packing a scene (a variant) uses: its own (`packing.folders`) or
+/// their cache folders under `cache`.
 pub fn packing_dirs(sc: &Scene, cache: &Path) -> Vec<PathBuf> {
-    packing_keys(sc)
+    scene_keys(0, sc, cache)
         .into_iter()
-        .map(|(n, d, seed)| packing_dir(sc, n, d, seed, cache))
+        .map(|k| k.dir)
         .collect()
 }
 
-/// The packing of a scene's first `(N, Δφ, seed)` from `cache` (generated when missing).
+/// The scene's first packing: its first folder, or its first `(N, Δφ, seed)` from `cache`
+/// (generated when missing).
 pub fn first_packing(sc: &Scene, cache: &Path) -> Result<Option<Packing>> {
-    packing_keys(sc)
+    scene_keys(0, sc, cache)
         .first()
-        .map(|&(n, dphi, seed)| {
-            packing_for(
-                sc,
-                &PackingKey {
-                    scene: 0,
-                    n,
-                    dphi,
-                    seed,
-                    dir: packing_dir(sc, n, dphi, seed, cache),
-                },
-            )
-        })
+        .map(|key| packing_for(sc, key))
         .transpose()
 }
 
@@ -125,16 +145,16 @@ pub(super) fn packing_dir(sc: &Scene, n: usize, dphi: f64, seed: u64, cache: &Pa
     ))
 }
 
-/// The packing of `key` made as `sc` asks: read from its folder when it is there and matches,
-/// else generated and written there.
+/// The packing of `key` as `sc` asks: a given folder read as it is; a packing to be made read
+/// from its folder when it is there and matches, else generated and written there.
 fn packing_for(sc: &Scene, key: &PackingKey) -> Result<Packing> {
-    let (n, seed) = (key.n, key.seed);
+    let (n, dphi, seed) = match key.source {
+        Source::Given => return crate::packing::read_packing(&key.dir),
+        Source::Made { n, dphi, seed } => (n, dphi, seed),
+    };
     let target = match sc.packing.dphi_convention {
-        DphiConvention::OwnJammingPoint => Target::Dphi(key.dphi),
-        _ => Target::Pressure(crate::packing::dphi::pressure_for(
-            sc.packing.law,
-            key.dphi,
-        )?),
+        DphiConvention::OwnJammingPoint => Target::Dphi(dphi),
+        _ => Target::Pressure(crate::packing::dphi::pressure_for(sc.packing.law, dphi)?),
     };
     if let Ok(p) = crate::packing::read_packing(&key.dir) {
         let m = &p.meta;

@@ -1,8 +1,10 @@
 //! Executing a plan's tasks: each distinct relaxation once, each quasistatic chain as one task,
 //! side by side across the cores.
 
-use super::super::response::{respond, respond_from, Response};
+use super::super::engine::Engine;
+use super::super::response::{respond_from, Response, ResponseSpec};
 use super::super::scene::Scene;
+use super::lammps::{lammps_respond, start_threshold};
 use super::plan::{Job, Plan, Task};
 use crate::geometry::Vec2;
 use crate::packing::Packing;
@@ -26,12 +28,56 @@ pub enum Outcome {
 }
 
 /// Runs `tasks` (indices of `plan.tasks`) on `packings` (indexed as `plan.packings`; every
-/// packing of the tasks present), in parallel; `progress(done, total)` after each relaxation.
+/// packing of the tasks present), in parallel, each by its scene's engine
+/// ([`crate::experiments::scene::RelaxTable::engine`]); `progress(done, total)` after each
+/// relaxation.
 pub fn execute(
     plan: &Plan,
     scenes: &[Scene],
     tasks: &[usize],
     packings: &[Option<Packing>],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<(usize, Outcome)> {
+    execute_at(plan, scenes, tasks, packings, &|_| None, progress)
+}
+
+/// [`execute`], a single LAMMPS relaxation of task `t` stopping at the absolute threshold
+/// `threshold(t)` when given (`crosscheck` passes the one isojam's relaxation of the same task
+/// resolved to), else at the one its tolerance resolves to at the start state
+/// ([`start_threshold`]). With LAMMPS on R > 1 ranks, R cores per relaxation: the tasks run
+/// side by side on `cores / R` threads.
+pub fn execute_at(
+    plan: &Plan,
+    scenes: &[Scene],
+    tasks: &[usize],
+    packings: &[Option<Packing>],
+    threshold: &(dyn Fn(usize) -> Option<f64> + Sync),
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<(usize, Outcome)> {
+    let ranks = tasks
+        .iter()
+        .map(|&t| match scenes[plan.tasks[t].scene()].relax.engine {
+            Engine::Lammps { ranks } => ranks,
+            Engine::Isojam => 1,
+        })
+        .max()
+        .unwrap_or(1);
+    let threads = (rayon::current_num_threads() / ranks).max(1);
+    match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(pool) if ranks > 1 => {
+            pool.install(|| run_tasks(plan, scenes, tasks, packings, threshold, progress))
+        }
+        _ => run_tasks(plan, scenes, tasks, packings, threshold, progress),
+    }
+}
+
+/// The body of [`execute_at`] on the current thread pool.
+fn run_tasks(
+    plan: &Plan,
+    scenes: &[Scene],
+    tasks: &[usize],
+    packings: &[Option<Packing>],
+    threshold: &(dyn Fn(usize) -> Option<f64> + Sync),
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<(usize, Outcome)> {
     let total: usize = tasks.iter().map(|&t| plan.tasks[t].relaxations()).sum();
@@ -54,7 +100,7 @@ pub fn execute(
                 .expect("the packings of the executed tasks are given");
             let outcome = match task {
                 Task::Single { scene, job } => {
-                    let step = single(&scenes[*scene], p, job);
+                    let step = single(&scenes[*scene], p, job, threshold(t));
                     tick();
                     Outcome::Single(Box::new(step))
                 }
@@ -67,10 +113,28 @@ pub fn execute(
         .collect()
 }
 
+/// One relaxation of `spec` on `p` from positions `start` by scene `sc`'s engine (a LAMMPS
+/// one to the absolute `threshold` when given): the response and the end positions.
+fn relax(
+    sc: &Scene,
+    p: &Packing,
+    start: &[Vec2],
+    spec: &ResponseSpec,
+    threshold: Option<f64>,
+) -> crate::Result<(Response, Vec<Vec2>)> {
+    match sc.relax.engine {
+        Engine::Isojam => respond_from(p, start, spec).map(|(r, st)| (r, st.system.disks.pos)),
+        Engine::Lammps { ranks } => {
+            let threshold = threshold.unwrap_or_else(|| start_threshold(p, start, spec));
+            lammps_respond(p, start, spec, threshold, ranks)
+        }
+    }
+}
+
 /// One relaxation from the packing's own state.
-fn single(sc: &Scene, p: &Packing, job: &Job) -> Step {
+fn single(sc: &Scene, p: &Packing, job: &Job, threshold: Option<f64>) -> Step {
     let t0 = std::time::Instant::now();
-    let response = respond(p, &job.spec(sc, p))
+    let response = relax(sc, p, &p.disks.pos, &job.spec(sc, p), threshold)
         .map(|(r, _)| r)
         .map_err(|e| e.to_string());
     Step {
@@ -98,12 +162,12 @@ fn ramp(sc: &Scene, chain: &[Job], p: &Packing, tick: &(dyn Fn() + Sync)) -> Vec
         }
         let t0 = std::time::Instant::now();
         let spec = j.spec(sc, p);
-        let got = respond_from(p, &state, &spec);
+        let got = relax(sc, p, &state, &spec, None);
         tick();
         let seconds = t0.elapsed().as_secs_f64();
         match got {
-            Ok((r, st)) => {
-                state = st.system.disks.pos;
+            Ok((r, end)) => {
+                state = end;
                 steps.push(Step {
                     response: Ok(r),
                     seconds,

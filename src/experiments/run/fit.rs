@@ -259,7 +259,7 @@ impl GroupKey {
 }
 
 /// Fits of Eq. 2 per group, under every reading.
-pub(super) fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
+pub fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
     let keys: Vec<GroupKey> = rows.iter().map(|r| group_key(sc, r)).collect();
     let mut groups: Vec<GroupKey> = Vec::new();
     for k in &keys {

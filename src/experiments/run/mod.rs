@@ -16,18 +16,21 @@
 mod cache;
 mod execute;
 mod fit;
+mod lammps;
 mod plan;
 mod rows;
 
-pub use cache::{first_packing, make_packings, packing_dirs, prepare_packings, PackingKey};
-pub use execute::{execute, Outcome, Step};
+pub use cache::{first_packing, make_packings, packing_dirs, prepare_packings, PackingKey, Source};
+pub use execute::{execute, execute_at, Outcome, Step};
 pub use fit::{
-    paper_alpha, paper_b, paper_fits, pooled_uncertainty, Coefficients, Estimate, Fits, GroupFit,
-    GroupKey, PackingFit,
+    group_fits, paper_alpha, paper_b, paper_fits, pooled_uncertainty, Coefficients, Estimate, Fits,
+    GroupFit, GroupKey, PackingFit,
 };
+pub use lammps::{lammps_respond, start_threshold, termination_of};
 pub use plan::{response_spec, rings, Job, Placed, Plan, Ring, ScenePlan, Task};
-pub use rows::{rows_csv, RelaxationTime};
+pub use rows::{outcome_row, rows_csv, RelaxationTime};
 
+use super::engine::Engine;
 use super::response::Response;
 use super::scene::Scene;
 use crate::packing::Packing;
@@ -69,7 +72,15 @@ pub struct Row {
     pub elastic: bool,
     /// What the relaxation measured.
     pub response: Response,
+    /// The engine that relaxed it (the scene's, [`crate::experiments::scene::RelaxTable::engine`]).
+    pub engine: Engine,
+    /// The relaxation path it followed: [`DEFAULT_PATH`] (the scene's own path; path
+    /// variants are not sampled yet).
+    pub path: String,
 }
+
+/// The `path` of a relaxation on the scene's own path.
+pub const DEFAULT_PATH: &str = "default";
 
 /// A relaxation that could not be measured at all (diverged, non-finite, unloading failed):
 /// it enters no fit and is counted in the report.
@@ -225,6 +236,26 @@ impl Packings {
     }
 }
 
+/// Refuses a scene's packings two of which have the same seed (scene folders made elsewhere,
+/// e.g. imported without `--seed`): the fits tell packings apart by seed.
+fn distinct_seeds<'a>(packings: impl Iterator<Item = (&'a Path, &'a Packing)>) -> Result<()> {
+    let mut seen: std::collections::BTreeMap<u64, &Path> = std::collections::BTreeMap::new();
+    for (dir, p) in packings {
+        let seed = p.meta.spec.seed;
+        match seen.insert(seed, dir) {
+            Some(other) if other != dir => {
+                return Err(IsojamError::invalid(
+                    "packing.folders",
+                    format!("{} and {} (both seed {seed})", other.display(), dir.display()),
+                    "packings of distinct seeds: the fits tell packings apart by seed (give each its own, e.g. `isojam import --seed`)",
+                ))
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// Each scene's result from the outcomes of the plan's tasks: its rows in its own order, its
 /// failures and its fits. A scene whose packings are not all had, or some of whose tasks have
 /// no outcome (a shard missing from a merge), fails alone.
@@ -250,12 +281,19 @@ pub fn assemble(
             }
             let have = &packings.have;
             let p = |k: usize| have[k].as_ref().expect("checked above");
+            distinct_seeds(
+                share
+                    .packings
+                    .iter()
+                    .map(|&k| (keys[k].dir.as_path(), p(k))),
+            )?;
             let mut rows = Vec::new();
             let mut failed = Vec::new();
             let mut missing = 0;
-            let mut file = |job: &Job, step: &Step| match &step.response {
-                Ok(r) => rows.push(rows::row(sc, p(job.packing), job, r.clone(), step.seconds)),
-                Err(e) => failed.push(rows::failure(sc, p(job.packing), job, e.clone())),
+            let mut file = |job: &Job, step: &Step| match outcome_row(sc, p(job.packing), job, step)
+            {
+                Ok(r) => rows.push(r),
+                Err(f) => failed.push(f),
             };
             for (job, t) in &share.jobs {
                 match &by_task[*t] {

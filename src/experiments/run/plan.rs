@@ -2,9 +2,10 @@
 //! before any packing is made, so that a shard of the batch ([`Plan::shard`]) makes only the
 //! packings its own relaxations need.
 
+use super::super::engine::Engine;
 use super::super::response::ResponseSpec;
 use super::super::scene::Scene;
-use super::cache::{packing_dir, packing_keys, PackingKey};
+use super::cache::{scene_keys, PackingKey};
 use super::Kind;
 use crate::minimise::{FireParams, Tolerance};
 use crate::packing::Packing;
@@ -121,13 +122,14 @@ pub fn response_spec(
 
 /// What makes two jobs one relaxation: the same packing, the same relaxation settings (an index
 /// of the plan's distinct settings: the spec of the scene without its ring, amplitudes and
-/// second shell) and the same ring, units and amplitudes. The second shell is a measurement,
+/// second shell), the same engine and the same ring, units and amplitudes. The second shell is a measurement,
 /// not a different relaxation: jobs that differ only in it run once, measured at every shell
 /// asked for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 struct RelaxationKey {
     packing: usize,
     settings: usize,
+    engine: Engine,
     by_ratio: bool,
     per_pressure: bool,
     /// Bits of the ring's number, f0, f2 and θ0.
@@ -144,6 +146,13 @@ pub enum Task {
 }
 
 impl Task {
+    /// The scene whose settings the task runs with.
+    pub fn scene(&self) -> usize {
+        match self {
+            Task::Single { scene, .. } | Task::Chain { scene, .. } => *scene,
+        }
+    }
+
     /// The packing the task runs on.
     pub fn packing(&self) -> usize {
         match self {
@@ -233,6 +242,7 @@ impl Plan {
                     let key = RelaxationKey {
                         packing: job.packing,
                         settings: s,
+                        engine: sc.relax.engine,
                         by_ratio: matches!(job.ring, Ring::Ratio(_)),
                         per_pressure: sc.forcing.per_pressure,
                         numbers: [job.ring.given(), job.f0, job.f2, job.theta0.0].map(f64::to_bits),
@@ -258,24 +268,17 @@ impl Plan {
 
     /// Registers the packings of scene `i` and returns their indices.
     fn packings_of(&mut self, i: usize, sc: &Scene, cache: &Path) -> Vec<usize> {
-        packing_keys(sc)
+        scene_keys(i, sc, cache)
             .into_iter()
-            .map(|(n, dphi, seed)| {
-                let dir = packing_dir(sc, n, dphi, seed, cache);
-                match self.packings.iter().position(|k| k.dir == dir) {
+            .map(
+                |key| match self.packings.iter().position(|k| k.dir == key.dir) {
                     Some(k) => k,
                     None => {
-                        self.packings.push(PackingKey {
-                            scene: i,
-                            n,
-                            dphi,
-                            seed,
-                            dir,
-                        });
+                        self.packings.push(key);
                         self.packings.len() - 1
                     }
-                }
-            })
+                },
+            )
             .collect()
     }
 

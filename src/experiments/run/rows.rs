@@ -3,8 +3,9 @@
 
 use super::super::response::Response;
 use super::super::scene::Scene;
+use super::execute::Step;
 use super::plan::{Job, Placed};
-use super::{FailedRelaxation, Kind, Row};
+use super::{FailedRelaxation, Kind, Row, DEFAULT_PATH};
 use crate::minimise::Termination;
 use crate::observables::ring_response::Tails;
 use crate::packing::Packing;
@@ -14,7 +15,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// The row of `job` of scene `sc` on packing `p` (placed `at`), from its response.
-pub(super) fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64) -> Row {
+fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64) -> Row {
     let at = job.place(sc, p);
     Row {
         seed: p.meta.spec.seed,
@@ -34,11 +35,27 @@ pub(super) fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64)
         converged: r.converged(),
         elastic: r.is_elastic(sc.relax.elastic_min_kept),
         response: r,
+        engine: sc.relax.engine,
+        path: DEFAULT_PATH.into(),
+    }
+}
+
+/// The row of `job` of scene `sc` on packing `p` from what its relaxation gave, or its record
+/// as a relaxation that could not be measured.
+pub fn outcome_row(
+    sc: &Scene,
+    p: &Packing,
+    job: &Job,
+    step: &Step,
+) -> std::result::Result<Row, FailedRelaxation> {
+    match &step.response {
+        Ok(r) => Ok(row(sc, p, job, r.clone(), step.seconds)),
+        Err(e) => Err(failure(sc, p, job, e.clone())),
     }
 }
 
 /// The record of `job` of scene `sc` on packing `p` that could not be measured.
-pub(super) fn failure(sc: &Scene, p: &Packing, job: &Job, error: String) -> FailedRelaxation {
+fn failure(sc: &Scene, p: &Packing, job: &Job, error: String) -> FailedRelaxation {
     let at: Placed = job.place(sc, p);
     FailedRelaxation {
         seed: p.meta.spec.seed,
@@ -51,9 +68,10 @@ pub(super) fn failure(sc: &Scene, p: &Packing, job: &Job, error: String) -> Fail
 }
 
 /// One row of `relaxations.csv`: the columns first, then the scene's context (serde
-/// writes them in this order).
+/// writes them in this order; columns added later go at the end, so that readers by header
+/// and by position both keep working).
 #[derive(Debug, Serialize)]
-struct CsvRow {
+struct CsvRow<'a> {
     seed: u64,
     f0: f64,
     f2: f64,
@@ -90,6 +108,8 @@ struct CsvRow {
     converged: bool,
     p_b_res: Option<f64>,
     s_b_res: Option<f64>,
+    engine: &'static str,
+    path: &'a str,
 }
 
 /// `relaxations.csv`.
@@ -134,6 +154,8 @@ pub fn rows_csv(rows: &[Row]) -> Result<String> {
                 converged: r.converged,
                 p_b_res: q.stress.p_b_res,
                 s_b_res: q.stress.s_b_res,
+                engine: r.engine.name(),
+                path: &r.path,
             }
         })
         .collect();

@@ -1,0 +1,138 @@
+//! The report section of `isojam crosscheck` ([`crate::experiments::crosscheck`]): the pairs
+//! of each class by amplitude, α and B of Eq. 2 per engine (each counting its own, and on the
+//! relaxations both count), the cost of a LAMMPS relaxation against isojam's, and the figure.
+//! `isojam crosscheck` writes it alone; the audit's report can include it as it is.
+
+use super::document::{code, heading, number, text, Block, Spans, Table, TableRow};
+use super::plots::crosscheck_differences;
+use super::rounding::sig;
+use crate::experiments::crosscheck::{
+    seconds_per_relaxation, Class, Crosscheck, SAME_ABSOLUTE, SAME_RELATIVE,
+};
+use crate::experiments::run::{Estimate, GroupFit, Kind};
+
+/// The name of the section's figure (`crosscheck.svg`).
+pub const FIGURE: &str = "crosscheck";
+
+/// The section's blocks.
+pub fn section(c: &Crosscheck) -> Vec<Block> {
+    let packings: std::collections::BTreeSet<u64> = c.pairs.iter().map(|p| p.seed).collect();
+    let mut blocks = vec![
+        heading(&format!("Where the minimisers part: {} with isojam and LAMMPS", c.scene)),
+        Block::Paragraph(vec![
+            text(format!(
+                "Every relaxation of the scene{} ({} pairs on {} packings) from the same start state, ring, amplitudes, edge rule and absolute force threshold, by isojam and by LAMMPS ({}, ",
+                if c.quick { " (quick variant)" } else { "" },
+                c.pairs.len(),
+                packings.len(),
+                c.engine
+            )),
+            code("min_style fire"),
+            text(format!(
+                "), each end state measured with isojam's observables. A relaxation counts when it converged with its ring intact (each engine by its own run); two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute."
+            )),
+        ]),
+        Block::Table(class_table(c)),
+        Block::Table(fit_table(c)),
+        Block::Paragraph(cost(c)),
+    ];
+    for (who, r) in [("isojam", &c.isojam), ("LAMMPS", &c.lammps)] {
+        if let Some(f) = r.failed.first() {
+            blocks.push(Block::Paragraph(vec![text(format!(
+                "{} {who} relaxations could not be measured (the first, seed {} f0 = {:e} f2 = {:e}: {}).",
+                r.failed.len(),
+                f.seed,
+                f.f0,
+                f.f2,
+                f.error
+            ))]));
+        }
+    }
+    blocks.push(Block::Figure {
+        name: FIGURE.into(),
+        svg: crosscheck_differences(c).map_err(|e| e.to_string()),
+        anchor: true,
+    });
+    blocks
+}
+
+/// Pairs of each class by kind and amplitude, and their total.
+fn class_table(c: &Crosscheck) -> Table {
+    let mut t = Table::new(&[
+        "forcing",
+        "|f|",
+        "pairs",
+        "same minimum",
+        "different minimum",
+        "counted by isojam only",
+        "counted by LAMMPS only",
+        "counted by neither",
+    ]);
+    let mut total = [0usize; Class::ALL.len()];
+    for (kind, a, counts) in c.table() {
+        let kind = match kind {
+            Kind::Dipolar => "dipolar",
+            Kind::Isotropic => "isotropic",
+            Kind::Combined => "combined",
+        };
+        let mut cells = vec![kind.to_string(), format!("{a:e}")];
+        cells.push(counts.iter().sum::<usize>().to_string());
+        cells.extend(counts.iter().map(|n| n.to_string()));
+        total.iter_mut().zip(counts).for_each(|(t, n)| *t += n);
+        t.row(cells);
+    }
+    let mut cells = vec!["all".to_string(), String::new()];
+    cells.push(total.iter().sum::<usize>().to_string());
+    cells.extend(total.iter().map(|n| n.to_string()));
+    t.row(cells);
+    t
+}
+
+/// α and B of the paper's reading per group: each engine over what it counts, and over what
+/// both count.
+fn fit_table(c: &Crosscheck) -> Table {
+    let mut t = Table::new(&[
+        "engine",
+        "relaxations fitted",
+        "group (N, r_out/r_in)",
+        "fitted",
+        "α",
+        "B",
+    ]);
+    let value = |e: Option<Estimate>| -> Spans {
+        e.map_or(vec![text("n/a")], |e| vec![number(e.value, e.stderr)])
+    };
+    let mut rows = |who: &str, which: &str, fits: &[GroupFit]| {
+        for f in fits {
+            let k = &f.paper.coefficients;
+            t.rows.push(TableRow {
+                class: None,
+                cells: vec![
+                    vec![text(who)],
+                    vec![text(which)],
+                    vec![text(format!("{}, {}", f.key.n, sig(f.ratio, 3)))],
+                    vec![text(format!("{} of {}", f.converged, f.relaxations))],
+                    value(k.alpha),
+                    value(k.b),
+                ],
+            });
+        }
+    };
+    rows("isojam", "every one it counts", &c.isojam.fits);
+    rows("LAMMPS", "every one it counts", &c.lammps.fits);
+    rows("isojam", "those both count", &c.both_isojam);
+    rows("LAMMPS", "those both count", &c.both_lammps);
+    t
+}
+
+/// The cost of a LAMMPS relaxation against isojam's.
+fn cost(c: &Crosscheck) -> Spans {
+    let per = seconds_per_relaxation;
+    vec![text(format!(
+        "Cost: LAMMPS {} s per relaxation, isojam {} s{} (wall seconds of each relaxation with its unloading, the engines' relaxations run side by side on the same cores, one engine after the other; LAMMPS's include writing its deck and starting the program).",
+        sig(per(&c.lammps), 3),
+        sig(per(&c.isojam), 3),
+        c.cost_ratio()
+            .map_or(String::new(), |r| format!(": {}×", sig(r, 3)))
+    ))]
+}

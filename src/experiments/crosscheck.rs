@@ -1,0 +1,436 @@
+//! Where the minimisers part (`isojam crosscheck`): every relaxation of a scene from the same
+//! start state by isojam and by LAMMPS, and each pair classified by where the two ended.
+//!
+//! Both engines relax the same packing with the same ring, amplitudes, edge rule and absolute
+//! force threshold: isojam runs the scene as `isojam run` does, and LAMMPS stops at the
+//! threshold isojam's relative tolerance resolved to in the same relaxation
+//! ([`crate::forcing::RelaxationRecord::threshold`]). Each end state is measured with isojam's
+//! observables ([`super::run::lammps_respond`]).
+//!
+//! A pair is classified by each engine's own counting (a relaxation counts when it converged
+//! with the ring intact, [`super::run::Row::converged`]) and, when both count, by their end
+//! states: the *same minimum* when P_b and S_b agree within [`SAME_RELATIVE`] relative or
+//! [`SAME_ABSOLUTE`] absolute, a *different minimum* otherwise.
+
+use super::engine::Engine;
+use super::run::{
+    assemble, execute, execute_at, group_fits, make_packings, outcome_row, FailedRelaxation,
+    GroupFit, Kind, Outcome, Packings, Plan, Row, SceneResult, Step,
+};
+use super::scene::Scene;
+use crate::units::Degrees;
+use crate::{IsojamError, Result};
+use serde::Serialize;
+use std::path::Path;
+
+/// Relative agreement of P_b and S_b within which two end states are one minimum: 1e-3, far
+/// above the engines' agreement in a shared minimum (≤ 4e-6 relative on reference set (c),
+/// both stopping within 1e-9 of the mean contact force) and far below the differences of two
+/// minima a rearrangement apart (2–100× in P_b, issue 34).
+pub const SAME_RELATIVE: f64 = 1e-3;
+
+/// Absolute agreement (k) within which a P_b or S_b near zero is the same: 1e-9, well below
+/// the smallest responses the scenes fit (|f2| = 1e-5 gives |S_b| ~ 1e-5, |P_b| ~ 1e-7).
+pub const SAME_ABSOLUTE: f64 = 1e-9;
+
+/// Where a pair of relaxations of one start state ended (`crosscheck.csv`'s `class`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Class {
+    /// Both count, P_b and S_b the same ([`same_values`]).
+    SameMinimum,
+    /// Both count, P_b or S_b not the same.
+    DifferentMinimum,
+    /// Only isojam's relaxation counts.
+    CountedByIsojamOnly,
+    /// Only LAMMPS's relaxation counts.
+    CountedByLammpsOnly,
+    /// Neither counts (or neither could be measured).
+    CountedByNeither,
+}
+
+impl Class {
+    /// Every class, in the order of the report's table.
+    pub const ALL: [Class; 5] = [
+        Class::SameMinimum,
+        Class::DifferentMinimum,
+        Class::CountedByIsojamOnly,
+        Class::CountedByLammpsOnly,
+        Class::CountedByNeither,
+    ];
+
+    /// The name `crosscheck.csv` writes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Class::SameMinimum => "same_minimum",
+            Class::DifferentMinimum => "different_minimum",
+            Class::CountedByIsojamOnly => "counted_by_isojam_only",
+            Class::CountedByLammpsOnly => "counted_by_lammps_only",
+            Class::CountedByNeither => "counted_by_neither",
+        }
+    }
+}
+
+/// Whether `a` and `b` agree within [`SAME_RELATIVE`] of the larger or [`SAME_ABSOLUTE`].
+pub fn same_values(a: f64, b: f64) -> bool {
+    (a - b).abs() <= (SAME_RELATIVE * a.abs().max(b.abs())).max(SAME_ABSOLUTE)
+}
+
+/// The class of a pair: each side's row when it could be measured.
+pub fn classify(isojam: Option<&Row>, lammps: Option<&Row>) -> Class {
+    match (
+        isojam.filter(|r| r.converged),
+        lammps.filter(|r| r.converged),
+    ) {
+        (Some(a), Some(b)) => {
+            let (a, b) = (&a.response.stress, &b.response.stress);
+            if same_values(a.p_b, b.p_b) && same_values(a.s_b, b.s_b) {
+                Class::SameMinimum
+            } else {
+                Class::DifferentMinimum
+            }
+        }
+        (Some(_), None) => Class::CountedByIsojamOnly,
+        (None, Some(_)) => Class::CountedByLammpsOnly,
+        (None, None) => Class::CountedByNeither,
+    }
+}
+
+/// One side of a pair: the row, or why the relaxation could not be measured.
+pub type Side = std::result::Result<Row, FailedRelaxation>;
+
+/// One relaxation of the scene by both engines.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pair {
+    pub seed: u64,
+    pub f0: f64,
+    pub f2: f64,
+    pub theta0: Degrees,
+    pub kind: Kind,
+    pub isojam: Side,
+    pub lammps: Side,
+    pub class: Class,
+}
+
+impl Pair {
+    /// The amplitude the pair is tabled under: |f2| of a dipolar or combined forcing, |f0| of
+    /// an isotropic one.
+    pub fn amplitude(&self) -> f64 {
+        match self.kind {
+            Kind::Isotropic => self.f0.abs(),
+            Kind::Dipolar | Kind::Combined => self.f2.abs(),
+        }
+    }
+}
+
+/// A scene relaxed by both engines.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crosscheck {
+    pub scene: String,
+    pub quick: bool,
+    /// The LAMMPS engine (its ranks).
+    pub engine: Engine,
+    /// Every relaxation pair, in the scene's order.
+    pub pairs: Vec<Pair>,
+    /// Each engine's run of the scene: its rows, failures and fits (each counting its own).
+    pub isojam: SceneResult,
+    pub lammps: SceneResult,
+    /// Each engine's fits over the relaxations both count (the same start states and
+    /// amplitudes on both sides).
+    pub both_isojam: Vec<GroupFit>,
+    pub both_lammps: Vec<GroupFit>,
+}
+
+impl Crosscheck {
+    /// Pairs of each class, by kind and amplitude ([`Pair::amplitude`]) in increasing order:
+    /// `(kind, amplitude, counts in the order of [`Class::ALL`])`.
+    pub fn table(&self) -> Vec<(Kind, f64, [usize; 5])> {
+        let mut out: Vec<(Kind, f64, [usize; 5])> = Vec::new();
+        for p in &self.pairs {
+            let (k, a) = (p.kind, p.amplitude());
+            let i = Class::ALL
+                .iter()
+                .position(|&c| c == p.class)
+                .expect("listed");
+            match out.iter_mut().find(|(kk, aa, _)| *kk == k && *aa == a) {
+                Some(row) => row.2[i] += 1,
+                None => {
+                    let mut counts = [0; 5];
+                    counts[i] = 1;
+                    out.push((k, a, counts));
+                }
+            }
+        }
+        out.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+        out
+    }
+
+    /// LAMMPS's wall seconds per relaxation over isojam's, on the same start states (each
+    /// engine's relaxations run side by side on the same cores; unloading included).
+    pub fn cost_ratio(&self) -> Option<f64> {
+        let (a, b) = (
+            seconds_per_relaxation(&self.isojam),
+            seconds_per_relaxation(&self.lammps),
+        );
+        (a > 0.0).then(|| b / a)
+    }
+}
+
+/// Wall seconds per measured relaxation of a run (its rows: the seconds of a relaxation that
+/// could not be measured are not recorded), 0 without any.
+pub fn seconds_per_relaxation(s: &SceneResult) -> f64 {
+    s.seconds / s.rows.len().max(1) as f64
+}
+
+/// Runs `scene` (its `[quick]` variant when `quick`; packings under `cache`) with isojam and
+/// with LAMMPS on `ranks` ranks and pairs every relaxation. A quasistatic ramp is refused (its
+/// steps start from each engine's own previous state, not the same one). LAMMPS is checked
+/// before any packing is made.
+pub fn crosscheck(
+    scene: &Scene,
+    quick: bool,
+    cache: &Path,
+    ranks: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Crosscheck> {
+    let engine = Engine::Lammps { ranks };
+    engine.check()?;
+    let mut isojam = scene.variant(quick);
+    if isojam.forcing.ramp {
+        return Err(IsojamError::invalid(
+            "forcing.ramp",
+            true,
+            "false for crosscheck (a ramp's steps start from each engine's own previous state, so the pairs would not share a start state)",
+        ));
+    }
+    isojam.relax.engine = Engine::Isojam;
+    let mut lammps = isojam.clone();
+    lammps.relax.engine = engine;
+    let plan = Plan::of(std::slice::from_ref(&isojam), cache);
+    let share = match &plan.scenes[0] {
+        Ok(s) => s.clone(),
+        Err(e) => {
+            return Err(IsojamError::Scene {
+                scene: isojam.name.clone(),
+                key: None,
+                message: e.to_string(),
+            })
+        }
+    };
+    let all: Vec<usize> = (0..plan.packings.len()).collect();
+    let packings = Packings::made(make_packings(
+        std::slice::from_ref(&isojam),
+        &plan.packings,
+        &all,
+    ));
+    if let Some((dir, why)) = packings.failures(&plan).next() {
+        return Err(IsojamError::PackingUnavailable {
+            dir: dir.to_path_buf(),
+            why: why.to_string(),
+        });
+    }
+    let have = &packings.have;
+    let tasks: Vec<usize> = (0..plan.tasks.len()).collect();
+    let first = |d: usize, t: usize| progress(d, 2 * t);
+    let second = |d: usize, t: usize| progress(t + d, 2 * t);
+    let own = execute(&plan, std::slice::from_ref(&isojam), &tasks, have, &first);
+    let steps = |outcomes: &[(usize, Outcome)]| {
+        let mut by: Vec<Option<Step>> = vec![None; plan.tasks.len()];
+        for (t, o) in outcomes {
+            if let Outcome::Single(s) = o {
+                by[*t] = Some((**s).clone());
+            }
+        }
+        by
+    };
+    let own_steps = steps(&own);
+    let threshold = |t: usize| {
+        own_steps[t]
+            .as_ref()
+            .and_then(|s| s.response.as_ref().ok())
+            .map(|r| r.relaxation.threshold)
+    };
+    let other = execute_at(
+        &plan,
+        std::slice::from_ref(&lammps),
+        &tasks,
+        have,
+        &threshold,
+        &second,
+    );
+    let other_steps = steps(&other);
+    let mut pairs = Vec::new();
+    for (job, t) in &share.jobs {
+        let p = have[job.packing].as_ref().expect("every packing had");
+        let side = |sc: &Scene, s: &Option<Step>| -> Result<Side> {
+            let s = s.as_ref().ok_or_else(|| IsojamError::MissingOutcomes {
+                scene: sc.name.clone(),
+                missing: 1,
+            })?;
+            Ok(outcome_row(sc, p, job, s))
+        };
+        let (a, b) = (
+            side(&isojam, &own_steps[*t])?,
+            side(&lammps, &other_steps[*t])?,
+        );
+        let key = match &a {
+            Ok(r) => (r.seed, r.f0, r.f2, r.theta0),
+            Err(f) => (f.seed, f.f0, f.f2, f.theta0),
+        };
+        pairs.push(Pair {
+            seed: key.0,
+            f0: key.1,
+            f2: key.2,
+            theta0: key.3,
+            kind: job.kind,
+            class: classify(a.as_ref().ok(), b.as_ref().ok()),
+            isojam: a,
+            lammps: b,
+        });
+    }
+    let result = |sc: &Scene, outcomes: Vec<(usize, Outcome)>| -> Result<SceneResult> {
+        let mut r = assemble(
+            Plan::of(std::slice::from_ref(sc), cache),
+            std::slice::from_ref(sc),
+            Packings::read(have.clone()),
+            outcomes,
+        )
+        .remove(0)?;
+        r.quick = quick;
+        Ok(r)
+    };
+    let both = |pick: fn(&Pair) -> &Side| -> Vec<Row> {
+        pairs
+            .iter()
+            .filter(|p| matches!(p.class, Class::SameMinimum | Class::DifferentMinimum))
+            .filter_map(|p| pick(p).as_ref().ok().cloned())
+            .collect()
+    };
+    Ok(Crosscheck {
+        scene: isojam.name.clone(),
+        quick,
+        engine,
+        both_isojam: group_fits(&isojam, &both(|p| &p.isojam))?,
+        both_lammps: group_fits(&lammps, &both(|p| &p.lammps))?,
+        isojam: result(&isojam, own)?,
+        lammps: result(&lammps, other)?,
+        pairs,
+    })
+}
+
+/// One row of `crosscheck.csv` (serde writes the columns in this order).
+#[derive(Debug, Serialize)]
+struct CsvPair {
+    seed: u64,
+    f0: f64,
+    f2: f64,
+    theta0: Degrees,
+    p_l_isojam: Option<f64>,
+    s_l_isojam: Option<f64>,
+    p_b_isojam: Option<f64>,
+    s_b_isojam: Option<f64>,
+    termination_isojam: &'static str,
+    ring_intact_isojam: Option<bool>,
+    p_l_lammps: Option<f64>,
+    s_l_lammps: Option<f64>,
+    p_b_lammps: Option<f64>,
+    s_b_lammps: Option<f64>,
+    termination_lammps: &'static str,
+    ring_intact_lammps: Option<bool>,
+    class: Class,
+}
+
+/// The termination a side records: its relaxation's, or `failed` (could not be measured).
+pub const FAILED: &str = "failed";
+
+/// `crosscheck.csv`: one row per pair, in the scene's order; a side that could not be measured
+/// has its stresses and `ring_intact` empty and the termination [`FAILED`].
+pub fn crosscheck_csv(c: &Crosscheck) -> Result<String> {
+    type Columns = (
+        Option<f64>,
+        Option<f64>,
+        Option<f64>,
+        Option<f64>,
+        &'static str,
+        Option<bool>,
+    );
+    let side = |s: &Side| -> Columns {
+        match s {
+            Ok(r) => {
+                let q = &r.response;
+                (
+                    Some(q.stress.p_l),
+                    Some(q.stress.s_l),
+                    Some(q.stress.p_b),
+                    Some(q.stress.s_b),
+                    q.relaxation.termination.name(),
+                    Some(q.relaxation.ring_intact),
+                )
+            }
+            Err(_) => (None, None, None, None, FAILED, None),
+        }
+    };
+    let rows: Vec<CsvPair> = c
+        .pairs
+        .iter()
+        .map(|p| {
+            let a = side(&p.isojam);
+            let b = side(&p.lammps);
+            CsvPair {
+                seed: p.seed,
+                f0: p.f0,
+                f2: p.f2,
+                theta0: p.theta0,
+                p_l_isojam: a.0,
+                s_l_isojam: a.1,
+                p_b_isojam: a.2,
+                s_b_isojam: a.3,
+                termination_isojam: a.4,
+                ring_intact_isojam: a.5,
+                p_l_lammps: b.0,
+                s_l_lammps: b.1,
+                p_b_lammps: b.2,
+                s_b_lammps: b.3,
+                termination_lammps: b.4,
+                ring_intact_lammps: b.5,
+                class: p.class,
+            }
+        })
+        .collect();
+    crate::io::csv_string(&rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_the_same_within_the_relative_or_the_absolute_tolerance() {
+        assert!(same_values(1.0, 1.0 + 0.9e-3));
+        assert!(!same_values(1.0, 1.0 + 1.1e-3));
+        assert!(same_values(0.0, 0.9e-9));
+        assert!(!same_values(0.0, 1.1e-9));
+        assert!(!same_values(-1e-5, 1e-5));
+    }
+
+    #[test]
+    fn class_names_are_the_csv_values() {
+        let names: Vec<&str> = Class::ALL.iter().map(|c| c.name()).collect();
+        assert_eq!(
+            names,
+            [
+                "same_minimum",
+                "different_minimum",
+                "counted_by_isojam_only",
+                "counted_by_lammps_only",
+                "counted_by_neither"
+            ]
+        );
+        for c in Class::ALL {
+            assert_eq!(
+                serde_json::to_value(c).unwrap(),
+                serde_json::Value::from(c.name())
+            );
+        }
+    }
+}
