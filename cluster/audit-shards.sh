@@ -14,11 +14,15 @@
 # merge such as ROOT/merged above): shard K runs the K-th slice of the second stage into
 # ROOT/decide/shard-K-of-N (`isojam audit --decide --shard K/N --out ROOT`) and the merge writes
 # ROOT/decide.
+# The audit flags go to every shard as given: `--engine lammps [--ranks R] [--scenes LIST]`
+# relaxes the scenes through LAMMPS in every shard (ISOJAM_LMP and ISOJAM_MPIRUN as exported
+# to the jobs; with --ranks R, give each task R CPUs: sbatch --cpus-per-task), and the merge
+# reads the engine back from the shards' records (shards of different engines do not merge).
 # ISOJAM names the isojam executable (default: isojam on the PATH).
 set -euo pipefail
 ISOJAM=${ISOJAM:-isojam}
 if [ $# -lt 2 ]; then
-  echo "usage: [LOCAL=1] bash $0 N ROOT [audit flags, e.g. --quick or --decide --budget 20m]" >&2
+  echo "usage: [LOCAL=1] bash $0 N ROOT [audit flags, e.g. --quick, --engine lammps --scenes fig3b, or --decide --budget 20m]" >&2
   exit 2
 fi
 N=$1

@@ -208,6 +208,18 @@ fn shard_script_runs_audit_and_decide_shards() {
             "isojam report --from R/decide/shard-1-of-2 R/decide/shard-2-of-2 --out R/decide",
         ]
     );
+    // the engine flags reach every shard as given; the merge reads them from the shards
+    assert_eq!(
+        run(
+            "local",
+            &["--quick", "--engine", "lammps", "--scenes", "fig3b"]
+        ),
+        [
+            "isojam audit --quick --engine lammps --scenes fig3b --shard 1/2 --out R/shard-1",
+            "isojam audit --quick --engine lammps --scenes fig3b --shard 2/2 --out R/shard-2",
+            "isojam report --from R/shard-1 R/shard-2 --out R/merged",
+        ]
+    );
     assert_eq!(
         run("task 2", &["--decide"]),
         ["isojam audit --decide --shard 2/2 --out R"]

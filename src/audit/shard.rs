@@ -409,4 +409,39 @@ mod tests {
         assert!(!json.contains("edge"), "{json}");
         assert_eq!(serde_json::from_str::<PlanId>(&json).unwrap(), own);
     }
+
+    /// `--engine` and `--scenes` are part of the plan: only the scenes named run on LAMMPS,
+    /// the plan gives its engine back, and an older shard.json without the key is isojam's.
+    #[test]
+    fn the_engine_is_part_of_the_plan() {
+        let switches = Switches {
+            engine: EngineSwitch::new(
+                crate::experiments::engine::Engine::Lammps { ranks: 2 },
+                Some("fig3b"),
+                Variant::Quick,
+            )
+            .unwrap(),
+            ..Switches::default()
+        };
+        for (id, sc) in audit_scenes(Variant::Quick, switches).unwrap() {
+            assert_eq!(
+                sc.relax.engine.name() == "lammps",
+                id == SceneId::Fig3b,
+                "{id}"
+            );
+        }
+        let scenes: Vec<Scene> = audit_scenes(Variant::Quick, switches)
+            .unwrap()
+            .into_iter()
+            .map(|(_, s)| s)
+            .collect();
+        let plan = Plan::of(&scenes, Path::new("packings"));
+        let id = PlanId::of(Variant::Quick, switches, &plan);
+        assert_ne!(id, PlanId::of(Variant::Quick, Switches::default(), &plan));
+        assert_eq!(id.switches().unwrap(), switches);
+        let json = serde_json::to_string(&id).unwrap();
+        assert_eq!(serde_json::from_str::<PlanId>(&json).unwrap(), id);
+        let own = PlanId::of(Variant::Quick, Switches::default(), &plan);
+        assert!(!serde_json::to_string(&own).unwrap().contains("engine"));
+    }
 }

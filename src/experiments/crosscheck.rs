@@ -14,8 +14,8 @@
 
 use super::engine::Engine;
 use super::run::{
-    assemble, execute, execute_at, group_fits, make_packings, outcome_row, FailedRelaxation,
-    GroupFit, Kind, Outcome, Packings, Plan, Row, SceneResult, Step,
+    assemble, distinct_seeds, execute, execute_at, group_fits, make_packings, outcome_row,
+    FailedRelaxation, GroupFit, Kind, Outcome, Packings, Plan, Row, SceneResult, Step,
 };
 use super::scene::Scene;
 use crate::units::Degrees;
@@ -229,6 +229,7 @@ pub fn crosscheck(
             why: why.to_string(),
         });
     }
+    distinct_seeds(&share, &plan.packings, &packings.have)?;
     let have = &packings.have;
     let tasks: Vec<usize> = (0..plan.tasks.len()).collect();
     let first = |d: usize, t: usize| progress(d, 2 * t);

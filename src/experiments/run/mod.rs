@@ -165,8 +165,18 @@ pub fn run_scenes(
     let plan = Plan::of(scenes, cache);
     let all: Vec<usize> = (0..plan.packings.len()).collect();
     let packings = Packings::made(cache::make_packings(scenes, &plan.packings, &all));
+    // a scene whose packings share a seed fails (in `assemble`) before any of its relaxations
+    let refused: Vec<bool> = plan
+        .scenes
+        .iter()
+        .map(|s| {
+            s.as_ref()
+                .is_ok_and(|share| distinct_seeds(share, &plan.packings, &packings.have).is_err())
+        })
+        .collect();
     let tasks: Vec<usize> = (0..plan.tasks.len())
         .filter(|&t| packings.have[plan.tasks[t].packing()].is_some())
+        .filter(|&t| !refused[plan.tasks[t].scene()])
         .collect();
     let outcomes = execute(&plan, scenes, &tasks, &packings.have, progress);
     assemble(plan, scenes, packings, outcomes)
@@ -236,11 +246,19 @@ impl Packings {
     }
 }
 
-/// Refuses a scene's packings two of which have the same seed (scene folders made elsewhere,
-/// e.g. imported without `--seed`): the fits tell packings apart by seed.
-fn distinct_seeds<'a>(packings: impl Iterator<Item = (&'a Path, &'a Packing)>) -> Result<()> {
+/// Refuses a scene (its `share` of a plan whose packings are `keys`, had as `have`) two of
+/// whose packings have the same seed (scene folders made elsewhere, e.g. imported without
+/// `--seed`): the fits tell packings apart by seed. Packings not had are not looked at.
+pub fn distinct_seeds(
+    share: &ScenePlan,
+    keys: &[PackingKey],
+    have: &[Option<Packing>],
+) -> Result<()> {
     let mut seen: std::collections::BTreeMap<u64, &Path> = std::collections::BTreeMap::new();
-    for (dir, p) in packings {
+    for &k in &share.packings {
+        let (dir, Some(p)) = (keys[k].dir.as_path(), &have[k]) else {
+            continue;
+        };
         let seed = p.meta.spec.seed;
         match seen.insert(seed, dir) {
             Some(other) if other != dir => {
@@ -279,14 +297,9 @@ pub fn assemble(
             if let Some(&k) = share.packings.iter().find(|&&k| packings.have[k].is_none()) {
                 return Err(packings.error(k, &keys[k].dir));
             }
+            distinct_seeds(&share, keys, &packings.have)?;
             let have = &packings.have;
             let p = |k: usize| have[k].as_ref().expect("checked above");
-            distinct_seeds(
-                share
-                    .packings
-                    .iter()
-                    .map(|&k| (keys[k].dir.as_path(), p(k))),
-            )?;
             let mut rows = Vec::new();
             let mut failed = Vec::new();
             let mut missing = 0;
