@@ -8,7 +8,8 @@
 //! LAMMPS unloading, the turn of the packing for θ0 ≠ 0, `relaxations.csv`'s `engine` and
 //! `path` columns, the pairing and classification, `crosscheck.csv` and its report section —
 //! on one small packing: `crosscheck fig3b --quick` itself (3 × 1700 disks, 48 relaxations per
-//! engine) took 9 minutes on this 2-core machine, beyond a test's budget (docs/lammps.md).
+//! engine) took 45 minutes on the loaded 2-core machine (LAMMPS 70–106× isojam's CPU seconds
+//! per relaxation), beyond a test's budget (docs/lammps.md).
 //!
 //! Tolerance: at |f| = 1e-5 the reference packing's response is elastic and both engines stop
 //! within 1e-9 of the mean contact force, so their end states are one minimum (reference set
@@ -23,8 +24,12 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The small scene on `reference/packing_700`, written into `dir`.
-fn scene(dir: &Path) -> PathBuf {
+/// The forcing of the small scene: six relaxations.
+const FORCING: &str = "dipolar = [1e-5]\nisotropic = [1e-5]\norientations = [0.0, 45.0]\n";
+
+/// The small scene on `reference/packing_700` with the forcing table `forcing`, written into
+/// `dir`.
+fn scene(dir: &Path, forcing: &str) -> PathBuf {
     let path = dir.join("ref700.toml");
     let text = format!(
         r#"version = 2
@@ -37,10 +42,7 @@ dphi = [0.03]
 [ring]
 r_in = [7.0]
 [forcing]
-dipolar = [1e-5]
-isotropic = [1e-5]
-orientations = [0.0, 45.0]
-"#,
+{forcing}"#,
         root().join("reference/packing_700").display()
     );
     std::fs::write(&path, text).unwrap();
@@ -71,7 +73,7 @@ fn run_engine_lammps_measures_its_relaxations_into_relaxations_csv() {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
-    let sc = scene(tmp.path());
+    let sc = scene(tmp.path(), FORCING);
     let out = tmp.path().join("lammps");
     let o = isojam(&[
         "run",
@@ -106,7 +108,7 @@ fn crosscheck_pairs_the_engines_and_classifies_every_pair() {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
-    let sc = scene(tmp.path());
+    let sc = scene(tmp.path(), FORCING);
     let out = tmp.path().join("cc");
     let o = isojam(&[
         "crosscheck",
@@ -147,6 +149,53 @@ fn crosscheck_pairs_the_engines_and_classifies_every_pair() {
     );
     let html = std::fs::read_to_string(out.join("crosscheck.html")).unwrap();
     assert!(html.contains("<svg"), "the figure is inline");
+}
+
+/// A quasistatic ramp runs on LAMMPS (each step from LAMMPS's previous end state), every step
+/// in isojam's minimum (P_b, S_b within 1e-3 relative): at these elastic amplitudes a step
+/// ends in the same minimum from either start, so this checks the ramp's steps, not where
+/// each one started.
+#[test]
+fn a_ramp_on_lammps_lands_in_isojams_minima_step_by_step() {
+    if !common::live(&["lmp"]) {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scene(
+        tmp.path(),
+        "dipolar = [1e-5, 2e-5]\nramp = true\npositive_only = true\n",
+    );
+    let mut rows = Vec::new();
+    for engine in ["isojam", "lammps"] {
+        let out = tmp.path().join(engine);
+        let o = isojam(&[
+            "run",
+            sc.to_str().unwrap(),
+            "--engine",
+            engine,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        rows.push(csv_rows(&out.join("relaxations.csv")));
+    }
+    let (header, iso) = &rows[0];
+    let (_, lmp) = &rows[1];
+    assert_eq!(iso.len(), 2);
+    assert_eq!(lmp.len(), 2);
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+    for (a, b) in iso.iter().zip(lmp) {
+        for c in ["p_b", "s_b"] {
+            let (x, y) = (
+                a[col(c)].parse::<f64>().unwrap(),
+                b[col(c)].parse::<f64>().unwrap(),
+            );
+            assert!(
+                (x - y).abs() <= 1e-3 * x.abs().max(y.abs()),
+                "{c}: {a:?} {b:?}"
+            );
+        }
+    }
 }
 
 /// A LAMMPS that cannot be found is refused before anything is made, naming ISOJAM_LMP (no
