@@ -144,7 +144,8 @@ fn crosscheck_pairs_the_engines_and_classifies_every_pair() {
     }
     let md = std::fs::read_to_string(out.join("crosscheck.md")).unwrap();
     assert!(
-        md.contains("Where the minimisers part") && md.contains("| dipolar | 1e-5 | 4 | 4 | 0 |"),
+        md.contains("Where the minimisers part")
+            && md.contains("| dipolar | 1e-5 | 4 | 4 | 0 | 0 | 0 | 0 |"),
         "{md}"
     );
     let html = std::fs::read_to_string(out.join("crosscheck.html")).unwrap();

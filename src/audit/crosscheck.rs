@@ -9,6 +9,7 @@ use super::rounding::sig;
 use crate::experiments::crosscheck::{
     seconds_per_relaxation, Class, Crosscheck, SAME_ABSOLUTE, SAME_RELATIVE,
 };
+use crate::experiments::engine::Engine;
 use crate::experiments::run::{Estimate, GroupFit, Kind};
 
 /// The name of the section's figure (`crosscheck.svg`).
@@ -21,15 +22,19 @@ pub fn section(c: &Crosscheck) -> Vec<Block> {
         heading(&format!("Where the minimisers part: {} with isojam and LAMMPS", c.scene)),
         Block::Paragraph(vec![
             text(format!(
-                "Every relaxation of the scene{} ({} pairs on {} packings) from the same start state, ring, amplitudes, edge rule and absolute force threshold, by isojam and by LAMMPS ({}, ",
-                if c.quick { " (quick variant)" } else { "" },
+                "Every relaxation of the scene{} ({} pairs on {} packings) from the same start state, ring, amplitudes, edge rule and absolute force threshold, by isojam and by LAMMPS (",
+                if c.quick { "'s quick variant" } else { "" },
                 c.pairs.len(),
                 packings.len(),
-                c.engine
             )),
             code("min_style fire"),
             text(format!(
-                "), each end state measured with isojam's observables. A relaxation counts when it converged with its ring intact (each engine by its own run); two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute."
+                " on {} MPI rank{}), each end state measured with isojam's observables.",
+                ranks(c),
+                if ranks(c) == 1 { "" } else { "s" }
+            )),
+            text(format!(
+                " The amplitude is |f2| of a dipolar forcing, |f0| of an isotropic one. A relaxation counts when it converged with its ring intact (each engine by its own run); two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute."
             )),
         ]),
         Block::Table(class_table(c)),
@@ -60,7 +65,7 @@ pub fn section(c: &Crosscheck) -> Vec<Block> {
 fn class_table(c: &Crosscheck) -> Table {
     let mut t = Table::new(&[
         "forcing",
-        "|f|",
+        "amplitude",
         "pairs",
         "same minimum",
         "different minimum",
@@ -125,11 +130,19 @@ fn fit_table(c: &Crosscheck) -> Table {
     t
 }
 
+/// The MPI ranks of the crosscheck's LAMMPS relaxations.
+fn ranks(c: &Crosscheck) -> usize {
+    match c.engine {
+        Engine::Lammps { ranks } => ranks,
+        Engine::Isojam => 1,
+    }
+}
+
 /// The cost of a LAMMPS relaxation against isojam's.
 fn cost(c: &Crosscheck) -> Spans {
     let per = seconds_per_relaxation;
     vec![text(format!(
-        "Cost: LAMMPS {} s per relaxation, isojam {} s{} (wall seconds of each relaxation with its unloading, the engines' relaxations run side by side on the same cores, one engine after the other; LAMMPS's include writing its deck and starting the program).",
+        "Cost: LAMMPS {} s per relaxation, isojam {} s{} (wall seconds of each relaxation with its unloading, LAMMPS's with writing its deck and starting the program; each engine's relaxations run side by side on the same cores, one engine after the other, so a load that changes between the two changes the ratio).",
         sig(per(&c.lammps), 3),
         sig(per(&c.isojam), 3),
         c.cost_ratio()

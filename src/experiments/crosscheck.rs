@@ -229,7 +229,7 @@ pub fn crosscheck(
             why: why.to_string(),
         });
     }
-    distinct_seeds(&share, &plan.packings, &packings.have)?;
+    distinct_seeds(&isojam, &share, &plan.packings, &packings.have)?;
     let have = &packings.have;
     let tasks: Vec<usize> = (0..plan.tasks.len()).collect();
     let first = |d: usize, t: usize| progress(d, 2 * t);

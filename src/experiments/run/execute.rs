@@ -62,12 +62,15 @@ pub fn execute_at(
         })
         .max()
         .unwrap_or(1);
+    let run = || run_tasks(plan, scenes, tasks, packings, threshold, progress);
+    if ranks == 1 {
+        return run();
+    }
     let threads = (rayon::current_num_threads() / ranks).max(1);
     match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-        Ok(pool) if ranks > 1 => {
-            pool.install(|| run_tasks(plan, scenes, tasks, packings, threshold, progress))
-        }
-        _ => run_tasks(plan, scenes, tasks, packings, threshold, progress),
+        Ok(pool) => pool.install(run),
+        // no pool of fewer threads: the relaxations run on the cores as usual
+        Err(_) => run(),
     }
 }
 

@@ -169,9 +169,11 @@ pub fn run_scenes(
     let refused: Vec<bool> = plan
         .scenes
         .iter()
-        .map(|s| {
-            s.as_ref()
-                .is_ok_and(|share| distinct_seeds(share, &plan.packings, &packings.have).is_err())
+        .zip(scenes)
+        .map(|(s, sc)| {
+            s.as_ref().is_ok_and(|share| {
+                distinct_seeds(sc, share, &plan.packings, &packings.have).is_err()
+            })
         })
         .collect();
     let tasks: Vec<usize> = (0..plan.tasks.len())
@@ -246,21 +248,27 @@ impl Packings {
     }
 }
 
-/// Refuses a scene (its `share` of a plan whose packings are `keys`, had as `have`) two of
-/// whose packings have the same seed (scene folders made elsewhere, e.g. imported without
-/// `--seed`): the fits tell packings apart by seed. Packings not had are not looked at.
+/// Refuses a scene on its own packing folders (`packing.folders`; its `share` of a plan whose
+/// packings are `keys`, had as `have`) two of whose packings of one N have the same seed (e.g.
+/// imported without `--seed`): the fits of a group tell its packings apart by seed. A scene
+/// that makes its packings has distinct seeds by its table; packings not had are not looked at.
 pub fn distinct_seeds(
+    sc: &Scene,
     share: &ScenePlan,
     keys: &[PackingKey],
     have: &[Option<Packing>],
 ) -> Result<()> {
-    let mut seen: std::collections::BTreeMap<u64, &Path> = std::collections::BTreeMap::new();
+    if sc.packing.folders.is_empty() {
+        return Ok(());
+    }
+    let mut seen: std::collections::BTreeMap<(usize, u64), &Path> =
+        std::collections::BTreeMap::new();
     for &k in &share.packings {
         let (dir, Some(p)) = (keys[k].dir.as_path(), &have[k]) else {
             continue;
         };
         let seed = p.meta.spec.seed;
-        match seen.insert(seed, dir) {
+        match seen.insert((p.meta.spec.n, seed), dir) {
             Some(other) if other != dir => {
                 return Err(IsojamError::invalid(
                     "packing.folders",
@@ -297,7 +305,7 @@ pub fn assemble(
             if let Some(&k) = share.packings.iter().find(|&&k| packings.have[k].is_none()) {
                 return Err(packings.error(k, &keys[k].dir));
             }
-            distinct_seeds(&share, keys, &packings.have)?;
+            distinct_seeds(sc, &share, keys, &packings.have)?;
             let have = &packings.have;
             let p = |k: usize| have[k].as_ref().expect("checked above");
             let mut rows = Vec::new();
