@@ -231,6 +231,31 @@ fn a_missing_lammps_is_refused_before_any_packing_naming_isojam_lmp() {
     }
 }
 
+/// An edge rule a deck cannot carry is refused before any packing is made, naming the key
+/// (`ISOJAM_LMP` names an existing program, so the LAMMPS check passes without LAMMPS).
+#[test]
+fn lammps_refuses_an_edge_rule_a_deck_cannot_carry_before_any_packing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_isojam"))
+        .args(["run", "fig3b", "--quick", "--engine", "lammps"])
+        .args(["--edge", "dynamic-until-still", "--out"])
+        .arg(&out)
+        .env("ISOJAM_LMP", "/bin/true")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`forcing`") && err.contains("dynamic-until-still"),
+        "{err}"
+    );
+    assert!(!out
+        .join("packings")
+        .read_dir()
+        .is_ok_and(|mut d| d.next().is_some()));
+}
+
 /// Scene packing folders: `n`/`seeds` beside them, and two folders of one seed, are refused
 /// naming the key.
 #[test]

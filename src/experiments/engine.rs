@@ -2,6 +2,7 @@
 //! generated ring deck ([`crate::decks::response::ring_deck`]), its end state measured back
 //! with isojam's observables ([`super::run::lammps_respond`]).
 
+use crate::forcing::{EdgeRule, Method};
 use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
 
@@ -54,6 +55,27 @@ impl Engine {
     }
 }
 
+impl Engine {
+    /// Refuses relaxation settings the engine cannot carry: LAMMPS relaxes by FIRE (its
+    /// `min_style fire`) under every edge rule a deck can carry
+    /// ([`crate::decks::lammps::RingDeck::new`]: not `dynamic-until-still`).
+    pub fn accepts(self, edge: EdgeRule, method: Method) -> Result<()> {
+        match self {
+            Engine::Isojam => Ok(()),
+            Engine::Lammps { .. } => {
+                if method != Method::Fire {
+                    return Err(IsojamError::invalid(
+                        "relax.method",
+                        method,
+                        "fire with the LAMMPS engine (its min_style fire)",
+                    ));
+                }
+                crate::decks::lammps::RingDeck::new(1.0, 0.0, 0.0, edge).map(|_| ())
+            }
+        }
+    }
+}
+
 impl std::fmt::Display for Engine {
     /// `isojam`, `lammps` (one rank) or `lammps on R ranks`.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -84,5 +106,21 @@ mod tests {
         );
         let e = Engine::parse("lammps", 0).unwrap_err().to_string();
         assert!(e.contains("`ranks` = 0"), "{e}");
+    }
+
+    #[test]
+    fn lammps_refuses_what_a_deck_cannot_carry() {
+        let lmp = Engine::Lammps { ranks: 1 };
+        assert!(lmp.accepts(EdgeRule::default(), Method::Fire).is_ok());
+        let still = EdgeRule::DynamicUntilStill(20_000);
+        let e = lmp.accepts(still, Method::Fire).unwrap_err().to_string();
+        assert!(e.contains("dynamic-until-still"), "{e}");
+        let damped = Method::parse("damped").unwrap();
+        let e = lmp
+            .accepts(EdgeRule::default(), damped)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`relax.method`"), "{e}");
+        assert!(Engine::Isojam.accepts(still, damped).is_ok());
     }
 }

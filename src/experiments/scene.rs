@@ -592,7 +592,10 @@ impl Scene {
                 "in (0, 1]",
             ));
         }
-        Ok(())
+        // before any packing is made: the scene's engine can carry its relaxations
+        self.relax
+            .engine
+            .accepts(self.forcing.edge, self.relax.method)
     }
 }
 

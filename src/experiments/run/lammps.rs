@@ -22,8 +22,9 @@
 //!   (dynamic-then-frozen:N is two `minimize` of N and `max_iterations − N` iterations) to
 //!   their end. `chattering` stays empty (the deck does not count membership flips).
 
+use super::super::engine::Engine;
 use super::super::response::{
-    Method, RelaxationRecord, Response, ResponseSpec, Unloading, UNLOAD_THRESHOLD,
+    RelaxationRecord, Response, ResponseSpec, Unloading, UNLOAD_THRESHOLD,
 };
 use crate::decks::lammps::{final_dump, fire_relax, RelaxDeck};
 use crate::decks::response::{
@@ -107,13 +108,7 @@ pub fn lammps_respond(
     ranks: usize,
 ) -> Result<(Response, Vec<Vec2>)> {
     spec.validate(packing.arena.r_out())?;
-    if spec.method != Method::Fire {
-        return Err(IsojamError::invalid(
-            "relax.method",
-            spec.method,
-            "fire with the LAMMPS engine (its min_style fire)",
-        ));
-    }
+    Engine::Lammps { ranks }.accepts(spec.edge, spec.method)?;
     let scratch = Scratch::new()?;
     let dir = scratch.path();
     let along_x = ResponseSpec {
