@@ -8,7 +8,7 @@
 //! LAMMPS unloading, the turn of the packing for θ0 ≠ 0, `relaxations.csv`'s `engine` and
 //! `path` columns, the pairing and classification, `crosscheck.csv` and its report section —
 //! on one small packing: `crosscheck fig3b --quick` itself (3 × 1700 disks, 48 relaxations per
-//! engine) took 45 minutes on the loaded 2-core machine (LAMMPS 70–106× isojam's CPU seconds
+//! engine) took 45 minutes on the loaded 2-core machine (LAMMPS 53–106× isojam's CPU seconds
 //! per relaxation), beyond a test's budget (docs/lammps.md).
 //!
 //! Tolerance: at |f| = 1e-5 the reference packing's response is elastic and both engines stop
