@@ -3,6 +3,7 @@
 //! by [`plots`]) rendered to Markdown and to HTML and written with `claims.csv` and `run.json`
 //! ([`write`], [`run_record`]).
 
+pub mod crosscheck;
 pub mod document;
 pub mod figures;
 pub mod findings;

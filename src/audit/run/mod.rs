@@ -3,6 +3,7 @@
 //! `--decide` on fresh packings ([`stage`]). Nothing here knows a claim: what to run is given.
 
 pub mod data;
+pub mod engine;
 pub mod shard;
 pub mod stage;
 

@@ -9,6 +9,7 @@ use super::data::{
     audit_scenes, fig3b_index, finish, first_of, first_packing_studies, scene_metas, sweeps,
     AuditData, Batch, SceneId, Switches, Variant,
 };
+use super::engine::EngineSwitch;
 use super::stage::{second_stage_batch, stage_data, Design};
 use crate::experiments::run::{assemble, execute, make_packings, Outcome, Packings, Plan};
 use crate::experiments::scene::Scene;
@@ -52,7 +53,7 @@ impl std::fmt::Display for ShardOf {
 }
 
 /// What identifies the plan a shard belongs to: the audit's variant and switches (early stop,
-/// edge rule),
+/// edge rule, engine),
 /// and the plan's packings (by folder name) and task count, so that shards of different
 /// audits, or of different versions of the scenes, are never merged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -62,6 +63,9 @@ pub struct PlanId {
     /// The ring-edge rule of `--edge` ([`EdgeRule`]'s form), absent for the scenes' own.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub edge: Option<String>,
+    /// `--engine` and `--scenes`, absent for isojam's own on every scene.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<EngineSwitch>,
     pub packings: Vec<String>,
     pub tasks: usize,
     /// The packings of `--decide`'s second stage, when the shards slice it (absent for an
@@ -79,6 +83,7 @@ impl PlanId {
             variant: variant.label().into(),
             early_stop: switches.early_stop,
             edge: switches.edge.map(|e| e.to_string()),
+            engine: (!switches.engine.is_default()).then_some(switches.engine),
             packings: plan.packings.iter().map(|k| folder_name(&k.dir)).collect(),
             tasks: plan.tasks.len(),
             second_stage: None,
@@ -89,7 +94,7 @@ impl PlanId {
     fn of_second_stage(k: usize, scenes: &[Scene], plan: &Plan) -> PlanId {
         let switches = Switches {
             early_stop: scenes.iter().all(|s| s.relax.early_stop),
-            edge: None,
+            ..Switches::default()
         };
         PlanId {
             variant: SECOND_STAGE.into(),
@@ -103,6 +108,7 @@ impl PlanId {
         Ok(Switches {
             early_stop: self.early_stop,
             edge: self.edge.as_deref().map(EdgeRule::parse).transpose()?,
+            engine: self.engine.unwrap_or_default(),
         })
     }
 }
@@ -409,5 +415,40 @@ mod tests {
         let json = serde_json::to_string(&own).unwrap();
         assert!(!json.contains("edge"), "{json}");
         assert_eq!(serde_json::from_str::<PlanId>(&json).unwrap(), own);
+    }
+
+    /// `--engine` and `--scenes` are part of the plan: only the scenes named run on LAMMPS,
+    /// the plan gives its engine back, and an older shard.json without the key is isojam's.
+    #[test]
+    fn the_engine_is_part_of_the_plan() {
+        let switches = Switches {
+            engine: EngineSwitch::new(
+                crate::experiments::engine::Engine::Lammps { ranks: 2 },
+                Some("fig3b"),
+                Variant::Quick,
+            )
+            .unwrap(),
+            ..Switches::default()
+        };
+        for (id, sc) in audit_scenes(Variant::Quick, switches).unwrap() {
+            assert_eq!(
+                sc.relax.engine.name() == "lammps",
+                id == SceneId::Fig3b,
+                "{id}"
+            );
+        }
+        let scenes: Vec<Scene> = audit_scenes(Variant::Quick, switches)
+            .unwrap()
+            .into_iter()
+            .map(|(_, s)| s)
+            .collect();
+        let plan = Plan::of(&scenes, Path::new("packings"));
+        let id = PlanId::of(Variant::Quick, switches, &plan);
+        assert_ne!(id, PlanId::of(Variant::Quick, Switches::default(), &plan));
+        assert_eq!(id.switches().unwrap(), switches);
+        let json = serde_json::to_string(&id).unwrap();
+        assert_eq!(serde_json::from_str::<PlanId>(&json).unwrap(), id);
+        let own = PlanId::of(Variant::Quick, Switches::default(), &plan);
+        assert!(!serde_json::to_string(&own).unwrap().contains("engine"));
     }
 }

@@ -16,18 +16,21 @@
 mod cache;
 mod execute;
 mod fit;
+mod lammps;
 mod plan;
 mod rows;
 
-pub use cache::{first_packing, make_packings, packing_dirs, prepare_packings, PackingKey};
-pub use execute::{execute, Outcome, Step};
+pub use cache::{first_packing, make_packings, packing_dirs, prepare_packings, PackingKey, Source};
+pub use execute::{execute, execute_at, Outcome, Step};
 pub use fit::{
-    paper_alpha, paper_b, paper_fits, pooled_uncertainty, Coefficients, Estimate, Fits, GroupFit,
-    GroupKey, PackingFit,
+    group_fits, paper_alpha, paper_b, paper_fits, pooled_uncertainty, Coefficients, Estimate, Fits,
+    GroupFit, GroupKey, PackingFit,
 };
+pub use lammps::{lammps_respond, start_threshold, termination_of};
 pub use plan::{response_spec, rings, Job, Placed, Plan, Ring, ScenePlan, Task};
-pub use rows::{rows_csv, RelaxationTime};
+pub use rows::{outcome_row, rows_csv, RelaxationTime};
 
+use super::engine::Engine;
 use super::response::Response;
 use super::scene::Scene;
 use crate::packing::Packing;
@@ -72,7 +75,15 @@ pub struct Row {
     pub elastic: bool,
     /// What the relaxation measured.
     pub response: Response,
+    /// The engine that relaxed it (the scene's, [`crate::experiments::scene::RelaxTable::engine`]).
+    pub engine: Engine,
+    /// The relaxation path it followed: [`DEFAULT_PATH`] (the scene's own path; path
+    /// variants are not sampled yet).
+    pub path: String,
 }
+
+/// The `path` of a relaxation on the scene's own path.
+pub const DEFAULT_PATH: &str = "default";
 
 /// A relaxation that could not be measured at all (diverged, non-finite, unloading failed):
 /// it enters no fit and is counted in the report.
@@ -157,8 +168,20 @@ pub fn run_scenes(
     let plan = Plan::of(scenes, cache);
     let all: Vec<usize> = (0..plan.packings.len()).collect();
     let packings = Packings::made(cache::make_packings(scenes, &plan.packings, &all));
+    // a scene whose packings share a seed fails (in `assemble`) before any of its relaxations
+    let refused: Vec<bool> = plan
+        .scenes
+        .iter()
+        .zip(scenes)
+        .map(|(s, sc)| {
+            s.as_ref().is_ok_and(|share| {
+                distinct_seeds(sc, share, &plan.packings, &packings.have).is_err()
+            })
+        })
+        .collect();
     let tasks: Vec<usize> = (0..plan.tasks.len())
         .filter(|&t| packings.have[plan.tasks[t].packing()].is_some())
+        .filter(|&t| !refused[plan.tasks[t].scene()])
         .collect();
     let outcomes = execute(&plan, scenes, &tasks, &packings.have, progress);
     assemble(plan, scenes, packings, outcomes)
@@ -228,6 +251,40 @@ impl Packings {
     }
 }
 
+/// Refuses a scene on its own packing folders (`packing.folders`; its `share` of a plan whose
+/// packings are `keys`, had as `have`) two of whose packings of one N have the same seed (e.g.
+/// imported without `--seed`): the fits of a group tell its packings apart by seed. A scene
+/// that makes its packings has distinct seeds by its table; packings not had are not looked at.
+pub fn distinct_seeds(
+    sc: &Scene,
+    share: &ScenePlan,
+    keys: &[PackingKey],
+    have: &[Option<Packing>],
+) -> Result<()> {
+    if sc.packing.folders.is_empty() {
+        return Ok(());
+    }
+    let mut seen: std::collections::BTreeMap<(usize, u64), &Path> =
+        std::collections::BTreeMap::new();
+    for &k in &share.packings {
+        let (dir, Some(p)) = (keys[k].dir.as_path(), &have[k]) else {
+            continue;
+        };
+        let seed = p.meta.spec.seed;
+        match seen.insert((p.meta.spec.n, seed), dir) {
+            Some(other) if other != dir => {
+                return Err(IsojamError::invalid(
+                    "packing.folders",
+                    format!("{} and {} (both seed {seed})", other.display(), dir.display()),
+                    "packings of distinct seeds: the fits tell packings apart by seed (give each its own, e.g. `isojam import --seed`)",
+                ))
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// Each scene's result from the outcomes of the plan's tasks: its rows in its own order, its
 /// failures and its fits. A scene whose packings are not all had, or some of whose tasks have
 /// no outcome (a shard missing from a merge), fails alone.
@@ -251,14 +308,16 @@ pub fn assemble(
             if let Some(&k) = share.packings.iter().find(|&&k| packings.have[k].is_none()) {
                 return Err(packings.error(k, &keys[k].dir));
             }
+            distinct_seeds(sc, &share, keys, &packings.have)?;
             let have = &packings.have;
             let p = |k: usize| have[k].as_ref().expect("checked above");
             let mut rows = Vec::new();
             let mut failed = Vec::new();
             let mut missing = 0;
-            let mut file = |job: &Job, step: &Step| match &step.response {
-                Ok(r) => rows.push(rows::row(sc, p(job.packing), job, r.clone(), step.seconds)),
-                Err(e) => failed.push(rows::failure(sc, p(job.packing), job, e.clone())),
+            let mut file = |job: &Job, step: &Step| match outcome_row(sc, p(job.packing), job, step)
+            {
+                Ok(r) => rows.push(r),
+                Err(f) => failed.push(f),
             };
             for (job, t) in &share.jobs {
                 match &by_task[*t] {
