@@ -1,7 +1,7 @@
 //! `isojam audit --engine lammps [--scenes fig3b,s4-s6,…]`: which engine relaxes which of the
 //! audit's scenes (the others keep isojam's own).
 
-use super::data::{SceneId, Variant};
+use super::scenes::{SceneId, Variant};
 use crate::experiments::engine::Engine;
 use crate::experiments::scene::Scene;
 use crate::{IsojamError, Result};

@@ -4,6 +4,7 @@
 
 pub mod data;
 pub mod engine;
+pub mod scenes;
 pub mod shard;
 pub mod stage;
 
