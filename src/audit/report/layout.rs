@@ -368,5 +368,8 @@ pub fn page(doc: &[Block]) -> String {
 
 /// A figure's SVG, or why it was not drawn as the report says it.
 fn rendered(svg: &Result<String, PlotError>) -> Result<String, String> {
-    svg.as_ref().map(Clone::clone).map_err(|e| e.to_string())
+    match svg {
+        Ok(svg) => Ok(svg.clone()),
+        Err(e) => Err(e.to_string()),
+    }
 }
