@@ -34,6 +34,14 @@ pub enum IsojamError {
     /// I/O failure.
     #[error("packing {dir} could not be had: {why}")]
     PackingUnavailable { dir: PathBuf, why: String },
+    /// A scene of an audit that could not be measured, and why (shared: the audit files it
+    /// beside the scene's result and among the run's failures).
+    #[error("scene {scene} failed: {source}")]
+    SceneFailed {
+        scene: String,
+        #[source]
+        source: std::sync::Arc<IsojamError>,
+    },
     #[error("scene {scene}: {missing} of its relaxations have no outcome (a shard of the batch is missing)")]
     MissingOutcomes { scene: String, missing: usize },
     #[error("I/O error on {path}: {source}")]
@@ -54,6 +62,54 @@ pub enum IsojamError {
     /// Errors of the theory module.
     #[error(transparent)]
     Theory(#[from] TheoryError),
+}
+
+/// An [`IsojamError`] as a batch keeps and writes it (shard records, a scene's failed
+/// relaxations): which failure it was and what it said.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, thiserror::Error)]
+#[error("{message}")]
+pub struct RecordedError {
+    pub kind: ErrorKind,
+    pub message: String,
+}
+
+/// The variant of an [`IsojamError`], without its data.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ErrorKind {
+    InvalidParameter,
+    BadInput,
+    NonFinite,
+    NotConverged,
+    NotRelaxed,
+    PackingUnavailable,
+    SceneFailed,
+    MissingOutcomes,
+    Io,
+    Scene,
+    Theory,
+}
+
+impl From<&IsojamError> for RecordedError {
+    fn from(e: &IsojamError) -> Self {
+        let kind = match e {
+            IsojamError::InvalidParameter { .. } => ErrorKind::InvalidParameter,
+            IsojamError::BadInput { .. } => ErrorKind::BadInput,
+            IsojamError::NonFinite { .. } => ErrorKind::NonFinite,
+            IsojamError::NotConverged { .. } => ErrorKind::NotConverged,
+            IsojamError::NotRelaxed { .. } => ErrorKind::NotRelaxed,
+            IsojamError::PackingUnavailable { .. } => ErrorKind::PackingUnavailable,
+            IsojamError::SceneFailed { .. } => ErrorKind::SceneFailed,
+            IsojamError::MissingOutcomes { .. } => ErrorKind::MissingOutcomes,
+            IsojamError::Io { .. } => ErrorKind::Io,
+            IsojamError::Scene { .. } => ErrorKind::Scene,
+            IsojamError::Theory(_) => ErrorKind::Theory,
+        };
+        RecordedError {
+            kind,
+            message: e.to_string(),
+        }
+    }
 }
 
 /// Result alias of the library.

@@ -35,7 +35,7 @@ pub mod provenance;
 pub mod theory;
 pub mod units;
 
-pub use error::{IsojamError, Result};
+pub use error::{ErrorKind, IsojamError, RecordedError, Result};
 
 /// Version string written into every output.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -244,13 +244,15 @@ fn empty_data_is_not_drawn() {
     fig3b.fits.clear();
     let mut scenes = std::collections::BTreeMap::new();
     scenes.insert(SceneId::Fig3b, Ok(fig3b));
-    scenes.insert(SceneId::Fig4a, Err("a test".to_string()));
-    let data = AuditData::of_scenes(
-        Variant::Full,
-        scenes,
-        Vec::new(),
-        vec!["scene fig4a not run: a test".into()],
-    );
+    let why = std::sync::Arc::new(isojam::IsojamError::NonFinite {
+        what: "a test".into(),
+    });
+    scenes.insert(SceneId::Fig4a, Err(why.clone()));
+    let failed = isojam::IsojamError::SceneFailed {
+        scene: "fig4a".into(),
+        source: why,
+    };
+    let data = AuditData::of_scenes(Variant::Full, scenes, Vec::new(), vec![failed]);
     let claims = parse_claims(CLAIMS_TOML).unwrap();
     let measurements = measure_claims(&claims, &data);
     let rows = judge_all(&claims, &measurements);

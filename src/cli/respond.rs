@@ -97,16 +97,8 @@ pub fn run(a: &RespondArgs, json: bool) -> anyhow::Result<()> {
         println!("{v}");
     } else {
         println!(
-            "P_l = {:.4e}, S_l = {:.4e}, P_b = {:.4e}, S_b = {:.4e}, offdiag = {:.3}\n\
-             N_l = {}, D N_l/A_l = {:.4}, Z_cons = {:.3}, rotation = {:.2e} rad, \
-             {} iterations ({}), {:.2} s",
-            r.stress.p_l,
-            r.stress.s_l,
-            r.stress.p_b,
-            r.stress.s_b,
-            r.stress.offdiag_ratio,
-            r.stress.n_l,
-            r.stress.dn_over_a,
+            "{}, Z_cons = {:.3}, rotation = {:.2e} rad, {} iterations ({}), {:.2} s",
+            r.stress,
             r.displacement.z_cons,
             r.displacement.rotation,
             r.relaxation.iterations,

@@ -103,12 +103,8 @@ pub enum TheoryCommand {
     /// --gdot is μγ̇ in units of σ_c/τ. JSON keys: gamma, mean_stress, x, y, branch.
     #[command(allow_negative_numbers = true)]
     Hl {
-        /// Diffusion parameter a, in [1e-3, 1e3].
-        #[arg(long)]
-        a: f64,
-        /// Drift parameter b, in [0, 100].
-        #[arg(long)]
-        b: f64,
+        #[command(flatten)]
+        ab: HlParams,
         /// Shear rate μγ̇ (μ = 1, σ_c = 1, τ = 1), in [0, 1e4].
         #[arg(long)]
         gdot: f64,
@@ -126,10 +122,8 @@ pub enum TheoryCommand {
     /// ⟨σ⟩ − σ_ref ∝ γ̇ⁿ (μ = σ_c = τ = 1).
     #[command(allow_negative_numbers = true)]
     HlFlow {
-        #[arg(long)]
-        a: f64,
-        #[arg(long)]
-        b: f64,
+        #[command(flatten)]
+        ab: HlParams,
         #[arg(long)]
         gdot_min: f64,
         #[arg(long)]
@@ -152,10 +146,8 @@ pub enum TheoryCommand {
     /// closed form (μ = σ_c = τ = 1).
     #[command(allow_negative_numbers = true)]
     HlTime {
-        #[arg(long)]
-        a: f64,
-        #[arg(long)]
-        b: f64,
+        #[command(flatten)]
+        ab: HlParams,
         #[arg(long)]
         gdot: f64,
         /// Nodes per unit stress on [−1, 1].
@@ -165,6 +157,17 @@ pub enum TheoryCommand {
         #[arg(long)]
         richardson: bool,
     },
+}
+
+/// The Hébraud–Lequeux model's two parameters (Eq. 6), shared by the `hl*` subcommands.
+#[derive(Args, Debug)]
+pub struct HlParams {
+    /// Diffusion parameter a, in [1e-3, 1e3].
+    #[arg(long)]
+    a: f64,
+    /// Drift parameter b, in [0, 100].
+    #[arg(long)]
+    b: f64,
 }
 
 /// Runs a theory subcommand.
@@ -195,11 +198,10 @@ pub fn run(args: &TheoryArgs, json: bool) -> Result<()> {
             out,
             json,
         ),
-        TheoryCommand::Hl { a, b, gdot, branch } => hl(*a, *b, *gdot, *branch, json),
+        TheoryCommand::Hl { ab, gdot, branch } => hl(ab.a, ab.b, *gdot, *branch, json),
         TheoryCommand::HlCritical { b } => hl_critical(*b, json),
         TheoryCommand::HlFlow {
-            a,
-            b,
+            ab,
             gdot_min,
             gdot_max,
             points,
@@ -213,16 +215,15 @@ pub fn run(args: &TheoryArgs, json: bool) -> Result<()> {
                 (lo, hi) => Some((lo.unwrap_or(*gdot_min), hi.unwrap_or(*gdot_max))),
             };
             hl_flow(
-                *a, *b, *gdot_min, *gdot_max, *points, *branch, window, out, json,
+                ab.a, ab.b, *gdot_min, *gdot_max, *points, *branch, window, out, json,
             )
         }
         TheoryCommand::HlTime {
-            a,
-            b,
+            ab,
             gdot,
             n,
             richardson,
-        } => hl_time(*a, *b, *gdot, *n, *richardson, json),
+        } => hl_time(ab.a, ab.b, *gdot, *n, *richardson, json),
     }
 }
 

@@ -75,6 +75,31 @@ pub struct Response {
     pub chattering: Vec<ChatteringDisk>,
 }
 
+impl Response {
+    /// The response of a relaxation under `spec` (its amplitudes, orientation and edge rule)
+    /// from what was measured at its end.
+    pub fn of(
+        spec: &ResponseSpec,
+        stress: StressResponse,
+        relaxation: RelaxationRecord,
+        displacement: DisplacementStats,
+        unloading: Unloading,
+        chattering: Vec<ChatteringDisk>,
+    ) -> Self {
+        Response {
+            f0: spec.f0,
+            f2: spec.f2,
+            theta0: spec.theta0,
+            edge: spec.edge,
+            stress,
+            relaxation,
+            displacement,
+            unloading,
+            chattering,
+        }
+    }
+}
+
 /// After unloading ([`ResponseSpec::unload`]), `None` each when not unloaded.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct Unloading {
@@ -280,24 +305,17 @@ pub fn respond_from(
         } else {
             Unloading::default()
         };
-    let response = Response {
-        f0: spec.f0,
-        f2: spec.f2,
-        theta0: spec.theta0,
-        edge: spec.edge,
-        stress: StressResponse::of(&m, applied.len(), spec.r_in),
-        relaxation: RelaxationRecord {
-            iterations: relaxation.iterations,
-            max_force: relaxation.max_force,
-            threshold: relaxation.threshold,
-            termination: relaxation.termination,
-            ring_intact,
-            tolerance_check,
-        },
-        displacement: DisplacementStats::of(&m),
-        unloading,
-        chattering,
+    let record = RelaxationRecord {
+        iterations: relaxation.iterations,
+        max_force: relaxation.max_force,
+        threshold: relaxation.threshold,
+        termination: relaxation.termination,
+        ring_intact,
+        tolerance_check,
     };
+    let stress = StressResponse::of(&m, applied.len(), spec.r_in);
+    let displacement = DisplacementStats::of(&m);
+    let response = Response::of(spec, stress, record, displacement, unloading, chattering);
     Ok((
         response,
         ResponseState {

@@ -141,48 +141,31 @@ pub struct Scan {
     pub fails_above: bool,
 }
 
+impl Scan {
+    /// The scan of `method`'s `parameter`, failing above its limit when `fails_above`.
+    pub const fn new(method: &'static str, parameter: &'static str, fails_above: bool) -> Self {
+        Scan {
+            method,
+            parameter,
+            fails_above,
+        }
+    }
+}
+
 /// FIRE time step.
-pub const FIRE_DT: Scan = Scan {
-    method: "fire",
-    parameter: "dt",
-    fails_above: true,
-};
+pub const FIRE_DT: Scan = Scan::new("fire", "dt", true);
 /// Damped-dynamics time step.
-pub const DAMPED_DT: Scan = Scan {
-    method: "damped",
-    parameter: "dt",
-    fails_above: true,
-};
+pub const DAMPED_DT: Scan = Scan::new("damped", "dt", true);
 /// Hébraud–Lequeux explicit time step.
-pub const HL_DT: Scan = Scan {
-    method: "hebraud_lequeux",
-    parameter: "dt",
-    fails_above: true,
-};
+pub const HL_DT: Scan = Scan::new("hebraud_lequeux", "dt", true);
 /// Relaxation at φ_J + Δφ.
-pub const UNJAMMING: Scan = Scan {
-    method: "unjamming",
-    parameter: "dphi",
-    fails_above: false,
-};
+pub const UNJAMMING: Scan = Scan::new("unjamming", "dphi", false);
 /// Generator target Δφ.
-pub const GENERATOR: Scan = Scan {
-    method: "generate",
-    parameter: "dphi",
-    fails_above: false,
-};
+pub const GENERATOR: Scan = Scan::new("generate", "dphi", false);
 /// Dipolar ring forcing.
-pub const RING_F2: Scan = Scan {
-    method: "ring_forcing",
-    parameter: "f2",
-    fails_above: true,
-};
+pub const RING_F2: Scan = Scan::new("ring_forcing", "f2", true);
 /// Eq. 4 towards a thin ring.
-pub const ALPHA_RATIO: Scan = Scan {
-    method: "alpha",
-    parameter: "r_out/r_in - 1",
-    fails_above: false,
-};
+pub const ALPHA_RATIO: Scan = Scan::new("alpha", "r_out/r_in - 1", false);
 
 /// Every scan, in report order.
 pub const SCANS: [Scan; 7] = [

@@ -257,6 +257,23 @@ impl Monitor {
         None
     }
 
+    /// The end reached after step `iter` of a relaxation: [`Monitor::check`]'s, else, every
+    /// `check_every` iterations, the one `external` calls for at positions `pos`
+    /// ([`super::system::ExternalForce::abandon`], the ring's early stop).
+    pub(crate) fn check_step(
+        &mut self,
+        iter: usize,
+        e: &Evaluation,
+        external: &mut dyn super::system::ExternalForce,
+        pos: &[crate::geometry::Vec2],
+    ) -> Option<Termination> {
+        self.check(iter, e).or_else(|| {
+            iter.is_multiple_of(self.criteria.check_every)
+                .then(|| external.abandon(pos))
+                .flatten()
+        })
+    }
+
     pub(crate) fn threshold(&self, e: &Evaluation) -> f64 {
         self.criteria
             .tolerance

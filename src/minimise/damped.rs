@@ -120,10 +120,6 @@ impl DampedDynamics {
 }
 
 impl Relaxer for DampedDynamics {
-    fn criteria(&self) -> &Criteria {
-        &self.criteria
-    }
-
     /// Relaxes `sys` from rest under `external` forces.
     fn relax(
         &self,
@@ -146,13 +142,8 @@ impl Relaxer for DampedDynamics {
                 None,
             );
             observer.observe(iter, &e, self.params.dt);
-            if let Some(t) = monitor.check(iter, &e) {
+            if let Some(t) = monitor.check_step(iter, &e, external, &sys.disks.pos) {
                 return monitor.finish(Algorithm::Damped, t, iter, &e);
-            }
-            if iter % self.criteria.check_every == 0 {
-                if let Some(t) = external.abandon(&sys.disks.pos) {
-                    return monitor.finish(Algorithm::Damped, t, iter, &e);
-                }
             }
         }
         unreachable!("the iteration limit ends the loop")

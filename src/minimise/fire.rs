@@ -171,10 +171,6 @@ fn euler_step(
 }
 
 impl Relaxer for Fire {
-    fn criteria(&self) -> &Criteria {
-        &self.criteria
-    }
-
     /// Relaxes `sys` under `external` forces from rest. Always returns the state reached; see
     /// [`Relaxation::termination`] (and [`Relaxation::into_result`]) for how it ended.
     fn relax(
@@ -253,13 +249,8 @@ impl Relaxer for Fire {
             euler_step(&mut sys.disks.pos, &mut v, &sys.forces, &inv_mass, dtv, mix);
             e = sys.evaluate(external);
             observer.observe(iter, &e, dtv);
-            if let Some(t) = monitor.check(iter, &e) {
+            if let Some(t) = monitor.check_step(iter, &e, external, &sys.disks.pos) {
                 return monitor.finish(Algorithm::Fire, t, iter, &e);
-            }
-            if iter % self.criteria.check_every == 0 {
-                if let Some(t) = external.abandon(&sys.disks.pos) {
-                    return monitor.finish(Algorithm::Fire, t, iter, &e);
-                }
             }
         }
         unreachable!("the iteration limit ends the loop")

@@ -28,7 +28,4 @@ pub trait Relaxer {
         external: &mut dyn ExternalForce,
         observer: &mut dyn Observer,
     ) -> Relaxation;
-
-    /// The stopping criteria in use.
-    fn criteria(&self) -> &Criteria;
 }

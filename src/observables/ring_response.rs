@@ -66,6 +66,19 @@ pub struct StressResponse {
     pub dn_over_a: f64,
 }
 
+/// The stresses as `respond` prints them: P_l, S_l, P_b, S_b, the off-diagonal weight, then
+/// on a second line N_l and D N_l/A_l.
+impl std::fmt::Display for StressResponse {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "P_l = {:.4e}, S_l = {:.4e}, P_b = {:.4e}, S_b = {:.4e}, offdiag = {:.3}\n\
+             N_l = {}, D N_l/A_l = {:.4}",
+            self.p_l, self.s_l, self.p_b, self.s_b, self.offdiag_ratio, self.n_l, self.dn_over_a
+        )
+    }
+}
+
 impl StressResponse {
     /// The stresses of measurement `m` of a ring of `n_l` forced disks at `r_in`.
     pub fn of(m: &Measurement, n_l: usize, r_in: f64) -> Self {

@@ -18,6 +18,7 @@ use crate::audit::run::SceneId;
 use crate::experiments::run::Kind;
 use crate::forcing::Ring;
 
+use th::Modulus::{Bulk, Shear};
 use Coefficient::{Alpha, AlphaCombined, Beta, Gamma, B};
 use SceneId::{Fig3b, S4S6, S7, S9};
 
@@ -118,24 +119,18 @@ pub const RECORDS: &[Record] = &[
     theory("theory.one_minus_nu_exponent", th::one_minus_nu_exponent),
     theory("theory.harmonic_exponent", th::harmonic_exponent),
     theory("theory.harmonic_weaker", th::harmonic_weaker),
-    moduli("moduli.bulk_exponent", |i| {
-        th::modulus_exponent(i, th::Modulus::Bulk)
-    }),
-    moduli("moduli.shear_exponent", |i| {
-        th::modulus_exponent(i, th::Modulus::Shear)
-    }),
-    moduli("moduli.bulk_prefactor", |i| {
-        th::modulus_prefactor(i, th::Modulus::Bulk)
-    }),
+    moduli("moduli.bulk_exponent", |i| th::modulus_exponent(i, Bulk)),
+    moduli("moduli.shear_exponent", |i| th::modulus_exponent(i, Shear)),
+    moduli("moduli.bulk_prefactor", |i| th::modulus_prefactor(i, Bulk)),
     moduli("moduli.shear_prefactor", |i| {
-        th::modulus_prefactor(i, th::Modulus::Shear)
+        th::modulus_prefactor(i, Shear)
     }),
     moduli("moduli.corrections_negative", th::corrections_measured),
     moduli("moduli.kappa1_divergence", |i| {
-        th::correction_exponent(i, th::Modulus::Bulk)
+        th::correction_exponent(i, Bulk)
     }),
     moduli("moduli.mu1_divergence", |i| {
-        th::correction_exponent(i, th::Modulus::Shear)
+        th::correction_exponent(i, Shear)
     }),
     hebraud_lequeux("hl.exponent_b0", th::hl_exponent_b0),
     hebraud_lequeux("hl.exponent_b1", th::hl_exponent_b1),

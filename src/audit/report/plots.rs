@@ -17,42 +17,46 @@ pub use range::{fig3b_range_alpha, fig3b_range_b};
 
 /// Appendix A: initial pressure against Δφ with the paper's 0.27 Δφ^{3/2}.
 pub fn pressure_scaling(d: &AuditData) -> Result<String, PlotError> {
-    let pts: Vec<(f64, f64)> = d.scaling.iter().map(|p| (p.dphi, p.pressure)).collect();
-    let line: Vec<(f64, f64)> = log_space(2e-3, 0.15, 20)
-        .into_iter()
-        .map(|x| (x, 0.27 * x.powf(1.5)))
-        .collect();
-    loglog(
-        "Appendix A: P_init against Δφ (paper: 0.27 Δφ^1.5)",
-        "Δφ",
-        "P_init / k",
-        &[
-            Series::points(format!("isojam, N = {}", d.scaling_n), BLUE, pts),
-            Series::line("paper: 0.27 Δφ^1.5", RED, line),
-        ],
-        SeriesLabelPosition::UpperLeft,
-    )
+    let pts = d.scaling.iter().map(|p| (p.dphi, p.pressure)).collect();
+    let paper: (&str, fn(f64) -> f64) = ("paper: 0.27 Δφ^1.5", |x| 0.27 * x.powf(1.5));
+    let title = "Appendix A: P_init against Δφ (paper: 0.27 Δφ^1.5)";
+    appendix_a_scaling(d, title, "P_init / k", pts, paper)
 }
 
 /// Appendix A: Z − 4 against Δφ with the paper's 3.3 √Δφ.
 pub fn contact_scaling(d: &AuditData) -> Result<String, PlotError> {
-    let pts: Vec<(f64, f64)> = d
+    let pts = d
         .scaling
         .iter()
         .filter(|p| p.z_nonrattler > 4.0)
         .map(|p| (p.dphi, p.z_nonrattler - 4.0))
         .collect();
-    let line: Vec<(f64, f64)> = log_space(2e-3, 0.15, 20)
+    let paper: (&str, fn(f64) -> f64) = ("paper: 3.3 Δφ^0.5", |x| 3.3 * x.sqrt());
+    let title = "Appendix A: Z_init − 4 against Δφ (paper: 3.3 √Δφ)";
+    appendix_a_scaling(d, title, "Z − 4 (non-rattlers)", pts, paper)
+}
+
+/// A log-log plot of an Appendix A scaling against Δφ: isojam's packings as points, the
+/// paper's power law (`paper`: its label and curve) as a line over 2e-3 ≤ Δφ ≤ 0.15.
+fn appendix_a_scaling(
+    d: &AuditData,
+    title: &str,
+    y_label: &str,
+    pts: Vec<(f64, f64)>,
+    paper: (&str, fn(f64) -> f64),
+) -> Result<String, PlotError> {
+    let (label, curve) = paper;
+    let line = log_space(2e-3, 0.15, 20)
         .into_iter()
-        .map(|x| (x, 3.3 * x.sqrt()))
+        .map(|x| (x, curve(x)))
         .collect();
     loglog(
-        "Appendix A: Z_init − 4 against Δφ (paper: 3.3 √Δφ)",
+        title,
         "Δφ",
-        "Z − 4 (non-rattlers)",
+        y_label,
         &[
             Series::points(format!("isojam, N = {}", d.scaling_n), BLUE, pts),
-            Series::line("paper: 3.3 Δφ^0.5", RED, line),
+            Series::line(label, RED, line),
         ],
         SeriesLabelPosition::UpperLeft,
     )

@@ -22,9 +22,10 @@ use crate::geometry::Vec2;
 use crate::minimise::System;
 use crate::packing::{Packing, PackingMeta, PackingSpec, Target};
 use crate::theory::continuum::alpha_from_moduli;
-use crate::Result;
+use crate::{IsojamError, Result};
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::Arc;
 
 /// (edge rule, response) pairs.
 pub type EdgeRuleResponses = Vec<(String, Response)>;
@@ -102,14 +103,30 @@ pub struct SweepModuli {
 }
 
 /// Why a scene's result is not available to the claims.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum SceneFailure {
     /// The scene belongs to another variant of the audit.
     #[error("the {scene} scene is not part of this audit (run `isojam audit --full`)")]
     NotInThisAudit { scene: SceneId },
     /// The scene ran and failed.
     #[error("the {scene} scene did not run: {why}")]
-    Failed { scene: SceneId, why: String },
+    Failed {
+        scene: SceneId,
+        why: Arc<IsojamError>,
+    },
+}
+
+/// Two failures are the same when they name the same scene and say the same.
+impl PartialEq for SceneFailure {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Self::NotInThisAudit { scene: a }, Self::NotInThisAudit { scene: b }) => a == b,
+            (Self::Failed { scene: a, why: x }, Self::Failed { scene: b, why: y }) => {
+                a == b && x.to_string() == y.to_string()
+            }
+            _ => false,
+        }
+    }
 }
 
 /// What an audit run measured (inputs of the claims, the plots and the findings).
@@ -124,7 +141,7 @@ pub struct AuditData {
     /// The moduli of the scaling sweep's packings (those where the measurement succeeded).
     pub sweep_moduli: Vec<SweepModuli>,
     /// Every scene run, by name; a scene that could not run holds the reason.
-    pub scenes: BTreeMap<SceneId, std::result::Result<SceneResult, String>>,
+    pub scenes: BTreeMap<SceneId, std::result::Result<SceneResult, Arc<IsojamError>>>,
     /// The records of the Fig. 3b packings (shared by Figs. S4–S6, S8, S9 and 4b).
     pub packings: Vec<PackingMeta>,
     /// The largest converged-range dipolar forcing of Fig. 3b on its first packing under each
@@ -145,7 +162,7 @@ pub struct AuditData {
     /// α of Eq. 4 from the engine's own moduli on the first Fig. 3b packing.
     pub own_moduli_alpha: Option<OwnModuliAlpha>,
     /// Packings that could not be made and scenes that could not run, with the reason.
-    pub failures: Vec<String>,
+    pub failures: Vec<IsojamError>,
 }
 
 /// The rings of Fig. 4b and the scene whose relaxation set is each one's estimand: ratios 2 and
@@ -167,9 +184,9 @@ impl AuditData {
     /// tables or force chains): what a run of scenes alone measured.
     pub fn of_scenes(
         variant: Variant,
-        scenes: BTreeMap<SceneId, std::result::Result<SceneResult, String>>,
+        scenes: BTreeMap<SceneId, std::result::Result<SceneResult, Arc<IsojamError>>>,
         packings: Vec<PackingMeta>,
-        failures: Vec<String>,
+        failures: Vec<IsojamError>,
     ) -> AuditData {
         AuditData {
             variant,
@@ -371,45 +388,59 @@ pub fn collect(
     switches: Switches,
     step: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<AuditData> {
-    let scenes = audit_scenes(variant, switches)?;
-    let batch: Vec<Scene> = scenes.iter().map(|(_, s)| s.clone()).collect();
-    let plan = Plan::of(&batch, &out.join("packings"));
+    let setup = Setup::of(variant, switches, out)?;
+    let (plan, batch, fig3b) = (&setup.plan, &setup.batch, setup.fig3b);
     // independent stages side by side, so that both cores stay busy: the sweeps beside the
     // packings and the batch (which need nothing from them), the first packing's studies
     // beside the batch
     step("scaling sweep, stability map and packings", 0, 0);
     let all: Vec<usize> = (0..plan.packings.len()).collect();
-    let fig3b = fig3b_index(&scenes)?;
     let progress = |done: usize, total: usize| step("relaxations", done, total);
     let (side, (packings, outcomes, studies)) = rayon::join(sweeps, || {
-        let packings = Packings::made(make_packings(&batch, &plan.packings, &all));
+        let packings = Packings::made(make_packings(batch, &plan.packings, &all));
         let tasks: Vec<usize> = (0..plan.tasks.len())
             .filter(|&t| packings.have[plan.tasks[t].packing()].is_some())
             .collect();
-        let first = first_of(&plan, &packings, fig3b);
+        let first = first_of(plan, &packings, fig3b);
         let (outcomes, studies) = rayon::join(
-            || execute(&plan, &batch, &tasks, &packings.have, &progress),
+            || execute(plan, batch, &tasks, &packings.have, &progress),
             || first_packing_studies(first, &batch[fig3b]),
         );
         (packings, outcomes, studies)
     });
-    let metas = scene_metas(&plan, fig3b, |k| {
-        crate::packing::read_packing(&plan.packings[k].dir).ok()
-    });
-    let batch = Batch {
-        plan,
-        packings,
-        outcomes,
-    };
-    finish(
-        (variant, switches),
-        out,
-        &scenes,
-        batch,
-        metas,
-        side?,
-        studies?,
-    )
+    finish(setup, packings, outcomes, (side?, studies?))
+}
+
+/// What an audit runs, fixed by its variant and switches: its scenes (with Fig. 3b's position)
+/// and their plan, the packings under `out`.
+pub(super) struct Setup<'a> {
+    pub variant: Variant,
+    pub switches: Switches,
+    pub out: &'a Path,
+    pub scenes: Vec<(SceneId, Scene)>,
+    /// The scenes alone, as the batch runs them.
+    pub batch: Vec<Scene>,
+    pub plan: Plan,
+    pub fig3b: usize,
+}
+
+impl<'a> Setup<'a> {
+    /// The scenes of `variant` under `switches` and their plan with packings under `out`.
+    pub fn of(variant: Variant, switches: Switches, out: &'a Path) -> Result<Self> {
+        let scenes = audit_scenes(variant, switches)?;
+        let batch: Vec<Scene> = scenes.iter().map(|(_, s)| s.clone()).collect();
+        let plan = Plan::of(&batch, &out.join("packings"));
+        let fig3b = fig3b_index(&scenes)?;
+        Ok(Setup {
+            variant,
+            switches,
+            out,
+            scenes,
+            batch,
+            plan,
+            fig3b,
+        })
+    }
 }
 
 /// The position of Fig. 3b among an audit's scenes.
@@ -445,34 +476,25 @@ pub(super) fn scene_metas(
         .collect()
 }
 
-/// A batch as run (or merged from shards): its plan, its packings and the outcomes of its tasks.
-pub(super) struct Batch {
-    pub plan: Plan,
-    pub packings: Packings,
-    pub outcomes: Vec<(usize, Outcome)>,
-}
-
 /// The audit's data from a batch and the measurements beside it: every scene assembled and
 /// filed (its relaxations.csv under `out`), the reference tables read, the `switches`' edge
 /// rule recorded.
 pub(super) fn finish(
-    (variant, switches): (Variant, Switches),
-    out: &Path,
-    scenes: &[(SceneId, Scene)],
-    batch: Batch,
-    packings: Vec<PackingMeta>,
-    (scaling, sweep_moduli, stability_map): Sweeps,
-    (edge_rules, force_chains, own_moduli_alpha): FirstPackingStudies,
+    setup: Setup,
+    packings: Packings,
+    outcomes: Vec<(usize, Outcome)>,
+    ((scaling, sweep_moduli, stability_map), (edge_rules, force_chains, own_moduli_alpha)): (
+        Sweeps,
+        FirstPackingStudies,
+    ),
 ) -> Result<AuditData> {
-    let mut failures: Vec<String> = batch
-        .packings
-        .failures(&batch.plan)
-        .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
-        .collect();
-    let batch_scenes: Vec<Scene> = scenes.iter().map(|(_, s)| s.clone()).collect();
-    let results = assemble(batch.plan, &batch_scenes, batch.packings, batch.outcomes);
-    let mut filed: BTreeMap<SceneId, std::result::Result<SceneResult, String>> = BTreeMap::new();
-    for ((id, sc), r) in scenes.iter().zip(results) {
+    let (variant, out, plan) = (setup.variant, setup.out, setup.plan);
+    let packings_meta = scene_metas(&plan, setup.fig3b, |k| packings.have[k].clone());
+    let mut failures: Vec<IsojamError> = packing_failures(packings.failures(&plan));
+    let results = assemble(plan, &setup.batch, packings, outcomes);
+    let mut filed: BTreeMap<SceneId, std::result::Result<SceneResult, Arc<IsojamError>>> =
+        BTreeMap::new();
+    for ((id, sc), r) in setup.scenes.iter().zip(results) {
         let r = r.map(|mut r| {
             r.quick = variant.quick();
             r
@@ -481,12 +503,12 @@ pub(super) fn finish(
     }
     Ok(AuditData {
         variant,
-        edge: switches.edge,
+        edge: setup.switches.edge,
         scaling,
         scaling_n: SCALING_N,
         sweep_moduli,
         scenes: filed,
-        packings,
+        packings: packings_meta,
         edge_rules,
         stability_map,
         speed_accuracy: speed_accuracy::from_csv(
@@ -505,6 +527,18 @@ pub(super) fn finish(
     })
 }
 
+/// The packings that could not be made (their folder and why) as the run's failures.
+pub(super) fn packing_failures<'a>(
+    failed: impl Iterator<Item = (&'a Path, impl ToString)>,
+) -> Vec<IsojamError> {
+    failed
+        .map(|(dir, why)| IsojamError::PackingUnavailable {
+            dir: dir.to_path_buf(),
+            why: why.to_string(),
+        })
+        .collect()
+}
+
 /// Files the result of scene `sc` under `id`: its `relaxations.csv` written under `out`, or its
 /// failure noted in `failures`.
 pub(super) fn file_scene(
@@ -512,8 +546,8 @@ pub(super) fn file_scene(
     sc: &Scene,
     id: SceneId,
     result: Result<SceneResult>,
-    results: &mut BTreeMap<SceneId, std::result::Result<SceneResult, String>>,
-    failures: &mut Vec<String>,
+    results: &mut BTreeMap<SceneId, std::result::Result<SceneResult, Arc<IsojamError>>>,
+    failures: &mut Vec<IsojamError>,
 ) -> Result<()> {
     match result {
         Ok(r) => {
@@ -524,8 +558,12 @@ pub(super) fn file_scene(
             results.insert(id, Ok(r));
         }
         Err(e) => {
-            failures.push(format!("scene {} failed: {e}", sc.name));
-            results.insert(id, Err(e.to_string()));
+            let e = Arc::new(e);
+            failures.push(IsojamError::SceneFailed {
+                scene: sc.name.clone(),
+                source: e.clone(),
+            });
+            results.insert(id, Err(e));
         }
     }
     Ok(())

@@ -6,8 +6,8 @@
 //! studies) run in the merge, on the packings the shards made.
 
 use super::data::{
-    audit_scenes, fig3b_index, finish, first_of, first_packing_studies, scene_metas, sweeps,
-    AuditData, Batch, SceneId, Switches, Variant,
+    audit_scenes, finish, first_of, first_packing_studies, scene_metas, sweeps, AuditData, SceneId,
+    Setup, Switches, Variant,
 };
 use super::engine::EngineSwitch;
 use super::stage::{second_stage_batch, stage_data, Design};
@@ -349,38 +349,22 @@ pub fn merge_shards(
         )
     })?;
     let switches = first.plan.switches()?;
-    let scenes = audit_scenes(variant, switches)?;
-    let batch: Vec<_> = scenes.iter().map(|(_, s)| s.clone()).collect();
-    let plan = Plan::of(&batch, &out.join("packings"));
-    if PlanId::of(variant, switches, &plan) != first.plan {
+    let setup = Setup::of(variant, switches, out)?;
+    if PlanId::of(variant, switches, &setup.plan) != first.plan {
         return Err(stale_plan(dirs));
     }
-    let packings = read_packings(&plan, dirs)?;
-    let fig3b = fig3b_index(&scenes)?;
+    let packings = read_packings(&setup.plan, dirs)?;
     step(
         "scaling sweep, stability map and the first packing's studies",
         0,
         0,
     );
     let (side, studies) = rayon::join(sweeps, || {
-        first_packing_studies(first_of(&plan, &packings, fig3b), &batch[fig3b])
+        let first = first_of(&setup.plan, &packings, setup.fig3b);
+        first_packing_studies(first, &setup.batch[setup.fig3b])
     });
-    let metas = scene_metas(&plan, fig3b, |k| packings.have[k].clone());
     let outcomes = records.into_iter().flat_map(|r| r.outcomes).collect();
-    let batch = Batch {
-        plan,
-        packings,
-        outcomes,
-    };
-    let data = finish(
-        (variant, switches),
-        out,
-        &scenes,
-        batch,
-        metas,
-        side?,
-        studies?,
-    )?;
+    let data = finish(setup, packings, outcomes, (side?, studies?))?;
     Ok(Merged {
         data,
         second_stage: None,

@@ -3,7 +3,7 @@
 //! [`SECOND_STAGE_SEED`], dipolar relaxations only, relaxed, filed and gathered as the data
 //! the claims read; topped up with further fresh packings on request.
 
-use super::data::{file_scene, AuditData, SceneId, Variant};
+use super::data::{file_scene, packing_failures, AuditData, SceneId, Variant};
 use crate::experiments::run::{packing_dirs, prepare_packings, run_scenes, SceneResult};
 use crate::experiments::scene::Scene;
 use crate::packing::PackingMeta;
@@ -126,15 +126,13 @@ fn relax_stage(
     seeds: &[u64],
     out: &Path,
     step: &(dyn Fn(&str, usize, usize) + Sync),
-) -> Result<(Vec<Relaxed>, Vec<String>)> {
+) -> Result<(Vec<Relaxed>, Vec<IsojamError>)> {
     let (ids, scenes): (Vec<SceneId>, Vec<Scene>) =
         stage_scenes(design, seeds)?.into_iter().unzip();
     let cache = out.join("packings");
     step("second-stage packings", 0, 0);
-    let failures: Vec<String> = prepare_packings(&scenes, &cache)?
-        .iter()
-        .map(|(dir, e)| format!("packing {} could not be made: {e}", dir.display()))
-        .collect();
+    let failed = prepare_packings(&scenes, &cache)?;
+    let failures = packing_failures(failed.iter().map(|(dir, e)| (dir.as_path(), e)));
     let progress = |done: usize, total: usize| step("second-stage relaxations", done, total);
     let results = run_scenes(&scenes, &cache, &progress);
     let relaxed = ids
@@ -162,7 +160,7 @@ fn cached_metas(relaxed: &[Relaxed], out: &Path) -> Vec<PackingMeta> {
 /// the records of the stage's packings.
 pub fn stage_data(
     relaxed: Vec<Relaxed>,
-    mut failures: Vec<String>,
+    mut failures: Vec<IsojamError>,
     packings: Vec<PackingMeta>,
     out: &Path,
 ) -> Result<AuditData> {

@@ -8,6 +8,7 @@ use super::lammps::{lammps_respond, start_threshold};
 use super::plan::{Job, Plan, Task};
 use crate::geometry::Vec2;
 use crate::packing::Packing;
+use crate::RecordedError;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -15,7 +16,7 @@ use serde::{Deserialize, Serialize};
 /// wall-clock seconds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Step {
-    pub response: std::result::Result<Response, String>,
+    pub response: std::result::Result<Response, RecordedError>,
     pub seconds: f64,
 }
 
@@ -62,7 +63,40 @@ pub fn execute_at(
         })
         .max()
         .unwrap_or(1);
-    let run = || run_tasks(plan, scenes, tasks, packings, threshold, progress);
+    // the tasks on the current thread pool
+    let run = || {
+        let total: usize = tasks.iter().map(|&t| plan.tasks[t].relaxations()).sum();
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        let tick = || {
+            progress(
+                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                total,
+            )
+        };
+        // one task per rayon leaf: a leaf runs its tasks one after another, so under rayon's
+        // default split the last leaf keeps one core busy while the others wait
+        tasks
+            .par_iter()
+            .with_max_len(1)
+            .map(|&t| {
+                let task = &plan.tasks[t];
+                let p = packings[task.packing()]
+                    .as_ref()
+                    .expect("the packings of the executed tasks are given");
+                let outcome = match task {
+                    Task::Single { scene, job } => {
+                        let step = single(&scenes[*scene], p, job, threshold(t));
+                        tick();
+                        Outcome::Single(Box::new(step))
+                    }
+                    Task::Chain { scene, jobs } => {
+                        Outcome::Chain(ramp(&scenes[*scene], jobs, p, &tick))
+                    }
+                };
+                (t, outcome)
+            })
+            .collect()
+    };
     if ranks == 1 {
         return run();
     }
@@ -72,48 +106,6 @@ pub fn execute_at(
         // no pool of fewer threads: the relaxations run on the cores as usual
         Err(_) => run(),
     }
-}
-
-/// The body of [`execute_at`] on the current thread pool.
-fn run_tasks(
-    plan: &Plan,
-    scenes: &[Scene],
-    tasks: &[usize],
-    packings: &[Option<Packing>],
-    threshold: &(dyn Fn(usize) -> Option<f64> + Sync),
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Vec<(usize, Outcome)> {
-    let total: usize = tasks.iter().map(|&t| plan.tasks[t].relaxations()).sum();
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let tick = || {
-        progress(
-            done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
-            total,
-        )
-    };
-    // one task per rayon leaf: a leaf runs its tasks one after another, so under rayon's
-    // default split the last leaf keeps one core busy while the others wait
-    tasks
-        .par_iter()
-        .with_max_len(1)
-        .map(|&t| {
-            let task = &plan.tasks[t];
-            let p = packings[task.packing()]
-                .as_ref()
-                .expect("the packings of the executed tasks are given");
-            let outcome = match task {
-                Task::Single { scene, job } => {
-                    let step = single(&scenes[*scene], p, job, threshold(t));
-                    tick();
-                    Outcome::Single(Box::new(step))
-                }
-                Task::Chain { scene, jobs } => {
-                    Outcome::Chain(ramp(&scenes[*scene], jobs, p, &tick))
-                }
-            };
-            (t, outcome)
-        })
-        .collect()
 }
 
 /// One relaxation of `spec` on `p` from positions `start` by scene `sc`'s engine (a LAMMPS
@@ -139,7 +131,7 @@ fn single(sc: &Scene, p: &Packing, job: &Job, threshold: Option<f64>) -> Step {
     let t0 = std::time::Instant::now();
     let response = relax(sc, p, &p.disks.pos, &job.spec(sc, p), threshold)
         .map(|(r, _)| r)
-        .map_err(|e| e.to_string());
+        .map_err(|e| RecordedError::from(&e));
     Step {
         response,
         seconds: t0.elapsed().as_secs_f64(),
@@ -178,7 +170,7 @@ fn ramp(sc: &Scene, chain: &[Job], p: &Packing, tick: &(dyn Fn() + Sync)) -> Vec
             }
             Err(e) => {
                 steps.push(Step {
-                    response: Err(e.to_string()),
+                    response: Err(RecordedError::from(&e)),
                     seconds,
                 });
                 break;

@@ -133,24 +133,22 @@ pub fn lammps_respond(
     } else {
         Unloading::default()
     };
-    let response = Response {
-        f0: spec.f0,
-        f2: spec.f2,
-        theta0: spec.theta0,
-        edge: spec.edge,
-        stress: m.stress,
-        relaxation: RelaxationRecord {
-            iterations: log.iterations,
-            max_force: m.max_force,
-            threshold,
-            termination,
-            ring_intact: intact,
-            tolerance_check: None,
-        },
-        displacement: m.displacement,
-        unloading,
-        chattering: Vec::new(),
+    let record = RelaxationRecord {
+        iterations: log.iterations,
+        max_force: m.max_force,
+        threshold,
+        termination,
+        ring_intact: intact,
+        tolerance_check: None,
     };
+    let response = Response::of(
+        spec,
+        m.stress,
+        record,
+        m.displacement,
+        unloading,
+        Vec::new(),
+    );
     Ok((response, state.pos))
 }
 

@@ -94,7 +94,7 @@ pub struct FailedRelaxation {
     pub f2: f64,
     pub theta0: Degrees,
     pub r_in: f64,
-    pub error: String,
+    pub error: crate::RecordedError,
 }
 
 /// The result of a scene.

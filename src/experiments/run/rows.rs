@@ -10,6 +10,7 @@ use crate::minimise::Termination;
 use crate::observables::ring_response::Tails;
 use crate::packing::Packing;
 use crate::units::Degrees;
+use crate::RecordedError;
 use crate::Result;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -56,7 +57,7 @@ pub fn outcome_row(
 }
 
 /// The record of `job` of scene `sc` on packing `p` that could not be measured.
-fn failure(sc: &Scene, p: &Packing, job: &Job, error: String) -> FailedRelaxation {
+fn failure(sc: &Scene, p: &Packing, job: &Job, error: RecordedError) -> FailedRelaxation {
     let at: Placed = job.place(sc, p);
     FailedRelaxation {
         seed: p.meta.spec.seed,

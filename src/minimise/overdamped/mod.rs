@@ -162,13 +162,8 @@ impl Overdamped {
             flow.sys.disks.pos.copy_from_slice(&ndf.d[0]);
             e = flow.evaluate_here();
             observer.observe(iter, &e, ndf.h);
-            if let Some(t) = monitor.check(iter, &e) {
+            if let Some(t) = monitor.check_step(iter, &e, flow.external, &flow.sys.disks.pos) {
                 return end(&flow, &ndf, t, iter, &e, &monitor);
-            }
-            if iter % self.criteria.check_every == 0 {
-                if let Some(t) = flow.external.abandon(&flow.sys.disks.pos) {
-                    return end(&flow, &ndf, t, iter, &e, &monitor);
-                }
             }
         }
         unreachable!("the iteration limit ends the loop")
@@ -176,10 +171,6 @@ impl Overdamped {
 }
 
 impl Relaxer for Overdamped {
-    fn criteria(&self) -> &Criteria {
-        &self.criteria
-    }
-
     /// Integrates the overdamped flow of `sys` under `external` to force balance.
     fn relax(
         &self,
