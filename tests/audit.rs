@@ -283,7 +283,10 @@ fn empty_data_is_not_drawn() {
     );
     write_report(dir.path(), &rows, &measurements, &data, 1.0).unwrap();
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
-    assert!(md.contains("**Not measured.** scene fig4a not run: a test."));
+    assert!(
+        md.contains("**Not measured.** scene fig4a failed: non-finite value in a test."),
+        "{md}"
+    );
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
     for name in [
         "fig3a",

@@ -96,7 +96,11 @@ fn own(id: &str, c: &[Claim]) -> Own {
         | "moduli.bulk_prefactor"
         | "moduli.shear_prefactor"
         | "moduli.kappa1_divergence"
-        | "moduli.mu1_divergence" => Printed,
+        | "moduli.mu1_divergence"
+        | "moduli.harmonic_bulk_exponent"
+        | "moduli.harmonic_shear_exponent"
+        | "moduli.harmonic_bulk_prefactor"
+        | "moduli.harmonic_shear_prefactor" => Printed,
         "moduli.corrections_negative" => {
             // Eq. B4 at the sweep's largest Δφ, 0.1, where κ1 = −s φc/Δφ is the largest
             let law = PowerLaw::HERTZ;

@@ -18,6 +18,7 @@ use crate::audit::run::SceneId;
 use crate::experiments::run::Kind;
 use crate::forcing::Ring;
 
+use crate::contact::Law::{Harmonic, Hertz};
 use th::Modulus::{Bulk, Shear};
 use Coefficient::{Alpha, AlphaCombined, Beta, Gamma, B};
 use SceneId::{Fig3b, S4S6, S7, S9};
@@ -119,11 +120,29 @@ pub const RECORDS: &[Record] = &[
     theory("theory.one_minus_nu_exponent", th::one_minus_nu_exponent),
     theory("theory.harmonic_exponent", th::harmonic_exponent),
     theory("theory.harmonic_weaker", th::harmonic_weaker),
-    moduli("moduli.bulk_exponent", |i| th::modulus_exponent(i, Bulk)),
-    moduli("moduli.shear_exponent", |i| th::modulus_exponent(i, Shear)),
-    moduli("moduli.bulk_prefactor", |i| th::modulus_prefactor(i, Bulk)),
+    moduli("moduli.bulk_exponent", |i| {
+        th::modulus_exponent(i, Bulk, Hertz)
+    }),
+    moduli("moduli.shear_exponent", |i| {
+        th::modulus_exponent(i, Shear, Hertz)
+    }),
+    moduli("moduli.bulk_prefactor", |i| {
+        th::modulus_prefactor(i, Bulk, Hertz)
+    }),
     moduli("moduli.shear_prefactor", |i| {
-        th::modulus_prefactor(i, Shear)
+        th::modulus_prefactor(i, Shear, Hertz)
+    }),
+    moduli("moduli.harmonic_bulk_exponent", |i| {
+        th::modulus_exponent(i, Bulk, Harmonic)
+    }),
+    moduli("moduli.harmonic_shear_exponent", |i| {
+        th::modulus_exponent(i, Shear, Harmonic)
+    }),
+    moduli("moduli.harmonic_bulk_prefactor", |i| {
+        th::modulus_prefactor(i, Bulk, Harmonic)
+    }),
+    moduli("moduli.harmonic_shear_prefactor", |i| {
+        th::modulus_prefactor(i, Shear, Harmonic)
     }),
     moduli("moduli.corrections_negative", th::corrections_measured),
     moduli("moduli.kappa1_divergence", |i| {

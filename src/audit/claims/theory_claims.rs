@@ -4,6 +4,7 @@
 use super::measure::{err_text, mean_se, measured};
 use super::record::{Input, Outcome, Unmeasured};
 use crate::audit::run::data::{AuditData, SweepModuli, SCALING_DPHI};
+use crate::contact::Law;
 use crate::theory::continuum::{
     alpha, alpha1, alpha2, alpha_asymptotic_coefficients, local_slope, log_space, moduli,
     poisson_exact, window_slope, PoissonMode, PowerLaw,
@@ -158,27 +159,38 @@ pub(super) fn r_out(i: &Input) -> Outcome {
     )
 }
 
-/// The moduli of the scaling sweep's packings, or why there are none (at least two Δφ).
-fn sweep_moduli(d: &AuditData) -> std::result::Result<&[SweepModuli], Unmeasured> {
-    let m = &d.sweep_moduli;
+/// The moduli of the sweep's packings of contact law `law` (the scaling sweep's for Hertz, its
+/// harmonic twin's), or why there are none (at least two Δφ).
+fn sweep_moduli(d: &AuditData, law: Law) -> std::result::Result<Vec<&SweepModuli>, Unmeasured> {
+    let m: Vec<&SweepModuli> = d.sweep_moduli.iter().filter(|m| m.law == law).collect();
     let mut dphi: Vec<f64> = m.iter().map(|m| m.dphi).collect();
     dphi.sort_by(f64::total_cmp);
     dphi.dedup_by(|a, b| (*a - *b).abs() < 0.2 * *b);
     if dphi.len() < 2 {
         return Err(Unmeasured::from(format!(
-            "the moduli were measured on {} packings of the scaling sweep, at fewer than two Δφ",
-            m.len()
+            "the moduli were measured on {} {} packings of the sweep, at fewer than two Δφ",
+            m.len(),
+            law.name()
         )));
     }
     Ok(m)
 }
 
-fn moduli_note(m: &[SweepModuli], d: &AuditData) -> String {
+fn moduli_note(m: &[&SweepModuli], d: &AuditData, law: Law) -> String {
+    let of = match law {
+        Law::Hertz => format!(
+            "{} of the {} packings of the scaling sweep ({})",
+            m.len(),
+            d.scaling.len(),
+            sweep_note(d)
+        ),
+        Law::Harmonic => format!(
+            "{} harmonic packings made as the scaling sweep's (the same N, seeds and own Δφ)",
+            m.len()
+        ),
+    };
     format!(
-        "this engine's moduli (isojam moduli: affine strain ±1e-5 with the wall layer pinned, κ1, μ1 from five compressions k δφ, δφ = min(0.003, Δφ/6)) on {} of the {} packings of the scaling sweep ({})",
-        m.len(),
-        d.scaling.len(),
-        sweep_note(d)
+        "this engine's moduli (isojam moduli: affine strain ±1e-5 with the wall layer pinned, κ1, μ1 from five compressions k δφ, δφ = min(0.003, Δφ/6)) on {of}"
     )
 }
 
@@ -214,9 +226,10 @@ impl Modulus {
     }
 }
 
-/// The exponent of `κ0 = K Δφ^s` (or μ0's t) by a log–log fit over the sweep's packings.
-pub(super) fn modulus_exponent(i: &Input, which: Modulus) -> Outcome {
-    let m = sweep_moduli(i.data)?;
+/// The exponent of `κ0 = K Δφ^s` (or μ0's t) by a log–log fit over the sweep's packings of
+/// contact law `law`.
+pub(super) fn modulus_exponent(i: &Input, which: Modulus, law: Law) -> Outcome {
+    let m = sweep_moduli(i.data, law)?;
     let x: Vec<f64> = m.iter().map(|m| m.dphi).collect();
     let y: Vec<f64> = m.iter().map(|m| which.linear(m)).collect();
     let f = crate::theory::fit::fit_power_law(&x, &y).map_err(err_text)?;
@@ -227,18 +240,19 @@ pub(super) fn modulus_exponent(i: &Input, which: Modulus) -> Outcome {
             "log–log fit of {} against Δφ: {}; {}",
             which.symbols().0,
             pairs(&x, &y),
-            moduli_note(m, i.data)
+            moduli_note(&m, i.data, law)
         ),
     )
 }
 
-/// The prefactor `K` of `κ0 = K Δφ^{1/2}` (or `M` of `μ0 = M Δφ`), the exponent fixed at
-/// Appendix B's.
-pub(super) fn modulus_prefactor(i: &Input, which: Modulus) -> Outcome {
-    let m = sweep_moduli(i.data)?;
+/// The prefactor `K` of `κ0 = K Δφ^s` (or `M` of `μ0 = M Δφ^t`) on the sweep's packings of
+/// contact law `law`, the exponent fixed at Appendix B's for that law (Hertz s = 1/2, t = 1;
+/// harmonic s = 0, t = 1/2).
+pub(super) fn modulus_prefactor(i: &Input, which: Modulus, law: Law) -> Outcome {
+    let m = sweep_moduli(i.data, law)?;
     let e = match which {
-        Modulus::Bulk => PowerLaw::HERTZ.s,
-        Modulus::Shear => PowerLaw::HERTZ.t,
+        Modulus::Bulk => PowerLaw::of(law).s,
+        Modulus::Shear => PowerLaw::of(law).t,
     };
     let points: Vec<(f64, f64)> = m.iter().map(|m| (m.dphi, which.linear(m))).collect();
     let (a, se) = prefactor(&points, e);
@@ -248,7 +262,7 @@ pub(super) fn modulus_prefactor(i: &Input, which: Modulus) -> Outcome {
         format!(
             "mean of ln {} − {e} ln Δφ; {}",
             which.symbols().0,
-            moduli_note(m, i.data)
+            moduli_note(&m, i.data, law)
         ),
     )
 }
@@ -256,12 +270,13 @@ pub(super) fn modulus_prefactor(i: &Input, which: Modulus) -> Outcome {
 /// The largest of κ1 and μ1 over the sweep's Δφ (each the mean over that Δφ's packings), with
 /// its standard error.
 pub(super) fn corrections_measured(i: &Input) -> Outcome {
-    let m = sweep_moduli(i.data)?;
+    let m = sweep_moduli(i.data, Law::Hertz)?;
     let mut worst = (f64::NEG_INFINITY, 0.0, "");
     let mut parts = Vec::new();
     for &dphi in &SCALING_DPHI {
         let at: Vec<&SweepModuli> = m
             .iter()
+            .copied()
             .filter(|m| (m.dphi / dphi - 1.0).abs() < 0.2)
             .collect();
         for which in [Modulus::Bulk, Modulus::Shear] {
@@ -290,14 +305,14 @@ pub(super) fn corrections_measured(i: &Input) -> Outcome {
             "the largest of κ1, μ1 (Eq. 3) over Δφ, each the mean over that Δφ's packings ({} the largest): {}; {}",
             worst.2,
             parts.join(", "),
-            moduli_note(m, i.data)
+            moduli_note(&m, i.data, Law::Hertz)
         ),
     )
 }
 
 /// The exponent of `|κ1| ∝ Δφ^e` (or μ1's) by a log–log fit over the sweep's packings.
 pub(super) fn correction_exponent(i: &Input, which: Modulus) -> Outcome {
-    let m = sweep_moduli(i.data)?;
+    let m = sweep_moduli(i.data, Law::Hertz)?;
     let x: Vec<f64> = m.iter().map(|m| m.dphi).collect();
     let y: Vec<f64> = m.iter().map(|m| which.correction(m)).collect();
     let name = which.symbols().1;
@@ -315,7 +330,7 @@ pub(super) fn correction_exponent(i: &Input, which: Modulus) -> Outcome {
         format!(
             "log–log fit of −{name} against Δφ ({name} by packing: {}); {}",
             pairs(&x, &y),
-            moduli_note(m, i.data)
+            moduli_note(&m, i.data, Law::Hertz)
         ),
     )
 }

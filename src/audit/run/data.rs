@@ -94,6 +94,8 @@ pub struct OwnModuliAlpha {
 /// κ0 = K Δφ^s, μ0 = M Δφ^t and κ1, μ1 measured over Δφ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepModuli {
+    /// The contact law of the packing (the scaling sweep's Hertz, or its harmonic twin).
+    pub law: Law,
     pub seed: u64,
     /// Δφ = φ − φ_J of the packing's own jamming point.
     pub dphi: f64,
@@ -337,27 +339,43 @@ const SCALING_N: usize = 700;
 /// sweep (with this engine's moduli on each of its packings) and the stability map.
 pub(super) type Sweeps = (Vec<ScalingPoint>, Vec<SweepModuli>, StabilityMap);
 
-/// [`Sweeps`]. The moduli's κ1, μ1 fit steps by δφ = min(0.003, Δφ/6) (`isojam moduli`'s
-/// default, or less where five compressions k δφ, k = −2…2, must stay well inside Δφ): at
-/// N = 700 about 1 s of CPU per packing.
+/// [`Sweeps`]: the Hertz scaling sweep with its moduli, and the same packings (N, seeds, own
+/// Δφ) with harmonic contacts for their moduli alone (Appendix B's harmonic K, s, M, t). The
+/// moduli's κ1, μ1 fit steps by δφ = min(0.003, Δφ/6) (`isojam moduli`'s default, or less
+/// where five compressions k δφ, k = −2…2, must stay well inside Δφ): at N = 700 about 1 s of
+/// CPU per packing.
 pub(super) fn sweeps() -> Result<Sweeps> {
-    let spec = PackingSpec::new(SCALING_N, Law::Hertz, Target::Dphi(0.01));
-    let points = sweep_with(&spec, &[1, 2, 3], &SCALING_DPHI, |p, point| {
-        let dphi_step = (point.dphi / 6.0).min(ModuliSpec::default().dphi_step);
-        let spec = ModuliSpec {
-            dphi_step,
-            ..ModuliSpec::default()
-        };
-        Ok(measure_moduli(p, &spec).ok().map(|moduli| SweepModuli {
-            seed: point.seed,
-            dphi: point.dphi,
-            dphi_step,
-            moduli,
-        }))
-    })?;
+    let sweep = |law| {
+        let spec = PackingSpec::new(SCALING_N, law, Target::Dphi(0.01));
+        sweep_with(&spec, &[1, 2, 3], &SCALING_DPHI, |p, point| {
+            Ok(point_moduli(p, point, law))
+        })
+    };
+    let (hertz, harmonic) = rayon::join(|| sweep(Law::Hertz), || sweep(Law::Harmonic));
+    let points = hertz?;
     let scaling = points.iter().map(|(p, _)| *p).collect();
-    let moduli = points.into_iter().filter_map(|(_, m)| m).collect();
+    let moduli = points
+        .into_iter()
+        .chain(harmonic?)
+        .filter_map(|(_, m)| m)
+        .collect();
     Ok((scaling, moduli, stability_map(&MapSpec::default())?))
+}
+
+/// This engine's moduli on packing `p` of a sweep at `point`, when their measurement succeeds.
+fn point_moduli(p: &Packing, point: &ScalingPoint, law: Law) -> Option<SweepModuli> {
+    let dphi_step = (point.dphi / 6.0).min(ModuliSpec::default().dphi_step);
+    let spec = ModuliSpec {
+        dphi_step,
+        ..ModuliSpec::default()
+    };
+    measure_moduli(p, &spec).ok().map(|moduli| SweepModuli {
+        law,
+        seed: point.seed,
+        dphi: point.dphi,
+        dphi_step,
+        moduli,
+    })
 }
 
 /// The measurements on the first Fig. 3b packing beside the batch: the edge rules, Fig. 3a's
