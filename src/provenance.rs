@@ -33,6 +33,13 @@ pub struct FileRecord {
     pub protocol: String,
     /// The exact command, run from the repository root, that remakes it.
     pub command: String,
+    /// The packings the file's numbers rest on, where that is their sample size (a decided
+    /// verdict's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub packings: Option<usize>,
+    /// The engine that relaxed them, where the file holds relaxation results.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
 }
 
 fn bad(message: String) -> IsojamError {
@@ -90,6 +97,8 @@ pub fn record_of(root: &Path, file: &str, protocol: &str, command: &str) -> Resu
         date: chrono::Utc::now().format("%Y-%m-%dT%H:%M:%SZ").to_string(),
         protocol: protocol.into(),
         command: command.into(),
+        packings: None,
+        engine: None,
     })
 }
 

@@ -57,6 +57,7 @@ fn mini_data(dir: &Path) -> AuditData {
     AuditData {
         variant: Variant::Paper,
         edge: None,
+        count: None,
         scaling,
         scaling_n: 120,
         sweep_moduli: Vec::new(),

@@ -314,6 +314,7 @@ fn files_the_docs_say_the_quick_audit_writes_are_written() {
         version: isojam::VERSION.into(),
         variant: isojam::audit::Variant::Quick.label().into(),
         edge: None,
+        count: None,
         seconds: 1.0,
         measurements: Vec::new(),
         findings_md: String::new(),

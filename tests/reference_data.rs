@@ -406,3 +406,39 @@ fn lammps_response_700_first_row_is_remade() {
     let row = response_row(&p, first, threshold, &dir).unwrap();
     same_text(file, &format!("{header}\n{row}"), Some(1));
 }
+
+/// The last decided verdict (`isojam audit --decide --record .`) belongs to today's claims:
+/// it judged exactly today's decide claims, at today's paper values and tolerances, and its
+/// record names the packings it rests on; the report's headline can show it.
+#[test]
+fn decided_claims_are_todays_decide_claims() {
+    use isojam::audit::claims::parse_claims;
+    use isojam::audit::decide::decide_claims;
+    use isojam::audit::report::decided::{Decided, DECIDED_FILE};
+    let decided = Decided::committed().unwrap_or_else(|why| panic!("{why}"));
+    let want: Vec<&str> = decide_claims().map(|r| r.id).collect();
+    let got: Vec<&str> = decided.claims.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(
+        got, want,
+        "{DECIDED_FILE} judged other claims than today's decide claims: decide again with `isojam audit --decide --record .`"
+    );
+    let claims =
+        parse_claims(&std::fs::read_to_string(root().join("reference/paper_claims.toml")).unwrap())
+            .unwrap();
+    for row in rows(DECIDED_FILE) {
+        let c = claims.iter().find(|c| c.id == row["id"]).unwrap();
+        for (key, today) in [("paper_value", c.paper_value), ("tolerance", c.tolerance)] {
+            assert_eq!(
+                num(&row, key),
+                today,
+                "{}: {key} in {DECIDED_FILE} is not today's; decide again",
+                c.id
+            );
+        }
+    }
+    let k = decided
+        .record
+        .packings
+        .expect("the record names its packings");
+    assert!(k >= 3, "decided on {k} packings");
+}

@@ -21,6 +21,7 @@
 
 use super::claims::{judge_all, measure_claims, AuditRow, Claim, MeasurementRecord};
 use super::claims::{Precision, Record, RECORDS};
+pub use super::report::decided::DECIDED_FILE;
 use super::report::{write_report, Judged, RunRecord};
 use super::run::shard::{merge_shards, run_second_stage_shard, ShardOf, ShardRecord};
 pub use super::run::stage::{
@@ -244,6 +245,41 @@ pub fn run_planned(
         rows,
         cpu_seconds: stage_cpu_seconds(&data),
     })
+}
+
+/// Records decision `d` (whose report [`run_planned`] wrote under `out/decide`) as the
+/// repository's decided claims: its `claims.csv` copied to [`DECIDED_FILE`] under `root`, with
+/// the provenance record of the `command` that made it.
+pub fn record(d: &Decision, out: &Path, root: &Path, command: &str) -> Result<()> {
+    let from = out.join("decide").join("claims.csv");
+    let csv = std::fs::read(&from).map_err(|source| crate::IsojamError::Io {
+        path: from.clone(),
+        source,
+    })?;
+    crate::io::write_atomic(&root.join(DECIDED_FILE), &csv)?;
+    let ids: Vec<&str> = decide_claims().map(|r| r.id).collect();
+    let first = SECOND_STAGE_SEED;
+    let protocol = format!(
+        "the second stage of isojam audit --decide: the decide claims ({}) judged on its own {} fresh packings (seeds {first}–{}; {} planned from the pilot's scatter, {} topped up) of the paper's design (the scenes {}, N ≈ 6700 annealed at the paper's P_init, every relaxation by isojam's FIRE, ring-intact counting rule), {:.0} CPU-s of relaxation on {} cores; the pilot is the default audit in the same --out",
+        ids.join(", "),
+        d.packings(),
+        first + d.packings() as u64 - 1,
+        d.plan.packings,
+        d.top_up,
+        second_stage_scenes()
+            .iter()
+            .map(|s| s.name())
+            .collect::<Vec<_>>()
+            .join(", "),
+        d.cpu_seconds,
+        rayon::current_num_threads()
+    );
+    let record = crate::provenance::FileRecord {
+        packings: Some(d.packings()),
+        engine: Some("isojam".into()),
+        ..crate::provenance::record_of(root, DECIDED_FILE, &protocol, command)?
+    };
+    crate::provenance::record_files(root, None, vec![record])
 }
 
 /// The decide claims measured and judged on a second stage's data.

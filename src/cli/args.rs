@@ -3,7 +3,7 @@
 use clap::Args;
 use isojam::contact::Law;
 use isojam::experiments::engine::Engine;
-use isojam::experiments::response::{Method, ResponseSpec};
+use isojam::experiments::response::{CountRule, Method, ResponseSpec};
 use isojam::forcing::EdgeRule;
 use isojam::geometry::WallCurvature;
 use isojam::minimise::Tolerance;
@@ -31,6 +31,10 @@ pub fn method(s: &str) -> Result<Method, String> {
 }
 
 /// `--forcing dynamic|frozen|dynamic-then-frozen[:N]|dynamic-until-still[:N]`.
+pub fn count(s: &str) -> Result<CountRule, String> {
+    CountRule::parse(s).map_err(|e| e.to_string())
+}
+
 pub fn edge(s: &str) -> Result<EdgeRule, String> {
     EdgeRule::parse(s).map_err(|e| e.to_string())
 }

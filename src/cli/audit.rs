@@ -12,6 +12,7 @@ use isojam::audit::{
     Variant, CLAIMS_TOML,
 };
 use isojam::experiments::engine::Engine;
+use isojam::experiments::response::CountRule;
 use isojam::forcing::EdgeRule;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -62,6 +63,22 @@ pub struct AuditArgs {
     /// by LAMMPS, the others by isojam; default every scene of the audit.
     #[arg(long, value_name = "LIST")]
     pub scenes: Option<String>,
+    /// With --decide: record the second stage's claims as the repository's last decided
+    /// verdict, ROOT/reference/decide/claims.csv with its provenance in
+    /// ROOT/reference/PROVENANCE.json (ROOT: the repository root, e.g. `.`); the default
+    /// report's headline shows it beside its own verdict.
+    #[arg(
+        long,
+        value_name = "ROOT",
+        requires = "decide",
+        conflicts_with = "shard"
+    )]
+    pub record: Option<PathBuf>,
+    /// Which relaxations count toward the fits: ring-intact (the default: converged with the
+    /// forced disks still the ring) or converged (every converged relaxation, as LAMMPS counts
+    /// and the paper's text reads; it turns the early stop off, so the run is slower).
+    #[arg(long, value_parser = super::args::count, value_name = "RULE", conflicts_with = "decide")]
+    pub count: Option<CountRule>,
 }
 
 /// The engine switch of `a` for the audit `variant`, checked before any work starts: a LAMMPS
@@ -148,6 +165,7 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
         early_stop: !a.no_early_stop,
         edge: a.edge,
         engine,
+        count: a.count,
     };
     let pilot = if a.decide {
         decide::pilot(&a.out, &claims)
@@ -197,8 +215,21 @@ pub fn run(a: &AuditArgs, json: bool) -> anyhow::Result<()> {
     if let Ok(b) = bar.lock() {
         b.finish_and_clear();
     }
+    let decided = decided?;
+    if let Some(root) = &a.record {
+        let command = format!(
+            "isojam audit --decide --out {} --budget {}s --record .",
+            a.out.display(),
+            a.budget
+        );
+        decide::record(&decided, &a.out, root, &command)?;
+        eprintln!(
+            "recorded {} with its provenance",
+            root.join(decide::DECIDED_FILE).display()
+        );
+    }
     print_decision(
-        &decided?,
+        &decided,
         &a.out.join("decide"),
         start.elapsed().as_secs_f64(),
         json,

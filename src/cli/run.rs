@@ -4,6 +4,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::audit::Switches;
+use isojam::experiments::response::CountRule;
 use isojam::experiments::run::{rows_csv, run_scene_cached};
 use isojam::experiments::scene::{Scene, EMBEDDED};
 use isojam::forcing::EdgeRule;
@@ -39,6 +40,10 @@ pub struct RunArgs {
     pub edge: Option<EdgeRule>,
     #[command(flatten)]
     pub engine: super::args::EngineArgs,
+    /// Which relaxations count toward the fits instead of the scene's `relax.count`:
+    /// ring-intact or converged (the latter turns the early stop off).
+    #[arg(long, value_parser = super::args::count, value_name = "RULE")]
+    pub count: Option<CountRule>,
 }
 
 /// Runs `isojam run`.
@@ -51,6 +56,7 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
     Switches {
         early_stop: scene.relax.early_stop && !a.no_early_stop,
         edge: a.edge,
+        count: a.count,
         ..Switches::default()
     }
     .apply(&mut scene);

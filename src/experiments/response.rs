@@ -34,7 +34,7 @@ use crate::observables::ring_response::{
 use crate::observables::ring_stress::decompose;
 use crate::packing::Packing;
 use crate::units::MEAN_DIAMETER;
-use crate::Result;
+use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
 
 /// A disk that kept crossing the ring's edge.
@@ -96,6 +96,58 @@ impl Response {
             displacement,
             unloading,
             chattering,
+        }
+    }
+}
+
+/// Which relaxations count toward the fits of Eq. 2 (`relax.count`, CLI `--count`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CountRule {
+    /// Converged with the forced disks still the ring of Eq. A1 ([`Response::converged`]):
+    /// isojam's rule, the default.
+    #[default]
+    RingIntact,
+    /// Every converged relaxation, wherever its forced disks went: what LAMMPS's runs count
+    /// and, as far as the text says, what the paper counted ("Eq. 2 on every converged
+    /// relaxation"). The ring's early stop would end relaxations this rule counts, so a scene
+    /// under it runs without ([`CountRule::allows_early_stop`]).
+    Converged,
+}
+
+impl CountRule {
+    /// Whether `r` counts under this rule.
+    pub fn counts(self, r: &Response) -> bool {
+        match self {
+            CountRule::RingIntact => r.converged(),
+            CountRule::Converged => r.relaxation.termination == Termination::Converged,
+        }
+    }
+
+    /// Whether the ring's early stop (which ends a relaxation once its ring is no longer
+    /// intact) leaves every relaxation this rule counts as it would have ended.
+    pub fn allows_early_stop(self) -> bool {
+        self == CountRule::RingIntact
+    }
+
+    /// The rule's name as `--count` and `relax.count` spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            CountRule::RingIntact => "ring-intact",
+            CountRule::Converged => "converged",
+        }
+    }
+
+    /// The rule named `name` (`ring-intact` or `converged`).
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "ring-intact" => Ok(CountRule::RingIntact),
+            "converged" => Ok(CountRule::Converged),
+            _ => Err(IsojamError::invalid(
+                "count",
+                name,
+                "ring-intact or converged",
+            )),
         }
     }
 }

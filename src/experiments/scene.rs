@@ -8,7 +8,7 @@
 //! [`IsojamError::Scene`] errors naming the key, the value and what is allowed.
 
 use super::engine::Engine;
-use super::response::Method;
+use super::response::{CountRule, Method};
 use crate::contact::Law;
 use crate::forcing::EdgeRule;
 use crate::forcing::Ring;
@@ -213,6 +213,10 @@ pub struct RelaxTable {
     /// (`forcing.ramp`) a step that stops early starts the next step from where it stopped.
     #[serde(default = "default_early_stop")]
     pub early_stop: bool,
+    /// Which relaxations count toward the fits: `ring-intact` (the default) or `converged`
+    /// (every converged relaxation; it turns the early stop off).
+    #[serde(default)]
+    pub count: CountRule,
     /// The engine that relaxes the scene (isojam's own by default; CLI `--engine lammps`):
     /// not a key of the scene's TOML, set by the command that runs it.
     #[serde(skip)]
@@ -264,6 +268,7 @@ impl Default for RelaxTable {
             unload: default_unload(),
             max_iterations: None,
             early_stop: default_early_stop(),
+            count: CountRule::default(),
             engine: Engine::default(),
         }
     }

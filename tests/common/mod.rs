@@ -97,6 +97,7 @@ pub fn run_folder_of(
         version: isojam::VERSION.into(),
         variant: variant.label().into(),
         edge: None,
+        count: None,
         seconds: 1.0,
         measurements,
         findings_md: String::new(),

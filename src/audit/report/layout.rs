@@ -3,6 +3,7 @@
 //! table and evidence), the packings that would decide the undecided claims, the run's
 //! findings and the figures. Rendered to `report.md` and `report.html` by the report.
 
+use super::decided::Decided;
 use super::document::{
     anchor, code, emph, heading, link, number, strong, text, Block, Rendered, Spans, Table,
     TableRow,
@@ -249,6 +250,7 @@ fn headline(
         },
         claims_table(&claims),
     ];
+    blocks.extend(decided_beside(&claims, Decided::committed()));
     if !elsewhere.is_empty() {
         let mut line = vec![
             text("Not measured by this run (its scenes run in "),
@@ -279,6 +281,68 @@ fn headline(
     }
 }
 
+/// The repository's last decided verdict beside this run's, for the headline claims it
+/// judged, with how to decide again; or why there is none to show.
+fn decided_beside(claims: &[&AuditRow], decided: Result<Decided, String>) -> Vec<Block> {
+    let again = [
+        text(" Decide again with "),
+        code("isojam audit --decide --record ."),
+        text(" (this default audit is its pilot; a second stage of fresh packings within --budget, 20 minutes by default)."),
+    ];
+    let decided = match decided {
+        Ok(d) => d,
+        Err(why) => {
+            let mut line = vec![text(format!("No decided verdict to show ({why})."))];
+            line.extend(again);
+            return vec![Block::Paragraph(line)];
+        }
+    };
+    let k = decided
+        .record
+        .packings
+        .map_or("?".to_string(), |k| k.to_string());
+    let mut t = Table::new(&[
+        "claim",
+        "this run",
+        "verdict",
+        "decided on K packings",
+        "decided verdict",
+    ]);
+    for r in claims {
+        let Some(c) = decided.claim(&r.claim.id) else {
+            continue;
+        };
+        let value = match (c.measured, c.uncertainty) {
+            (Some(v), Some(u)) => number(v, u),
+            (Some(v), None) => text(sig(v, 4)),
+            _ => text("—"),
+        };
+        t.rows.push(TableRow {
+            class: Some(class(r)),
+            cells: vec![
+                vec![code(&r.claim.id)],
+                measured_cell(r),
+                vec![text(r.label())],
+                vec![value],
+                vec![strong(&c.verdict)],
+            ],
+        });
+    }
+    let short = decided
+        .record
+        .commit
+        .get(..10)
+        .unwrap_or(&decided.record.commit);
+    let mut line = vec![text(format!(
+        "The headline as this run judges it (above, on its own packings) and as the repository's last decided verdict judged it: decided on {k} packings ({}; fresh seeds, the second stage of isojam audit --decide), commit {short}, engine {} ({}).",
+        decided.day(),
+        decided.record.engine.as_deref().unwrap_or("isojam"),
+        crate::audit::report::decided::DECIDED_FILE
+    ))];
+    line.extend(again);
+    vec![Block::Paragraph(line), Block::Table(t)]
+}
+
 const PACKINGS_TO_DECIDE: &str = "Packings to decide";
 const FINDINGS: &str = "Findings";
 const FIGURES: &str = "Figures";
@@ -306,11 +370,14 @@ pub fn document(
         },
         Block::Paragraph(vec![
             text(format!(
-                "isojam {} — {}{} — {:.0} s. ",
+                "isojam {} — {}{}{} — {:.0} s. ",
                 crate::VERSION,
                 run.variant,
                 run.edge.as_ref().map_or(String::new(), |e| format!(
                     ", ring edge {e} (--edge, not the scenes' own; docs/verdicts.md, path noise)"
+                )),
+                run.count.as_ref().map_or(String::new(), |c| format!(
+                    ", counting rule {c} (--count, not the scenes' own ring-intact)"
                 )),
                 run.seconds
             )),
@@ -371,5 +438,31 @@ fn rendered(svg: &Result<String, PlotError>) -> Result<String, String> {
     match svg {
         Ok(svg) => Ok(svg.clone()),
         Err(e) => Err(e.to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CSV: &str = "id,source,paper_value,measured,uncertainty,tolerance,verdict\n\
+                       fig3b.alpha,Fig. 3b,4400,3000,200,100,not reproduced\n";
+    const PROVENANCE: &str = r#"{"files": [{"file": "reference/decide/claims.csv",
+        "sha256": "0", "isojam_version": "0.1.0", "commit": "0123456789abcdef",
+        "date": "2026-12-23T18:00:00Z", "protocol": "p", "command": "c", "packings": 23,
+        "engine": "isojam"}]}"#;
+
+    /// The headline names the decided verdict's sample size and day, and how to decide again;
+    /// without a record it says why there is none.
+    #[test]
+    fn the_headline_shows_the_decided_verdict_with_its_packings() {
+        let decided = Decided::parse(CSV, PROVENANCE).unwrap();
+        assert_eq!(decided.claim("fig3b.alpha").unwrap().measured, Some(3000.0));
+        let md = Rendered::of(&decided_beside(&[], Ok(decided))).markdown;
+        assert!(md.contains("decided on 23 packings (2026-12-23"), "{md}");
+        assert!(md.contains("isojam audit --decide --record ."), "{md}");
+        let none = Decided::parse(CSV, r#"{"files": []}"#);
+        let md = Rendered::of(&decided_beside(&[], none)).markdown;
+        assert!(md.contains("No decided verdict to show"), "{md}");
     }
 }

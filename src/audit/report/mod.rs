@@ -4,6 +4,7 @@
 //! ([`write`], [`run_record`]).
 
 pub mod crosscheck;
+pub mod decided;
 pub mod document;
 pub mod figures;
 pub mod findings;

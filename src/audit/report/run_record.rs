@@ -14,6 +14,9 @@ pub struct RunRecord {
     /// report's first line names it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub edge: Option<String>,
+    /// The counting rule of `--count` when the scenes did not count under their own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<String>,
     pub seconds: f64,
     pub measurements: Vec<MeasurementRecord>,
     pub findings_md: String,

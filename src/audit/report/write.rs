@@ -102,6 +102,7 @@ pub fn write_report(
         version: crate::VERSION.into(),
         variant: d.variant.label().into(),
         edge: d.edge.map(|e| e.to_string()),
+        count: d.count.map(|c| c.name().to_string()),
         seconds,
         measurements: measurements.to_vec(),
         findings_md: findings.markdown,

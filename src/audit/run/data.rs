@@ -8,7 +8,7 @@ use crate::contact::Law;
 use crate::experiments::fire_step::{self, FireStepRow};
 use crate::experiments::moduli::{measure_moduli, MeasuredModuli, ModuliSpec};
 use crate::experiments::packing_cost::{self, CostRow, ScheduleRow};
-use crate::experiments::response::{respond, Response, ResponseSpec};
+use crate::experiments::response::{respond, CountRule, Response, ResponseSpec};
 use crate::experiments::run::{
     assemble, execute, make_packings, rows_csv, GroupFit, Outcome, Packings, Plan, SceneResult,
 };
@@ -136,6 +136,8 @@ pub struct AuditData {
     pub variant: Variant,
     /// The ring-edge rule of `--edge` the scenes ran under instead of their own.
     pub edge: Option<EdgeRule>,
+    /// The counting rule of `--count` the scenes' fits used instead of their own.
+    pub count: Option<CountRule>,
     /// Hertz packings over their own Δφ (several seeds): the Appendix A scalings.
     pub scaling: Vec<ScalingPoint>,
     /// N of the scaling sweep.
@@ -193,6 +195,7 @@ impl AuditData {
         AuditData {
             variant,
             edge: None,
+            count: None,
             scaling: Vec::new(),
             scaling_n: 0,
             sweep_moduli: Vec::new(),
@@ -288,6 +291,9 @@ pub struct Switches {
     /// `--engine` and `--scenes`: the engine that relaxes which scenes (isojam's own by
     /// default).
     pub engine: EngineSwitch,
+    /// `--count`: which relaxations every scene counts toward its fits (`None`: the scenes'
+    /// own, [`CountRule::default`]).
+    pub count: Option<CountRule>,
 }
 
 impl Default for Switches {
@@ -296,16 +302,20 @@ impl Default for Switches {
             early_stop: true,
             edge: None,
             engine: EngineSwitch::default(),
+            count: None,
         }
     }
 }
 
 impl Switches {
-    /// Sets `scene`'s early stop and, when given, its edge rule.
+    /// Sets `scene`'s early stop and, when given, its edge rule and counting rule.
     pub fn apply(&self, scene: &mut Scene) {
         scene.relax.early_stop = self.early_stop;
         if let Some(edge) = self.edge {
             scene.forcing.edge = edge;
+        }
+        if let Some(count) = self.count {
+            scene.relax.count = count;
         }
     }
 }
@@ -522,6 +532,7 @@ pub(super) fn finish(
     Ok(AuditData {
         variant,
         edge: setup.switches.edge,
+        count: setup.switches.count,
         scaling,
         scaling_n: SCALING_N,
         sweep_moduli,

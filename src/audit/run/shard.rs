@@ -11,6 +11,7 @@ use super::data::{
 };
 use super::engine::EngineSwitch;
 use super::stage::{second_stage_batch, stage_data, Design};
+use crate::experiments::response::CountRule;
 use crate::experiments::run::{assemble, execute, make_packings, Outcome, Packings, Plan};
 use crate::experiments::scene::Scene;
 use crate::forcing::EdgeRule;
@@ -66,6 +67,9 @@ pub struct PlanId {
     /// `--engine` and `--scenes`, absent for isojam's own on every scene.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub engine: Option<EngineSwitch>,
+    /// `--count` ([`CountRule`]'s name), absent for the scenes' own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<String>,
     pub packings: Vec<String>,
     pub tasks: usize,
     /// The packings of `--decide`'s second stage, when the shards slice it (absent for an
@@ -84,6 +88,7 @@ impl PlanId {
             early_stop: switches.early_stop,
             edge: switches.edge.map(|e| e.to_string()),
             engine: (!switches.engine.is_default()).then_some(switches.engine),
+            count: switches.count.map(|c| c.name().to_string()),
             packings: plan.packings.iter().map(|k| folder_name(&k.dir)).collect(),
             tasks: plan.tasks.len(),
             second_stage: None,
@@ -109,6 +114,7 @@ impl PlanId {
             early_stop: self.early_stop,
             edge: self.edge.as_deref().map(EdgeRule::parse).transpose()?,
             engine: self.engine.unwrap_or_default(),
+            count: self.count.as_deref().map(CountRule::parse).transpose()?,
         })
     }
 }

@@ -150,7 +150,7 @@ fn ramp(sc: &Scene, chain: &[Job], p: &Packing, tick: &(dyn Fn() + Sync)) -> Vec
     for (k, j) in chain.iter().enumerate() {
         // two steps in a row without a converged state: the ramp has left the regime where
         // its states mean anything (no claim rests on an unrelaxed state), stop it
-        let unconverged = |s: &Step| !matches!(&s.response, Ok(r) if r.converged());
+        let unconverged = |s: &Step| !matches!(&s.response, Ok(r) if sc.relax.count.counts(r));
         if steps.len() >= 2 && steps[steps.len() - 2..].iter().all(unconverged) {
             (k..chain.len()).for_each(|_| tick());
             break;

@@ -91,7 +91,7 @@ pub fn response_spec(
     s.method = sc.relax.method;
     s.unload = sc.relax.unload;
     s.max_iterations = sc.relax.iteration_limit(s.method);
-    s.early_stop = sc.relax.early_stop;
+    s.early_stop = sc.relax.early_stop && sc.relax.count.allows_early_stop();
     s
 }
 

@@ -34,7 +34,7 @@ fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64) -> Row {
         ratio: at.ratio,
         ring: job.ring,
         kind: job.kind,
-        converged: r.converged(),
+        converged: sc.relax.count.counts(&r),
         elastic: r.is_elastic(sc.relax.elastic_min_kept),
         response: r,
         engine: sc.relax.engine,

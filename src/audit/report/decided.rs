@@ -1,0 +1,75 @@
+//! The repository's last decided verdict (`isojam audit --decide --record .`): the second
+//! stage's claims as committed in [`DECIDED_FILE`], with their provenance, shown in every
+//! report's headline beside that run's own verdicts.
+
+use crate::provenance::FileRecord;
+use serde::Deserialize;
+
+/// Where the last decided claims are kept, from the repository root.
+pub const DECIDED_FILE: &str = "reference/decide/claims.csv";
+
+/// The committed decided claims (`claims.csv`'s columns).
+const DECIDED_CSV: &str = include_str!("../../../reference/decide/claims.csv");
+
+/// The committed provenance records (their `files`).
+const PROVENANCE_JSON: &str = include_str!("../../../reference/PROVENANCE.json");
+
+/// One decided claim: what it measured and its verdict.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct DecidedClaim {
+    pub id: String,
+    pub measured: Option<f64>,
+    pub uncertainty: Option<f64>,
+    pub verdict: String,
+}
+
+/// The last decided verdict: its claims and the record of the run that made them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decided {
+    pub claims: Vec<DecidedClaim>,
+    pub record: FileRecord,
+}
+
+impl Decided {
+    /// The committed decided verdict, or why there is none to show.
+    pub fn committed() -> Result<Decided, String> {
+        Self::parse(DECIDED_CSV, PROVENANCE_JSON)
+    }
+
+    /// The decided verdict of `csv` (claims.csv's columns) with its record among the `files`
+    /// of `provenance`.
+    pub fn parse(csv: &str, provenance: &str) -> Result<Decided, String> {
+        let mut rdr = csv::Reader::from_reader(csv.as_bytes());
+        let claims = rdr
+            .deserialize()
+            .collect::<Result<Vec<DecidedClaim>, _>>()
+            .map_err(|e| format!("{DECIDED_FILE}: {e}"))?;
+        let json: serde_json::Value =
+            serde_json::from_str(provenance).map_err(|e| format!("PROVENANCE.json: {e}"))?;
+        let files: Vec<FileRecord> = json
+            .get("files")
+            .map(|f| serde_json::from_value(f.clone()))
+            .transpose()
+            .map_err(|e| format!("PROVENANCE.json: {e}"))?
+            .unwrap_or_default();
+        let record = files
+            .into_iter()
+            .find(|r| r.file == DECIDED_FILE)
+            .ok_or_else(|| format!("{DECIDED_FILE} has no record in PROVENANCE.json"))?;
+        Ok(Decided { claims, record })
+    }
+
+    /// The decided claim `id`, when the decision judged it.
+    pub fn claim(&self, id: &str) -> Option<&DecidedClaim> {
+        self.claims.iter().find(|c| c.id == id)
+    }
+
+    /// The day it was decided (the record's date up to its `T`).
+    pub fn day(&self) -> &str {
+        self.record
+            .date
+            .split('T')
+            .next()
+            .unwrap_or(&self.record.date)
+    }
+}
