@@ -1,5 +1,5 @@
 //! `isojam crosscheck`: a scene's relaxations from the same start states by isojam and by
-//! LAMMPS, every pair classified.
+//! LAMMPS or the overdamped flow, every pair classified.
 
 use anyhow::Context;
 use clap::Args;
@@ -8,18 +8,19 @@ use isojam::audit::report::crosscheck::{section, FIGURE};
 use isojam::audit::report::document::{html, markdown};
 use isojam::audit::report::plots::crosscheck_differences;
 use isojam::audit::Switches;
-use isojam::experiments::crosscheck::{crosscheck, crosscheck_csv, Class};
-use isojam::experiments::engine::Engine;
+use isojam::experiments::crosscheck::{crosscheck, crosscheck_csv, Against, Class};
 use isojam::experiments::run::rows_csv;
 use isojam::experiments::scene::{Scene, EMBEDDED};
 use isojam::forcing::EdgeRule;
 use std::path::PathBuf;
 
-/// Relax every relaxation of a scene from the same start states with isojam and with LAMMPS
-/// (the same ring, amplitudes, edge rule and force threshold) and classify each pair: same
-/// minimum, different minimum, counted by one engine only, counted by neither. Writes
-/// DIR/crosscheck.csv, DIR/crosscheck.md, DIR/crosscheck.html, DIR/crosscheck.svg and each
-/// engine's DIR/isojam/relaxations.csv and DIR/lammps/relaxations.csv.
+/// Relax every relaxation of a scene from the same start states with isojam and with a second
+/// engine — LAMMPS (the same ring, amplitudes, edge rule and force threshold) or the
+/// overdamped flow (the same ring and amplitudes, both engines with the ring frozen) — and
+/// classify each pair: same minimum, different minimum, counted by one engine only, counted
+/// by neither. Writes DIR/crosscheck.csv, DIR/crosscheck.md, DIR/crosscheck.html,
+/// DIR/crosscheck.svg and each engine's DIR/isojam/relaxations.csv and
+/// DIR/lammps/relaxations.csv (DIR/overdamped/relaxations.csv).
 #[derive(Debug, Args)]
 pub struct CrosscheckArgs {
     /// Embedded scene name (see `isojam scenes`) or path to a scene TOML file; not a
@@ -36,11 +37,19 @@ pub struct CrosscheckArgs {
     /// Output folder.
     #[arg(long, default_value = "out/crosscheck")]
     pub out: PathBuf,
-    /// MPI ranks of each LAMMPS relaxation (ISOJAM_MPIRUN launches them).
+    /// The two engines: isojam,lammps (LAMMPS's min_style fire) or isojam,overdamped (the
+    /// overdamped flow dx/dt = F(x) with error control, the inherent state; it takes only the
+    /// frozen ring, so both engines relax with the ring's membership frozen at the start
+    /// state and minimise the same energy).
+    #[arg(long, default_value = "isojam,lammps", value_name = "LIST")]
+    pub engines: String,
+    /// MPI ranks of each LAMMPS relaxation (ISOJAM_MPIRUN launches them; unused with the
+    /// overdamped engine).
     #[arg(long, default_value_t = 1)]
     pub ranks: usize,
     /// The ring-edge rule instead of the scene's `forcing.edge`, for both engines (dynamic,
-    /// frozen or dynamic-then-frozen:N; a deck cannot carry dynamic-until-still).
+    /// frozen or dynamic-then-frozen:N; a deck cannot carry dynamic-until-still; only frozen
+    /// with isojam,overdamped).
     #[arg(long, value_parser = super::args::edge, value_name = "RULE")]
     pub edge: Option<EdgeRule>,
 }
@@ -48,8 +57,19 @@ pub struct CrosscheckArgs {
 /// Runs `isojam crosscheck`.
 pub fn run(a: &CrosscheckArgs, json: bool) -> anyhow::Result<()> {
     use super::args::{refuse_output_over_input, Place};
-    // before anything is made: LAMMPS can run here (a missing lmp names ISOJAM_LMP)
-    Engine::parse("lammps", a.ranks)?.check()?;
+    // before anything is made: the engine can run here (a missing lmp names ISOJAM_LMP)
+    let against = Against::parse(&a.engines, a.ranks)?;
+    against.check()?;
+    if let (Against::Overdamped, Some(edge)) = (against, a.edge) {
+        if edge != EdgeRule::Frozen {
+            return Err(isojam::IsojamError::invalid(
+                "edge",
+                edge,
+                "frozen with --engines isojam,overdamped (the overdamped flow takes only the frozen ring)",
+            )
+            .into());
+        }
+    }
     let mut scene = Scene::load(&a.scene)?;
     Switches {
         edge: a.edge,
@@ -71,23 +91,27 @@ pub fn run(a: &CrosscheckArgs, json: bool) -> anyhow::Result<()> {
     let bar = ProgressBar::new(0);
     bar.set_style(
         ProgressStyle::with_template(
-            "{prefix} [{elapsed_precise}] {bar:30} {pos}/{len} relaxations (isojam, then LAMMPS)",
+            "{prefix} [{elapsed_precise}] {bar:30} {pos}/{len} relaxations (isojam, then {msg})",
         )
         .expect("static template"),
     );
+    bar.set_message(against.label());
     bar.set_prefix(format!("{} (packings first)", scene.name));
     let progress = |done: usize, total: usize| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let c = crosscheck(&scene, a.quick, &cache, a.ranks, &progress);
+    let c = crosscheck(&scene, a.quick, &cache, against, &progress);
     bar.finish_and_clear();
     let c = c?;
     let write =
         |name: &str, text: &str| isojam::io::write_atomic(&a.out.join(name), text.as_bytes());
     write("crosscheck.csv", &crosscheck_csv(&c)?)?;
     write("isojam/relaxations.csv", &rows_csv(&c.isojam.rows)?)?;
-    write("lammps/relaxations.csv", &rows_csv(&c.lammps.rows)?)?;
+    write(
+        &format!("{}/relaxations.csv", against.name()),
+        &rows_csv(&c.other.rows)?,
+    )?;
     let blocks = section(&c);
     write("crosscheck.md", &markdown(&blocks))?;
     write(
@@ -119,40 +143,50 @@ pub fn run(a: &CrosscheckArgs, json: bool) -> anyhow::Result<()> {
             .map(|(kind, amp, counts)| {
                 let mut v = serde_json::json!({"kind": kind, "amplitude": amp});
                 for (c, n) in Class::ALL.iter().zip(counts) {
-                    v[c.name()] = (*n).into();
+                    v[c.name(against)] = (*n).into();
                 }
                 v
             })
             .collect();
-        println!(
-            "{}",
-            serde_json::json!({
-                "scene": c.scene,
-                "quick": c.quick,
-                "pairs": c.pairs.len(),
-                "by_amplitude": by_amplitude,
-                "isojam": fit(&c.isojam.fits),
-                "lammps": fit(&c.lammps.fits),
-                "both_isojam": fit(&c.both_isojam),
-                "both_lammps": fit(&c.both_lammps),
-                "isojam_seconds": c.isojam.seconds,
-                "lammps_seconds": c.lammps.seconds,
-                "cost_ratio": c.cost_ratio(),
-                "out": a.out.display().to_string(),
-            })
-        );
+        let o = against.name();
+        let mut v = serde_json::json!({
+            "scene": c.scene,
+            "quick": c.quick,
+            "pairs": c.pairs.len(),
+            "by_amplitude": by_amplitude,
+            "isojam": fit(&c.isojam.fits),
+            "both_isojam": fit(&c.both_isojam),
+            "isojam_seconds": c.isojam.seconds,
+            "cost_ratio": c.cost_ratio(),
+            "out": a.out.display().to_string(),
+        });
+        v[o] = fit(&c.other.fits).into();
+        v[format!("both_{o}")] = fit(&c.both_other).into();
+        v[format!("{o}_seconds")] = c.other.seconds.into();
+        if against == Against::Overdamped {
+            v["cpu_seconds"] = c.cpu_seconds.map(|(a, b)| vec![a, b]).into();
+            v["cpu_ratio"] = c.cpu_ratio().into();
+        }
+        println!("{v}");
         return Ok(());
     }
+    let other = against.label();
     println!(
-        "{}: {} pairs, isojam {:.1} s, LAMMPS {:.1} s (LAMMPS/isojam per relaxation {}) -> {}",
+        "{}: {} pairs, isojam {:.1} s, {other} {:.1} s ({other}/isojam per relaxation {}) -> {}",
         c.scene,
         c.pairs.len(),
         c.isojam.seconds,
-        c.lammps.seconds,
+        c.other.seconds,
         c.cost_ratio().map_or("n/a".into(), |r| format!("{r:.2}")),
         a.out.display()
     );
-    let names: Vec<&str> = Class::ALL.iter().map(|c| c.name()).collect();
+    if let (Against::Overdamped, Some((x, y))) = (against, c.cpu_seconds) {
+        println!(
+            "  CPU seconds: isojam {x:.1}, overdamped {y:.1} ({other}/isojam per relaxation {})",
+            c.cpu_ratio().map_or("n/a".into(), |r| format!("{r:.2}"))
+        );
+    }
+    let names: Vec<&str> = Class::ALL.iter().map(|c| c.name(against)).collect();
     println!("  kind       |f|       {}", names.join("  "));
     for (kind, amp, counts) in &table {
         let cells: Vec<String> = counts
@@ -166,11 +200,11 @@ pub fn run(a: &CrosscheckArgs, json: bool) -> anyhow::Result<()> {
             cells.join("  ")
         );
     }
-    for (who, fits) in [
-        ("isojam, its own counted", &c.isojam.fits),
-        ("LAMMPS, its own counted", &c.lammps.fits),
-        ("isojam, both counted", &c.both_isojam),
-        ("LAMMPS, both counted", &c.both_lammps),
+    for (who, engine, fits) in [
+        ("isojam", "its own counted", &c.isojam.fits),
+        (other, "its own counted", &c.other.fits),
+        ("isojam", "both counted", &c.both_isojam),
+        (other, "both counted", &c.both_other),
     ] {
         for f in fits.iter() {
             let e = |x: Option<isojam::experiments::run::Estimate>| {
@@ -180,7 +214,7 @@ pub fn run(a: &CrosscheckArgs, json: bool) -> anyhow::Result<()> {
             };
             let k = &f.paper.coefficients;
             println!(
-                "  {who}: {} of {}: α = {}  B = {}",
+                "  {who}, {engine}: {} of {}: α = {}  B = {}",
                 f.converged,
                 f.relaxations,
                 e(k.alpha),

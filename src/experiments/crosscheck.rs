@@ -1,11 +1,18 @@
 //! Where the minimisers part (`isojam crosscheck`): every relaxation of a scene from the same
-//! start state by isojam and by LAMMPS, and each pair classified by where the two ended.
+//! start state by isojam's FIRE and by a second engine ([`Against`]), and each pair classified
+//! by where the two ended.
 //!
-//! Both engines relax the same packing with the same ring, amplitudes, edge rule and absolute
-//! force threshold: isojam runs the scene as `isojam run` does, and LAMMPS stops at the
-//! threshold isojam's relative tolerance resolved to in the same relaxation
+//! Against LAMMPS, both engines relax the same packing with the same ring, amplitudes, edge
+//! rule and absolute force threshold: isojam runs the scene as `isojam run` does, and LAMMPS
+//! stops at the threshold isojam's relative tolerance resolved to in the same relaxation
 //! ([`crate::forcing::RelaxationRecord::threshold`]). Each end state is measured with isojam's
 //! observables ([`super::run::lammps_respond`]).
+//!
+//! Against the overdamped flow ([`crate::minimise::Overdamped`], the *inherent state* of each
+//! start state, issue 37), both relax with the ring's membership frozen at the start state
+//! ([`EdgeRule::Frozen`], the only edge rule the flow takes), so both minimise the same
+//! energy, each to the scene's relative force tolerance; the flow runs with its default
+//! tolerances and its tightened-tolerance check ([`crate::forcing::ToleranceCheck`]).
 //!
 //! A pair is classified by each engine's own counting (a relaxation counts when it converged
 //! with the ring intact, [`super::run::Row::converged`]) and, when both count, by their end
@@ -18,6 +25,8 @@ use super::run::{
     FailedRelaxation, GroupFit, Kind, Outcome, Packings, Plan, Row, SceneResult, Step,
 };
 use super::scene::Scene;
+use crate::forcing::{EdgeRule, Method, ToleranceCheck};
+use crate::minimise::OverdampedParams;
 use crate::units::Degrees;
 use crate::{IsojamError, Result};
 use serde::Serialize;
@@ -33,9 +42,78 @@ pub const SAME_RELATIVE: f64 = 1e-3;
 /// the smallest responses the scenes fit (|f2| = 1e-5 gives |S_b| ~ 1e-5, |P_b| ~ 1e-7).
 pub const SAME_ABSOLUTE: f64 = 1e-9;
 
-/// Where a pair of relaxations of one start state ended (`crosscheck.csv`'s `class`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "snake_case")]
+/// The engine isojam's FIRE is checked against (`--engines isojam,ENGINE`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Against {
+    /// LAMMPS `min_style fire` on `ranks` MPI ranks, under the scene's edge rule.
+    Lammps { ranks: usize },
+    /// isojam's overdamped flow, both engines with the ring frozen ([`EdgeRule::Frozen`]).
+    Overdamped,
+}
+
+impl Against {
+    /// The engine lists [`Against::parse`] takes.
+    pub const NAMES: &'static str = "isojam,lammps or isojam,overdamped";
+
+    /// The second engine of `engines` ([`Against::NAMES`]); LAMMPS on `ranks` ≥ 1 ranks.
+    pub fn parse(engines: &str, ranks: usize) -> Result<Against> {
+        match engines {
+            "isojam,lammps" => match Engine::parse("lammps", ranks)? {
+                Engine::Lammps { ranks } => Ok(Against::Lammps { ranks }),
+                Engine::Isojam => unreachable!("parsed as lammps"),
+            },
+            "isojam,overdamped" => Ok(Against::Overdamped),
+            other => Err(IsojamError::invalid("engines", other, Against::NAMES)),
+        }
+    }
+
+    /// `lammps` or `overdamped`: the suffix of its `crosscheck.csv` columns and its folder.
+    pub fn name(self) -> &'static str {
+        match self {
+            Against::Lammps { .. } => "lammps",
+            Against::Overdamped => "overdamped",
+        }
+    }
+
+    /// `LAMMPS` or `overdamped`: its name in reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            Against::Lammps { .. } => "LAMMPS",
+            Against::Overdamped => "overdamped",
+        }
+    }
+
+    /// Checks, before any packing is made, that the engine can run here
+    /// ([`Engine::check`]: LAMMPS's executable; the overdamped flow always can).
+    pub fn check(self) -> Result<()> {
+        match self {
+            Against::Lammps { ranks } => Engine::Lammps { ranks }.check(),
+            Against::Overdamped => Ok(()),
+        }
+    }
+
+    /// The scenes of the pair from `scene` (already its variant): isojam's, and the second
+    /// engine's, the same relaxations; against the overdamped flow, both with the ring frozen.
+    fn scenes(self, scene: &Scene) -> (Scene, Scene) {
+        let mut isojam = scene.clone();
+        isojam.relax.engine = Engine::Isojam;
+        if self == Against::Overdamped {
+            isojam.forcing.edge = EdgeRule::Frozen;
+        }
+        let mut other = isojam.clone();
+        match self {
+            Against::Lammps { ranks } => other.relax.engine = Engine::Lammps { ranks },
+            Against::Overdamped => {
+                other.relax.method = Method::Overdamped(OverdampedParams::default())
+            }
+        }
+        (isojam, other)
+    }
+}
+
+/// Where a pair of relaxations of one start state ended (`crosscheck.csv`'s `class`,
+/// [`Class::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Class {
     /// Both count, P_b and S_b the same ([`same_values`]).
     SameMinimum,
@@ -43,8 +121,8 @@ pub enum Class {
     DifferentMinimum,
     /// Only isojam's relaxation counts.
     CountedByIsojamOnly,
-    /// Only LAMMPS's relaxation counts.
-    CountedByLammpsOnly,
+    /// Only the second engine's relaxation counts.
+    CountedByOtherOnly,
     /// Neither counts (or neither could be measured).
     CountedByNeither,
 }
@@ -55,18 +133,20 @@ impl Class {
         Class::SameMinimum,
         Class::DifferentMinimum,
         Class::CountedByIsojamOnly,
-        Class::CountedByLammpsOnly,
+        Class::CountedByOtherOnly,
         Class::CountedByNeither,
     ];
 
-    /// The name `crosscheck.csv` writes.
-    pub fn name(self) -> &'static str {
-        match self {
-            Class::SameMinimum => "same_minimum",
-            Class::DifferentMinimum => "different_minimum",
-            Class::CountedByIsojamOnly => "counted_by_isojam_only",
-            Class::CountedByLammpsOnly => "counted_by_lammps_only",
-            Class::CountedByNeither => "counted_by_neither",
+    /// The name `crosscheck.csv` writes in a crosscheck against `against`
+    /// (`counted_by_lammps_only` or `counted_by_overdamped_only` for the second engine's).
+    pub fn name(self, against: Against) -> &'static str {
+        match (self, against) {
+            (Class::SameMinimum, _) => "same_minimum",
+            (Class::DifferentMinimum, _) => "different_minimum",
+            (Class::CountedByIsojamOnly, _) => "counted_by_isojam_only",
+            (Class::CountedByOtherOnly, Against::Lammps { .. }) => "counted_by_lammps_only",
+            (Class::CountedByOtherOnly, Against::Overdamped) => "counted_by_overdamped_only",
+            (Class::CountedByNeither, _) => "counted_by_neither",
         }
     }
 }
@@ -77,10 +157,10 @@ pub fn same_values(a: f64, b: f64) -> bool {
 }
 
 /// The class of a pair: each side's row when it could be measured.
-pub fn classify(isojam: Option<&Row>, lammps: Option<&Row>) -> Class {
+pub fn classify(isojam: Option<&Row>, other: Option<&Row>) -> Class {
     match (
         isojam.filter(|r| r.converged),
-        lammps.filter(|r| r.converged),
+        other.filter(|r| r.converged),
     ) {
         (Some(a), Some(b)) => {
             let (a, b) = (&a.response.stress, &b.response.stress);
@@ -91,7 +171,7 @@ pub fn classify(isojam: Option<&Row>, lammps: Option<&Row>) -> Class {
             }
         }
         (Some(_), None) => Class::CountedByIsojamOnly,
-        (None, Some(_)) => Class::CountedByLammpsOnly,
+        (None, Some(_)) => Class::CountedByOtherOnly,
         (None, None) => Class::CountedByNeither,
     }
 }
@@ -99,7 +179,7 @@ pub fn classify(isojam: Option<&Row>, lammps: Option<&Row>) -> Class {
 /// One side of a pair: the row, or why the relaxation could not be measured.
 pub type Side = std::result::Result<Row, FailedRelaxation>;
 
-/// One relaxation of the scene by both engines.
+/// One relaxation of the scene by both engines (`other`: the second engine's).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pair {
     pub seed: u64,
@@ -108,7 +188,7 @@ pub struct Pair {
     pub theta0: Degrees,
     pub kind: Kind,
     pub isojam: Side,
-    pub lammps: Side,
+    pub other: Side,
     pub class: Class,
 }
 
@@ -128,17 +208,21 @@ impl Pair {
 pub struct Crosscheck {
     pub scene: String,
     pub quick: bool,
-    /// The LAMMPS engine (its ranks).
-    pub engine: Engine,
+    /// The second engine.
+    pub against: Against,
     /// Every relaxation pair, in the scene's order.
     pub pairs: Vec<Pair>,
     /// Each engine's run of the scene: its rows, failures and fits (each counting its own).
     pub isojam: SceneResult,
-    pub lammps: SceneResult,
+    pub other: SceneResult,
     /// Each engine's fits over the relaxations both count (the same start states and
     /// amplitudes on both sides).
     pub both_isojam: Vec<GroupFit>,
-    pub both_lammps: Vec<GroupFit>,
+    pub both_other: Vec<GroupFit>,
+    /// CPU seconds of the process (its threads and waited-for children, e.g. LAMMPS) while
+    /// each engine relaxed, isojam's then the second's ([`process_cpu_seconds`]); `None`
+    /// where the system does not say.
+    pub cpu_seconds: Option<(f64, f64)>,
 }
 
 impl Crosscheck {
@@ -165,15 +249,43 @@ impl Crosscheck {
         out
     }
 
-    /// LAMMPS's wall seconds per relaxation over isojam's, on the same start states (each
-    /// engine's relaxations run side by side on the same cores; unloading included).
+    /// The second engine's wall seconds per relaxation over isojam's, on the same start
+    /// states (each engine's relaxations run side by side on the same cores; unloading
+    /// included).
     pub fn cost_ratio(&self) -> Option<f64> {
         let (a, b) = (
             seconds_per_relaxation(&self.isojam),
-            seconds_per_relaxation(&self.lammps),
+            seconds_per_relaxation(&self.other),
         );
         (a > 0.0).then(|| b / a)
     }
+
+    /// The second engine's CPU seconds per relaxation over isojam's ([`Self::cpu_seconds`]
+    /// over each engine's relaxations).
+    pub fn cpu_ratio(&self) -> Option<f64> {
+        let (a, b) = self.cpu_seconds?;
+        let per = |s: f64, r: &SceneResult| s / r.rows.len().max(1) as f64;
+        let (a, b) = (per(a, &self.isojam), per(b, &self.other));
+        (a > 0.0).then(|| b / a)
+    }
+}
+
+/// CPU seconds used so far by this process: its threads and its waited-for children
+/// (`utime + stime + cutime + cstime` of `/proc/self/stat`, in the kernel's clock ticks of
+/// 1/100 s, `USER_HZ` on Linux); `None` where there is no such file.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // the fields after the command name (which may hold spaces) in parentheses; utime is the
+    // 14th field of the line, the 12th after the name
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let ticks: Option<Vec<f64>> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(4)
+        .map(|f| f.parse().ok())
+        .collect();
+    let ticks = ticks.filter(|t| t.len() == 4)?;
+    Some(ticks.iter().sum::<f64>() / 100.0)
 }
 
 /// Wall seconds per measured relaxation of a run (its rows: the seconds of a relaxation that
@@ -183,19 +295,18 @@ pub fn seconds_per_relaxation(s: &SceneResult) -> f64 {
 }
 
 /// Runs `scene` (its `[quick]` variant when `quick`; packings under `cache`) with isojam and
-/// with LAMMPS on `ranks` ranks and pairs every relaxation. A quasistatic ramp is refused (its
-/// steps start from each engine's own previous state, not the same one). LAMMPS is checked
-/// before any packing is made.
+/// with the engine `against` ([`Against::scenes`]) and pairs every relaxation. A quasistatic
+/// ramp is refused (its steps start from each engine's own previous state, not the same one).
+/// The second engine is checked before any packing is made.
 pub fn crosscheck(
     scene: &Scene,
     quick: bool,
     cache: &Path,
-    ranks: usize,
+    against: Against,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Crosscheck> {
-    let engine = Engine::Lammps { ranks };
-    engine.check()?;
-    let mut isojam = scene.variant(quick);
+    against.check()?;
+    let (isojam, theirs) = against.scenes(&scene.variant(quick));
     if isojam.forcing.ramp {
         return Err(IsojamError::invalid(
             "forcing.ramp",
@@ -203,9 +314,6 @@ pub fn crosscheck(
             "false for crosscheck (a ramp's steps start from each engine's own previous state, so the pairs would not share a start state)",
         ));
     }
-    isojam.relax.engine = Engine::Isojam;
-    let mut lammps = isojam.clone();
-    lammps.relax.engine = engine;
     let plan = Plan::of(std::slice::from_ref(&isojam), cache);
     let share = match &plan.scenes[0] {
         Ok(s) => s.clone(),
@@ -234,7 +342,9 @@ pub fn crosscheck(
     let tasks: Vec<usize> = (0..plan.tasks.len()).collect();
     let first = |d: usize, t: usize| progress(d, 2 * t);
     let second = |d: usize, t: usize| progress(t + d, 2 * t);
+    let cpu0 = process_cpu_seconds();
     let own = execute(&plan, std::slice::from_ref(&isojam), &tasks, have, &first);
+    let cpu1 = process_cpu_seconds();
     let steps = |outcomes: &[(usize, Outcome)]| {
         let mut by: Vec<Option<Step>> = vec![None; plan.tasks.len()];
         for (t, o) in outcomes {
@@ -253,12 +363,16 @@ pub fn crosscheck(
     };
     let other = execute_at(
         &plan,
-        std::slice::from_ref(&lammps),
+        std::slice::from_ref(&theirs),
         &tasks,
         have,
         &threshold,
         &second,
     );
+    let cpu_seconds = match (cpu0, cpu1, process_cpu_seconds()) {
+        (Some(a), Some(b), Some(c)) => Some((b - a, c - b)),
+        _ => None,
+    };
     let other_steps = steps(&other);
     let mut pairs = Vec::new();
     for (job, t) in &share.jobs {
@@ -272,7 +386,7 @@ pub fn crosscheck(
         };
         let (a, b) = (
             side(&isojam, &own_steps[*t])?,
-            side(&lammps, &other_steps[*t])?,
+            side(&theirs, &other_steps[*t])?,
         );
         let key = match &a {
             Ok(r) => (r.seed, r.f0, r.f2, r.theta0),
@@ -286,7 +400,7 @@ pub fn crosscheck(
             kind: job.kind,
             class: classify(a.as_ref().ok(), b.as_ref().ok()),
             isojam: a,
-            lammps: b,
+            other: b,
         });
     }
     let result = |sc: &Scene, outcomes: Vec<(usize, Outcome)>| -> Result<SceneResult> {
@@ -310,16 +424,18 @@ pub fn crosscheck(
     Ok(Crosscheck {
         scene: isojam.name.clone(),
         quick,
-        engine,
+        against,
         both_isojam: group_fits(&isojam, &both(|p| &p.isojam))?,
-        both_lammps: group_fits(&lammps, &both(|p| &p.lammps))?,
+        both_other: group_fits(&theirs, &both(|p| &p.other))?,
         isojam: result(&isojam, own)?,
-        lammps: result(&lammps, other)?,
+        other: result(&theirs, other)?,
         pairs,
+        cpu_seconds,
     })
 }
 
-/// One row of `crosscheck.csv` (serde writes the columns in this order).
+/// One row of `crosscheck.csv` (serde writes the columns in this order; the second engine's
+/// columns are named here for LAMMPS, [`crosscheck_csv`] renames them).
 #[derive(Debug, Serialize)]
 struct CsvPair {
     seed: u64,
@@ -338,14 +454,35 @@ struct CsvPair {
     s_b_lammps: Option<f64>,
     termination_lammps: &'static str,
     ring_intact_lammps: Option<bool>,
-    class: Class,
+    class: &'static str,
+    /// The overdamped flow's own convergence ([`tolerance_check`]); no column against LAMMPS.
+    #[serde(
+        rename = "tolerance_check_overdamped",
+        skip_serializing_if = "Option::is_none"
+    )]
+    tolerance_check: Option<Option<&'static str>>,
 }
 
 /// The termination a side records: its relaxation's, or `failed` (could not be measured).
 pub const FAILED: &str = "failed";
 
+/// The `tolerance_check_overdamped` of an overdamped relaxation's record
+/// ([`ToleranceCheck`]): `same` (converged in its tolerances), `changed`, `off` or
+/// `unconverged` (not made); `None` when the relaxation records no check.
+pub fn tolerance_check(c: Option<&ToleranceCheck>) -> Option<&'static str> {
+    c.map(|c| match c {
+        ToleranceCheck::Made { same: true, .. } => "same",
+        ToleranceCheck::Made { same: false, .. } => "changed",
+        ToleranceCheck::Off => "off",
+        ToleranceCheck::Unconverged => "unconverged",
+    })
+}
+
 /// `crosscheck.csv`: one row per pair, in the scene's order; a side that could not be measured
-/// has its stresses and `ring_intact` empty and the termination [`FAILED`].
+/// has its stresses and `ring_intact` empty and the termination [`FAILED`]. The second
+/// engine's columns end in `_lammps` or `_overdamped` ([`Against::name`]); against the
+/// overdamped flow a last column `tolerance_check_overdamped` ([`tolerance_check`], empty when
+/// that side failed).
 pub fn crosscheck_csv(c: &Crosscheck) -> Result<String> {
     type Columns = (
         Option<f64>,
@@ -376,7 +513,7 @@ pub fn crosscheck_csv(c: &Crosscheck) -> Result<String> {
         .iter()
         .map(|p| {
             let a = side(&p.isojam);
-            let b = side(&p.lammps);
+            let b = side(&p.other);
             CsvPair {
                 seed: p.seed,
                 f0: p.f0,
@@ -394,11 +531,28 @@ pub fn crosscheck_csv(c: &Crosscheck) -> Result<String> {
                 s_b_lammps: b.3,
                 termination_lammps: b.4,
                 ring_intact_lammps: b.5,
-                class: p.class,
+                class: p.class.name(c.against),
+                tolerance_check: (c.against == Against::Overdamped).then(|| {
+                    p.other.as_ref().ok().and_then(|r| {
+                        tolerance_check(r.response.relaxation.tolerance_check.as_ref())
+                    })
+                }),
             }
         })
         .collect();
-    crate::io::csv_string(&rows)
+    let text = crate::io::csv_string(&rows)?;
+    let Some((header, body)) = text.split_once('\n') else {
+        return Ok(text);
+    };
+    let suffix = format!("_{}", c.against.name());
+    let header: Vec<String> = header
+        .split(',')
+        .map(|h| match h.strip_suffix("_lammps") {
+            Some(stem) => format!("{stem}{suffix}"),
+            None => h.to_string(),
+        })
+        .collect();
+    Ok(format!("{}\n{body}", header.join(",")))
 }
 
 #[cfg(test)]
@@ -416,9 +570,9 @@ mod tests {
 
     #[test]
     fn class_names_are_the_csv_values() {
-        let names: Vec<&str> = Class::ALL.iter().map(|c| c.name()).collect();
+        let names = |a| Class::ALL.iter().map(|c| c.name(a)).collect::<Vec<_>>();
         assert_eq!(
-            names,
+            names(Against::Lammps { ranks: 1 }),
             [
                 "same_minimum",
                 "different_minimum",
@@ -427,11 +581,22 @@ mod tests {
                 "counted_by_neither"
             ]
         );
-        for c in Class::ALL {
-            assert_eq!(
-                serde_json::to_value(c).unwrap(),
-                serde_json::Value::from(c.name())
-            );
-        }
+        assert_eq!(names(Against::Overdamped)[3], "counted_by_overdamped_only");
+    }
+
+    #[test]
+    fn engine_lists_parse_and_bad_ones_name_the_parameter() {
+        assert_eq!(
+            Against::parse("isojam,lammps", 2).unwrap(),
+            Against::Lammps { ranks: 2 }
+        );
+        assert_eq!(
+            Against::parse("isojam,overdamped", 1).unwrap(),
+            Against::Overdamped
+        );
+        let e = Against::parse("lammps,isojam", 1).unwrap_err().to_string();
+        assert!(e.contains("`engines`") && e.contains(Against::NAMES), "{e}");
+        let e = Against::parse("isojam,lammps", 0).unwrap_err().to_string();
+        assert!(e.contains("`ranks` = 0"), "{e}");
     }
 }

@@ -1,15 +1,15 @@
 //! The report section of `isojam crosscheck` ([`crate::experiments::crosscheck`]): the pairs
 //! of each class by amplitude, α and B of Eq. 2 per engine (each counting its own, and on the
-//! relaxations both count), the cost of a LAMMPS relaxation against isojam's, and the figure.
+//! relaxations both count), the cost of the second engine's relaxation (LAMMPS's or the
+//! overdamped flow's) against isojam's, and the figure.
 //! `isojam crosscheck` writes it alone; the audit's report can include it as it is.
 
 use super::document::{code, heading, number, text, Block, Spans, Table, TableRow};
 use super::plots::crosscheck_differences;
 use crate::audit::rounding::sig;
 use crate::experiments::crosscheck::{
-    seconds_per_relaxation, Class, Crosscheck, SAME_ABSOLUTE, SAME_RELATIVE,
+    seconds_per_relaxation, Against, Class, Crosscheck, SAME_ABSOLUTE, SAME_RELATIVE,
 };
-use crate::experiments::engine::Engine;
 use crate::experiments::run::{Estimate, GroupFit, Kind};
 
 /// The name of the section's figure (`crosscheck.svg`).
@@ -18,30 +18,18 @@ pub const FIGURE: &str = "crosscheck";
 /// The section's blocks.
 pub fn section(c: &Crosscheck) -> Vec<Block> {
     let packings: std::collections::BTreeSet<u64> = c.pairs.iter().map(|p| p.seed).collect();
+    let other = c.against.label();
     let mut blocks = vec![
-        heading(&format!("Where the minimisers part: {} with isojam and LAMMPS", c.scene)),
-        Block::Paragraph(vec![
-            text(format!(
-                "Every relaxation of the scene{} ({} pairs on {} packings) from the same start state, ring, amplitudes, edge rule and absolute force threshold, by isojam and by LAMMPS (",
-                if c.quick { "'s quick variant" } else { "" },
-                c.pairs.len(),
-                packings.len(),
-            )),
-            code("min_style fire"),
-            text(format!(
-                " on {} MPI rank{}), each end state measured with isojam's observables.",
-                ranks(c),
-                if ranks(c) == 1 { "" } else { "s" }
-            )),
-            text(format!(
-                " The amplitude is |f2| of a dipolar forcing, |f0| of an isotropic one. A relaxation counts when it converged with its ring intact (each engine by its own run); two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute."
-            )),
-        ]),
+        heading(&format!(
+            "Where the minimisers part: {} with isojam and {other}",
+            c.scene
+        )),
+        Block::Paragraph(engines(c, packings.len())),
         Block::Table(class_table(c)),
         Block::Table(fit_table(c)),
         Block::Paragraph(cost(c)),
     ];
-    for (who, r) in [("isojam", &c.isojam), ("LAMMPS", &c.lammps)] {
+    for (who, r) in [("isojam", &c.isojam), (other, &c.other)] {
         if let Some(f) = r.failed.first() {
             blocks.push(Block::Paragraph(vec![text(format!(
                 "{} {who} relaxations could not be measured (the first, seed {} f0 = {:e} f2 = {:e}: {}).",
@@ -61,8 +49,41 @@ pub fn section(c: &Crosscheck) -> Vec<Block> {
     blocks
 }
 
+/// What the section compares: the pairs, the two engines and the classes.
+fn engines(c: &Crosscheck, packings: usize) -> Spans {
+    let mut spans = vec![text(format!(
+        "Every relaxation of the scene{} ({} pairs on {} packings) from the same start state, ",
+        if c.quick { "'s quick variant" } else { "" },
+        c.pairs.len(),
+        packings,
+    ))];
+    match c.against {
+        Against::Lammps { ranks } => {
+            spans.push(text(
+                "ring, amplitudes, edge rule and absolute force threshold, by isojam and by LAMMPS (",
+            ));
+            spans.push(code("min_style fire"));
+            spans.push(text(format!(
+                " on {ranks} MPI rank{}), each end state measured with isojam's observables.",
+                if ranks == 1 { "" } else { "s" }
+            )));
+        }
+        Against::Overdamped => spans.push(text(
+            "ring and amplitudes, by isojam's FIRE and by the overdamped flow dx/dt = F(x) integrated with error control (the inherent state of the start state), both with the ring's membership frozen at the start state (the only edge rule the flow takes), so both minimise the same energy to the same relative force tolerance. The flow's end state is checked against a second relaxation with rtol and atol ÷ 10 (the tolerance_check_overdamped column of crosscheck.csv).",
+        )),
+    }
+    spans.push(text(format!(
+        " The amplitude is |f2| of a dipolar forcing, |f0| of an isotropic one. A relaxation counts when it converged with its ring intact (each engine by its own run); two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute."
+    )));
+    spans
+}
+
 /// Pairs of each class by kind and amplitude, and their total.
 fn class_table(c: &Crosscheck) -> Table {
+    let only = match c.against {
+        Against::Lammps { .. } => "counted by LAMMPS only",
+        Against::Overdamped => "counted by overdamped only",
+    };
     let mut t = Table::new(&[
         "forcing",
         "amplitude",
@@ -70,7 +91,7 @@ fn class_table(c: &Crosscheck) -> Table {
         "same minimum",
         "different minimum",
         "counted by isojam only",
-        "counted by LAMMPS only",
+        only,
         "counted by neither",
     ]);
     let mut total = [0usize; Class::ALL.len()];
@@ -123,29 +144,38 @@ fn fit_table(c: &Crosscheck) -> Table {
             });
         }
     };
+    let other = c.against.label();
     rows("isojam", "every one it counts", &c.isojam.fits);
-    rows("LAMMPS", "every one it counts", &c.lammps.fits);
+    rows(other, "every one it counts", &c.other.fits);
     rows("isojam", "those both count", &c.both_isojam);
-    rows("LAMMPS", "those both count", &c.both_lammps);
+    rows(other, "those both count", &c.both_other);
     t
 }
 
-/// The MPI ranks of the crosscheck's LAMMPS relaxations.
-fn ranks(c: &Crosscheck) -> usize {
-    match c.engine {
-        Engine::Lammps { ranks } => ranks,
-        Engine::Isojam => 1,
-    }
-}
-
-/// The cost of a LAMMPS relaxation against isojam's.
+/// The cost of the second engine's relaxation against isojam's.
 fn cost(c: &Crosscheck) -> Spans {
     let per = seconds_per_relaxation;
-    vec![text(format!(
-        "Cost: LAMMPS {} s per relaxation, isojam {} s{} (wall seconds of each relaxation with its unloading, LAMMPS's with writing its deck and starting the program; each engine's relaxations run side by side on the same cores, one engine after the other, so a load that changes between the two changes the ratio).",
-        sig(per(&c.lammps), 3),
+    let how = match c.against {
+        Against::Lammps { .. } => {
+            "wall seconds of each relaxation with its unloading, LAMMPS's with writing its deck and starting the program"
+        }
+        Against::Overdamped => {
+            "wall seconds of each relaxation with its unloading, the overdamped flow's with its tightened-tolerance check"
+        }
+    };
+    let mut spans = vec![text(format!(
+        "Cost: {} {} s per relaxation, isojam {} s{} ({how}; each engine's relaxations run side by side on the same cores, one engine after the other, so a load that changes between the two changes the ratio).",
+        c.against.label(),
+        sig(per(&c.other), 3),
         sig(per(&c.isojam), 3),
         c.cost_ratio()
             .map_or(String::new(), |r| format!(": {}×", sig(r, 3)))
-    ))]
+    ))];
+    if let (Against::Overdamped, Some(r)) = (c.against, c.cpu_ratio()) {
+        spans.push(text(format!(
+            " In CPU seconds of the process while each engine ran: {}× per relaxation.",
+            sig(r, 3)
+        )));
+    }
+    spans
 }

@@ -1,5 +1,5 @@
-//! The figure of `isojam crosscheck`: how far LAMMPS's end state lies from isojam's, by
-//! forcing amplitude and class.
+//! The figure of `isojam crosscheck`: how far the second engine's end state (LAMMPS's or the
+//! overdamped flow's) lies from isojam's, by forcing amplitude and class.
 
 use super::chart::{plot, Axis, PlotError, Series};
 use crate::experiments::crosscheck::{Class, Crosscheck, SAME_RELATIVE};
@@ -9,7 +9,7 @@ use plotters::prelude::*;
 /// agreement in a shared minimum (≤ 4e-6 relative on reference set (c)).
 const FLOOR: f64 = 1e-12;
 
-/// The relative difference `|P_b^LAMMPS − P_b^isojam| / max(|P_b|)` of every pair both engines
+/// The relative difference `|P_b^other − P_b^isojam| / max(|P_b|)` of every pair both engines
 /// measured, against |f| ([`crate::experiments::crosscheck::Pair::amplitude`]), one colour per
 /// class, with the same-minimum tolerance [`SAME_RELATIVE`].
 pub fn crosscheck_differences(c: &Crosscheck) -> Result<String, PlotError> {
@@ -17,7 +17,7 @@ pub fn crosscheck_differences(c: &Crosscheck) -> Result<String, PlotError> {
         Class::SameMinimum => GREEN,
         Class::DifferentMinimum => RED,
         Class::CountedByIsojamOnly => BLUE,
-        Class::CountedByLammpsOnly => MAGENTA,
+        Class::CountedByOtherOnly => MAGENTA,
         Class::CountedByNeither => BLACK,
     };
     let mut series = Vec::new();
@@ -28,7 +28,7 @@ pub fn crosscheck_differences(c: &Crosscheck) -> Result<String, PlotError> {
             .iter()
             .filter(|p| p.class == class)
             .filter_map(|p| {
-                let (a, b) = (p.isojam.as_ref().ok()?, p.lammps.as_ref().ok()?);
+                let (a, b) = (p.isojam.as_ref().ok()?, p.other.as_ref().ok()?);
                 let (x, y) = (a.response.stress.p_b, b.response.stress.p_b);
                 let scale = x.abs().max(y.abs());
                 let d = if scale > 0.0 {
@@ -41,7 +41,7 @@ pub fn crosscheck_differences(c: &Crosscheck) -> Result<String, PlotError> {
             .collect();
         amplitudes.extend(pts.iter().map(|p| p.0));
         if !pts.is_empty() {
-            series.push(Series::points(class.name(), colour(class), pts));
+            series.push(Series::points(class.name(c.against), colour(class), pts));
         }
     }
     let (lo, hi) = amplitudes
@@ -56,8 +56,9 @@ pub fn crosscheck_differences(c: &Crosscheck) -> Result<String, PlotError> {
     }
     plot(
         &format!(
-            "{}: LAMMPS against isojam from the same start states",
-            c.scene
+            "{}: {} against isojam from the same start states",
+            c.scene,
+            c.against.label()
         ),
         Axis::log("|f2| (dipolar, combined) or |f0| (isotropic)"),
         Axis::log("|ΔP_b| / |P_b| (below 1e-12 drawn at 1e-12)"),
