@@ -259,3 +259,55 @@ fn respond_method_overdamped_runs() {
         "FIRE writes no check: {v}"
     );
 }
+
+/// `crosscheck --engines isojam,overdamped` through the library on `reference/packing_700`
+/// (r_in = 7, r_out/r_in ≈ 2; dipolar and isotropic ±1e-5: four pairs). The scene asks for the
+/// dynamic edge rule: the crosscheck must freeze the ring for both engines (the overdamped flow
+/// refuses any other rule, so a side left dynamic would fail and the pair not be
+/// `same_minimum`). At |f| = 1e-5 the response is elastic and the minimum unique where tested
+/// (issue 37's probe on this packing: FIRE's and the flow's P_b equal to 5 digits, end states
+/// 4e-9 D apart at f2 = 1e-5; docs/performance.md: the same end state under tightened
+/// tolerances), so every pair must be `same_minimum` (P_b and S_b within 1e-3 relative) and
+/// every flow's end state converged in its tolerances (`tolerance_check_overdamped` = `same`).
+#[test]
+fn crosscheck_against_the_overdamped_flow_finds_fires_minimum_where_elastic() {
+    use isojam::audit::report::crosscheck::section;
+    use isojam::audit::report::document::markdown;
+    use isojam::experiments::crosscheck::{crosscheck, crosscheck_csv, Against, Class};
+    use isojam::experiments::scene::Scene;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = format!(
+        "version = 2\nname = \"ref700\"\npaper = \"test\"\ndescription = \"the reference packing, ratio 2\"\n\
+         [packing]\nfolders = [\"{}\"]\ndphi = [0.03]\n[ring]\nr_in = [7.0]\n\
+         [forcing]\nedge = \"dynamic\"\ndipolar = [1e-5]\nisotropic = [1e-5]\norientations = [0.0]\n",
+        root.join("reference/packing_700").display()
+    );
+    let scene = Scene::parse(&text, "ref700").unwrap();
+    let cache = tempfile::tempdir().unwrap();
+    let c = crosscheck(&scene, false, cache.path(), Against::Overdamped, &|_, _| {}).unwrap();
+    assert_eq!(c.pairs.len(), 4);
+    for p in &c.pairs {
+        assert_eq!(p.class, Class::SameMinimum, "{p:?}");
+    }
+    assert_eq!(c.isojam.rows.len(), 4);
+    assert_eq!(c.other.rows.len(), 4);
+    // α and B per engine on the same relaxations (both counted every one)
+    assert_eq!(c.both_isojam.len(), 1);
+    assert_eq!(c.both_other[0].converged, 4);
+    let csv = crosscheck_csv(&c).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "seed,f0,f2,theta0,p_l_isojam,s_l_isojam,p_b_isojam,s_b_isojam,termination_isojam,\
+         ring_intact_isojam,p_l_overdamped,s_l_overdamped,p_b_overdamped,s_b_overdamped,\
+         termination_overdamped,ring_intact_overdamped,class,tolerance_check_overdamped"
+    );
+    for l in lines {
+        assert!(l.ends_with(",same_minimum,same"), "{l}");
+    }
+    let md = markdown(&section(&c));
+    assert!(
+        md.contains("with isojam and overdamped") && md.contains("counted by overdamped only"),
+        "{md}"
+    );
+}
