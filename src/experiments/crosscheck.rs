@@ -193,14 +193,144 @@ pub struct Pair {
 }
 
 impl Pair {
-    /// The amplitude the pair is tabled under: |f2| of a dipolar or combined forcing, |f0| of
-    /// an isotropic one.
+    /// The amplitude the pair is tabled under ([`amplitude`]).
     pub fn amplitude(&self) -> f64 {
-        match self.kind {
-            Kind::Isotropic => self.f0.abs(),
-            Kind::Dipolar | Kind::Combined => self.f2.abs(),
+        amplitude(self.kind, self.f0, self.f2)
+    }
+
+    /// What `crosscheck.csv` records of the pair.
+    pub fn record(&self) -> PairRecord {
+        let stress = |s: &Side| {
+            s.as_ref().ok().map(|r| {
+                let q = &r.response.stress;
+                [q.p_l, q.s_l, q.p_b, q.s_b]
+            })
+        };
+        PairRecord {
+            seed: self.seed,
+            kind: self.kind,
+            amplitude: self.amplitude(),
+            class: self.class,
+            isojam: stress(&self.isojam),
+            other: stress(&self.other),
         }
     }
+}
+
+/// The amplitude a pair is tabled under: |f2| of a dipolar or combined forcing, |f0| of an
+/// isotropic one.
+pub fn amplitude(kind: Kind, f0: f64, f2: f64) -> f64 {
+    match kind {
+        Kind::Isotropic => f0.abs(),
+        Kind::Dipolar | Kind::Combined => f2.abs(),
+    }
+}
+
+/// A pair as `crosscheck.csv` records it: what the report's table, fits and figure read, from
+/// a run ([`Pair::record`]) or from a committed file ([`read_crosscheck_csv`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairRecord {
+    pub seed: u64,
+    pub kind: Kind,
+    /// [`amplitude`].
+    pub amplitude: f64,
+    pub class: Class,
+    /// `[P_l, S_l, P_b, S_b]` of isojam's end state and of the second engine's, when measured.
+    pub isojam: Option<[f64; 4]>,
+    pub other: Option<[f64; 4]>,
+}
+
+/// Pairs of each class, by kind and amplitude in increasing order: `(kind, amplitude, counts
+/// in the order of [`Class::ALL`])`.
+pub fn class_table(pairs: &[PairRecord]) -> Vec<(Kind, f64, [usize; 5])> {
+    let mut out: Vec<(Kind, f64, [usize; 5])> = Vec::new();
+    for p in pairs {
+        let (k, a) = (p.kind, p.amplitude);
+        let i = Class::ALL
+            .iter()
+            .position(|&c| c == p.class)
+            .expect("listed");
+        match out.iter_mut().find(|(kk, aa, _)| *kk == k && *aa == a) {
+            Some(row) => row.2[i] += 1,
+            None => {
+                let mut counts = [0; 5];
+                counts[i] = 1;
+                out.push((k, a, counts));
+            }
+        }
+    }
+    out.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    out
+}
+
+/// The pairs of a `crosscheck.csv` against `against` (`origin` names it in errors): the
+/// columns by name, the second engine's with its suffix ([`Against::name`]); the kind from
+/// which of f0 and f2 is non-zero.
+pub fn read_crosscheck_csv(text: &str, origin: &str, against: Against) -> Result<Vec<PairRecord>> {
+    let bad = |message: String| IsojamError::BadInput {
+        path: origin.into(),
+        message,
+    };
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let header = r.headers().map_err(|e| bad(e.to_string()))?.clone();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| bad(format!("no column {name}")))
+    };
+    let side = |who: &str| -> Result<[usize; 4]> {
+        Ok([
+            col(&format!("p_l_{who}"))?,
+            col(&format!("s_l_{who}"))?,
+            col(&format!("p_b_{who}"))?,
+            col(&format!("s_b_{who}"))?,
+        ])
+    };
+    let (seed, f0, f2, class) = (col("seed")?, col("f0")?, col("f2")?, col("class")?);
+    let (mine, theirs) = (side("isojam")?, side(against.name())?);
+    let mut out = Vec::new();
+    for (k, rec) in r.records().enumerate() {
+        let rec = rec.map_err(|e| bad(format!("row {}: {e}", k + 1)))?;
+        let field = |i: usize| rec.get(i).unwrap_or("");
+        let number = |i: usize| -> Result<f64> {
+            field(i)
+                .parse()
+                .map_err(|_| bad(format!("row {}: `{}` is not a number", k + 1, field(i))))
+        };
+        let stress = |cols: [usize; 4]| -> Result<Option<[f64; 4]>> {
+            if field(cols[0]).is_empty() {
+                return Ok(None);
+            }
+            Ok(Some([
+                number(cols[0])?,
+                number(cols[1])?,
+                number(cols[2])?,
+                number(cols[3])?,
+            ]))
+        };
+        let (a0, a2) = (number(f0)?, number(f2)?);
+        let kind = match (a0 != 0.0, a2 != 0.0) {
+            (true, false) => Kind::Isotropic,
+            (false, _) => Kind::Dipolar,
+            (true, true) => Kind::Combined,
+        };
+        let c = Class::ALL
+            .into_iter()
+            .find(|c| c.name(against) == field(class))
+            .ok_or_else(|| bad(format!("row {}: no class `{}`", k + 1, field(class))))?;
+        out.push(PairRecord {
+            seed: field(seed)
+                .parse()
+                .map_err(|_| bad(format!("row {}: bad seed", k + 1)))?,
+            kind,
+            amplitude: amplitude(kind, a0, a2),
+            class: c,
+            isojam: stress(mine)?,
+            other: stress(theirs)?,
+        });
+    }
+    Ok(out)
 }
 
 /// A scene relaxed by both engines.
@@ -226,27 +356,14 @@ pub struct Crosscheck {
 }
 
 impl Crosscheck {
-    /// Pairs of each class, by kind and amplitude ([`Pair::amplitude`]) in increasing order:
-    /// `(kind, amplitude, counts in the order of [`Class::ALL`])`.
+    /// Pairs of each class, by kind and amplitude ([`class_table`]).
     pub fn table(&self) -> Vec<(Kind, f64, [usize; 5])> {
-        let mut out: Vec<(Kind, f64, [usize; 5])> = Vec::new();
-        for p in &self.pairs {
-            let (k, a) = (p.kind, p.amplitude());
-            let i = Class::ALL
-                .iter()
-                .position(|&c| c == p.class)
-                .expect("listed");
-            match out.iter_mut().find(|(kk, aa, _)| *kk == k && *aa == a) {
-                Some(row) => row.2[i] += 1,
-                None => {
-                    let mut counts = [0; 5];
-                    counts[i] = 1;
-                    out.push((k, a, counts));
-                }
-            }
-        }
-        out.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
-        out
+        class_table(&self.records())
+    }
+
+    /// What `crosscheck.csv` records of every pair ([`Pair::record`]).
+    pub fn records(&self) -> Vec<PairRecord> {
+        self.pairs.iter().map(Pair::record).collect()
     }
 
     /// The second engine's wall seconds per relaxation over isojam's, on the same start

@@ -2,7 +2,7 @@
 //! overdamped flow's) lies from isojam's, by forcing amplitude and class.
 
 use super::chart::{plot, Axis, PlotError, Series};
-use crate::experiments::crosscheck::{Class, Crosscheck, SAME_RELATIVE};
+use crate::experiments::crosscheck::{Against, Class, Crosscheck, PairRecord, SAME_RELATIVE};
 use plotters::prelude::*;
 
 /// Differences below this are drawn at it (a log axis has no zero): far below the engines'
@@ -13,6 +13,16 @@ const FLOOR: f64 = 1e-12;
 /// measured, against |f| ([`crate::experiments::crosscheck::Pair::amplitude`]), one colour per
 /// class, with the same-minimum tolerance [`SAME_RELATIVE`].
 pub fn crosscheck_differences(c: &Crosscheck) -> Result<String, PlotError> {
+    differences(&c.scene, c.against, &c.records())
+}
+
+/// [`crosscheck_differences`] of the pairs `pairs` of scene `scene` against `against` (a run's
+/// or a committed `crosscheck.csv`'s).
+pub fn differences(
+    scene: &str,
+    against: Against,
+    pairs: &[PairRecord],
+) -> Result<String, PlotError> {
     let colour = |class: Class| match class {
         Class::SameMinimum => GREEN,
         Class::DifferentMinimum => RED,
@@ -23,25 +33,23 @@ pub fn crosscheck_differences(c: &Crosscheck) -> Result<String, PlotError> {
     let mut series = Vec::new();
     let mut amplitudes: Vec<f64> = Vec::new();
     for class in Class::ALL {
-        let pts: Vec<(f64, f64)> = c
-            .pairs
+        let pts: Vec<(f64, f64)> = pairs
             .iter()
             .filter(|p| p.class == class)
             .filter_map(|p| {
-                let (a, b) = (p.isojam.as_ref().ok()?, p.other.as_ref().ok()?);
-                let (x, y) = (a.response.stress.p_b, b.response.stress.p_b);
+                let (x, y) = (p.isojam?[2], p.other?[2]);
                 let scale = x.abs().max(y.abs());
                 let d = if scale > 0.0 {
                     (x - y).abs() / scale
                 } else {
                     0.0
                 };
-                Some((p.amplitude(), d.max(FLOOR)))
+                Some((p.amplitude, d.max(FLOOR)))
             })
             .collect();
         amplitudes.extend(pts.iter().map(|p| p.0));
         if !pts.is_empty() {
-            series.push(Series::points(class.name(c.against), colour(class), pts));
+            series.push(Series::points(class.name(against), colour(class), pts));
         }
     }
     let (lo, hi) = amplitudes
@@ -56,9 +64,8 @@ pub fn crosscheck_differences(c: &Crosscheck) -> Result<String, PlotError> {
     }
     plot(
         &format!(
-            "{}: {} against isojam from the same start states",
-            c.scene,
-            c.against.label()
+            "{scene}: {} against isojam from the same start states",
+            against.label()
         ),
         Axis::log("|f2| (dipolar, combined) or |f0| (isotropic)"),
         Axis::log("|ΔP_b| / |P_b| (below 1e-12 drawn at 1e-12)"),
