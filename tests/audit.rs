@@ -80,6 +80,12 @@ fn mini_data(dir: &Path) -> AuditData {
             "reference",
         )
         .unwrap(),
+        crosscheck_overdamped: isojam::experiments::crosscheck::read_crosscheck_csv(
+            isojam::experiments::crosscheck::OVERDAMPED_FIG3B_QUICK,
+            "reference",
+            isojam::experiments::crosscheck::Against::Overdamped,
+        )
+        .unwrap(),
         force_chains: Some(chains),
         own_moduli_alpha: None,
         failures: Vec::new(),
@@ -300,6 +306,7 @@ fn empty_data_is_not_drawn() {
         "speed_accuracy",
         "packing_cost",
         "anneal_schedule",
+        "crosscheck_overdamped",
     ] {
         assert!(
             md.contains(&format!("- {name}: not drawn (")),

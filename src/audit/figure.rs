@@ -21,6 +21,7 @@ pub enum FigureId {
     SpeedAccuracy,
     PackingCost,
     AnnealSchedule,
+    CrosscheckOverdamped,
     FigS10a,
     FigS10d,
     HlFlow,
@@ -28,7 +29,7 @@ pub enum FigureId {
 
 impl FigureId {
     /// Every figure, in report order.
-    pub const ALL: [FigureId; 19] = [
+    pub const ALL: [FigureId; 20] = [
         FigureId::PressureScaling,
         FigureId::ContactScaling,
         FigureId::Fig3a,
@@ -45,6 +46,7 @@ impl FigureId {
         FigureId::SpeedAccuracy,
         FigureId::PackingCost,
         FigureId::AnnealSchedule,
+        FigureId::CrosscheckOverdamped,
         FigureId::FigS10a,
         FigureId::FigS10d,
         FigureId::HlFlow,
@@ -69,6 +71,7 @@ impl FigureId {
             FigureId::SpeedAccuracy => "speed_accuracy",
             FigureId::PackingCost => "packing_cost",
             FigureId::AnnealSchedule => "anneal_schedule",
+            FigureId::CrosscheckOverdamped => "crosscheck_overdamped",
             FigureId::FigS10a => "fig_s10a",
             FigureId::FigS10d => "fig_s10d",
             FigureId::HlFlow => "hl_flow",

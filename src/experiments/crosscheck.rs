@@ -137,6 +137,27 @@ impl Class {
         Class::CountedByNeither,
     ];
 
+    /// Whether isojam's relaxation of the pair counts.
+    pub fn isojam_counts(self) -> bool {
+        matches!(
+            self,
+            Class::SameMinimum | Class::DifferentMinimum | Class::CountedByIsojamOnly
+        )
+    }
+
+    /// Whether the second engine's relaxation of the pair counts.
+    pub fn other_counts(self) -> bool {
+        matches!(
+            self,
+            Class::SameMinimum | Class::DifferentMinimum | Class::CountedByOtherOnly
+        )
+    }
+
+    /// Whether both relaxations of the pair count.
+    pub fn both_count(self) -> bool {
+        self.isojam_counts() && self.other_counts()
+    }
+
     /// The name `crosscheck.csv` writes in a crosscheck against `against`
     /// (`counted_by_lammps_only` or `counted_by_overdamped_only` for the second engine's).
     pub fn name(self, against: Against) -> &'static str {
@@ -534,7 +555,7 @@ pub fn crosscheck(
     let both = |pick: fn(&Pair) -> &Side| -> Vec<Row> {
         pairs
             .iter()
-            .filter(|p| matches!(p.class, Class::SameMinimum | Class::DifferentMinimum))
+            .filter(|p| p.class.both_count())
             .filter_map(|p| pick(p).as_ref().ok().cloned())
             .collect()
     };
@@ -579,6 +600,13 @@ struct CsvPair {
     )]
     tolerance_check: Option<Option<&'static str>>,
 }
+
+/// The committed crosscheck of Fig. 3b's quick scene against the overdamped flow (its path).
+pub const OVERDAMPED_FIG3B_QUICK_FILE: &str = "reference/crosscheck_overdamped_fig3b_quick.csv";
+
+/// Its text ([`read_crosscheck_csv`] with [`Against::Overdamped`]).
+pub const OVERDAMPED_FIG3B_QUICK: &str =
+    include_str!("../../reference/crosscheck_overdamped_fig3b_quick.csv");
 
 /// The termination a side records: its relaxation's, or `failed` (could not be measured).
 pub const FAILED: &str = "failed";

@@ -4,13 +4,15 @@
 //! overdamped flow's) against isojam's, and the figure.
 //! `isojam crosscheck` writes it alone; the audit's report can include it as it is.
 
-use super::document::{code, heading, number, text, Block, Spans, Table, TableRow};
+use super::document::{code, heading, link, number, text, Block, Spans, Table, TableRow};
 use super::plots::crosscheck_differences;
+use crate::audit::figure::FigureId;
 use crate::audit::rounding::sig;
 use crate::experiments::crosscheck::{
-    seconds_per_relaxation, Against, Class, Crosscheck, SAME_ABSOLUTE, SAME_RELATIVE,
+    class_table as count, seconds_per_relaxation, Against, Class, Crosscheck, PairRecord,
+    OVERDAMPED_FIG3B_QUICK_FILE, SAME_ABSOLUTE, SAME_RELATIVE,
 };
-use crate::experiments::run::{Estimate, GroupFit, Kind};
+use crate::experiments::run::{paper_alpha, paper_b, Estimate, GroupFit, Kind};
 
 /// The name of the section's figure (`crosscheck.svg`).
 pub const FIGURE: &str = "crosscheck";
@@ -25,7 +27,7 @@ pub fn section(c: &Crosscheck) -> Vec<Block> {
             c.scene
         )),
         Block::Paragraph(engines(c, packings.len())),
-        Block::Table(class_table(c)),
+        Block::Table(class_table(c.against, &c.records())),
         Block::Table(fit_table(c)),
         Block::Paragraph(cost(c)),
     ];
@@ -79,8 +81,8 @@ fn engines(c: &Crosscheck, packings: usize) -> Spans {
 }
 
 /// Pairs of each class by kind and amplitude, and their total.
-fn class_table(c: &Crosscheck) -> Table {
-    let only = match c.against {
+fn class_table(against: Against, pairs: &[PairRecord]) -> Table {
+    let only = match against {
         Against::Lammps { .. } => "counted by LAMMPS only",
         Against::Overdamped => "counted by overdamped only",
     };
@@ -95,13 +97,8 @@ fn class_table(c: &Crosscheck) -> Table {
         "counted by neither",
     ]);
     let mut total = [0usize; Class::ALL.len()];
-    for (kind, a, counts) in c.table() {
-        let kind = match kind {
-            Kind::Dipolar => "dipolar",
-            Kind::Isotropic => "isotropic",
-            Kind::Combined => "combined",
-        };
-        let mut cells = vec![kind.to_string(), format!("{a:e}")];
+    for (kind, a, counts) in count(pairs) {
+        let mut cells = vec![kind_name(kind).to_string(), format!("{a:e}")];
         cells.push(counts.iter().sum::<usize>().to_string());
         cells.extend(counts.iter().map(|n| n.to_string()));
         total.iter_mut().zip(counts).for_each(|(t, n)| *t += n);
@@ -111,6 +108,147 @@ fn class_table(c: &Crosscheck) -> Table {
     cells.push(total.iter().sum::<usize>().to_string());
     cells.extend(total.iter().map(|n| n.to_string()));
     t.row(cells);
+    t
+}
+
+/// `dipolar`, `isotropic` or `combined`.
+fn kind_name(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Dipolar => "dipolar",
+        Kind::Isotropic => "isotropic",
+        Kind::Combined => "combined",
+    }
+}
+
+/// The name of the committed overdamped crosscheck's figure.
+pub const REFERENCE_FIGURE: &str = FigureId::CrosscheckOverdamped.name();
+
+/// The committed crosscheck of Fig. 3b's quick scene against the overdamped flow
+/// ([`OVERDAMPED_FIG3B_QUICK_FILE`]) as a section: the pairs of each class by amplitude, the
+/// share of FIRE's relaxations that reach the inherent state and α and B of Eq. 2 per engine
+/// (the figure is the report's [`FigureId::CrosscheckOverdamped`]); nothing when there are no
+/// pairs.
+pub fn reference_section(pairs: &[PairRecord]) -> Vec<Block> {
+    if pairs.is_empty() {
+        return Vec::new();
+    }
+    let against = Against::Overdamped;
+    let packings: std::collections::BTreeSet<u64> = pairs.iter().map(|p| p.seed).collect();
+    vec![
+        heading("Where FIRE leaves the inherent state: Fig. 3b's quick scene against the overdamped flow"),
+        Block::Paragraph(vec![
+            text(format!(
+                "The committed crosscheck {} ({} pairs on {} packings, ",
+                OVERDAMPED_FIG3B_QUICK_FILE,
+                pairs.len(),
+                packings.len()
+            )),
+            code("isojam crosscheck fig3b --quick --engines isojam,overdamped"),
+            text(format!(
+                "; reference/PROVENANCE.json): every relaxation by isojam's FIRE and by the overdamped flow dx/dt = F(x) from the same start state, both with the ring frozen at the start state, so both minimise the same energy; the flow's end state is the inherent state of the start state. A relaxation counts when it converged with its ring intact; two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute. Not remade by this run."
+            )),
+        ]),
+        Block::Table(class_table(against, pairs)),
+        Block::Table(inherent_share(pairs)),
+        Block::Table(record_fits(pairs)),
+        Block::Paragraph(vec![
+            text("How far the flow's P_b lies from FIRE's, pair by pair: figure "),
+            link(REFERENCE_FIGURE, format!("#{REFERENCE_FIGURE}")),
+            text("."),
+        ]),
+    ]
+}
+
+/// By kind and amplitude: of the relaxations the overdamped flow counts, those FIRE ends in
+/// the same minimum (the share of FIRE's relaxations that reach the inherent state).
+fn inherent_share(pairs: &[PairRecord]) -> Table {
+    let mut t = Table::new(&[
+        "forcing",
+        "amplitude",
+        "counted by the flow",
+        "FIRE in the inherent state",
+        "share",
+    ]);
+    for (kind, a, n) in count(pairs) {
+        let counted: usize = Class::ALL
+            .iter()
+            .zip(n)
+            .filter(|(c, _)| c.other_counts())
+            .map(|(_, k)| k)
+            .sum();
+        let share = if counted > 0 {
+            sig(n[0] as f64 / counted as f64, 3).to_string()
+        } else {
+            "n/a".into()
+        };
+        t.row([
+            kind_name(kind).to_string(),
+            format!("{a:e}"),
+            counted.to_string(),
+            n[0].to_string(),
+            share,
+        ]);
+    }
+    t
+}
+
+/// α (`P_b − P_l = α S_l²`) and B (`S_b = (1 + B) S_l`) of the paper's reading by regression
+/// over the pooled dipolar pairs, per engine: over what each counts and over what both count
+/// (the regression's standard error; the audit's pooled uncertainty over packings needs each
+/// relaxation's record, which the file does not hold).
+fn record_fits(pairs: &[PairRecord]) -> Table {
+    let mut t = Table::new(&["engine", "relaxations fitted", "dipolar pairs", "α", "B"]);
+    let value = |e: Option<Estimate>| -> Spans {
+        e.map_or(vec![text("n/a")], |e| vec![number(e.value, e.stderr)])
+    };
+    type Pick = fn(&PairRecord) -> Option<[f64; 4]>;
+    type Counts = fn(Class) -> bool;
+    let rows: [(&str, &str, Pick, Counts); 4] = [
+        (
+            "isojam",
+            "every one it counts",
+            |p| p.isojam,
+            Class::isojam_counts,
+        ),
+        (
+            "overdamped",
+            "every one it counts",
+            |p| p.other,
+            Class::other_counts,
+        ),
+        (
+            "isojam",
+            "those both count",
+            |p| p.isojam,
+            Class::both_count,
+        ),
+        (
+            "overdamped",
+            "those both count",
+            |p| p.other,
+            Class::both_count,
+        ),
+    ];
+    for (who, which, pick, counts) in rows {
+        let got: Vec<[f64; 4]> = pairs
+            .iter()
+            .filter(|p| p.kind == Kind::Dipolar && counts(p.class))
+            .filter_map(pick)
+            .collect();
+        let s_l: Vec<f64> = got.iter().map(|x| x[1]).collect();
+        let dp: Vec<f64> = got.iter().map(|x| x[2] - x[0]).collect();
+        let s_b: Vec<f64> = got.iter().map(|x| x[3]).collect();
+        t.rows.push(TableRow {
+            class: None,
+            cells: vec![
+                vec![text(who)],
+                vec![text(which)],
+                vec![text(got.len().to_string())],
+                value(paper_alpha(&s_l, &dp)),
+                value(paper_b(&s_l, &s_b)),
+            ],
+        });
+    }
     t
 }
 

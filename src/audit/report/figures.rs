@@ -30,6 +30,10 @@ pub fn draw(id: FigureId) -> Draw {
         FigureId::SpeedAccuracy => |d| plots::speed_accuracy(&d.speed_accuracy),
         FigureId::PackingCost => plots::packing_cost,
         FigureId::AnnealSchedule => plots::anneal_schedule,
+        FigureId::CrosscheckOverdamped => |d| {
+            let against = crate::experiments::crosscheck::Against::Overdamped;
+            plots::crosscheck_pair_differences("fig3b (quick)", against, &d.crosscheck_overdamped)
+        },
         FigureId::FigS10a => |_| plots::fig_s10a(),
         FigureId::FigS10d => |_| plots::fig_s10d(),
         FigureId::HlFlow => |_| plots::hl_flow(),

@@ -179,6 +179,9 @@ pub fn findings(d: &AuditData) -> Vec<Block> {
     out.extend(super::stability::section(&d.stability_map));
     out.extend(super::speed::section(&d.speed_accuracy));
     out.extend(super::speed::fire_step_section(&d.fire_step));
+    out.extend(super::crosscheck::reference_section(
+        &d.crosscheck_overdamped,
+    ));
     out.extend(super::speed::packing_section(
         &d.packing_cost,
         &d.anneal_schedule,

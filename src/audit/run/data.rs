@@ -5,6 +5,7 @@
 use super::engine::EngineSwitch;
 pub use super::scenes::{SceneId, Variant};
 use crate::contact::Law;
+use crate::experiments::crosscheck::{self, PairRecord};
 use crate::experiments::fire_step::{self, FireStepRow};
 use crate::experiments::moduli::{measure_moduli, MeasuredModuli, ModuliSpec};
 use crate::experiments::packing_cost::{self, CostRow, ScheduleRow};
@@ -159,6 +160,9 @@ pub struct AuditData {
     pub packing_cost: Vec<CostRow>,
     /// Annealing schedules downstream: the committed `reference/anneal_schedule.csv`.
     pub anneal_schedule: Vec<ScheduleRow>,
+    /// Fig. 3b's quick scene against the overdamped flow: the committed
+    /// `reference/crosscheck_overdamped_fig3b_quick.csv`.
+    pub crosscheck_overdamped: Vec<PairRecord>,
     /// Fig. 3a: the force chains of the first Fig. 3b packing before and after that forcing.
     pub force_chains: Option<ForceChains>,
     /// α of Eq. 4 from the engine's own moduli on the first Fig. 3b packing.
@@ -204,6 +208,7 @@ impl AuditData {
             fire_step: Vec::new(),
             packing_cost: Vec::new(),
             anneal_schedule: Vec::new(),
+            crosscheck_overdamped: Vec::new(),
             force_chains: None,
             own_moduli_alpha: None,
             failures,
@@ -538,6 +543,11 @@ pub(super) fn finish(
         anneal_schedule: crate::io::csv_rows(
             packing_cost::SCHEDULE_CSV,
             "reference/anneal_schedule.csv",
+        )?,
+        crosscheck_overdamped: crosscheck::read_crosscheck_csv(
+            crosscheck::OVERDAMPED_FIG3B_QUICK,
+            crosscheck::OVERDAMPED_FIG3B_QUICK_FILE,
+            crosscheck::Against::Overdamped,
         )?,
         force_chains,
         own_moduli_alpha,
