@@ -2,7 +2,9 @@
 //! of each class by amplitude, α and B of Eq. 2 per engine (each counting its own, and on the
 //! relaxations both count), the cost of the second engine's relaxation (LAMMPS's or the
 //! overdamped flow's) against isojam's, and the figure.
-//! `isojam crosscheck` writes it alone; the audit's report can include it as it is.
+//! `isojam crosscheck` writes it alone; the audit's report can include it as it is. The
+//! audit's report draws the committed crosscheck against the overdamped flow
+//! ([`reference_section`]) from its `crosscheck.csv` alone.
 
 use super::document::{code, heading, link, number, text, Block, Spans, Table, TableRow};
 use super::plots::crosscheck_differences;
