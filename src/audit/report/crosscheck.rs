@@ -1,16 +1,20 @@
 //! The report section of `isojam crosscheck` ([`crate::experiments::crosscheck`]): the pairs
 //! of each class by amplitude, α and B of Eq. 2 per engine (each counting its own, and on the
-//! relaxations both count), the cost of a LAMMPS relaxation against isojam's, and the figure.
-//! `isojam crosscheck` writes it alone; the audit's report can include it as it is.
+//! relaxations both count), the cost of the second engine's relaxation (LAMMPS's or the
+//! overdamped flow's) against isojam's, and the figure.
+//! `isojam crosscheck` writes it alone; the audit's report can include it as it is. The
+//! audit's report draws the committed crosscheck against the overdamped flow
+//! ([`reference_section`]) from its `crosscheck.csv` alone.
 
-use super::document::{code, heading, number, text, Block, Spans, Table, TableRow};
+use super::document::{code, heading, link, number, text, Block, Spans, Table, TableRow};
 use super::plots::crosscheck_differences;
+use crate::audit::figure::FigureId;
 use crate::audit::rounding::sig;
 use crate::experiments::crosscheck::{
-    seconds_per_relaxation, Class, Crosscheck, SAME_ABSOLUTE, SAME_RELATIVE,
+    class_table as count, seconds_per_relaxation, Against, Class, Crosscheck, PairRecord,
+    OVERDAMPED_FIG3B_QUICK_FILE, SAME_ABSOLUTE, SAME_RELATIVE,
 };
-use crate::experiments::engine::Engine;
-use crate::experiments::run::{Estimate, GroupFit, Kind};
+use crate::experiments::run::{paper_alpha, paper_b, Estimate, GroupFit, Kind};
 
 /// The name of the section's figure (`crosscheck.svg`).
 pub const FIGURE: &str = "crosscheck";
@@ -18,30 +22,18 @@ pub const FIGURE: &str = "crosscheck";
 /// The section's blocks.
 pub fn section(c: &Crosscheck) -> Vec<Block> {
     let packings: std::collections::BTreeSet<u64> = c.pairs.iter().map(|p| p.seed).collect();
+    let other = c.against.label();
     let mut blocks = vec![
-        heading(&format!("Where the minimisers part: {} with isojam and LAMMPS", c.scene)),
-        Block::Paragraph(vec![
-            text(format!(
-                "Every relaxation of the scene{} ({} pairs on {} packings) from the same start state, ring, amplitudes, edge rule and absolute force threshold, by isojam and by LAMMPS (",
-                if c.quick { "'s quick variant" } else { "" },
-                c.pairs.len(),
-                packings.len(),
-            )),
-            code("min_style fire"),
-            text(format!(
-                " on {} MPI rank{}), each end state measured with isojam's observables.",
-                ranks(c),
-                if ranks(c) == 1 { "" } else { "s" }
-            )),
-            text(format!(
-                " The amplitude is |f2| of a dipolar forcing, |f0| of an isotropic one. A relaxation counts when it converged with its ring intact (each engine by its own run); two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute."
-            )),
-        ]),
-        Block::Table(class_table(c)),
+        heading(&format!(
+            "Where the minimisers part: {} with isojam and {other}",
+            c.scene
+        )),
+        Block::Paragraph(engines(c, packings.len())),
+        Block::Table(class_table(c.against, &c.records())),
         Block::Table(fit_table(c)),
         Block::Paragraph(cost(c)),
     ];
-    for (who, r) in [("isojam", &c.isojam), ("LAMMPS", &c.lammps)] {
+    for (who, r) in [("isojam", &c.isojam), (other, &c.other)] {
         if let Some(f) = r.failed.first() {
             blocks.push(Block::Paragraph(vec![text(format!(
                 "{} {who} relaxations could not be measured (the first, seed {} f0 = {:e} f2 = {:e}: {}).",
@@ -61,8 +53,41 @@ pub fn section(c: &Crosscheck) -> Vec<Block> {
     blocks
 }
 
+/// What the section compares: the pairs, the two engines and the classes.
+fn engines(c: &Crosscheck, packings: usize) -> Spans {
+    let mut spans = vec![text(format!(
+        "Every relaxation of the scene{} ({} pairs on {} packings) from the same start state, ",
+        if c.quick { "'s quick variant" } else { "" },
+        c.pairs.len(),
+        packings,
+    ))];
+    match c.against {
+        Against::Lammps { ranks } => {
+            spans.push(text(
+                "ring, amplitudes, edge rule and absolute force threshold, by isojam and by LAMMPS (",
+            ));
+            spans.push(code("min_style fire"));
+            spans.push(text(format!(
+                " on {ranks} MPI rank{}), each end state measured with isojam's observables.",
+                if ranks == 1 { "" } else { "s" }
+            )));
+        }
+        Against::Overdamped => spans.push(text(
+            "ring and amplitudes, by isojam's FIRE and by the overdamped flow dx/dt = F(x) integrated with error control (the inherent state of the start state), both with the ring's membership frozen at the start state (the only edge rule the flow takes), so both minimise the same energy to the same relative force tolerance. The flow's end state is checked against a second relaxation with rtol and atol ÷ 10 (the tolerance_check_overdamped column of crosscheck.csv).",
+        )),
+    }
+    spans.push(text(format!(
+        " The amplitude is |f2| of a dipolar forcing, |f0| of an isotropic one. A relaxation counts when it converged with its ring intact (each engine by its own run); two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute."
+    )));
+    spans
+}
+
 /// Pairs of each class by kind and amplitude, and their total.
-fn class_table(c: &Crosscheck) -> Table {
+fn class_table(against: Against, pairs: &[PairRecord]) -> Table {
+    let only = match against {
+        Against::Lammps { .. } => "counted by LAMMPS only",
+        Against::Overdamped => "counted by overdamped only",
+    };
     let mut t = Table::new(&[
         "forcing",
         "amplitude",
@@ -70,17 +95,12 @@ fn class_table(c: &Crosscheck) -> Table {
         "same minimum",
         "different minimum",
         "counted by isojam only",
-        "counted by LAMMPS only",
+        only,
         "counted by neither",
     ]);
     let mut total = [0usize; Class::ALL.len()];
-    for (kind, a, counts) in c.table() {
-        let kind = match kind {
-            Kind::Dipolar => "dipolar",
-            Kind::Isotropic => "isotropic",
-            Kind::Combined => "combined",
-        };
-        let mut cells = vec![kind.to_string(), format!("{a:e}")];
+    for (kind, a, counts) in count(pairs) {
+        let mut cells = vec![kind_name(kind).to_string(), format!("{a:e}")];
         cells.push(counts.iter().sum::<usize>().to_string());
         cells.extend(counts.iter().map(|n| n.to_string()));
         total.iter_mut().zip(counts).for_each(|(t, n)| *t += n);
@@ -90,6 +110,147 @@ fn class_table(c: &Crosscheck) -> Table {
     cells.push(total.iter().sum::<usize>().to_string());
     cells.extend(total.iter().map(|n| n.to_string()));
     t.row(cells);
+    t
+}
+
+/// `dipolar`, `isotropic` or `combined`.
+fn kind_name(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Dipolar => "dipolar",
+        Kind::Isotropic => "isotropic",
+        Kind::Combined => "combined",
+    }
+}
+
+/// The name of the committed overdamped crosscheck's figure.
+pub const REFERENCE_FIGURE: &str = FigureId::CrosscheckOverdamped.name();
+
+/// The committed crosscheck of Fig. 3b's quick scene against the overdamped flow
+/// ([`OVERDAMPED_FIG3B_QUICK_FILE`]) as a section: the pairs of each class by amplitude, the
+/// share of FIRE's relaxations that reach the inherent state and α and B of Eq. 2 per engine
+/// (the figure is the report's [`FigureId::CrosscheckOverdamped`]); nothing when there are no
+/// pairs.
+pub fn reference_section(pairs: &[PairRecord]) -> Vec<Block> {
+    if pairs.is_empty() {
+        return Vec::new();
+    }
+    let against = Against::Overdamped;
+    let packings: std::collections::BTreeSet<u64> = pairs.iter().map(|p| p.seed).collect();
+    vec![
+        heading("Where FIRE leaves the inherent state: Fig. 3b's quick scene against the overdamped flow"),
+        Block::Paragraph(vec![
+            text(format!(
+                "The committed crosscheck {} ({} pairs on {} packings, ",
+                OVERDAMPED_FIG3B_QUICK_FILE,
+                pairs.len(),
+                packings.len()
+            )),
+            code("isojam crosscheck fig3b --quick --engines isojam,overdamped"),
+            text(format!(
+                "; reference/PROVENANCE.json): every relaxation by isojam's FIRE and by the overdamped flow dx/dt = F(x) from the same start state, both with the ring frozen at the start state, so both minimise the same energy; the flow's end state is the inherent state of the start state. A relaxation counts when it converged with its ring intact; two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute. Not remade by this run."
+            )),
+        ]),
+        Block::Table(class_table(against, pairs)),
+        Block::Table(inherent_share(pairs)),
+        Block::Table(record_fits(pairs)),
+        Block::Paragraph(vec![
+            text("How far the flow's P_b lies from FIRE's, pair by pair: figure "),
+            link(REFERENCE_FIGURE, format!("#{REFERENCE_FIGURE}")),
+            text("."),
+        ]),
+    ]
+}
+
+/// By kind and amplitude: of the relaxations the overdamped flow counts, those FIRE ends in
+/// the same minimum (the share of FIRE's relaxations that reach the inherent state).
+fn inherent_share(pairs: &[PairRecord]) -> Table {
+    let mut t = Table::new(&[
+        "forcing",
+        "amplitude",
+        "counted by the flow",
+        "FIRE in the inherent state",
+        "share",
+    ]);
+    for (kind, a, n) in count(pairs) {
+        let counted: usize = Class::ALL
+            .iter()
+            .zip(n)
+            .filter(|(c, _)| c.other_counts())
+            .map(|(_, k)| k)
+            .sum();
+        let share = if counted > 0 {
+            sig(n[0] as f64 / counted as f64, 3).to_string()
+        } else {
+            "n/a".into()
+        };
+        t.row([
+            kind_name(kind).to_string(),
+            format!("{a:e}"),
+            counted.to_string(),
+            n[0].to_string(),
+            share,
+        ]);
+    }
+    t
+}
+
+/// α (`P_b − P_l = α S_l²`) and B (`S_b = (1 + B) S_l`) of the paper's reading by regression
+/// over the pooled dipolar pairs, per engine: over what each counts and over what both count
+/// (the regression's standard error; the audit's pooled uncertainty over packings needs each
+/// relaxation's record, which the file does not hold).
+fn record_fits(pairs: &[PairRecord]) -> Table {
+    let mut t = Table::new(&["engine", "relaxations fitted", "dipolar pairs", "α", "B"]);
+    let value = |e: Option<Estimate>| -> Spans {
+        e.map_or(vec![text("n/a")], |e| vec![number(e.value, e.stderr)])
+    };
+    type Pick = fn(&PairRecord) -> Option<[f64; 4]>;
+    type Counts = fn(Class) -> bool;
+    let rows: [(&str, &str, Pick, Counts); 4] = [
+        (
+            "isojam",
+            "every one it counts",
+            |p| p.isojam,
+            Class::isojam_counts,
+        ),
+        (
+            "overdamped",
+            "every one it counts",
+            |p| p.other,
+            Class::other_counts,
+        ),
+        (
+            "isojam",
+            "those both count",
+            |p| p.isojam,
+            Class::both_count,
+        ),
+        (
+            "overdamped",
+            "those both count",
+            |p| p.other,
+            Class::both_count,
+        ),
+    ];
+    for (who, which, pick, counts) in rows {
+        let got: Vec<[f64; 4]> = pairs
+            .iter()
+            .filter(|p| p.kind == Kind::Dipolar && counts(p.class))
+            .filter_map(pick)
+            .collect();
+        let s_l: Vec<f64> = got.iter().map(|x| x[1]).collect();
+        let dp: Vec<f64> = got.iter().map(|x| x[2] - x[0]).collect();
+        let s_b: Vec<f64> = got.iter().map(|x| x[3]).collect();
+        t.rows.push(TableRow {
+            class: None,
+            cells: vec![
+                vec![text(who)],
+                vec![text(which)],
+                vec![text(got.len().to_string())],
+                value(paper_alpha(&s_l, &dp)),
+                value(paper_b(&s_l, &s_b)),
+            ],
+        });
+    }
     t
 }
 
@@ -123,29 +284,38 @@ fn fit_table(c: &Crosscheck) -> Table {
             });
         }
     };
+    let other = c.against.label();
     rows("isojam", "every one it counts", &c.isojam.fits);
-    rows("LAMMPS", "every one it counts", &c.lammps.fits);
+    rows(other, "every one it counts", &c.other.fits);
     rows("isojam", "those both count", &c.both_isojam);
-    rows("LAMMPS", "those both count", &c.both_lammps);
+    rows(other, "those both count", &c.both_other);
     t
 }
 
-/// The MPI ranks of the crosscheck's LAMMPS relaxations.
-fn ranks(c: &Crosscheck) -> usize {
-    match c.engine {
-        Engine::Lammps { ranks } => ranks,
-        Engine::Isojam => 1,
-    }
-}
-
-/// The cost of a LAMMPS relaxation against isojam's.
+/// The cost of the second engine's relaxation against isojam's.
 fn cost(c: &Crosscheck) -> Spans {
     let per = seconds_per_relaxation;
-    vec![text(format!(
-        "Cost: LAMMPS {} s per relaxation, isojam {} s{} (wall seconds of each relaxation with its unloading, LAMMPS's with writing its deck and starting the program; each engine's relaxations run side by side on the same cores, one engine after the other, so a load that changes between the two changes the ratio).",
-        sig(per(&c.lammps), 3),
+    let how = match c.against {
+        Against::Lammps { .. } => {
+            "wall seconds of each relaxation with its unloading, LAMMPS's with writing its deck and starting the program"
+        }
+        Against::Overdamped => {
+            "wall seconds of each relaxation with its unloading, the overdamped flow's with its tightened-tolerance check"
+        }
+    };
+    let mut spans = vec![text(format!(
+        "Cost: {} {} s per relaxation, isojam {} s{} ({how}; each engine's relaxations run side by side on the same cores, one engine after the other, so a load that changes between the two changes the ratio).",
+        c.against.label(),
+        sig(per(&c.other), 3),
         sig(per(&c.isojam), 3),
         c.cost_ratio()
             .map_or(String::new(), |r| format!(": {}×", sig(r, 3)))
-    ))]
+    ))];
+    if let (Against::Overdamped, Some(r)) = (c.against, c.cpu_ratio()) {
+        spans.push(text(format!(
+            " In CPU seconds of the process while each engine ran: {}× per relaxation.",
+            sig(r, 3)
+        )));
+    }
+    spans
 }
