@@ -233,9 +233,10 @@ fn decide_table(rows: &[AuditRow]) -> Block {
 /// unknown variant shows every headline claim.
 fn headline(
     rows: &[AuditRow],
-    variant: Option<Variant>,
+    run: &RunRecord,
     figs: &[(&str, Result<String, PlotError>)],
 ) -> Block {
+    let variant = Variant::of_label(&run.variant);
     let (claims, elsewhere): (Vec<&AuditRow>, Vec<&AuditRow>) = rows
         .iter()
         .filter(|r| record(&r.claim.id).is_some_and(|t| t.headline))
@@ -251,6 +252,7 @@ fn headline(
         claims_table(&claims),
     ];
     blocks.extend(decided_beside(&claims, Decided::committed()));
+    blocks.push(Block::Paragraph(counting_rule(run.count.as_deref())));
     if !elsewhere.is_empty() {
         let mut line = vec![
             text("Not measured by this run (its scenes run in "),
@@ -343,6 +345,26 @@ fn decided_beside(claims: &[&AuditRow], decided: Result<Decided, String>) -> Vec
     vec![Block::Paragraph(line), Block::Table(t)]
 }
 
+/// Which relaxations this run's fits counted, and where the other counting rule is measured.
+fn counting_rule(count: Option<&str>) -> Spans {
+    let (this, other) = match count {
+        Some("converged") => (
+            "every converged relaxation (--count converged)",
+            "ring-intact",
+        ),
+        _ => (
+            "converged relaxations with the ring intact (the default rule)",
+            "converged",
+        ),
+    };
+    vec![
+        text(format!("Counting rule: this run's fits count {this}. ")),
+        text("α and B under both rules on the same packings are in docs/verdicts.md (\"The counting rule\"); rerun with "),
+        code(format!("isojam audit --count {other}")),
+        text("."),
+    ]
+}
+
 const PACKINGS_TO_DECIDE: &str = "Packings to decide";
 const FINDINGS: &str = "Findings";
 const FIGURES: &str = "Figures";
@@ -384,7 +406,7 @@ pub fn document(
             strong(format!("{}.", Tally::of(rows).sentence())),
         ]),
         Block::Paragraph(rule()),
-        headline(rows, Variant::of_label(&run.variant), figs),
+        headline(rows, run, figs),
         Block::Group {
             tag: "nav",
             id: "contents",
