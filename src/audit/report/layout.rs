@@ -320,7 +320,8 @@ fn decided_beside(claims: &[&AuditRow], decided: Result<Decided, String>) -> Vec
             _ => text("—"),
         };
         t.rows.push(TableRow {
-            class: Some(class(r)),
+            // two verdicts in one row: no colour of either
+            class: None,
             cells: vec![
                 vec![code(&r.claim.id)],
                 measured_cell(r),
