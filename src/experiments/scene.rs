@@ -217,6 +217,12 @@ pub struct RelaxTable {
     /// (every converged relaxation; it turns the early stop off).
     #[serde(default)]
     pub count: CountRule,
+    /// FIRE's largest step `dt_max` as a multiple of its initial step `dt` (the law's,
+    /// [`crate::minimise::FireParams::default_dt`]), LAMMPS's `min_modify tmax`; absent, the
+    /// default 10 (`dt_max = 1` for Hertz, 0.4 harmonic). At least 1. isojam's engine only:
+    /// the LAMMPS decks keep LAMMPS's default.
+    #[serde(default)]
+    pub fire_tmax: Option<f64>,
     /// The engine that relaxes the scene (isojam's own by default; CLI `--engine lammps`):
     /// not a key of the scene's TOML, set by the command that runs it.
     #[serde(skip)]
@@ -269,6 +275,7 @@ impl Default for RelaxTable {
             max_iterations: None,
             early_stop: default_early_stop(),
             count: CountRule::default(),
+            fire_tmax: None,
             engine: Engine::default(),
         }
     }
@@ -602,6 +609,22 @@ impl Scene {
                 "in (0, 1]",
             ));
         }
+        if let Some(tmax) = self.relax.fire_tmax {
+            if !(tmax.is_finite() && tmax >= 1.0) {
+                return Err(IsojamError::invalid(
+                    "relax.fire_tmax",
+                    tmax,
+                    "finite and >= 1 (dt_max / dt)",
+                ));
+            }
+            if self.relax.engine != Engine::Isojam {
+                return Err(IsojamError::invalid(
+                    "relax.fire_tmax",
+                    tmax,
+                    "unset with the LAMMPS engine (its decks keep LAMMPS's tmax = 10)",
+                ));
+            }
+        }
         // before any packing is made: the scene's engine can carry its relaxations
         self.relax
             .engine
@@ -668,5 +691,14 @@ mod tests {
         assert_eq!(key, Some("forcing.orientations"));
         assert!(m.contains("finite angles in degrees"), "{m}");
         assert_eq!(refusal(&format!("{BASE}edge = \n")).0, None);
+        for tmax in ["0.5", "nan", "inf"] {
+            let (key, m) = refusal(&format!("{BASE}[relax]\nfire_tmax = {tmax}\n"));
+            assert_eq!(key, Some("relax.fire_tmax"));
+            assert!(m.contains(">= 1 (dt_max / dt)"), "{m}");
+        }
+        let mut lammps = Scene::parse(&format!("{BASE}[relax]\nfire_tmax = 4.0\n"), "t").unwrap();
+        lammps.relax.engine = Engine::Lammps { ranks: 1 };
+        let e = lammps.validate().unwrap_err().to_string();
+        assert!(e.contains("relax.fire_tmax") && e.contains("LAMMPS"), "{e}");
     }
 }

@@ -75,8 +75,8 @@ impl Job {
 }
 
 /// The response spec of one relaxation of `sc` on a packing of `law`: ring, amplitudes,
-/// second shell, edge rule, relative tolerance, method, unloading, the law's FIRE step and the
-/// early stop.
+/// second shell, edge rule, relative tolerance, method, unloading, the law's FIRE step (its
+/// cap `dt_max` at `relax.fire_tmax` times it when set) and the early stop.
 pub fn response_spec(
     sc: &Scene,
     law: crate::contact::Law,
@@ -92,6 +92,9 @@ pub fn response_spec(
     s.unload = sc.relax.unload;
     s.max_iterations = sc.relax.iteration_limit(s.method);
     s.early_stop = sc.relax.early_stop && sc.relax.count.allows_early_stop();
+    if let Some(tmax) = sc.relax.fire_tmax {
+        s.fire.dt_max = tmax * s.fire.dt;
+    }
     s
 }
 
@@ -386,6 +389,35 @@ mod tests {
             _ => panic!("both scenes plan"),
         };
         assert_eq!(a.jobs, b.jobs);
+    }
+
+    /// `relax.fire_tmax` sets FIRE's cap to that multiple of the law's initial step in the
+    /// spec a relaxation runs with; absent, the spec keeps the law's defaults.
+    #[test]
+    fn fire_tmax_reaches_the_spec() {
+        use crate::contact::Law;
+        use crate::minimise::FireParams;
+        let mut sc = scenes()[0].clone();
+        for law in [Law::Hertz, Law::Harmonic] {
+            assert_eq!(
+                response_spec(&sc, law, 5.0, 0.0, 1e-4).fire,
+                FireParams::for_law(law)
+            );
+        }
+        sc.relax.fire_tmax = Some(2.5);
+        sc.validate().unwrap();
+        for law in [Law::Hertz, Law::Harmonic] {
+            let fire = response_spec(&sc, law, 5.0, 0.0, 1e-4).fire;
+            let dt = FireParams::default_dt(law);
+            assert_eq!((fire.dt, fire.dt_max), (dt, 2.5 * dt));
+            assert_eq!(
+                FireParams {
+                    dt_max: 10.0 * dt,
+                    ..fire
+                },
+                FireParams::for_law(law)
+            );
+        }
     }
 
     #[test]
