@@ -3,13 +3,16 @@
 //! chattering across a force discontinuity, the iteration limit), and bad parameters are errors.
 
 use isojam::contact::{ForceField, Law};
-use isojam::geometry::{Disks, Vec2};
+use isojam::geometry::Vec2;
 use isojam::minimise::Relaxer;
 use isojam::minimise::{
-    Criteria, DampedDynamics, DampedParams, ExternalForce, Fire, FireParams, NoExternal, System,
-    Termination, Tolerance,
+    Criteria, DampedDynamics, DampedParams, Fire, FireParams, NoExternal, System, Termination,
+    Tolerance,
 };
 use isojam::packing::{generate, PackingSpec, Target};
+
+mod common;
+use common::{one_disk_system, SignForce};
 
 /// A small jammed packing, perturbed by a deterministic displacement of 0.002 D (a tenth of a typical overlap, so both methods stay in the basin; at 0.02 D they were seen to settle 2 % apart in energy).
 fn perturbed(law: Law) -> System {
@@ -104,27 +107,9 @@ fn time_step_above_stability_limit_is_detected_as_divergence() {
     }
 }
 
-/// Pushes disk 0 towards x = 0 with a force of constant magnitude: a discontinuity at x = 0
-/// that no force tolerance below the magnitude can meet.
-struct SignForce;
-
-impl ExternalForce for SignForce {
-    fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
-        forces[0].x -= 1e-3 * pos[0].x.signum();
-    }
-}
-
 #[test]
 fn chattering_across_a_discontinuity_is_reported_not_looped() {
-    let d = Disks::new(vec![Vec2::new(0.3, 0.0)], vec![0.5]).unwrap();
-    let arena = isojam::geometry::Arena::new(3.0, Default::default()).unwrap();
-    let mut sys = System::new(
-        ForceField {
-            law: Law::Hertz,
-            arena,
-        },
-        d,
-    );
+    let mut sys = one_disk_system();
     let c = Criteria {
         tolerance: Tolerance::Absolute(1e-9),
         max_iterations: 10_000_000,

@@ -7,14 +7,17 @@
 use isojam::contact::{ForceField, Law};
 use isojam::experiments::response::{respond, Method, ResponseSpec, ToleranceCheck};
 use isojam::forcing::EdgeRule;
-use isojam::geometry::{Disks, Vec2};
+use isojam::geometry::Vec2;
 use isojam::minimise::{
-    Criteria, ExternalForce, Fire, FireParams, NoExternal, Overdamped, OverdampedParams, Relaxer,
-    System, Termination, Tolerance,
+    Criteria, Fire, FireParams, NoExternal, Overdamped, OverdampedParams, Relaxer, System,
+    Termination, Tolerance,
 };
 use isojam::packing::{generate, Packing, PackingSpec, Protocol, Target};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
+
+mod common;
+use common::{one_disk_system, SignForce};
 
 /// One quenched 300-disk Hertz packing at Δφ = 0.03 shared by the tests.
 fn packing() -> &'static Packing {
@@ -160,29 +163,11 @@ fn overdamped_responses_need_a_frozen_ring() {
     assert!(e.contains("`rtol`"), "{e}");
 }
 
-/// Pushes disk 0 towards x = 0 with a force of constant magnitude: a discontinuity at x = 0
-/// that no force tolerance below the magnitude can meet.
-struct SignForce;
-
-impl ExternalForce for SignForce {
-    fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
-        forces[0].x -= 1e-3 * pos[0].x.signum();
-    }
-}
-
 /// The flow reaches the discontinuity at t = 300 and cannot pass it: a typed end (the step
 /// collapsing, or no progress), not a loop, with the state at the discontinuity.
 #[test]
 fn a_force_discontinuity_ends_in_a_typed_termination() {
-    let d = Disks::new(vec![Vec2::new(0.3, 0.0)], vec![0.5]).unwrap();
-    let arena = isojam::geometry::Arena::new(3.0, Default::default()).unwrap();
-    let mut sys = System::new(
-        ForceField {
-            law: Law::Hertz,
-            arena,
-        },
-        d,
-    );
+    let mut sys = one_disk_system();
     let c = Criteria {
         tolerance: Tolerance::Absolute(1e-6),
         max_iterations: 100_000,

@@ -111,3 +111,32 @@ pub fn run_folder_of(
     .unwrap();
     from
 }
+
+/// Pushes disk 0 towards x = 0 with a force of constant magnitude: a discontinuity at x = 0
+/// that no force tolerance below the magnitude can meet.
+pub struct SignForce;
+
+impl isojam::minimise::ExternalForce for SignForce {
+    fn add_forces(
+        &mut self,
+        pos: &[isojam::geometry::Vec2],
+        forces: &mut [isojam::geometry::Vec2],
+    ) {
+        forces[0].x -= 1e-3 * pos[0].x.signum();
+    }
+}
+
+/// One Hertz disk of radius 0.5 at x = 0.3 in an arena of radius 3: the start state of the
+/// relaxations against [`SignForce`].
+pub fn one_disk_system() -> isojam::minimise::System {
+    use isojam::geometry::{Arena, Disks, Vec2};
+    let d = Disks::new(vec![Vec2::new(0.3, 0.0)], vec![0.5]).unwrap();
+    let arena = Arena::new(3.0, Default::default()).unwrap();
+    isojam::minimise::System::new(
+        isojam::contact::ForceField {
+            law: isojam::contact::Law::Hertz,
+            arena,
+        },
+        d,
+    )
+}
