@@ -2,7 +2,8 @@
 //! stage's claims as committed in [`DECIDED_FILE`], with their provenance, shown in every
 //! report's headline beside that run's own verdicts.
 
-use crate::provenance::FileRecord;
+use crate::provenance::{FileRecord, PROVENANCE_FILE};
+use crate::{IsojamError, Result};
 use serde::Deserialize;
 
 /// Where the last decided claims are kept, from the repository root.
@@ -32,30 +33,34 @@ pub struct Decided {
 
 impl Decided {
     /// The committed decided verdict, or why there is none to show.
-    pub fn committed() -> Result<Decided, String> {
+    pub fn committed() -> Result<Decided> {
         Self::parse(DECIDED_CSV, PROVENANCE_JSON)
     }
 
     /// The decided verdict of `csv` (claims.csv's columns) with its record among the `files`
     /// of `provenance`.
-    pub fn parse(csv: &str, provenance: &str) -> Result<Decided, String> {
+    pub fn parse(csv: &str, provenance: &str) -> Result<Decided> {
+        let bad = |path: &str, message: String| IsojamError::BadInput {
+            path: path.into(),
+            message,
+        };
         let mut rdr = csv::Reader::from_reader(csv.as_bytes());
         let claims = rdr
             .deserialize()
-            .collect::<Result<Vec<DecidedClaim>, _>>()
-            .map_err(|e| format!("{DECIDED_FILE}: {e}"))?;
+            .collect::<std::result::Result<Vec<DecidedClaim>, _>>()
+            .map_err(|e| bad(DECIDED_FILE, e.to_string()))?;
         let json: serde_json::Value =
-            serde_json::from_str(provenance).map_err(|e| format!("PROVENANCE.json: {e}"))?;
+            serde_json::from_str(provenance).map_err(|e| bad(PROVENANCE_FILE, e.to_string()))?;
         let files: Vec<FileRecord> = json
             .get("files")
             .map(|f| serde_json::from_value(f.clone()))
             .transpose()
-            .map_err(|e| format!("PROVENANCE.json: {e}"))?
+            .map_err(|e| bad(PROVENANCE_FILE, e.to_string()))?
             .unwrap_or_default();
         let record = files
             .into_iter()
             .find(|r| r.file == DECIDED_FILE)
-            .ok_or_else(|| format!("{DECIDED_FILE} has no record in PROVENANCE.json"))?;
+            .ok_or_else(|| bad(PROVENANCE_FILE, format!("no record of {DECIDED_FILE}")))?;
         Ok(Decided { claims, record })
     }
 

@@ -14,6 +14,7 @@ use crate::audit::claims::{record, AuditRow, ClaimKind, ClaimTest, Section, Tall
 use crate::audit::figure::FigureId;
 use crate::audit::rounding::{pm, sig};
 use crate::audit::run::data::Variant;
+use crate::experiments::response::CountRule;
 
 /// How the verdicts are reached, as the report states it.
 fn rule() -> Spans {
@@ -285,7 +286,7 @@ fn headline(
 
 /// The repository's last decided verdict beside this run's, for the headline claims it
 /// judged, with how to decide again; or why there is none to show.
-fn decided_beside(claims: &[&AuditRow], decided: Result<Decided, String>) -> Vec<Block> {
+fn decided_beside(claims: &[&AuditRow], decided: crate::Result<Decided>) -> Vec<Block> {
     let again = [
         text(" Decide again with "),
         code("isojam audit --decide --record ."),
@@ -348,20 +349,24 @@ fn decided_beside(claims: &[&AuditRow], decided: Result<Decided, String>) -> Vec
 
 /// Which relaxations this run's fits counted, and where the other counting rule is measured.
 fn counting_rule(count: Option<&str>) -> Spans {
-    let (this, other) = match count {
-        Some("converged") => (
-            "every converged relaxation (--count converged)",
-            "ring-intact",
+    let (this, other) = match count.map_or(Ok(CountRule::default()), CountRule::parse) {
+        Ok(CountRule::Converged) => (
+            "every converged relaxation (--count converged)".to_string(),
+            CountRule::RingIntact,
         ),
-        _ => (
-            "converged relaxations with the ring intact (the default rule)",
-            "converged",
+        Ok(CountRule::RingIntact) => (
+            "converged relaxations with the ring intact (the default rule)".to_string(),
+            CountRule::Converged,
+        ),
+        Err(e) => (
+            format!("relaxations by a rule this isojam does not know ({e})"),
+            CountRule::RingIntact,
         ),
     };
     vec![
         text(format!("Counting rule: this run's fits count {this}. ")),
         text("α and B under both rules on the same packings are in docs/verdicts.md (\"The counting rule\"); rerun with "),
-        code(format!("isojam audit --count {other}")),
+        code(format!("isojam audit --count {}", other.name())),
         text("."),
     ]
 }
