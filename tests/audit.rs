@@ -176,7 +176,7 @@ fn report_has_every_claim_and_inline_figures() {
     write_report(dir.path(), &rows, &measurements, &data, 1.0).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("claims.csv")).unwrap();
     assert!(csv.starts_with(
-        "id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind,test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide,measured_by\n"
+        "id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind,test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide,measured_by,sigma_path\n"
     ));
     let parsed: Vec<csv::StringRecord> = csv::Reader::from_reader(csv.as_bytes())
         .records()

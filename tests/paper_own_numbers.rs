@@ -265,6 +265,7 @@ fn every_claim_reads_on_the_papers_own_numbers_or_is_marked() {
             uncertainty: 0.0,
             evidence,
             spread: None,
+            sigma_path: None,
         };
         let (consistent, shown) = match own(&c.id, &claims) {
             Own::Printed => (Some(true), format!("{} as printed", c.paper_value)),

@@ -67,6 +67,7 @@ fn report_judges_under_an_edited_claims_file() {
             uncertainty: tol / 20.0,
             evidence: "tests/report_claims.rs".into(),
             spread: None,
+            sigma_path: None,
         }),
         why_not: None,
         absence: None,
@@ -219,6 +220,7 @@ fn the_tally_counts_the_unmeasured_apart_by_the_command_that_measures_them() {
                     uncertainty: 0.0,
                     evidence: "tests/report_claims.rs".into(),
                     spread: None,
+                    sigma_path: Some(0.0),
                 }),
                 why_not: None,
                 absence: None,
@@ -251,10 +253,20 @@ fn the_tally_counts_the_unmeasured_apart_by_the_command_that_measures_them() {
     );
     let mut rdr = csv::Reader::from_path(out.path().join("claims.csv")).unwrap();
     let h = rdr.headers().unwrap().clone();
-    assert_eq!(h.iter().next_back(), Some("measured_by"));
+    assert_eq!(h.iter().next_back(), Some("sigma_path"));
     let col = |name: &str| h.iter().position(|x| x == name).unwrap();
     let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), claims.len(), "one row per claim");
+    // a measured claim's path part is written, an unmeasured one's is empty
+    for r in &rows {
+        let measured = unmeasured.iter().all(|(id, _)| *id != &r[col("id")]);
+        assert_eq!(
+            &r[col("sigma_path")],
+            if measured { "0.0" } else { "" },
+            "{:?}",
+            r
+        );
+    }
     for (id, absence) in &unmeasured {
         let r = rows.iter().find(|r| &r[col("id")] == *id).unwrap();
         assert_eq!(&r[col("verdict")], "not measured", "{id}");

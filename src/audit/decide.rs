@@ -378,6 +378,7 @@ mod tests {
                     packings: 3,
                     cpu_seconds_per_packing: cost,
                 }),
+                sigma_path: None,
             }),
             judgement: Judgement {
                 packings_to_decide: k,

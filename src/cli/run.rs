@@ -113,7 +113,7 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
     }
     isojam::io::write_atomic(
         &a.out.join("relaxations.csv"),
-        rows_csv(&result.rows)?.as_bytes(),
+        rows_csv(result.all_rows())?.as_bytes(),
     )?;
     let summary = serde_json::json!({
         "scene": result.scene,
@@ -143,7 +143,7 @@ pub fn run(a: &RunArgs, json: bool) -> anyhow::Result<()> {
         );
         println!(
             "  {}",
-            isojam::experiments::run::RelaxationTime::of(&result.rows)
+            isojam::experiments::run::RelaxationTime::of(result.all_rows())
         );
         for f in &result.fits {
             let e = |x: Option<isojam::experiments::run::Estimate>| {

@@ -93,10 +93,13 @@ impl Against {
     }
 
     /// The scenes of the pair from `scene` (already its variant): isojam's, and the second
-    /// engine's, the same relaxations; against the overdamped flow, both with the ring frozen.
+    /// engine's, the same relaxations on one path each (the scene's path variants are not
+    /// sampled: the pair compares engines from one start); against the overdamped flow, both
+    /// with the ring frozen.
     fn scenes(self, scene: &Scene) -> (Scene, Scene) {
         let mut isojam = scene.clone();
         isojam.relax.engine = Engine::Isojam;
+        isojam.forcing.path_freezes.clear();
         if self == Against::Overdamped {
             isojam.forcing.edge = EdgeRule::Frozen;
         }

@@ -301,12 +301,71 @@ pub fn respond_from(
 ) -> Result<(Response, ResponseState)> {
     spec.validate(packing.arena.r_out())?;
     let init = initial_state(packing);
+    let loaded = relax_loaded(packing, start, spec, &[])?;
+    measured(packing, start, spec, &init, loaded)
+}
+
+/// A relaxation on another path from the same start: the membership frozen after `freeze`
+/// force evaluations of the relaxation's own path and FIRE restarted from rest there (as a
+/// relaxation that stagnates on a chattering edge goes on), and what it measured.
+#[derive(Debug)]
+pub struct PathResponse {
+    pub freeze: usize,
+    pub response: Result<Response>,
+    /// Wall-clock seconds of the resumed relaxation and its measurement.
+    pub seconds: f64,
+}
+
+/// [`respond`] with path variants: the relaxation of `spec`, and for each count of `freezes`
+/// at which its membership was still dynamic, the relaxation resumed from its state at that
+/// count with the membership frozen there ([`PathResponse`]). A count the relaxation never
+/// reached dynamically (it ended, or froze on a stall, before) would follow the same path: it
+/// is not run, so path-agreeing relaxations (most small forcings, which converge within 2000
+/// evaluations) cost nothing.
+pub fn respond_sampled(
+    packing: &Packing,
+    spec: &ResponseSpec,
+    freezes: &[usize],
+) -> Result<(Response, Vec<PathResponse>)> {
+    let start = &packing.disks.pos;
+    spec.validate(packing.arena.r_out())?;
+    let init = initial_state(packing);
+    let mut loaded = relax_loaded(packing, start, spec, freezes)?;
+    let snapshots = loaded.ring.take_snapshots();
+    let ring = loaded.ring.clone();
+    let (own, _) = measured(packing, start, spec, &init, loaded)?;
+    let paths = snapshots
+        .iter()
+        .map(|snap| {
+            let t0 = std::time::Instant::now();
+            let response = relax_resumed(packing, spec, &ring, snap)
+                .and_then(|l| measured(packing, start, spec, &init, l))
+                .map(|(r, _)| r);
+            PathResponse {
+                freeze: snap.evaluations,
+                response,
+                seconds: t0.elapsed().as_secs_f64(),
+            }
+        })
+        .collect();
+    Ok((own, paths))
+}
+
+/// The response of `spec` on `packing` measured from the loaded state of a relaxation from
+/// `start` (`init` the unforced initial state).
+fn measured(
+    packing: &Packing,
+    start: &[Vec2],
+    spec: &ResponseSpec,
+    init: &InitialState,
+    loaded: Loaded,
+) -> Result<(Response, ResponseState)> {
     let criteria = spec.criteria();
     let Loaded {
         mut sys,
         ring,
         relaxation,
-    } = relax_loaded(packing, start, spec)?;
+    } = loaded;
     // a diverged or non-finite state has no meaningful stress; a stagnated or unfinished one is
     // reported as such with the last state reached
     if matches!(
@@ -318,7 +377,7 @@ pub fn respond_from(
     let applied = ring.applied(&sys.disks.pos);
     let r_shell = packing.arena.r_out();
     let contacts = sys.contacts();
-    let m = measure(&init, &sys.disks, contacts, &applied, &spec.shells(r_shell));
+    let m = measure(init, &sys.disks, contacts, &applied, &spec.shells(r_shell));
     let mut chattering: Vec<ChatteringDisk> = ring
         .flips()
         .iter()
@@ -342,7 +401,7 @@ pub fn respond_from(
         spec,
         (&mut sys, &relaxation),
         (m.boundary.p, m.boundary.s),
-        &init,
+        init,
     )?;
     let unloading =
         if spec.unload && relaxation.termination == Termination::Converged && ring_intact {
@@ -353,7 +412,7 @@ pub fn respond_from(
             };
             spec.relax(&mut unloaded, &mut NoExternal, anchored)?
                 .into_result()?;
-            Unloading::of(&init, &mut unloaded, &m.basis, spec.r_in, r_shell)
+            Unloading::of(init, &mut unloaded, &m.basis, spec.r_in, r_shell)
         } else {
             Unloading::default()
         };
@@ -411,13 +470,21 @@ struct Loaded {
     relaxation: Relaxation,
 }
 
-/// The forcing of `spec` switched on at positions `start` of `packing`, relaxed.
-fn relax_loaded(packing: &Packing, start: &[Vec2], spec: &ResponseSpec) -> Result<Loaded> {
+/// The forcing of `spec` switched on at positions `start` of `packing`, relaxed, with a
+/// [`crate::forcing::ring::Snapshot`] at each evaluation count of `snapshots` reached under
+/// dynamic membership.
+fn relax_loaded(
+    packing: &Packing,
+    start: &[Vec2],
+    spec: &ResponseSpec,
+    snapshots: &[usize],
+) -> Result<Loaded> {
     let mut sys = System::new(packing.field(), packing.disks.clone());
     sys.disks.pos = start.to_vec();
     let mut ring = RingForcing::new(spec.r_in, spec.f0, spec.f2, spec.edge, start)?
         .oriented(spec.theta0)?
-        .with_early_stop(spec.early_stop);
+        .with_early_stop(spec.early_stop)
+        .with_snapshots(snapshots);
     let criteria = spec.criteria();
     // A disk chattering on the ring's edge stalls FIRE (2000 uphill steps in a row) before the
     // edge rule's count freezes the membership (seen from |f2| = 1e-4 at ratio 2, 6700 disks):
@@ -437,6 +504,35 @@ fn relax_loaded(packing: &Packing, start: &[Vec2], spec: &ResponseSpec) -> Resul
         relaxation = spec.relax(&mut sys, &mut ring, rest)?;
         relaxation.iterations += first;
     }
+    Ok(Loaded {
+        sys,
+        ring,
+        relaxation,
+    })
+}
+
+/// The relaxation of `spec` on `packing` resumed from `snap` (a snapshot of `ring`, the
+/// relaxation's forcing) with the membership frozen there and FIRE from rest; its iterations
+/// count the evaluations before the snapshot, and the iteration limit holds for both parts.
+fn relax_resumed(
+    packing: &Packing,
+    spec: &ResponseSpec,
+    ring: &RingForcing,
+    snap: &crate::forcing::ring::Snapshot,
+) -> Result<Loaded> {
+    let mut sys = System::new(packing.field(), packing.disks.clone());
+    sys.disks.pos.clone_from(&snap.pos);
+    let mut ring = ring.resumed(snap);
+    let criteria = spec.criteria();
+    let rest = Criteria {
+        max_iterations: criteria
+            .max_iterations
+            .saturating_sub(snap.evaluations)
+            .max(1),
+        ..criteria
+    };
+    let mut relaxation = spec.relax(&mut sys, &mut ring, rest)?;
+    relaxation.iterations += snap.evaluations;
     Ok(Loaded {
         sys,
         ring,
@@ -480,7 +576,7 @@ fn tolerance_check(
         method: Method::Overdamped(p.tightened()),
         ..*spec
     };
-    let mut t = relax_loaded(packing, start, &tight)?;
+    let mut t = relax_loaded(packing, start, &tight, &[])?;
     let n = sys.disks.len();
     let a = load_bearing(n, &sys.contacts(), threshold);
     let contacts = t.sys.contacts();

@@ -141,6 +141,14 @@ pub struct ForcingTable {
     /// gentle at every Δφ; `relaxations.csv` records the amplitudes applied.
     #[serde(default)]
     pub per_pressure: bool,
+    /// Path variants (issue 34, item 3): force-evaluation counts at which each relaxation's
+    /// membership is frozen on a second path, FIRE restarted from rest there
+    /// ([`super::response::respond_sampled`]). A relaxation whose membership stopped being
+    /// dynamic before a count (it converged, stopped early or froze on a stall) follows the
+    /// same path there and is not repeated. Empty: one path. Each count below the edge rule's
+    /// own freeze count; isojam's engine only (LAMMPS relaxations keep one path).
+    #[serde(default)]
+    pub path_freezes: Vec<usize>,
 }
 
 fn default_orientations() -> Vec<Degrees> {
@@ -480,6 +488,41 @@ impl Scene {
         Ok(())
     }
 
+    /// `forcing.path_freezes`: distinct counts ≥ 1, each below the edge rule's own freeze count
+    /// (a later one would freeze a membership already frozen: the same path).
+    fn validate_path_freezes(&self) -> Result<()> {
+        let f = &self.forcing;
+        if f.path_freezes.is_empty() {
+            return Ok(());
+        }
+        let limit =
+            match f.edge {
+                EdgeRule::Frozen => return Err(IsojamError::invalid(
+                    "forcing.path_freezes",
+                    format!("{:?} with forcing.edge = frozen", f.path_freezes),
+                    "empty under a frozen edge (a freeze moment is a path of a dynamic membership)",
+                )),
+                EdgeRule::Dynamic => usize::MAX,
+                EdgeRule::DynamicThenFrozen(n) | EdgeRule::DynamicUntilStill(n) => n,
+            };
+        let mut distinct = f.path_freezes.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        if distinct.len() != f.path_freezes.len()
+            || f.path_freezes.iter().any(|&n| n == 0 || n >= limit)
+        {
+            return Err(IsojamError::invalid(
+                "forcing.path_freezes",
+                format!("{:?}", f.path_freezes),
+                format!(
+                    "distinct force-evaluation counts in [1, {}) (below forcing.edge = {}'s own freeze)",
+                    limit, f.edge
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks every key's range.
     pub fn validate(&self) -> Result<()> {
         if self.version != 2 {
@@ -609,6 +652,7 @@ impl Scene {
                 "in (0, 1]",
             ));
         }
+        self.validate_path_freezes()?;
         if let Some(tmax) = self.relax.fire_tmax {
             if !(tmax.is_finite() && tmax >= 1.0) {
                 return Err(IsojamError::invalid(

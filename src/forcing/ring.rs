@@ -129,6 +129,24 @@ pub struct RingForcing {
     /// [`EdgeRule::DynamicUntilStill`]: the positions and the total flip count at the start
     /// of the current window.
     window: Option<(Vec<Vec2>, u32)>,
+    /// Evaluation counts at which to take a [`Snapshot`] while the membership is dynamic
+    /// ([`RingForcing::with_snapshots`]).
+    snapshot_at: Vec<usize>,
+    snapshots: Vec<Snapshot>,
+}
+
+/// The state of a relaxation under dynamic membership at one force evaluation: what a freeze
+/// at that moment would freeze ([`RingForcing::resumed`]). Taken before that evaluation's
+/// membership update, so that its membership is the one a [`EdgeRule::DynamicThenFrozen`]
+/// rule with this count freezes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    /// Force evaluations made before it.
+    pub evaluations: usize,
+    /// Positions of every disk.
+    pub pos: Vec<Vec2>,
+    members: Vec<bool>,
+    flips: Vec<u32>,
 }
 
 /// Displacement from its start (units of D) beyond which a forced disk shows the packing
@@ -222,7 +240,43 @@ impl RingForcing {
             early_stop: false,
             initial: initial.to_vec(),
             window: None,
+            snapshot_at: Vec::new(),
+            snapshots: Vec::new(),
         })
+    }
+
+    /// The same forcing taking a [`Snapshot`] at each evaluation count of `at` reached while
+    /// its membership is still dynamic (none at a count reached frozen: a freeze at that count
+    /// would follow the same path).
+    pub fn with_snapshots(self, at: &[usize]) -> Self {
+        RingForcing {
+            snapshot_at: at.to_vec(),
+            ..self
+        }
+    }
+
+    /// The snapshots taken so far, in the order taken.
+    pub fn take_snapshots(&mut self) -> Vec<Snapshot> {
+        std::mem::take(&mut self.snapshots)
+    }
+
+    /// This forcing frozen at the membership of `snap` (one of its own snapshots), counting on
+    /// from its evaluations: the forcing of a relaxation resumed from that moment with the ring
+    /// frozen.
+    pub fn resumed(&self, snap: &Snapshot) -> RingForcing {
+        RingForcing {
+            rule: EdgeRule::Frozen,
+            evaluations: snap.evaluations,
+            forced: (0..snap.members.len())
+                .filter(|&i| snap.members[i])
+                .collect(),
+            members: snap.members.clone(),
+            flips: snap.flips.clone(),
+            window: None,
+            snapshot_at: Vec::new(),
+            snapshots: Vec::new(),
+            ..self.clone()
+        }
     }
 
     /// Ring radius `r_in`.
@@ -423,6 +477,14 @@ impl ExternalForce for RingForcing {
 
     fn add_forces(&mut self, pos: &[Vec2], forces: &mut [Vec2]) {
         if self.is_dynamic() {
+            if self.snapshot_at.contains(&self.evaluations) {
+                self.snapshots.push(Snapshot {
+                    evaluations: self.evaluations,
+                    pos: pos.to_vec(),
+                    members: self.members.clone(),
+                    flips: self.flips.clone(),
+                });
+            }
             let (band, r_in) = (self.band, self.r_in);
             for (i, x) in pos.iter().enumerate() {
                 let now = band.contains(*x, r_in);
@@ -636,5 +698,40 @@ mod tests {
         assert_eq!(run(&creeping), None);
         let resting = |_: usize| at(edge - 0.1);
         assert_eq!(run(&resting), None);
+    }
+
+    /// A snapshot at count N freezes the membership a `dynamic-then-frozen:N` rule freezes:
+    /// on a disk that crosses the edge at every evaluation, the two agree for odd and even N,
+    /// the resumed forcing is frozen and counts on from N, and no snapshot is taken at a count
+    /// reached once the membership is frozen.
+    #[test]
+    fn a_snapshot_freezes_what_a_freeze_at_its_count_freezes() {
+        let r_in = 5.0;
+        let edge = r_in + 0.5 * MEAN_DIAMETER;
+        let at = |k: usize| {
+            let d = if k.is_multiple_of(2) { -1e-6 } else { 1e-6 };
+            [Vec2::new(edge + d, 0.0), Vec2::new(0.0, r_in)]
+        };
+        let mut f = vec![Vec2::zeros(); 2];
+        for n in [7usize, 8] {
+            let mut frozen =
+                RingForcing::new(r_in, 1e-3, 0.0, EdgeRule::DynamicThenFrozen(n), &at(0)).unwrap();
+            let mut sampled =
+                RingForcing::new(r_in, 1e-3, 0.0, EdgeRule::DynamicThenFrozen(100), &at(0))
+                    .unwrap()
+                    .with_snapshots(&[n, 200]);
+            for k in 0..150 {
+                frozen.add_forces(&at(k), &mut f);
+                sampled.add_forces(&at(k), &mut f);
+            }
+            let snaps = sampled.take_snapshots();
+            assert_eq!(snaps.len(), 1, "none at 200: frozen since 100");
+            assert_eq!(snaps[0].evaluations, n);
+            assert_eq!(snaps[0].pos, at(n).to_vec());
+            let resumed = sampled.resumed(&snaps[0]);
+            assert_eq!(resumed.members(), frozen.members(), "N = {n}");
+            assert!(!resumed.is_dynamic());
+            assert_eq!(resumed.evaluations, n);
+        }
     }
 }

@@ -231,6 +231,18 @@ pub struct Measured {
     /// The between-packing scatter, where the measurement rests on packings.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spread: Option<Spread>,
+    /// The part of `uncertainty` the relaxation path leaves, where the run sampled path
+    /// variants of the relaxations it rests on ([`crate::experiments::run::PathNoise`]);
+    /// `uncertainty` is at least this.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_path: Option<f64>,
+}
+
+impl Measured {
+    /// The same with `sigma_path` set (to a part of the uncertainty, in its units).
+    pub fn with_sigma_path(self, sigma_path: Option<f64>) -> Measured {
+        Measured { sigma_path, ..self }
+    }
 }
 
 /// Why a run has no measurement of a claim.
@@ -531,6 +543,7 @@ mod tests {
                 packings: 4,
                 cpu_seconds_per_packing: 10.0,
             }),
+            sigma_path: None,
         }
     }
 

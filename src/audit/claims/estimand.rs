@@ -3,7 +3,7 @@
 //! the claim table ([`super::table`]).
 
 use crate::audit::run::{SceneId, FIG4B_RINGS};
-use crate::experiments::run::{Coefficients, Estimate, Kind};
+use crate::experiments::run::{Coefficients, Estimate, Kind, PathSigma};
 use crate::forcing::Ring;
 
 /// The report's sections, in order.
@@ -74,6 +74,17 @@ impl Coefficient {
             Coefficient::Beta => c.beta,
             Coefficient::AlphaCombined => c.alpha_combined,
             Coefficient::Gamma => c.gamma,
+        }
+    }
+
+    /// Its σ_path in `s` (`None` for γ, which no claim reads with its path noise).
+    pub fn pick_path(self, s: &PathSigma) -> Option<f64> {
+        match self {
+            Coefficient::Alpha => s.alpha,
+            Coefficient::B => s.b,
+            Coefficient::Beta => s.beta,
+            Coefficient::AlphaCombined => s.alpha_combined,
+            Coefficient::Gamma => None,
         }
     }
 

@@ -206,6 +206,7 @@ fn fluid_edge_once(b: f64, n: usize) -> Outcome {
             a_values[a_values.len() - 1]
         ),
         spread: None,
+        sigma_path: None,
     })
 }
 
@@ -233,6 +234,7 @@ pub(super) fn steady_states(b: f64) -> Outcome {
             "time solver of Eq. 6 at a = {a:.4}, μγ̇ = {GDOT:e}: b = {b}: Γ = {j:.3e} from a jammed start, {f:.3e} from a fluidised one ({n} steady state(s)); b = 0: Γ = {j0:.3e} and {f0:.3e} ({n0})"
         ),
         spread: None,
+        sigma_path: None,
     })
 }
 
@@ -288,12 +290,14 @@ fn rheology_at_unjamming_once(b: f64, n: usize) -> std::result::Result<Rheology,
             uncertainty: sigma_y_error,
             evidence: evidence.clone(),
             spread: None,
+            sigma_path: None,
         },
         chi_tilde: Measured {
             value: fit.coef[1],
             uncertainty: fit.stderr[1].hypot(chi_model),
             evidence,
             spread: None,
+            sigma_path: None,
         },
     })
 }

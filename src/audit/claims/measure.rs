@@ -21,6 +21,7 @@ pub(super) fn measured(value: f64, uncertainty: f64, evidence: String) -> Outcom
         uncertainty,
         evidence,
         spread: None,
+        sigma_path: None,
     })
 }
 
@@ -36,6 +37,7 @@ pub(super) fn measured_over(
         uncertainty,
         evidence,
         spread,
+        sigma_path: None,
     })
 }
 
@@ -81,7 +83,8 @@ pub(super) fn describe(scene: &SceneResult, f: &GroupFit) -> String {
     )
 }
 
-/// The coefficient of estimand `k` in the paper's reading of its group, with what it rests on.
+/// The coefficient of estimand `k` in the paper's reading of its group, with what it rests on
+/// (and, where the run sampled path variants, how its uncertainty splits: [`path_split`]).
 pub(super) fn paper_estimate(
     i: &Input,
     k: usize,
@@ -95,7 +98,44 @@ pub(super) fn paper_estimate(
             describe(s, f)
         )
     })?;
-    Ok((e, describe(s, f)))
+    let why = match path_split(f, c) {
+        Some(split) => format!("{}; {split}", describe(s, f)),
+        None => describe(s, f),
+    };
+    Ok((e, why))
+}
+
+/// σ_path of the coefficient estimand `k` reads in its group's paper reading (`None` where the
+/// run sampled no path variant of it).
+pub(super) fn path_sigma(i: &Input, k: usize) -> Option<f64> {
+    let (_, f) = i.group(k).ok()?;
+    i.coefficient(k)
+        .ok()?
+        .pick_path(&f.paper.paths.as_ref()?.sigma)
+}
+
+/// How the uncertainty of coefficient `c` of `f`'s paper reading splits, where path variants
+/// were sampled: `σ = max(regression, packings, path)` (the pooled uncertainty of
+/// [`crate::experiments::run::PathNoise`]) with each part and what the paths were.
+fn path_split(f: &GroupFit, c: Coefficient) -> Option<String> {
+    let noise = f.paper.paths.as_ref()?;
+    let path = c.pick_path(&noise.sigma)?;
+    let regression = c.pick(&f.paper.regression)?.stderr;
+    let each = per_packing_values(f, c);
+    let packings = (each.len() >= 2).then(|| mean_se(&each).1);
+    let g = |v: f64| crate::audit::rounding::sig(v, 2);
+    Some(format!(
+        "σ = max(regression {}, packings {}, path {}) over {} paths ({}; each packing's {} the mean over them): {} of {} relaxations ran again on another path, {} changed outcome",
+        g(regression),
+        packings.map_or("n/a".into(), g),
+        g(path),
+        noise.paths.len(),
+        noise.paths.join(", "),
+        c.symbol(),
+        noise.repeated,
+        f.relaxations,
+        noise.changed
+    ))
 }
 
 /// The coefficient the record's first estimand names, as a measurement with the scatter of the
@@ -119,6 +159,7 @@ pub(super) fn coefficient(i: &Input) -> Outcome {
         ),
         spread_of(s, &each),
     )
+    .map(|m| m.with_sigma_path(path_sigma(i, 0)))
 }
 
 /// `a/b` with first-order error propagation.

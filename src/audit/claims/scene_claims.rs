@@ -6,7 +6,7 @@
 use super::estimand::At;
 use super::measure::{
     describe, err_text, measured, measured_over, packing_mean_measured, packing_means,
-    paper_estimate, per_packing_values, ratio_of, spread_of,
+    paper_estimate, path_sigma, per_packing_values, ratio_of, spread_of,
 };
 use super::record::{Input, Outcome, Unmeasured};
 use crate::audit::run::data::FIG4A_SHARED;
@@ -788,4 +788,5 @@ pub(super) fn theory_ratio(i: &Input) -> Outcome {
         ),
         spread_of(s, &each),
     )
+    .map(|m| m.with_sigma_path(path_sigma(i, 0).map(|p| p / t)))
 }

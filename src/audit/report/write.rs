@@ -1,6 +1,6 @@
 //! The audit report: `report.md`, a self-contained `report.html` (plots inline as SVG) and
 //! `claims.csv` (`id,source,paper_value,measured,uncertainty,tolerance,verdict,evidence,kind,
-//! test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide,measured_by`).
+//! test,paper_n,sigma_paper,interval_low,interval_high,packings_to_decide,measured_by,sigma_path`).
 //! It opens with the paper's headline claims, counts reproductions apart from formula checks,
 //! conventions and the claims the paper fails on its own numbers (the unmeasured apart, by the
 //! command that measures them), and prints every number rounded to its uncertainty.
@@ -23,7 +23,8 @@ use serde::Serialize;
 use std::path::Path;
 
 /// One row of `claims.csv`: the eight historical columns, `kind`, then the test's numbers, then
-/// the command that measures a claim this run did not (`measured_by`).
+/// the command that measures a claim this run did not (`measured_by`), then the path's part of
+/// the uncertainty (`sigma_path`).
 #[derive(Serialize)]
 struct CsvRow<'a> {
     id: &'a str,
@@ -42,6 +43,8 @@ struct CsvRow<'a> {
     interval_high: Option<f64>,
     packings_to_decide: Option<usize>,
     measured_by: Option<&'a str>,
+    /// The path's part of `uncertainty` (empty where no path was sampled).
+    sigma_path: Option<f64>,
 }
 
 /// What [`judge_and_write`] judged, and where the relaxation seconds went.
@@ -66,7 +69,7 @@ pub fn judge_and_write(
         data.scenes
             .values()
             .filter_map(|s| s.as_ref().ok())
-            .flat_map(|s| &s.rows),
+            .flat_map(|s| s.all_rows()),
     );
     let json = serde_json::to_string_pretty(&time).map_err(|e| crate::IsojamError::BadInput {
         path: out.join("relaxation_time.json"),
@@ -177,6 +180,7 @@ fn compose(
                 } => Some(command.as_str()),
                 _ => None,
             },
+            sigma_path: r.measured.as_ref().and_then(|m| m.sigma_path),
         })
         .collect();
     write_atomic(

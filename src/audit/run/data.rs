@@ -592,7 +592,7 @@ pub(super) fn file_scene(
         Ok(r) => {
             crate::io::write_atomic(
                 &out.join(&sc.name).join("relaxations.csv"),
-                rows_csv(&r.rows)?.as_bytes(),
+                rows_csv(r.all_rows())?.as_bytes(),
             )?;
             results.insert(id, Ok(r));
         }

@@ -36,7 +36,8 @@ pub fn stage_cpu_seconds(data: &AuditData) -> f64 {
         .filter_map(|s| s.as_ref().ok())
         .collect();
     let relaxations =
-        crate::experiments::run::RelaxationTime::of(scenes.iter().flat_map(|s| &s.rows)).seconds;
+        crate::experiments::run::RelaxationTime::of(scenes.iter().flat_map(|s| s.all_rows()))
+            .seconds;
     relaxations + data.packings.iter().map(|m| m.cost.seconds).sum::<f64>()
 }
 

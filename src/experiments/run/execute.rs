@@ -2,7 +2,7 @@
 //! side by side across the cores.
 
 use super::super::engine::Engine;
-use super::super::response::{respond_from, Response, ResponseSpec};
+use super::super::response::{respond_from, respond_sampled, Response, ResponseSpec};
 use super::super::scene::Scene;
 use super::lammps::{lammps_respond, start_threshold};
 use super::plan::{Job, Plan, Task};
@@ -20,12 +20,52 @@ pub struct Step {
     pub seconds: f64,
 }
 
-/// What one task gave: a relaxation, or the steps of a chain in order (a chain stops at its
-/// first failure, or after two steps in a row that did not converge).
+/// A relaxation on another path from the same start: its membership frozen after `freeze`
+/// force evaluations ([`respond_sampled`], the scene's `forcing.path_freezes`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PathStep {
+    pub freeze: usize,
+    pub step: Step,
+}
+
+impl PathStep {
+    /// The `path` of its row in `relaxations.csv`.
+    pub fn name(&self) -> String {
+        path_name(self.freeze)
+    }
+}
+
+/// The `path` of a relaxation frozen after `freeze` evaluations: `frozen-at-2000`.
+pub fn path_name(freeze: usize) -> String {
+    format!("frozen-at-{freeze}")
+}
+
+/// What one task gave: a relaxation, the same with its path variants (those that follow
+/// another path: [`PathStep`]), or the steps of a chain in order (a chain stops at its first
+/// failure, or after two steps in a row that did not converge).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Outcome {
     Single(Box<Step>),
+    Sampled(Box<Step>, Vec<PathStep>),
     Chain(Vec<Step>),
+}
+
+impl Outcome {
+    /// The relaxation of a single task on the scene's own path (`None` for a chain).
+    pub fn own(&self) -> Option<&Step> {
+        match self {
+            Outcome::Single(s) | Outcome::Sampled(s, _) => Some(s),
+            Outcome::Chain(_) => None,
+        }
+    }
+
+    /// The path variants of a single task that followed another path.
+    pub fn paths(&self) -> &[PathStep] {
+        match self {
+            Outcome::Sampled(_, p) => p,
+            _ => &[],
+        }
+    }
 }
 
 /// Runs `tasks` (indices of `plan.tasks`) on `packings` (indexed as `plan.packings`; every
@@ -85,9 +125,15 @@ pub fn execute_at(
                     .expect("the packings of the executed tasks are given");
                 let outcome = match task {
                     Task::Single { scene, job } => {
-                        let step = single(&scenes[*scene], p, job, threshold(t));
+                        let sc = &scenes[*scene];
+                        let outcome = if sampled(sc) {
+                            let (step, paths) = single_sampled(sc, p, job);
+                            Outcome::Sampled(Box::new(step), paths)
+                        } else {
+                            Outcome::Single(Box::new(single(sc, p, job, threshold(t))))
+                        };
                         tick();
-                        Outcome::Single(Box::new(step))
+                        outcome
                     }
                     Task::Chain { scene, jobs } => {
                         Outcome::Chain(ramp(&scenes[*scene], jobs, p, &tick))
@@ -135,6 +181,48 @@ fn single(sc: &Scene, p: &Packing, job: &Job, threshold: Option<f64>) -> Step {
     Step {
         response,
         seconds: t0.elapsed().as_secs_f64(),
+    }
+}
+
+/// Whether the single relaxations of `sc` sample path variants: it names freeze counts and
+/// isojam relaxes it (a LAMMPS deck keeps one path).
+fn sampled(sc: &Scene) -> bool {
+    !sc.forcing.path_freezes.is_empty() && sc.relax.engine == Engine::Isojam
+}
+
+/// One relaxation from the packing's own state with its path variants
+/// ([`respond_sampled`]): a variant's seconds are its own, from its snapshot on.
+fn single_sampled(sc: &Scene, p: &Packing, job: &Job) -> (Step, Vec<PathStep>) {
+    let t0 = std::time::Instant::now();
+    match respond_sampled(p, &job.spec(sc, p), &sc.forcing.path_freezes) {
+        Ok((own, paths)) => {
+            let variants: Vec<PathStep> = paths
+                .into_iter()
+                .map(|v| PathStep {
+                    freeze: v.freeze,
+                    step: Step {
+                        response: v.response.map_err(|e| RecordedError::from(&e)),
+                        seconds: v.seconds,
+                    },
+                })
+                .collect();
+            let seconds =
+                t0.elapsed().as_secs_f64() - variants.iter().map(|v| v.step.seconds).sum::<f64>();
+            (
+                Step {
+                    response: Ok(own),
+                    seconds,
+                },
+                variants,
+            )
+        }
+        Err(e) => (
+            Step {
+                response: Err(RecordedError::from(&e)),
+                seconds: t0.elapsed().as_secs_f64(),
+            },
+            Vec::new(),
+        ),
     }
 }
 

@@ -51,6 +51,42 @@ pub struct Fits {
     pub regression: Coefficients,
     /// Each packing fitted alone.
     pub per_packing: Vec<PackingFit>,
+    /// How the relaxation path moved the coefficients, when the scene sampled path variants
+    /// (`forcing.path_freezes`); then every coefficient above, pooled and per packing, is the
+    /// mean over the paths.
+    pub paths: Option<PathNoise>,
+}
+
+/// The path noise of a reading: the same relaxations on K paths (the scene's own and each
+/// variant, a relaxation that did not run again on a variant taking its own path's row there).
+/// With `c_{p,k}` a coefficient of packing p fitted alone on path k and k_p the packings with
+/// every path fitted, σ_path² = Σ_p Var_k(c_{p,k}) / (K k_p²): the variance the path leaves in
+/// the mean over packings of the path-averaged `c_p`. The pooled coefficient's uncertainty is
+/// the largest of its regression error, the scatter of the path-averaged packings and σ_path
+/// ([`pooled_uncertainty`]): the first two as before, the third so that three packings whose
+/// path-averaged values happen to agree do not hide a path noise measured inside each.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PathNoise {
+    /// The paths, as `relaxations.csv` names them (`default` first).
+    pub paths: Vec<String>,
+    /// Relaxations of the reading's group run again on at least one variant (the others
+    /// followed the same path on every variant).
+    pub repeated: usize,
+    /// Of those, relaxations whose outcome changed on some path: counted on one path and not
+    /// on another, or counted on both with P_b or S_b apart by more than 1e-3 relative (and
+    /// 1e-9 absolute: `crosscheck`'s rule for another minimum).
+    pub changed: usize,
+    /// σ_path of each coefficient (`None` where fewer than one packing had every path fitted).
+    pub sigma: PathSigma,
+}
+
+/// σ_path of the coefficients of Eq. 2 ([`PathNoise`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct PathSigma {
+    pub alpha: Option<f64>,
+    pub b: Option<f64>,
+    pub beta: Option<f64>,
+    pub alpha_combined: Option<f64>,
 }
 
 /// What groups a scene's relaxations: N, the scene's Δφ, and the ring as the scene gives it (a
@@ -197,8 +233,17 @@ fn coefficients(rows: &[&Row], odd: bool, shell: Shell) -> Coefficients {
 
 /// Pooled fits of `rows` with [`pooled_uncertainty`], and each of `seeds` fitted alone.
 fn fits(rows: &[&Row], seeds: &std::collections::BTreeSet<u64>, odd: bool, shell: Shell) -> Fits {
-    let regression = coefficients(rows, odd, shell);
-    let per_packing: Vec<PackingFit> = seeds
+    sampled_fits(&[rows.to_vec()], seeds, odd, shell, &Sampling::default())
+}
+
+/// Eq. 2 on `rows` pooled and on each of `seeds` alone.
+fn fitted(
+    rows: &[&Row],
+    seeds: &std::collections::BTreeSet<u64>,
+    odd: bool,
+    shell: Shell,
+) -> (Coefficients, Vec<PackingFit>) {
+    let per_packing = seeds
         .iter()
         .map(|&seed| {
             let own: Vec<&Row> = rows.iter().copied().filter(|r| r.seed == seed).collect();
@@ -209,24 +254,136 @@ fn fits(rows: &[&Row], seeds: &std::collections::BTreeSet<u64>, odd: bool, shell
             }
         })
         .collect();
-    let pooled = |e: Option<Estimate>, pick: fn(&Coefficients) -> Option<Estimate>| {
-        let each: Vec<Estimate> = per_packing
-            .iter()
-            .filter_map(|p| pick(&p.coefficients))
-            .collect();
-        e.and_then(|e| pooled_uncertainty(e, &each, seeds.len()))
+    (coefficients(rows, odd, shell), per_packing)
+}
+
+/// Every coefficient slot of [`Coefficients`], for field-wise means.
+const SLOTS: [fn(&Coefficients) -> Option<Estimate>; 6] = [
+    |c| c.alpha,
+    |c| c.gamma,
+    |c| c.b,
+    |c| c.beta,
+    |c| c.c_iso,
+    |c| c.alpha_combined,
+];
+
+/// The field-wise mean of `cs` (value and standard error; `None` where any is `None`).
+fn mean_coefficients(cs: &[Coefficients]) -> Coefficients {
+    let mean = |slot: fn(&Coefficients) -> Option<Estimate>| {
+        let each: Option<Vec<Estimate>> = cs.iter().map(slot).collect();
+        each.filter(|e| !e.is_empty()).map(|e| {
+            if let [one] = e[..] {
+                return one;
+            }
+            let n = e.len() as f64;
+            estimate(
+                e.iter().map(|x| x.value).sum::<f64>() / n,
+                e.iter().map(|x| x.stderr).sum::<f64>() / n,
+            )
+        })
     };
+    let [alpha, gamma, b, beta, c_iso, alpha_combined] = SLOTS.map(mean);
+    Coefficients {
+        alpha,
+        gamma,
+        b,
+        beta,
+        c_iso,
+        alpha_combined,
+    }
+}
+
+/// σ_path of one coefficient ([`PathNoise`]) from each packing's values on every path
+/// (`by_packing[p][k]`).
+fn sigma_path(by_packing: &[Vec<Option<f64>>]) -> Option<f64> {
+    let full: Vec<Vec<f64>> = by_packing
+        .iter()
+        .filter_map(|v| v.iter().copied().collect::<Option<Vec<f64>>>())
+        .filter(|v| v.len() >= 2)
+        .collect();
+    if full.is_empty() {
+        return None;
+    }
+    let k = full[0].len() as f64;
+    // Var_k with the k − 1 denominator: (SE of the mean)² · k
+    let var: f64 = full.iter().map(|v| mean_se(v).1.powi(2) * k).sum();
+    Some((var / k).sqrt() / full.len() as f64)
+}
+
+/// [`fits`] over the same relaxations on several paths (`paths[0]` the scene's own), with the
+/// `(repeated, changed)` counts of [`PathNoise`]: every coefficient the mean over paths, the
+/// pooled ones with the uncertainty of [`PathNoise`]. One path is [`fits`] as it always was.
+fn sampled_fits(
+    paths: &[Vec<&Row>],
+    seeds: &std::collections::BTreeSet<u64>,
+    odd: bool,
+    shell: Shell,
+    sampling: &Sampling,
+) -> Fits {
+    let each: Vec<(Coefficients, Vec<PackingFit>)> = paths
+        .iter()
+        .map(|rows| fitted(rows, seeds, odd, shell))
+        .collect();
+    let regression = mean_coefficients(&each.iter().map(|e| e.0).collect::<Vec<_>>());
+    let per_packing: Vec<PackingFit> = (0..seeds.len())
+        .map(|i| PackingFit {
+            coefficients: mean_coefficients(
+                &each.iter().map(|e| e.1[i].coefficients).collect::<Vec<_>>(),
+            ),
+            ..each[0].1[i].clone()
+        })
+        .collect();
+    let path_sigma = |slot: fn(&Coefficients) -> Option<Estimate>| {
+        sigma_path(
+            &(0..seeds.len())
+                .map(|i| {
+                    each.iter()
+                        .map(|e| slot(&e.1[i].coefficients).map(|x| x.value))
+                        .collect()
+                })
+                .collect::<Vec<_>>(),
+        )
+    };
+    let noise = (paths.len() > 1).then(|| PathNoise {
+        paths: sampling.names.clone(),
+        repeated: sampling.repeated,
+        changed: sampling.changed,
+        sigma: PathSigma {
+            alpha: path_sigma(|c| c.alpha),
+            b: path_sigma(|c| c.b),
+            beta: path_sigma(|c| c.beta),
+            alpha_combined: path_sigma(|c| c.alpha_combined),
+        },
+    });
+    let pooled =
+        |e: Option<Estimate>, pick: fn(&Coefficients) -> Option<Estimate>, path: Option<f64>| {
+            let each: Vec<Estimate> = per_packing
+                .iter()
+                .filter_map(|p| pick(&p.coefficients))
+                .collect();
+            e.and_then(|e| pooled_uncertainty(e, &each, seeds.len()))
+                .map(|e| match path {
+                    Some(p) => estimate(e.value, e.stderr.max(p)),
+                    None => e,
+                })
+        };
+    let sigma = noise.as_ref().map(|n| n.sigma).unwrap_or_default();
     Fits {
-        relaxations: rows.len(),
+        relaxations: paths[0].len(),
         coefficients: Coefficients {
-            alpha: pooled(regression.alpha, |c| c.alpha),
-            b: pooled(regression.b, |c| c.b),
-            beta: pooled(regression.beta, |c| c.beta),
-            alpha_combined: pooled(regression.alpha_combined, |c| c.alpha_combined),
+            alpha: pooled(regression.alpha, |c| c.alpha, sigma.alpha),
+            b: pooled(regression.b, |c| c.b, sigma.b),
+            beta: pooled(regression.beta, |c| c.beta, sigma.beta),
+            alpha_combined: pooled(
+                regression.alpha_combined,
+                |c| c.alpha_combined,
+                sigma.alpha_combined,
+            ),
             ..regression
         },
         regression,
         per_packing,
+        paths: noise,
     }
 }
 
@@ -253,8 +410,90 @@ impl GroupKey {
     }
 }
 
-/// Fits of Eq. 2 per group, under every reading.
+/// Fits of Eq. 2 per group, under every reading, on the scene's own path.
 pub fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
+    group_fits_sampled(sc, rows, &[])
+}
+
+/// What identifies one relaxation across paths: its packing, kind, ring and forcing.
+fn relaxation_id(r: &Row) -> (u64, Kind, [u64; 4]) {
+    (
+        r.seed,
+        r.kind,
+        [r.f0, r.f2, r.theta0.0, r.r_in].map(f64::to_bits),
+    )
+}
+
+/// How a group's relaxations were sampled over paths ([`PathNoise`]).
+#[derive(Debug, Clone, Default)]
+struct Sampling {
+    names: Vec<String>,
+    repeated: usize,
+    changed: usize,
+}
+
+/// Whether two rows of one relaxation on two paths ended alike: both not counted, or both
+/// counted with P_b and S_b within 1e-3 relative or 1e-9 absolute.
+fn same_outcome(a: &Row, b: &Row) -> bool {
+    let near = |x: f64, y: f64| (x - y).abs() <= (1e-3 * x.abs().max(y.abs())).max(1e-9);
+    match (a.converged, b.converged) {
+        (false, false) => true,
+        (true, true) => {
+            let (p, q) = (&a.response.stress, &b.response.stress);
+            near(p.p_b, q.p_b) && near(p.s_b, q.s_b)
+        }
+        _ => false,
+    }
+}
+
+/// The rows of group `g` (the scene's own path) on each path: the own path first, then each
+/// variant of `path_rows` in order of first appearance, a relaxation not run again there
+/// taking its own row.
+fn paths_of<'a>(g: &[&'a Row], path_rows: &'a [Row]) -> (Vec<Vec<&'a Row>>, Sampling) {
+    let ids: std::collections::BTreeSet<_> = g.iter().map(|r| relaxation_id(r)).collect();
+    let mine: Vec<&Row> = path_rows
+        .iter()
+        .filter(|r| ids.contains(&relaxation_id(r)))
+        .collect();
+    let mut names: Vec<String> = Vec::new();
+    for r in &mine {
+        if !names.contains(&r.path) {
+            names.push(r.path.clone());
+        }
+    }
+    let mut paths = vec![g.to_vec()];
+    for name in &names {
+        let on: std::collections::BTreeMap<_, &Row> = mine
+            .iter()
+            .filter(|r| &r.path == name)
+            .map(|r| (relaxation_id(r), *r))
+            .collect();
+        paths.push(
+            g.iter()
+                .map(|r| on.get(&relaxation_id(r)).copied().unwrap_or(r))
+                .collect(),
+        );
+    }
+    let repeated: std::collections::BTreeSet<_> = mine.iter().map(|r| relaxation_id(r)).collect();
+    let changed = g
+        .iter()
+        .enumerate()
+        .filter(|(i, r)| paths[1..].iter().any(|p| !same_outcome(r, p[*i])))
+        .count();
+    let mut all = vec![super::DEFAULT_PATH.to_string()];
+    all.extend(names);
+    (
+        paths,
+        Sampling {
+            names: all,
+            repeated: repeated.len(),
+            changed,
+        },
+    )
+}
+
+/// [`group_fits`] with the rows of path variants (`path_rows`, [`PathNoise`]).
+pub fn group_fits_sampled(sc: &Scene, rows: &[Row], path_rows: &[Row]) -> Result<Vec<GroupFit>> {
     let keys: Vec<GroupKey> = rows.iter().map(|r| group_key(sc, r)).collect();
     let mut groups: Vec<GroupKey> = Vec::new();
     for k in &keys {
@@ -272,13 +511,22 @@ pub fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             .map(|(r, _)| r)
             .collect();
         let seeds: std::collections::BTreeSet<u64> = g.iter().map(|r| r.seed).collect();
-        let converged: Vec<&Row> = g.iter().copied().filter(|r| r.converged).collect();
-        let elastic: Vec<&Row> = g.iter().copied().filter(|r| r.elastic).collect();
-        let paper = fits(&converged, &seeds, false, Shell::Boundary);
+        let (paths, sampling) = paths_of(&g, path_rows);
+        let only = |keep: fn(&Row) -> bool| -> Vec<Vec<&Row>> {
+            paths
+                .iter()
+                .map(|p| p.iter().copied().filter(|r| keep(r)).collect())
+                .collect()
+        };
+        let (converged, elastic) = (only(|r| r.converged), only(|r| r.elastic));
+        let read = |rows: &[Vec<&Row>], odd: bool, shell: Shell| {
+            sampled_fits(rows, &seeds, odd, shell, &sampling)
+        };
+        let paper = read(&converged, false, Shell::Boundary);
         let at_r_res = sc
             .ring
             .r_res_over_r_in
-            .map(|_| fits(&converged, &seeds, false, Shell::Res));
+            .map(|_| read(&converged, false, Shell::Res));
         let s_l_half = match (paper.coefficients.alpha, paper.coefficients.b) {
             (Some(a), Some(b)) if a.value > 0.0 => Some((1.0 + b.value) / a.value),
             _ => None,
@@ -298,10 +546,10 @@ pub fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
             ratio,
             packings: seeds.len(),
             relaxations: g.len(),
-            converged: converged.len(),
-            elastic: elastic.len(),
-            odd_term: fits(&converged, &seeds, true, Shell::Boundary),
-            elastic_subset: fits(&elastic, &seeds, false, Shell::Boundary),
+            converged: converged[0].len(),
+            elastic: elastic[0].len(),
+            odd_term: read(&converged, true, Shell::Boundary),
+            elastic_subset: read(&elastic, false, Shell::Boundary),
             paper,
             at_r_res,
             s_l_half,
@@ -316,4 +564,42 @@ pub fn group_fits(sc: &Scene, rows: &[Row]) -> Result<Vec<GroupFit>> {
 /// with [`pooled_uncertainty`], and each packing alone.
 pub fn paper_fits(rows: &[&Row], seeds: &std::collections::BTreeSet<u64>) -> Fits {
     fits(rows, seeds, false, Shell::Boundary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// σ_path² = Σ_p Var_k / (K k_p²): packings with values (1, 3) and (2, 2) on two paths
+    /// give Var 2 and 0, so σ_path = √(2/2)/2 = 0.5; a packing missing a path is left out,
+    /// and with no full packing there is none.
+    #[test]
+    fn sigma_path_is_the_path_variance_of_the_mean_over_packings() {
+        let v = |x: &[Option<f64>]| x.to_vec();
+        let s = sigma_path(&[v(&[Some(1.0), Some(3.0)]), v(&[Some(2.0), Some(2.0)])]).unwrap();
+        assert!((s - 0.5).abs() < 1e-15, "{s}");
+        let t = sigma_path(&[
+            v(&[Some(1.0), Some(3.0)]),
+            v(&[Some(2.0), Some(2.0)]),
+            v(&[Some(9.0), None]),
+        ])
+        .unwrap();
+        assert_eq!(s, t);
+        assert_eq!(sigma_path(&[v(&[Some(1.0), None])]), None);
+    }
+
+    /// The field-wise mean of one set of coefficients is that set, bit for bit (a scene with one
+    /// path fits as it always did).
+    #[test]
+    fn the_mean_of_one_path_is_that_path() {
+        let c = Coefficients {
+            alpha: Some(estimate(4180.3, 950.1)),
+            b: Some(estimate(-0.0, 0.1)),
+            ..Coefficients::default()
+        };
+        let m = mean_coefficients(&[c]);
+        assert_eq!(m.alpha, c.alpha);
+        assert!(m.b.unwrap().value.is_sign_negative());
+        assert_eq!(m.beta, None);
+    }
 }

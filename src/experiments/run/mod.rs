@@ -23,12 +23,12 @@ mod rows;
 pub use cache::{first_packing, make_packings, packing_dirs, prepare_packings, PackingKey, Source};
 pub use execute::{execute, execute_at, Outcome, Step};
 pub use fit::{
-    group_fits, paper_alpha, paper_b, paper_fits, pooled_uncertainty, Coefficients, Estimate, Fits,
-    GroupFit, GroupKey, PackingFit,
+    group_fits, group_fits_sampled, paper_alpha, paper_b, paper_fits, pooled_uncertainty,
+    Coefficients, Estimate, Fits, GroupFit, GroupKey, PackingFit, PathNoise, PathSigma,
 };
 pub use lammps::{lammps_respond, start_threshold, termination_of};
 pub use plan::{response_spec, rings, Job, Placed, Plan, Ring, ScenePlan, Task};
-pub use rows::{outcome_row, rows_csv, RelaxationTime};
+pub use rows::{outcome_row, path_row, rows_csv, RelaxationTime};
 
 use super::engine::Engine;
 use super::response::Response;
@@ -77,8 +77,8 @@ pub struct Row {
     pub response: Response,
     /// The engine that relaxed it (the scene's, [`crate::experiments::scene::RelaxTable::engine`]).
     pub engine: Engine,
-    /// The relaxation path it followed: [`DEFAULT_PATH`] (the scene's own path; path
-    /// variants are not sampled yet).
+    /// The relaxation path it followed: [`DEFAULT_PATH`] (the scene's own path) or a path
+    /// variant's name ([`execute::path_name`], `forcing.path_freezes`).
     pub path: String,
 }
 
@@ -104,6 +104,9 @@ pub struct SceneResult {
     pub quick: bool,
     pub rows: Vec<Row>,
     pub failed: Vec<FailedRelaxation>,
+    /// The same relaxations on the scene's path variants (`forcing.path_freezes`), only those
+    /// that followed another path; `rows` are on the scene's own path.
+    pub path_rows: Vec<Row>,
     pub fits: Vec<GroupFit>,
     /// Seconds of the relaxations this scene asked for (shared ones counted in each).
     pub seconds: f64,
@@ -113,6 +116,12 @@ pub struct SceneResult {
 }
 
 impl SceneResult {
+    /// Every relaxation it ran: the scene's own path, then its path variants
+    /// (`relaxations.csv`'s rows, told apart by `path`).
+    pub fn all_rows(&self) -> impl Iterator<Item = &Row> {
+        self.rows.iter().chain(&self.path_rows)
+    }
+
     /// This result with `more` (the same scene on further packings) joined in: rows and
     /// failures after this one's, fits refitted on all rows with `sc` (the scene on every
     /// packing of both), seconds summed. Joined in seed order, the rows, and so the fits, are
@@ -120,11 +129,14 @@ impl SceneResult {
     pub fn joined(self, more: SceneResult, sc: &Scene) -> Result<SceneResult> {
         let mut rows = self.rows;
         rows.extend(more.rows);
+        let mut path_rows = self.path_rows;
+        path_rows.extend(more.path_rows);
         let mut failed = self.failed;
         failed.extend(more.failed);
         Ok(SceneResult {
-            fits: fit::group_fits(sc, &rows)?,
+            fits: fit::group_fits_sampled(sc, &rows, &path_rows)?,
             rows,
+            path_rows,
             failed,
             seconds: self.seconds + more.seconds,
             packing_seconds: self.packing_seconds + more.packing_seconds,
@@ -312,6 +324,7 @@ pub fn assemble(
             let have = &packings.have;
             let p = |k: usize| have[k].as_ref().expect("checked above");
             let mut rows = Vec::new();
+            let mut path_rows = Vec::new();
             let mut failed = Vec::new();
             let mut missing = 0;
             let mut file = |job: &Job, step: &Step| match outcome_row(sc, p(job.packing), job, step)
@@ -320,9 +333,9 @@ pub fn assemble(
                 Err(f) => failed.push(f),
             };
             for (job, t) in &share.jobs {
-                match &by_task[*t] {
-                    Some(Outcome::Single(step)) => file(job, step),
-                    _ => missing += 1,
+                match by_task[*t].as_ref().and_then(Outcome::own) {
+                    Some(step) => file(job, step),
+                    None => missing += 1,
                 }
             }
             for &t in &share.chains {
@@ -333,14 +346,26 @@ pub fn assemble(
                     _ => missing += 1,
                 }
             }
+            for (job, t) in &share.jobs {
+                for v in by_task[*t].iter().flat_map(Outcome::paths) {
+                    match path_row(sc, p(job.packing), job, v) {
+                        Ok(r) => path_rows.push(r),
+                        Err(f) => failed.push(f),
+                    }
+                }
+            }
             if missing > 0 {
                 return Err(IsojamError::MissingOutcomes {
                     scene: sc.name.clone(),
                     missing,
                 });
             }
-            let fits = fit::group_fits(sc, &rows)?;
-            let seconds = rows.iter().map(|r| r.seconds).sum::<f64>();
+            let fits = fit::group_fits_sampled(sc, &rows, &path_rows)?;
+            let seconds = rows
+                .iter()
+                .chain(&path_rows)
+                .map(|r| r.seconds)
+                .sum::<f64>();
             let mut seen = std::collections::BTreeSet::new();
             let packing_seconds = share
                 .packings
@@ -353,6 +378,7 @@ pub fn assemble(
                 quick: false,
                 rows,
                 failed,
+                path_rows,
                 fits,
                 seconds,
                 packing_seconds,

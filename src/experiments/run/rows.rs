@@ -3,7 +3,7 @@
 
 use super::super::response::Response;
 use super::super::scene::Scene;
-use super::execute::Step;
+use super::execute::{PathStep, Step};
 use super::plan::{Job, Placed};
 use super::{FailedRelaxation, Kind, Row, DEFAULT_PATH};
 use crate::minimise::Termination;
@@ -15,8 +15,9 @@ use crate::Result;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
-/// The row of `job` of scene `sc` on packing `p` (placed `at`), from its response.
-fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64) -> Row {
+/// The row of `job` of scene `sc` on packing `p` (placed `at`) on relaxation path `path`,
+/// from its response.
+fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64, path: String) -> Row {
     let at = job.place(sc, p);
     Row {
         seed: p.meta.spec.seed,
@@ -38,7 +39,7 @@ fn row(sc: &Scene, p: &Packing, job: &Job, r: Response, seconds: f64) -> Row {
         elastic: r.is_elastic(sc.relax.elastic_min_kept),
         response: r,
         engine: sc.relax.engine,
-        path: DEFAULT_PATH.into(),
+        path,
     }
 }
 
@@ -50,8 +51,29 @@ pub fn outcome_row(
     job: &Job,
     step: &Step,
 ) -> std::result::Result<Row, FailedRelaxation> {
+    on_path(sc, p, job, step, DEFAULT_PATH.into())
+}
+
+/// [`outcome_row`] of a path variant of `job` ([`PathStep`]).
+pub fn path_row(
+    sc: &Scene,
+    p: &Packing,
+    job: &Job,
+    variant: &PathStep,
+) -> std::result::Result<Row, FailedRelaxation> {
+    on_path(sc, p, job, &variant.step, variant.name())
+}
+
+/// [`outcome_row`] on path `path`.
+fn on_path(
+    sc: &Scene,
+    p: &Packing,
+    job: &Job,
+    step: &Step,
+    path: String,
+) -> std::result::Result<Row, FailedRelaxation> {
     match &step.response {
-        Ok(r) => Ok(row(sc, p, job, r.clone(), step.seconds)),
+        Ok(r) => Ok(row(sc, p, job, r.clone(), step.seconds, path)),
         Err(e) => Err(failure(sc, p, job, e.clone())),
     }
 }
@@ -115,9 +137,9 @@ struct CsvRow<'a> {
 }
 
 /// `relaxations.csv`.
-pub fn rows_csv(rows: &[Row]) -> Result<String> {
+pub fn rows_csv<'a>(rows: impl IntoIterator<Item = &'a Row>) -> Result<String> {
     let records: Vec<CsvRow> = rows
-        .iter()
+        .into_iter()
         .map(|r| {
             let q = &r.response;
             CsvRow {
