@@ -488,6 +488,19 @@ impl Scene {
         Ok(())
     }
 
+    /// Relaxes under ring-edge rule `edge` instead of its own, its path variants those that
+    /// still follow another path under it (counts below its freeze; none under a frozen edge):
+    /// a freeze after the membership is already frozen is the same path.
+    pub fn set_edge(&mut self, edge: EdgeRule) {
+        self.forcing.edge = edge;
+        let limit = match edge {
+            EdgeRule::Frozen => 0,
+            EdgeRule::Dynamic => usize::MAX,
+            EdgeRule::DynamicThenFrozen(n) | EdgeRule::DynamicUntilStill(n) => n,
+        };
+        self.forcing.path_freezes.retain(|&n| n < limit);
+    }
+
     /// `forcing.path_freezes`: distinct counts ≥ 1, each below the edge rule's own freeze count
     /// (a later one would freeze a membership already frozen: the same path).
     fn validate_path_freezes(&self) -> Result<()> {

@@ -174,6 +174,7 @@ pub fn findings(d: &AuditData) -> Vec<Block> {
     out.extend(scene_tables(&scenes));
     if let Ok(s) = d.scene(SceneId::Fig3b) {
         out.extend(fig3b_findings(d, s));
+        out.extend(super::paths::section(s));
     }
     out.extend(edge_rules(d));
     out.extend(super::stability::section(&d.stability_map));

@@ -9,6 +9,7 @@ pub mod document;
 pub mod figures;
 pub mod findings;
 pub mod layout;
+pub mod paths;
 pub mod plots;
 pub mod run_record;
 pub mod speed;

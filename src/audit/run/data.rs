@@ -317,7 +317,7 @@ impl Switches {
     pub fn apply(&self, scene: &mut Scene) {
         scene.relax.early_stop = self.early_stop;
         if let Some(edge) = self.edge {
-            scene.forcing.edge = edge;
+            scene.set_edge(edge);
         }
         if let Some(count) = self.count {
             scene.relax.count = count;

@@ -78,6 +78,8 @@ pub struct PathNoise {
     pub changed: usize,
     /// σ_path of each coefficient (`None` where fewer than one packing had every path fitted).
     pub sigma: PathSigma,
+    /// Each packing fitted alone on each path (`by_path[k]` in the order of `paths`).
+    pub by_path: Vec<Vec<PackingFit>>,
 }
 
 /// σ_path of the coefficients of Eq. 2 ([`PathNoise`]).
@@ -344,7 +346,9 @@ fn sampled_fits(
                 .collect::<Vec<_>>(),
         )
     };
+    let by_path = || each.iter().map(|e| e.1.clone()).collect();
     let noise = (paths.len() > 1).then(|| PathNoise {
+        by_path: by_path(),
         paths: sampling.names.clone(),
         repeated: sampling.repeated,
         changed: sampling.changed,

@@ -1,0 +1,74 @@
+//! The path noise of a scene's fits ([`crate::experiments::run::PathNoise`]): each packing's α
+//! and B of Eq. 2 on each relaxation path, their mean (the packing's value in the fits), and how
+//! the pooled uncertainty splits between the regression, the packings and the path.
+
+use super::document::{code, strong, text, Block, Spans, Table};
+use crate::audit::rounding::sig;
+use crate::experiments::run::{Coefficients, Estimate, GroupFit, SceneResult};
+
+/// The blocks of `s`'s groups that sampled paths (none when no group did).
+pub fn section(s: &SceneResult) -> Vec<Block> {
+    s.fits
+        .iter()
+        .filter(|f| f.paper.paths.is_some())
+        .flat_map(|f| group(s, f))
+        .collect()
+}
+
+/// One coefficient of a packing on a path, to three digits (`n/a` when not fitted).
+fn cell(c: &Coefficients, pick: fn(&Coefficients) -> Option<Estimate>) -> String {
+    pick(c).map_or("n/a".into(), |e| sig(e.value, 3))
+}
+
+/// The lead and the table of one group.
+fn group(s: &SceneResult, f: &GroupFit) -> Vec<Block> {
+    let Some(noise) = &f.paper.paths else {
+        return Vec::new();
+    };
+    let mut t = Table::new(&["packing", "coefficient", "on each path", "mean over paths"]);
+    type Pick = fn(&Coefficients) -> Option<Estimate>;
+    let picks: [(&str, Pick); 2] = [("α", |c| c.alpha), ("B", |c| c.b)];
+    for (i, own) in f.paper.per_packing.iter().enumerate() {
+        for (symbol, pick) in picks {
+            let each: Vec<String> = noise
+                .by_path
+                .iter()
+                .map(|p| cell(&p[i].coefficients, pick))
+                .collect();
+            t.row([
+                own.seed.to_string(),
+                symbol.to_string(),
+                each.join(" / "),
+                cell(&own.coefficients, pick),
+            ]);
+        }
+    }
+    let split = |symbol: &str, pick: Pick, path: Option<f64>| -> String {
+        match (pick(&f.paper.coefficients), pick(&f.paper.regression), path) {
+            (Some(e), Some(r), Some(p)) => format!(
+                "{symbol}: σ = {} from regression {}, packings and path {}",
+                sig(e.stderr, 2),
+                sig(r.stderr, 2),
+                sig(p, 2)
+            ),
+            _ => format!("{symbol}: no σ_path"),
+        }
+    };
+    let lead: Spans = vec![
+        strong(format!("Path noise ({}, N = {}, r_out/r_in = {:.0}).", s.scene, f.key.n, f.ratio)),
+        text(format!(
+            " {} of {} relaxations were still under dynamic ring membership at a variant's freeze count and ran again from there with the ring frozen (",
+            noise.repeated, f.relaxations
+        )),
+        code("forcing.path_freezes"),
+        text(format!(
+            "); {} of them changed outcome (counted on one path only, or P_b or S_b apart by more than 1e-3). Each packing's coefficient is its mean over the {} paths ({}, in the table's order). {}; {}. σ is the largest of the three; σ_path is the path's part of the mean over packings, √(Σ_p Var_path / K) / k.",
+            noise.changed,
+            noise.paths.len(),
+            noise.paths.join(", "),
+            split("α", |c| c.alpha, noise.sigma.alpha),
+            split("B", |c| c.b, noise.sigma.b),
+        )),
+    ];
+    vec![Block::Paragraph(lead), Block::Table(t)]
+}
