@@ -7,7 +7,7 @@ use super::claim::{Measured, Spread};
 use super::estimand::Coefficient;
 use super::record::{Input, Outcome, Unmeasured};
 pub(super) use crate::experiments::fit::mean_se;
-use crate::experiments::run::{Estimate, GroupFit, Row, SceneResult};
+use crate::experiments::run::{Estimate, Fits, GroupFit, Row, SceneResult};
 
 /// An error as the text of an inconclusive verdict.
 pub(super) fn err_text<E: std::fmt::Display>(e: E) -> Unmeasured {
@@ -98,7 +98,7 @@ pub(super) fn paper_estimate(
             describe(s, f)
         )
     })?;
-    let why = match path_split(f, c) {
+    let why = match path_split(&f.paper, f.relaxations, c) {
         Some(split) => format!("{}; {split}", describe(s, f)),
         None => describe(s, f),
     };
@@ -114,14 +114,19 @@ pub(super) fn path_sigma(i: &Input, k: usize) -> Option<f64> {
         .pick_path(&f.paper.paths.as_ref()?.sigma)
 }
 
-/// How the uncertainty of coefficient `c` of `f`'s paper reading splits, where path variants
-/// were sampled: `σ = max(regression, packings, path)` (the pooled uncertainty of
-/// [`crate::experiments::run::PathNoise`]) with each part and what the paths were.
-fn path_split(f: &GroupFit, c: Coefficient) -> Option<String> {
-    let noise = f.paper.paths.as_ref()?;
+/// How the uncertainty of coefficient `c` of a group's reading `fits` (of `relaxations`
+/// relaxations) splits, where path variants were sampled: `σ = max(regression, packings,
+/// path)` (the pooled uncertainty of [`crate::experiments::run::PathNoise`]) with each part and
+/// what the paths were.
+pub(super) fn path_split(fits: &Fits, relaxations: usize, c: Coefficient) -> Option<String> {
+    let noise = fits.paths.as_ref()?;
     let path = c.pick_path(&noise.sigma)?;
-    let regression = c.pick(&f.paper.regression)?.stderr;
-    let each = per_packing_values(f, c);
+    let regression = c.pick(&fits.regression)?.stderr;
+    let each: Vec<f64> = fits
+        .per_packing
+        .iter()
+        .filter_map(|p| c.pick(&p.coefficients).map(|e| e.value))
+        .collect();
     let packings = (each.len() >= 2).then(|| mean_se(&each).1);
     let g = |v: f64| crate::audit::rounding::sig(v, 2);
     Some(format!(
@@ -133,7 +138,7 @@ fn path_split(f: &GroupFit, c: Coefficient) -> Option<String> {
         noise.paths.join(", "),
         c.symbol(),
         noise.repeated,
-        f.relaxations,
+        relaxations,
         noise.changed
     ))
 }

@@ -6,7 +6,7 @@
 use super::estimand::At;
 use super::measure::{
     describe, err_text, measured, measured_over, packing_mean_measured, packing_means,
-    paper_estimate, path_sigma, per_packing_values, ratio_of, spread_of,
+    paper_estimate, path_sigma, path_split, per_packing_values, ratio_of, spread_of,
 };
 use super::record::{Input, Outcome, Unmeasured};
 use crate::audit::run::data::FIG4A_SHARED;
@@ -155,7 +155,11 @@ fn r_res_estimate(i: &Input, k: usize) -> std::result::Result<(Estimate, String)
     let e = c
         .pick(&fits.coefficients)
         .ok_or_else(|| Unmeasured::from(format!("{} at r_res not fitted", c.symbol())))?;
-    Ok((e, format!("σ^b at r_res = 4 r_in; {}", describe(s, f))))
+    let split = path_split(fits, f.relaxations, c).map_or(String::new(), |p| format!("; {p}"));
+    Ok((
+        e,
+        format!("σ^b at r_res = 4 r_in; {}{split}", describe(s, f)),
+    ))
 }
 
 /// Fig. S8: a coefficient of the paper's fit with σ^b measured at `r_res = 4 r_in`.
@@ -169,7 +173,11 @@ pub(super) fn at_r_res(i: &Input) -> Outcome {
         .flat_map(|f| &f.per_packing)
         .filter_map(|p| c.pick(&p.coefficients).map(|e| e.value))
         .collect();
-    measured_over(e.value, e.stderr, why, spread_of(s, &each))
+    let path = f
+        .at_r_res
+        .as_ref()
+        .and_then(|r| c.pick_path(&r.paths.as_ref()?.sigma));
+    measured_over(e.value, e.stderr, why, spread_of(s, &each)).map(|m| m.with_sigma_path(path))
 }
 
 /// Fig. S8: B at r_res (the first estimand) minus Fig. 4b's B at the ring the second names.

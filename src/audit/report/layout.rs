@@ -254,6 +254,7 @@ fn headline(
     ];
     blocks.extend(decided_beside(&claims, Decided::committed()));
     blocks.push(Block::Paragraph(counting_rule(run.count.as_deref())));
+    blocks.push(Block::Paragraph(path_noise(&claims)));
     if !elsewhere.is_empty() {
         let mut line = vec![
             text("Not measured by this run (its scenes run in "),
@@ -369,6 +370,47 @@ fn counting_rule(count: Option<&str>) -> Spans {
         code(format!("isojam audit --count {}", other.name())),
         text("."),
     ]
+}
+
+/// The headline's line on path noise: the path's part of each headline σ that carries one
+/// (`sigma_path`), or that this run sampled no path.
+fn path_noise(claims: &[&AuditRow]) -> Spans {
+    let parts: Vec<String> = claims
+        .iter()
+        .filter_map(|r| {
+            let m = r.measured.as_ref()?;
+            m.sigma_path.map(|p| {
+                format!(
+                    "{} σ_path {} of σ {}",
+                    r.claim.id,
+                    two_digits(p),
+                    two_digits(m.uncertainty)
+                )
+            })
+        })
+        .collect();
+    if parts.is_empty() {
+        return vec![text(
+            "Path noise: this run sampled no relaxation path beside the scenes' own, so σ carries no path variance.",
+        )];
+    }
+    vec![
+        text("Path noise: each packing's coefficient is its mean over the relaxation paths of "),
+        code("forcing.path_freezes"),
+        text(format!(
+            ", and σ carries the path variance ({}; docs/verdicts.md, \"Path noise in σ\").",
+            parts.join("; ")
+        )),
+    ]
+}
+
+/// `v` rounded to two significant digits (966 → 970, as a σ is printed).
+fn two_digits(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return sig(v, 2);
+    }
+    let unit = 10f64.powi(v.abs().log10().floor() as i32 - 1);
+    sig((v / unit).round() * unit, 2)
 }
 
 const PACKINGS_TO_DECIDE: &str = "Packings to decide";
@@ -492,5 +534,32 @@ mod tests {
         let none = Decided::parse(CSV, r#"{"files": []}"#);
         let md = Rendered::of(&decided_beside(&[], none)).markdown;
         assert!(md.contains("No decided verdict to show"), "{md}");
+    }
+
+    /// The headline names the path's part of each σ that carries one, and says so when the
+    /// run sampled no path.
+    #[test]
+    fn the_headline_names_the_path_part_of_sigma() {
+        use crate::audit::claims::{parse_claims, Absence, Judgement, Measured, CLAIMS_TOML};
+        let claim = parse_claims(CLAIMS_TOML)
+            .unwrap()
+            .into_iter()
+            .find(|c| c.id == "fig3b.alpha")
+            .unwrap();
+        let row = |sigma_path| AuditRow {
+            claim: claim.clone(),
+            measured: Some(Measured {
+                value: 4010.0,
+                uncertainty: 966.0,
+                evidence: String::new(),
+                spread: None,
+                sigma_path,
+            }),
+            judgement: Judgement::unmeasured(String::new(), Absence::Failed),
+        };
+        let line = |r: AuditRow| Rendered::of(&[Block::Paragraph(path_noise(&[&r]))]).markdown;
+        let md = line(row(Some(170.0)));
+        assert!(md.contains("fig3b.alpha σ_path 170 of σ 970"), "{md}");
+        assert!(line(row(None)).contains("sampled no relaxation path"));
     }
 }
