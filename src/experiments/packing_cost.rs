@@ -129,6 +129,8 @@ pub fn schedule_row(
     out: &Path,
 ) -> Result<ScheduleRow> {
     let mut sc = Scene::load("fig3b")?.variant(true);
+    // the schedules are compared on one relaxation path each, as reference/ records them
+    sc.forcing.path_freezes.clear();
     sc.forcing.isotropic.clear();
     sc.ring.r_res_over_r_in = None;
     if cycles == 0 {

@@ -240,12 +240,14 @@ pub fn quick_grid() -> Vec<Setting> {
 }
 
 /// `base` (the Fig. 3b scene) with the setting's N, seeds 1..=packings, tolerance, method and
-/// design.
+/// design, on the scene's own path only.
 pub fn scene_for(base: &Scene, s: &Setting) -> Result<Scene> {
     if s.packings == 0 {
         return Err(IsojamError::invalid("packings", 0, ">= 1"));
     }
     let mut sc = base.clone();
+    // a setting is one method on one relaxation path (the path variants are the audit's)
+    sc.forcing.path_freezes.clear();
     if s.design == Design::Dipolar {
         sc.forcing.isotropic.clear();
         sc.forcing.combined.clear();

@@ -4,6 +4,7 @@
 
 use super::document::{code, strong, text, Block, Spans, Table};
 use crate::audit::rounding::sig;
+use crate::experiments::fit::mean_se;
 use crate::experiments::run::{Coefficients, Estimate, GroupFit, SceneResult};
 
 /// The blocks of `s`'s groups that sampled paths (none when no group did).
@@ -44,11 +45,19 @@ fn group(s: &SceneResult, f: &GroupFit) -> Vec<Block> {
         }
     }
     let split = |symbol: &str, pick: Pick, path: Option<f64>| -> String {
+        let each: Vec<f64> = f
+            .paper
+            .per_packing
+            .iter()
+            .filter_map(|p| pick(&p.coefficients).map(|e| e.value))
+            .collect();
+        let packings = (each.len() >= 2).then(|| sig(mean_se(&each).1, 2));
         match (pick(&f.paper.coefficients), pick(&f.paper.regression), path) {
             (Some(e), Some(r), Some(p)) => format!(
-                "{symbol}: σ = {} from regression {}, packings and path {}",
+                "{symbol}: σ = {} = max(regression {}, packings {}, path {})",
                 sig(e.stderr, 2),
                 sig(r.stderr, 2),
+                packings.unwrap_or_else(|| "n/a".into()),
                 sig(p, 2)
             ),
             _ => format!("{symbol}: no σ_path"),
@@ -62,7 +71,7 @@ fn group(s: &SceneResult, f: &GroupFit) -> Vec<Block> {
         )),
         code("forcing.path_freezes"),
         text(format!(
-            "); {} of them changed outcome (counted on one path only, or P_b or S_b apart by more than 1e-3). Each packing's coefficient is its mean over the {} paths ({}, in the table's order). {}; {}. σ is the largest of the three; σ_path is the path's part of the mean over packings, √(Σ_p Var_path / K) / k.",
+            "); {} of them changed outcome (counted on one path only, or P_b or S_b apart by more than 1e-3). Each packing's coefficient is its mean over the {} paths ({}, in the table's order). {}; {}. σ_path is the path's part of the mean over the k packings, √(Σ_p Var_path / K) / k.",
             noise.changed,
             noise.paths.len(),
             noise.paths.join(", "),
