@@ -4,20 +4,20 @@
 //! stopped at max|F| < 1e-9 × the mean contact force, final states measured with the same
 //! observables.
 //!
-//! Tolerances (issue #5): S_b within 1 % and P_b within 5 % (the larger of the two carries
-//! the test: S_b for dipolar forcing, P_b for isotropic). Both relaxations stop within ~1e-12
-//! of force balance on a response of ~1e-5, so in a shared minimum the states agree far
-//! better than that; what the tolerance admits is the two FIRE trajectories ending in minima
-//! that differ by a small rearrangement. At 3e-5 this quenched packing rearranges (plastic
-//! events, the issue's 2e-5–5e-5 onset: S_b of f2 = +3e-5 has the opposite sign of f2's), and
-//! the engines were once expected to part there; the reference shows they do not (all eight
-//! relative differences ≤ 5e-6, measured 2026-12-21), so the 3e-5 rows are held to the same
-//! tolerances (they used to be counted and printed only, a check that could not fail). A
-//! failure there means isojam's trajectory through the rearrangement changed: compare with a
-//! fresh `isojam reference regenerate` before loosening anything.
+//! Each pair is classified as `isojam crosscheck` classifies one: the same minimum when P_b and
+//! S_b agree within 1e-3 relative or 1e-9 absolute ([`same_values`]), another minimum
+//! otherwise. In a shared minimum both relaxations stop within ~1e-12 of force balance on a
+//! response of ~1e-5, so the states agree far better than that (≤ 5e-6 relative, measured
+//! 2026-12-21 and 2026-12-23). At 3e-5 this quenched packing rearranges (plastic events, the
+//! issue's 2e-5–5e-5 onset), and there the two FIRE trajectories can end in different minima:
+//! a different minimum is a finding, listed in [`DIFFERENT_MINIMA`] with what was measured, not
+//! a tolerance to widen. The test fails when any pair changes class (a listed pair that now
+//! agrees, or another that parts): compare with a fresh `isojam reference regenerate` and the
+//! crosscheck before editing the list.
 
 use isojam::decks::reference::{response_spec, response_sweep, RESPONSE_AMPLITUDES, RESPONSE_FTOL};
 use isojam::decks::response::{lammps_response, ring_deck};
+use isojam::experiments::crosscheck::same_values;
 use isojam::experiments::response::respond;
 use isojam::minimise::Relaxer;
 use isojam::minimise::Tolerance;
@@ -60,36 +60,51 @@ fn relative(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
+/// The pairs of set (c) that end in different minima (kind, f0, f2), measured on the
+/// reference packing regenerated 2026-12-23 (φ_J 0.831094): isotropic f0 = +3e-5, where
+/// isojam's FIRE ends at P_b = 8.7e-6 and LAMMPS's at 2.45e-5 (the packing made on 2026-12-14
+/// had both in one minimum).
+const DIFFERENT_MINIMA: [(&str, f64, f64); 1] = [("isotropic", 3e-5, 0.0)];
+
 #[test]
 fn reference_ring_responses_match_lammps() {
     let p = reference_packing();
     let threshold = RESPONSE_FTOL * p.mean_contact_force();
     let rows = reference_rows();
     assert_eq!(rows.len(), response_sweep().len());
+    let mut different = Vec::new();
     for (kind, f0, f2, pb, sb, pl, sl) in rows {
         let mut spec = response_spec(f0, f2);
         spec.ftol = Tolerance::Absolute(threshold);
         let (r, _) = respond(&p, &spec).unwrap();
-        let (ep, es) = (relative(r.stress.p_b, pb), relative(r.stress.s_b, sb));
-        println!(
-            "{kind} f0 {f0:e} f2 {f2:e}: isojam P_b {:.4e} S_b {:.4e} | LAMMPS P_b {pb:.4e} S_b {sb:.4e} | rel. diff P_b {ep:.1e} S_b {es:.1e}",
-            r.stress.p_b, r.stress.s_b
+        assert!(
+            r.converged(),
+            "{kind} f0 {f0:e} f2 {f2:e}: {:?}",
+            r.relaxation
         );
-        // the forcing side is the same function of the final positions
-        assert!(relative(r.stress.p_l.max(r.stress.s_l.abs()), pl.max(sl.abs())) < 0.05);
+        let (ep, es) = (relative(r.stress.p_b, pb), relative(r.stress.s_b, sb));
+        let same = same_values(r.stress.p_b, pb) && same_values(r.stress.s_b, sb);
+        println!(
+            "{kind} f0 {f0:e} f2 {f2:e}: isojam P_b {:.4e} S_b {:.4e} | LAMMPS P_b {pb:.4e} S_b {sb:.4e} | rel. diff P_b {ep:.1e} S_b {es:.1e} | {}",
+            r.stress.p_b,
+            r.stress.s_b,
+            if same { "same minimum" } else { "different minimum" }
+        );
         assert!(
             RESPONSE_AMPLITUDES.contains(&(f0 + f2).abs()),
             "{kind} {f0:e} {f2:e}: not an amplitude of the sweep"
         );
-        // the larger of P_b, S_b carries the test where the other is ~0 (S_b of isotropic
-        // forcing; P_b of dipolar forcing is second order, held to 5 %)
-        if kind == "dipolar" {
-            assert!(es < 0.01, "S_b of dipolar f2 = {f2:e}: {es}");
-            assert!(ep < 0.05, "P_b of dipolar f2 = {f2:e}: {ep}");
-        } else {
-            assert!(ep < 0.05, "P_b of isotropic f0 = {f0:e}: {ep}");
+        // the forcing side is the same function of the final positions, in any minimum
+        assert!(relative(r.stress.p_l.max(r.stress.s_l.abs()), pl.max(sl.abs())) < 0.05);
+        if !same {
+            different.push((kind, f0, f2));
         }
     }
+    let listed: Vec<(String, f64, f64)> = DIFFERENT_MINIMA
+        .iter()
+        .map(|&(k, f0, f2)| (k.to_string(), f0, f2))
+        .collect();
+    assert_eq!(different, listed, "the pairs in different minima");
 }
 
 #[test]

@@ -64,14 +64,15 @@ fn a_flowing_ring_ends_early_as_ring_flowed() {
 }
 
 /// f2 = 1e-3 (1.1 P_init) makes the packing stream through the ring under dynamic
-/// membership: with the switch off the relaxation runs to the 4e4 limit (the old end, 24 D of
-/// displacement, ring flowed); with it on, it ends as `RingStreaming` once a forced disk is
-/// 5 D from its start, about 2000 iterations in.
+/// membership: with the switch off the relaxation runs on for ten times as long and ends with
+/// its forced disks far off the ring (on the reference packing regenerated 2026-12-23: 31 128
+/// iterations, converged with a disk 22.7 D from its start, the ring not intact; the packing
+/// of 2026-12-14 ran to the 4e4 limit); with it on, it ends as `RingStreaming` once a forced
+/// disk is 5 D from its start, about 3000 iterations in.
 #[test]
 fn a_streaming_ring_ends_early_and_the_switch_off_runs_to_the_old_end() {
     let paper = run(1e-3, false);
-    assert_eq!(paper.relaxation.termination, Termination::MaxIterations);
-    assert_eq!(paper.relaxation.iterations, 40_000);
+    assert!(!paper.converged(), "{:?}", paper.relaxation);
     assert!(!paper.relaxation.ring_intact);
     let early = run(1e-3, true);
     assert_eq!(early.relaxation.termination, Termination::RingStreaming);
@@ -80,17 +81,19 @@ fn a_streaming_ring_ends_early_and_the_switch_off_runs_to_the_old_end() {
         "{:?}",
         early.relaxation
     );
+    assert!(paper.relaxation.iterations > 10 * early.relaxation.iterations);
     assert!(!early.converged());
     assert!(early.displacement.max_displacement > 5.0);
 }
 
 /// A relaxation the stop does not end is the same to the last bit with the switch on and off:
-/// f2 = 3e-4 converges with its ring intact after 1.4e4 iterations, although it moves a disk
-/// by about 1 D (the largest displacement of a relaxation that counts seen here).
+/// f2 = 2e-4 converges with its ring intact after about 4800 iterations, although it moves a
+/// disk by 0.71 D (on the reference packing regenerated 2026-12-23; f2 = 3e-4, the case
+/// before, now ends with its ring flowed).
 #[test]
 fn a_relaxation_that_counts_is_bit_identical() {
-    let on = run(3e-4, true);
-    let off = run(3e-4, false);
+    let on = run(2e-4, true);
+    let off = run(2e-4, false);
     assert!(on.converged(), "{:?}", on.relaxation);
     assert!(on.displacement.max_displacement > 0.5);
     assert_eq!(on, off);

@@ -281,36 +281,18 @@ fn same_packing(folder: &str, p: &isojam::packing::Packing) {
         assert!(
             committed == bytes,
             "{}",
-            stale(
-                &file,
-                &format!("a different packing; {PACKINGS_NOT_REMADE}")
-            )
+            stale(&file, "a different packing")
         );
     }
 }
 
-/// Known discrepancy (issue 25): today's code does not remake the committed reference packings
-/// (made on 2026-12-14 at commit c0ca7ef). Its jamming search ends at φ_J = 0.831094 instead
-/// of 0.831133 (21 probes instead of 29): the search changed after (de0adcf: final bracket
-/// Δφ/300 → Δφ/60, probes to 1e-4 instead of 1e-6 of the mean contact force; the old two
-/// settings alone still give 0.831095, so later changes count too). Remaking them moves set (c):
-/// at isotropic f0 = +3e-5 LAMMPS then ends in another minimum than isojam (P_b 2.45e-5
-/// against 8.73e-6, where the committed LAMMPS row is 8.73e-6), which
-/// `tests/decks_response.rs` holds to 5 %. Ignored until the lead decides whether to
-/// regenerate (`isojam reference regenerate`) and how to judge that relaxation; run with
-/// `cargo test --release --test reference_data -- --ignored` to see the mismatch.
-const PACKINGS_NOT_REMADE: &str =
-    "known: today's code makes another reference packing (see its doc comment)";
-
 #[test]
-#[ignore = "known: today's code makes another reference packing (PACKINGS_NOT_REMADE)"]
 fn reference_packing_700_is_remade() {
     let p = isojam::decks::reference::reference_packing().unwrap();
     same_packing("reference/packing_700", &p);
 }
 
 #[test]
-#[ignore = "known: today's code makes another reference packing (PACKINGS_NOT_REMADE)"]
 fn scaling_700_smallest_dphi_packing_is_remade() {
     use isojam::decks::reference::{scaling_packings, SCALING_DPHI};
     let p = scaling_packings(&SCALING_DPHI[..1]).unwrap();

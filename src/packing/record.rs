@@ -327,9 +327,9 @@ impl Packing {
 mod tests {
     use super::*;
 
-    /// The committed reference record (written by the flat record this one replaced, before
-    /// `target`, `langevin_steps` and `disks_sha256` existed) reads into the parts and writes
-    /// back with the same keys, in the same order, and the same values.
+    /// The committed reference record (regenerated 2026-12-23 by `isojam reference
+    /// regenerate`: 21 jamming probes, 1506 contacts) reads into the parts and writes back with
+    /// the same keys, in the same order, and the same values.
     #[test]
     fn reference_record_round_trips_key_for_key() {
         let path = concat!(
@@ -340,7 +340,7 @@ mod tests {
         let meta: PackingMeta = serde_json::from_str(&text).unwrap();
         assert_eq!(meta.spec.n, 700);
         assert_eq!(meta.state.n_contacts, 1506);
-        assert_eq!(meta.cost.jamming_probes, 29);
+        assert_eq!(meta.cost.jamming_probes, 21);
         let written = serde_json::to_string_pretty(&meta).unwrap();
         let keys = |t: &str| -> Vec<String> {
             let v: serde_json::Map<String, serde_json::Value> = serde_json::from_str(t).unwrap();
