@@ -26,21 +26,13 @@ use super::run::{
 };
 use super::scene::Scene;
 use crate::forcing::{EdgeRule, Method, ToleranceCheck};
-use crate::minimise::OverdampedParams;
+use crate::minimise::{OverdampedParams, Termination};
 use crate::units::Degrees;
 use crate::{IsojamError, Result};
 use serde::Serialize;
 use std::path::Path;
 
-/// Relative agreement of P_b and S_b within which two end states are one minimum: 1e-3, far
-/// above the engines' agreement in a shared minimum (≤ 4e-6 relative on reference set (c),
-/// both stopping within 1e-9 of the mean contact force) and far below the differences of two
-/// minima a rearrangement apart (2–100× in P_b, issue 34).
-pub const SAME_RELATIVE: f64 = 1e-3;
-
-/// Absolute agreement (k) within which a P_b or S_b near zero is the same: 1e-9, well below
-/// the smallest responses the scenes fit (|f2| = 1e-5 gives |S_b| ~ 1e-5, |P_b| ~ 1e-7).
-pub const SAME_ABSOLUTE: f64 = 1e-9;
+pub use super::run::{same_values, SAME_ABSOLUTE, SAME_RELATIVE};
 
 /// The engine isojam's FIRE is checked against (`--engines isojam,ENGINE`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -175,11 +167,6 @@ impl Class {
     }
 }
 
-/// Whether `a` and `b` agree within [`SAME_RELATIVE`] of the larger or [`SAME_ABSOLUTE`].
-pub fn same_values(a: f64, b: f64) -> bool {
-    (a - b).abs() <= (SAME_RELATIVE * a.abs().max(b.abs())).max(SAME_ABSOLUTE)
-}
-
 /// The class of a pair: each side's row when it could be measured.
 pub fn classify(isojam: Option<&Row>, other: Option<&Row>) -> Class {
     match (
@@ -230,6 +217,10 @@ impl Pair {
                 [q.p_l, q.s_l, q.p_b, q.s_b]
             })
         };
+        let converged = |s: &Side| {
+            s.as_ref()
+                .is_ok_and(|r| r.response.relaxation.termination == Termination::Converged)
+        };
         PairRecord {
             seed: self.seed,
             kind: self.kind,
@@ -237,6 +228,7 @@ impl Pair {
             class: self.class,
             isojam: stress(&self.isojam),
             other: stress(&self.other),
+            converged: (converged(&self.isojam), converged(&self.other)),
         }
     }
 }
@@ -262,6 +254,9 @@ pub struct PairRecord {
     /// `[P_l, S_l, P_b, S_b]` of isojam's end state and of the second engine's, when measured.
     pub isojam: Option<[f64; 4]>,
     pub other: Option<[f64; 4]>,
+    /// Whether each side's relaxation converged (forces balanced, wherever its forced disks
+    /// went: what `--count converged` counts), isojam's then the second engine's.
+    pub converged: (bool, bool),
 }
 
 /// Pairs of each class, by kind and amplitude in increasing order: `(kind, amplitude, counts
@@ -313,6 +308,10 @@ pub fn read_crosscheck_csv(text: &str, origin: &str, against: Against) -> Result
     };
     let (seed, f0, f2, class) = (col("seed")?, col("f0")?, col("f2")?, col("class")?);
     let (mine, theirs) = (side("isojam")?, side(against.name())?);
+    let ends = (
+        col("termination_isojam")?,
+        col(&format!("termination_{}", against.name()))?,
+    );
     let mut out = Vec::new();
     for (k, rec) in r.records().enumerate() {
         let rec = rec.map_err(|e| bad(format!("row {}: {e}", k + 1)))?;
@@ -352,6 +351,10 @@ pub fn read_crosscheck_csv(text: &str, origin: &str, against: Against) -> Result
             class: c,
             isojam: stress(mine)?,
             other: stress(theirs)?,
+            converged: (
+                field(ends.0) == Termination::Converged.name(),
+                field(ends.1) == Termination::Converged.name(),
+            ),
         });
     }
     Ok(out)

@@ -122,43 +122,75 @@ fn kind_name(kind: Kind) -> &'static str {
     }
 }
 
-/// The name of the committed overdamped crosscheck's figure.
-pub const REFERENCE_FIGURE: &str = FigureId::CrosscheckOverdamped.name();
+/// A committed crosscheck the report draws without remaking it: its file, the second engine,
+/// its pairs and what it was run as.
+pub struct Committed<'a> {
+    pub file: &'static str,
+    pub against: Against,
+    pub pairs: &'a [PairRecord],
+    /// The section's title.
+    pub title: &'static str,
+    /// The command that remakes it.
+    pub command: &'static str,
+    /// What the two engines did, after "every relaxation by isojam's FIRE and by ".
+    pub engines: &'static str,
+    /// Its figure ([`FigureId`]).
+    pub figure: FigureId,
+}
 
 /// The committed crosscheck of Fig. 3b's quick scene against the overdamped flow
-/// ([`OVERDAMPED_FIG3B_QUICK_FILE`]) as a section: the pairs of each class by amplitude, the
-/// share of FIRE's relaxations that reach the inherent state and α and B of Eq. 2 per engine
-/// (the figure is the report's [`FigureId::CrosscheckOverdamped`]); nothing when there are no
-/// pairs.
-pub fn reference_section(pairs: &[PairRecord]) -> Vec<Block> {
-    if pairs.is_empty() {
+/// ([`OVERDAMPED_FIG3B_QUICK_FILE`]).
+pub fn overdamped_quick(pairs: &[PairRecord]) -> Committed<'_> {
+    Committed {
+        file: OVERDAMPED_FIG3B_QUICK_FILE,
+        against: Against::Overdamped,
+        pairs,
+        title: "Where FIRE leaves the inherent state: Fig. 3b's quick scene against the overdamped flow",
+        command: "isojam crosscheck fig3b --quick --engines isojam,overdamped",
+        engines: "the overdamped flow dx/dt = F(x) from the same start state, both with the ring frozen at the start state, so both minimise the same energy; the flow's end state is the inherent state of the start state",
+        figure: FigureId::CrosscheckOverdamped,
+    }
+}
+
+/// A committed crosscheck as a section: the pairs of each class by amplitude, against the
+/// overdamped flow the share of FIRE's relaxations that reach the inherent state, and α and B of
+/// Eq. 2 per engine (the figure is the report's `c.figure`); nothing when there are no pairs.
+pub fn reference_section(c: &Committed) -> Vec<Block> {
+    if c.pairs.is_empty() {
         return Vec::new();
     }
-    let against = Against::Overdamped;
-    let packings: std::collections::BTreeSet<u64> = pairs.iter().map(|p| p.seed).collect();
-    vec![
-        heading("Where FIRE leaves the inherent state: Fig. 3b's quick scene against the overdamped flow"),
+    let packings: std::collections::BTreeSet<u64> = c.pairs.iter().map(|p| p.seed).collect();
+    let figure = c.figure.name();
+    let mut blocks = vec![
+        heading(c.title),
         Block::Paragraph(vec![
             text(format!(
                 "The committed crosscheck {} ({} pairs on {} packings, ",
-                OVERDAMPED_FIG3B_QUICK_FILE,
-                pairs.len(),
+                c.file,
+                c.pairs.len(),
                 packings.len()
             )),
-            code("isojam crosscheck fig3b --quick --engines isojam,overdamped"),
+            code(c.command),
             text(format!(
-                "; reference/PROVENANCE.json): every relaxation by isojam's FIRE and by the overdamped flow dx/dt = F(x) from the same start state, both with the ring frozen at the start state, so both minimise the same energy; the flow's end state is the inherent state of the start state. A relaxation counts when it converged with its ring intact; two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute. Not remade by this run."
+                "; reference/PROVENANCE.json): every relaxation by isojam's FIRE and by {}. A relaxation counts when it converged with its ring intact; two that count end in the same minimum when P_b and S_b agree within {SAME_RELATIVE:e} relative or {SAME_ABSOLUTE:e} absolute. Not remade by this run.",
+                c.engines
             )),
         ]),
-        Block::Table(class_table(against, pairs)),
-        Block::Table(inherent_share(pairs)),
-        Block::Table(record_fits(pairs)),
-        Block::Paragraph(vec![
-            text("How far the flow's P_b lies from FIRE's, pair by pair: figure "),
-            link(REFERENCE_FIGURE, format!("#{REFERENCE_FIGURE}")),
-            text("."),
-        ]),
-    ]
+        Block::Table(class_table(c.against, c.pairs)),
+    ];
+    if c.against == Against::Overdamped {
+        blocks.push(Block::Table(inherent_share(c.pairs)));
+    }
+    blocks.push(Block::Table(record_fits(c.against, c.pairs)));
+    blocks.push(Block::Paragraph(vec![
+        text(format!(
+            "How far the {} end state's P_b lies from isojam's FIRE's, pair by pair: figure ",
+            c.against.label()
+        )),
+        link(figure, format!("#{figure}")),
+        text("."),
+    ]));
+    blocks
 }
 
 /// By kind and amplitude: of the relaxations the overdamped flow counts, those FIRE ends in
@@ -195,46 +227,58 @@ fn inherent_share(pairs: &[PairRecord]) -> Table {
 }
 
 /// α (`P_b − P_l = α S_l²`) and B (`S_b = (1 + B) S_l`) of the paper's reading by regression
-/// over the pooled dipolar pairs, per engine: over what each counts and over what both count
-/// (the regression's standard error; the audit's pooled uncertainty over packings needs each
+/// over the pooled dipolar pairs, per engine: over what each counts, over what both count and
+/// over every converged one (the counting rule `converged`) (the regression's standard error; the audit's pooled uncertainty over packings needs each
 /// relaxation's record, which the file does not hold).
-fn record_fits(pairs: &[PairRecord]) -> Table {
+fn record_fits(against: Against, pairs: &[PairRecord]) -> Table {
     let mut t = Table::new(&["engine", "relaxations fitted", "dipolar pairs", "α", "B"]);
     let value = |e: Option<Estimate>| -> Spans {
         e.map_or(vec![text("n/a")], |e| vec![number(e.value, e.stderr)])
     };
     type Pick = fn(&PairRecord) -> Option<[f64; 4]>;
-    type Counts = fn(Class) -> bool;
-    let rows: [(&str, &str, Pick, Counts); 4] = [
+    type Counts = fn(&PairRecord) -> bool;
+    let rows: [(&str, &str, Pick, Counts); 6] = [
         (
             "isojam",
             "every one it counts",
             |p| p.isojam,
-            Class::isojam_counts,
+            |p| p.class.isojam_counts(),
         ),
         (
-            "overdamped",
+            against.label(),
             "every one it counts",
             |p| p.other,
-            Class::other_counts,
+            |p| p.class.other_counts(),
         ),
         (
             "isojam",
             "those both count",
             |p| p.isojam,
-            Class::both_count,
+            |p| p.class.both_count(),
         ),
         (
-            "overdamped",
+            against.label(),
             "those both count",
             |p| p.other,
-            Class::both_count,
+            |p| p.class.both_count(),
+        ),
+        (
+            "isojam",
+            "every converged one (--count converged; isojam's early stop ended some first)",
+            |p| p.isojam,
+            |p| p.converged.0,
+        ),
+        (
+            against.label(),
+            "every converged one (--count converged)",
+            |p| p.other,
+            |p| p.converged.1,
         ),
     ];
     for (who, which, pick, counts) in rows {
         let got: Vec<[f64; 4]> = pairs
             .iter()
-            .filter(|p| p.kind == Kind::Dipolar && counts(p.class))
+            .filter(|p| p.kind == Kind::Dipolar && counts(p))
             .filter_map(pick)
             .collect();
         let s_l: Vec<f64> = got.iter().map(|x| x[1]).collect();

@@ -181,7 +181,7 @@ pub fn findings(d: &AuditData) -> Vec<Block> {
     out.extend(super::speed::section(&d.speed_accuracy));
     out.extend(super::speed::fire_step_section(&d.fire_step));
     out.extend(super::crosscheck::reference_section(
-        &d.crosscheck_overdamped,
+        &super::crosscheck::overdamped_quick(&d.crosscheck_overdamped),
     ));
     out.extend(super::speed::packing_section(
         &d.packing_cost,

@@ -437,9 +437,9 @@ struct Sampling {
 }
 
 /// Whether two rows of one relaxation on two paths ended alike: both not counted, or both
-/// counted with P_b and S_b within 1e-3 relative or 1e-9 absolute.
+/// counted in the same minimum ([`super::same_values`] of P_b and S_b).
 fn same_outcome(a: &Row, b: &Row) -> bool {
-    let near = |x: f64, y: f64| (x - y).abs() <= (1e-3 * x.abs().max(y.abs())).max(1e-9);
+    let near = super::same_values;
     match (a.converged, b.converged) {
         (false, false) => true,
         (true, true) => {

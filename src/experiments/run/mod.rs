@@ -19,6 +19,7 @@ mod fit;
 mod lammps;
 mod plan;
 mod rows;
+mod same;
 
 pub use cache::{first_packing, make_packings, packing_dirs, prepare_packings, PackingKey, Source};
 pub use execute::{execute, execute_at, Outcome, Step};
@@ -29,6 +30,7 @@ pub use fit::{
 pub use lammps::{lammps_respond, start_threshold, termination_of};
 pub use plan::{response_spec, rings, Job, Placed, Plan, Ring, ScenePlan, Task};
 pub use rows::{outcome_row, path_row, rows_csv, RelaxationTime};
+pub use same::{same_values, SAME_ABSOLUTE, SAME_RELATIVE};
 
 use super::engine::Engine;
 use super::response::Response;
