@@ -493,12 +493,9 @@ impl Scene {
     /// a freeze after the membership is already frozen is the same path.
     pub fn set_edge(&mut self, edge: EdgeRule) {
         self.forcing.edge = edge;
-        let limit = match edge {
-            EdgeRule::Frozen => 0,
-            EdgeRule::Dynamic => usize::MAX,
-            EdgeRule::DynamicThenFrozen(n) | EdgeRule::DynamicUntilStill(n) => n,
-        };
-        self.forcing.path_freezes.retain(|&n| n < limit);
+        self.forcing
+            .path_freezes
+            .retain(|&n| n < edge.dynamic_limit());
     }
 
     /// `forcing.path_freezes`: distinct counts ≥ 1, each below the edge rule's own freeze count
@@ -508,16 +505,14 @@ impl Scene {
         if f.path_freezes.is_empty() {
             return Ok(());
         }
-        let limit =
-            match f.edge {
-                EdgeRule::Frozen => return Err(IsojamError::invalid(
-                    "forcing.path_freezes",
-                    format!("{:?} with forcing.edge = frozen", f.path_freezes),
-                    "empty under a frozen edge (a freeze moment is a path of a dynamic membership)",
-                )),
-                EdgeRule::Dynamic => usize::MAX,
-                EdgeRule::DynamicThenFrozen(n) | EdgeRule::DynamicUntilStill(n) => n,
-            };
+        if f.edge == EdgeRule::Frozen {
+            return Err(IsojamError::invalid(
+                "forcing.path_freezes",
+                format!("{:?} with forcing.edge = frozen", f.path_freezes),
+                "empty under a frozen edge (a freeze moment is a path of a dynamic membership)",
+            ));
+        }
+        let limit = f.edge.dynamic_limit();
         let mut distinct = f.path_freezes.clone();
         distinct.sort_unstable();
         distinct.dedup();

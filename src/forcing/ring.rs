@@ -73,6 +73,16 @@ impl std::fmt::Display for EdgeRule {
 }
 
 impl EdgeRule {
+    /// The most force evaluations it keeps the membership dynamic for: 0 frozen, unbounded
+    /// dynamic, else its count (a freeze at or after it is the same path).
+    pub fn dynamic_limit(self) -> usize {
+        match self {
+            EdgeRule::Frozen => 0,
+            EdgeRule::Dynamic => usize::MAX,
+            EdgeRule::DynamicThenFrozen(n) | EdgeRule::DynamicUntilStill(n) => n,
+        }
+    }
+
     /// The forms accepted by [`EdgeRule::parse`].
     pub const NAMES: &'static str =
         "dynamic, frozen, dynamic-then-frozen[:N] or dynamic-until-still[:N] with N >= 1";

@@ -120,20 +120,13 @@ pub(super) fn path_sigma(i: &Input, k: usize) -> Option<f64> {
 /// what the paths were.
 pub(super) fn path_split(fits: &Fits, relaxations: usize, c: Coefficient) -> Option<String> {
     let noise = fits.paths.as_ref()?;
-    let path = c.pick_path(&noise.sigma)?;
-    let regression = c.pick(&fits.regression)?.stderr;
-    let each: Vec<f64> = fits
-        .per_packing
-        .iter()
-        .filter_map(|p| c.pick(&p.coefficients).map(|e| e.value))
-        .collect();
-    let packings = (each.len() >= 2).then(|| mean_se(&each).1);
+    let split = fits.sigma_split(|x| c.pick(x), |p| c.pick_path(p))?;
     let g = |v: f64| crate::audit::rounding::sig(v, 2);
     Some(format!(
         "σ = max(regression {}, packings {}, path {}) over {} paths ({}; each packing's {} the mean over them): {} of {} relaxations ran again on another path, {} changed outcome",
-        g(regression),
-        packings.map_or("n/a".into(), g),
-        g(path),
+        g(split.regression),
+        split.packings.map_or("n/a".into(), g),
+        g(split.path),
         noise.paths.len(),
         noise.paths.join(", "),
         c.symbol(),

@@ -4,8 +4,7 @@
 
 use super::document::{code, strong, text, Block, Spans, Table};
 use crate::audit::rounding::sig;
-use crate::experiments::fit::mean_se;
-use crate::experiments::run::{Coefficients, Estimate, GroupFit, SceneResult};
+use crate::experiments::run::{Coefficients, Estimate, GroupFit, PathSigma, SceneResult};
 
 /// The blocks of `s`'s groups that sampled paths (none when no group did).
 pub fn section(s: &SceneResult) -> Vec<Block> {
@@ -44,23 +43,16 @@ fn group(s: &SceneResult, f: &GroupFit) -> Vec<Block> {
             ]);
         }
     }
-    let split = |symbol: &str, pick: Pick, path: Option<f64>| -> String {
-        let each: Vec<f64> = f
-            .paper
-            .per_packing
-            .iter()
-            .filter_map(|p| pick(&p.coefficients).map(|e| e.value))
-            .collect();
-        let packings = (each.len() >= 2).then(|| sig(mean_se(&each).1, 2));
-        match (pick(&f.paper.coefficients), pick(&f.paper.regression), path) {
-            (Some(e), Some(r), Some(p)) => format!(
+    let split = |symbol: &str, pick: Pick, path: fn(&PathSigma) -> Option<f64>| -> String {
+        match f.paper.sigma_split(pick, path) {
+            Some(s) => format!(
                 "{symbol}: σ = {} = max(regression {}, packings {}, path {})",
-                sig(e.stderr, 2),
-                sig(r.stderr, 2),
-                packings.unwrap_or_else(|| "n/a".into()),
-                sig(p, 2)
+                sig(s.sigma, 2),
+                sig(s.regression, 2),
+                s.packings.map_or("n/a".into(), |v| sig(v, 2)),
+                sig(s.path, 2)
             ),
-            _ => format!("{symbol}: no σ_path"),
+            None => format!("{symbol}: no σ_path"),
         }
     };
     let lead: Spans = vec![
@@ -75,8 +67,8 @@ fn group(s: &SceneResult, f: &GroupFit) -> Vec<Block> {
             noise.changed,
             noise.paths.len(),
             noise.paths.join(", "),
-            split("α", |c| c.alpha, noise.sigma.alpha),
-            split("B", |c| c.b, noise.sigma.b),
+            split("α", |c| c.alpha, |p| p.alpha),
+            split("B", |c| c.b, |p| p.b),
         )),
     ];
     vec![Block::Paragraph(lead), Block::Table(t)]

@@ -82,6 +82,40 @@ pub struct PathNoise {
     pub by_path: Vec<Vec<PackingFit>>,
 }
 
+/// The parts of a pooled coefficient's uncertainty with path variants ([`PathNoise`]):
+/// σ = max(regression, packings, path).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SigmaSplit {
+    pub sigma: f64,
+    pub regression: f64,
+    /// The standard error of the mean of the path-averaged packings (`None` below two).
+    pub packings: Option<f64>,
+    pub path: f64,
+}
+
+impl Fits {
+    /// How the uncertainty of the coefficient `pick` reads splits, where path variants were
+    /// sampled (`path` reads its σ_path); `None` on one path or where it was not fitted.
+    pub fn sigma_split(
+        &self,
+        pick: impl Fn(&Coefficients) -> Option<Estimate>,
+        path: impl Fn(&PathSigma) -> Option<f64>,
+    ) -> Option<SigmaSplit> {
+        let path = path(&self.paths.as_ref()?.sigma)?;
+        let each: Vec<f64> = self
+            .per_packing
+            .iter()
+            .filter_map(|p| pick(&p.coefficients).map(|e| e.value))
+            .collect();
+        Some(SigmaSplit {
+            sigma: pick(&self.coefficients)?.stderr,
+            regression: pick(&self.regression)?.stderr,
+            packings: (each.len() >= 2).then(|| mean_se(&each).1),
+            path,
+        })
+    }
+}
+
 /// σ_path of the coefficients of Eq. 2 ([`PathNoise`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct PathSigma {

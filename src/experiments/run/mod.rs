@@ -25,7 +25,7 @@ pub use cache::{first_packing, make_packings, packing_dirs, prepare_packings, Pa
 pub use execute::{execute, execute_at, Outcome, Step};
 pub use fit::{
     group_fits, group_fits_sampled, paper_alpha, paper_b, paper_fits, pooled_uncertainty,
-    Coefficients, Estimate, Fits, GroupFit, GroupKey, PackingFit, PathNoise, PathSigma,
+    Coefficients, Estimate, Fits, GroupFit, GroupKey, PackingFit, PathNoise, PathSigma, SigmaSplit,
 };
 pub use lammps::{lammps_respond, start_threshold, termination_of};
 pub use plan::{response_spec, rings, Job, Placed, Plan, Ring, ScenePlan, Task};
