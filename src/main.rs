@@ -39,6 +39,8 @@ enum Command {
     SpeedAccuracy(cli::speed::SpeedArgs),
     /// FIRE's time step against cost and outcome on one packing.
     FireStep(cli::fire_step::FireStepArgs),
+    /// FIRE's largest step against the overdamped flow's end states (the inherent state).
+    FireReference(cli::fire_reference::FireReferenceArgs),
     /// Seconds of one annealed packing over N and Δφ (one core).
     PackCost(cli::cost::PackCostArgs),
     /// Annealing schedules against what they change downstream.
@@ -112,6 +114,7 @@ fn main() {
         Command::Crosscheck(args) => cli::crosscheck::run(args, cli.json),
         Command::SpeedAccuracy(args) => cli::speed::run(args, cli.json),
         Command::FireStep(args) => cli::fire_step::run(args, cli.json),
+        Command::FireReference(args) => cli::fire_reference::run(args, cli.json),
         Command::PackCost(args) => cli::cost::run_cost(args, cli.json),
         Command::AnnealSchedule(args) => cli::cost::run_schedule(args, cli.json),
         Command::Scenes => cli::run::list(cli.json),

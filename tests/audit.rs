@@ -87,6 +87,12 @@ fn mini_data(dir: &Path) -> AuditData {
             isojam::experiments::crosscheck::Against::Overdamped,
         )
         .unwrap(),
+        crosscheck_lammps: isojam::experiments::crosscheck::read_crosscheck_csv(
+            isojam::experiments::crosscheck::LAMMPS_FIG3B,
+            "reference",
+            isojam::experiments::crosscheck::Against::Lammps { ranks: 1 },
+        )
+        .unwrap(),
         force_chains: Some(chains),
         own_moduli_alpha: None,
         failures: Vec::new(),
@@ -308,6 +314,7 @@ fn empty_data_is_not_drawn() {
         "packing_cost",
         "anneal_schedule",
         "crosscheck_overdamped",
+        "crosscheck_lammps",
     ] {
         assert!(
             md.contains(&format!("- {name}: not drawn (")),

@@ -259,15 +259,7 @@ fn crosscheck_against_the_overdamped_flow_finds_fires_minimum_where_elastic() {
     use isojam::audit::report::crosscheck::section;
     use isojam::audit::report::document::markdown;
     use isojam::experiments::crosscheck::{crosscheck, crosscheck_csv, Against, Class};
-    use isojam::experiments::scene::Scene;
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = format!(
-        "version = 2\nname = \"ref700\"\npaper = \"test\"\ndescription = \"the reference packing, ratio 2\"\n\
-         [packing]\nfolders = [\"{}\"]\ndphi = [0.03]\n[ring]\nr_in = [7.0]\n\
-         [forcing]\nedge = \"dynamic\"\ndipolar = [1e-5]\nisotropic = [1e-5]\norientations = [0.0]\n",
-        root.join("reference/packing_700").display()
-    );
-    let scene = Scene::parse(&text, "ref700").unwrap();
+    let scene = ref700_scene();
     let cache = tempfile::tempdir().unwrap();
     let c = crosscheck(&scene, false, cache.path(), Against::Overdamped, &|_, _| {}).unwrap();
     assert_eq!(c.pairs.len(), 4);
@@ -294,5 +286,88 @@ fn crosscheck_against_the_overdamped_flow_finds_fires_minimum_where_elastic() {
     assert!(
         md.contains("with isojam and overdamped") && md.contains("counted by overdamped only"),
         "{md}"
+    );
+}
+
+/// `reference/packing_700` at r_in = 7, dipolar and isotropic ±1e-5 (four relaxations), under
+/// the dynamic edge rule (the overdamped engine must freeze it).
+fn ref700_scene() -> isojam::experiments::scene::Scene {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = format!(
+        "version = 2\nname = \"ref700\"\npaper = \"test\"\ndescription = \"the reference packing, ratio 2\"\n\
+         [packing]\nfolders = [\"{}\"]\ndphi = [0.03]\n[ring]\nr_in = [7.0]\n\
+         [forcing]\nedge = \"dynamic\"\ndipolar = [1e-5]\nisotropic = [1e-5]\norientations = [0.0]\n",
+        root.join("reference/packing_700").display()
+    );
+    isojam::experiments::scene::Scene::parse(&text, "ref700").unwrap()
+}
+
+/// `fire-reference` on the four elastic relaxations of [`ref700_scene`] with caps 1 (no step
+/// growth) and 10 (the default): the minimum is unique there (see the crosscheck test above), so
+/// both caps must end every relaxation in the inherent state, with B within the same-minimum
+/// tolerance of the flow's; FIRE without step growth must take more iterations
+/// than with it (its step never grows past the initial one); each row names its dt_max (the
+/// cap times Hertz's initial step 0.1).
+#[test]
+fn fire_reference_tables_each_cap_against_the_flow() {
+    use isojam::experiments::fire_reference::fire_reference;
+    let cache = tempfile::tempdir().unwrap();
+    let r = fire_reference(
+        &ref700_scene(),
+        false,
+        cache.path(),
+        &[1.0, 10.0],
+        &|_, _| {},
+    )
+    .unwrap();
+    assert_eq!(r.rows.len(), 2);
+    assert!(r.flow_cpu_seconds > 0.0);
+    for (row, dt_max) in r.rows.iter().zip([0.1, 1.0]) {
+        assert!((row.dt_max - dt_max).abs() < 1e-12, "{row:?}");
+        assert_eq!((row.relaxations, row.inherent), (4, 4), "{row:?}");
+        assert_eq!(row.share_inherent, 1.0);
+        assert_eq!(row.dipolar_fitted, 2);
+        // S_b within 1e-3 relative (the same minimum) puts 1 + B there; at |f| = 1e-5 the
+        // difference P_b − P_l is resolved only to about the force tolerance, so α (≈ 0 at
+        // this ring) is compared within its own regression error
+        let (b_fire, b_flow) = (row.b_fire.unwrap(), row.b_flow.unwrap());
+        assert!(
+            (b_fire - b_flow).abs() <= 1e-3 * (1.0 + b_flow).abs(),
+            "{row:?}"
+        );
+        let (a, b) = (row.alpha_fire.unwrap(), row.alpha_flow.unwrap());
+        assert!((a - b).abs() <= row.alpha_fire_stderr.unwrap(), "{row:?}");
+        assert!(row.cpu_seconds > 0.0);
+    }
+    assert!(
+        r.rows[0].iterations_mean > r.rows[1].iterations_mean,
+        "{:?}",
+        r.rows
+    );
+    let csv = isojam::io::csv_string(&r.rows).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "fire_tmax,dt_max,relaxations,fire_counts,flow_counts,inherent,share_inherent,\
+         alpha_fire,alpha_fire_stderr,alpha_flow,b_fire,b_flow,dipolar_fitted,iterations_mean,\
+         iterations_max,cpu_seconds"
+    );
+}
+
+/// A cap below 1 is refused before anything is relaxed, naming the key and its range.
+#[test]
+fn fire_reference_refuses_a_cap_below_one() {
+    let out = tempfile::tempdir().unwrap();
+    let o = isojam(&[
+        "fire-reference",
+        "--tmax",
+        "0.5",
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("relax.fire_tmax") && err.contains(">= 1"),
+        "{err}"
     );
 }

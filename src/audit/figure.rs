@@ -22,6 +22,7 @@ pub enum FigureId {
     PackingCost,
     AnnealSchedule,
     CrosscheckOverdamped,
+    CrosscheckLammps,
     FigS10a,
     FigS10d,
     HlFlow,
@@ -29,7 +30,7 @@ pub enum FigureId {
 
 impl FigureId {
     /// Every figure, in report order.
-    pub const ALL: [FigureId; 20] = [
+    pub const ALL: [FigureId; 21] = [
         FigureId::PressureScaling,
         FigureId::ContactScaling,
         FigureId::Fig3a,
@@ -47,6 +48,7 @@ impl FigureId {
         FigureId::PackingCost,
         FigureId::AnnealSchedule,
         FigureId::CrosscheckOverdamped,
+        FigureId::CrosscheckLammps,
         FigureId::FigS10a,
         FigureId::FigS10d,
         FigureId::HlFlow,
@@ -72,6 +74,7 @@ impl FigureId {
             FigureId::PackingCost => "packing_cost",
             FigureId::AnnealSchedule => "anneal_schedule",
             FigureId::CrosscheckOverdamped => "crosscheck_overdamped",
+            FigureId::CrosscheckLammps => "crosscheck_lammps",
             FigureId::FigS10a => "fig_s10a",
             FigureId::FigS10d => "fig_s10d",
             FigureId::HlFlow => "hl_flow",

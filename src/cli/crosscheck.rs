@@ -163,10 +163,8 @@ pub fn run(a: &CrosscheckArgs, json: bool) -> anyhow::Result<()> {
         v[o] = fit(&c.other.fits).into();
         v[format!("both_{o}")] = fit(&c.both_other).into();
         v[format!("{o}_seconds")] = c.other.seconds.into();
-        if against == Against::Overdamped {
-            v["cpu_seconds"] = c.cpu_seconds.map(|(a, b)| vec![a, b]).into();
-            v["cpu_ratio"] = c.cpu_ratio().into();
-        }
+        v["cpu_seconds"] = c.cpu_seconds.map(|(a, b)| vec![a, b]).into();
+        v["cpu_ratio"] = c.cpu_ratio().into();
         println!("{v}");
         return Ok(());
     }
@@ -180,9 +178,9 @@ pub fn run(a: &CrosscheckArgs, json: bool) -> anyhow::Result<()> {
         c.cost_ratio().map_or("n/a".into(), |r| format!("{r:.2}")),
         a.out.display()
     );
-    if let (Against::Overdamped, Some((x, y))) = (against, c.cpu_seconds) {
+    if let Some((x, y)) = c.cpu_seconds {
         println!(
-            "  CPU seconds: isojam {x:.1}, overdamped {y:.1} ({other}/isojam per relaxation {})",
+            "  CPU seconds: isojam {x:.1}, {other} {y:.1} ({other}/isojam per relaxation {})",
             c.cpu_ratio().map_or("n/a".into(), |r| format!("{r:.2}"))
         );
     }

@@ -7,6 +7,7 @@ pub mod contacts;
 pub mod cost;
 pub mod crosscheck;
 pub mod decks;
+pub mod fire_reference;
 pub mod fire_step;
 pub mod interchange;
 pub mod moduli;

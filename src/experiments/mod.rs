@@ -2,6 +2,7 @@
 
 pub mod crosscheck;
 pub mod engine;
+pub mod fire_reference;
 pub mod fire_step;
 pub mod fit;
 pub mod forcing_range;

@@ -12,8 +12,9 @@ use crate::audit::figure::FigureId;
 use crate::audit::rounding::sig;
 use crate::experiments::crosscheck::{
     class_table as count, seconds_per_relaxation, Against, Class, Crosscheck, PairRecord,
-    OVERDAMPED_FIG3B_QUICK_FILE, SAME_ABSOLUTE, SAME_RELATIVE,
+    LAMMPS_FIG3B_FILE, OVERDAMPED_FIG3B_QUICK_FILE, SAME_ABSOLUTE, SAME_RELATIVE,
 };
+use crate::experiments::fit::mean_se;
 use crate::experiments::run::{paper_alpha, paper_b, Estimate, GroupFit, Kind};
 
 /// The name of the section's figure (`crosscheck.svg`).
@@ -152,6 +153,19 @@ pub fn overdamped_quick(pairs: &[PairRecord]) -> Committed<'_> {
     }
 }
 
+/// The committed paper-size crosscheck of Fig. 3b against LAMMPS ([`LAMMPS_FIG3B_FILE`]).
+pub fn lammps_paper(pairs: &[PairRecord]) -> Committed<'_> {
+    Committed {
+        file: LAMMPS_FIG3B_FILE,
+        against: Against::Lammps { ranks: 1 },
+        pairs,
+        title: "Where the minimisers part at paper size: Fig. 3b with isojam and LAMMPS",
+        command: "isojam crosscheck fig3b --packings <the default audit's packings>",
+        engines: "LAMMPS (min_style fire, one rank) from the same start state, ring, amplitudes, edge rule and absolute force threshold, each end state measured with isojam's observables; each engine on its own path (no path variants)",
+        figure: FigureId::CrosscheckLammps,
+    }
+}
+
 /// A committed crosscheck as a section: the pairs of each class by amplitude, against the
 /// overdamped flow the share of FIRE's relaxations that reach the inherent state, and α and B of
 /// Eq. 2 per engine (the figure is the report's `c.figure`); nothing when there are no pairs.
@@ -182,6 +196,7 @@ pub fn reference_section(c: &Committed) -> Vec<Block> {
         blocks.push(Block::Table(inherent_share(c.pairs)));
     }
     blocks.push(Block::Table(record_fits(c.against, c.pairs)));
+    blocks.push(Block::Table(packing_fits(c.against, c.pairs)));
     blocks.push(Block::Paragraph(vec![
         text(format!(
             "How far the {} end state's P_b lies from isojam's FIRE's, pair by pair: figure ",
@@ -226,18 +241,16 @@ fn inherent_share(pairs: &[PairRecord]) -> Table {
     t
 }
 
-/// α (`P_b − P_l = α S_l²`) and B (`S_b = (1 + B) S_l`) of the paper's reading by regression
-/// over the pooled dipolar pairs, per engine: over what each counts, over what both count and
-/// over every converged one (the counting rule `converged`) (the regression's standard error; the audit's pooled uncertainty over packings needs each
-/// relaxation's record, which the file does not hold).
-fn record_fits(against: Against, pairs: &[PairRecord]) -> Table {
-    let mut t = Table::new(&["engine", "relaxations fitted", "dipolar pairs", "α", "B"]);
-    let value = |e: Option<Estimate>| -> Spans {
-        e.map_or(vec![text("n/a")], |e| vec![number(e.value, e.stderr)])
-    };
-    type Pick = fn(&PairRecord) -> Option<[f64; 4]>;
-    type Counts = fn(&PairRecord) -> bool;
-    let rows: [(&str, &str, Pick, Counts); 6] = [
+/// Picks one side's `[P_l, S_l, P_b, S_b]` from a pair.
+type Pick = fn(&PairRecord) -> Option<[f64; 4]>;
+/// Whether a pair's side counts under a reading.
+type Counts = fn(&PairRecord) -> bool;
+
+/// The readings of a committed crosscheck: (engine, which relaxations, its side, whether it
+/// counts): each engine over what it counts, over what both count and over every converged one
+/// (the counting rule `converged`).
+fn readings(against: Against) -> [(&'static str, &'static str, Pick, Counts); 6] {
+    [
         (
             "isojam",
             "every one it counts",
@@ -274,28 +287,108 @@ fn record_fits(against: Against, pairs: &[PairRecord]) -> Table {
             |p| p.other,
             |p| p.converged.1,
         ),
-    ];
-    for (who, which, pick, counts) in rows {
-        let got: Vec<[f64; 4]> = pairs
-            .iter()
-            .filter(|p| p.kind == Kind::Dipolar && counts(p))
-            .filter_map(pick)
-            .collect();
-        let s_l: Vec<f64> = got.iter().map(|x| x[1]).collect();
-        let dp: Vec<f64> = got.iter().map(|x| x[2] - x[0]).collect();
-        let s_b: Vec<f64> = got.iter().map(|x| x[3]).collect();
+    ]
+}
+
+/// α and B of Eq. 2 as the paper reads it (through the origin) over the dipolar pairs that
+/// count, on one side: `(α, B, relaxations fitted)`.
+fn dipolar_fit(
+    pairs: &[&PairRecord],
+    pick: Pick,
+    counts: Counts,
+) -> (Option<Estimate>, Option<Estimate>, usize) {
+    let got: Vec<[f64; 4]> = pairs
+        .iter()
+        .filter(|p| p.kind == Kind::Dipolar && counts(p))
+        .filter_map(|p| pick(p))
+        .collect();
+    let s_l: Vec<f64> = got.iter().map(|x| x[1]).collect();
+    let dp: Vec<f64> = got.iter().map(|x| x[2] - x[0]).collect();
+    let s_b: Vec<f64> = got.iter().map(|x| x[3]).collect();
+    (paper_alpha(&s_l, &dp), paper_b(&s_l, &s_b), got.len())
+}
+
+/// An estimate with its standard error, or `n/a`.
+fn value(e: Option<Estimate>) -> Spans {
+    e.map_or(vec![text("n/a")], |e| vec![number(e.value, e.stderr)])
+}
+
+/// α (`P_b − P_l = α S_l²`) and B (`S_b = (1 + B) S_l`) of the paper's reading by regression
+/// over the pooled dipolar pairs, per engine and reading ([`readings`]) (the regression's
+/// standard error; the scatter between packings is [`packing_fits`]).
+fn record_fits(against: Against, pairs: &[PairRecord]) -> Table {
+    let mut t = Table::new(&["engine", "relaxations fitted", "dipolar pairs", "α", "B"]);
+    let all: Vec<&PairRecord> = pairs.iter().collect();
+    for (who, which, pick, counts) in readings(against) {
+        let (alpha, b, n) = dipolar_fit(&all, pick, counts);
         t.rows.push(TableRow {
             class: None,
             cells: vec![
                 vec![text(who)],
                 vec![text(which)],
-                vec![text(got.len().to_string())],
-                value(paper_alpha(&s_l, &dp)),
-                value(paper_b(&s_l, &s_b)),
+                vec![text(n.to_string())],
+                value(alpha),
+                value(b),
             ],
         });
     }
     t
+}
+
+/// α and B of one packing, when fitted.
+type AlphaB = (Option<Estimate>, Option<Estimate>);
+
+/// The same readings packing by packing: each packing's α and B, and their mean over the
+/// packings with its standard error (SD/√K), the audit's estimate of a scene's coefficient
+/// (its packings part).
+fn packing_fits(against: Against, pairs: &[PairRecord]) -> Table {
+    let seeds: std::collections::BTreeSet<u64> = pairs.iter().map(|p| p.seed).collect();
+    let mut t = Table::new(&[
+        "engine",
+        "relaxations fitted",
+        "α per packing",
+        "α over packings",
+        "B per packing",
+        "B over packings",
+    ]);
+    for (who, which, pick, counts) in readings(against) {
+        let per: Vec<AlphaB> = seeds
+            .iter()
+            .map(|&s| {
+                let mine: Vec<&PairRecord> = pairs.iter().filter(|p| p.seed == s).collect();
+                let (alpha, b, _) = dipolar_fit(&mine, pick, counts);
+                (alpha, b)
+            })
+            .collect();
+        let list = |k: fn(&AlphaB) -> Option<Estimate>| {
+            per.iter()
+                .map(|e| k(e).map_or("n/a".into(), |e| sig(e.value, 3).to_string()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        t.rows.push(TableRow {
+            class: None,
+            cells: vec![
+                vec![text(who)],
+                vec![text(which)],
+                vec![text(list(|e| e.0))],
+                value(over_packings(per.iter().map(|e| e.0))),
+                vec![text(list(|e| e.1))],
+                value(over_packings(per.iter().map(|e| e.1))),
+            ],
+        });
+    }
+    t
+}
+
+/// The mean of per-packing values and its standard error ([`mean_se`]); none unless every
+/// packing has a value and there are at least two.
+fn over_packings(values: impl Iterator<Item = Option<Estimate>>) -> Option<Estimate> {
+    let v: Vec<f64> = values.map(|e| e.map(|e| e.value)).collect::<Option<_>>()?;
+    (v.len() >= 2).then(|| {
+        let (value, stderr) = mean_se(&v);
+        Estimate { value, stderr }
+    })
 }
 
 /// α and B of the paper's reading per group: each engine over what it counts, and over what
@@ -309,9 +402,6 @@ fn fit_table(c: &Crosscheck) -> Table {
         "α",
         "B",
     ]);
-    let value = |e: Option<Estimate>| -> Spans {
-        e.map_or(vec![text("n/a")], |e| vec![number(e.value, e.stderr)])
-    };
     let mut rows = |who: &str, which: &str, fits: &[GroupFit]| {
         for f in fits {
             let k = &f.paper.coefficients;
@@ -355,9 +445,9 @@ fn cost(c: &Crosscheck) -> Spans {
         c.cost_ratio()
             .map_or(String::new(), |r| format!(": {}×", sig(r, 3)))
     ))];
-    if let (Against::Overdamped, Some(r)) = (c.against, c.cpu_ratio()) {
+    if let Some(r) = c.cpu_ratio() {
         spans.push(text(format!(
-            " In CPU seconds of the process while each engine ran: {}× per relaxation.",
+            " In CPU seconds of the process while each engine ran (with the LAMMPS runs it waited for): {}× per relaxation.",
             sig(r, 3)
         )));
     }

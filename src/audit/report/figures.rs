@@ -34,6 +34,10 @@ pub fn draw(id: FigureId) -> Draw {
             let against = crate::experiments::crosscheck::Against::Overdamped;
             plots::crosscheck_pair_differences("fig3b (quick)", against, &d.crosscheck_overdamped)
         },
+        FigureId::CrosscheckLammps => |d| {
+            let against = crate::experiments::crosscheck::Against::Lammps { ranks: 1 };
+            plots::crosscheck_pair_differences("fig3b", against, &d.crosscheck_lammps)
+        },
         FigureId::FigS10a => |_| plots::fig_s10a(),
         FigureId::FigS10d => |_| plots::fig_s10d(),
         FigureId::HlFlow => |_| plots::hl_flow(),

@@ -183,6 +183,9 @@ pub fn findings(d: &AuditData) -> Vec<Block> {
     out.extend(super::crosscheck::reference_section(
         &super::crosscheck::overdamped_quick(&d.crosscheck_overdamped),
     ));
+    out.extend(super::crosscheck::reference_section(
+        &super::crosscheck::lammps_paper(&d.crosscheck_lammps),
+    ));
     out.extend(super::speed::packing_section(
         &d.packing_cost,
         &d.anneal_schedule,

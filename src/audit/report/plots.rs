@@ -7,11 +7,13 @@ use plotters::prelude::*;
 
 mod chart;
 mod crosscheck;
+mod fire_reference;
 mod methods;
 mod range;
 pub use chart::PlotError;
 use chart::{axes, draw_series, err, loglog, plot, svg, Axis, Chart, Scale, Series};
 pub use crosscheck::{crosscheck_differences, differences as crosscheck_pair_differences};
+pub use fire_reference::fire_reference;
 pub use methods::{anneal_schedule, fig_s10a, fig_s10d, hl_flow, packing_cost, speed_accuracy};
 pub use range::{fig3b_range_alpha, fig3b_range_b};
 

@@ -165,6 +165,8 @@ pub struct AuditData {
     /// Fig. 3b's quick scene against the overdamped flow: the committed
     /// `reference/crosscheck_overdamped_fig3b_quick.csv`.
     pub crosscheck_overdamped: Vec<PairRecord>,
+    /// Fig. 3b at paper size against LAMMPS: the committed `reference/crosscheck_lammps_fig3b.csv`.
+    pub crosscheck_lammps: Vec<PairRecord>,
     /// Fig. 3a: the force chains of the first Fig. 3b packing before and after that forcing.
     pub force_chains: Option<ForceChains>,
     /// α of Eq. 4 from the engine's own moduli on the first Fig. 3b packing.
@@ -212,6 +214,7 @@ impl AuditData {
             packing_cost: Vec::new(),
             anneal_schedule: Vec::new(),
             crosscheck_overdamped: Vec::new(),
+            crosscheck_lammps: Vec::new(),
             force_chains: None,
             own_moduli_alpha: None,
             failures,
@@ -559,6 +562,11 @@ pub(super) fn finish(
             crosscheck::OVERDAMPED_FIG3B_QUICK,
             crosscheck::OVERDAMPED_FIG3B_QUICK_FILE,
             crosscheck::Against::Overdamped,
+        )?,
+        crosscheck_lammps: crosscheck::read_crosscheck_csv(
+            crosscheck::LAMMPS_FIG3B,
+            crosscheck::LAMMPS_FIG3B_FILE,
+            crosscheck::Against::Lammps { ranks: 1 },
         )?,
         force_chains,
         own_moduli_alpha,

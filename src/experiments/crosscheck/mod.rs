@@ -20,10 +20,7 @@
 //! [`SAME_ABSOLUTE`] absolute, a *different minimum* otherwise.
 
 use super::engine::Engine;
-use super::run::{
-    assemble, distinct_seeds, execute, execute_at, group_fits, make_packings, outcome_row,
-    FailedRelaxation, GroupFit, Kind, Outcome, Packings, Plan, Row, SceneResult, Step,
-};
+use super::run::{group_fits, FailedRelaxation, GroupFit, Kind, Row, SceneResult};
 use super::scene::Scene;
 use crate::forcing::{EdgeRule, Method, ToleranceCheck};
 use crate::minimise::{OverdampedParams, Termination};
@@ -33,6 +30,9 @@ use serde::Serialize;
 use std::path::Path;
 
 pub use super::run::{same_values, SAME_ABSOLUTE, SAME_RELATIVE};
+
+mod starts;
+pub use starts::{Relaxed, Starts};
 
 /// The engine isojam's FIRE is checked against (`--engines isojam,ENGINE`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -88,7 +88,7 @@ impl Against {
     /// engine's, the same relaxations on one path each (the scene's path variants are not
     /// sampled: the pair compares engines from one start); against the overdamped flow, both
     /// with the ring frozen.
-    fn scenes(self, scene: &Scene) -> (Scene, Scene) {
+    pub fn scenes(self, scene: &Scene) -> (Scene, Scene) {
         let mut isojam = scene.clone();
         isojam.relax.engine = Engine::Isojam;
         isojam.forcing.path_freezes.clear();
@@ -451,113 +451,11 @@ pub fn crosscheck(
 ) -> Result<Crosscheck> {
     against.check()?;
     let (isojam, theirs) = against.scenes(&scene.variant(quick));
-    if isojam.forcing.ramp {
-        return Err(IsojamError::invalid(
-            "forcing.ramp",
-            true,
-            "false for crosscheck (a ramp's steps start from each engine's own previous state, so the pairs would not share a start state)",
-        ));
-    }
-    let plan = Plan::of(std::slice::from_ref(&isojam), cache);
-    let share = match &plan.scenes[0] {
-        Ok(s) => s.clone(),
-        Err(e) => {
-            return Err(IsojamError::Scene {
-                scene: isojam.name.clone(),
-                key: None,
-                message: e.to_string(),
-            })
-        }
-    };
-    let all: Vec<usize> = (0..plan.packings.len()).collect();
-    let packings = Packings::made(make_packings(
-        std::slice::from_ref(&isojam),
-        &plan.packings,
-        &all,
-    ));
-    if let Some((dir, why)) = packings.failures(&plan).next() {
-        return Err(IsojamError::PackingUnavailable {
-            dir: dir.to_path_buf(),
-            why: why.to_string(),
-        });
-    }
-    distinct_seeds(&isojam, &share, &plan.packings, &packings.have)?;
-    let have = &packings.have;
-    let tasks: Vec<usize> = (0..plan.tasks.len()).collect();
-    let first = |d: usize, t: usize| progress(d, 2 * t);
-    let second = |d: usize, t: usize| progress(t + d, 2 * t);
-    let cpu0 = process_cpu_seconds();
-    let own = execute(&plan, std::slice::from_ref(&isojam), &tasks, have, &first);
-    let cpu1 = process_cpu_seconds();
-    let steps = |outcomes: &[(usize, Outcome)]| {
-        let mut by: Vec<Option<Step>> = vec![None; plan.tasks.len()];
-        for (t, o) in outcomes {
-            if let Outcome::Single(s) = o {
-                by[*t] = Some((**s).clone());
-            }
-        }
-        by
-    };
-    let own_steps = steps(&own);
-    let threshold = |t: usize| {
-        own_steps[t]
-            .as_ref()
-            .and_then(|s| s.response.as_ref().ok())
-            .map(|r| r.relaxation.threshold)
-    };
-    let other = execute_at(
-        &plan,
-        std::slice::from_ref(&theirs),
-        &tasks,
-        have,
-        &threshold,
-        &second,
-    );
-    let cpu_seconds = match (cpu0, cpu1, process_cpu_seconds()) {
-        (Some(a), Some(b), Some(c)) => Some((b - a, c - b)),
-        _ => None,
-    };
-    let other_steps = steps(&other);
-    let mut pairs = Vec::new();
-    for (job, t) in &share.jobs {
-        let p = have[job.packing].as_ref().expect("every packing had");
-        let side = |sc: &Scene, s: &Option<Step>| -> Result<Side> {
-            let s = s.as_ref().ok_or_else(|| IsojamError::MissingOutcomes {
-                scene: sc.name.clone(),
-                missing: 1,
-            })?;
-            Ok(outcome_row(sc, p, job, s))
-        };
-        let (a, b) = (
-            side(&isojam, &own_steps[*t])?,
-            side(&theirs, &other_steps[*t])?,
-        );
-        let key = match &a {
-            Ok(r) => (r.seed, r.f0, r.f2, r.theta0),
-            Err(f) => (f.seed, f.f0, f.f2, f.theta0),
-        };
-        pairs.push(Pair {
-            seed: key.0,
-            f0: key.1,
-            f2: key.2,
-            theta0: key.3,
-            kind: job.kind,
-            class: classify(a.as_ref().ok(), b.as_ref().ok()),
-            isojam: a,
-            other: b,
-        });
-    }
-    let result = |sc: &Scene, outcomes: Vec<(usize, Outcome)>| -> Result<SceneResult> {
-        let mut r = assemble(
-            Plan::of(std::slice::from_ref(sc), cache),
-            std::slice::from_ref(sc),
-            Packings::read(have.clone()),
-            outcomes,
-        )
-        .remove(0)?;
-        r.quick = quick;
-        Ok(r)
-    };
+    let starts = Starts::of(&isojam, quick, cache)?;
+    let own = starts.relax(&isojam, &|_| None, &|d, t| progress(d, 2 * t));
+    let threshold = |t: usize| own.threshold(t);
+    let other = starts.relax(&theirs, &threshold, &|d, t| progress(t + d, 2 * t));
+    let pairs = starts.pairs((&isojam, &own), (&theirs, &other))?;
     let both = |pick: fn(&Pair) -> &Side| -> Vec<Row> {
         pairs
             .iter()
@@ -571,10 +469,10 @@ pub fn crosscheck(
         against,
         both_isojam: group_fits(&isojam, &both(|p| &p.isojam))?,
         both_other: group_fits(&theirs, &both(|p| &p.other))?,
-        isojam: result(&isojam, own)?,
-        other: result(&theirs, other)?,
+        cpu_seconds: own.cpu_seconds.zip(other.cpu_seconds),
+        isojam: starts.result(&isojam, own)?,
+        other: starts.result(&theirs, other)?,
         pairs,
-        cpu_seconds,
     })
 }
 
@@ -612,7 +510,15 @@ pub const OVERDAMPED_FIG3B_QUICK_FILE: &str = "reference/crosscheck_overdamped_f
 
 /// Its text ([`read_crosscheck_csv`] with [`Against::Overdamped`]).
 pub const OVERDAMPED_FIG3B_QUICK: &str =
-    include_str!("../../reference/crosscheck_overdamped_fig3b_quick.csv");
+    include_str!("../../../reference/crosscheck_overdamped_fig3b_quick.csv");
+
+/// The committed paper-size crosscheck of Fig. 3b against LAMMPS (issue 34): the default
+/// audit's three 6700-disk packings, every relaxation of the scene on its own path, one LAMMPS
+/// rank per relaxation.
+pub const LAMMPS_FIG3B_FILE: &str = "reference/crosscheck_lammps_fig3b.csv";
+
+/// Its text ([`read_crosscheck_csv`] with [`Against::Lammps`]).
+pub const LAMMPS_FIG3B: &str = include_str!("../../../reference/crosscheck_lammps_fig3b.csv");
 
 /// The termination a side records: its relaxation's, or `failed` (could not be measured).
 pub const FAILED: &str = "failed";

@@ -1,0 +1,165 @@
+//! FIRE against the reference (`isojam fire-reference`, issue 37 item 4): how FIRE's largest
+//! step `dt_max` (`relax.fire_tmax`, a multiple of its initial step) changes the share of its
+//! relaxations that end in the inherent state — the overdamped flow's end state from the same
+//! start ([`Against::Overdamped`]: both with the ring frozen at the start state, so both
+//! minimise the same energy) — and the α and B of Eq. 2 they give, against FIRE's cost per
+//! relaxation. The flow relaxes every start state once; FIRE once per cap.
+
+use super::crosscheck::{Against, Class, Pair, Side, Starts};
+use super::run::{paper_alpha, paper_b, Estimate, Kind};
+use super::scene::Scene;
+use crate::{IsojamError, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The caps the study runs unless told: no growth (1), 2.5, today's default (10) and 40
+/// (`dt_max` = 0.1, 0.25, 1 and 4 for Hertz).
+pub const DEFAULT_TMAX: [f64; 4] = [1.0, 2.5, 10.0, 40.0];
+
+/// One FIRE cap against the flow, on every start state of the scene (one row of
+/// `fire_reference.csv`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CapRow {
+    /// `relax.fire_tmax`: `dt_max` over the initial step.
+    pub fire_tmax: f64,
+    /// FIRE's largest step.
+    pub dt_max: f64,
+    /// Relaxation pairs (start states).
+    pub relaxations: usize,
+    /// Those FIRE counts (converged with the ring intact), those the flow counts.
+    pub fire_counts: usize,
+    pub flow_counts: usize,
+    /// Pairs in which FIRE ends in the inherent state (`same_minimum`).
+    pub inherent: usize,
+    /// `inherent / relaxations`.
+    pub share_inherent: f64,
+    /// α and B of the paper's reading (through the origin) over the dipolar pairs both count,
+    /// FIRE's and the flow's, with their regression standard errors; empty when fewer than two.
+    pub alpha_fire: Option<f64>,
+    pub alpha_fire_stderr: Option<f64>,
+    pub alpha_flow: Option<f64>,
+    pub b_fire: Option<f64>,
+    pub b_flow: Option<f64>,
+    /// Those dipolar pairs.
+    pub dipolar_fitted: usize,
+    /// FIRE's iterations per measured relaxation, mean and largest.
+    pub iterations_mean: f64,
+    pub iterations_max: usize,
+    /// CPU seconds of the process per relaxation while FIRE ran (unloading included).
+    pub cpu_seconds: f64,
+}
+
+/// The study's result: the scene, its size and each cap's row; the flow's CPU seconds per
+/// relaxation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FireReference {
+    pub scene: String,
+    pub quick: bool,
+    pub rows: Vec<CapRow>,
+    pub flow_cpu_seconds: f64,
+}
+
+/// Runs the study on `scene` (its `[quick]` variant when `quick`, packings under `cache`) for
+/// each cap in `tmax` (each ≥ 1, as `relax.fire_tmax`).
+pub fn fire_reference(
+    scene: &Scene,
+    quick: bool,
+    cache: &Path,
+    tmax: &[f64],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<FireReference> {
+    if tmax.is_empty() {
+        return Err(IsojamError::invalid(
+            "tmax",
+            "(none)",
+            "at least one cap ≥ 1",
+        ));
+    }
+    let mut caps = Vec::with_capacity(tmax.len());
+    for &t in tmax {
+        let mut s = scene.clone();
+        s.relax.fire_tmax = Some(t);
+        // the scene's own check of the cap (finite, ≥ 1)
+        s.validate()?;
+        caps.push(s);
+    }
+    let (_, flow) = Against::Overdamped.scenes(&scene.variant(quick));
+    let starts = Starts::of(&flow, quick, cache)?;
+    let stages = tmax.len() + 1;
+    let flow_run = starts.relax(&flow, &|_| None, &|d, n| progress(d, stages * n));
+    let per = |cpu: Option<f64>| cpu.unwrap_or(0.0) / starts.relaxations().max(1) as f64;
+    let mut rows = Vec::with_capacity(tmax.len());
+    for (k, cap) in caps.iter().enumerate() {
+        let (fire, _) = Against::Overdamped.scenes(&cap.variant(quick));
+        let own = starts.relax(&fire, &|_| None, &|d, n| {
+            progress((k + 1) * n + d, stages * n)
+        });
+        let pairs = starts.pairs((&fire, &own), (&flow, &flow_run))?;
+        let spec = super::run::response_spec(&fire, starts.law(), 1.0, 0.0, 0.0);
+        rows.push(cap_row(
+            tmax[k],
+            spec.fire.dt_max,
+            &pairs,
+            per(own.cpu_seconds),
+        ));
+    }
+    Ok(FireReference {
+        scene: scene.name.clone(),
+        quick,
+        rows,
+        flow_cpu_seconds: per(flow_run.cpu_seconds),
+    })
+}
+
+/// One cap's row from its pairs against the flow.
+fn cap_row(fire_tmax: f64, dt_max: f64, pairs: &[Pair], cpu_seconds: f64) -> CapRow {
+    let count = |f: fn(Class) -> bool| pairs.iter().filter(|p| f(p.class)).count();
+    let iterations: Vec<usize> = pairs
+        .iter()
+        .filter_map(|p| p.isojam.as_ref().ok())
+        .map(|r| r.response.relaxation.iterations)
+        .collect();
+    let both: Vec<&Pair> = pairs
+        .iter()
+        .filter(|p| p.kind == Kind::Dipolar && p.class.both_count())
+        .collect();
+    let fit = |side: fn(&Pair) -> &Side| {
+        let v: Vec<[f64; 3]> = both.iter().map(|p| stress(side(p))).collect();
+        let s_l: Vec<f64> = v.iter().map(|x| x[0]).collect();
+        let dp: Vec<f64> = v.iter().map(|x| x[1]).collect();
+        let s_b: Vec<f64> = v.iter().map(|x| x[2]).collect();
+        (paper_alpha(&s_l, &dp), paper_b(&s_l, &s_b))
+    };
+    let (alpha_fire, b_fire) = fit(|p| &p.isojam);
+    let (alpha_flow, b_flow) = fit(|p| &p.other);
+    let value = |e: Option<Estimate>| e.map(|e| e.value);
+    let inherent = count(|c| c == Class::SameMinimum);
+    CapRow {
+        fire_tmax,
+        dt_max,
+        relaxations: pairs.len(),
+        fire_counts: count(Class::isojam_counts),
+        flow_counts: count(Class::other_counts),
+        inherent,
+        share_inherent: inherent as f64 / pairs.len().max(1) as f64,
+        alpha_fire: value(alpha_fire),
+        alpha_fire_stderr: alpha_fire.map(|e| e.stderr),
+        alpha_flow: value(alpha_flow),
+        b_fire: value(b_fire),
+        b_flow: value(b_flow),
+        dipolar_fitted: both.len(),
+        iterations_mean: iterations.iter().sum::<usize>() as f64 / iterations.len().max(1) as f64,
+        iterations_max: iterations.iter().copied().max().unwrap_or(0),
+        cpu_seconds,
+    }
+}
+
+/// `[S_l, P_b − P_l, S_b]` of a side that counts (so was measured).
+fn stress(s: &Side) -> [f64; 3] {
+    let q = &s
+        .as_ref()
+        .expect("a side that counts was measured")
+        .response
+        .stress;
+    [q.s_l, q.p_b - q.p_l, q.s_b]
+}
