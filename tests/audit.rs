@@ -76,23 +76,20 @@ fn mini_data(dir: &Path) -> AuditData {
             "reference",
         )
         .unwrap(),
+        fire_reference: isojam::io::csv_rows(
+            isojam::experiments::fire_reference::REFERENCE_CSV,
+            "reference",
+        )
+        .unwrap(),
         anneal_schedule: isojam::io::csv_rows(
             isojam::experiments::packing_cost::SCHEDULE_CSV,
             "reference",
         )
         .unwrap(),
-        crosscheck_overdamped: isojam::experiments::crosscheck::read_crosscheck_csv(
-            isojam::experiments::crosscheck::OVERDAMPED_FIG3B_QUICK,
-            "reference",
-            isojam::experiments::crosscheck::Against::Overdamped,
-        )
-        .unwrap(),
-        crosscheck_lammps: isojam::experiments::crosscheck::read_crosscheck_csv(
-            isojam::experiments::crosscheck::LAMMPS_FIG3B,
-            "reference",
-            isojam::experiments::crosscheck::Against::Lammps { ranks: 1 },
-        )
-        .unwrap(),
+        crosschecks: isojam::experiments::crosscheck::COMMITTED
+            .iter()
+            .map(|c| c.read().unwrap())
+            .collect(),
         force_chains: Some(chains),
         own_moduli_alpha: None,
         failures: Vec::new(),
@@ -311,10 +308,12 @@ fn empty_data_is_not_drawn() {
         "fig_s9",
         "stability_map",
         "speed_accuracy",
+        "fire_reference",
         "packing_cost",
         "anneal_schedule",
         "crosscheck_overdamped",
         "crosscheck_lammps",
+        "crosscheck_overdamped_paper",
     ] {
         assert!(
             md.contains(&format!("- {name}: not drawn (")),

@@ -21,10 +21,11 @@ fn root() -> &'static Path {
 }
 
 /// Hand-written files of `reference/`, not generated data (no record).
-const HAND_WRITTEN: [&str; 3] = [
+const HAND_WRITTEN: [&str; 4] = [
     "reference/README.md",
     "reference/PROVENANCE.json",
     "reference/paper_claims.toml",
+    "reference/fig3b_overdamped_paper.toml",
 ];
 
 /// Every file under `reference/`, as a path from the repository root, sorted.
@@ -423,4 +424,57 @@ fn decided_claims_are_todays_decide_claims() {
         .packings
         .expect("the record names its packings");
     assert!(k >= 3, "decided on {k} packings");
+}
+
+/// Every committed crosscheck reads back (its classes are crosscheck's own), and the paper-size
+/// one against the overdamped flow holds exactly the relaxations of the scene file its record's
+/// command names (each amplitude of `reference/fig3b_overdamped_paper.toml`, both signs, on its
+/// one packing), so the file and the scene cannot drift apart.
+#[test]
+fn committed_crosschecks_read_back_and_match_their_scene() {
+    use isojam::experiments::crosscheck::COMMITTED;
+    use isojam::experiments::run::Kind;
+    for c in &COMMITTED {
+        let pairs = c.read().unwrap_or_else(|e| panic!("{}: {e}", c.file));
+        assert!(record(c.file).command.contains("crosscheck"), "{}", c.file);
+        for p in &pairs {
+            assert!(p.amplitude > 0.0, "{}: {p:?}", c.file);
+        }
+    }
+    let paper = COMMITTED
+        .iter()
+        .find(|c| c.file == "reference/crosscheck_overdamped_fig3b_paper.csv")
+        .expect("listed");
+    let scene_file = "reference/fig3b_overdamped_paper.toml";
+    assert!(record(paper.file).command.contains(scene_file));
+    let scene =
+        isojam::experiments::scene::Scene::load(root().join(scene_file).to_str().unwrap()).unwrap();
+    let mut want: Vec<(Kind, i64)> = Vec::new();
+    for (kind, amps) in [
+        (Kind::Dipolar, &scene.forcing.dipolar),
+        (Kind::Isotropic, &scene.forcing.isotropic),
+    ] {
+        for a in amps.iter() {
+            assert!(*a >= 1e-4, "{scene_file}: {a}");
+            for sign in [1.0, -1.0] {
+                want.push((kind, (sign * a * 1e9).round() as i64));
+            }
+        }
+    }
+    let rows = rows(paper.file);
+    let mut got: Vec<(Kind, i64)> = rows
+        .iter()
+        .map(|r| {
+            let (f0, f2) = (num(r, "f0"), num(r, "f2"));
+            assert_eq!(num(r, "seed"), 1.0);
+            if f2 == 0.0 {
+                (Kind::Isotropic, (f0 * 1e9).round() as i64)
+            } else {
+                (Kind::Dipolar, (f2 * 1e9).round() as i64)
+            }
+        })
+        .collect();
+    want.sort();
+    got.sort();
+    assert_eq!(got, want, "{} against {scene_file}", paper.file);
 }

@@ -19,10 +19,12 @@ pub enum FigureId {
     Fig5,
     StabilityMap,
     SpeedAccuracy,
+    FireReference,
     PackingCost,
     AnnealSchedule,
     CrosscheckOverdamped,
     CrosscheckLammps,
+    CrosscheckOverdampedPaper,
     FigS10a,
     FigS10d,
     HlFlow,
@@ -30,7 +32,7 @@ pub enum FigureId {
 
 impl FigureId {
     /// Every figure, in report order.
-    pub const ALL: [FigureId; 21] = [
+    pub const ALL: [FigureId; 23] = [
         FigureId::PressureScaling,
         FigureId::ContactScaling,
         FigureId::Fig3a,
@@ -45,10 +47,12 @@ impl FigureId {
         FigureId::Fig5,
         FigureId::StabilityMap,
         FigureId::SpeedAccuracy,
+        FigureId::FireReference,
         FigureId::PackingCost,
         FigureId::AnnealSchedule,
         FigureId::CrosscheckOverdamped,
         FigureId::CrosscheckLammps,
+        FigureId::CrosscheckOverdampedPaper,
         FigureId::FigS10a,
         FigureId::FigS10d,
         FigureId::HlFlow,
@@ -71,10 +75,12 @@ impl FigureId {
             FigureId::Fig5 => "fig5",
             FigureId::StabilityMap => "stability_map",
             FigureId::SpeedAccuracy => "speed_accuracy",
+            FigureId::FireReference => "fire_reference",
             FigureId::PackingCost => "packing_cost",
             FigureId::AnnealSchedule => "anneal_schedule",
             FigureId::CrosscheckOverdamped => "crosscheck_overdamped",
             FigureId::CrosscheckLammps => "crosscheck_lammps",
+            FigureId::CrosscheckOverdampedPaper => "crosscheck_overdamped_paper",
             FigureId::FigS10a => "fig_s10a",
             FigureId::FigS10d => "fig_s10d",
             FigureId::HlFlow => "hl_flow",

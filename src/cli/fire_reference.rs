@@ -3,7 +3,7 @@
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use isojam::experiments::fire_reference::{fire_reference, DEFAULT_TMAX};
+use isojam::experiments::fire_reference::{fire_reference, DEFAULT_TMAX, REFERENCE_FILE};
 use isojam::experiments::scene::Scene;
 use std::path::PathBuf;
 
@@ -34,9 +34,6 @@ pub struct FireReferenceArgs {
     #[arg(long, value_name = "ROOT")]
     pub record: Option<PathBuf>,
 }
-
-/// The file `--record` writes, relative to the repository root.
-const REFERENCE_FILE: &str = "reference/fire_reference.csv";
 
 /// Runs `isojam fire-reference`.
 pub fn run(a: &FireReferenceArgs, json: bool) -> anyhow::Result<()> {

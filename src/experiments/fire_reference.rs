@@ -12,6 +12,12 @@ use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// The committed run (`isojam fire-reference fig3b --quick --record .`).
+pub const REFERENCE_FILE: &str = "reference/fire_reference.csv";
+
+/// Its text.
+pub const REFERENCE_CSV: &str = include_str!("../../reference/fire_reference.csv");
+
 /// The caps the study runs unless told: no growth (1), 2.5, today's default (10) and 40
 /// (`dt_max` = 0.1, 0.25, 1 and 4 for Hertz).
 pub const DEFAULT_TMAX: [f64; 4] = [1.0, 2.5, 10.0, 40.0];

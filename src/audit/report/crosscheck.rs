@@ -3,16 +3,16 @@
 //! relaxations both count), the cost of the second engine's relaxation (LAMMPS's or the
 //! overdamped flow's) against isojam's, and the figure.
 //! `isojam crosscheck` writes it alone; the audit's report can include it as it is. The
-//! audit's report draws the committed crosscheck against the overdamped flow
-//! ([`reference_section`]) from its `crosscheck.csv` alone.
+//! audit's report draws each committed crosscheck ([`crate::experiments::crosscheck::COMMITTED`], [`reference_section`]) from
+//! its `crosscheck.csv` alone.
 
 use super::document::{code, heading, link, number, text, Block, Spans, Table, TableRow};
 use super::plots::crosscheck_differences;
 use crate::audit::figure::FigureId;
 use crate::audit::rounding::sig;
 use crate::experiments::crosscheck::{
-    class_table as count, seconds_per_relaxation, Against, Class, Crosscheck, PairRecord,
-    LAMMPS_FIG3B_FILE, OVERDAMPED_FIG3B_QUICK_FILE, SAME_ABSOLUTE, SAME_RELATIVE,
+    class_table as count, seconds_per_relaxation, Against, Class, Committed, Crosscheck,
+    PairRecord, SAME_ABSOLUTE, SAME_RELATIVE,
 };
 use crate::experiments::fit::mean_se;
 use crate::experiments::run::{paper_alpha, paper_b, Estimate, GroupFit, Kind};
@@ -123,65 +123,30 @@ fn kind_name(kind: Kind) -> &'static str {
     }
 }
 
-/// A committed crosscheck the report draws without remaking it: its file, the second engine,
-/// its pairs and what it was run as.
-pub struct Committed<'a> {
-    pub file: &'static str,
-    pub against: Against,
-    pub pairs: &'a [PairRecord],
-    /// The section's title.
-    pub title: &'static str,
-    /// The command that remakes it.
-    pub command: &'static str,
-    /// What the two engines did, after "every relaxation by isojam's FIRE and by ".
-    pub engines: &'static str,
-    /// Its figure ([`FigureId`]).
-    pub figure: FigureId,
-}
-
-/// The committed crosscheck of Fig. 3b's quick scene against the overdamped flow
-/// ([`OVERDAMPED_FIG3B_QUICK_FILE`]).
-pub fn overdamped_quick(pairs: &[PairRecord]) -> Committed<'_> {
-    Committed {
-        file: OVERDAMPED_FIG3B_QUICK_FILE,
-        against: Against::Overdamped,
-        pairs,
-        title: "Where FIRE leaves the inherent state: Fig. 3b's quick scene against the overdamped flow",
-        command: "isojam crosscheck fig3b --quick --engines isojam,overdamped",
-        engines: "the overdamped flow dx/dt = F(x) from the same start state, both with the ring frozen at the start state, so both minimise the same energy; the flow's end state is the inherent state of the start state",
-        figure: FigureId::CrosscheckOverdamped,
-    }
-}
-
-/// The committed paper-size crosscheck of Fig. 3b against LAMMPS ([`LAMMPS_FIG3B_FILE`]).
-pub fn lammps_paper(pairs: &[PairRecord]) -> Committed<'_> {
-    Committed {
-        file: LAMMPS_FIG3B_FILE,
-        against: Against::Lammps { ranks: 1 },
-        pairs,
-        title: "Where the minimisers part at paper size: Fig. 3b with isojam and LAMMPS",
-        command: "isojam crosscheck fig3b --packings <the default audit's packings>",
-        engines: "LAMMPS (min_style fire, one rank) from the same start state, ring, amplitudes, edge rule and absolute force threshold, each end state measured with isojam's observables; each engine on its own path (no path variants)",
-        figure: FigureId::CrosscheckLammps,
-    }
-}
+/// The figure of each committed crosscheck ([`crate::experiments::crosscheck::COMMITTED`], in
+/// its order).
+pub const COMMITTED_FIGURES: [FigureId; 3] = [
+    FigureId::CrosscheckOverdamped,
+    FigureId::CrosscheckLammps,
+    FigureId::CrosscheckOverdampedPaper,
+];
 
 /// A committed crosscheck as a section: the pairs of each class by amplitude, against the
 /// overdamped flow the share of FIRE's relaxations that reach the inherent state, and α and B of
 /// Eq. 2 per engine (the figure is the report's `c.figure`); nothing when there are no pairs.
-pub fn reference_section(c: &Committed) -> Vec<Block> {
-    if c.pairs.is_empty() {
+pub fn reference_section(c: &Committed, pairs: &[PairRecord], figure: FigureId) -> Vec<Block> {
+    if pairs.is_empty() {
         return Vec::new();
     }
-    let packings: std::collections::BTreeSet<u64> = c.pairs.iter().map(|p| p.seed).collect();
-    let figure = c.figure.name();
+    let packings: std::collections::BTreeSet<u64> = pairs.iter().map(|p| p.seed).collect();
+    let figure = figure.name();
     let mut blocks = vec![
         heading(c.title),
         Block::Paragraph(vec![
             text(format!(
                 "The committed crosscheck {} ({} pairs on {} packings, ",
                 c.file,
-                c.pairs.len(),
+                pairs.len(),
                 packings.len()
             )),
             code(c.command),
@@ -190,13 +155,13 @@ pub fn reference_section(c: &Committed) -> Vec<Block> {
                 c.engines
             )),
         ]),
-        Block::Table(class_table(c.against, c.pairs)),
+        Block::Table(class_table(c.against, pairs)),
     ];
     if c.against == Against::Overdamped {
-        blocks.push(Block::Table(inherent_share(c.pairs)));
+        blocks.push(Block::Table(inherent_share(pairs)));
     }
-    blocks.push(Block::Table(record_fits(c.against, c.pairs)));
-    blocks.push(Block::Table(packing_fits(c.against, c.pairs)));
+    blocks.push(Block::Table(record_fits(c.against, pairs)));
+    blocks.push(Block::Table(packing_fits(c.against, pairs)));
     blocks.push(Block::Paragraph(vec![
         text(format!(
             "How far the {} end state's P_b lies from isojam's FIRE's, pair by pair: figure ",

@@ -28,16 +28,12 @@ pub fn draw(id: FigureId) -> Draw {
         FigureId::Fig5 => |_| plots::fig5(),
         FigureId::StabilityMap => |d| super::stability::plot(&d.stability_map),
         FigureId::SpeedAccuracy => |d| plots::speed_accuracy(&d.speed_accuracy),
+        FigureId::FireReference => |d| plots::fire_reference(&d.fire_reference),
         FigureId::PackingCost => plots::packing_cost,
         FigureId::AnnealSchedule => plots::anneal_schedule,
-        FigureId::CrosscheckOverdamped => |d| {
-            let against = crate::experiments::crosscheck::Against::Overdamped;
-            plots::crosscheck_pair_differences("fig3b (quick)", against, &d.crosscheck_overdamped)
-        },
-        FigureId::CrosscheckLammps => |d| {
-            let against = crate::experiments::crosscheck::Against::Lammps { ranks: 1 };
-            plots::crosscheck_pair_differences("fig3b", against, &d.crosscheck_lammps)
-        },
+        FigureId::CrosscheckOverdamped => |d| committed_crosscheck(d, 0),
+        FigureId::CrosscheckLammps => |d| committed_crosscheck(d, 1),
+        FigureId::CrosscheckOverdampedPaper => |d| committed_crosscheck(d, 2),
         FigureId::FigS10a => |_| plots::fig_s10a(),
         FigureId::FigS10d => |_| plots::fig_s10d(),
         FigureId::HlFlow => |_| plots::hl_flow(),
@@ -70,4 +66,11 @@ mod tests {
             assert!(!FIGURES[..k].contains(name), "{name} twice");
         }
     }
+}
+
+/// The figure of committed crosscheck `k` ([`crate::experiments::crosscheck::COMMITTED`]).
+fn committed_crosscheck(d: &AuditData, k: usize) -> Result<String, PlotError> {
+    let c = &crate::experiments::crosscheck::COMMITTED[k];
+    let pairs = d.crosschecks.get(k).map_or(&[][..], |p| &p[..]);
+    plots::crosscheck_pair_differences(c.scene, c.against, pairs)
 }

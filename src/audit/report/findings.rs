@@ -180,12 +180,14 @@ pub fn findings(d: &AuditData) -> Vec<Block> {
     out.extend(super::stability::section(&d.stability_map));
     out.extend(super::speed::section(&d.speed_accuracy));
     out.extend(super::speed::fire_step_section(&d.fire_step));
-    out.extend(super::crosscheck::reference_section(
-        &super::crosscheck::overdamped_quick(&d.crosscheck_overdamped),
-    ));
-    out.extend(super::crosscheck::reference_section(
-        &super::crosscheck::lammps_paper(&d.crosscheck_lammps),
-    ));
+    out.extend(super::speed::fire_reference_section(&d.fire_reference));
+    for ((c, pairs), figure) in crate::experiments::crosscheck::COMMITTED
+        .iter()
+        .zip(&d.crosschecks)
+        .zip(super::crosscheck::COMMITTED_FIGURES)
+    {
+        out.extend(super::crosscheck::reference_section(c, pairs, figure));
+    }
     out.extend(super::speed::packing_section(
         &d.packing_cost,
         &d.anneal_schedule,

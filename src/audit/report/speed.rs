@@ -2,8 +2,11 @@
 //! noise, how many errors are below that noise, the Pareto front, the default chosen from it
 //! and whether the shipped scenes use it.
 
-use super::document::{subheading, text, Block, Table};
+use super::document::{code, link, subheading, text, Block, Table};
+use crate::audit::figure::FigureId;
 use crate::audit::rounding::pm;
+use crate::audit::rounding::sig;
+use crate::experiments::fire_reference::CapRow;
 use crate::experiments::fire_step::{FireStepRow, SETTINGS};
 use crate::experiments::packing_cost::{n_slope, CostRow, ScheduleRow};
 use crate::experiments::scene::{Scene, EMBEDDED};
@@ -278,6 +281,54 @@ pub fn fire_step_section(rows: &[FireStepRow]) -> Vec<Block> {
             "The same two relaxations of an annealed 6700-disk packing at the paper's P_init (perturbed by 0.002 D; the Fig. 3b ring at f2 = 1e-4) with several initial steps dt and caps dt_max, each against the default (dt = {dt}, dt_max = {dt_max}): {}",
             fire_step_conclusion(rows)
         ))]),
+        Block::Table(t),
+    ]
+}
+
+/// FIRE against the reference (the committed `reference/fire_reference.csv`): per cap on FIRE's
+/// largest step, the share of its relaxations in the inherent state, α and B of FIRE and of the
+/// overdamped flow on the same relaxations, FIRE's iterations and CPU seconds; nothing without
+/// rows.
+pub fn fire_reference_section(rows: &[CapRow]) -> Vec<Block> {
+    if rows.is_empty() {
+        return Vec::new();
+    }
+    let mut t = Table::new(&[
+        "dt_max (cap)",
+        "in the inherent state",
+        "FIRE counts",
+        "α FIRE / flow",
+        "B FIRE / flow",
+        "dipolar fitted",
+        "FIRE iterations (mean, max)",
+        "FIRE CPU s per relaxation",
+    ]);
+    let pair = |a: Option<f64>, b: Option<f64>, digits: i32| match (a, b) {
+        (Some(a), Some(b)) => format!("{} / {}", sig(a, digits), sig(b, digits)),
+        _ => "n/a".into(),
+    };
+    for r in rows {
+        t.row([
+            format!("{} ({})", r.dt_max, r.fire_tmax),
+            format!("{} of {}", r.inherent, r.relaxations),
+            r.fire_counts.to_string(),
+            pair(r.alpha_fire, r.alpha_flow, 5),
+            pair(r.b_fire, r.b_flow, 4),
+            r.dipolar_fitted.to_string(),
+            format!("{:.0}, {}", r.iterations_mean, r.iterations_max),
+            sig(r.cpu_seconds, 2).to_string(),
+        ]);
+    }
+    let figure = FigureId::FireReference.name();
+    vec![
+        subheading("FIRE against the reference"),
+        Block::Paragraph(vec![
+            text("Fig. 3b's quick scene relaxed once by the overdamped flow (the inherent state of each start state) and once by FIRE per cap on its largest step, both with the ring frozen at the start state (reference/fire_reference.csv, "),
+            code("isojam fire-reference fig3b --quick"),
+            text("). α and B are the paper's regressions over the dipolar relaxations both count, printed to more digits than their standard error (in the committed file) so that the gap to the flow shows; the chart is "),
+            link(figure, format!("#{figure}")),
+            text("."),
+        ]),
         Block::Table(t),
     ]
 }

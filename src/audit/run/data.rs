@@ -158,15 +158,15 @@ pub struct AuditData {
     pub speed_accuracy: Vec<SpeedPoint>,
     /// FIRE's time step against cost: the committed `reference/fire_step.csv`.
     pub fire_step: Vec<FireStepRow>,
+    /// FIRE's largest step against the overdamped flow: the committed
+    /// `reference/fire_reference.csv`.
+    pub fire_reference: Vec<crate::experiments::fire_reference::CapRow>,
     /// Packing cost over N and Δφ: the committed `reference/packing_cost.csv`.
     pub packing_cost: Vec<CostRow>,
     /// Annealing schedules downstream: the committed `reference/anneal_schedule.csv`.
     pub anneal_schedule: Vec<ScheduleRow>,
-    /// Fig. 3b's quick scene against the overdamped flow: the committed
-    /// `reference/crosscheck_overdamped_fig3b_quick.csv`.
-    pub crosscheck_overdamped: Vec<PairRecord>,
-    /// Fig. 3b at paper size against LAMMPS: the committed `reference/crosscheck_lammps_fig3b.csv`.
-    pub crosscheck_lammps: Vec<PairRecord>,
+    /// The pairs of each committed crosscheck ([`crosscheck::COMMITTED`], in its order).
+    pub crosschecks: Vec<Vec<PairRecord>>,
     /// Fig. 3a: the force chains of the first Fig. 3b packing before and after that forcing.
     pub force_chains: Option<ForceChains>,
     /// α of Eq. 4 from the engine's own moduli on the first Fig. 3b packing.
@@ -211,10 +211,10 @@ impl AuditData {
             stability_map: Default::default(),
             speed_accuracy: Vec::new(),
             fire_step: Vec::new(),
+            fire_reference: Vec::new(),
             packing_cost: Vec::new(),
             anneal_schedule: Vec::new(),
-            crosscheck_overdamped: Vec::new(),
-            crosscheck_lammps: Vec::new(),
+            crosschecks: Vec::new(),
             force_chains: None,
             own_moduli_alpha: None,
             failures,
@@ -553,21 +553,19 @@ pub(super) fn finish(
             "reference/speed_accuracy.csv",
         )?,
         fire_step: fire_step::from_csv(fire_step::REFERENCE_CSV, "reference/fire_step.csv")?,
+        fire_reference: crate::io::csv_rows(
+            crate::experiments::fire_reference::REFERENCE_CSV,
+            crate::experiments::fire_reference::REFERENCE_FILE,
+        )?,
         packing_cost: crate::io::csv_rows(packing_cost::COST_CSV, "reference/packing_cost.csv")?,
         anneal_schedule: crate::io::csv_rows(
             packing_cost::SCHEDULE_CSV,
             "reference/anneal_schedule.csv",
         )?,
-        crosscheck_overdamped: crosscheck::read_crosscheck_csv(
-            crosscheck::OVERDAMPED_FIG3B_QUICK,
-            crosscheck::OVERDAMPED_FIG3B_QUICK_FILE,
-            crosscheck::Against::Overdamped,
-        )?,
-        crosscheck_lammps: crosscheck::read_crosscheck_csv(
-            crosscheck::LAMMPS_FIG3B,
-            crosscheck::LAMMPS_FIG3B_FILE,
-            crosscheck::Against::Lammps { ranks: 1 },
-        )?,
+        crosschecks: crosscheck::COMMITTED
+            .iter()
+            .map(|c| c.read())
+            .collect::<Result<_>>()?,
         force_chains,
         own_moduli_alpha,
         failures,

@@ -31,7 +31,9 @@ use std::path::Path;
 
 pub use super::run::{same_values, SAME_ABSOLUTE, SAME_RELATIVE};
 
+mod committed;
 mod starts;
+pub use committed::{Committed, COMMITTED};
 pub use starts::{Relaxed, Starts};
 
 /// The engine isojam's FIRE is checked against (`--engines isojam,ENGINE`).
@@ -504,21 +506,6 @@ struct CsvPair {
     )]
     tolerance_check: Option<Option<&'static str>>,
 }
-
-/// The committed crosscheck of Fig. 3b's quick scene against the overdamped flow (its path).
-pub const OVERDAMPED_FIG3B_QUICK_FILE: &str = "reference/crosscheck_overdamped_fig3b_quick.csv";
-
-/// Its text ([`read_crosscheck_csv`] with [`Against::Overdamped`]).
-pub const OVERDAMPED_FIG3B_QUICK: &str =
-    include_str!("../../../reference/crosscheck_overdamped_fig3b_quick.csv");
-
-/// The committed paper-size crosscheck of Fig. 3b against LAMMPS (issue 34): the default
-/// audit's three 6700-disk packings, every relaxation of the scene on its own path, one LAMMPS
-/// rank per relaxation.
-pub const LAMMPS_FIG3B_FILE: &str = "reference/crosscheck_lammps_fig3b.csv";
-
-/// Its text ([`read_crosscheck_csv`] with [`Against::Lammps`]).
-pub const LAMMPS_FIG3B: &str = include_str!("../../../reference/crosscheck_lammps_fig3b.csv");
 
 /// The termination a side records: its relaxation's, or `failed` (could not be measured).
 pub const FAILED: &str = "failed";

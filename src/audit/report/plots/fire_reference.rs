@@ -18,7 +18,8 @@ pub fn fire_reference(rows: &[CapRow]) -> Result<String, PlotError> {
     let (lo, hi) = shown.iter().fold((f64::MAX, f64::MIN), |(lo, hi), r| {
         (lo.min(r.cpu_seconds), hi.max(r.cpu_seconds))
     });
-    let (x0, x1) = Scale::Log.padded(lo, hi, 0.6);
+    // room on the right for the last point's label
+    let (x0, x1) = (Scale::Log.padded(lo, hi, 0.6).0, hi * 4.0);
     svg((760, 480), |root| {
         let mut chart = axes(
             root,
