@@ -303,26 +303,30 @@ fn ref700_scene() -> isojam::experiments::scene::Scene {
 }
 
 /// `fire-reference` on the four elastic relaxations of [`ref700_scene`] with caps 1 (no step
-/// growth) and 10 (the default): the minimum is unique there (see the crosscheck test above), so
-/// both caps must end every relaxation in the inherent state, with B within the same-minimum
+/// growth) and 10 (the default) on the frozen ring, and the default cap with the ring dynamic for
+/// 2000 evaluations: on the frozen ring the minimum is unique there (see the crosscheck test
+/// above), so both caps must end every relaxation in the inherent state, with B within the same-minimum
 /// tolerance of the flow's; FIRE without step growth must take more iterations
 /// than with it (its step never grows past the initial one); each row names its dt_max (the
 /// cap times Hertz's initial step 0.1).
 #[test]
 fn fire_reference_tables_each_cap_against_the_flow() {
-    use isojam::experiments::fire_reference::fire_reference;
+    use isojam::experiments::fire_reference::{fire_reference, settings};
+    use isojam::forcing::EdgeRule;
     let cache = tempfile::tempdir().unwrap();
-    let r = fire_reference(
-        &ref700_scene(),
-        false,
-        cache.path(),
-        &[1.0, 10.0],
-        &|_, _| {},
-    )
-    .unwrap();
-    assert_eq!(r.rows.len(), 2);
+    let grid = settings(&[1.0, 10.0], &[EdgeRule::DynamicThenFrozen(2000)]);
+    let r = fire_reference(&ref700_scene(), false, cache.path(), &grid, &|_, _| {}).unwrap();
+    assert_eq!(r.rows.len(), 3);
     assert!(r.flow_cpu_seconds > 0.0);
-    for (row, dt_max) in r.rows.iter().zip([0.1, 1.0]) {
+    let edges: Vec<&str> = r.rows.iter().map(|r| r.edge.as_str()).collect();
+    assert_eq!(edges, ["frozen", "frozen", "dynamic-then-frozen:2000"]);
+    // under the later freeze FIRE minimises another energy (the membership of its own moment
+    // 2000: at this soft packing a disk can cross the edge even at 1e-5), so only its shape is
+    // asserted: every relaxation converged with its ring intact
+    let later = &r.rows[2];
+    assert!((later.dt_max - 1.0).abs() < 1e-12);
+    assert_eq!((later.relaxations, later.fire_counts), (4, 4), "{later:?}");
+    for (row, dt_max) in r.rows[..2].iter().zip([0.1, 1.0]) {
         assert!((row.dt_max - dt_max).abs() < 1e-12, "{row:?}");
         assert_eq!((row.relaxations, row.inherent), (4, 4), "{row:?}");
         assert_eq!(row.share_inherent, 1.0);
@@ -347,7 +351,7 @@ fn fire_reference_tables_each_cap_against_the_flow() {
     let csv = isojam::io::csv_string(&r.rows).unwrap();
     assert_eq!(
         csv.lines().next().unwrap(),
-        "fire_tmax,dt_max,relaxations,fire_counts,flow_counts,inherent,share_inherent,\
+        "fire_tmax,dt_max,edge,relaxations,fire_counts,flow_counts,inherent,share_inherent,\
          alpha_fire,alpha_fire_stderr,alpha_flow,b_fire,b_flow,dipolar_fitted,iterations_mean,\
          iterations_max,cpu_seconds"
     );

@@ -3,15 +3,20 @@
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use isojam::experiments::fire_reference::{fire_reference, DEFAULT_TMAX, REFERENCE_FILE};
+use isojam::experiments::fire_reference::{
+    fire_reference, settings, DEFAULT_EDGES, DEFAULT_TMAX, REFERENCE_FILE,
+};
 use isojam::experiments::scene::Scene;
+use isojam::forcing::EdgeRule;
 use std::path::PathBuf;
 
 /// Relax every relaxation of a scene once by the overdamped flow (the inherent state of each
-/// start state) and once by FIRE per cap on its largest step (dt_max = TMAX × dt), all with the
-/// ring frozen at the start state, and tabulate per cap the share of FIRE's relaxations that end
-/// in the inherent state, α and B of both on the same relaxations, FIRE's iterations and CPU
-/// seconds per relaxation. Writes DIR/fire_reference.csv and DIR/fire_reference.svg.
+/// start state, the ring frozen at the start state) and once by FIRE per setting: each cap on
+/// its largest step (dt_max = TMAX × dt) with the ring frozen at the start, then each later
+/// freeze of the ring (--edges) at the default cap; tabulate per setting the share of FIRE's
+/// relaxations that end in the flow's minimum, α and B of both on the same relaxations, FIRE's
+/// iterations and CPU seconds per relaxation. Writes DIR/fire_reference.csv and
+/// DIR/fire_reference.svg.
 #[derive(Debug, Args)]
 pub struct FireReferenceArgs {
     /// Embedded scene name or scene TOML file.
@@ -26,6 +31,10 @@ pub struct FireReferenceArgs {
     /// FIRE's caps dt_max / dt (each finite and ≥ 1; LAMMPS's min_modify tmax).
     #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_TMAX.to_vec(), value_name = "LIST")]
     pub tmax: Vec<f64>,
+    /// FIRE's ring-edge rules at the default cap, each a later freeze than the flow's (at the
+    /// start state): dynamic-then-frozen:N, dynamic-until-still[:N] or dynamic.
+    #[arg(long, value_delimiter = ',', value_parser = super::args::edge, default_value = DEFAULT_EDGES, value_name = "LIST")]
+    pub edges: Vec<EdgeRule>,
     /// Output folder.
     #[arg(long, default_value = "out/fire_reference")]
     pub out: PathBuf,
@@ -52,7 +61,13 @@ pub fn run(a: &FireReferenceArgs, json: bool) -> anyhow::Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let r = fire_reference(&scene, a.quick, &cache, &a.tmax, &progress);
+    let r = fire_reference(
+        &scene,
+        a.quick,
+        &cache,
+        &settings(&a.tmax, &a.edges),
+        &progress,
+    );
     bar.finish_and_clear();
     let r = r?;
     let csv = isojam::io::csv_string(&r.rows)?;
@@ -60,17 +75,32 @@ pub fn run(a: &FireReferenceArgs, json: bool) -> anyhow::Result<()> {
     if let Some(root) = &a.record {
         isojam::io::write_atomic(&root.join(REFERENCE_FILE), csv.as_bytes())?;
         let protocol = format!(
-            "scene {}{}: every relaxation by the overdamped flow (default tolerances, the inherent state of each start state) and by FIRE at dt_max = tmax × dt for tmax in {:?}, both with the ring frozen at the start state and the scene's relative force tolerance; share_inherent = pairs in the same minimum (P_b, S_b within 1e-3 relative or 1e-9 absolute) over all pairs; α, B: the paper's regressions through the origin over the dipolar pairs both count; cpu_seconds: the process's CPU seconds per relaxation while FIRE ran, on {} cores (the flow: {:.3} s)",
+            "scene {}{}: every relaxation by the overdamped flow (default tolerances, the inherent state of each start state, the ring frozen at the start state) and by FIRE at dt_max = tmax × dt for tmax in {:?} with the ring frozen at the start state, then at tmax = 10 with the edge rules {}, all to the scene's relative force tolerance; share_inherent = pairs in the same minimum (P_b, S_b within 1e-3 relative or 1e-9 absolute) over all pairs; α, B: the paper's regressions through the origin over the dipolar pairs both count; cpu_seconds: the process's CPU seconds per relaxation while FIRE ran, on {} cores (the flow: {:.3} s)",
             r.scene,
             if r.quick { " (quick)" } else { "" },
             a.tmax,
+            a.edges
+                .iter()
+                .map(|e| e.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
             rayon::current_num_threads(),
             r.flow_cpu_seconds
         );
         let command = format!(
-            "isojam fire-reference {}{} --out out/fire_reference --record .",
+            "isojam fire-reference {}{} --tmax {} --edges {} --out out/fire_reference --record .",
             a.scene,
-            if a.quick { " --quick" } else { "" }
+            if a.quick { " --quick" } else { "" },
+            a.tmax
+                .iter()
+                .map(|t| t.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            a.edges
+                .iter()
+                .map(|e| e.to_string())
+                .collect::<Vec<_>>()
+                .join(",")
         );
         let record = isojam::provenance::record_of(root, REFERENCE_FILE, &protocol, &command)?;
         isojam::provenance::record_files(root, None, vec![record])?;
@@ -98,9 +128,10 @@ pub fn run(a: &FireReferenceArgs, json: bool) -> anyhow::Result<()> {
     let opt = |v: Option<f64>| v.map_or("n/a".into(), |v| format!("{v:.1}"));
     for c in &r.rows {
         println!(
-            "  tmax {:>5} (dt_max {:.3}): {} of {} in the inherent state, FIRE counts {}, α FIRE {} / flow {} on {} dipolar, {:.0} iterations (max {}), {:.3} CPU s per relaxation",
+            "  tmax {:>5} (dt_max {:.3}), {}: {} of {} in the inherent state, FIRE counts {}, α FIRE {} / flow {} on {} dipolar, {:.0} iterations (max {}), {:.3} CPU s per relaxation",
             c.fire_tmax,
             c.dt_max,
+            c.edge,
             c.inherent,
             c.relaxations,
             c.fire_counts,

@@ -1,13 +1,21 @@
 //! FIRE against the reference (`isojam fire-reference`, issue 37 item 4): how FIRE's largest
-//! step `dt_max` (`relax.fire_tmax`, a multiple of its initial step) changes the share of its
-//! relaxations that end in the inherent state — the overdamped flow's end state from the same
-//! start ([`Against::Overdamped`]: both with the ring frozen at the start state, so both
-//! minimise the same energy) — and the α and B of Eq. 2 they give, against FIRE's cost per
-//! relaxation. The flow relaxes every start state once; FIRE once per cap.
+//! step `dt_max` (`relax.fire_tmax`, a multiple of its initial step) and the moment its ring
+//! freezes change the share of its relaxations that end in the inherent state — the overdamped
+//! flow's end state from the same start ([`Against::Overdamped`], the ring frozen at the start
+//! state) — and the α and B of Eq. 2 they give, against FIRE's cost per relaxation. The flow
+//! relaxes every start state once; FIRE once per setting.
+//!
+//! With the ring frozen at the start ([`EdgeRule::Frozen`]) FIRE minimises the flow's energy, so
+//! `same_minimum` says FIRE reached that energy's inherent state. Under a later freeze FIRE's
+//! membership is the one of that moment of its own trajectory, which the flow does not share: it
+//! ends in a minimum of another energy, and `same_minimum` then says whether its stresses still
+//! agree with the frozen-ring reference (the flow takes only the frozen ring, so there is no
+//! reference of that energy).
 
 use super::crosscheck::{Against, Class, Pair, Side, Starts};
 use super::run::{paper_alpha, paper_b, Estimate, Kind};
 use super::scene::Scene;
+use crate::forcing::EdgeRule;
 use crate::{IsojamError, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -22,7 +30,36 @@ pub const REFERENCE_CSV: &str = include_str!("../../reference/fire_reference.csv
 /// (`dt_max` = 0.1, 0.25, 1 and 4 for Hertz).
 pub const DEFAULT_TMAX: [f64; 4] = [1.0, 2.5, 10.0, 40.0];
 
-/// One FIRE cap against the flow, on every start state of the scene (one row of
+/// One FIRE setting: its cap `relax.fire_tmax` and its ring-edge rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FireSetting {
+    pub tmax: f64,
+    pub edge: EdgeRule,
+}
+
+/// The study's settings: each cap of `tmax` with the ring frozen at the start, then each edge
+/// rule of `edges` at the default cap (10).
+pub fn settings(tmax: &[f64], edges: &[EdgeRule]) -> Vec<FireSetting> {
+    let frozen = tmax.iter().map(|&tmax| FireSetting {
+        tmax,
+        edge: EdgeRule::Frozen,
+    });
+    let freezes = edges.iter().map(|&edge| FireSetting {
+        tmax: DEFAULT_CAP,
+        edge,
+    });
+    frozen.chain(freezes).collect()
+}
+
+/// FIRE's default cap (`dt_max` = 10 dt, LAMMPS's `tmax`).
+pub const DEFAULT_CAP: f64 = 10.0;
+
+/// The later freezes the study runs unless told: the path variants' moments (2000, 5000) and the
+/// scene default's limit.
+pub const DEFAULT_EDGES: &str =
+    "dynamic-then-frozen:2000,dynamic-then-frozen:5000,dynamic-then-frozen:20000";
+
+/// One FIRE setting against the flow, on every start state of the scene (one row of
 /// `fire_reference.csv`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CapRow {
@@ -30,6 +67,8 @@ pub struct CapRow {
     pub fire_tmax: f64,
     /// FIRE's largest step.
     pub dt_max: f64,
+    /// FIRE's ring-edge rule (`frozen`: the flow's; else when its membership freezes).
+    pub edge: String,
     /// Relaxation pairs (start states).
     pub relaxations: usize,
     /// Those FIRE counts (converged with the ring intact), those the flow counts.
@@ -66,48 +105,44 @@ pub struct FireReference {
 }
 
 /// Runs the study on `scene` (its `[quick]` variant when `quick`, packings under `cache`) for
-/// each cap in `tmax` (each ≥ 1, as `relax.fire_tmax`).
+/// each FIRE setting (caps ≥ 1, as `relax.fire_tmax`; [`settings`]).
 pub fn fire_reference(
     scene: &Scene,
     quick: bool,
     cache: &Path,
-    tmax: &[f64],
+    settings: &[FireSetting],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<FireReference> {
-    if tmax.is_empty() {
+    if settings.is_empty() {
         return Err(IsojamError::invalid(
             "tmax",
             "(none)",
-            "at least one cap ≥ 1",
+            "at least one cap ≥ 1 or edge rule",
         ));
     }
-    let mut caps = Vec::with_capacity(tmax.len());
-    for &t in tmax {
-        let mut s = scene.clone();
-        s.relax.fire_tmax = Some(t);
-        // the scene's own check of the cap (finite, ≥ 1)
-        s.validate()?;
-        caps.push(s);
+    let mut fires = Vec::with_capacity(settings.len());
+    for f in settings {
+        let mut s = scene.variant(quick);
+        s.relax.fire_tmax = Some(f.tmax);
+        let (mut fire, _) = Against::Overdamped.scenes(&s);
+        fire.set_edge(f.edge);
+        // the scene's own checks of the cap (finite, ≥ 1) and of the edge rule
+        fire.validate()?;
+        fires.push(fire);
     }
     let (_, flow) = Against::Overdamped.scenes(&scene.variant(quick));
     let starts = Starts::of(&flow, quick, cache)?;
-    let stages = tmax.len() + 1;
+    let stages = settings.len() + 1;
     let flow_run = starts.relax(&flow, &|_| None, &|d, n| progress(d, stages * n));
     let per = |cpu: Option<f64>| cpu.unwrap_or(0.0) / starts.relaxations().max(1) as f64;
-    let mut rows = Vec::with_capacity(tmax.len());
-    for (k, cap) in caps.iter().enumerate() {
-        let (fire, _) = Against::Overdamped.scenes(&cap.variant(quick));
-        let own = starts.relax(&fire, &|_| None, &|d, n| {
+    let mut rows = Vec::with_capacity(settings.len());
+    for (k, (fire, f)) in fires.iter().zip(settings).enumerate() {
+        let own = starts.relax(fire, &|_| None, &|d, n| {
             progress((k + 1) * n + d, stages * n)
         });
-        let pairs = starts.pairs((&fire, &own), (&flow, &flow_run))?;
-        let spec = super::run::response_spec(&fire, starts.law(), 1.0, 0.0, 0.0);
-        rows.push(cap_row(
-            tmax[k],
-            spec.fire.dt_max,
-            &pairs,
-            per(own.cpu_seconds),
-        ));
+        let pairs = starts.pairs((fire, &own), (&flow, &flow_run))?;
+        let spec = super::run::response_spec(fire, starts.law(), 1.0, 0.0, 0.0);
+        rows.push(cap_row(f, spec.fire.dt_max, &pairs, per(own.cpu_seconds)));
     }
     Ok(FireReference {
         scene: scene.name.clone(),
@@ -117,8 +152,8 @@ pub fn fire_reference(
     })
 }
 
-/// One cap's row from its pairs against the flow.
-fn cap_row(fire_tmax: f64, dt_max: f64, pairs: &[Pair], cpu_seconds: f64) -> CapRow {
+/// One setting's row from its pairs against the flow.
+fn cap_row(f: &FireSetting, dt_max: f64, pairs: &[Pair], cpu_seconds: f64) -> CapRow {
     let count = |f: fn(Class) -> bool| pairs.iter().filter(|p| f(p.class)).count();
     let iterations: Vec<usize> = pairs
         .iter()
@@ -141,8 +176,9 @@ fn cap_row(fire_tmax: f64, dt_max: f64, pairs: &[Pair], cpu_seconds: f64) -> Cap
     let value = |e: Option<Estimate>| e.map(|e| e.value);
     let inherent = count(|c| c == Class::SameMinimum);
     CapRow {
-        fire_tmax,
+        fire_tmax: f.tmax,
         dt_max,
+        edge: f.edge.to_string(),
         relaxations: pairs.len(),
         fire_counts: count(Class::isojam_counts),
         flow_counts: count(Class::other_counts),

@@ -295,7 +295,8 @@ pub fn fire_reference_section(rows: &[CapRow]) -> Vec<Block> {
     }
     let mut t = Table::new(&[
         "dt_max (cap)",
-        "in the inherent state",
+        "ring edge",
+        "in the flow's minimum",
         "FIRE counts",
         "α FIRE / flow",
         "B FIRE / flow",
@@ -310,6 +311,7 @@ pub fn fire_reference_section(rows: &[CapRow]) -> Vec<Block> {
     for r in rows {
         t.row([
             format!("{} ({})", r.dt_max, r.fire_tmax),
+            r.edge.clone(),
             format!("{} of {}", r.inherent, r.relaxations),
             r.fire_counts.to_string(),
             pair(r.alpha_fire, r.alpha_flow, 5),
@@ -323,7 +325,7 @@ pub fn fire_reference_section(rows: &[CapRow]) -> Vec<Block> {
     vec![
         subheading("FIRE against the reference"),
         Block::Paragraph(vec![
-            text("Fig. 3b's quick scene relaxed once by the overdamped flow (the inherent state of each start state) and once by FIRE per cap on its largest step, both with the ring frozen at the start state (reference/fire_reference.csv, "),
+            text("Fig. 3b's quick scene relaxed once by the overdamped flow (the inherent state of each start state, the ring frozen at the start state) and once by FIRE per setting: each cap on its largest step with the ring frozen at the start (the flow's energy: the same minimum is the inherent state), then the default cap with the ring's membership dynamic until a later freeze (FIRE then ends in a minimum of that moment's energy, which the flow does not share: the same minimum says its stresses still agree with the frozen-ring reference) (reference/fire_reference.csv, "),
             code("isojam fire-reference fig3b --quick"),
             text("). α and B are the paper's regressions over the dipolar relaxations both count, printed to more digits than their standard error (in the committed file) so that the gap to the flow shows; the chart is "),
             link(figure, format!("#{figure}")),

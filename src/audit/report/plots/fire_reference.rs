@@ -23,13 +23,13 @@ pub fn fire_reference(rows: &[CapRow]) -> Result<String, PlotError> {
     svg((760, 480), |root| {
         let mut chart = axes(
             root,
-            "FIRE against the overdamped flow: cost and the inherent state",
+            "FIRE against the overdamped flow: cost and the flow's minimum",
             (
                 &Axis::log("FIRE CPU seconds per relaxation"),
                 (x0..x1).log_scale(),
             ),
             (
-                &Axis::linear("share of relaxations in the inherent state"),
+                &Axis::linear("share of relaxations in the flow's minimum"),
                 0.0..1.05,
             ),
         )?;
@@ -39,13 +39,23 @@ pub fn fire_reference(rows: &[CapRow]) -> Result<String, PlotError> {
                     (Some(a), Some(b)) => format!(", α − α_flow = {:+.0}", a - b),
                     _ => String::new(),
                 };
-                let label = format!("dt_max {}{gap}", r.dt_max);
+                let frozen = r.edge == "frozen";
+                let label = if frozen {
+                    format!("dt_max {}{gap}", r.dt_max)
+                } else {
+                    format!("{}{gap}", r.edge)
+                };
+                let marker: DynElement<_, _> = if frozen {
+                    Circle::new((0, 0), 5, BLUE.filled()).into_dyn()
+                } else {
+                    TriangleMarker::new((0, 0), 7, RED.filled()).into_dyn()
+                };
                 EmptyElement::at((r.cpu_seconds, r.share_inherent))
-                    + Circle::new((0, 0), 5, BLUE.filled())
+                    + marker
                     + Text::new(label, (8, -14), ("sans-serif", 11).into_font())
             }))
             .map_err(err)?
-            .label("one FIRE cap (dt_max = tmax × dt); the flow relaxes each start state once")
+            .label("● a FIRE cap (dt_max = tmax × dt), ring frozen at the start as the flow's; ▲ the default cap, ring frozen later (another energy); the flow relaxes each start state once")
             .legend(|(x, y)| Circle::new((x + 9, y), 5, BLUE.filled()));
         chart
             .configure_series_labels()
