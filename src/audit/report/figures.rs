@@ -48,6 +48,13 @@ pub fn draw_all(d: &AuditData) -> Vec<(&'static str, Result<String, PlotError>)>
         .collect()
 }
 
+/// The figure of committed crosscheck `k` ([`crate::experiments::crosscheck::COMMITTED`]).
+fn committed_crosscheck(d: &AuditData, k: usize) -> Result<String, PlotError> {
+    let c = &crate::experiments::crosscheck::COMMITTED[k];
+    let pairs = d.crosschecks.get(k).map_or(&[][..], |p| &p[..]);
+    plots::crosscheck_pair_differences(c.scene, c.against, pairs)
+}
+
 #[cfg(test)]
 mod tests {
     use crate::audit::figure::FIGURES;
@@ -66,11 +73,4 @@ mod tests {
             assert!(!FIGURES[..k].contains(name), "{name} twice");
         }
     }
-}
-
-/// The figure of committed crosscheck `k` ([`crate::experiments::crosscheck::COMMITTED`]).
-fn committed_crosscheck(d: &AuditData, k: usize) -> Result<String, PlotError> {
-    let c = &crate::experiments::crosscheck::COMMITTED[k];
-    let pairs = d.crosschecks.get(k).map_or(&[][..], |p| &p[..]);
-    plots::crosscheck_pair_differences(c.scene, c.against, pairs)
 }
