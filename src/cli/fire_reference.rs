@@ -128,7 +128,7 @@ pub fn run(a: &FireReferenceArgs, json: bool) -> anyhow::Result<()> {
     let opt = |v: Option<f64>| v.map_or("n/a".into(), |v| format!("{v:.1}"));
     for c in &r.rows {
         println!(
-            "  tmax {:>5} (dt_max {:.3}), {}: {} of {} in the inherent state, FIRE counts {}, α FIRE {} / flow {} on {} dipolar, {:.0} iterations (max {}), {:.3} CPU s per relaxation",
+            "  tmax {:>5} (dt_max {:.3}), {}: {} of {} in the flow's minimum, FIRE counts {}, α FIRE {} / flow {} on {} dipolar, {:.0} iterations (max {}), {:.3} CPU s per relaxation",
             c.fire_tmax,
             c.dt_max,
             c.edge,
