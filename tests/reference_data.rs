@@ -21,11 +21,12 @@ fn root() -> &'static Path {
 }
 
 /// Hand-written files of `reference/`, not generated data (no record).
-const HAND_WRITTEN: [&str; 4] = [
+const HAND_WRITTEN: [&str; 5] = [
     "reference/README.md",
     "reference/PROVENANCE.json",
     "reference/paper_claims.toml",
     "reference/fig3b_overdamped_paper.toml",
+    "reference/fig3b_lammps_paper.toml",
 ];
 
 /// Every file under `reference/`, as a path from the repository root, sorted.
@@ -426,55 +427,61 @@ fn decided_claims_are_todays_decide_claims() {
     assert!(k >= 3, "decided on {k} packings");
 }
 
-/// Every committed crosscheck reads back (its classes are crosscheck's own), and the paper-size
-/// one against the overdamped flow holds exactly the relaxations of the scene file its record's
-/// command names (each amplitude of `reference/fig3b_overdamped_paper.toml`, both signs, on its
-/// one packing), so the file and the scene cannot drift apart.
+/// Every committed crosscheck reads back (its classes are crosscheck's own), and each paper-size
+/// one holds exactly the relaxations of the scene file its record's command names (each
+/// amplitude, both signs, on each listed packing), so the file and the scene cannot drift apart.
 #[test]
 fn committed_crosschecks_read_back_and_match_their_scene() {
     use isojam::experiments::crosscheck::COMMITTED;
     use isojam::experiments::run::Kind;
     for c in &COMMITTED {
         let pairs = c.read().unwrap_or_else(|e| panic!("{}: {e}", c.file));
+        assert!(!pairs.is_empty(), "{}", c.file);
         assert!(record(c.file).command.contains("crosscheck"), "{}", c.file);
         for p in &pairs {
             assert!(p.amplitude > 0.0, "{}: {p:?}", c.file);
         }
     }
-    let paper = COMMITTED
-        .iter()
-        .find(|c| c.file == "reference/crosscheck_overdamped_fig3b_paper.csv")
-        .expect("listed");
-    let scene_file = "reference/fig3b_overdamped_paper.toml";
-    assert!(record(paper.file).command.contains(scene_file));
-    let scene =
-        isojam::experiments::scene::Scene::load(root().join(scene_file).to_str().unwrap()).unwrap();
-    let mut want: Vec<(Kind, i64)> = Vec::new();
-    for (kind, amps) in [
-        (Kind::Dipolar, &scene.forcing.dipolar),
-        (Kind::Isotropic, &scene.forcing.isotropic),
+    for (file, scene_file) in [
+        (
+            "reference/crosscheck_overdamped_fig3b_paper.csv",
+            "reference/fig3b_overdamped_paper.toml",
+        ),
+        (
+            "reference/crosscheck_lammps_fig3b.csv",
+            "reference/fig3b_lammps_paper.toml",
+        ),
     ] {
-        for a in amps.iter() {
-            assert!(*a >= 1e-4, "{scene_file}: {a}");
-            for sign in [1.0, -1.0] {
-                want.push((kind, (sign * a * 1e9).round() as i64));
+        assert!(record(file).command.contains(scene_file), "{file}");
+        let path = root().join(scene_file);
+        let scene = isojam::experiments::scene::Scene::load(path.to_str().unwrap()).unwrap();
+        let mut want: Vec<(u64, Kind, i64)> = Vec::new();
+        for &seed in &scene.packing.seeds {
+            for (kind, amps) in [
+                (Kind::Dipolar, &scene.forcing.dipolar),
+                (Kind::Isotropic, &scene.forcing.isotropic),
+            ] {
+                for a in amps.iter() {
+                    for sign in [1.0, -1.0] {
+                        want.push((seed, kind, (sign * a * 1e9).round() as i64));
+                    }
+                }
             }
         }
+        let mut got: Vec<(u64, Kind, i64)> = rows(file)
+            .iter()
+            .map(|r| {
+                let (f0, f2) = (num(r, "f0"), num(r, "f2"));
+                let seed = num(r, "seed") as u64;
+                if f2 == 0.0 {
+                    (seed, Kind::Isotropic, (f0 * 1e9).round() as i64)
+                } else {
+                    (seed, Kind::Dipolar, (f2 * 1e9).round() as i64)
+                }
+            })
+            .collect();
+        want.sort();
+        got.sort();
+        assert_eq!(got, want, "{file} against {scene_file}");
     }
-    let rows = rows(paper.file);
-    let mut got: Vec<(Kind, i64)> = rows
-        .iter()
-        .map(|r| {
-            let (f0, f2) = (num(r, "f0"), num(r, "f2"));
-            assert_eq!(num(r, "seed"), 1.0);
-            if f2 == 0.0 {
-                (Kind::Isotropic, (f0 * 1e9).round() as i64)
-            } else {
-                (Kind::Dipolar, (f2 * 1e9).round() as i64)
-            }
-        })
-        .collect();
-    want.sort();
-    got.sort();
-    assert_eq!(got, want, "{} against {scene_file}", paper.file);
 }

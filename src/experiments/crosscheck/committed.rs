@@ -31,8 +31,9 @@ impl Committed {
 }
 
 /// The committed crosschecks, in report order: Fig. 3b's quick scene against the overdamped
-/// flow; Fig. 3b at paper size against LAMMPS (issue 34: the default audit's three 6700-disk
-/// packings, every relaxation on its own path, one rank each); one Fig. 3b packing at paper size
+/// flow; Fig. 3b at paper size against LAMMPS (issue 34: the default audit's 6700-disk packings
+/// that `reference/fig3b_lammps_paper.toml` lists, every relaxation on its own path, one rank
+/// each); one Fig. 3b packing at paper size
 /// against the overdamped flow at every |f| ≥ 1e-4 (issue 37).
 pub const COMMITTED: [Committed; 3] = [
     Committed {
@@ -50,7 +51,7 @@ pub const COMMITTED: [Committed; 3] = [
         against: Against::Lammps { ranks: 1 },
         scene: "fig3b",
         title: "Where the minimisers part at paper size: Fig. 3b with isojam and LAMMPS",
-        command: "isojam crosscheck fig3b --packings <the default audit's packings>",
+        command: "isojam crosscheck reference/fig3b_lammps_paper.toml",
         engines: "LAMMPS (min_style fire, one rank) from the same start state, ring, amplitudes, edge rule and absolute force threshold, each end state measured with isojam's observables; each engine on its own path (no path variants)",
     },
     Committed {
