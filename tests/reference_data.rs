@@ -437,7 +437,13 @@ fn committed_crosschecks_read_back_and_match_their_scene() {
     for c in &COMMITTED {
         let pairs = c.read().unwrap_or_else(|e| panic!("{}: {e}", c.file));
         assert!(!pairs.is_empty(), "{}", c.file);
-        assert!(record(c.file).command.contains("crosscheck"), "{}", c.file);
+        // the command the report prints is the one that made the file
+        assert!(
+            record(c.file).command.contains(c.command),
+            "{}: {}",
+            c.file,
+            c.command
+        );
         for p in &pairs {
             assert!(p.amplitude > 0.0, "{}: {p:?}", c.file);
         }

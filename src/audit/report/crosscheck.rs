@@ -57,10 +57,11 @@ pub fn section(c: &Crosscheck) -> Vec<Block> {
 /// What the section compares: the pairs, the two engines and the classes.
 fn engines(c: &Crosscheck, packings: usize) -> Spans {
     let mut spans = vec![text(format!(
-        "Every relaxation of the scene{} ({} pairs on {} packings) from the same start state, ",
+        "Every relaxation of the scene{} ({} pairs on {} packing{}) from the same start state, ",
         if c.quick { "'s quick variant" } else { "" },
         c.pairs.len(),
         packings,
+        if packings == 1 { "" } else { "s" }
     ))];
     match c.against {
         Against::Lammps { ranks } => {
@@ -144,10 +145,11 @@ pub fn reference_section(c: &Committed, pairs: &[PairRecord], figure: FigureId) 
         heading(c.title),
         Block::Paragraph(vec![
             text(format!(
-                "The committed crosscheck {} ({} pairs on {} packings, ",
+                "The committed crosscheck {} ({} pairs on {} packing{}, ",
                 c.file,
                 pairs.len(),
-                packings.len()
+                packings.len(),
+                if packings.len() == 1 { "" } else { "s" }
             )),
             code(c.command),
             text(format!(

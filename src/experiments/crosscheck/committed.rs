@@ -60,7 +60,7 @@ pub const COMMITTED: [Committed; 3] = [
         against: Against::Overdamped,
         scene: "fig3b (N = 6700, |f| ≥ 1e-4)",
         title: "Where FIRE leaves the inherent state at paper size: one Fig. 3b packing against the overdamped flow",
-        command: "isojam crosscheck reference/scenes/fig3b_overdamped_paper.toml --engines isojam,overdamped",
+        command: "isojam crosscheck reference/fig3b_overdamped_paper.toml --engines isojam,overdamped",
         engines: "the overdamped flow dx/dt = F(x) from the same start state (the first 6700-disk Fig. 3b packing, every amplitude |f| ≥ 1e-4), both with the ring frozen at the start state; the flow's end state is the inherent state of the start state",
     },
 ];
