@@ -4,7 +4,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use isojam::experiments::fire_reference::{
-    fire_reference, settings, DEFAULT_EDGES, DEFAULT_TMAX, REFERENCE_FILE,
+    fire_reference, settings, DEFAULT_CAPS, DEFAULT_EDGES, REFERENCE_FILE,
 };
 use isojam::experiments::scene::Scene;
 use isojam::forcing::EdgeRule;
@@ -29,7 +29,7 @@ pub struct FireReferenceArgs {
     #[arg(long)]
     pub packings: Option<PathBuf>,
     /// FIRE's caps dt_max / dt (each finite and ≥ 1; LAMMPS's min_modify tmax).
-    #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_TMAX.to_vec(), value_name = "LIST")]
+    #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_CAPS.to_vec(), value_name = "LIST")]
     pub tmax: Vec<f64>,
     /// FIRE's ring-edge rules at the default cap, each a later freeze than the flow's (at the
     /// start state): dynamic-then-frozen:N, dynamic-until-still[:N] or dynamic.

@@ -28,7 +28,7 @@ pub const REFERENCE_CSV: &str = include_str!("../../reference/fire_reference.csv
 
 /// The caps the study runs unless told: no growth (1), 2.5, today's default (10) and 40
 /// (`dt_max` = 0.1, 0.25, 1 and 4 for Hertz).
-pub const DEFAULT_TMAX: [f64; 4] = [1.0, 2.5, 10.0, 40.0];
+pub const DEFAULT_CAPS: [f64; 4] = [1.0, 2.5, 10.0, 40.0];
 
 /// One FIRE setting: its cap `relax.fire_tmax` and its ring-edge rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,21 +38,18 @@ pub struct FireSetting {
 }
 
 /// The study's settings: each cap of `tmax` with the ring frozen at the start, then each edge
-/// rule of `edges` at the default cap (10).
+/// rule of `edges` at FIRE's default cap ([`crate::minimise::fire::DEFAULT_TMAX`]).
 pub fn settings(tmax: &[f64], edges: &[EdgeRule]) -> Vec<FireSetting> {
     let frozen = tmax.iter().map(|&tmax| FireSetting {
         tmax,
         edge: EdgeRule::Frozen,
     });
     let freezes = edges.iter().map(|&edge| FireSetting {
-        tmax: DEFAULT_CAP,
+        tmax: crate::minimise::fire::DEFAULT_TMAX,
         edge,
     });
     frozen.chain(freezes).collect()
 }
-
-/// FIRE's default cap (`dt_max` = 10 dt, LAMMPS's `tmax`).
-pub const DEFAULT_CAP: f64 = 10.0;
 
 /// The later freezes the study runs unless told: the path variants' moments (2000, 5000) and the
 /// scene default's limit.

@@ -50,6 +50,9 @@ impl Default for FireParams {
     }
 }
 
+/// FIRE's default cap on its step, `dt_max / dt` (LAMMPS's `min_modify tmax` default).
+pub const DEFAULT_TMAX: f64 = 10.0;
+
 impl FireParams {
     /// Default initial step of a law. Hertz: 0.1 (contact stiffness `1.5 sqrt(R δ)` ≈ 0.1–0.3
     /// keeps `dt_max = 1` inside the stability limit). Harmonic: 0.04, since `k = 1` with the
@@ -70,7 +73,7 @@ impl FireParams {
     pub fn with_dt(dt: f64) -> Self {
         FireParams {
             dt,
-            dt_max: 10.0 * dt,
+            dt_max: DEFAULT_TMAX * dt,
             dt_min: 0.02 * dt,
             n_delay: 20,
             f_inc: 1.1,
