@@ -12,8 +12,8 @@
 //! agree with the frozen-ring reference (the flow takes only the frozen ring, so there is no
 //! reference of that energy).
 
-use super::crosscheck::{Against, Class, Pair, Side, Starts};
-use super::run::{paper_alpha, paper_b, Estimate, Kind};
+use super::crosscheck::{dipolar_fit, Against, Class, Counts, Pair, PairRecord, Starts};
+use super::run::Estimate;
 use super::scene::Scene;
 use crate::forcing::EdgeRule;
 use crate::{IsojamError, Result};
@@ -157,19 +157,11 @@ fn cap_row(f: &FireSetting, dt_max: f64, pairs: &[Pair], cpu_seconds: f64) -> Ca
         .filter_map(|p| p.isojam.as_ref().ok())
         .map(|r| r.response.relaxation.iterations)
         .collect();
-    let both: Vec<&Pair> = pairs
-        .iter()
-        .filter(|p| p.kind == Kind::Dipolar && p.class.both_count())
-        .collect();
-    let fit = |side: fn(&Pair) -> &Side| {
-        let v: Vec<[f64; 3]> = both.iter().map(|p| stress(side(p))).collect();
-        let s_l: Vec<f64> = v.iter().map(|x| x[0]).collect();
-        let dp: Vec<f64> = v.iter().map(|x| x[1]).collect();
-        let s_b: Vec<f64> = v.iter().map(|x| x[2]).collect();
-        (paper_alpha(&s_l, &dp), paper_b(&s_l, &s_b))
-    };
-    let (alpha_fire, b_fire) = fit(|p| &p.isojam);
-    let (alpha_flow, b_flow) = fit(|p| &p.other);
+    let records: Vec<PairRecord> = pairs.iter().map(Pair::record).collect();
+    let all: Vec<&PairRecord> = records.iter().collect();
+    let both: Counts = |p| p.class.both_count();
+    let (alpha_fire, b_fire, dipolar_fitted) = dipolar_fit(&all, |p| p.isojam, both);
+    let (alpha_flow, b_flow, _) = dipolar_fit(&all, |p| p.other, both);
     let value = |e: Option<Estimate>| e.map(|e| e.value);
     let inherent = count(|c| c == Class::SameMinimum);
     CapRow {
@@ -186,19 +178,9 @@ fn cap_row(f: &FireSetting, dt_max: f64, pairs: &[Pair], cpu_seconds: f64) -> Ca
         alpha_flow: value(alpha_flow),
         b_fire: value(b_fire),
         b_flow: value(b_flow),
-        dipolar_fitted: both.len(),
+        dipolar_fitted,
         iterations_mean: iterations.iter().sum::<usize>() as f64 / iterations.len().max(1) as f64,
         iterations_max: iterations.iter().copied().max().unwrap_or(0),
         cpu_seconds,
     }
-}
-
-/// `[S_l, P_b − P_l, S_b]` of a side that counts (so was measured).
-fn stress(s: &Side) -> [f64; 3] {
-    let q = &s
-        .as_ref()
-        .expect("a side that counts was measured")
-        .response
-        .stress;
-    [q.s_l, q.p_b - q.p_l, q.s_b]
 }

@@ -11,11 +11,11 @@ use super::plots::crosscheck_differences;
 use crate::audit::figure::FigureId;
 use crate::audit::rounding::sig;
 use crate::experiments::crosscheck::{
-    class_table as count, seconds_per_relaxation, Against, Class, Committed, Crosscheck,
-    PairRecord, SAME_ABSOLUTE, SAME_RELATIVE,
+    class_table as count, dipolar_fit, seconds_per_relaxation, Against, Class, Committed, Counts,
+    Crosscheck, PairRecord, Pick, SAME_ABSOLUTE, SAME_RELATIVE,
 };
 use crate::experiments::fit::mean_se;
-use crate::experiments::run::{paper_alpha, paper_b, Estimate, GroupFit, Kind};
+use crate::experiments::run::{Estimate, GroupFit, Kind};
 
 /// The name of the section's figure (`crosscheck.svg`).
 pub const FIGURE: &str = "crosscheck";
@@ -208,11 +208,6 @@ fn inherent_share(pairs: &[PairRecord]) -> Table {
     t
 }
 
-/// Picks one side's `[P_l, S_l, P_b, S_b]` from a pair.
-type Pick = fn(&PairRecord) -> Option<[f64; 4]>;
-/// Whether a pair's side counts under a reading.
-type Counts = fn(&PairRecord) -> bool;
-
 /// The readings of a committed crosscheck: (engine, which relaxations, its side, whether it
 /// counts): each engine over what it counts, over what both count and over every converged one
 /// (the counting rule `converged`).
@@ -255,24 +250,6 @@ fn readings(against: Against) -> [(&'static str, &'static str, Pick, Counts); 6]
             |p| p.converged.1,
         ),
     ]
-}
-
-/// α and B of Eq. 2 as the paper reads it (through the origin) over the dipolar pairs that
-/// count, on one side: `(α, B, relaxations fitted)`.
-fn dipolar_fit(
-    pairs: &[&PairRecord],
-    pick: Pick,
-    counts: Counts,
-) -> (Option<Estimate>, Option<Estimate>, usize) {
-    let got: Vec<[f64; 4]> = pairs
-        .iter()
-        .filter(|p| p.kind == Kind::Dipolar && counts(p))
-        .filter_map(|p| pick(p))
-        .collect();
-    let s_l: Vec<f64> = got.iter().map(|x| x[1]).collect();
-    let dp: Vec<f64> = got.iter().map(|x| x[2] - x[0]).collect();
-    let s_b: Vec<f64> = got.iter().map(|x| x[3]).collect();
-    (paper_alpha(&s_l, &dp), paper_b(&s_l, &s_b), got.len())
 }
 
 /// An estimate with its standard error, or `n/a`.

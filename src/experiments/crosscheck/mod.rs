@@ -20,7 +20,10 @@
 //! [`SAME_ABSOLUTE`] absolute, a *different minimum* otherwise.
 
 use super::engine::Engine;
-use super::run::{group_fits, FailedRelaxation, GroupFit, Kind, Row, SceneResult};
+use super::run::{
+    group_fits, outcome_row, paper_alpha, paper_b, Estimate, FailedRelaxation, GroupFit, Kind, Row,
+    SceneResult,
+};
 use super::scene::Scene;
 use crate::forcing::{EdgeRule, Method, ToleranceCheck};
 use crate::minimise::{OverdampedParams, Termination};
@@ -34,7 +37,7 @@ pub use super::run::{same_values, SAME_ABSOLUTE, SAME_RELATIVE};
 mod committed;
 mod starts;
 pub use committed::{Committed, COMMITTED};
-pub use starts::{Relaxed, Starts};
+pub use starts::{process_cpu_seconds, Relaxed, Starts};
 
 /// The engine isojam's FIRE is checked against (`--engines isojam,ENGINE`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -261,6 +264,29 @@ pub struct PairRecord {
     pub converged: (bool, bool),
 }
 
+/// Picks one side's `[P_l, S_l, P_b, S_b]` from a pair's record.
+pub type Pick = fn(&PairRecord) -> Option<[f64; 4]>;
+/// Whether a pair's side counts under a reading.
+pub type Counts = fn(&PairRecord) -> bool;
+
+/// α and B of Eq. 2 as the paper reads it (through the origin) over the dipolar pairs that
+/// count, on one side: `(α, B, relaxations fitted)`.
+pub fn dipolar_fit(
+    pairs: &[&PairRecord],
+    pick: Pick,
+    counts: Counts,
+) -> (Option<Estimate>, Option<Estimate>, usize) {
+    let got: Vec<[f64; 4]> = pairs
+        .iter()
+        .filter(|p| p.kind == Kind::Dipolar && counts(p))
+        .filter_map(|p| pick(p))
+        .collect();
+    let s_l: Vec<f64> = got.iter().map(|x| x[1]).collect();
+    let dp: Vec<f64> = got.iter().map(|x| x[2] - x[0]).collect();
+    let s_b: Vec<f64> = got.iter().map(|x| x[3]).collect();
+    (paper_alpha(&s_l, &dp), paper_b(&s_l, &s_b), got.len())
+}
+
 /// Pairs of each class, by kind and amplitude in increasing order: `(kind, amplitude, counts
 /// in the order of [`Class::ALL`])`.
 pub fn class_table(pairs: &[PairRecord]) -> Vec<(Kind, f64, [usize; 5])> {
@@ -416,24 +442,6 @@ impl Crosscheck {
     }
 }
 
-/// CPU seconds used so far by this process: its threads and its waited-for children
-/// (`utime + stime + cutime + cstime` of `/proc/self/stat`, in the kernel's clock ticks of
-/// 1/100 s, `USER_HZ` on Linux); `None` where there is no such file.
-pub fn process_cpu_seconds() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    // the fields after the command name (which may hold spaces) in parentheses; utime is the
-    // 14th field of the line, the 12th after the name
-    let rest = &stat[stat.rfind(')')? + 1..];
-    let ticks: Option<Vec<f64>> = rest
-        .split_whitespace()
-        .skip(11)
-        .take(4)
-        .map(|f| f.parse().ok())
-        .collect();
-    let ticks = ticks.filter(|t| t.len() == 4)?;
-    Some(ticks.iter().sum::<f64>() / 100.0)
-}
-
 /// Wall seconds per measured relaxation of a run (its rows: the seconds of a relaxation that
 /// could not be measured are not recorded), 0 without any.
 pub fn seconds_per_relaxation(s: &SceneResult) -> f64 {
@@ -476,6 +484,46 @@ pub fn crosscheck(
         other: starts.result(&theirs, other)?,
         pairs,
     })
+}
+
+impl Starts {
+    /// Every relaxation pair of isojam's scene and the second engine's, classified, in the
+    /// scene's order.
+    pub fn pairs(
+        &self,
+        isojam: (&Scene, &Relaxed),
+        other: (&Scene, &Relaxed),
+    ) -> Result<Vec<Pair>> {
+        let mut pairs = Vec::new();
+        for (job, t) in &self.share.jobs {
+            let p = self.have[job.packing].as_ref().expect("every packing had");
+            let side = |(sc, r): (&Scene, &Relaxed)| -> Result<Side> {
+                let s = r.steps[*t]
+                    .as_ref()
+                    .ok_or_else(|| IsojamError::MissingOutcomes {
+                        scene: sc.name.clone(),
+                        missing: 1,
+                    })?;
+                Ok(outcome_row(sc, p, job, s))
+            };
+            let (a, b) = (side(isojam)?, side(other)?);
+            let key = match &a {
+                Ok(r) => (r.seed, r.f0, r.f2, r.theta0),
+                Err(f) => (f.seed, f.f0, f.f2, f.theta0),
+            };
+            pairs.push(Pair {
+                seed: key.0,
+                f0: key.1,
+                f2: key.2,
+                theta0: key.3,
+                kind: job.kind,
+                class: classify(a.as_ref().ok(), b.as_ref().ok()),
+                isojam: a,
+                other: b,
+            });
+        }
+        Ok(pairs)
+    }
 }
 
 /// One row of `crosscheck.csv` (serde writes the columns in this order; the second engine's

@@ -1,10 +1,10 @@
 //! The start states a crosscheck's engines share and each engine's relaxations of them
-//! ([`Starts`]), paired and classified ([`Starts::pairs`]).
+//! ([`Starts`], [`Relaxed`]); the folder's face pairs and classifies them (`Starts::pairs`), so
+//! this file names nothing of the face.
 
-use super::{classify, process_cpu_seconds, Pair, Side};
 use crate::experiments::run::{
-    assemble, distinct_seeds, execute_at, make_packings, outcome_row, Outcome, Packings, Plan,
-    ScenePlan, SceneResult, Step,
+    assemble, distinct_seeds, execute_at, make_packings, Outcome, Packings, Plan, ScenePlan,
+    SceneResult, Step,
 };
 use crate::experiments::scene::Scene;
 use crate::packing::Packing;
@@ -14,9 +14,9 @@ use std::path::{Path, PathBuf};
 /// The start states the engines of a crosscheck share: the plan of isojam's scene (every
 /// engine's scene relaxes the same tasks: they differ only in how they relax) and its packings.
 pub struct Starts {
-    plan: Plan,
-    share: ScenePlan,
-    have: Vec<Option<Packing>>,
+    pub(super) plan: Plan,
+    pub(super) share: ScenePlan,
+    pub(super) have: Vec<Option<Packing>>,
     cache: PathBuf,
     quick: bool,
 }
@@ -24,8 +24,8 @@ pub struct Starts {
 /// One engine's relaxations of the shared start states: the outcomes, each task's step, and the
 /// CPU seconds of the process while they ran ([`process_cpu_seconds`]).
 pub struct Relaxed {
-    outcomes: Vec<(usize, Outcome)>,
-    steps: Vec<Option<Step>>,
+    pub(super) outcomes: Vec<(usize, Outcome)>,
+    pub(super) steps: Vec<Option<Step>>,
     pub cpu_seconds: Option<f64>,
 }
 
@@ -124,44 +124,6 @@ impl Starts {
         }
     }
 
-    /// Every relaxation pair of isojam's scene and the second engine's, classified, in the
-    /// scene's order.
-    pub fn pairs(
-        &self,
-        isojam: (&Scene, &Relaxed),
-        other: (&Scene, &Relaxed),
-    ) -> Result<Vec<Pair>> {
-        let mut pairs = Vec::new();
-        for (job, t) in &self.share.jobs {
-            let p = self.have[job.packing].as_ref().expect("every packing had");
-            let side = |(sc, r): (&Scene, &Relaxed)| -> Result<Side> {
-                let s = r.steps[*t]
-                    .as_ref()
-                    .ok_or_else(|| IsojamError::MissingOutcomes {
-                        scene: sc.name.clone(),
-                        missing: 1,
-                    })?;
-                Ok(outcome_row(sc, p, job, s))
-            };
-            let (a, b) = (side(isojam)?, side(other)?);
-            let key = match &a {
-                Ok(r) => (r.seed, r.f0, r.f2, r.theta0),
-                Err(f) => (f.seed, f.f0, f.f2, f.theta0),
-            };
-            pairs.push(Pair {
-                seed: key.0,
-                f0: key.1,
-                f2: key.2,
-                theta0: key.3,
-                kind: job.kind,
-                class: classify(a.as_ref().ok(), b.as_ref().ok()),
-                isojam: a,
-                other: b,
-            });
-        }
-        Ok(pairs)
-    }
-
     /// Scene `sc`'s run of the start states from its relaxations: rows, failures and fits.
     pub fn result(&self, sc: &Scene, r: Relaxed) -> Result<SceneResult> {
         let mut out = assemble(
@@ -174,4 +136,22 @@ impl Starts {
         out.quick = self.quick;
         Ok(out)
     }
+}
+
+/// CPU seconds used so far by this process: its threads and its waited-for children
+/// (`utime + stime + cutime + cstime` of `/proc/self/stat`, in the kernel's clock ticks of
+/// 1/100 s, `USER_HZ` on Linux); `None` where there is no such file.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // the fields after the command name (which may hold spaces) in parentheses; utime is the
+    // 14th field of the line, the 12th after the name
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let ticks: Option<Vec<f64>> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(4)
+        .map(|f| f.parse().ok())
+        .collect();
+    let ticks = ticks.filter(|t| t.len() == 4)?;
+    Some(ticks.iter().sum::<f64>() / 100.0)
 }
