@@ -313,6 +313,7 @@ fn empty_data_is_not_drawn() {
         "anneal_schedule",
         "crosscheck_overdamped",
         "crosscheck_lammps",
+        "crosscheck_lammps_quick",
         "crosscheck_overdamped_paper",
     ] {
         assert!(

@@ -21,12 +21,13 @@ fn root() -> &'static Path {
 }
 
 /// Hand-written files of `reference/`, not generated data (no record).
-const HAND_WRITTEN: [&str; 5] = [
+const HAND_WRITTEN: [&str; 6] = [
     "reference/README.md",
     "reference/PROVENANCE.json",
     "reference/paper_claims.toml",
     "reference/fig3b_overdamped_paper.toml",
     "reference/fig3b_lammps_paper.toml",
+    "reference/fig3b_lammps_quick6.toml",
 ];
 
 /// Every file under `reference/`, as a path from the repository root, sorted.
@@ -456,6 +457,10 @@ fn committed_crosschecks_read_back_and_match_their_scene() {
         (
             "reference/crosscheck_lammps_fig3b.csv",
             "reference/fig3b_lammps_paper.toml",
+        ),
+        (
+            "reference/crosscheck_lammps_fig3b_quick6.csv",
+            "reference/fig3b_lammps_quick6.toml",
         ),
     ] {
         assert!(record(file).command.contains(scene_file), "{file}");

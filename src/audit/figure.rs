@@ -24,6 +24,7 @@ pub enum FigureId {
     AnnealSchedule,
     CrosscheckOverdamped,
     CrosscheckLammps,
+    CrosscheckLammpsQuick,
     CrosscheckOverdampedPaper,
     FigS10a,
     FigS10d,
@@ -32,7 +33,7 @@ pub enum FigureId {
 
 impl FigureId {
     /// Every figure, in report order.
-    pub const ALL: [FigureId; 23] = [
+    pub const ALL: [FigureId; 24] = [
         FigureId::PressureScaling,
         FigureId::ContactScaling,
         FigureId::Fig3a,
@@ -52,6 +53,7 @@ impl FigureId {
         FigureId::AnnealSchedule,
         FigureId::CrosscheckOverdamped,
         FigureId::CrosscheckLammps,
+        FigureId::CrosscheckLammpsQuick,
         FigureId::CrosscheckOverdampedPaper,
         FigureId::FigS10a,
         FigureId::FigS10d,
@@ -80,6 +82,7 @@ impl FigureId {
             FigureId::AnnealSchedule => "anneal_schedule",
             FigureId::CrosscheckOverdamped => "crosscheck_overdamped",
             FigureId::CrosscheckLammps => "crosscheck_lammps",
+            FigureId::CrosscheckLammpsQuick => "crosscheck_lammps_quick",
             FigureId::CrosscheckOverdampedPaper => "crosscheck_overdamped_paper",
             FigureId::FigS10a => "fig_s10a",
             FigureId::FigS10d => "fig_s10d",

@@ -126,9 +126,10 @@ fn kind_name(kind: Kind) -> &'static str {
 
 /// The figure of each committed crosscheck ([`crate::experiments::crosscheck::COMMITTED`], in
 /// its order).
-pub const COMMITTED_FIGURES: [FigureId; 3] = [
+pub const COMMITTED_FIGURES: [FigureId; 4] = [
     FigureId::CrosscheckOverdamped,
     FigureId::CrosscheckLammps,
+    FigureId::CrosscheckLammpsQuick,
     FigureId::CrosscheckOverdampedPaper,
 ];
 

@@ -33,9 +33,10 @@ impl Committed {
 /// The committed crosschecks, in report order: Fig. 3b's quick scene against the overdamped
 /// flow; Fig. 3b at paper size against LAMMPS (issue 34: the default audit's 6700-disk packings
 /// that `reference/fig3b_lammps_paper.toml` lists, every relaxation on its own path, one rank
-/// each); one Fig. 3b packing at paper size
-/// against the overdamped flow at every |f| ≥ 1e-4 (issue 37).
-pub const COMMITTED: [Committed; 3] = [
+/// each); Fig. 3b's quick scene on six 1700-disk packings against LAMMPS (issue 34's figure
+/// over ≥ 6 packings per engine, `reference/fig3b_lammps_quick6.toml`); one Fig. 3b packing at
+/// paper size against the overdamped flow at every |f| ≥ 1e-4 (issue 37).
+pub const COMMITTED: [Committed; 4] = [
     Committed {
         file: "reference/crosscheck_overdamped_fig3b_quick.csv",
         text: include_str!("../../../reference/crosscheck_overdamped_fig3b_quick.csv"),
@@ -53,6 +54,15 @@ pub const COMMITTED: [Committed; 3] = [
         title: "Where the minimisers part at paper size: Fig. 3b with isojam and LAMMPS",
         command: "isojam crosscheck reference/fig3b_lammps_paper.toml",
         engines: "LAMMPS (min_style fire, one rank) from the same start state, ring, amplitudes, edge rule and absolute force threshold, each end state measured with isojam's observables; each engine on its own path (no path variants)",
+    },
+    Committed {
+        file: "reference/crosscheck_lammps_fig3b_quick6.csv",
+        text: include_str!("../../../reference/crosscheck_lammps_fig3b_quick6.csv"),
+        against: Against::Lammps { ranks: 1 },
+        scene: "fig3b (N = 1700, 6 packings)",
+        title: "Where the minimisers part over six packings: Fig. 3b's quick scene with isojam and LAMMPS",
+        command: "isojam crosscheck reference/fig3b_lammps_quick6.toml",
+        engines: "LAMMPS (min_style fire, one rank) from the same start state (six 1700-disk packings of Fig. 3b's quick scene), ring, amplitudes, edge rule and absolute force threshold, each end state measured with isojam's observables; each engine on its own path (no path variants)",
     },
     Committed {
         file: "reference/crosscheck_overdamped_fig3b_paper.csv",
