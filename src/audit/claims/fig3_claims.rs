@@ -4,7 +4,7 @@
 
 use super::measure::{
     describe, err_text, mean_se, measured, measured_over, packing_mean_measured, paper_estimate,
-    per_packing_values, spread_of,
+    path_sigma, per_packing_values, spread_of,
 };
 use super::record::{Input, Outcome, Unmeasured};
 use crate::experiments::fit::least_squares;
@@ -198,6 +198,7 @@ pub(super) fn theory_own_moduli(i: &Input) -> Outcome {
         ),
         spread_of(scene, &each),
     )
+    .map(|m| m.with_sigma_path(path_sigma(i, 0).map(|p| p / own.alpha)))
 }
 
 /// Under dipolar forcing, `P_b > |S_b|` once `|S_l| ≳ 1/α` (α the paper's value, from the

@@ -169,6 +169,27 @@ pub(super) fn ratio_of(a: Estimate, b: Estimate) -> Estimate {
     }
 }
 
+/// The path part of `a/b` ([`ratio_of`]) from the path parts `pa`, `pb` of its terms (first
+/// order, taken as independent); `None` when neither term was path-sampled.
+pub(super) fn ratio_path(
+    a: Estimate,
+    pa: Option<f64>,
+    b: Estimate,
+    pb: Option<f64>,
+) -> Option<f64> {
+    if pa.is_none() && pb.is_none() {
+        return None;
+    }
+    let rel = |p: Option<f64>, e: Estimate| p.unwrap_or(0.0) / e.value;
+    Some((a.value / b.value).abs() * rel(pa, a).hypot(rel(pb, b)))
+}
+
+/// The path part of `a − b` from the path parts of its terms (taken as independent); `None`
+/// when neither term was path-sampled.
+pub(super) fn difference_path(pa: Option<f64>, pb: Option<f64>) -> Option<f64> {
+    (pa.is_some() || pb.is_some()).then(|| pa.unwrap_or(0.0).hypot(pb.unwrap_or(0.0)))
+}
+
 /// The mean of `f` over each packing's rows, packing by packing (by seed).
 pub(super) fn packing_means(rows: &[&Row], f: impl Fn(&Row) -> f64) -> Vec<f64> {
     let seeds: std::collections::BTreeSet<u64> = rows.iter().map(|r| r.seed).collect();
@@ -191,4 +212,27 @@ pub(super) fn packing_mean_measured(
     let means = packing_means(rows, f);
     let (m, se) = mean_se(&means);
     measured_over(m, se, evidence(means.len()), spread_of(scene, &means))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn e(value: f64) -> Estimate {
+        Estimate { value, stderr: 0.0 }
+    }
+
+    /// A ratio's path part is its terms' relative path parts in quadrature, times the ratio; a
+    /// term without one adds nothing, and no path part at all stays none.
+    #[test]
+    fn path_parts_propagate_to_first_order() {
+        let r = ratio_path(e(3000.0), Some(300.0), e(4000.0), Some(300.0)).unwrap();
+        assert!((r - 0.75 * (0.1f64.hypot(0.075))).abs() < 1e-12, "{r}");
+        let only = ratio_path(e(3000.0), None, e(-4000.0), Some(400.0)).unwrap();
+        assert!((only - 0.075).abs() < 1e-12, "{only}");
+        assert_eq!(ratio_path(e(1.0), None, e(2.0), None), None);
+        assert_eq!(difference_path(Some(0.3), Some(0.4)), Some(0.5));
+        assert_eq!(difference_path(None, Some(0.4)), Some(0.4));
+        assert_eq!(difference_path(None, None), None);
+    }
 }

@@ -5,8 +5,9 @@
 
 use super::estimand::At;
 use super::measure::{
-    describe, err_text, measured, measured_over, packing_mean_measured, packing_means,
-    paper_estimate, path_sigma, path_split, per_packing_values, ratio_of, spread_of,
+    describe, difference_path, err_text, measured, measured_over, packing_mean_measured,
+    packing_means, paper_estimate, path_sigma, path_split, per_packing_values, ratio_of,
+    ratio_path, spread_of,
 };
 use super::record::{Input, Outcome, Unmeasured};
 use crate::audit::run::data::FIG4A_SHARED;
@@ -147,24 +148,30 @@ pub(super) fn b_over_n(i: &Input) -> Outcome {
     )
 }
 
-/// The coefficient of estimand `k` with σ^b measured at `r_res = 4 r_in`.
-fn r_res_estimate(i: &Input, k: usize) -> std::result::Result<(Estimate, String), Unmeasured> {
+/// The coefficient of estimand `k` with σ^b measured at `r_res = 4 r_in`, and its path part
+/// (`None` where no path was sampled).
+fn r_res_estimate(
+    i: &Input,
+    k: usize,
+) -> std::result::Result<(Estimate, Option<f64>, String), Unmeasured> {
     let (s, f) = i.group(k)?;
     let c = i.coefficient(k)?;
     let fits = f.at_r_res.as_ref().ok_or("σ^b was not measured at r_res")?;
     let e = c
         .pick(&fits.coefficients)
         .ok_or_else(|| Unmeasured::from(format!("{} at r_res not fitted", c.symbol())))?;
+    let path = fits.paths.as_ref().and_then(|p| c.pick_path(&p.sigma));
     let split = path_split(fits, f.relaxations, c).map_or(String::new(), |p| format!("; {p}"));
     Ok((
         e,
+        path,
         format!("σ^b at r_res = 4 r_in; {}{split}", describe(s, f)),
     ))
 }
 
 /// Fig. S8: a coefficient of the paper's fit with σ^b measured at `r_res = 4 r_in`.
 pub(super) fn at_r_res(i: &Input) -> Outcome {
-    let (e, why) = r_res_estimate(i, 0)?;
+    let (e, path, why) = r_res_estimate(i, 0)?;
     let (s, f) = i.group(0)?;
     let c = i.coefficient(0)?;
     let each: Vec<f64> = f
@@ -173,16 +180,12 @@ pub(super) fn at_r_res(i: &Input) -> Outcome {
         .flat_map(|f| &f.per_packing)
         .filter_map(|p| c.pick(&p.coefficients).map(|e| e.value))
         .collect();
-    let path = f
-        .at_r_res
-        .as_ref()
-        .and_then(|r| c.pick_path(&r.paths.as_ref()?.sigma));
     measured_over(e.value, e.stderr, why, spread_of(s, &each)).map(|m| m.with_sigma_path(path))
 }
 
 /// Fig. S8: B at r_res (the first estimand) minus Fig. 4b's B at the ring the second names.
 pub(super) fn b_above_anticipated(i: &Input) -> Outcome {
-    let (res, why) = r_res_estimate(i, 0)?;
+    let (res, res_path, why) = r_res_estimate(i, 0)?;
     let (ring, _) = paper_estimate(i, 1)?;
     let ratio = i.group(1)?.1.ratio;
     measured(
@@ -193,11 +196,12 @@ pub(super) fn b_above_anticipated(i: &Input) -> Outcome {
             res.value, ring.value
         ),
     )
+    .map(|m| m.with_sigma_path(difference_path(res_path, path_sigma(i, 1))))
 }
 
 /// Fig. S8: α at r_res over α at r_out.
 pub(super) fn r_res_over_r_out(i: &Input) -> Outcome {
-    let (res, why) = r_res_estimate(i, 0)?;
+    let (res, res_path, why) = r_res_estimate(i, 0)?;
     let (out, _) = paper_estimate(i, 1)?;
     let r = ratio_of(res, out);
     measured(
@@ -208,6 +212,7 @@ pub(super) fn r_res_over_r_out(i: &Input) -> Outcome {
             res.value, out.value
         ),
     )
+    .map(|m| m.with_sigma_path(ratio_path(res, res_path, out, path_sigma(i, 1))))
 }
 
 /// The ramp steps of Fig. S9 that converged (the first estimand), with a note.
@@ -418,6 +423,7 @@ pub(super) fn ramp_follows_beyond(i: &Input) -> Outcome {
         format!("(P_b − P_l)/S_l² over the ramp steps at |f2| ∈ {beyond:?} ({} steps, {} packings) over Fig. 3b's α = {:.0}; {note}", steps.len(), each.len(), a.value),
         spread_of(s, &each),
     )
+    .map(|m| m.with_sigma_path(over_alpha_path(i, r, a)))
 }
 
 /// The share of the ramp steps with |f2| ≤ 1e-3 whose displacements are Gaussian-like.
@@ -460,6 +466,12 @@ fn dilation_over(steps: &[&Row], a: Estimate) -> (Estimate, Vec<f64>) {
     )
 }
 
+/// The path part of `r`, a ramp's value over Fig. 3b's α `a` (the second estimand): α's path
+/// part carried to the ratio (the ramp itself samples no path).
+fn over_alpha_path(i: &Input, r: Estimate, a: Estimate) -> Option<f64> {
+    path_sigma(i, 1).map(|p| r.value.abs() * p / a.value.abs())
+}
+
 /// `(P_b − P_l)/S_l²` over the ramp's small steps, over α of the second estimand (Fig. 3b).
 pub(super) fn ramp_follows_alpha(i: &Input) -> Outcome {
     let (a, _) = paper_estimate(i, 1)?;
@@ -476,6 +488,7 @@ pub(super) fn ramp_follows_alpha(i: &Input) -> Outcome {
         format!("(P_b − P_l)/S_l² over ramp steps with 2e-4 ≤ |f2| ≤ 1e-3 ({} steps, {} packings) over Fig. 3b's α = {:.0}; {note}", small.len(), each.len(), a.value),
         spread_of(i.scene(0)?, &each),
     )
+    .map(|m| m.with_sigma_path(over_alpha_path(i, r, a)))
 }
 
 /// Least-squares line `y = a + b x`: slope and its standard error.
