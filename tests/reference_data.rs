@@ -428,9 +428,10 @@ fn decided_claims_are_todays_decide_claims() {
     assert!(k >= 3, "decided on {k} packings");
 }
 
-/// Every committed crosscheck reads back (its classes are crosscheck's own), and each paper-size
-/// one holds exactly the relaxations of the scene file its record's command names (each
-/// amplitude, both signs, on each listed packing), so the file and the scene cannot drift apart.
+/// Every committed crosscheck reads back (its classes are crosscheck's own), and each one run
+/// from a scene file of `reference/` holds exactly the relaxations of the scene file its
+/// record's command names (each amplitude, both signs, on each listed packing), so the file and
+/// the scene cannot drift apart.
 #[test]
 fn committed_crosschecks_read_back_and_match_their_scene() {
     use isojam::experiments::crosscheck::COMMITTED;
