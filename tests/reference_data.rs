@@ -497,3 +497,48 @@ fn committed_crosschecks_read_back_and_match_their_scene() {
         assert_eq!(got, want, "{file} against {scene_file}");
     }
 }
+
+/// The committed default audit under `--count converged` (the headline's other counting rule)
+/// is what its record says, and judged today's decide claims (the headline among them) at
+/// today's paper values and tolerances, on the packings its record names.
+#[test]
+fn converged_claims_are_the_default_audit_under_the_other_rule() {
+    use isojam::audit::claims::parse_claims;
+    use isojam::audit::decide::decide_claims;
+    use isojam::audit::report::decided::{Decided, CONVERGED_FILE};
+    let converged = Decided::converged().unwrap_or_else(|why| panic!("{why}"));
+    assert!(
+        converged
+            .record
+            .command
+            .contains("isojam audit --count converged"),
+        "{}",
+        converged.record.command
+    );
+    let claims =
+        parse_claims(&std::fs::read_to_string(root().join("reference/paper_claims.toml")).unwrap())
+            .unwrap();
+    let rows = rows(CONVERGED_FILE);
+    for id in decide_claims().map(|r| r.id) {
+        let row = rows.iter().find(|r| r["id"] == id).unwrap_or_else(|| {
+            panic!("{CONVERGED_FILE} has no {id}: rerun `isojam audit --count converged`")
+        });
+        let c = claims.iter().find(|c| c.id == id).unwrap();
+        for (key, today) in [("paper_value", c.paper_value), ("tolerance", c.tolerance)] {
+            assert_eq!(
+                num(row, key),
+                today,
+                "{id}: {key} in {CONVERGED_FILE} is not today's"
+            );
+        }
+        assert!(
+            converged.claim(id).is_some_and(|c| c.measured.is_some()),
+            "{id} not measured"
+        );
+    }
+    assert_eq!(
+        converged.record.packings,
+        Some(3),
+        "the default audit's packings"
+    );
+}

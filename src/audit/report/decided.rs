@@ -1,6 +1,7 @@
-//! The repository's last decided verdict (`isojam audit --decide --record .`): the second
-//! stage's claims as committed in [`DECIDED_FILE`], with their provenance, shown in every
-//! report's headline beside that run's own verdicts.
+//! The repository's committed verdicts shown in every report's headline beside that run's own:
+//! the last decided verdict (`isojam audit --decide --record .`, the second stage's claims in
+//! [`DECIDED_FILE`]) and the default audit under the other counting rule (`isojam audit
+//! --count converged`, its claims in [`CONVERGED_FILE`]), each with its provenance.
 
 use crate::provenance::{FileRecord, PROVENANCE_FILE};
 use crate::{IsojamError, Result};
@@ -11,6 +12,13 @@ pub const DECIDED_FILE: &str = "reference/decide/claims.csv";
 
 /// The committed decided claims (`claims.csv`'s columns).
 const DECIDED_CSV: &str = include_str!("../../../reference/decide/claims.csv");
+
+/// Where the default audit's claims under `--count converged` are kept, from the repository
+/// root (the same packings as the default audit's, every converged relaxation counted).
+pub const CONVERGED_FILE: &str = "reference/count_converged/claims.csv";
+
+/// The committed claims of the default audit under `--count converged`.
+const CONVERGED_CSV: &str = include_str!("../../../reference/count_converged/claims.csv");
 
 /// The committed provenance records (their `files`).
 const PROVENANCE_JSON: &str = include_str!("../../../reference/PROVENANCE.json");
@@ -34,12 +42,17 @@ pub struct Decided {
 impl Decided {
     /// The committed decided verdict, or why there is none to show.
     pub fn committed() -> Result<Decided> {
-        Self::parse(DECIDED_CSV, PROVENANCE_JSON)
+        Self::parse(DECIDED_CSV, PROVENANCE_JSON, DECIDED_FILE)
     }
 
-    /// The decided verdict of `csv` (claims.csv's columns) with its record among the `files`
+    /// The committed default audit under `--count converged`, or why there is none to show.
+    pub fn converged() -> Result<Decided> {
+        Self::parse(CONVERGED_CSV, PROVENANCE_JSON, CONVERGED_FILE)
+    }
+
+    /// The verdict of `csv` (claims.csv's columns) with the record of `file` among the `files`
     /// of `provenance`.
-    pub fn parse(csv: &str, provenance: &str) -> Result<Decided> {
+    pub fn parse(csv: &str, provenance: &str, file: &str) -> Result<Decided> {
         let bad = |path: &str, message: String| IsojamError::BadInput {
             path: path.into(),
             message,
@@ -48,7 +61,7 @@ impl Decided {
         let claims = rdr
             .deserialize()
             .collect::<std::result::Result<Vec<DecidedClaim>, _>>()
-            .map_err(|e| bad(DECIDED_FILE, e.to_string()))?;
+            .map_err(|e| bad(file, e.to_string()))?;
         let json: serde_json::Value =
             serde_json::from_str(provenance).map_err(|e| bad(PROVENANCE_FILE, e.to_string()))?;
         let files: Vec<FileRecord> = json
@@ -59,8 +72,8 @@ impl Decided {
             .unwrap_or_default();
         let record = files
             .into_iter()
-            .find(|r| r.file == DECIDED_FILE)
-            .ok_or_else(|| bad(PROVENANCE_FILE, format!("no record of {DECIDED_FILE}")))?;
+            .find(|r| r.file == file)
+            .ok_or_else(|| bad(PROVENANCE_FILE, format!("no record of {file}")))?;
         Ok(Decided { claims, record })
     }
 

@@ -253,7 +253,11 @@ fn headline(
         claims_table(&claims),
     ];
     blocks.extend(decided_beside(&claims, Decided::committed()));
-    blocks.push(Block::Paragraph(counting_rule(run.count.as_deref())));
+    blocks.extend(counting_rule(
+        run.count.as_deref(),
+        &claims,
+        Decided::converged(),
+    ));
     blocks.push(Block::Paragraph(path_noise(&claims)));
     if !elsewhere.is_empty() {
         let mut line = vec![
@@ -285,6 +289,39 @@ fn headline(
     }
 }
 
+/// This run's headline claims beside a committed verdict's (`committed`, its two columns
+/// named by `theirs`): each claim it judged and measured, this run's value and verdict, its
+/// value and verdict.
+fn beside_table(claims: &[&AuditRow], committed: &Decided, theirs: [&'static str; 2]) -> Table {
+    let mut t = Table::new(&["claim", "this run", "verdict", theirs[0], theirs[1]]);
+    for r in claims {
+        // a claim it judged and measured
+        let Some(c) = committed
+            .claim(&r.claim.id)
+            .filter(|c| c.measured.is_some())
+        else {
+            continue;
+        };
+        let value = match (c.measured, c.uncertainty) {
+            (Some(v), Some(u)) => number(v, u),
+            (Some(v), None) => text(sig(v, 4)),
+            _ => text("—"),
+        };
+        t.rows.push(TableRow {
+            // two verdicts in one row: no colour of either
+            class: None,
+            cells: vec![
+                vec![code(&r.claim.id)],
+                measured_cell(r),
+                vec![text(r.label())],
+                vec![value],
+                vec![strong(&c.verdict)],
+            ],
+        });
+    }
+    t
+}
+
 /// The repository's last decided verdict beside this run's, for the headline claims it
 /// judged, with how to decide again; or why there is none to show.
 fn decided_beside(claims: &[&AuditRow], decided: crate::Result<Decided>) -> Vec<Block> {
@@ -305,34 +342,11 @@ fn decided_beside(claims: &[&AuditRow], decided: crate::Result<Decided>) -> Vec<
         .record
         .packings
         .map_or("?".to_string(), |k| k.to_string());
-    let mut t = Table::new(&[
-        "claim",
-        "this run",
-        "verdict",
-        "decided on K packings",
-        "decided verdict",
-    ]);
-    for r in claims {
-        let Some(c) = decided.claim(&r.claim.id) else {
-            continue;
-        };
-        let value = match (c.measured, c.uncertainty) {
-            (Some(v), Some(u)) => number(v, u),
-            (Some(v), None) => text(sig(v, 4)),
-            _ => text("—"),
-        };
-        t.rows.push(TableRow {
-            // two verdicts in one row: no colour of either
-            class: None,
-            cells: vec![
-                vec![code(&r.claim.id)],
-                measured_cell(r),
-                vec![text(r.label())],
-                vec![value],
-                vec![strong(&c.verdict)],
-            ],
-        });
-    }
+    let t = beside_table(
+        claims,
+        &decided,
+        ["decided on K packings", "decided verdict"],
+    );
     let short = decided
         .record
         .commit
@@ -348,8 +362,14 @@ fn decided_beside(claims: &[&AuditRow], decided: crate::Result<Decided>) -> Vec<
     vec![Block::Paragraph(line), Block::Table(t)]
 }
 
-/// Which relaxations this run's fits counted, and where the other counting rule is measured.
-fn counting_rule(count: Option<&str>) -> Spans {
+/// Which relaxations this run's fits counted and, under the default rule, the headline under
+/// the other (`converged`: the committed default audit under `--count converged`, on the
+/// default audit's packings) beside it; otherwise where the other rule is measured.
+fn counting_rule(
+    count: Option<&str>,
+    claims: &[&AuditRow],
+    converged: crate::Result<Decided>,
+) -> Vec<Block> {
     let (this, other) = match count.map_or(Ok(CountRule::default()), CountRule::parse) {
         Ok(CountRule::Converged) => (
             "every converged relaxation (--count converged)".to_string(),
@@ -364,12 +384,43 @@ fn counting_rule(count: Option<&str>) -> Spans {
             CountRule::RingIntact,
         ),
     };
-    vec![
-        text(format!("Counting rule: this run's fits count {this}. ")),
-        text("α and B under both rules on the same packings are in docs/verdicts.md (\"The counting rule\"); rerun with "),
+    let rerun = [
         code(format!("isojam audit --count {}", other.name())),
         text("."),
-    ]
+    ];
+    let mut line = vec![text(format!(
+        "Counting rule: this run's fits count {this}. "
+    ))];
+    match converged {
+        Ok(c) if other == CountRule::Converged => {
+            let k = c.record.packings.map_or("?".to_string(), |k| k.to_string());
+            line.push(text(format!(
+                "Beside them, the default audit under --count converged (every converged relaxation wherever its forced disks went, as LAMMPS counts and as far as the paper's text says the paper did; the early stop off), on the default audit's {k} packings ({}, commit {}, {}; not remade by this run). Rerun it with ",
+                c.day(),
+                c.record.commit.get(..10).unwrap_or(&c.record.commit),
+                c.record.file,
+            )));
+            line.extend(rerun);
+            vec![
+                Block::Paragraph(line),
+                Block::Table(beside_table(
+                    claims,
+                    &c,
+                    ["--count converged", "its verdict"],
+                )),
+            ]
+        }
+        other_case => {
+            if let Err(why) = other_case {
+                line.push(text(format!(
+                    "No committed run under the other rule to show ({why}). "
+                )));
+            }
+            line.push(text("α and B under both rules on the same packings are in docs/verdicts.md (\"The counting rule\"); rerun with "));
+            line.extend(rerun);
+            vec![Block::Paragraph(line)]
+        }
+    }
 }
 
 /// The headline's line on path noise: the path's part of each headline σ that carries one
@@ -526,14 +577,69 @@ mod tests {
     /// without a record it says why there is none.
     #[test]
     fn the_headline_shows_the_decided_verdict_with_its_packings() {
-        let decided = Decided::parse(CSV, PROVENANCE).unwrap();
+        let decided = Decided::parse(CSV, PROVENANCE, "reference/decide/claims.csv").unwrap();
         assert_eq!(decided.claim("fig3b.alpha").unwrap().measured, Some(3000.0));
         let md = Rendered::of(&decided_beside(&[], Ok(decided))).markdown;
         assert!(md.contains("decided on 23 packings (2026-12-23"), "{md}");
         assert!(md.contains("isojam audit --decide --record ."), "{md}");
-        let none = Decided::parse(CSV, r#"{"files": []}"#);
+        let none = Decided::parse(CSV, r#"{"files": []}"#, "reference/decide/claims.csv");
         let md = Rendered::of(&decided_beside(&[], none)).markdown;
         assert!(md.contains("No decided verdict to show"), "{md}");
+    }
+
+    /// Under the default rule the headline shows the committed run under `--count converged`
+    /// beside this run's claims, with its packings and how to rerun it; under `converged`, or
+    /// without its record, it says where the other rule is measured.
+    #[test]
+    fn the_headline_shows_the_other_counting_rule_beside_it() {
+        use crate::audit::claims::{parse_claims, Absence, Judgement, Measured, CLAIMS_TOML};
+        const FILE: &str = "reference/count_converged/claims.csv";
+        let provenance = PROVENANCE.replace("reference/decide/claims.csv", FILE);
+        let claim = parse_claims(CLAIMS_TOML)
+            .unwrap()
+            .into_iter()
+            .find(|c| c.id == "fig3b.alpha")
+            .unwrap();
+        let row = AuditRow {
+            claim,
+            measured: Some(Measured {
+                value: 4010.0,
+                uncertainty: 966.0,
+                evidence: String::new(),
+                spread: None,
+                sigma_path: None,
+            }),
+            judgement: Judgement::unmeasured(String::new(), Absence::Failed),
+        };
+        let md = |count, c| Rendered::of(&counting_rule(count, &[&row], c)).markdown;
+        let beside = md(None, Decided::parse(CSV, &provenance, FILE));
+        assert!(
+            beside.contains("on the default audit's 23 packings (2026-12-23, commit 0123456789"),
+            "{beside}"
+        );
+        assert!(
+            beside.contains("| `fig3b.alpha` | 4010 ± 970 |"),
+            "{beside}"
+        );
+        assert!(
+            beside.contains("| 3000 ± 200 | **not reproduced** |"),
+            "{beside}"
+        );
+        assert!(
+            beside.contains("isojam audit --count converged"),
+            "{beside}"
+        );
+        let under = md(Some("converged"), Decided::parse(CSV, &provenance, FILE));
+        assert!(!under.contains("Beside them"), "{under}");
+        assert!(
+            under.contains("isojam audit --count ring-intact"),
+            "{under}"
+        );
+        let none = md(None, Decided::parse(CSV, r#"{"files": []}"#, FILE));
+        assert!(
+            none.contains("No committed run under the other rule to show"),
+            "{none}"
+        );
     }
 
     /// The headline names the path's part of each σ that carries one, and says so when the
