@@ -31,10 +31,16 @@ pub fn draw(id: FigureId) -> Draw {
         FigureId::FireReference => |d| plots::fire_reference(&d.fire_reference),
         FigureId::PackingCost => plots::packing_cost,
         FigureId::AnnealSchedule => plots::anneal_schedule,
-        FigureId::CrosscheckOverdamped => |d| committed_crosscheck(d, 0),
-        FigureId::CrosscheckLammps => |d| committed_crosscheck(d, 1),
-        FigureId::CrosscheckLammpsQuick => |d| committed_crosscheck(d, 2),
-        FigureId::CrosscheckOverdampedPaper => |d| committed_crosscheck(d, 3),
+        FigureId::CrosscheckOverdamped => {
+            |d| committed_crosscheck(d, FigureId::CrosscheckOverdamped)
+        }
+        FigureId::CrosscheckLammps => |d| committed_crosscheck(d, FigureId::CrosscheckLammps),
+        FigureId::CrosscheckLammpsQuick => {
+            |d| committed_crosscheck(d, FigureId::CrosscheckLammpsQuick)
+        }
+        FigureId::CrosscheckOverdampedPaper => {
+            |d| committed_crosscheck(d, FigureId::CrosscheckOverdampedPaper)
+        }
         FigureId::FigS10a => |_| plots::fig_s10a(),
         FigureId::FigS10d => |_| plots::fig_s10d(),
         FigureId::HlFlow => |_| plots::hl_flow(),
@@ -49,8 +55,19 @@ pub fn draw_all(d: &AuditData) -> Vec<(&'static str, Result<String, PlotError>)>
         .collect()
 }
 
-/// The figure of committed crosscheck `k` ([`crate::experiments::crosscheck::COMMITTED`]).
-fn committed_crosscheck(d: &AuditData, k: usize) -> Result<String, PlotError> {
+/// The figure `figure` of a committed crosscheck: the one
+/// [`crate::experiments::crosscheck::COMMITTED`] holds where
+/// [`super::crosscheck::COMMITTED_FIGURES`] names `figure` (the one place that pairs them).
+fn committed_crosscheck(d: &AuditData, figure: FigureId) -> Result<String, PlotError> {
+    let k = super::crosscheck::COMMITTED_FIGURES
+        .iter()
+        .position(|&f| f == figure)
+        .ok_or_else(|| {
+            PlotError::NoData(format!(
+                "{} is no committed crosscheck's figure",
+                figure.name()
+            ))
+        })?;
     let c = &crate::experiments::crosscheck::COMMITTED[k];
     let pairs = d.crosschecks.get(k).map_or(&[][..], |p| &p[..]);
     plots::crosscheck_pair_differences(c.scene, c.against, pairs)
